@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.21)
+project(jaia_aie VERSION 0.1.0 DESCRIPTION "Adaptive input estimation for small marine vehicles" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Only the real-time headers are needed by a consumer; everything else is optional.
+option(JAIA_AIE_BUILD_TOOLS "Build the compiled libraries and the jaia-aie command" ${PROJECT_IS_TOP_LEVEL})
+option(JAIA_AIE_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(JAIA_AIE_BUILD_BENCHMARKS "Build the Google Benchmark executables" ${PROJECT_IS_TOP_LEVEL})
+option(JAIA_AIE_WERROR "Treat warnings as errors in this project's targets" OFF)
+option(JAIA_AIE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(JaiaAieWarnings)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+if(JAIA_AIE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ---- The header library: models and real-time filters (Eigen only) ----
+add_library(jaia_aie INTERFACE)
+add_library(jaia_aie::jaia_aie ALIAS jaia_aie)
+target_include_directories(jaia_aie INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(jaia_aie INTERFACE Eigen3::Eigen)
+target_compile_features(jaia_aie INTERFACE cxx_std_17)
+
+install(TARGETS jaia_aie EXPORT jaia_aieTargets)
+install(DIRECTORY include/jaia_aie DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+if(JAIA_AIE_BUILD_TOOLS)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(CLI11 REQUIRED)
+  find_package(Ceres 2.1 REQUIRED)
+  find_package(GeographicLib REQUIRED) # Debian ships only a find module
+  if(NOT TARGET GeographicLib::GeographicLib)
+    add_library(GeographicLib::GeographicLib INTERFACE IMPORTED)
+    set_target_properties(GeographicLib::GeographicLib PROPERTIES
+      INTERFACE_INCLUDE_DIRECTORIES "${GeographicLib_INCLUDE_DIRS}"
+      INTERFACE_LINK_LIBRARIES "${GeographicLib_LIBRARIES}")
+  endif()
+  add_subdirectory(src)
+  add_subdirectory(apps)
+endif()
+
+if(JAIA_AIE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(test)
+endif()
+
+if(JAIA_AIE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmark)
+endif()
+
+# ---- Package config so that find_package(jaia_aie CONFIG) works from an install ----
+include(CMakePackageConfigHelpers)
+set(JAIA_AIE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/jaia_aie)
+install(EXPORT jaia_aieTargets NAMESPACE jaia_aie:: DESTINATION ${JAIA_AIE_CMAKE_DIR})
+configure_package_config_file(cmake/jaia_aieConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/jaia_aieConfig.cmake INSTALL_DESTINATION ${JAIA_AIE_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/jaia_aieConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${PROJECT_BINARY_DIR}/jaia_aieConfig.cmake ${PROJECT_BINARY_DIR}/jaia_aieConfigVersion.cmake
+  DESTINATION ${JAIA_AIE_CMAKE_DIR})

@@ -1,0 +1,42 @@
+// jaia-aie: filtered increments, estimated inputs and tracks from small-vehicle logs.
+#include <iostream>
+#include <vector>
+
+#include "commands.hpp"
+#include "common/errors.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "jaia-aie: adaptive input estimation for small marine vehicles.\n"
+      "Filters GPS/compass logs with a Kalman filter fed by retrospective-cost adaptive input\n"
+      "estimation, identifies surge and heading models, and simulates logs with ground truth.",
+      "jaia-aie"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "jaia-aie 0.1.0");
+
+  std::vector<jaia_aie::cli::Command> commands = {
+      jaia_aie::cli::add_replay_command(app),   jaia_aie::cli::add_model_command(app),
+      jaia_aie::cli::add_simulate_command(app), jaia_aie::cli::add_evaluate_command(app),
+      jaia_aie::cli::add_identify_command(app),
+  };
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error);
+    return code == 0 ? 0 : 2;  // usage errors: 2, like most Unix tools
+  }
+
+  try {
+    for (const auto& command : commands) {
+      if (command.app->parsed()) return command.run();
+    }
+  } catch (const jaia_aie::InputError& error) {
+    std::cerr << "jaia-aie: error: " << error.what() << '\n';
+    return 1;
+  } catch (const std::exception& error) {
+    std::cerr << "jaia-aie: internal error: " << error.what() << '\n';
+    return 3;
+  }
+  return 2;
+}

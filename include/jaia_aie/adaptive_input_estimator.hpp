@@ -1,0 +1,298 @@
+#pragma once
+// Retrospective-cost adaptive input estimation (RCIE) feeding the increment Kalman filter,
+// exactly as aie-algorithm.md §4. Real-time: every buffer has a fixed capacity, so after
+// construction step() never allocates, throws or does I/O.
+//
+// Structure used for speed (all exact rewrites of §4, checked against a dense transcription):
+// - In the filter's observable coordinates (see kalman_filter.hpp) the 2×2 observable block of
+//   Ā_k = A (I + K_k C) is the rank-one [g, e]ᵀ [γ K_v, 1], so the Markov parameters are a scalar
+//   recursion: H_1 = γ B_0, H_i = γ g (w_{k-1} ⋯ w_{k-i+2}) c_{k-i+1} with
+//   w_j = γ K_v,j g + e and c_j = γ K_v,j B_0 + B_1.
+// - Φ_{k-i} is a window of the û and z histories, so Φf and ûf are dot products of H with
+//   contiguous windows of two mirrored ring buffers; no Φ history is stored.
+// - The RLS update is a rank-2 correction with a 2×2 gain system.
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "jaia_aie/kalman_filter.hpp"
+#include "jaia_aie/model.hpp"
+#include "jaia_aie/settings.hpp"
+#include "jaia_aie/status.hpp"
+
+namespace jaia_aie {
+
+namespace detail {
+
+/// A history whose newest `capacity` values are always contiguous, newest first: each value is
+/// written twice, at head and head + capacity.
+template <class Scalar, int MaxCapacity>
+class MirroredHistory {
+ public:
+  void reset(int capacity) noexcept {
+    capacity_ = capacity;
+    head_ = 0;
+    for (auto& value : buffer_) value = Scalar(0.0);
+  }
+  void push(const Scalar& value) noexcept {
+    head_ = head_ == 0 ? capacity_ - 1 : head_ - 1;
+    buffer_[head_] = value;
+    buffer_[head_ + capacity_] = value;
+  }
+  /// Pointer to lag 0; lags 0..capacity-1 follow contiguously.
+  const Scalar* newest() const noexcept { return buffer_ + head_; }
+  Scalar lag(int j) const noexcept { return buffer_[head_ + j]; }
+
+ private:
+  Scalar buffer_[2 * MaxCapacity] = {};
+  int capacity_ = MaxCapacity;
+  int head_ = 0;
+};
+
+}  // namespace detail
+
+/// The adaptive input estimator. Ne and Nf fix the orders at compile time (fastest); leave both
+/// Eigen::Dynamic to choose them at run time (ne ≤ kMaxNe, nf ≤ kMaxNf) with fixed capacity.
+///
+///     AdaptiveInputEstimator<double, 4, 8> aie(IncrementModel<double>::surge_paper(), noise,
+///                                              aie_settings);
+///     Status s = aie.step(measured_increment);  // NaN: no measurement this step
+///     double filtered = aie.output(), thrust = aie.input();
+template <class Scalar = double, int Ne = Eigen::Dynamic, int Nf = Eigen::Dynamic>
+class AdaptiveInputEstimator {
+  static_assert((Ne == Eigen::Dynamic) == (Nf == Eigen::Dynamic),
+                "fix both orders at compile time, or neither");
+  static_assert(Ne == Eigen::Dynamic || (Ne >= 1 && Ne <= kMaxNe), "1 <= Ne <= kMaxNe");
+  static_assert(Nf == Eigen::Dynamic || (Nf >= 1 && Nf <= kMaxNf), "1 <= Nf <= kMaxNf");
+
+ public:
+  static constexpr bool kFixedOrders = Ne != Eigen::Dynamic;
+  static constexpr int kTheta = kFixedOrders ? 2 * Ne + 1 : Eigen::Dynamic;
+  static constexpr int kThetaMax = kFixedOrders ? 2 * Ne + 1 : kMaxThetaSize;
+  static constexpr int kNfMax = kFixedOrders ? Nf : kMaxNf;
+  static constexpr int kHistoryMax = kFixedOrders ? Ne + Nf + 1 : kMaxNe + kMaxNf + 1;
+
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using ThetaVector = Eigen::Matrix<Scalar, kTheta, 1, Eigen::ColMajor, kThetaMax, 1>;
+  using ThetaRow = Eigen::Matrix<Scalar, 1, kTheta, Eigen::RowMajor, 1, kThetaMax>;
+  using ThetaMatrix = Eigen::Matrix<Scalar, kTheta, kTheta, Eigen::ColMajor, kThetaMax, kThetaMax>;
+  using MarkovVector = Eigen::Matrix<Scalar, Nf, 1, Eigen::ColMajor, kNfMax, 1>;
+
+  /// Throws std::invalid_argument naming the offending setting.
+  AdaptiveInputEstimator(const IncrementModel<Scalar>& model, const NoiseSettings<Scalar>& noise,
+                         const AieSettings<Scalar>& settings)
+      : kf_(model, noise), settings_(settings) {
+    using std::isfinite;
+    auto require = [](bool ok, const std::string& what) {
+      if (!ok) throw std::invalid_argument(what);
+    };
+    require(settings.ne >= 1 && settings.ne <= kMaxNe,
+            "aie: 'ne' must be from 1 to " + std::to_string(kMaxNe));
+    require(settings.nf >= 1 && settings.nf <= kMaxNf,
+            "aie: 'nf' must be from 1 to " + std::to_string(kMaxNf));
+    if constexpr (kFixedOrders) {
+      require(settings.ne == Ne && settings.nf == Nf,
+              "aie: this estimator is compiled for ne = " + std::to_string(Ne) +
+                  ", nf = " + std::to_string(Nf));
+    }
+    ne_ = settings.ne;
+    nf_ = settings.nf;
+    theta_size_ = 2 * ne_ + 1;
+    require(isfinite(settings.Rz) && settings.Rz > Scalar(0.0), "aie: 'Rz' must be > 0");
+    require(isfinite(settings.Rd) && settings.Rd > Scalar(0.0), "aie: 'Rd' must be > 0");
+    require(isfinite(settings.lambda) && settings.lambda > Scalar(0.0) &&
+                settings.lambda <= Scalar(1.0),
+            "aie: 'lambda' must be in (0, 1]");
+    require(isfinite(settings.max_abs_input) && settings.max_abs_input > Scalar(0.0),
+            "aie: 'max_abs_input' must be > 0");
+    require(settings.Rtheta.rows() == theta_size_ && settings.Rtheta.cols() == theta_size_,
+            "aie: 'Rtheta' must be " + std::to_string(theta_size_) + "x" +
+                std::to_string(theta_size_) + " (2 ne + 1)");
+    require(settings.Rtheta.allFinite() &&
+                (settings.Rtheta - settings.Rtheta.transpose()).cwiseAbs().maxCoeff() <=
+                    Scalar(1e-12) * settings.Rtheta.cwiseAbs().maxCoeff(),
+            "aie: 'Rtheta' must be symmetric");
+    ThetaMatrix rtheta = settings.Rtheta;
+    Eigen::LLT<ThetaMatrix> llt(rtheta);
+    require(llt.info() == Eigen::Success, "aie: 'Rtheta' must be positive definite");
+    // P^θ_0 = Rθ⁻¹ (once, at construction).
+    Ptheta0_ = llt.solve(ThetaMatrix::Identity(theta_size_, theta_size_));
+    Ptheta0_ = (Ptheta0_ + Ptheta0_.transpose()).eval() * Scalar(0.5);
+    inverse_weights_ = Eigen::Matrix<Scalar, 2, 1>(settings.lambda / settings.Rz,
+                                                   settings.lambda / settings.Rd);
+    inverse_lambda_ = Scalar(1.0) / settings.lambda;
+    lambda_is_one_ = settings.lambda == Scalar(1.0);
+    reset();
+  }
+
+  /// Back to the state right after construction.
+  void reset() noexcept {
+    kf_.reset();
+    theta_ = ThetaVector::Zero(theta_size_);
+    Ptheta_ = Ptheta0_;
+    regressor_ = ThetaRow::Zero(theta_size_);
+    filtered_regressor_ = ThetaRow::Zero(theta_size_);
+    markov_ = MarkovVector::Zero(nf_);
+    input_history_.reset(nf_ + ne_ + 1);
+    innovation_history_.reset(nf_ + ne_ + 1);
+    closed_loop_input_.reset(nf_);
+    closed_loop_decay_.reset(nf_);
+    input_ = Scalar(0.0);
+    filtered_input_ = Scalar(0.0);
+    steps_ = 0;
+  }
+
+  /// One step k (aie-algorithm.md §4, steps 1–9). A non-finite y is no measurement.
+  Status step(const Scalar& y) noexcept {
+    using std::abs;
+    using std::isfinite;
+    Status status;
+    // 1. Data assimilation.
+    kf_.assimilate(y, status);
+    const bool measured = !status.has(kNoMeasurement);
+    const Scalar z = kf_.innovation();
+
+    // 3. Markov parameters from past Ā's (histories start at zero, so H_i = 0 for i > k).
+    const Scalar gamma = kf_.gain();
+    const Scalar lag = kf_.lag();
+    markov_(0) = gamma * kf_.input_to_increment();
+    Scalar product = gamma * lag;
+    for (int i = 1; i < nf_; ++i) {
+      markov_(i) = product * closed_loop_input_.lag(i - 1);
+      product *= closed_loop_decay_.lag(i - 1);
+    }
+
+    // 4. Regressor Φ_k = [û_{k-1..k-ne}, z_{k..k-ne}].
+    innovation_history_.push(z);
+    const Scalar* inputs = input_history_.newest();     // lag j = û_{k-1-j}
+    const Scalar* innovations = innovation_history_.newest();  // lag j = z_{k-j}
+    for (int j = 0; j < ne_; ++j) regressor_(j) = inputs[j];
+    for (int j = 0; j <= ne_; ++j) regressor_(ne_ + j) = innovations[j];
+
+    // 5. Filtered signals: Φf_k = Σ H_i Φ_{k-i}, ûf_k = Σ H_i û_{k-i}.
+    const auto H = markov_.head(nf_);
+    for (int j = 0; j < ne_; ++j) filtered_regressor_(j) = H.dot(window(inputs + 1 + j));
+    for (int j = 0; j <= ne_; ++j)
+      filtered_regressor_(ne_ + j) = H.dot(window(innovations + 1 + j));
+    filtered_input_ = H.dot(window(inputs));
+
+    // 6. RLS with the two-row regressor (skipped without a measurement).
+    if (measured) update_coefficients(z, status);
+
+    // 7. Input estimate û_k = Φ_k θ_{k+1}.
+    input_ = regressor_.dot(theta_);
+    if (!isfinite(input_) || abs(input_) > settings_.max_abs_input) status.set(kInputRunaway);
+
+    // 8. Forecast with it.
+    kf_.forecast(input_, status);
+    if (!isfinite(z)) status.set(kNonFiniteState);
+
+    // 2 and 9. Keep Ā_k (through K_v) and û_k for later steps.
+    const Scalar gain_v = gamma * kf_.internal_gain()(1);
+    closed_loop_input_.push(gain_v * kf_.input_to_increment() + kf_.input_to_velocity());
+    closed_loop_decay_.push(gain_v * lag + kf_.decay());
+    input_history_.push(input_);
+    ++steps_;
+    return status;
+  }
+
+  // ---- Reported at step k ----
+  /// ŷ_k = C xda_k, the filtered increment.
+  Scalar output() const { return kf_.output(); }
+  /// û_k, the estimated input (model units: thrust/m, torque/I when b = 1/m).
+  Scalar input() const { return input_; }
+  /// z_k = C x_k - y_k.
+  Scalar innovation() const { return kf_.innovation(); }
+  Scalar innovation_variance() const { return kf_.innovation_variance(); }
+  /// θ_{k+1}.
+  const ThetaVector& coefficients() const { return theta_; }
+  const ThetaMatrix& coefficient_covariance() const { return Ptheta_; }
+  /// xda_k in model coordinates [p, v, p_prev].
+  Vector3 state() const { return kf_.to_model(kf_.internal_assimilated()); }
+  Matrix3 covariance() const {
+    return kf_.to_model_covariance(kf_.internal_assimilated_covariance());
+  }
+  /// x_{k+1}, the forecast for the next step, in model coordinates.
+  Vector3 forecast() const { return kf_.to_model(kf_.internal_forecast()); }
+  // Intermediate quantities of step k, for diagnostics and tests.
+  const MarkovVector& markov_parameters() const { return markov_; }
+  const ThetaRow& regressor() const { return regressor_; }
+  const ThetaRow& filtered_regressor() const { return filtered_regressor_; }
+  Scalar filtered_input() const { return filtered_input_; }
+
+  int ne() const { return ne_; }
+  int nf() const { return nf_; }
+  int theta_size() const { return theta_size_; }
+  long long steps() const { return steps_; }
+  const IncrementModel<Scalar>& model() const { return kf_.model(); }
+  const AieSettings<Scalar>& settings() const { return settings_; }
+
+ private:
+  auto window(const Scalar* start) const {
+    if constexpr (kFixedOrders) {
+      return Eigen::Map<const Eigen::Matrix<Scalar, Nf, 1>>(start);
+    } else {
+      return Eigen::Map<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1, Eigen::ColMajor, kNfMax, 1>>(
+          start, nf_);
+    }
+  }
+
+  void update_coefficients(const Scalar& z, Status& status) noexcept {
+    using std::isfinite;
+    // Φ̃ = [Φf; Φ], z̃ = [z - ûf; 0], R̃ = diag(Rz, Rd).
+    // U = P Φ̃ᵀ, G = λ R̃⁻¹ + Φ̃ U, Γ = G⁻¹ (2×2), θ -= U Γ (z̃ + Φ̃ θ), P = (P - U Γ Uᵀ) / λ.
+    Eigen::Matrix<Scalar, kTheta, 2, Eigen::ColMajor, kThetaMax, 2> U(theta_size_, 2);
+    U.col(0).noalias() = Ptheta_ * filtered_regressor_.transpose();
+    U.col(1).noalias() = Ptheta_ * regressor_.transpose();
+    const Scalar g00 = inverse_weights_(0) + filtered_regressor_.dot(U.col(0));
+    const Scalar g01 = filtered_regressor_.dot(U.col(1));
+    const Scalar g11 = inverse_weights_(1) + regressor_.dot(U.col(1));
+    const Scalar det = g00 * g11 - g01 * g01;
+    if (!(g00 > Scalar(0.0)) || !(det > Scalar(0.0))) {
+      status.set(kRlsGainSingular);
+      return;
+    }
+    const Scalar r0 = z - filtered_input_ + filtered_regressor_.dot(theta_);
+    const Scalar r1 = regressor_.dot(theta_);
+    // W = U Γ.
+    Eigen::Matrix<Scalar, kTheta, 2, Eigen::ColMajor, kThetaMax, 2> W(theta_size_, 2);
+    const Scalar inverse_det = Scalar(1.0) / det;
+    W.col(0) = (U.col(0) * g11 - U.col(1) * g01) * inverse_det;
+    W.col(1) = (U.col(1) * g00 - U.col(0) * g01) * inverse_det;
+    theta_.noalias() -= W.col(0) * r0 + W.col(1) * r1;
+    Ptheta_.noalias() -= W * U.transpose();
+    if (!lambda_is_one_) Ptheta_ *= inverse_lambda_;
+    Ptheta_ = (Ptheta_ + Ptheta_.transpose()) * Scalar(0.5);
+    if (!theta_.allFinite()) status.set(kNonFiniteCoefficients);
+    const auto diagonal = Ptheta_.diagonal();
+    if (!diagonal.allFinite() || !(diagonal.minCoeff() > Scalar(0.0)))
+      status.set(kRlsCovarianceNotPositiveDefinite);
+  }
+
+  detail::IncrementKalmanCore<Scalar> kf_;
+  AieSettings<Scalar> settings_;
+  int ne_ = 0, nf_ = 0, theta_size_ = 0;
+  ThetaMatrix Ptheta0_, Ptheta_;
+  ThetaVector theta_;
+  ThetaRow regressor_, filtered_regressor_;
+  MarkovVector markov_;
+  Eigen::Matrix<Scalar, 2, 1> inverse_weights_;
+  Scalar inverse_lambda_{};
+  bool lambda_is_one_ = true;
+  detail::MirroredHistory<Scalar, kHistoryMax> input_history_;       // û_{k-1-j}
+  detail::MirroredHistory<Scalar, kHistoryMax> innovation_history_;  // z_{k-j}
+  detail::MirroredHistory<Scalar, kNfMax> closed_loop_input_;        // c_{k-1-j}
+  detail::MirroredHistory<Scalar, kNfMax> closed_loop_decay_;        // w_{k-1-j}
+  Scalar input_{}, filtered_input_{};
+  long long steps_ = 0;
+};
+
+/// The paper's two configurations as fully fixed-size estimators, and the run-time-sized one.
+using SurgePaperAie = AdaptiveInputEstimator<double, 4, 8>;
+using HeadingPaperAie = AdaptiveInputEstimator<double, 3, 4>;
+using RuntimeAie = AdaptiveInputEstimator<double, Eigen::Dynamic, Eigen::Dynamic>;
+
+}  // namespace jaia_aie

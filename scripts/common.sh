@@ -1,0 +1,38 @@
+# Shared set-up for scripts/demo.sh and scripts/test.sh: install what is missing, then build.
+# Sourced, not run. Works on a fresh Debian 12 machine as root or with sudo.
+set -euo pipefail
+
+JAIA_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+JAIA_JOBS="${JAIA_JOBS:-$(nproc 2>/dev/null || echo 2)}"
+
+# Debian packages the build, the tests and the figures need.
+JAIA_PACKAGES=(build-essential cmake ninja-build pkg-config libeigen3-dev libceres-dev
+  nlohmann-json3-dev libgtest-dev libgmock-dev libcli11-dev libgeographiclib-dev
+  libbenchmark-dev clang-format python3 python3-matplotlib)
+
+jaia_install_packages() {
+  local missing=()
+  for package in "${JAIA_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" ||
+      missing+=("$package")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "==> Installing missing Debian packages: ${missing[*]}"
+  local sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+# jaia_configure BUILD_DIR [cmake args...]
+jaia_configure() {
+  local build_dir="$1"
+  shift
+  cmake -S "$JAIA_ROOT" -B "$build_dir" -G Ninja "$@" >/dev/null
+}
+
+jaia_build() {
+  local build_dir="$1"
+  shift
+  cmake --build "$build_dir" --parallel "$JAIA_JOBS" "$@"
+}

@@ -1,0 +1,24 @@
+#include "common/number_format.hpp"
+
+#include <charconv>
+#include <cmath>
+
+namespace jaia_aie {
+
+void append_shortest(std::string& out, double value) {
+  if (std::isnan(value)) {
+    out += "nan";
+    return;
+  }
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  out.append(buffer, result.ptr);
+}
+
+std::string shortest(double value) {
+  std::string out;
+  append_shortest(out, value);
+  return out;
+}
+
+}  // namespace jaia_aie

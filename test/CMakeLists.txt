@@ -1,0 +1,20 @@
+include(GoogleTest)
+
+# jaia_aie_add_gtest(NAME SOURCES src... [LIBS lib...] [LABELS label...])
+function(jaia_aie_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE jaia_aie::jaia_aie jaia_aie_test_support ${ARG_LIBS} GTest::gtest_main)
+  jaia_aie_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "JAIA_AIE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+add_subdirectory(support)
+add_subdirectory(core)
+if(JAIA_AIE_BUILD_TOOLS)
+  add_subdirectory(io)
+  add_subdirectory(sim)
+  add_subdirectory(identify)
+  add_subdirectory(cli)
+endif()
