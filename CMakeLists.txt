@@ -13,7 +13,7 @@ option(JAIA_AIE_BUILD_BENCHMARKS "Build the Google Benchmark executables" ${PROJ
 option(JAIA_AIE_WERROR "Treat warnings as errors in this project's targets" OFF)
 option(JAIA_AIE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
-list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake" /usr/share/cmake/geographiclib)
 include(GNUInstallDirs)
 include(JaiaAieWarnings)
 

@@ -1,0 +1,1 @@
+add_library(jaia_aie_config INTERFACE)
