@@ -1,12 +1,31 @@
-// Scaffold: replaced by the model component.
+// `jaia-aie model [-c CONFIG]`: the discrete models a configuration produces, without a log.
+#include <iostream>
+
 #include "commands.hpp"
-#include "common/errors.hpp"
+#include "config/config.hpp"
 
 namespace jaia_aie::cli {
 
 Command add_model_command(CLI::App& parent) {
-  CLI::App* app = parent.add_subcommand("model", "(under construction)");
-  return {app, [] () -> int { throw InputError("'model' is not built yet"); }};
+  CLI::App* app = parent.add_subcommand(
+      "model", "Print the discrete surge and heading models (A, B, C) of a configuration");
+  auto config_path = std::make_shared<std::string>();
+  auto print_config = std::make_shared<bool>(false);
+  app->add_option("-c,--config", *config_path, "JSON configuration (default: built-in)");
+  app->add_flag("--effective-config", *print_config,
+                "Also print the effective configuration, every key with defaults filled in");
+  return {
+      app, [config_path, print_config]() {
+        const Config config = config_path->empty() ? default_config() : load_config(*config_path);
+        if (*print_config) {
+          std::cout << nlohmann::json{{"config", to_json(config)}, {"models", models_json(config)}}
+                           .dump(2)
+                    << '\n';
+        } else {
+          std::cout << models_json(config).dump(2) << '\n';
+        }
+        return 0;
+      }};
 }
 
 }  // namespace jaia_aie::cli

@@ -1,1 +1,1 @@
-# Benchmarks (Google Benchmark).
+add_subdirectory(replay)  # replay throughput (owned by the io component)

@@ -1,0 +1,1 @@
+# Replay throughput benchmark (io component).

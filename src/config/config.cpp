@@ -1,0 +1,458 @@
+#include "config/config.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include "common/errors.hpp"
+
+namespace jaia_aie {
+
+namespace {
+
+using json = nlohmann::json;
+
+// Default Rθ scalars (the paper's): surge 10^-0.01 I, heading 10^-2 I.
+const double kSurgeRthetaScale = std::pow(10.0, -0.01);
+const double kHeadingRthetaScale = 1e-2;
+
+std::string describe(const json& value) {
+  std::string text = value.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
+}
+
+/// Walks a JSON object, tracking the key path for error messages.
+class Node {
+ public:
+  Node(const json& value, std::string path, const std::string& source)
+      : value_(value), path_(std::move(path)), source_(source) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw InputError(source_ + ": key '" + join(key) + "': " + what);
+  }
+
+  void require_object() const {
+    if (!value_.is_object()) {
+      throw InputError(source_ + ": " + (path_.empty() ? "the document" : "key '" + path_ + "'") +
+                       ": expected an object, got " + describe(value_));
+    }
+  }
+
+  void allow_only(const std::set<std::string>& keys) const {
+    for (const auto& item : value_.items()) {
+      if (keys.count(item.key()) == 0) {
+        std::string known;
+        for (const auto& k : keys) known += (known.empty() ? "" : ", ") + k;
+        fail(item.key(), "unknown key (known here: " + known + ")");
+      }
+    }
+  }
+
+  bool has(const std::string& key) const { return value_.contains(key); }
+  const json& at(const std::string& key) const { return value_.at(key); }
+
+  Node child(const std::string& key) const {
+    Node node(value_.at(key), join(key), source_);
+    node.require_object();
+    return node;
+  }
+
+  /// A finite number satisfying `valid` (described by `expectation`).
+  double number(const std::string& key, double fallback, const std::function<bool(double)>& valid,
+                const std::string& expectation) const {
+    if (!has(key)) return fallback;
+    const json& v = at(key);
+    if (!v.is_number()) fail(key, "expected " + expectation + ", got " + describe(v));
+    const double x = v.get<double>();
+    if (!std::isfinite(x) || !valid(x))
+      fail(key, "expected " + expectation + ", got " + describe(v));
+    return x;
+  }
+
+  int integer(const std::string& key, int fallback, int low, int high) const {
+    if (!has(key)) return fallback;
+    const json& v = at(key);
+    const std::string expectation =
+        "an integer from " + std::to_string(low) + " to " + std::to_string(high);
+    if (!v.is_number_integer()) fail(key, "expected " + expectation + ", got " + describe(v));
+    const auto x = v.get<long long>();
+    if (x < low || x > high) fail(key, "expected " + expectation + ", got " + describe(v));
+    return static_cast<int>(x);
+  }
+
+  /// A square matrix given as a scalar (s I), a list of n numbers (the diagonal) or an n×n list
+  /// of lists; must be symmetric.
+  template <class Matrix>
+  Matrix square_matrix(const std::string& key, const Matrix& fallback, int n) const {
+    if (!has(key)) return fallback;
+    const json& v = at(key);
+    const std::string expectation = "a number, a list of " + std::to_string(n) +
+                                    " numbers (a diagonal) or a " + std::to_string(n) + "x" +
+                                    std::to_string(n) + " list of lists";
+    Matrix m = Matrix::Zero(n, n);
+    auto element = [&](const json& e) {
+      if (!e.is_number() || !std::isfinite(e.get<double>()))
+        fail(key, "expected " + expectation + ", got " + describe(v));
+      return e.get<double>();
+    };
+    if (v.is_number()) {
+      m = Matrix::Identity(n, n) * element(v);
+    } else if (v.is_array() && static_cast<int>(v.size()) == n &&
+               std::all_of(v.begin(), v.end(), [](const json& e) { return e.is_number(); })) {
+      for (int i = 0; i < n; ++i) m(i, i) = element(v[static_cast<std::size_t>(i)]);
+    } else if (v.is_array() && static_cast<int>(v.size()) == n) {
+      for (int i = 0; i < n; ++i) {
+        const json& row = v[static_cast<std::size_t>(i)];
+        if (!row.is_array() || static_cast<int>(row.size()) != n)
+          fail(key, "expected " + expectation + ", got " + describe(v));
+        for (int j = 0; j < n; ++j) m(i, j) = element(row[static_cast<std::size_t>(j)]);
+      }
+      if (((m - m.transpose()).cwiseAbs().maxCoeff()) > 1e-12 * m.cwiseAbs().maxCoeff())
+        fail(key, "expected a symmetric matrix, got " + describe(v));
+    } else {
+      fail(key, "expected " + expectation + ", got " + describe(v));
+    }
+    return m;
+  }
+
+  std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  const std::string& path() const { return path_; }
+  const json& value() const { return value_; }
+
+ private:
+  const json& value_;
+  std::string path_;
+  const std::string& source_;
+};
+
+bool positive(double x) { return x > 0.0; }
+bool non_negative(double x) { return x >= 0.0; }
+bool any(double) { return true; }
+
+ChannelConfig default_channel(Channel channel) {
+  ChannelConfig c;
+  c.channel = channel;
+  if (channel == Channel::kSurge) {
+    c.model = {0.66397, 1.0, 1.4162, std::nullopt, std::nullopt};
+    // Difference of two independent fixes with the paper's V_GPS = 2.23 m² per axis.
+    c.noise.V2 = 2.0 * 2.23;
+    c.noise.V1 = Eigen::Vector3d(1e-4, 1e-2, 0.0).asDiagonal();
+    c.aie.ne = 4;
+    c.aie.nf = 8;
+    c.aie.Rz = 1.0;
+    c.aie.Rd = 50.0;
+    c.aie.Rtheta = AieSettings<double>::ThetaMatrix::Identity(9, 9) * kSurgeRthetaScale;
+    c.augkf.q_u = 1e-2;
+  } else {
+    c.model = {1.82249, 1.0, 0.200474, std::nullopt, std::nullopt};
+    // Difference of two compass readings with 1° standard deviation each.
+    const double compass_sigma_rad = 1.0 * M_PI / 180.0;
+    c.noise.V2 = 2.0 * compass_sigma_rad * compass_sigma_rad;
+    c.noise.V1 = Eigen::Vector3d(1e-4, 4e-2, 0.0).asDiagonal();
+    c.aie.ne = 3;
+    c.aie.nf = 4;
+    c.aie.Rz = 1.0;
+    c.aie.Rd = 0.1;
+    c.aie.Rtheta = AieSettings<double>::ThetaMatrix::Identity(7, 7) * kHeadingRthetaScale;
+    c.augkf.q_u = 1e-1;
+  }
+  c.noise.P0 = Eigen::Matrix3d::Identity();
+  c.noise.x0 = Eigen::Vector3d::Zero();
+  c.aie.lambda = 1.0;
+  c.aie.max_abs_input = 1e4;
+  c.nominal_input = 1.0;
+  c.augkf.input_variance0 = 1.0;
+  c.augkf.input0 = 0.0;
+  return c;
+}
+
+double default_rtheta_scale(Channel channel) {
+  return channel == Channel::kSurge ? kSurgeRthetaScale : kHeadingRthetaScale;
+}
+
+void parse_channel(const Node& node, ChannelConfig& c) {
+  const bool surge = c.channel == Channel::kSurge;
+  const std::string inertia_key = surge ? "m" : "I";
+  const std::string drag_key = surge ? "d" : "c";
+  std::set<std::string> keys = {"model", "noise", "aie", "kf", "augkf"};
+  if (surge) keys.insert("measurement");
+  node.allow_only(keys);
+
+  if (node.has("model")) {
+    const Node m = node.child("model");
+    m.allow_only({"a", "b", "gain", inertia_key, drag_key});
+    const bool physical = m.has(inertia_key) || m.has(drag_key);
+    if (physical && (m.has("a") || m.has("b")))
+      m.fail(m.has("a") ? "a" : "b",
+             "give either 'a' and 'b' or '" + inertia_key + "' and '" + drag_key + "', not both");
+    if (physical && !(m.has(inertia_key) && m.has(drag_key)))
+      m.fail(m.has(inertia_key) ? drag_key : inertia_key,
+             "missing: '" + inertia_key + "' and '" + drag_key + "' go together");
+    c.model.gain = m.number(
+        "gain", c.model.gain, [](double x) { return x != 0.0; }, "a non-zero number");
+    if (physical) {
+      const double inertia = m.number(inertia_key, 1.0, positive, "a number > 0");
+      const double drag = m.number(drag_key, 0.0, non_negative, "a number >= 0");
+      c.model.inertia = inertia;
+      c.model.drag = drag;
+      c.model.a = drag / inertia;
+      c.model.b = 1.0 / inertia;
+    } else {
+      c.model.a = m.number("a", c.model.a, non_negative, "a number >= 0");
+      c.model.b = m.number(
+          "b", c.model.b, [](double x) { return x != 0.0; }, "a non-zero number");
+      if (m.has("a") || m.has("b")) {
+        c.model.inertia.reset();
+        c.model.drag.reset();
+      }
+    }
+  }
+
+  if (node.has("noise")) {
+    const Node n = node.child("noise");
+    n.allow_only({"V1", "V2", "P0", "x0"});
+    c.noise.V1 = n.square_matrix("V1", c.noise.V1, 3);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> v1(c.noise.V1);
+    if (v1.eigenvalues().minCoeff() < -1e-12 * c.noise.V1.cwiseAbs().maxCoeff())
+      n.fail("V1", "expected a positive semidefinite matrix");
+    c.noise.V2 = n.number("V2", c.noise.V2, positive, "a number > 0");
+    c.noise.P0 = n.square_matrix("P0", c.noise.P0, 3);
+    if (c.noise.P0.llt().info() != Eigen::Success)
+      n.fail("P0", "expected a positive definite matrix");
+    if (n.has("x0")) {
+      const json& v = n.at("x0");
+      if (!v.is_array() || v.size() != 3 ||
+          !std::all_of(v.begin(), v.end(), [](const json& e) { return e.is_number(); }))
+        n.fail("x0", "expected a list of 3 numbers [p, v, p_prev], got " + describe(v));
+      for (int i = 0; i < 3; ++i) c.noise.x0(i) = v[static_cast<std::size_t>(i)].get<double>();
+    }
+  }
+
+  if (node.has("aie")) {
+    const Node a = node.child("aie");
+    a.allow_only({"ne", "nf", "Rz", "Rd", "Rtheta", "lambda", "max_abs_input"});
+    const int old_size = 2 * c.aie.ne + 1;
+    c.aie.ne = a.integer("ne", c.aie.ne, 1, kMaxNe);
+    c.aie.nf = a.integer("nf", c.aie.nf, 1, kMaxNf);
+    c.aie.Rz = a.number("Rz", c.aie.Rz, positive, "a number > 0");
+    c.aie.Rd = a.number("Rd", c.aie.Rd, positive, "a number > 0");
+    c.aie.lambda = a.number(
+        "lambda", c.aie.lambda, [](double x) { return x > 0.0 && x <= 1.0; }, "a number in (0, 1]");
+    c.aie.max_abs_input = a.number("max_abs_input", c.aie.max_abs_input, positive, "a number > 0");
+    const int size = 2 * c.aie.ne + 1;
+    if (size != old_size) {
+      c.aie.Rtheta =
+          AieSettings<double>::ThetaMatrix::Identity(size, size) * default_rtheta_scale(c.channel);
+    }
+    c.aie.Rtheta = a.square_matrix("Rtheta", c.aie.Rtheta, size);
+    if (Eigen::LLT<AieSettings<double>::ThetaMatrix>(c.aie.Rtheta).info() != Eigen::Success)
+      a.fail("Rtheta", "expected a positive definite matrix");
+  }
+
+  if (node.has("kf")) {
+    const Node k = node.child("kf");
+    k.allow_only({"nominal_input"});
+    c.nominal_input = k.number("nominal_input", c.nominal_input, any, "a number");
+  }
+
+  if (node.has("augkf")) {
+    const Node k = node.child("augkf");
+    k.allow_only({"q_u", "input_variance0", "input0"});
+    c.augkf.q_u = k.number("q_u", c.augkf.q_u, non_negative, "a number >= 0");
+    c.augkf.input_variance0 =
+        k.number("input_variance0", c.augkf.input_variance0, positive, "a number > 0");
+    c.augkf.input0 = k.number("input0", c.augkf.input0, any, "a number");
+  }
+
+  if (surge && node.has("measurement")) {
+    const json& v = node.at("measurement");
+    if (v == "gps_difference") {
+      c.measurement = SurgeMeasurement::kGpsDifference;
+    } else if (v == "sog") {
+      c.measurement = SurgeMeasurement::kSog;
+    } else {
+      node.fail("measurement", "expected \"gps_difference\" or \"sog\", got " + describe(v));
+    }
+  }
+}
+
+json matrix_json(const Eigen::MatrixXd& m) {
+  if (m.rows() == m.cols() &&
+      m.isApprox(Eigen::MatrixXd::Identity(m.rows(), m.cols()) * m(0, 0), 0.0))
+    return m(0, 0);
+  json rows = json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    json row = json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json vector_json(const Eigen::VectorXd& v) {
+  json out = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v(i));
+  return out;
+}
+
+json channel_json(const ChannelConfig& c) {
+  const bool surge = c.channel == Channel::kSurge;
+  json out;
+  json model;
+  if (c.model.inertia && c.model.drag) {
+    model[surge ? "m" : "I"] = *c.model.inertia;
+    model[surge ? "d" : "c"] = *c.model.drag;
+  } else {
+    model["a"] = c.model.a;
+    model["b"] = c.model.b;
+  }
+  model["gain"] = c.model.gain;
+  out["model"] = model;
+  out["noise"] = {{"V1", matrix_json(c.noise.V1)},
+                  {"V2", c.noise.V2},
+                  {"P0", matrix_json(c.noise.P0)},
+                  {"x0", vector_json(c.noise.x0)}};
+  out["aie"] = {{"ne", c.aie.ne},
+                {"nf", c.aie.nf},
+                {"Rz", c.aie.Rz},
+                {"Rd", c.aie.Rd},
+                {"Rtheta", matrix_json(c.aie.Rtheta)},
+                {"lambda", c.aie.lambda},
+                {"max_abs_input", c.aie.max_abs_input}};
+  out["kf"] = {{"nominal_input", c.nominal_input}};
+  out["augkf"] = {{"q_u", c.augkf.q_u},
+                  {"input_variance0", c.augkf.input_variance0},
+                  {"input0", c.augkf.input0}};
+  if (surge) out["measurement"] = surge_measurement_name(c.measurement);
+  return out;
+}
+
+std::pair<long, long> line_and_column(const std::string& text, std::size_t byte) {
+  long line = 1;
+  long column = 1;
+  for (std::size_t i = 0; i + 1 < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return {line, column};
+}
+
+}  // namespace
+
+const std::vector<std::string>& canonical_columns() {
+  static const std::vector<std::string> names = {
+      "time_s",        "time_us",           "lat_deg",      "lon_deg",          "heading_deg",
+      "throttle_pct",  "rudder_pct",        "sog_mps",      "cog_deg",          "hdop",
+      "gps_mode",      "true_lat_deg",      "true_lon_deg", "true_heading_deg", "true_speed_mps",
+      "true_thrust_n", "true_yaw_torque_nm"};
+  return names;
+}
+
+const char* channel_name(Channel channel) {
+  return channel == Channel::kSurge ? "surge" : "heading";
+}
+
+const char* surge_measurement_name(SurgeMeasurement measurement) {
+  return measurement == SurgeMeasurement::kSog ? "sog" : "gps_difference";
+}
+
+Config default_config() {
+  Config config;
+  config.surge = default_channel(Channel::kSurge);
+  config.heading = default_channel(Channel::kHeading);
+  return config;
+}
+
+Config parse_config(const json& document, const std::string& source) {
+  Config config = default_config();
+  const Node root(document, "", source);
+  root.require_object();
+  root.allow_only({"step_s", "max_gap_s", "columns", "surge", "heading"});
+  config.step_s = root.number("step_s", config.step_s, positive, "a number > 0 (seconds)");
+  config.max_gap_s = root.number("max_gap_s", config.max_gap_s, positive, "a number > 0 (seconds)");
+  if (root.has("columns")) {
+    const Node columns = root.child("columns");
+    const auto& known = canonical_columns();
+    columns.allow_only(std::set<std::string>(known.begin(), known.end()));
+    for (const auto& item : columns.value().items()) {
+      if (!item.value().is_string() || item.value().get<std::string>().empty())
+        columns.fail(item.key(), "expected the log's column name (a non-empty string), got " +
+                                     describe(item.value()));
+      config.columns[item.key()] = item.value().get<std::string>();
+    }
+  }
+  if (root.has("surge")) parse_channel(root.child("surge"), config.surge);
+  if (root.has("heading")) parse_channel(root.child("heading"), config.heading);
+  // The models must discretise at this step (a >= 0, b and gain non-zero were checked above).
+  for (const ChannelConfig* c : {&config.surge, &config.heading}) {
+    try {
+      (void)c->make_model(config.step_s);
+    } catch (const std::invalid_argument& error) {
+      throw InputError(source + ": key '" + channel_name(c->channel) + ".model': " + error.what());
+    }
+  }
+  return config;
+}
+
+Config load_config(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(path + ": cannot open the configuration file");
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  const std::string text = buffer.str();
+  json document;
+  try {
+    document = json::parse(text);
+  } catch (const json::parse_error& error) {
+    const auto [line, column] = line_and_column(text, error.byte);
+    std::string what = error.what();
+    // nlohmann's message starts "[json.exception.parse_error.101] parse error at line ..., ";
+    const auto colon = what.find(": ");
+    if (colon != std::string::npos) what = what.substr(colon + 2);
+    throw_input_error(path, line, column, "invalid JSON: " + what);
+  }
+  return parse_config(document, path);
+}
+
+json to_json(const Config& config) {
+  json out;
+  out["step_s"] = config.step_s;
+  out["max_gap_s"] = config.max_gap_s;
+  json columns = json::object();
+  for (const auto& [canonical, name] : config.columns) columns[canonical] = name;
+  out["columns"] = columns;
+  out["surge"] = channel_json(config.surge);
+  out["heading"] = channel_json(config.heading);
+  return out;
+}
+
+json models_json(const Config& config) {
+  json out;
+  for (const ChannelConfig* c : {&config.surge, &config.heading}) {
+    const IncrementModel<double> model = c->make_model(config.step_s);
+    json A = json::array();
+    for (int i = 0; i < 3; ++i) A.push_back({model.A()(i, 0), model.A()(i, 1), model.A()(i, 2)});
+    out[channel_name(c->channel)] = {
+        {"A", A},
+        {"B", {model.B()(0), model.B()(1), model.B()(2)}},
+        {"C", {model.C()(0), model.C()(1), model.C()(2)}},
+        {"a", model.a()},
+        {"b", model.b()},
+        {"gain", model.gain()},
+        {"step_s", config.step_s},
+    };
+  }
+  return out;
+}
+
+}  // namespace jaia_aie

@@ -1,0 +1,80 @@
+#pragma once
+// The JSON configuration of jaia-aie: one document configures the grid step, the log reader
+// and, per channel (surge, heading), the model, the noise, the adaptive input estimator, the
+// nominal-input Kalman filter and the random-walk augmented Kalman filter. Every key has a
+// default (the paper's values where it gives them), so no file is needed.
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "jaia_aie/model.hpp"
+#include "jaia_aie/settings.hpp"
+
+namespace jaia_aie {
+
+enum class Channel { kSurge, kHeading };
+
+/// The surge increment ΔS̄ measured from GPS: the distance between consecutive fixes (the
+/// paper's), or T × the mean speed over ground over the step.
+enum class SurgeMeasurement { kGpsDifference, kSog };
+
+struct ModelConfig {
+  // The effective continuous model (from a, b directly or from inertia and drag).
+  double a = 0.0;
+  double b = 1.0;
+  double gain = 1.0;
+  /// Set when the model was given physically (surge m, d; heading I, c): a = d/m, b = 1/m.
+  std::optional<double> inertia;
+  std::optional<double> drag;
+};
+
+struct ChannelConfig {
+  Channel channel = Channel::kSurge;
+  ModelConfig model;
+  NoiseSettings<double> noise;
+  AieSettings<double> aie;
+  double nominal_input = 1.0;  ///< kf.nominal_input: the known-input filter's constant input
+  AugmentedKfSettings<double> augkf;
+  SurgeMeasurement measurement = SurgeMeasurement::kGpsDifference;  ///< surge only
+
+  IncrementModel<double> make_model(double step_s) const {
+    return IncrementModel<double>(model.a, model.b, model.gain, step_s);
+  }
+};
+
+struct Config {
+  double step_s = 0.546;   ///< grid step T [s]
+  double max_gap_s = 2.0;  ///< longest gap between bracketing samples that is interpolated
+  /// Column name mapping: canonical column (e.g. "lat_deg") -> the log's column name.
+  std::map<std::string, std::string> columns;
+  ChannelConfig surge;
+  ChannelConfig heading;
+
+  const ChannelConfig& channel(Channel c) const { return c == Channel::kSurge ? surge : heading; }
+};
+
+/// The built-in configuration: the paper's models and hyperparameters, documented noise.
+Config default_config();
+
+/// Applies `document` on top of the defaults. `source` names the document in error messages
+/// (a file name). Unknown keys and invalid values throw InputError naming the key's path.
+Config parse_config(const nlohmann::json& document, const std::string& source);
+
+/// Reads and parses a JSON file (syntax errors name file:line:column).
+Config load_config(const std::string& path);
+
+/// The effective configuration, every key, in the same shape as the config file.
+nlohmann::json to_json(const Config& config);
+
+/// {"surge": {"A": 3×3, "B": 3, "C": 3}, "heading": {...}} for the configuration's step.
+nlohmann::json models_json(const Config& config);
+
+/// The canonical column names the log reader knows (keys allowed under "columns").
+const std::vector<std::string>& canonical_columns();
+
+const char* channel_name(Channel channel);
+const char* surge_measurement_name(SurgeMeasurement measurement);
+
+}  // namespace jaia_aie
