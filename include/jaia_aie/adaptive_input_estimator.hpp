@@ -121,8 +121,8 @@ class AdaptiveInputEstimator {
     // P^θ_0 = Rθ⁻¹ (once, at construction).
     Ptheta0_ = llt.solve(ThetaMatrix::Identity(theta_size_, theta_size_));
     Ptheta0_ = (Ptheta0_ + Ptheta0_.transpose()).eval() * Scalar(0.5);
-    inverse_weights_ = Eigen::Matrix<Scalar, 2, 1>(settings.lambda / settings.Rz,
-                                                   settings.lambda / settings.Rd);
+    inverse_weights_ =
+        Eigen::Matrix<Scalar, 2, 1>(settings.lambda / settings.Rz, settings.lambda / settings.Rd);
     inverse_lambda_ = Scalar(1.0) / settings.lambda;
     lambda_is_one_ = settings.lambda == Scalar(1.0);
     reset();
@@ -167,7 +167,7 @@ class AdaptiveInputEstimator {
 
     // 4. Regressor Φ_k = [û_{k-1..k-ne}, z_{k..k-ne}].
     innovation_history_.push(z);
-    const Scalar* inputs = input_history_.newest();     // lag j = û_{k-1-j}
+    const Scalar* inputs = input_history_.newest();            // lag j = û_{k-1-j}
     const Scalar* innovations = innovation_history_.newest();  // lag j = z_{k-j}
     for (int j = 0; j < ne_; ++j) regressor_(j) = inputs[j];
     for (int j = 0; j <= ne_; ++j) regressor_(ne_ + j) = innovations[j];

@@ -99,8 +99,7 @@ class AugmentedKalmanFilter {
     P_.noalias() = A_ * Pda_ * A_.transpose();
     P_ += V1_;
     symmetrise(P_, status);
-    if (!x_.allFinite() || !xda_.allFinite() || !isfinite(innovation_))
-      status.set(kNonFiniteState);
+    if (!x_.allFinite() || !xda_.allFinite() || !isfinite(innovation_)) status.set(kNonFiniteState);
     Eigen::LLT<Matrix4> llt(P_);
     if (llt.info() != Eigen::Success) status.set(kCovarianceNotPositiveDefinite);
     ++steps_;

@@ -77,8 +77,8 @@ class IncrementKalmanCore {
 
   /// Data assimilation of y (a non-finite y is no measurement). Sets xda, Pda, K, z, S.
   void assimilate(const Scalar& y, Status& status) noexcept {
-    using std::isfinite;
     using std::abs;
+    using std::isfinite;
     innovation_variance_ = gain_ * gain_ * P_(0, 0) + V2_;
     if (!isfinite(y)) {
       status.set(kNoMeasurement);
@@ -169,7 +169,8 @@ class IncrementKalmanCore {
  private:
   static void check_and_symmetrise(Matrix3& m, Status& status) noexcept {
     using std::abs;
-    const Scalar asymmetry = abs(m(0, 1) - m(1, 0)) + abs(m(0, 2) - m(2, 0)) + abs(m(1, 2) - m(2, 1));
+    const Scalar asymmetry =
+        abs(m(0, 1) - m(1, 0)) + abs(m(0, 2) - m(2, 0)) + abs(m(1, 2) - m(2, 1));
     const Scalar scale = abs(m(0, 0)) + abs(m(1, 1)) + abs(m(2, 2));
     if (!(asymmetry <= Scalar(1e-8) * scale)) status.set(kCovarianceAsymmetric);
     const Scalar m01 = Scalar(0.5) * (m(0, 1) + m(1, 0));

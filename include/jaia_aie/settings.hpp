@@ -24,22 +24,21 @@ struct NoiseSettings {
 /// Hyperparameters of retrospective-cost input estimation (aie-algorithm.md §4).
 template <class Scalar>
 struct AieSettings {
-  using ThetaMatrix =
-      Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxThetaSize,
-                    kMaxThetaSize>;
+  using ThetaMatrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
+                                    kMaxThetaSize, kMaxThetaSize>;
   int ne = 4;  ///< input-subsystem order, 1..kMaxNe; lθ = 2 ne + 1
   int nf = 8;  ///< filter window, 1..kMaxNf
   Scalar Rz = Scalar(1.0);
   Scalar Rd = Scalar(50.0);
   ThetaMatrix Rtheta = ThetaMatrix::Identity(9, 9);  ///< lθ×lθ, positive definite
   Scalar lambda = Scalar(1.0);                       ///< forgetting factor in (0, 1]
-  Scalar max_abs_input = Scalar(1e4);  ///< |û| above this raises kInputRunaway
+  Scalar max_abs_input = Scalar(1e4);                ///< |û| above this raises kInputRunaway
 };
 
 /// The random-walk augmented Kalman filter's extra settings: u_{k+1} = u_k + w, var(w) = q_u.
 template <class Scalar>
 struct AugmentedKfSettings {
-  Scalar q_u = Scalar(1e-2);          ///< input random-walk variance per step
+  Scalar q_u = Scalar(1e-2);             ///< input random-walk variance per step
   Scalar input_variance0 = Scalar(1.0);  ///< initial variance of the input state
   Scalar input0 = Scalar(0.0);           ///< initial input estimate
 };

@@ -46,7 +46,9 @@ struct Status {
   constexpr bool has(StatusBit bit) const noexcept { return (bits & bit) != 0; }
   constexpr void set(StatusBit bit) noexcept { bits |= bit; }
   /// True when no fault is flagged (a missing measurement is not a fault).
-  constexpr bool ok() const noexcept { return (bits & ~static_cast<std::uint32_t>(kNoMeasurement)) == 0; }
+  constexpr bool ok() const noexcept {
+    return (bits & ~static_cast<std::uint32_t>(kNoMeasurement)) == 0;
+  }
 };
 
 }  // namespace jaia_aie

@@ -10,16 +10,13 @@
 #include <sstream>
 
 #include "common/errors.hpp"
+#include "jaia_aie/presets.hpp"
 
 namespace jaia_aie {
 
 namespace {
 
 using json = nlohmann::json;
-
-// Default Rθ scalars (the paper's): surge 10^-0.01 I, heading 10^-2 I.
-const double kSurgeRthetaScale = std::pow(10.0, -0.01);
-const double kHeadingRthetaScale = 1e-2;
 
 std::string describe(const json& value) {
   std::string text = value.dump();
@@ -136,44 +133,23 @@ bool non_negative(double x) { return x >= 0.0; }
 bool any(double) { return true; }
 
 ChannelConfig default_channel(Channel channel) {
+  const ChannelPreset<double> preset =
+      channel == Channel::kSurge ? surge_preset<double>() : heading_preset<double>();
   ChannelConfig c;
   c.channel = channel;
-  if (channel == Channel::kSurge) {
-    c.model = {0.66397, 1.0, 1.4162, std::nullopt, std::nullopt};
-    // Difference of two independent fixes with the paper's V_GPS = 2.23 m² per axis.
-    c.noise.V2 = 2.0 * 2.23;
-    c.noise.V1 = Eigen::Vector3d(1e-4, 1e-2, 0.0).asDiagonal();
-    c.aie.ne = 4;
-    c.aie.nf = 8;
-    c.aie.Rz = 1.0;
-    c.aie.Rd = 50.0;
-    c.aie.Rtheta = AieSettings<double>::ThetaMatrix::Identity(9, 9) * kSurgeRthetaScale;
-    c.augkf.q_u = 1e-2;
-  } else {
-    c.model = {1.82249, 1.0, 0.200474, std::nullopt, std::nullopt};
-    // Difference of two compass readings with 1° standard deviation each.
-    const double compass_sigma_rad = 1.0 * M_PI / 180.0;
-    c.noise.V2 = 2.0 * compass_sigma_rad * compass_sigma_rad;
-    c.noise.V1 = Eigen::Vector3d(1e-4, 4e-2, 0.0).asDiagonal();
-    c.aie.ne = 3;
-    c.aie.nf = 4;
-    c.aie.Rz = 1.0;
-    c.aie.Rd = 0.1;
-    c.aie.Rtheta = AieSettings<double>::ThetaMatrix::Identity(7, 7) * kHeadingRthetaScale;
-    c.augkf.q_u = 1e-1;
-  }
-  c.noise.P0 = Eigen::Matrix3d::Identity();
-  c.noise.x0 = Eigen::Vector3d::Zero();
-  c.aie.lambda = 1.0;
-  c.aie.max_abs_input = 1e4;
-  c.nominal_input = 1.0;
-  c.augkf.input_variance0 = 1.0;
-  c.augkf.input0 = 0.0;
+  c.model = {preset.a, preset.b, preset.gain, std::nullopt, std::nullopt};
+  c.noise = preset.noise;
+  c.aie = preset.aie;
+  c.nominal_input = preset.nominal_input;
+  c.augkf = preset.augkf;
   return c;
 }
 
+/// The default Rθ is a multiple of the identity; a changed ne keeps that multiple.
 double default_rtheta_scale(Channel channel) {
-  return channel == Channel::kSurge ? kSurgeRthetaScale : kHeadingRthetaScale;
+  const ChannelPreset<double> preset =
+      channel == Channel::kSurge ? surge_preset<double>() : heading_preset<double>();
+  return preset.aie.Rtheta(0, 0);
 }
 
 void parse_channel(const Node& node, ChannelConfig& c) {
