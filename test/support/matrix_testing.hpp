@@ -11,10 +11,12 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <string>
+#include <utility>
 
 namespace jaia_aie::testing {
 
@@ -136,5 +138,77 @@ double NormwiseRelativeError(const Eigen::MatrixBase<DerivedA>& actual,
     }
   return scale > 0.0L ? static_cast<double>(error / scale) : static_cast<double>(error);
 }
+
+/// Worst error of a quantity compared at every step of a run, relative to the largest
+/// magnitude the reference took over the run (so near-zero crossings of a signal do not demand
+/// relative precision they cannot have). `check(rtol)` reports the step of the worst entry.
+class RunErrorTracker {
+ public:
+  explicit RunErrorTracker(std::string name) : name_(std::move(name)) {}
+
+  template <class DerivedA, class DerivedB>
+  void update(const Eigen::MatrixBase<DerivedA>& actual,
+              const Eigen::MatrixBase<DerivedB>& expected, long step) {
+    if (actual.rows() != expected.rows() || actual.cols() != expected.cols()) {
+      size_mismatch_ = true;
+      return;
+    }
+    for (Eigen::Index j = 0; j < expected.cols(); ++j)
+      for (Eigen::Index i = 0; i < expected.rows(); ++i) {
+        const long double e = detail::as_long_double(expected(i, j));
+        const long double a = detail::as_long_double(actual(i, j));
+        if (!std::isfinite(a) || !std::isfinite(e)) {
+          if (!(std::isnan(a) && std::isnan(e)) && a != e && non_finite_step_ < 0)
+            non_finite_step_ = step;
+          continue;
+        }
+        if (std::fabs(e) > scale_) scale_ = std::fabs(e);
+        const long double error = std::fabs(a - e);
+        if (error > error_) {
+          error_ = error;
+          step_ = step;
+          row_ = i;
+          col_ = j;
+          actual_ = a;
+          expected_ = e;
+        }
+      }
+  }
+  void update(double actual, double expected, long step) {
+    update(Eigen::Matrix<double, 1, 1>(actual), Eigen::Matrix<double, 1, 1>(expected), step);
+  }
+
+  /// Worst error divided by max(scale, floor).
+  double relative_error(double floor = 0.0) const {
+    const long double scale = std::max(scale_, static_cast<long double>(floor));
+    return static_cast<double>(scale > 0.0L ? error_ / scale : error_);
+  }
+
+  ::testing::AssertionResult check(double rtol, double floor = 0.0) const {
+    std::ostringstream out;
+    out.precision(17);
+    if (size_mismatch_) return ::testing::AssertionFailure() << name_ << ": size mismatch";
+    if (non_finite_step_ >= 0)
+      return ::testing::AssertionFailure()
+             << name_ << ": non-finite mismatch at step " << non_finite_step_;
+    const double relative = relative_error(floor);
+    if (relative <= rtol) return ::testing::AssertionSuccess() << name_ << ": " << relative;
+    out << name_ << ": worst error " << static_cast<double>(error_) << " at step " << step_
+        << " entry (" << row_ << ", " << col_ << "): actual " << actual_ << ", expected "
+        << expected_ << "; relative to the run's scale "
+        << static_cast<double>(std::max(scale_, static_cast<long double>(floor))) << ": "
+        << relative << " > " << rtol;
+    return ::testing::AssertionFailure() << out.str();
+  }
+
+  const std::string& name() const { return name_; }
+
+ private:
+  std::string name_;
+  long double error_ = 0.0L, scale_ = 0.0L, actual_ = 0.0L, expected_ = 0.0L;
+  long step_ = -1, non_finite_step_ = -1;
+  Eigen::Index row_ = 0, col_ = 0;
+  bool size_mismatch_ = false;
+};
 
 }  // namespace jaia_aie::testing

@@ -12,6 +12,7 @@
 #include <Eigen/QR>
 
 #include "jaia_aie/model.hpp"
+#include "jaia_aie/settings.hpp"
 
 namespace jaia_aie::testing {
 
@@ -88,6 +89,23 @@ inline Eigen::MatrixXd random_spd(Random& random, int n, double lo, double hi) {
   for (int i = 0; i < n; ++i) d(i) = random.uniform(lo, hi);
   Eigen::MatrixXd S = Q * d.asDiagonal() * Q.transpose();
   return 0.5 * (S + S.transpose());
+}
+
+/// Noise settings with full (non-diagonal) V1 and P0, so that the tests exercise every entry
+/// of the coordinate transforms an implementation may use.
+inline NoiseSettings<double> random_noise(Random& random, double v1_scale = 1e-3,
+                                          double v2 = 4e-4) {
+  NoiseSettings<double> noise;
+  noise.V1 = random_spd(random, 3, 0.1 * v1_scale, v1_scale);
+  noise.V2 = v2;
+  noise.P0 = random_spd(random, 3, 0.1, 1.0);
+  noise.x0 = Eigen::Vector3d(random.normal(), random.normal(), random.normal());
+  return noise;
+}
+
+/// The paper's slowly varying test input for surge: 0.5 + 0.3 sin(2π k / 400).
+inline double slow_surge_input(long k) {
+  return 0.5 + 0.3 * std::sin(2.0 * 3.14159265358979323846 * static_cast<double>(k) / 400.0);
 }
 
 }  // namespace jaia_aie::testing
