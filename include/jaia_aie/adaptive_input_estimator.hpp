@@ -149,6 +149,8 @@ class AdaptiveInputEstimator {
   Status step(const Scalar& y) noexcept {
     using std::abs;
     using std::isfinite;
+    const int ne = ne_count();
+    const int nf = nf_count();
     Status status;
     // 1. Data assimilation.
     kf_.assimilate(y, status);
@@ -160,7 +162,7 @@ class AdaptiveInputEstimator {
     const Scalar lag = kf_.lag();
     markov_(0) = gamma * kf_.input_to_increment();
     Scalar product = gamma * lag;
-    for (int i = 1; i < nf_; ++i) {
+    for (int i = 1; i < nf; ++i) {
       markov_(i) = product * closed_loop_input_.lag(i - 1);
       product *= closed_loop_decay_.lag(i - 1);
     }
@@ -169,14 +171,13 @@ class AdaptiveInputEstimator {
     innovation_history_.push(z);
     const Scalar* inputs = input_history_.newest();            // lag j = û_{k-1-j}
     const Scalar* innovations = innovation_history_.newest();  // lag j = z_{k-j}
-    for (int j = 0; j < ne_; ++j) regressor_(j) = inputs[j];
-    for (int j = 0; j <= ne_; ++j) regressor_(ne_ + j) = innovations[j];
+    for (int j = 0; j < ne; ++j) regressor_(j) = inputs[j];
+    for (int j = 0; j <= ne; ++j) regressor_(ne + j) = innovations[j];
 
     // 5. Filtered signals: Φf_k = Σ H_i Φ_{k-i}, ûf_k = Σ H_i û_{k-i}.
-    const auto H = markov_.head(nf_);
-    for (int j = 0; j < ne_; ++j) filtered_regressor_(j) = H.dot(window(inputs + 1 + j));
-    for (int j = 0; j <= ne_; ++j)
-      filtered_regressor_(ne_ + j) = H.dot(window(innovations + 1 + j));
+    const auto H = markov_window();
+    for (int j = 0; j < ne; ++j) filtered_regressor_(j) = H.dot(window(inputs + 1 + j));
+    for (int j = 0; j <= ne; ++j) filtered_regressor_(ne + j) = H.dot(window(innovations + 1 + j));
     filtered_input_ = H.dot(window(inputs));
 
     // 6. RLS with the two-row regressor (skipped without a measurement).
@@ -240,32 +241,67 @@ class AdaptiveInputEstimator {
     }
   }
 
+  // Loop bounds: compile-time constants for fixed orders, so those loops unroll.
+  int ne_count() const {
+    if constexpr (kFixedOrders) return Ne;
+    return ne_;
+  }
+  int nf_count() const {
+    if constexpr (kFixedOrders) return Nf;
+    return nf_;
+  }
+  int theta_count() const {
+    if constexpr (kFixedOrders) return 2 * Ne + 1;
+    return theta_size_;
+  }
+
+  auto markov_window() const {
+    if constexpr (kFixedOrders) {
+      return markov_.template head<Nf>();
+    } else {
+      return markov_.head(nf_);
+    }
+  }
+
   void update_coefficients(const Scalar& z, Status& status) noexcept {
-    using std::isfinite;
+    using std::sqrt;
+    const int n = theta_count();
     // Φ̃ = [Φf; Φ], z̃ = [z - ûf; 0], R̃ = diag(Rz, Rd).
     // U = P Φ̃ᵀ, G = λ R̃⁻¹ + Φ̃ U, Γ = G⁻¹ (2×2), θ -= U Γ (z̃ + Φ̃ θ), P = (P - U Γ Uᵀ) / λ.
-    Eigen::Matrix<Scalar, kTheta, 2, Eigen::ColMajor, kThetaMax, 2> U(theta_size_, 2);
-    U.col(0).noalias() = Ptheta_ * filtered_regressor_.transpose();
-    U.col(1).noalias() = Ptheta_ * regressor_.transpose();
-    const Scalar g00 = inverse_weights_(0) + filtered_regressor_.dot(U.col(0));
-    const Scalar g01 = filtered_regressor_.dot(U.col(1));
-    const Scalar g11 = inverse_weights_(1) + regressor_.dot(U.col(1));
+    // P is symmetric, so U accumulates P's columns (one pass, both regressors).
+    ThetaVector u0 = ThetaVector::Zero(n);
+    ThetaVector u1 = ThetaVector::Zero(n);
+    for (int j = 0; j < n; ++j) {
+      u0 += Ptheta_.col(j) * filtered_regressor_(j);
+      u1 += Ptheta_.col(j) * regressor_(j);
+    }
+    const Scalar g00 = inverse_weights_(0) + filtered_regressor_.dot(u0);
+    const Scalar g01 = filtered_regressor_.dot(u1);
+    const Scalar g11 = inverse_weights_(1) + regressor_.dot(u1);
     const Scalar det = g00 * g11 - g01 * g01;
     if (!(g00 > Scalar(0.0)) || !(det > Scalar(0.0))) {
       status.set(kRlsGainSingular);
       return;
     }
+    // Γ = G⁻¹ = [[g11, -g01], [-g01, g00]] / det.
+    const Scalar inverse_det = Scalar(1.0) / det;
     const Scalar r0 = z - filtered_input_ + filtered_regressor_.dot(theta_);
     const Scalar r1 = regressor_.dot(theta_);
-    // W = U Γ.
-    Eigen::Matrix<Scalar, kTheta, 2, Eigen::ColMajor, kThetaMax, 2> W(theta_size_, 2);
-    const Scalar inverse_det = Scalar(1.0) / det;
-    W.col(0) = (U.col(0) * g11 - U.col(1) * g01) * inverse_det;
-    W.col(1) = (U.col(1) * g00 - U.col(0) * g01) * inverse_det;
-    theta_.noalias() -= W.col(0) * r0 + W.col(1) * r1;
-    Ptheta_.noalias() -= W * U.transpose();
+    const Scalar c0 = (g11 * r0 - g01 * r1) * inverse_det;
+    const Scalar c1 = (g00 * r1 - g01 * r0) * inverse_det;
+    theta_ -= u0 * c0 + u1 * c1;
+    // U Γ Uᵀ = q0 q0ᵀ + q1 q1ᵀ from Γ = L D Lᵀ (Γ is positive definite when G is): the
+    // downdate is then exactly symmetric entry by entry, which is the symmetrisation of §4.6.
+    const Scalar gamma00 = g11 * inverse_det;
+    const Scalar gamma01 = -g01 * inverse_det;
+    const Scalar d0 = gamma00;
+    const Scalar l10 = gamma01 / gamma00;
+    const Scalar d1 = inverse_det / gamma00;  // det(Γ) / Γ00
+    const Scalar s0 = sqrt(d0), s1 = sqrt(d1);
+    const ThetaVector q0 = (u0 + u1 * l10) * s0;
+    const ThetaVector q1 = u1 * s1;
+    for (int j = 0; j < n; ++j) Ptheta_.col(j) -= q0 * q0(j) + q1 * q1(j);
     if (!lambda_is_one_) Ptheta_ *= inverse_lambda_;
-    Ptheta_ = (Ptheta_ + Ptheta_.transpose()) * Scalar(0.5);
     if (!theta_.allFinite()) status.set(kNonFiniteCoefficients);
     const auto diagonal = Ptheta_.diagonal();
     if (!diagonal.allFinite() || !(diagonal.minCoeff() > Scalar(0.0)))

@@ -77,7 +77,6 @@ class IncrementKalmanCore {
 
   /// Data assimilation of y (a non-finite y is no measurement). Sets xda, Pda, K, z, S.
   void assimilate(const Scalar& y, Status& status) noexcept {
-    using std::abs;
     using std::isfinite;
     innovation_variance_ = gain_ * gain_ * P_(0, 0) + V2_;
     if (!isfinite(y)) {
@@ -96,11 +95,11 @@ class IncrementKalmanCore {
     xda_ = x_ + K_ * innovation_;
     // Joseph form (I + K C) P (I + K C)ᵀ + V2 K Kᵀ, using the sparsity of C:
     // Q = (I + K C) P = P + γ K P.row(0);  Pda = Q + γ Q.col(0) Kᵀ + V2 K Kᵀ.
-    Matrix3 Q = P_;
-    Q.noalias() += (gain_ * K_) * P_.row(0);
-    Pda_ = Q;
-    Pda_.noalias() += Q.col(0) * (gain_ * K_).transpose();
-    Pda_.noalias() += (V2_ * K_) * K_.transpose();
+    const Vector3 gain_k = gain_ * K_;
+    Matrix3 Q;
+    for (int j = 0; j < 3; ++j) Q.col(j) = P_.col(j) + gain_k * P_(0, j);
+    for (int j = 0; j < 3; ++j) Pda_.col(j) = Q.col(j) + Q.col(0) * gain_k(j) + (V2_ * K_(j)) * K_;
+    // Only this product is formed in full; its asymmetry is the round-off of the update.
     check_and_symmetrise(Pda_, status);
   }
 
@@ -110,21 +109,24 @@ class IncrementKalmanCore {
     x_(0) = d;
     x_(1) = decay_ * xda_(1) + input_to_velocity_ * u;
     x_(2) = xda_(2) + d;
-    // A' = [[0, g, 0], [0, e, 0], [0, g, 1]]: with R = A' Pda, R.row(0) = g Pda.row(1),
-    // R.row(1) = e Pda.row(1), R.row(2) = Pda.row(2) + g Pda.row(1); then P = R A'ᵀ + V1'.
-    Eigen::Matrix<Scalar, 3, 3> R;
-    R.row(0) = lag_ * Pda_.row(1);
-    R.row(1) = decay_ * Pda_.row(1);
-    R.row(2) = Pda_.row(2) + lag_ * Pda_.row(1);
-    P_.col(0) = lag_ * R.col(1);
-    P_.col(1) = decay_ * R.col(1);
-    P_.col(2) = R.col(2) + lag_ * R.col(1);
-    P_ += V1_;
-    check_and_symmetrise(P_, status);
+    // A' = [[0, g, 0], [0, e, 0], [0, g, 1]] has a zero first column, so only the (v, p) block
+    // of Pda enters: with s = Pda, t = s_vp + g s_vv the forecast is symmetric by construction.
+    const Scalar s11 = Pda_(1, 1), s12 = Pda_(1, 2), s22 = Pda_(2, 2);
+    const Scalar t = s12 + lag_ * s11;
+    P_(0, 0) = lag_ * lag_ * s11 + V1_(0, 0);
+    P_(0, 1) = P_(1, 0) = lag_ * decay_ * s11 + V1_(0, 1);
+    P_(0, 2) = P_(2, 0) = lag_ * t + V1_(0, 2);
+    P_(1, 1) = decay_ * decay_ * s11 + V1_(1, 1);
+    P_(1, 2) = P_(2, 1) = decay_ * t + V1_(1, 2);
+    P_(2, 2) = s22 + lag_ * s12 + lag_ * t + V1_(2, 2);
     if (!x_.allFinite() || !xda_.allFinite()) status.set(kNonFiniteState);
-    const Scalar p00 = P_(0, 0);
-    const Scalar minor2 = p00 * P_(1, 1) - P_(0, 1) * P_(0, 1);
-    if (!(p00 > Scalar(0.0)) || !(minor2 > Scalar(0.0)) || !(P_.determinant() > Scalar(0.0)))
+    // Sylvester's criterion on the carried covariance.
+    const Scalar p00 = P_(0, 0), p01 = P_(0, 1), p02 = P_(0, 2);
+    const Scalar p11 = P_(1, 1), p12 = P_(1, 2), p22 = P_(2, 2);
+    const Scalar minor2 = p00 * p11 - p01 * p01;
+    const Scalar det = p00 * (p11 * p22 - p12 * p12) - p01 * (p01 * p22 - p12 * p02) +
+                       p02 * (p01 * p12 - p11 * p02);
+    if (!(p00 > Scalar(0.0)) || !(minor2 > Scalar(0.0)) || !(det > Scalar(0.0)))
       status.set(kCovarianceNotPositiveDefinite);
   }
 
