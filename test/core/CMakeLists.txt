@@ -3,3 +3,4 @@
 jaia_aie_add_gtest(jaia_aie_core_model_test SOURCES model_test.cpp LABELS core)
 jaia_aie_add_gtest(jaia_aie_core_kalman_filter_test SOURCES kalman_filter_test.cpp LABELS core)
 jaia_aie_add_gtest(jaia_aie_core_aie_test SOURCES aie_test.cpp LABELS core)
+jaia_aie_add_gtest(jaia_aie_core_rls_markov_test SOURCES rls_markov_test.cpp LABELS core)
