@@ -1,12 +1,161 @@
-// Scaffold: replaced by the identify component.
+// `jaia-aie identify step|ramp|log`: Ceres system identification of the surge and heading
+// models from a step test, a fixed-rudder ramp test or a log with commanded inputs.
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <optional>
+
 #include "commands.hpp"
+#include "common/atomic_file.hpp"
 #include "common/errors.hpp"
+#include "identify/experiment.hpp"
 
 namespace jaia_aie::cli {
 
+namespace {
+
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
+constexpr double kPaperSurgeGain = 1.4162;
+constexpr double kPaperHeadingGain = 0.200474;
+
+/// Flags every mode shares.
+struct CommonFlags {
+  std::optional<double> sigma;
+  std::string loss = "none";
+  std::optional<double> loss_scale;
+  bool json = false;
+  std::string output;
+  std::optional<double> gain;
+  bool physical = false;
+  std::string validate;
+};
+
+void add_common_flags(CLI::App* app, CommonFlags& flags, const std::string& units) {
+  app->add_option("--sigma", flags.sigma,
+                  "Standard deviation of one measurement (" + units +
+                      "). Default: estimated from the residuals, the covariance scaled by "
+                      "SSR/(N-p) and the intervals Student-t");
+  app->add_option("--loss", flags.loss, "Robust loss: none, huber or cauchy")
+      ->check(CLI::IsMember({"none", "huber", "cauchy"}))
+      ->capture_default_str();
+  app->add_option("--loss-scale", flags.loss_scale,
+                  "Robust loss scale (" + units +
+                      "). Default: 1.345 sigma (huber) or 2.3849 sigma (cauchy), sigma given or "
+                      "1.4826 MAD of a first least-squares fit");
+  app->add_flag("--json", flags.json, "Print the report as JSON instead of a table");
+  app->add_option("-o,--output", flags.output,
+                  "Write the model as a config fragment accepted by `replay -c` / `model -c`");
+  app->add_flag("--physical", flags.physical,
+                "The input is in physical units (N or N m): also report m = 1/b, d = a/b "
+                "(surge) or I = 1/b, c = a/b (heading), and write those to -o");
+  app->add_option("--validate", flags.validate,
+                  "Held-out data of the same kind: report the fit % of the identified a, b");
+}
+
+identify::FitOptions fit_options(const CommonFlags& flags, double unit_scale, double gain) {
+  identify::FitOptions options;
+  if (flags.sigma) options.sigma = *flags.sigma * unit_scale;
+  options.loss = identify::parse_loss(flags.loss);
+  if (flags.loss_scale) options.loss_scale = *flags.loss_scale * unit_scale;
+  options.gain = gain;
+  options.physical = flags.physical;
+  return options;
+}
+
+void emit(const identify::FitReport& report, const CommonFlags& flags) {
+  if (!flags.output.empty()) {
+    write_file_atomically(flags.output, identify::model_fragment(report).dump(2) + "\n");
+  }
+  if (flags.json) {
+    std::cout << identify::to_json(report).dump(2) << '\n';
+  } else {
+    identify::print_table(std::cout, report);
+    if (!flags.output.empty()) std::cout << "  wrote " << flags.output << "\n";
+  }
+}
+
+}  // namespace
+
 Command add_identify_command(CLI::App& parent) {
-  CLI::App* app = parent.add_subcommand("identify", "(under construction)");
-  return {app, [] () -> int { throw InputError("'identify' is not built yet"); }};
+  CLI::App* app = parent.add_subcommand(
+      "identify",
+      "Identify the surge or heading model (a, b) with Ceres from a step test, a ramp test or "
+      "a log with commanded inputs");
+  app->require_subcommand(1);
+  struct ExperimentFlags {
+    std::string data;
+    std::optional<double> input;
+    std::optional<double> t0;
+    bool fit_initial_rate = false;
+    double initial_rate = 0.0;
+    CommonFlags common;
+  };
+  auto step_flags = std::make_shared<ExperimentFlags>();
+  auto ramp_flags = std::make_shared<ExperimentFlags>();
+  CLI::App* step_app = nullptr;
+  CLI::App* ramp_app = nullptr;
+  for (bool step : {true, false}) {
+    auto& flags = step ? *step_flags : *ramp_flags;
+    CLI::App* sub = app->add_subcommand(
+        step ? "step" : "ramp",
+        step ? "Fit v(t) = (b u0/a)(1 - exp(-a (t - t0))) to a step test: columns time_s and "
+               "speed_mps (or distance_m: its integral)"
+             : "Fit theta(t) = theta0 + (b r0/a)[(t - t0) - (1 - exp(-a (t - t0)))/a] to a "
+               "fixed-rudder ramp test: columns time_s and heading_deg (or yaw_rate_dps)");
+    sub->add_option("DATA", flags.data, "CSV file with a header row")->required();
+    sub->add_option("--input", flags.input,
+                    std::string("Input level ") + (step ? "u0" : "r0") +
+                        " (default: the constant non-zero 'input' column, else 1)");
+    sub->add_option("--t0", flags.t0, "Fix the input onset time [s] (default: fitted)");
+    sub->add_flag("--fit-initial-rate", flags.fit_initial_rate,
+                  step ? "Fit the speed before the onset, v0 (default: fixed at --initial-rate)"
+                       : "Fit the yaw rate before the onset, omega0 (default: fixed at "
+                         "--initial-rate)");
+    sub->add_option("--initial-rate", flags.initial_rate,
+                    step ? "The fixed speed before the onset [m/s]"
+                         : "The fixed yaw rate before the onset [deg/s]")
+        ->capture_default_str();
+    add_common_flags(sub, flags.common, step ? "m/s, or m for distance_m" : "deg, or deg/s");
+    sub->add_option("--gain", flags.common.gain,
+                    std::string("Output gain written to the model (default: the paper's ") +
+                        (step ? "1.4162" : "0.200474") + ")");
+    (step ? step_app : ramp_app) = sub;
+  }
+
+  auto run_experiment = [](const ExperimentFlags& flags, bool step) -> int {
+    const double unit = step ? 1.0 : kDegree;
+    const identify::FitOptions options = fit_options(
+        flags.common, unit, flags.common.gain.value_or(step ? kPaperSurgeGain : kPaperHeadingGain));
+    identify::ExperimentOptions experiment;
+    experiment.t0 = flags.t0;
+    experiment.fit_initial_rate = flags.fit_initial_rate;
+    experiment.initial_rate = flags.initial_rate * unit;
+    auto load = [&](const std::string& path) {
+      const identify::CsvTable table = identify::CsvTable::read(path);
+      return step ? identify::load_step_data(table, flags.input)
+                  : identify::load_ramp_data(table, flags.input);
+    };
+    const identify::ExperimentData data = load(flags.data);
+    identify::FitReport report = identify::fit_experiment(data, experiment, options);
+    if (!flags.common.validate.empty()) {
+      const identify::ExperimentData other = load(flags.common.validate);
+      if (other.kind != data.kind) {
+        throw InputError(flags.common.validate + ": validation data measure '" + other.quantity +
+                         "', the fitted data '" + data.quantity + "': use the same kind");
+      }
+      report.validation_source = flags.common.validate;
+      report.validation_fit_percent =
+          identify::validate_experiment(report, other, experiment, options);
+    }
+    emit(report, flags.common);
+    return 0;
+  };
+
+  return {app, [=]() -> int {
+            if (step_app->parsed()) return run_experiment(*step_flags, true);
+            if (ramp_app->parsed()) return run_experiment(*ramp_flags, false);
+            throw InputError("identify: choose step, ramp or log");
+          }};
 }
 
 }  // namespace jaia_aie::cli

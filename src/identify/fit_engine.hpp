@@ -1,0 +1,96 @@
+#pragma once
+// The Ceres least-squares machinery shared by the step, ramp and log fits: one scalar parameter
+// block per parameter (so any can be held fixed and `a` bounded below), residuals whitened by
+// σ, an optional robust loss, DENSE_SVD covariance and the report statistics.
+#include <ceres/ceres.h>
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "identify/report.hpp"
+
+namespace jaia_aie::identify {
+
+enum class LossKind { kNone, kHuber, kCauchy };
+
+const char* loss_name(LossKind loss);
+LossKind parse_loss(const std::string& name);  ///< "none", "huber", "cauchy"; InputError otherwise
+
+struct FitOptions {
+  /// Standard deviation of one measurement, in the fitted quantity's units (heading: radians).
+  /// Empty: σ is estimated from the residuals and the covariance scaled by σ̂² = SSR/(N − p).
+  std::optional<double> sigma;
+  LossKind loss = LossKind::kNone;
+  /// Robust loss scale in the measurement's units. Empty: 1.345 σ (Huber) or 2.3849 σ (Cauchy),
+  /// σ given or else 1.4826 · MAD of the residuals of a first, non-robust fit.
+  std::optional<double> loss_scale;
+  double gain = 1.0;      ///< output gain γ written into the model fragment
+  bool physical = false;  ///< the input is a force/moment: report m = 1/b, d = a/b
+};
+
+struct ParameterSpec {
+  std::string name;
+  std::string unit;
+  std::string meaning;
+  double initial = 0.0;
+  bool fixed = false;
+  std::optional<double> lower_bound;
+};
+
+/// A robust loss in whitened units, for residual functors that apply it per residual
+/// (the log fit has all residuals in one block, where a Ceres LossFunction would act on their
+/// sum): r ↦ sign(r) √ρ(r²), whose square is ρ(r²).
+struct RobustLoss {
+  LossKind kind = LossKind::kNone;
+  double scale = 1.0;
+
+  template <class T>
+  T apply(const T& r) const {
+    using std::log;
+    using std::sqrt;
+    if (kind == LossKind::kNone) return r;
+    const T magnitude = r < T(0.0) ? -r : r;
+    T robust;
+    if (kind == LossKind::kHuber) {
+      if (magnitude <= T(scale)) return r;
+      robust = sqrt(T(2.0 * scale) * magnitude - T(scale * scale));
+    } else {
+      // √(c² ln(1 + r²/c²)) = |r| √(ln(1 + x)/x), x = r²/c²: use the product form near 0.
+      const T x = r * r / T(scale * scale);
+      if (x < T(1e-8)) return r * (T(1.0) - T(0.25) * x);
+      robust = T(scale) * sqrt(log(T(1.0) + x));
+    }
+    return r < T(0.0) ? -robust : robust;
+  }
+};
+
+/// A least-squares problem for the engine.
+struct FitDefinition {
+  std::string source;  ///< the data file, for error messages
+  std::vector<ParameterSpec> parameters;
+  std::vector<double> measured;  ///< y, one per residual, in time order
+  std::vector<double> times;
+  /// Adds the residual blocks (y − ŷ) · inverse_sigma. `blocks[i]` holds parameter i.
+  /// `loss` is the Ceres loss to attach per block (may be null), `robust` the same loss for
+  /// functors that apply it themselves; use one or the other.
+  std::function<void(ceres::Problem& problem, const std::vector<double*>& blocks,
+                     double inverse_sigma, ceres::LossFunction* loss, const RobustLoss& robust)>
+      add_residuals;
+  /// ŷ at the given parameter values.
+  std::function<std::vector<double>(const std::vector<double>& values)> predict;
+};
+
+/// Solves and fills the statistical part of the report (parameters, covariance, n, p, SSR,
+/// MSE, AIC, BIC, fit %, whiteness, intervals). Throws InputError if Ceres finds no usable
+/// solution.
+FitReport solve_fit(const FitDefinition& definition, const FitOptions& options);
+
+/// Fills report.a/b/physical from report.parameters["a"] and a b parameter scaled by
+/// `b_factor` (b = b_factor · value of `b_name`).
+void set_model_estimates(FitReport& report, const std::string& b_name, double b_factor,
+                         const FitOptions& options, const std::string& b_unit);
+
+}  // namespace jaia_aie::identify
