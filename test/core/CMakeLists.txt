@@ -5,3 +5,4 @@ jaia_aie_add_gtest(jaia_aie_core_kalman_filter_test SOURCES kalman_filter_test.c
 jaia_aie_add_gtest(jaia_aie_core_aie_test SOURCES aie_test.cpp LABELS core)
 jaia_aie_add_gtest(jaia_aie_core_rls_markov_test SOURCES rls_markov_test.cpp LABELS core)
 jaia_aie_add_gtest(jaia_aie_core_estimation_quality_test SOURCES estimation_quality_test.cpp LABELS core)
+jaia_aie_add_gtest(jaia_aie_core_status_test SOURCES status_test.cpp LABELS core)
