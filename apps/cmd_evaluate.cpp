@@ -1,12 +1,46 @@
-// Scaffold: replaced by the evaluate component.
+// `jaia-aie evaluate LOG.csv [-c CONFIG] [--json] [--compare-measurements]`: RMS errors of the
+// measurements and of every estimator against a simulated log's ground truth.
+#include <unistd.h>
+
+#include <iostream>
+
 #include "commands.hpp"
-#include "common/errors.hpp"
+#include "config/config.hpp"
+#include "io/replay.hpp"
 
 namespace jaia_aie::cli {
 
 Command add_evaluate_command(CLI::App& parent) {
-  CLI::App* app = parent.add_subcommand("evaluate", "(under construction)");
-  return {app, [] () -> int { throw InputError("'evaluate' is not built yet"); }};
+  CLI::App* app = parent.add_subcommand(
+      "evaluate",
+      "Replay a log with ground-truth columns in memory and print RMS errors of the\n"
+      "measurements, AIE, nominal-input KF and augmented KF against the truth");
+  struct Flags {
+    std::string log, config;
+    bool json = false, compare = false, quiet = false;
+  };
+  auto flags = std::make_shared<Flags>();
+  app->add_option("LOG", flags->log, "CSV log with true_* columns; '-' = stdin")->required();
+  app->add_option("-c,--config", flags->config, "JSON configuration (default: built-in)");
+  app->add_flag("--json", flags->json, "Print JSON instead of a table");
+  app->add_flag("--compare-measurements", flags->compare,
+                "Evaluate both surge measurements (gps_difference and sog) in one pass");
+  app->add_flag("-q,--quiet", flags->quiet, "No progress and no warnings on stderr");
+  return {app, [flags]() {
+            const Config config =
+                flags->config.empty() ? default_config() : load_config(flags->config);
+            EvaluateOptions options;
+            options.log_path = flags->log;
+            options.compare_measurements = flags->compare;
+            options.warnings = !flags->quiet;
+            options.progress = !flags->quiet && ::isatty(STDERR_FILENO) == 1;
+            const EvaluateResult result = run_evaluate(config, options);
+            if (flags->json)
+              std::cout << result.json.dump(2) << '\n';
+            else
+              std::cout << result.table;
+            return 0;
+          }};
 }
 
 }  // namespace jaia_aie::cli

@@ -1,12 +1,52 @@
-// Scaffold: replaced by the replay component.
+// `jaia-aie replay LOG.csv [-c CONFIG] [-o DIR] [--trace] [--stdout] [--quiet]`: filtered
+// increments, estimated inputs and reconstructed tracks from a log (src/io/replay.hpp).
+#include <unistd.h>
+
+#include <iostream>
+
 #include "commands.hpp"
-#include "common/errors.hpp"
+#include "config/config.hpp"
+#include "io/replay.hpp"
 
 namespace jaia_aie::cli {
 
 Command add_replay_command(CLI::App& parent) {
-  CLI::App* app = parent.add_subcommand("replay", "(under construction)");
-  return {app, [] () -> int { throw InputError("'replay' is not built yet"); }};
+  CLI::App* app = parent.add_subcommand(
+      "replay",
+      "Replay a GPS/compass log through the AIE, the nominal-input KF and the augmented KF;\n"
+      "write estimates.csv, summary.json and track.geojson");
+  struct Flags {
+    std::string log, config, output_dir;
+    bool trace = false, to_stdout = false, quiet = false;
+  };
+  auto flags = std::make_shared<Flags>();
+  app->add_option("LOG", flags->log, "CSV log (native or Jaia Data Vision export); '-' = stdin")
+      ->required();
+  app->add_option("-c,--config", flags->config, "JSON configuration (default: built-in)");
+  app->add_option("-o,--output", flags->output_dir,
+                  "Output directory (default: ./jaia-aie-out/<log name without extension>)");
+  app->add_flag("--trace", flags->trace,
+                "Add the AIE innovations z and coefficients theta to estimates.csv");
+  app->add_flag("--stdout", flags->to_stdout,
+                "Write estimates.csv to standard output (summary.json and track.geojson still go "
+                "to the output directory)");
+  app->add_flag("-q,--quiet", flags->quiet, "No progress and no warnings on stderr");
+  return {app, [flags]() {
+            const Config config =
+                flags->config.empty() ? default_config() : load_config(flags->config);
+            ReplayOptions options;
+            options.log_path = flags->log;
+            options.output_dir = flags->output_dir;
+            options.trace = flags->trace;
+            options.warnings = !flags->quiet;
+            options.progress = !flags->quiet && ::isatty(STDERR_FILENO) == 1;
+            if (flags->to_stdout) {
+              std::ios::sync_with_stdio(false);
+              options.estimates_stream = &std::cout;
+            }
+            run_replay(config, options);
+            return 0;
+          }};
 }
 
 }  // namespace jaia_aie::cli

@@ -1,0 +1,135 @@
+#pragma once
+// The estimators of a replay, one grid step at a time: per channel the adaptive input
+// estimator (AIE), the Kalman filter with the nominal input (KF) and the random-walk augmented
+// Kalman filter (augKF); the tracks reconstructed from each (aie-algorithm.md §5); counts,
+// innovation statistics and, when the log has ground truth, the errors against it.
+#include <GeographicLib/LocalCartesian.hpp>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "config/config.hpp"
+#include "io/grid.hpp"
+#include "jaia_aie/adaptive_input_estimator.hpp"
+#include "jaia_aie/augmented_kalman_filter.hpp"
+#include "jaia_aie/kalman_filter.hpp"
+#include "jaia_aie/status.hpp"
+
+namespace jaia_aie {
+
+enum Estimator : int { kMeasured = 0, kAie = 1, kKf = 2, kAugKf = 3, kEstimatorCount = 4 };
+/// "meas", "aie", "kf", "augkf".
+const char* estimator_name(int estimator);
+
+/// Root mean square of the values added (NaN skipped and counted).
+class RmsAccumulator {
+ public:
+  void add(double error) {
+    if (!std::isfinite(error)) {
+      ++skipped_;
+      return;
+    }
+    sum_squares_ += error * error;
+    ++count_;
+  }
+  /// NaN when nothing was added.
+  double rms() const;
+  std::int64_t count() const { return count_; }
+  std::int64_t skipped() const { return skipped_; }
+
+ private:
+  double sum_squares_ = 0.0;
+  std::int64_t count_ = 0, skipped_ = 0;
+};
+
+/// Pearson correlation, streaming (Welford co-moments); pairs with a NaN are skipped and counted.
+class CorrelationAccumulator {
+ public:
+  void add(double x, double y);
+  /// NaN with fewer than two pairs or a constant series.
+  double pearson() const;
+  std::int64_t count() const { return count_; }
+  std::int64_t skipped() const { return skipped_; }
+
+ private:
+  double mean_x_ = 0.0, mean_y_ = 0.0, m2_x_ = 0.0, m2_y_ = 0.0, co_moment_ = 0.0;
+  std::int64_t count_ = 0, skipped_ = 0;
+};
+
+/// Errors of the measurements and the three estimators against the log's ground truth.
+struct TruthEvaluation {
+  SurgeMeasurement surge_measurement = SurgeMeasurement::kGpsDifference;
+  std::int64_t steps = 0;
+  std::array<RmsAccumulator, kEstimatorCount> dS_m, dtheta_rad, heading_deg, position_m;
+  CorrelationAccumulator surge_aie, surge_augkf, heading_aie, heading_augkf;
+
+  /// {"rmse": {...}, "input_correlation": {...}, "steps", "surge_measurement", "used", "skipped"}
+  nlohmann::json to_json() const;
+  /// A human-readable table.
+  std::string table() const;
+};
+
+/// Everything computed at one grid step.
+struct StepEstimates {
+  struct Channel {
+    std::array<double, kEstimatorCount> increment{};  ///< ΔS [m] or Δθ [rad]; [kMeasured] = meas
+    double input_aie = 0.0, input_augkf = 0.0;
+    double innovation_aie = 0.0, innovation_kf = 0.0, innovation_augkf = 0.0;
+    Status status_aie, status_kf, status_augkf;
+  };
+  Channel surge, heading;
+  // Tracks, per estimator ([kMeasured] = the measured, interpolated positions).
+  std::array<double, kEstimatorCount> heading_deg{}, north_m{}, east_m{}, lat_deg{}, lon_deg{};
+};
+
+class ReplayPipeline {
+ public:
+  /// `geodetic`: also convert the tracks back to latitude/longitude (not needed to evaluate).
+  /// Throws InputError if a filter rejects the configuration.
+  ReplayPipeline(const Config& config, SurgeMeasurement surge_measurement, bool geodetic);
+
+  /// Runs every estimator on step g (steps must come in order, from k = 0).
+  const StepEstimates& step(const GridStep& g);
+
+  const StepEstimates& last() const { return estimates_; }
+  const RuntimeAie& aie(Channel channel) const {
+    return channel == Channel::kSurge ? *surge_.aie : *heading_.aie;
+  }
+  int theta_size(Channel channel) const { return aie(channel).theta_size(); }
+  std::int64_t steps() const { return steps_; }
+  const TruthEvaluation& truth() const { return truth_; }
+
+  /// {"aie": {"surge": {"no_measurement": n, ...}, "heading": {...}}, "kf": ..., "augkf": ...}
+  nlohmann::json status_counts_json() const;
+  /// {"aie": {"surge": rms, "heading": rms}, ...}, over steps with a measurement.
+  nlohmann::json innovation_rms_json() const;
+
+ private:
+  struct ChannelFilters {
+    std::unique_ptr<RuntimeAie> aie;
+    std::unique_ptr<KalmanFilter<double>> kf;
+    std::unique_ptr<AugmentedKalmanFilter<double>> augkf;
+    double nominal_input = 1.0;
+    std::array<std::array<std::int64_t, kStatusBitNames.size()>, 3> status_counts{};
+    std::array<RmsAccumulator, 3> innovation{};
+  };
+  static void make_filters(ChannelFilters& filters, const ChannelConfig& channel, double step_s);
+  static void run_channel(ChannelFilters& filters, double measurement, StepEstimates::Channel& out);
+  void evaluate(const GridStep& g);
+
+  SurgeMeasurement surge_measurement_;
+  bool geodetic_;
+  ChannelFilters surge_, heading_;
+  std::optional<GeographicLib::LocalCartesian> plane_;
+  std::array<double, kEstimatorCount> track_heading_rad_{};
+  StepEstimates estimates_;
+  std::int64_t steps_ = 0;
+  TruthEvaluation truth_;
+  GridStep previous_;
+};
+
+}  // namespace jaia_aie

@@ -1,0 +1,57 @@
+#pragma once
+// `jaia-aie replay` and `jaia-aie evaluate`, end to end: read a log onto the grid, run every
+// estimator, write estimates.csv, summary.json and track.geojson (replay) or compare with the
+// ground truth (evaluate). The commands in apps/ only parse flags and call these.
+#include <iosfwd>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "config/config.hpp"
+#include "io/grid.hpp"
+
+namespace jaia_aie {
+
+struct ReplayOptions {
+  std::string log_path;    ///< "-" = standard input
+  std::string output_dir;  ///< empty: default_output_dir(log_path)
+  bool trace = false;      ///< add z and θ columns to estimates.csv
+  /// Non-null: estimates.csv goes here instead of into output_dir (summary.json and
+  /// track.geojson still go to output_dir).
+  std::ostream* estimates_stream = nullptr;
+  bool warnings = true;
+  bool progress = false;
+};
+
+struct ReplayResult {
+  std::string output_dir;
+  nlohmann::json summary;  ///< what summary.json holds
+};
+
+/// "./jaia-aie-out/<log file name without extension>" ("stdin" for "-").
+std::string default_output_dir(const std::string& log_path);
+
+/// The header of estimates.csv (without the trailing newline).
+std::string estimates_header(const Config& config, bool trace);
+
+/// Runs the replay and writes its files; throws InputError on bad input. No output file
+/// appears unless the whole run succeeded (summary.json is written last).
+ReplayResult run_replay(const Config& config, const ReplayOptions& options);
+
+struct EvaluateOptions {
+  std::string log_path;
+  bool compare_measurements = false;  ///< evaluate gps_difference and sog in one pass
+  bool warnings = true;
+  bool progress = false;
+};
+
+struct EvaluateResult {
+  /// TruthEvaluation::to_json(), or {"gps_difference": {...}, "sog": {...}} when comparing.
+  nlohmann::json json;
+  std::string table;  ///< the same, human-readable
+};
+
+/// Replays in memory (no files) and compares with the log's truth columns (InputError if it
+/// has none).
+EvaluateResult run_evaluate(const Config& config, const EvaluateOptions& options);
+
+}  // namespace jaia_aie
