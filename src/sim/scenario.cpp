@@ -289,7 +289,7 @@ Scenario default_scenario(Mission mission) {
       break;
     case Mission::kTankStep:
     case Mission::kYawRamp:
-      scenario.duration_s = mission == Mission::kTankStep ? 15.0 : 12.0;
+      scenario.duration_s = mission == Mission::kTankStep ? 15.0 : 40.0;
       scenario.environment.current_speed_mps = 0.0;
       scenario.environment.disturbance_surge_std_n = 0.0;
       scenario.environment.disturbance_sway_std_n = 0.0;

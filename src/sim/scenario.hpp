@@ -16,24 +16,24 @@ Mission parse_mission(const std::string& name, const std::string& what);
 /// 3-DOF surface rigid body (Fossen): masses include added mass, so the Coriolis/centripetal
 /// terms couple surge, sway and yaw; drag is linear + quadratic in each axis.
 struct VehicleParameters {
-  double surge_mass_kg = 3.0;                       ///< m11 = m - X_u̇
-  double sway_mass_kg = 3.6;                        ///< m22 = m - Y_v̇
-  double yaw_inertia_kg_m2 = 0.35;                  ///< m33 = I_z - N_ṙ
-  double surge_linear_drag_n_s_per_m = 1.72;        ///< X_u
-  double surge_quadratic_drag_n_s2_per_m2 = 0.075;  ///< X_u|u|
-  double sway_linear_drag_n_s_per_m = 20.0;         ///< Y_v
-  double sway_quadratic_drag_n_s2_per_m2 = 10.0;    ///< Y_v|v|
-  double yaw_linear_drag_n_m_s = 1.08;              ///< N_r [N·m·s/rad]
-  double yaw_quadratic_drag_n_m_s2 = 0.05;          ///< N_r|r| [N·m·s²/rad²]
+  double surge_mass_kg = 3.0;                      ///< m11 = m - X_u̇
+  double sway_mass_kg = 3.6;                       ///< m22 = m - Y_v̇
+  double yaw_inertia_kg_m2 = 0.35;                 ///< m33 = I_z - N_ṙ
+  double surge_linear_drag_n_s_per_m = 1.811;      ///< X_u
+  double surge_quadratic_drag_n_s2_per_m2 = 0.05;  ///< X_u|u|
+  double sway_linear_drag_n_s_per_m = 40.0;        ///< Y_v
+  double sway_quadratic_drag_n_s2_per_m2 = 10.0;   ///< Y_v|v|
+  double yaw_linear_drag_n_m_s = 0.809;            ///< N_r [N·m·s/rad]
+  double yaw_quadratic_drag_n_m_s2 = 0.05;         ///< N_r|r| [N·m·s²/rad²]
 };
 
 /// Motor and rudder: what the vehicle produces is not what is commanded.
 struct ActuatorParameters {
-  double thrust_n_per_pct = 0.0935;        ///< nominal thrust per % motor outside the dead band
+  double thrust_n_per_pct = 0.0955;        ///< nominal thrust per % motor outside the dead band
   double thrust_gain = 0.9;                ///< the "unknown" gain on the nominal thrust
   double max_thrust_n = 6.0;               ///< saturation of the motor
   double dead_band_half_width_us = 100.0;  ///< PWM = 1500 + 4·motor µs; no thrust inside ±this
-  double motor_rate_pct_per_s = 200.0;     ///< motor controller ramp
+  double motor_rate_pct_per_s = 500.0;     ///< motor controller ramp
   double rudder_torque_n_m_per_speed2 = 0.2;  ///< yaw torque at 100 % rudder per (m/s)²
   double rudder_min_speed_mps = 0.3;  ///< torque ∝ (u² + this²): the vehicle turns slowly at rest
   double rudder_gain = 1.0;           ///< the "unknown" gain on the rudder torque
@@ -68,8 +68,8 @@ struct MissionParameters {
   double tank_distance_noise_m = 0.005;  ///< tank_step: white noise on distance_m
   double tank_speed_noise_mps = 0.02;    ///< tank_step: white noise on speed_mps
   double ramp_throttle_pct = 40.0;       ///< yaw_ramp: constant throttle (starts at steady speed)
-  double ramp_rudder_pct = 20.0;         ///< yaw_ramp: fixed rudder after ramp_start_s
-  double ramp_start_s = 2.0;             ///< yaw_ramp: rudder is 0 before this
+  double ramp_rudder_pct = 15.0;         ///< yaw_ramp: fixed rudder after ramp_start_s
+  double ramp_start_s = 10.0;            ///< yaw_ramp: rudder is 0 before this
 };
 
 struct EnvironmentParameters {

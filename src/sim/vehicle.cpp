@@ -91,16 +91,18 @@ double surge_small_signal_a(const VehicleParameters& p, double u) {
 }
 
 double yaw_small_signal_a(const VehicleParameters& p, double u) {
-  // Linearisation of the sway and yaw equations about (u, v = 0, r = 0).
+  // Linearisation of the sway and yaw equations about (u, v = 0, r = 0); the torque enters the
+  // yaw row, so r/τ = (s − a11) / (m33 (s − λ1)(s − λ2)). A heading ramp under constant torque
+  // lags its asymptote by 1/p1 + 1/p2 − 1/z = −trace/det + 1/a11, the lag of a first-order
+  // model with a = 1/lag: that is the a a ramp fit recovers.
   const double a11 = -p.sway_linear_drag_n_s_per_m / p.sway_mass_kg;
   const double a12 = -p.surge_mass_kg * u / p.sway_mass_kg;
   const double a21 = -(p.sway_mass_kg - p.surge_mass_kg) * u / p.yaw_inertia_kg_m2;
   const double a22 = -p.yaw_linear_drag_n_m_s / p.yaw_inertia_kg_m2;
-  const double half_trace = 0.5 * (a11 + a22);
+  if (a11 == 0.0) return -a22;  // no sway damping: treat yaw alone
+  const double trace = a11 + a22;
   const double determinant = a11 * a22 - a12 * a21;
-  const double discriminant = half_trace * half_trace - determinant;
-  if (discriminant <= 0.0) return -half_trace;  // complex pair: the decay rate of both
-  return -(half_trace + std::sqrt(discriminant));
+  return 1.0 / (-trace / determinant + 1.0 / a11);
 }
 
 }  // namespace jaia_aie::sim

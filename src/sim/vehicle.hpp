@@ -58,9 +58,10 @@ double steady_surge_speed(const VehicleParameters& vehicle, double thrust_n);
 /// Small-signal surge exponent a = d(drag)/du / m11 = (X_u + 2 X_u|u| |u0|) / m11 at u0.
 double surge_small_signal_a(const VehicleParameters& vehicle, double surge_mps);
 
-/// Small-signal heading exponent at surge speed u0 on a straight course: minus the slowest
-/// eigenvalue of the linearised sway–yaw pair (which includes the Munk moment), i.e. the `a` of
-/// the first-order yaw-rate model that dominates the heading response.
+/// Small-signal heading exponent at surge speed u0 on a straight course: the `a` of the
+/// first-order yaw model whose heading ramp (constant rudder) lags like that of the linearised
+/// sway–yaw pair (which includes the Munk moment): a = 1 / (1/p1 + 1/p2 − 1/z). Requires a
+/// stable linearisation (det > 0).
 double yaw_small_signal_a(const VehicleParameters& vehicle, double surge_mps);
 
 }  // namespace jaia_aie::sim
