@@ -8,7 +8,9 @@
 #include "commands.hpp"
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
+#include "config/config.hpp"
 #include "identify/experiment.hpp"
+#include "identify/log_fit.hpp"
 
 namespace jaia_aie::cli {
 
@@ -122,6 +124,59 @@ Command add_identify_command(CLI::App& parent) {
     (step ? step_app : ramp_app) = sub;
   }
 
+  struct LogFlags {
+    std::string log;
+    std::string channel;
+    std::string config;
+    bool fit_initial_rate = false;
+    bool no_offset = false;
+    CommonFlags common;
+  };
+  auto log_flags = std::make_shared<LogFlags>();
+  CLI::App* log_app = app->add_subcommand(
+      "log",
+      "Output-error fit of the discrete increment model (at config step_s) to a log with "
+      "commanded inputs: a, the input scale k (u = k (command + offset), b and gain held at the "
+      "configuration's) and the command offset");
+  log_app->add_option("LOG", log_flags->log, "Replay-style CSV log (as `jaia-aie replay` reads)")
+      ->required();
+  log_app
+      ->add_option("--channel", log_flags->channel,
+                   "surge (throttle_pct, dS) or heading "
+                   "(rudder_pct, dtheta)")
+      ->required()
+      ->check(CLI::IsMember({"surge", "heading"}));
+  log_app->add_option("-c,--config", log_flags->config,
+                      "JSON configuration: step_s, columns, the model's b and gain, the start "
+                      "value of a (default: built-in)");
+  log_app->add_flag("--fit-initial-rate", log_flags->fit_initial_rate,
+                    "Fit the model velocity at the first grid step (default: 0, at rest)");
+  log_app->add_flag("--no-offset", log_flags->no_offset,
+                    "Hold the command offset at 0 instead of fitting it");
+  add_common_flags(log_app, log_flags->common, "m for surge, rad for heading");
+
+  auto run_log = [](const LogFlags& flags) -> int {
+    if (flags.common.physical)
+      throw InputError("identify log: --physical does not apply (the input is a command in %)");
+    const Config config = flags.config.empty() ? default_config() : load_config(flags.config);
+    const Channel channel = flags.channel == "surge" ? Channel::kSurge : Channel::kHeading;
+    const identify::FitOptions options = fit_options(flags.common, 1.0, 1.0);
+    identify::LogFitOptions log_options;
+    log_options.fit_initial_rate = flags.fit_initial_rate;
+    log_options.fit_offset = !flags.no_offset;
+    const identify::LogData data = identify::load_log_data(flags.log, config, channel);
+    identify::FitReport report = identify::fit_log(data, config, log_options, options);
+    if (!flags.common.validate.empty()) {
+      const identify::LogData other =
+          identify::load_log_data(flags.common.validate, config, channel);
+      report.validation_source = flags.common.validate;
+      report.validation_fit_percent =
+          identify::validate_log(report, other, config, log_options, options);
+    }
+    emit(report, flags.common);
+    return 0;
+  };
+
   auto run_experiment = [](const ExperimentFlags& flags, bool step) -> int {
     const double unit = step ? 1.0 : kDegree;
     const identify::FitOptions options = fit_options(
@@ -154,6 +209,7 @@ Command add_identify_command(CLI::App& parent) {
   return {app, [=]() -> int {
             if (step_app->parsed()) return run_experiment(*step_flags, true);
             if (ramp_app->parsed()) return run_experiment(*ramp_flags, false);
+            if (log_app->parsed()) return run_log(*log_flags);
             throw InputError("identify: choose step, ramp or log");
           }};
 }

@@ -36,6 +36,10 @@ std::string format(double value, int precision = 6) {
   return out.str();
 }
 
+std::string squared(const std::string& unit) {
+  return unit.find('/') == std::string::npos ? unit + "^2" : "(" + unit + ")^2";
+}
+
 }  // namespace
 
 json to_json(const FitReport& r) {
@@ -165,8 +169,8 @@ void print_table(std::ostream& out, const FitReport& r) {
   }
   out << "  condition number (column-normalised Jacobian): " << format(r.condition_number, 4)
       << "\n";
-  out << "  fit " << format(r.fit_percent, 5) << " %   MSE " << format(r.mse) << " ("
-      << r.quantity_unit << ")^2   AIC " << format(r.aic, 6) << "   BIC " << format(r.bic, 6)
+  out << "  fit " << format(r.fit_percent, 5) << " %   MSE " << format(r.mse) << " "
+      << squared(r.quantity_unit) AIC " << format(r.aic, 6) << " BIC " << format(r.bic, 6)
       << "   (N = " << r.n << ", p = " << r.p << ")\n";
   if (r.whiteness.available) {
     out << "  residual whiteness (Ljung-Box, " << r.whiteness.lags
