@@ -170,7 +170,7 @@ void print_table(std::ostream& out, const FitReport& r) {
   out << "  condition number (column-normalised Jacobian): " << format(r.condition_number, 4)
       << "\n";
   out << "  fit " << format(r.fit_percent, 5) << " %   MSE " << format(r.mse) << " "
-      << squared(r.quantity_unit) AIC " << format(r.aic, 6) << " BIC " << format(r.bic, 6)
+      << squared(r.quantity_unit) << "   AIC " << format(r.aic, 6) << "   BIC " << format(r.bic, 6)
       << "   (N = " << r.n << ", p = " << r.p << ")\n";
   if (r.whiteness.available) {
     out << "  residual whiteness (Ljung-Box, " << r.whiteness.lags
