@@ -1,0 +1,150 @@
+// `identify log`: the output-error fit recovers a and the input scale from synthetic logs
+// written by simulating the discrete increment model with noise, read back through io's
+// read_log_grid.
+#include "identify/log_fit.hpp"
+
+#include <gtest/gtest.h>
+#include <GeographicLib/LocalCartesian.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+
+#include "common/errors.hpp"
+#include "config/config.hpp"
+
+namespace jaia_aie::identify {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct SyntheticLog {
+  std::string path;
+  ~SyntheticLog() { std::remove(path.c_str()); }
+};
+
+/// Simulates x_{k+1} = A x_k + B k (command_k + offset) on the grid of `config`, writes rows at
+/// the grid times with the increments accumulated into a track (surge: north along a straight
+/// line; heading: the heading), plus Gaussian noise on the positions or headings.
+void write_log(const std::string& path, const Config& config, Channel channel, double a,
+               double scale, double offset, double noise, unsigned seed, int steps) {
+  const ChannelConfig& c = config.channel(channel);
+  const auto model = IncrementModel<double>::discretise(a, c.model.b, c.model.gain, config.step_s);
+  std::mt19937 generator(seed);
+  std::normal_distribution<double> gaussian(0.0, noise);
+  std::uniform_int_distribution<int> level(0, 4);
+  GeographicLib::LocalCartesian plane(41.0, -71.0, 0.0);
+  std::ofstream out(path);
+  out.precision(12);
+  out << "time_s,lat_deg,lon_deg,heading_deg,throttle_pct,rudder_pct\n";
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();
+  double track = 0.0;  // path length [m] or heading [rad]
+  double command = 0.0;
+  for (int k = 0; k < steps; ++k) {
+    if (k > 0) {
+      const double increment = model.C() * x;
+      track += increment;
+    }
+    // A new command level every 15 steps (about 8 s) keeps the transient in the data.
+    if (k % 15 == 0) {
+      command = channel == Channel::kSurge ? 20.0 + 15.0 * level(generator)
+                                           : -30.0 + 15.0 * level(generator);
+    }
+    const double north = channel == Channel::kSurge ? track + gaussian(generator) : 0.0;
+    const double east = channel == Channel::kSurge ? gaussian(generator) : 0.0;
+    double lat = 0.0;
+    double lon = 0.0;
+    double height = 0.0;
+    plane.Reverse(east, north, 0.0, lat, lon, height);
+    const double heading_deg =
+        channel == Channel::kHeading
+            ? std::fmod((track + gaussian(generator)) * 180.0 / kPi + 3600.0, 360.0)
+            : 0.0;
+    out << k * config.step_s << "," << lat << "," << lon << "," << heading_deg << ","
+        << (channel == Channel::kSurge ? command : 40.0) << ","
+        << (channel == Channel::kHeading ? command : 0.0) << "\n";
+    x = model.A() * x + model.B() * (scale * (command + offset));
+  }
+}
+
+TEST(LogFit, RecoversSurgeDecayAndInputScale) {
+  const Config config = default_config();
+  SyntheticLog log{::testing::TempDir() + "identify_surge_log.csv"};
+  const double a = 0.8;
+  const double scale = 0.02;
+  const double offset = -5.0;
+  write_log(log.path, config, Channel::kSurge, a, scale, offset, 0.02, 5, 1200);
+  const LogData data = load_log_data(log.path, config, Channel::kSurge);
+  EXPECT_EQ(data.quantity, "dS_meas_m");
+  const FitReport report = fit_log(data, config, {}, {});
+  EXPECT_EQ(report.mode, "log");
+  EXPECT_EQ(report.p, 3);  // a, k, offset
+  ASSERT_FALSE(report.rank_deficient);
+  EXPECT_NEAR(report.a.value, a, 0.05 * a);
+  EXPECT_NEAR(report.find("k")->value, scale, 0.05 * scale);
+  EXPECT_NEAR(report.find("offset")->value, offset, 1.0);
+  EXPECT_GT(report.fit_percent, 80.0);
+  // b = config b · k; the fragment parses and carries the configuration's gain.
+  EXPECT_DOUBLE_EQ(report.b.value, config.surge.model.b * report.find("k")->value);
+  const Config fragment = parse_config(model_fragment(report), "model.json");
+  EXPECT_DOUBLE_EQ(fragment.surge.model.a, report.a.value);
+  EXPECT_DOUBLE_EQ(fragment.surge.model.gain, config.surge.model.gain);
+}
+
+TEST(LogFit, RecoversHeadingDecayAndInputScaleWithIntervals) {
+  const Config config = default_config();
+  SyntheticLog log{::testing::TempDir() + "identify_heading_log.csv"};
+  const double a = 1.8;
+  const double scale = 0.05;
+  const double offset = 2.0;
+  write_log(log.path, config, Channel::kHeading, a, scale, offset, 0.002, 6, 1200);
+  const LogData data = load_log_data(log.path, config, Channel::kHeading);
+  const FitReport report = fit_log(data, config, {}, {});
+  ASSERT_FALSE(report.rank_deficient);
+  EXPECT_NEAR(report.a.value, a, 0.05 * a);
+  EXPECT_NEAR(report.find("k")->value, scale, 0.05 * scale);
+  EXPECT_NEAR(report.find("offset")->value, offset, 0.5);
+  // Heading differences of independent noise are MA(1): the test reports them as not white.
+  EXPECT_TRUE(report.whiteness.available);
+
+  // Validation on another log from the same vehicle.
+  SyntheticLog other{::testing::TempDir() + "identify_heading_log_2.csv"};
+  write_log(other.path, config, Channel::kHeading, a, scale, offset, 0.002, 7, 600);
+  const double fit =
+      validate_log(report, load_log_data(other.path, config, Channel::kHeading), config, {}, {});
+  EXPECT_GT(fit, report.fit_percent - 10.0);
+}
+
+TEST(LogFit, RobustLossAndGivenSigma) {
+  const Config config = default_config();
+  SyntheticLog log{::testing::TempDir() + "identify_robust_log.csv"};
+  write_log(log.path, config, Channel::kHeading, 1.5, 0.04, 0.0, 0.002, 8, 800);
+  const LogData data = load_log_data(log.path, config, Channel::kHeading);
+  FitOptions options;
+  options.loss = LossKind::kHuber;
+  options.sigma = 0.003;
+  const FitReport report = fit_log(data, config, {}, options);
+  EXPECT_EQ(report.interval_method, "normal");
+  EXPECT_NEAR(report.a.value, 1.5, 0.1);
+}
+
+TEST(LogFit, MissingCommandsAreAnError) {
+  const Config config = default_config();
+  SyntheticLog log{::testing::TempDir() + "identify_no_commands.csv"};
+  {
+    std::ofstream out(log.path);
+    out << "time_s,lat_deg,lon_deg,heading_deg\n";
+    for (int k = 0; k < 20; ++k) out << k * 0.546 << ",41,-71," << k << "\n";
+  }
+  try {
+    load_log_data(log.path, config, Channel::kHeading);
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("missing column 'rudder_pct'"), std::string::npos)
+        << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace jaia_aie::identify
