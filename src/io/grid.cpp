@@ -644,6 +644,7 @@ class GridReader {
           ++signal.next_k;
         }
       } else {
+        resolve_bracketed(signal);
         resolve_stale(signal, r, false);
       }
     }
@@ -715,8 +716,13 @@ class GridReader {
     signal.has_prev = signal.has_cur;
     signal.cur = Sample{t, a, b, 0.0, 0.0, false};
     signal.has_cur = true;
-    if (signal.kind == SignalKind::kHold) return;
-    // Steps strictly before t are now bracketed by (prev, cur).
+  }
+
+  // Once the row time has moved past the newest sample (so no duplicate can replace it), the
+  // steps strictly before it are bracketed by (prev, cur).
+  void resolve_bracketed(Signal& signal) {
+    if (!signal.has_cur) return;
+    const double t = signal.cur.t;
     while (signal.next_k < pending_.end()) {
       auto& step = pending_[signal.next_k];
       if (!(step.t < t)) break;
@@ -766,6 +772,7 @@ class GridReader {
         for (; signal.next_k < pending_.end(); ++signal.next_k)
           pending_[signal.next_k].v[signal.value] = signal.has_cur ? signal.cur.a : kNaN;
       } else {
+        resolve_bracketed(signal);
         resolve_stale(signal, 0.0, true);
       }
     }

@@ -204,25 +204,18 @@ const StepEstimates& ReplayPipeline::step(const GridStep& g) {
     const double east0 = std::isfinite(g.east_meas_m) ? g.east_meas_m : g.held_east_m;
     const double heading0 =
         std::isfinite(g.heading_meas_rad) ? g.heading_meas_rad : g.held_heading_rad;
-    for (int est = kAie; est < kEstimatorCount; ++est) {
-      e.north_m[est] = north0;
-      e.east_m[est] = east0;
-      track_heading_rad_[est] = heading0;
-    }
+    for (int est = kAie; est < kEstimatorCount; ++est) track_[est] = {north0, east0, heading0};
     if (geodetic_)
       plane_.emplace(g.origin_lat_deg, g.origin_lon_deg, 0.0, GeographicLib::Geocentric::WGS84());
   } else {
-    for (int est = kAie; est < kEstimatorCount; ++est) {
-      const double dS_hat = e.surge.increment[est];
-      const double dtheta_hat = e.heading.increment[est];
-      const double mid = track_heading_rad_[est] + 0.5 * dtheta_hat;
-      e.north_m[est] += dS_hat * std::cos(mid);
-      e.east_m[est] += dS_hat * std::sin(mid);
-      track_heading_rad_[est] += dtheta_hat;
-    }
+    for (int est = kAie; est < kEstimatorCount; ++est)
+      track_[est] = advance_track(track_[est], e.surge.increment[est], e.heading.increment[est]);
   }
-  for (int est = kAie; est < kEstimatorCount; ++est)
-    e.heading_deg[est] = degrees_0_360(track_heading_rad_[est]);
+  for (int est = kAie; est < kEstimatorCount; ++est) {
+    e.north_m[est] = track_[est].north_m;
+    e.east_m[est] = track_[est].east_m;
+    e.heading_deg[est] = degrees_0_360(track_[est].heading_rad);
+  }
   if (geodetic_) {
     for (int est = 0; est < kEstimatorCount; ++est) {
       if (std::isfinite(e.north_m[est]) && std::isfinite(e.east_m[est])) {

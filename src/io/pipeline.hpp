@@ -73,6 +73,20 @@ struct TruthEvaluation {
   std::string table() const;
 };
 
+/// One reconstructed track (aie-algorithm.md §5): position in the tangent plane and the heading
+/// θ̂_k = θ(t_0) + Σ_{1≤j≤k} Δθ̂_j (radians, clockwise from north, not wrapped).
+struct TrackPoint {
+  double north_m = 0.0, east_m = 0.0, heading_rad = 0.0;
+};
+
+/// N_{k+1} = N_k + ΔŜ_{k+1} cos(θ̂_k + Δθ̂_{k+1}/2), E likewise with sin, θ̂_{k+1} = θ̂_k + Δθ̂_{k+1}:
+/// the chord of the circular arc, at the mid heading.
+inline TrackPoint advance_track(const TrackPoint& p, double dS_m, double dtheta_rad) {
+  const double mid = p.heading_rad + 0.5 * dtheta_rad;
+  return {p.north_m + dS_m * std::cos(mid), p.east_m + dS_m * std::sin(mid),
+          p.heading_rad + dtheta_rad};
+}
+
 /// Everything computed at one grid step.
 struct StepEstimates {
   struct Channel {
@@ -125,7 +139,7 @@ class ReplayPipeline {
   bool geodetic_;
   ChannelFilters surge_, heading_;
   std::optional<GeographicLib::LocalCartesian> plane_;
-  std::array<double, kEstimatorCount> track_heading_rad_{};
+  std::array<TrackPoint, kEstimatorCount> track_{};
   StepEstimates estimates_;
   std::int64_t steps_ = 0;
   TruthEvaluation truth_;

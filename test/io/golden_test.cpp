@@ -1,0 +1,91 @@
+// Golden replay: the committed log test/io/data/golden_log.csv replayed with the built-in
+// configuration must reproduce the committed test/io/data/golden_estimates.csv, every number.
+//
+// Regenerate both (after an intended change of numbers, reviewed in the diff):
+//   JAIA_AIE_UPDATE_GOLDEN=1 ctest --test-dir build -R GoldenReplay
+// which rewrites the log from the deterministic generator (src/io/synthetic_log.hpp) and the
+// estimates from the replay, in the source tree.
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "io/replay.hpp"
+#include "io/synthetic_log.hpp"
+#include "io_test_util.hpp"
+
+namespace jaia_aie::test {
+namespace {
+
+// Relative tolerance 1e-9: the filters are stable and run ~110 steps, so re-ordered floating
+// point (the core filters are being optimised) changes only the last few digits (≈1e-13
+// relative); a real change of behaviour moves numbers by far more. The absolute floor 1e-12
+// covers values that are zero up to round-off (e.g. east of a northward start).
+constexpr double kRelativeTolerance = 1e-9;
+constexpr double kAbsoluteFloor = 1e-12;
+
+std::filesystem::path data_dir() {
+  const char* source = std::getenv("JAIA_AIE_SOURCE_DIR");
+  return std::filesystem::path(source != nullptr ? source : JAIA_AIE_SOURCE_DIR_FALLBACK) / "test" /
+         "io" / "data";
+}
+
+SyntheticLogOptions golden_log_options() {
+  SyntheticLogOptions o;
+  o.rows = 600;  // 60 s at 10 Hz, GPS at 5 Hz
+  o.seed = 20240601;
+  o.gps_gap_start_s = 20.0;  // a 3 s GPS gap: longer than max_gap_s
+  o.gps_gap_length_s = 3.0;
+  return o;
+}
+
+TEST(GoldenReplay, ReproducesTheCommittedEstimates) {
+  const auto log_path = data_dir() / "golden_log.csv";
+  const auto golden_path = data_dir() / "golden_estimates.csv";
+  const bool update = std::getenv("JAIA_AIE_UPDATE_GOLDEN") != nullptr &&
+                      std::string(std::getenv("JAIA_AIE_UPDATE_GOLDEN")) == "1";
+  if (update) {
+    std::ofstream log(log_path, std::ios::binary);
+    write_synthetic_log(log, golden_log_options());
+  }
+  ScratchDir dir;
+  ReplayOptions options;
+  options.log_path = log_path.string();
+  options.output_dir = dir.file("out");
+  options.trace = true;
+  options.warnings = false;
+  run_replay(default_config(), options);
+  if (update) {
+    std::filesystem::copy_file(dir.file("out/estimates.csv"), golden_path,
+                               std::filesystem::copy_options::overwrite_existing);
+    GTEST_SKIP() << "golden files rewritten: " << log_path << ", " << golden_path;
+  }
+  const auto expected = read_csv(golden_path.string());
+  const auto actual = read_csv(dir.file("out/estimates.csv"));
+  ASSERT_FALSE(expected.empty()) << "missing " << golden_path;
+  ASSERT_EQ(actual.size(), expected.size());
+  ASSERT_EQ(actual[0], expected[0]) << "header changed";
+  int mismatches = 0;
+  for (std::size_t r = 1; r < expected.size(); ++r) {
+    ASSERT_EQ(actual[r].size(), expected[r].size()) << "row " << r;
+    for (std::size_t c = 0; c < expected[r].size(); ++c) {
+      const std::string& a = actual[r][c];
+      const std::string& e = expected[r][c];
+      if (a == e) continue;
+      bool ok = false;
+      if (!a.empty() && !e.empty()) {
+        const double x = std::stod(a), y = std::stod(e);
+        ok = std::fabs(x - y) <=
+             kRelativeTolerance * std::max(std::fabs(x), std::fabs(y)) + kAbsoluteFloor;
+      }
+      if (!ok && ++mismatches <= 20)
+        ADD_FAILURE() << "row " << r << " column " << expected[0][c] << ": got '" << a
+                      << "', golden '" << e << "'";
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+}
+
+}  // namespace
+}  // namespace jaia_aie::test

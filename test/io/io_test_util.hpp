@@ -1,0 +1,98 @@
+#pragma once
+// Helpers of the io tests: scratch directories, inline logs written to files, grids collected.
+#include <unistd.h>
+
+#include <GeographicLib/LocalCartesian.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "config/config.hpp"
+#include "gtest/gtest.h"
+#include "io/grid.hpp"
+
+namespace jaia_aie::test {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+
+/// A fresh directory per test, removed at the end.
+class ScratchDir {
+ public:
+  ScratchDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = std::filesystem::temp_directory_path() /
+            ("jaia-aie-io-" + std::to_string(::getpid()) + "-" + info->test_suite_name() + "-" +
+             info->name());
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  std::string write(const std::string& name, const std::string& contents) const {
+    std::ofstream out(file(name), std::ios::binary);
+    out << contents;
+    return file(name);
+  }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline std::vector<GridStep> read_grid(const std::string& path, const Config& config,
+                                       LogSummary* summary = nullptr) {
+  std::vector<GridStep> steps;
+  LogReadOptions options;
+  options.warnings = false;
+  LogSummary s = read_log_grid(
+      path, config, [&](const GridStep& g) { steps.push_back(g); }, options);
+  if (summary != nullptr) *summary = s;
+  return steps;
+}
+
+/// Latitude/longitude of a point `north`, `east` metres from (lat0, lon0) in its tangent plane.
+inline std::pair<double, double> geodetic(double lat0, double lon0, double north, double east) {
+  GeographicLib::LocalCartesian plane(lat0, lon0, 0.0);
+  double lat = 0.0, lon = 0.0, h = 0.0;
+  plane.Reverse(east, north, 0.0, lat, lon, h);
+  return {lat, lon};
+}
+
+inline std::string fixed(double value, int decimals = 12) {
+  std::ostringstream out;
+  out.precision(decimals);
+  out << std::fixed << value;
+  return out.str();
+}
+
+/// The CSV as rows of cells (header included).
+inline std::vector<std::vector<std::string>> read_csv(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+inline int column_index(const std::vector<std::string>& header, const std::string& name) {
+  for (std::size_t i = 0; i < header.size(); ++i)
+    if (header[i] == name) return static_cast<int>(i);
+  ADD_FAILURE() << "no column " << name;
+  return 0;
+}
+
+}  // namespace jaia_aie::test
