@@ -65,11 +65,10 @@ int run_simulate(const SimulateOptions& options) {
   const sim::Scenario scenario = options.scenario_path.empty()
                                      ? sim::scenario_without_file(overrides)
                                      : sim::load_scenario(options.scenario_path, overrides);
-  const sim::SimulationResult result = sim::simulate(scenario);
   AtomicOutputFile output(options.output_path);
-  sim::write_csv(result,
-                 options.time_us ? sim::TimeColumn::kUnixMicroseconds : sim::TimeColumn::kSeconds,
-                 output.stream());
+  sim::simulate_to_csv(
+      scenario, options.time_us ? sim::TimeColumn::kUnixMicroseconds : sim::TimeColumn::kSeconds,
+      output.stream());
   output.commit();
   return 0;
 }

@@ -411,11 +411,9 @@ double table_throttle_pct(const ControllerParameters& controller, double speed_m
 
 }  // namespace
 
-SimulationResult simulate(const Scenario& scenario) {
+void simulate(const Scenario& scenario, const RowSink& sink) {
   validate_scenario(scenario, "scenario");
-  SimulationResult result;
-  result.scenario = scenario;
-  const Scenario& s = result.scenario;
+  const Scenario& s = scenario;
   const Mission mission = s.mission;
   const double infinity = std::numeric_limits<double>::infinity();
 
@@ -451,10 +449,6 @@ SimulationResult simulate(const Scenario& scenario) {
 
   double believed_north_m = 0.0;  // the vehicle's own position: its latest GPS fix
   double believed_east_m = 0.0;
-  const std::size_t expected_rows = static_cast<std::size_t>(
-      s.duration_s * ((uses_gps ? s.gps.rate_hz : 0.0) + (uses_compass ? s.compass.rate_hz : 0.0) +
-                      (uses_tank ? s.mission_settings.tank_sample_rate_hz : 0.0)));
-  result.rows.reserve(expected_rows + 16);
 
   while (true) {
     const double gps_s = uses_gps ? gps_clock.next_s() : infinity;
@@ -481,7 +475,7 @@ SimulationResult simulate(const Scenario& scenario) {
         believed_north_m = row.gps_north_m;
         believed_east_m = row.gps_east_m;
         recorder.finish(row);
-        result.rows.push_back(row);
+        sink(row);
       }
       gps_clock.advance();
     } else if (next_s == compass_s) {
@@ -493,7 +487,7 @@ SimulationResult simulate(const Scenario& scenario) {
                            pid.update(desired, row.heading_deg, next_s));
       }
       recorder.finish(row);
-      result.rows.push_back(row);
+      sink(row);
       compass_clock.advance();
     } else {
       LogRow row = recorder.truth_row(RowKind::kTank, next_s);
@@ -504,10 +498,16 @@ SimulationResult simulate(const Scenario& scenario) {
           row.true_surge_mps + s.mission_settings.tank_speed_noise_mps * tank_noise.normal(),
           0.001);
       recorder.finish(row);
-      result.rows.push_back(row);
+      sink(row);
       tank_clock.advance();
     }
   }
+}
+
+SimulationResult simulate(const Scenario& scenario) {
+  SimulationResult result;
+  result.scenario = scenario;
+  simulate(scenario, [&result](const LogRow& row) { result.rows.push_back(row); });
   return result;
 }
 
@@ -569,78 +569,91 @@ std::string csv_header(Mission mission, TimeColumn time_column) {
   }
 }
 
-void write_csv(const SimulationResult& result, TimeColumn time_column, std::ostream& out) {
-  const Scenario& s = result.scenario;
-  std::string line = csv_header(s.mission, time_column);
+void append_csv_row(std::string& line, const Scenario& s, TimeColumn time_column,
+                    const LogRow& row) {
+  append_time(line, s, time_column, row.time_s);
+  line += ',';
+  if (s.mission == Mission::kTankStep) {
+    append_quantized(line, row.distance_m, 0.001);
+    line += ',';
+    append_quantized(line, row.speed_mps, 0.001);
+    line += ',';
+    append_value(line, row.throttle_pct / 100.0);
+    line += ',';
+    append_value(line, row.throttle_pct);
+    line += ',';
+    append_value(line, row.true_distance_m);
+    line += ',';
+    append_value(line, row.true_surge_mps);
+    line += ',';
+    append_value(line, row.true_thrust_n);
+  } else if (s.mission == Mission::kYawRamp) {
+    append_quantized(line, row.heading_deg, s.compass.quantization_deg);
+    line += ',';
+    append_value(line, row.rudder_pct / 100.0);
+    line += ',';
+    append_value(line, row.throttle_pct);
+    line += ',';
+    append_value(line, row.rudder_pct);
+    line += ',';
+    append_value(line, row.true_heading_deg);
+    line += ',';
+    append_value(line, row.true_speed_mps);
+    line += ',';
+    append_value(line, row.true_yaw_torque_nm);
+  } else {
+    const bool is_gps = row.kind == RowKind::kGps;
+    append_quantized(line, row.lat_deg, s.gps.quantization_deg);
+    line += ',';
+    append_quantized(line, row.lon_deg, s.gps.quantization_deg);
+    line += ',';
+    append_value(line, row.sog_mps);
+    line += ',';
+    append_value(line, row.cog_deg);
+    line += ',';
+    append_quantized(line, row.hdop, 0.01);
+    line += ',';
+    if (is_gps) line += std::to_string(row.gps_mode);
+    line += ',';
+    append_quantized(line, row.heading_deg, s.compass.quantization_deg);
+    line += ',';
+    append_value(line, row.throttle_pct);
+    line += ',';
+    append_value(line, row.rudder_pct);
+    line += ',';
+    append_value(line, row.true_lat_deg);
+    line += ',';
+    append_value(line, row.true_lon_deg);
+    line += ',';
+    append_value(line, row.true_heading_deg);
+    line += ',';
+    append_value(line, row.true_speed_mps);
+    line += ',';
+    append_value(line, row.true_thrust_n);
+    line += ',';
+    append_value(line, row.true_yaw_torque_nm);
+  }
   line += '\n';
+}
+
+void write_csv(const SimulationResult& result, TimeColumn time_column, std::ostream& out) {
+  std::string line = csv_header(result.scenario.mission, time_column) + '\n';
   out << line;
   for (const LogRow& row : result.rows) {
     line.clear();
-    append_time(line, s, time_column, row.time_s);
-    line += ',';
-    if (s.mission == Mission::kTankStep) {
-      append_quantized(line, row.distance_m, 0.001);
-      line += ',';
-      append_quantized(line, row.speed_mps, 0.001);
-      line += ',';
-      append_value(line, row.throttle_pct / 100.0);
-      line += ',';
-      append_value(line, row.throttle_pct);
-      line += ',';
-      append_value(line, row.true_distance_m);
-      line += ',';
-      append_value(line, row.true_surge_mps);
-      line += ',';
-      append_value(line, row.true_thrust_n);
-    } else if (s.mission == Mission::kYawRamp) {
-      append_quantized(line, row.heading_deg, s.compass.quantization_deg);
-      line += ',';
-      append_value(line, row.rudder_pct / 100.0);
-      line += ',';
-      append_value(line, row.throttle_pct);
-      line += ',';
-      append_value(line, row.rudder_pct);
-      line += ',';
-      append_value(line, row.true_heading_deg);
-      line += ',';
-      append_value(line, row.true_speed_mps);
-      line += ',';
-      append_value(line, row.true_yaw_torque_nm);
-    } else {
-      const bool is_gps = row.kind == RowKind::kGps;
-      append_quantized(line, row.lat_deg, s.gps.quantization_deg);
-      line += ',';
-      append_quantized(line, row.lon_deg, s.gps.quantization_deg);
-      line += ',';
-      append_value(line, row.sog_mps);
-      line += ',';
-      append_value(line, row.cog_deg);
-      line += ',';
-      append_quantized(line, row.hdop, 0.01);
-      line += ',';
-      if (is_gps) line += std::to_string(row.gps_mode);
-      line += ',';
-      append_quantized(line, row.heading_deg, s.compass.quantization_deg);
-      line += ',';
-      append_value(line, row.throttle_pct);
-      line += ',';
-      append_value(line, row.rudder_pct);
-      line += ',';
-      append_value(line, row.true_lat_deg);
-      line += ',';
-      append_value(line, row.true_lon_deg);
-      line += ',';
-      append_value(line, row.true_heading_deg);
-      line += ',';
-      append_value(line, row.true_speed_mps);
-      line += ',';
-      append_value(line, row.true_thrust_n);
-      line += ',';
-      append_value(line, row.true_yaw_torque_nm);
-    }
-    line += '\n';
+    append_csv_row(line, result.scenario, time_column, row);
     out << line;
   }
+}
+
+void simulate_to_csv(const Scenario& scenario, TimeColumn time_column, std::ostream& out) {
+  std::string line = csv_header(scenario.mission, time_column) + '\n';
+  out << line;
+  simulate(scenario, [&](const LogRow& row) {
+    line.clear();
+    append_csv_row(line, scenario, time_column, row);
+    out << line;
+  });
 }
 
 }  // namespace jaia_aie::sim

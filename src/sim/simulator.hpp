@@ -2,8 +2,10 @@
 // Runs a scenario: the vehicle, Jaiabot's controllers, the environment and the sensors, and
 // writes the log with ground truth.
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <ostream>
+#include <string>
 #include <vector>
 
 #include "sim/scenario.hpp"
@@ -53,6 +55,12 @@ struct SimulationResult {
   std::vector<LogRow> rows;  ///< in time order
 };
 
+using RowSink = std::function<void(const LogRow&)>;
+
+/// Runs the scenario, handing each row to `sink` in time order (memory stays constant).
+void simulate(const Scenario& scenario, const RowSink& sink);
+
+/// Runs the scenario and keeps every row.
 SimulationResult simulate(const Scenario& scenario);
 
 enum class TimeColumn { kSeconds, kUnixMicroseconds };
@@ -61,6 +69,13 @@ enum class TimeColumn { kSeconds, kUnixMicroseconds };
 /// for tank_step (time, distance_m, speed_mps, input, ...) and yaw_ramp (time, heading_deg,
 /// input, ...).
 void write_csv(const SimulationResult& result, TimeColumn time_column, std::ostream& out);
+
+/// Runs the scenario and streams the CSV (write_csv's format) to `out`.
+void simulate_to_csv(const Scenario& scenario, TimeColumn time_column, std::ostream& out);
+
+/// Appends one CSV line (with its newline) for `row`.
+void append_csv_row(std::string& line, const Scenario& scenario, TimeColumn time_column,
+                    const LogRow& row);
 
 /// Header of the CSV written for `mission`.
 std::string csv_header(Mission mission, TimeColumn time_column);
