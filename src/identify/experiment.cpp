@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "common/errors.hpp"
+#include "common/number_format.hpp"
 
 namespace jaia_aie::identify {
 

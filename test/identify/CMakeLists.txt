@@ -3,3 +3,35 @@ jaia_aie_add_gtest(identify_tests
   SOURCES statistics_test.cpp experiment_test.cpp log_test.cpp data_files_test.cpp
   LIBS jaia_aie_identify
   LABELS identify)
+
+# The command line: a run per mode, the -o model.json round trip through `model -c`, and bad
+# input exiting with status 1 and a FILE:LINE:COL message.
+set(IDENTIFY_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set(IDENTIFY_OUT ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME identify_cli_step
+  COMMAND $<TARGET_FILE:jaia-aie> identify step ${IDENTIFY_DATA}/step_speed.csv
+          --validate ${IDENTIFY_DATA}/step_speed_validation.csv)
+set_tests_properties(identify_cli_step PROPERTIES LABELS identify
+  PASS_REGULAR_EXPRESSION "model: a = 0\\.6[0-9]+ 1/s.*|validation on .*step_speed_validation.csv: fit 9[0-9]")
+add_test(NAME identify_cli_step_json
+  COMMAND $<TARGET_FILE:jaia-aie> identify step ${IDENTIFY_DATA}/four_points.csv --t0 0 --json)
+set_tests_properties(identify_cli_step_json PROPERTIES LABELS identify
+  PASS_REGULAR_EXPRESSION "\"rank_deficient\": false")
+add_test(NAME identify_cli_ramp_model_round_trip
+  COMMAND sh -c "\"$0\" identify ramp \"$1\" --physical -o \"$2\" >/dev/null && \"$0\" model -c \"$2\" >/dev/null && grep -q '\"I\"' \"$2\""
+          $<TARGET_FILE:jaia-aie> ${IDENTIFY_DATA}/ramp_heading.csv ${IDENTIFY_OUT}/identify_ramp_model.json)
+set_tests_properties(identify_cli_ramp_model_round_trip PROPERTIES LABELS identify)
+add_test(NAME identify_cli_log_model_round_trip
+  COMMAND sh -c "\"$0\" identify log \"$1\" --channel surge --json -o \"$2\" | grep -q '\"mode\": \"log\"' && \"$0\" model -c \"$2\" >/dev/null"
+          $<TARGET_FILE:jaia-aie> ${IDENTIFY_DATA}/surge_log.csv ${IDENTIFY_OUT}/identify_log_model.json)
+set_tests_properties(identify_cli_log_model_round_trip PROPERTIES LABELS identify)
+function(identify_cli_error name expected)
+  add_test(NAME identify_cli_error_${name}
+    COMMAND sh -c "\"$0\" identify step \"$1\" 2>&1 >/dev/null | grep -qF \"$1$2\"; found=$?; \"$0\" identify step \"$1\" >/dev/null 2>&1; status=$?; test $found -eq 0 && test $status -eq 1"
+            $<TARGET_FILE:jaia-aie> ${IDENTIFY_DATA}/${name}.csv "${expected}")
+  set_tests_properties(identify_cli_error_${name} PROPERTIES LABELS identify)
+endfunction()
+identify_cli_error(bad_time ":5:1: time must increase strictly")
+identify_cli_error(bad_number ":4:3: column 'speed_mps': expected a finite number")
+identify_cli_error(flat ":6:3: flat response")
+identify_cli_error(too_few ":4: too few points")
