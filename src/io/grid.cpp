@@ -24,6 +24,10 @@ namespace jaia_aie {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Distances in the tangent plane are metres to kilometres: no over/underflow, so the plain
+// formula is exact enough and several times faster than std::hypot.
+double plane_distance(double north, double east) { return std::sqrt(north * north + east * east); }
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
 
@@ -817,8 +821,8 @@ class GridReader {
       out.dS_sog_m = kNaN;
       out.dtheta_meas_rad = kNaN;
     } else {
-      out.dS_gps_difference_m = std::hypot(out.north_meas_m - previous_.north_meas_m,
-                                           out.east_meas_m - previous_.east_meas_m);
+      out.dS_gps_difference_m = plane_distance(out.north_meas_m - previous_.north_meas_m,
+                                               out.east_meas_m - previous_.east_meas_m);
       out.dS_sog_m = step_ * 0.5 * (previous_.sog_mps + out.sog_mps);
       out.dtheta_meas_rad = wrap_pi(out.heading_meas_rad - previous_.heading_meas_rad);
     }

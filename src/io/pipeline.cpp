@@ -12,6 +12,10 @@ namespace jaia_aie {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Distances in the tangent plane are metres to kilometres: no over/underflow, so the plain
+// formula is exact enough and several times faster than std::hypot.
+double plane_distance(double north, double east) { return std::sqrt(north * north + east * east); }
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kRadToDeg = 180.0 / kPi;
 
@@ -237,8 +241,8 @@ void ReplayPipeline::evaluate(const GridStep& g) {
   const StepEstimates& e = estimates_;
   ++truth_.steps;
   const double true_dS = g.k == 0 ? kNaN
-                                  : std::hypot(g.true_north_m - previous_.true_north_m,
-                                               g.true_east_m - previous_.true_east_m);
+                                  : plane_distance(g.true_north_m - previous_.true_north_m,
+                                                   g.true_east_m - previous_.true_east_m);
   const double true_dtheta =
       g.k == 0 ? kNaN : wrap_pi(g.true_heading_rad - previous_.true_heading_rad);
   const double true_heading_deg = g.true_heading_rad * kRadToDeg;
@@ -248,7 +252,7 @@ void ReplayPipeline::evaluate(const GridStep& g) {
     truth_.heading_deg[est].add(wrap_pi((e.heading_deg[est] - true_heading_deg) / kRadToDeg) *
                                 kRadToDeg);
     truth_.position_m[est].add(
-        std::hypot(e.north_m[est] - g.true_north_m, e.east_m[est] - g.true_east_m));
+        plane_distance(e.north_m[est] - g.true_north_m, e.east_m[est] - g.true_east_m));
   }
   truth_.surge_aie.add(e.surge.input_aie, g.true_thrust_n);
   truth_.surge_augkf.add(e.surge.input_augkf, g.true_thrust_n);

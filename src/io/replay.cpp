@@ -1,13 +1,20 @@
 #include "io/replay.hpp"
 
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstring>
+#include <deque>
+#include <exception>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <ostream>
+#include <thread>
+#include <vector>
 
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
@@ -104,6 +111,132 @@ nlohmann::json input_json(const LogSummary& log) {
 const char* const kTrackNames[kEstimatorCount] = {"measured", "AIE", "KF (nominal input)",
                                                   "augmented KF"};
 
+/// What the writer thread needs of one grid step.
+struct Record {
+  std::int64_t k = 0;
+  double t_s = 0.0;
+  StepEstimates e;
+  std::array<double, 2 * kMaxThetaSize> theta{};  ///< surge θ then heading θ (--trace)
+};
+
+struct Batch {
+  std::vector<Record> records = std::vector<Record>(512);
+  std::size_t size = 0;
+};
+
+/// A bounded single-producer single-consumer hand-over of batches between two threads.
+class BatchQueue {
+ public:
+  BatchQueue() {
+    for (auto& batch : batches_) free_.push_back(&batch);
+  }
+  /// Producer: an empty batch (waits for one); nullptr once aborted.
+  Batch* next_empty() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [&] { return aborted_ || !free_.empty(); });
+    if (aborted_) return nullptr;
+    Batch* batch = free_.front();
+    free_.pop_front();
+    batch->size = 0;
+    return batch;
+  }
+  void push_full(Batch* batch) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      full_.push_back(batch);
+    }
+    changed_.notify_all();
+  }
+  /// Consumer: the next full batch; nullptr when finished (all consumed) or aborted.
+  Batch* next_full() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [&] { return aborted_ || finished_ || !full_.empty(); });
+    if (aborted_ || full_.empty()) return nullptr;
+    Batch* batch = full_.front();
+    full_.pop_front();
+    return batch;
+  }
+  void recycle(Batch* batch) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      free_.push_back(batch);
+    }
+    changed_.notify_all();
+  }
+  void finish() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      finished_ = true;
+    }
+    changed_.notify_all();
+  }
+  void abort() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      aborted_ = true;
+    }
+    changed_.notify_all();
+  }
+
+ private:
+  std::array<Batch, 4> batches_;
+  std::deque<Batch*> free_, full_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  bool finished_ = false, aborted_ = false;
+};
+
+void format_row(std::string& out, const Record& record, bool trace, int theta_surge,
+                int theta_heading) {
+  const StepEstimates& e = record.e;
+  append_integer(out, record.k);
+  append_cell(out, record.t_s);
+  append_cell(out, e.surge.increment[kMeasured]);
+  append_cell(out, e.surge.increment[kAie]);
+  append_cell(out, e.surge.increment[kKf]);
+  append_cell(out, e.surge.input_aie);
+  append_cell(out, e.heading.increment[kMeasured]);
+  append_cell(out, e.heading.increment[kAie]);
+  append_cell(out, e.heading.increment[kKf]);
+  append_cell(out, e.heading.input_aie);
+  append_cell(out, e.heading_deg[kMeasured]);
+  append_cell(out, e.heading_deg[kAie]);
+  append_cell(out, e.heading_deg[kKf]);
+  append_cell(out, e.north_m[kMeasured]);
+  append_cell(out, e.east_m[kMeasured]);
+  append_cell(out, e.north_m[kAie]);
+  append_cell(out, e.east_m[kAie]);
+  append_cell(out, e.north_m[kKf]);
+  append_cell(out, e.east_m[kKf]);
+  append_cell(out, e.lat_deg[kAie]);
+  append_cell(out, e.lon_deg[kAie]);
+  append_cell(out, e.lat_deg[kKf]);
+  append_cell(out, e.lon_deg[kKf]);
+  append_status(out, e.surge.status_aie);
+  append_status(out, e.heading.status_aie);
+  append_cell(out, e.surge.increment[kAugKf]);
+  append_cell(out, e.surge.input_augkf);
+  append_cell(out, e.heading.increment[kAugKf]);
+  append_cell(out, e.heading.input_augkf);
+  append_cell(out, e.heading_deg[kAugKf]);
+  append_cell(out, e.north_m[kAugKf]);
+  append_cell(out, e.east_m[kAugKf]);
+  append_cell(out, e.lat_deg[kAugKf]);
+  append_cell(out, e.lon_deg[kAugKf]);
+  append_status(out, e.surge.status_kf);
+  append_status(out, e.heading.status_kf);
+  append_status(out, e.surge.status_augkf);
+  append_status(out, e.heading.status_augkf);
+  append_cell(out, e.lat_deg[kMeasured]);
+  append_cell(out, e.lon_deg[kMeasured]);
+  if (trace) {
+    append_cell(out, e.surge.innovation_aie);
+    append_cell(out, e.heading.innovation_aie);
+    for (int i = 0; i < theta_surge + theta_heading; ++i) append_cell(out, record.theta[i]);
+  }
+  out += '\n';
+}
+
 }  // namespace
 
 std::string default_output_dir(const std::string& log_path) {
@@ -152,75 +285,91 @@ ReplayResult run_replay(const Config& config, const ReplayOptions& options) {
   std::array<TrackSpool, kEstimatorCount> tracks;
 
   ReplayPipeline pipeline(config, config.surge.measurement, true);
-  std::string buffer = estimates_header(config, options.trace);
-  buffer += '\n';
-  buffer.reserve(kFlushBytes + 4096);
+  const int theta_surge = pipeline.theta_size(Channel::kSurge);
+  const int theta_heading = pipeline.theta_size(Channel::kHeading);
 
-  auto on_step = [&](const GridStep& g) {
-    const StepEstimates& e = pipeline.step(g);
-    std::string& out = buffer;
-    append_integer(out, g.k);
-    append_cell(out, g.t_s);
-    append_cell(out, e.surge.increment[kMeasured]);
-    append_cell(out, e.surge.increment[kAie]);
-    append_cell(out, e.surge.increment[kKf]);
-    append_cell(out, e.surge.input_aie);
-    append_cell(out, e.heading.increment[kMeasured]);
-    append_cell(out, e.heading.increment[kAie]);
-    append_cell(out, e.heading.increment[kKf]);
-    append_cell(out, e.heading.input_aie);
-    append_cell(out, e.heading_deg[kMeasured]);
-    append_cell(out, e.heading_deg[kAie]);
-    append_cell(out, e.heading_deg[kKf]);
-    append_cell(out, e.north_m[kMeasured]);
-    append_cell(out, e.east_m[kMeasured]);
-    append_cell(out, e.north_m[kAie]);
-    append_cell(out, e.east_m[kAie]);
-    append_cell(out, e.north_m[kKf]);
-    append_cell(out, e.east_m[kKf]);
-    append_cell(out, e.lat_deg[kAie]);
-    append_cell(out, e.lon_deg[kAie]);
-    append_cell(out, e.lat_deg[kKf]);
-    append_cell(out, e.lon_deg[kKf]);
-    append_status(out, e.surge.status_aie);
-    append_status(out, e.heading.status_aie);
-    append_cell(out, e.surge.increment[kAugKf]);
-    append_cell(out, e.surge.input_augkf);
-    append_cell(out, e.heading.increment[kAugKf]);
-    append_cell(out, e.heading.input_augkf);
-    append_cell(out, e.heading_deg[kAugKf]);
-    append_cell(out, e.north_m[kAugKf]);
-    append_cell(out, e.east_m[kAugKf]);
-    append_cell(out, e.lat_deg[kAugKf]);
-    append_cell(out, e.lon_deg[kAugKf]);
-    append_status(out, e.surge.status_kf);
-    append_status(out, e.heading.status_kf);
-    append_status(out, e.surge.status_augkf);
-    append_status(out, e.heading.status_augkf);
-    append_cell(out, e.lat_deg[kMeasured]);
-    append_cell(out, e.lon_deg[kMeasured]);
-    if (options.trace) {
-      append_cell(out, e.surge.innovation_aie);
-      append_cell(out, e.heading.innovation_aie);
-      for (const Channel channel : {Channel::kSurge, Channel::kHeading}) {
-        const auto& theta = pipeline.aie(channel).coefficients();
-        for (int i = 0; i < theta.size(); ++i) append_cell(out, theta(i));
+  // Formatting the numbers costs as much as reading and filtering them, so it runs on a second
+  // thread: the reader's thread fills batches of records, the writer formats and writes them.
+  // A fixed number of batches circulates, so memory stays bounded whatever the log's length.
+  BatchQueue queue;
+  std::string header = estimates_header(config, options.trace);
+  header += '\n';
+  std::exception_ptr writer_error;
+  std::thread writer([&] {
+    try {
+      std::string out = header;
+      out.reserve(kFlushBytes + 8192);
+      while (Batch* batch = queue.next_full()) {
+        for (std::size_t i = 0; i < batch->size; ++i) {
+          const Record& record = batch->records[i];
+          format_row(out, record, options.trace, theta_surge, theta_heading);
+          for (int est = 0; est < kEstimatorCount; ++est)
+            tracks[est].add(record.e.lon_deg[est], record.e.lat_deg[est]);
+          if (out.size() > kFlushBytes) {
+            estimates->write(out.data(), static_cast<std::streamsize>(out.size()));
+            out.clear();
+          }
+        }
+        queue.recycle(batch);
+      }
+      estimates->write(out.data(), static_cast<std::streamsize>(out.size()));
+    } catch (...) {
+      writer_error = std::current_exception();
+      queue.abort();
+    }
+  });
+  // Joins the writer on every path out of this scope (an exception from the reader included).
+  struct Joiner {
+    std::thread& thread;
+    BatchQueue& queue;
+    ~Joiner() {
+      if (thread.joinable()) {
+        queue.abort();
+        thread.join();
       }
     }
-    out += '\n';
-    if (out.size() > kFlushBytes) {
-      estimates->write(out.data(), static_cast<std::streamsize>(out.size()));
-      out.clear();
+  } joiner{writer, queue};
+
+  Batch* batch = nullptr;
+  auto on_step = [&](const GridStep& g) {
+    const StepEstimates& e = pipeline.step(g);
+    if (batch == nullptr) {
+      batch = queue.next_empty();
+      if (batch == nullptr) throw InputError("estimates: the writer stopped");  // see writer_error
     }
-    for (int est = 0; est < kEstimatorCount; ++est) tracks[est].add(e.lon_deg[est], e.lat_deg[est]);
+    Record& record = batch->records[batch->size++];
+    record.k = g.k;
+    record.t_s = g.t_s;
+    record.e = e;
+    if (options.trace) {
+      const auto& surge_theta = pipeline.aie(Channel::kSurge).coefficients();
+      const auto& heading_theta = pipeline.aie(Channel::kHeading).coefficients();
+      for (int i = 0; i < theta_surge; ++i) record.theta[i] = surge_theta(i);
+      for (int i = 0; i < theta_heading; ++i) record.theta[theta_surge + i] = heading_theta(i);
+    }
+    if (batch->size == batch->records.size()) {
+      queue.push_full(batch);
+      batch = nullptr;
+    }
   };
 
   LogReadOptions read_options;
   read_options.warnings = options.warnings;
   read_options.progress = options.progress;
-  const LogSummary log = read_log_grid(options.log_path, config, on_step, read_options);
-  estimates->write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-  buffer.clear();
+  LogSummary log;
+  try {
+    log = read_log_grid(options.log_path, config, on_step, read_options);
+  } catch (...) {
+    queue.abort();
+    writer.join();
+    if (writer_error) std::rethrow_exception(writer_error);
+    throw;
+  }
+  if (batch != nullptr) queue.push_full(batch);
+  queue.finish();
+  writer.join();
+  if (writer_error) std::rethrow_exception(writer_error);
+  if (!*estimates) throw InputError("estimates: write failed (disk full or closed pipe?)");
   if (options.estimates_stream != nullptr) {
     options.estimates_stream->flush();
     if (!*options.estimates_stream) throw InputError("estimates: write to standard output failed");
