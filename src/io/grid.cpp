@@ -163,6 +163,55 @@ class PendingSteps {
   std::int64_t front_ = 0, end_ = 0;
 };
 
+constexpr int kChunkSteps = 1024;
+constexpr std::int64_t kMaxStepsInMemory = 4096;
+
+/// A FIFO of resolved steps in an anonymous temporary file (only used when a sensor stops for
+/// longer than kMaxStepsInMemory steps).
+class StepSpill {
+ public:
+  StepSpill() = default;
+  StepSpill(const StepSpill&) = delete;
+  StepSpill& operator=(const StepSpill&) = delete;
+  ~StepSpill() {
+    if (file_ != nullptr) std::fclose(file_);
+  }
+  bool empty() const { return count_ == 0; }
+  void push(const PendingSteps::Step& step) {
+    if (file_ == nullptr) {
+      file_ = std::tmpfile();
+      if (file_ == nullptr)
+        throw InputError(std::string("cannot create a temporary file: ") + std::strerror(errno));
+    }
+    if (count_ == 0) {
+      read_offset_ = write_offset_ = 0;
+      front_ = step;
+    }
+    if (std::fseek(file_, write_offset_, SEEK_SET) != 0 ||
+        std::fwrite(&step, sizeof step, 1, file_) != 1)
+      throw InputError("cannot write the temporary step file (disk full?)");
+    write_offset_ += static_cast<long>(sizeof step);
+    ++count_;
+  }
+  double front_time() const { return front_.t; }
+  void pop(PendingSteps::Step& step) {
+    step = front_;
+    read_offset_ += static_cast<long>(sizeof step);
+    --count_;
+    if (count_ > 0) {
+      if (std::fseek(file_, read_offset_, SEEK_SET) != 0 ||
+          std::fread(&front_, sizeof front_, 1, file_) != 1)
+        throw InputError("cannot read back the temporary step file");
+    }
+  }
+
+ private:
+  std::FILE* file_ = nullptr;
+  long read_offset_ = 0, write_offset_ = 0;
+  std::int64_t count_ = 0;
+  PendingSteps::Step front_;
+};
+
 class Progress {
  public:
   Progress(bool enabled, std::int64_t total_bytes)
@@ -639,7 +688,18 @@ class GridReader {
     have_row_time_ = true;
     last_row_time_ = r;
     if (!grid_started_) return;
-    while (grid_time(next_grid_k_) <= r) pending_.push(grid_time(next_grid_k_++));
+    // A long jump in time creates many steps: create, resolve and hand them on in chunks so
+    // that the ring stays small.
+    for (;;) {
+      for (int n = 0; n < kChunkSteps && grid_time(next_grid_k_) <= r; ++n)
+        pending_.push(grid_time(next_grid_k_++));
+      resolve_before(r);
+      if (!(grid_time(next_grid_k_) <= r)) break;
+      emit_ready();
+    }
+  }
+
+  void resolve_before(double r) {
     for (int s = 0; s < signal_count_; ++s) {
       Signal& signal = *signals_[s];
       if (signal.kind == SignalKind::kHold) {
@@ -748,14 +808,33 @@ class GridReader {
     return held_next_k_ > k;
   }
 
+  // Emits the steps that are resolved and inside the grid's span known so far (the grid ends at
+  // the last time with both a fix and a heading). Resolved steps beyond that span wait; when
+  // many wait (a sensor stopped for a long time), they go to a spill file, so memory stays
+  // bounded.
   void emit_ready() {
-    while (!pending_.empty()) {
-      const std::int64_t k = pending_.front();
-      const double t = pending_[k].t;
-      if (!resolved(k)) return;
-      if (!(position_.cur.t >= t && heading_.cur.t >= t)) return;
-      emit(pending_[k], k);
+    const double bound = std::min(position_.cur.t, heading_.cur.t);
+    drain_spill(bound);
+    if (spill_.empty()) {
+      while (!pending_.empty()) {
+        const std::int64_t k = pending_.front();
+        if (!resolved(k) || !(pending_[k].t <= bound)) break;
+        emit(pending_[k], k);
+        pending_.pop();
+      }
+    }
+    while (pending_.end() - pending_.front() > kMaxStepsInMemory && resolved(pending_.front())) {
+      if (spill_.empty()) spill_front_k_ = pending_.front();
+      spill_.push(pending_[pending_.front()]);
       pending_.pop();
+    }
+  }
+
+  void drain_spill(double bound) {
+    PendingSteps::Step step;
+    while (!spill_.empty() && spill_.front_time() <= bound) {
+      spill_.pop(step);
+      emit(step, spill_front_k_++);
     }
   }
 
@@ -788,6 +867,8 @@ class GridReader {
       v[kHeldHeadingDeg] = heading_.cur.a;
     }
     const double end = std::min(position_.cur.t, heading_.cur.t);
+    drain_spill(end);
+    if (!spill_.empty()) return;  // the rest lies beyond the grid's end
     while (!pending_.empty() && pending_[pending_.front()].t <= end) {
       emit(pending_[pending_.front()], pending_.front());
       pending_.pop();
@@ -863,6 +944,8 @@ class GridReader {
   double grid_t0_ = 0.0;
   std::int64_t next_grid_k_ = 0;
   PendingSteps pending_;
+  StepSpill spill_;
+  std::int64_t spill_front_k_ = 0;
   GridStep previous_;
 };
 

@@ -420,6 +420,63 @@ TEST(Grid, UnknownColumnsAreListedOnceAndStdinNameIsReadable) {
   EXPECT_NE(summary.warnings[0].find("foo, bar"), std::string::npos) << summary.warnings[0];
 }
 
+// A sensor silent for longer than the steps kept in memory: the waiting steps are spilled to a
+// temporary file and come back in order.
+std::string compass_outage_log(bool heading_resumes) {
+  std::string log = "time_s,lat_deg,lon_deg,heading_deg\n";
+  for (int i = 0; i <= 1000; ++i) {  // 100 s at 10 Hz; no heading in (10, 90) s
+    const double t = 0.1 * i;
+    const bool heading = t <= 10.0 + 1e-9 || (heading_resumes && t >= 90.0 - 1e-9);
+    log += fixed(t, 1) + ",42,-71," + (heading ? std::string("45") : std::string()) + "\n";
+  }
+  return log;
+}
+
+TEST(Grid, LongSensorOutagesKeepTheStepsInOrder) {
+  Config config = default_config();
+  config.step_s = 0.01;  // 8000 steps wait for the compass: more than are kept in memory
+  ScratchDir dir;
+  LogSummary summary;
+  const auto steps = read_grid(dir.write("outage.csv", compass_outage_log(true)), config, &summary);
+  ASSERT_EQ(steps.size(), 10001u);
+  std::int64_t without_heading = 0;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    ASSERT_EQ(steps[i].k, static_cast<std::int64_t>(i));
+    if (std::isnan(steps[i].heading_meas_rad)) ++without_heading;
+  }
+  EXPECT_EQ(without_heading, 7999);  // (10, 90) s exclusive
+  EXPECT_NEAR(steps[5000].north_meas_m, 0.0, kPositionTolerance);
+
+  // The compass never comes back: the grid ends at its last sample.
+  const auto ended = read_grid(dir.write("ended.csv", compass_outage_log(false)), config);
+  ASSERT_EQ(ended.size(), 1001u);
+  EXPECT_NEAR(ended.back().t_s, 10.0, 1e-9);
+}
+
+TEST(Grid, AJumpInTimeIsAStretchOfStepsWithoutMeasurement) {
+  // One day without any row: 158,000 steps without a measurement, created in chunks.
+  const std::string log =
+      "time_s,lat_deg,lon_deg,heading_deg\n0,42,-71,10\n1,42,-71,10\n86401,42,-71,10\n"
+      "86402,42,-71,10\n";
+  ScratchDir dir;
+  LogSummary summary;
+  std::int64_t count = 0, without = 0, last_k = -1;
+  LogReadOptions options;
+  options.warnings = false;
+  summary = read_log_grid(
+      dir.write("jump.csv", log), default_config(),
+      [&](const GridStep& g) {
+        EXPECT_EQ(g.k, last_k + 1);
+        last_k = g.k;
+        ++count;
+        if (std::isnan(g.heading_meas_rad)) ++without;
+      },
+      options);
+  EXPECT_EQ(count, static_cast<std::int64_t>(std::floor(86402.0 / 0.546)) + 1);
+  EXPECT_EQ(count, summary.grid_steps);
+  EXPECT_GT(without, 158000);
+}
+
 // ---- Errors: FILE:LINE:COLUMN (column = 1-based CSV field) and what was expected ----
 
 void expect_error(const std::string& name, const std::string& log, const std::string& expected,
