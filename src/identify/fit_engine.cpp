@@ -3,7 +3,9 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
+#include <sstream>
 
 #include "common/errors.hpp"
 
@@ -117,6 +119,12 @@ double condition_number_of(ceres::Problem& problem, const std::vector<double*>& 
   if (singular.size() == 0) return 1.0;
   const double smallest = singular(singular.size() - 1);
   return smallest > 0.0 ? singular(0) / smallest : std::numeric_limits<double>::infinity();
+}
+
+std::string compact(double value) {
+  std::ostringstream out;
+  out << std::setprecision(3) << value;
+  return out.str();
 }
 
 }  // namespace
@@ -236,7 +244,7 @@ FitReport solve_fit(const FitDefinition& definition, const FitOptions& options) 
     report.rank_deficiency_reason =
         "the parameters are not separately determined by these data (condition number of the "
         "column-normalised Jacobian " +
-        std::to_string(report.condition_number) + " > 1e6)";
+        compact(report.condition_number) + " > 1e6)";
   } else if (!free_blocks.empty()) {
     ceres::Covariance::Options covariance_options;
     covariance_options.algorithm_type = ceres::DENSE_SVD;

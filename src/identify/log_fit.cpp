@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "common/errors.hpp"
+#include "common/number_format.hpp"
 #include "io/grid.hpp"
 
 namespace jaia_aie::identify {
@@ -274,13 +275,19 @@ FitReport fit_log(const LogData& data, const Config& config, const LogFitOptions
   model_options.gain = model.gain;
   // The model's b for an input in % of command (plus the offset): b_config · k.
   set_model_estimates(report, "k", model.b, model_options, "model units per % of command");
+  const auto [lowest, highest] = std::minmax_element(data.commands.begin(), data.commands.end());
+  if (log_options.fit_offset && *lowest == *highest) {
+    report.notes.push_back("the command is constant (" + shortest(*lowest) +
+                           " %): only k (command + offset) is identifiable, not k and the offset "
+                           "separately; use --no-offset");
+  }
   if (data.commands_missing > 0) {
     report.notes.push_back(std::to_string(data.commands_missing) + " grid steps before the first " +
                            data.command + " sample were simulated with a zero command");
   }
-  report.notes.push_back("gamma b k = " + std::to_string(model.gain * report.b.value) +
-                         " is what the data determine (gamma = " + std::to_string(model.gain) +
-                         " and b = " + std::to_string(model.b) + " held at the configuration's)");
+  report.notes.push_back("gamma b k = " + shortest(model.gain * report.b.value) +
+                         " is what the data determine (gamma = " + shortest(model.gain) +
+                         " and b = " + shortest(model.b) + " held at the configuration's)");
   return report;
 }
 
