@@ -22,8 +22,9 @@ add_test(NAME identify_cli_ramp_model_round_trip
           $<TARGET_FILE:jaia-aie> ${IDENTIFY_DATA}/ramp_heading.csv ${IDENTIFY_OUT}/identify_ramp_model.json)
 set_tests_properties(identify_cli_ramp_model_round_trip PROPERTIES LABELS identify)
 add_test(NAME identify_cli_log_model_round_trip
-  COMMAND sh -c "\"$0\" identify log \"$1\" --channel surge --json -o \"$2\" | grep -q '\"mode\": \"log\"' && \"$0\" model -c \"$2\" >/dev/null"
-          $<TARGET_FILE:jaia-aie> ${IDENTIFY_DATA}/surge_log.csv ${IDENTIFY_OUT}/identify_log_model.json)
+  COMMAND sh -c "\"$0\" identify log \"$1\" --channel surge --json -o \"$2\" | grep -q '\"mode\": \"log\"' && \"$0\" model -c \"$2\" >/dev/null && \"$0\" replay -q -c \"$2\" -o \"$3\" \"$1\" && test -s \"$3/summary.json\""
+          $<TARGET_FILE:jaia-aie> ${IDENTIFY_DATA}/surge_log.csv ${IDENTIFY_OUT}/identify_log_model.json
+          ${IDENTIFY_OUT}/identify_log_replay)
 set_tests_properties(identify_cli_log_model_round_trip PROPERTIES LABELS identify)
 function(identify_cli_error name expected)
   add_test(NAME identify_cli_error_${name}
