@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <utility>
@@ -118,16 +119,17 @@ Setter scenario_setter(Scenario& s) {
   return section({
       {"mission",
        [](const json& value, const KeyContext& context) {
-         // Read before the rest (it selects the defaults); here it is only checked.
-         if (!value.is_string())
+         // Read first (it selects the defaults); checked here even when --mission overrides it.
+         if (!value.is_string()) {
            context.fail("expected a mission name string, got " + value.dump());
+         }
+         parse_mission(value.get<std::string>(), context.file + ": key '" + context.path + "'");
        }},
       {"duration_s", number(s.duration_s, R::kPositive)},
       {"seed",
        [&s](const json& value, const KeyContext& context) {
-         if (!value.is_number_integer() ||
-             (value.is_number_integer() && !value.is_number_unsigned() &&
-              value.get<std::int64_t>() < 0)) {
+         // nlohmann-json stores every non-negative integer as unsigned.
+         if (!value.is_number_unsigned()) {
            context.fail("expected an integer >= 0, got " + value.dump());
          }
          s.seed = value.get<std::uint64_t>();
@@ -136,8 +138,9 @@ Setter scenario_setter(Scenario& s) {
       {"start_time_s", number(s.start_time_s, R::kFinite)},
       {"start_unix_time_us",
        [&s](const json& value, const KeyContext& context) {
-         if (!value.is_number_integer() ||
-             (!value.is_number_unsigned() && value.get<std::int64_t>() < 0)) {
+         if (!value.is_number_unsigned() ||
+             value.get<std::uint64_t>() >
+                 static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
            context.fail("expected an integer >= 0 (µs since the Unix epoch), got " + value.dump());
          }
          s.start_unix_time_us = value.get<std::int64_t>();

@@ -98,6 +98,16 @@ TEST(Scenario, BadMissionIsRejected) {
   EXPECT_EQ(error_of(R"({"mission": 3})"),
             "scenario.json: key 'mission': expected a mission name string, got 3");
   EXPECT_THROW(parse_mission("loop", "--mission"), InputError);
+  ScenarioOverrides overrides;
+  overrides.has_mission = true;
+  overrides.mission = Mission::kTurns;
+  EXPECT_EQ(error_of(R"({"mission": "loop"})", overrides)
+                .rfind("scenario.json: key 'mission': unknown mission 'loop'", 0),
+            0u)
+      << "checked even when --mission overrides it";
+  EXPECT_EQ(error_of(R"({"start_unix_time_us": -1})"),
+            "scenario.json: key 'start_unix_time_us': expected an integer >= 0 (µs since the Unix "
+            "epoch), got -1");
 }
 
 TEST(Scenario, SyntaxErrorNamesLineAndColumn) {
