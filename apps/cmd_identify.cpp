@@ -32,7 +32,8 @@ struct CommonFlags {
   std::string validate;
 };
 
-void add_common_flags(CLI::App* app, CommonFlags& flags, const std::string& units) {
+void add_common_flags(CLI::App* app, CommonFlags& flags, const std::string& units,
+                      bool physical_input) {
   app->add_option("--sigma", flags.sigma,
                   "Standard deviation of one measurement (" + units +
                       "). Default: estimated from the residuals, the covariance scaled by "
@@ -47,9 +48,10 @@ void add_common_flags(CLI::App* app, CommonFlags& flags, const std::string& unit
   app->add_flag("--json", flags.json, "Print the report as JSON instead of a table");
   app->add_option("-o,--output", flags.output,
                   "Write the model as a config fragment accepted by `replay -c` / `model -c`");
-  app->add_flag("--physical", flags.physical,
-                "The input is in physical units (N or N m): also report m = 1/b, d = a/b "
-                "(surge) or I = 1/b, c = a/b (heading), and write those to -o");
+  if (physical_input)
+    app->add_flag("--physical", flags.physical,
+                  "The input is in physical units (N or N m): also report m = 1/b, d = a/b "
+                  "(surge) or I = 1/b, c = a/b (heading), and write those to -o");
   app->add_option("--validate", flags.validate,
                   "Held-out data of the same kind: report the fit % of the identified a, b");
 }
@@ -117,7 +119,7 @@ Command add_identify_command(CLI::App& parent) {
                     step ? "The fixed speed before the onset [m/s]"
                          : "The fixed yaw rate before the onset [deg/s]")
         ->capture_default_str();
-    add_common_flags(sub, flags.common, step ? "m/s, or m for distance_m" : "deg, or deg/s");
+    add_common_flags(sub, flags.common, step ? "m/s, or m for distance_m" : "deg, or deg/s", true);
     sub->add_option("--gain", flags.common.gain,
                     std::string("Output gain written to the model (default: the paper's ") +
                         (step ? "1.4162" : "0.200474") + ")");
@@ -153,11 +155,9 @@ Command add_identify_command(CLI::App& parent) {
                     "Fit the model velocity at the first grid step (default: 0, at rest)");
   log_app->add_flag("--no-offset", log_flags->no_offset,
                     "Hold the command offset at 0 instead of fitting it");
-  add_common_flags(log_app, log_flags->common, "m for surge, rad for heading");
+  add_common_flags(log_app, log_flags->common, "m for surge, rad for heading", false);
 
   auto run_log = [](const LogFlags& flags) -> int {
-    if (flags.common.physical)
-      throw InputError("identify log: --physical does not apply (the input is a command in %)");
     const Config config = flags.config.empty() ? default_config() : load_config(flags.config);
     const Channel channel = flags.channel == "surge" ? Channel::kSurge : Channel::kHeading;
     const identify::FitOptions options = fit_options(flags.common, 1.0, 1.0);

@@ -281,6 +281,12 @@ FitReport fit_log(const LogData& data, const Config& config, const LogFitOptions
                            " %): only k (command + offset) is identifiable, not k and the offset "
                            "separately; use --no-offset");
   }
+  if (report.whiteness.available && !report.whiteness.white) {
+    report.notes.push_back(
+        "increments of independently noisy fixes or headings are MA(1) (lag-1 autocorrelation "
+        "-0.5 for pure measurement noise), so the whiteness test rejects even the true model; "
+        "the intervals are then optimistic");
+  }
   if (data.commands_missing > 0) {
     report.notes.push_back(std::to_string(data.commands_missing) + " grid steps before the first " +
                            data.command + " sample were simulated with a zero command");
