@@ -50,6 +50,7 @@ enum StreamId : std::uint64_t {
   kCompassNoiseStream,
   kCompassJitterStream,
   kTankStream,
+  kTankClockStream,  // unused while the tank clock has no jitter; kept separate regardless
 };
 
 bool is_closed_loop(Mission mission) {
@@ -432,7 +433,7 @@ void simulate(const Scenario& scenario, const RowSink& sink) {
   SampleClock gps_clock(s.gps.rate_hz, s.gps.timestamp_jitter_s, s.seed, kGpsJitterStream);
   SampleClock compass_clock(s.compass.rate_hz, s.compass.timestamp_jitter_s, s.seed,
                             kCompassJitterStream);
-  SampleClock tank_clock(s.mission_settings.tank_sample_rate_hz, 0.0, s.seed, kTankStream);
+  SampleClock tank_clock(s.mission_settings.tank_sample_rate_hz, 0.0, s.seed, kTankClockStream);
 
   // Open-loop missions switch their commands once, at a known instant.
   double switch_s = infinity;
