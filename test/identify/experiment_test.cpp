@@ -366,6 +366,42 @@ TEST(ModelFragment, ParsesWithParseConfigAndReproducesTheFit) {
   EXPECT_DOUBLE_EQ(heading_config.heading.model.gain, 0.200474);
 }
 
+TEST(Report, JsonHasTheDocumentedShape) {
+  const FitReport report = fit_speed(surge_speed(95, 40));
+  const nlohmann::json json = to_json(report);
+  for (const char* key : {"model", "stddev", "ci95", "fit_percent", "mse", "aic", "bic", "n", "p",
+                          "parameters", "whiteness", "rank_deficient", "condition_number",
+                          "interval", "sigma", "covariance", "solver"}) {
+    EXPECT_TRUE(json.contains(key)) << key;
+  }
+  EXPECT_DOUBLE_EQ(json["model"]["a"].get<double>(), report.a.value);
+  EXPECT_DOUBLE_EQ(json["stddev"]["b"].get<double>(), *report.b.stddev);
+  EXPECT_EQ(json["ci95"]["a"].size(), 2u);
+  EXPECT_TRUE(json["parameters"]["t0"]["fitted"].get<bool>());
+  EXPECT_FALSE(json["parameters"]["v0"]["fitted"].get<bool>());
+  EXPECT_TRUE(json["sigma"]["estimated"].get<bool>());
+  EXPECT_EQ(json["whiteness"]["lags"].get<int>(), 20);
+  EXPECT_EQ(json["interval"]["method"].get<std::string>(), "student-t");
+}
+
+TEST(RobustLoss, PerResidualTransformSquaresToRho) {
+  for (LossKind kind : {LossKind::kHuber, LossKind::kCauchy}) {
+    const RobustLoss robust{kind, 0.5};
+    const auto loss = kind == LossKind::kHuber
+                          ? std::unique_ptr<ceres::LossFunction>(new ceres::HuberLoss(0.5))
+                          : std::unique_ptr<ceres::LossFunction>(new ceres::CauchyLoss(0.5));
+    for (double r : {-3.0, -0.4, -1e-5, 0.0, 1e-5, 0.3, 0.7, 10.0}) {
+      double rho[3];
+      loss->Evaluate(r * r, rho);
+      const double transformed = robust.apply(r);
+      EXPECT_NEAR(transformed * transformed, rho[0], 1e-12 * (1.0 + rho[0])) << r;
+      EXPECT_GE(transformed * r, 0.0);  // keeps the sign
+    }
+  }
+  const RobustLoss none{LossKind::kNone, 1.0};
+  EXPECT_DOUBLE_EQ(none.apply(-2.5), -2.5);
+}
+
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
