@@ -5,6 +5,7 @@
 //   jaia_aie_replay_bench --write-log=PATH --rows=N  only write a log, e.g. to time the CLI:
 //       /usr/bin/time -v jaia-aie replay PATH -o /tmp/out --quiet
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -21,6 +22,17 @@
 namespace {
 
 constexpr std::int64_t kRows = 1000000;
+
+/// CPU seconds of the whole process (every thread), user + system. The benchmark's own "CPU"
+/// column counts the main thread only, and wall time depends on what else the machine runs.
+double process_cpu_seconds() {
+  rusage usage{};
+  ::getrusage(RUSAGE_SELF, &usage);
+  auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
 
 void write_log(const std::string& path, std::int64_t rows) {
   jaia_aie::SyntheticLogOptions options;
@@ -47,10 +59,15 @@ void BM_ReplayEndToEnd(benchmark::State& state) {
   options.log_path = (scratch() / "log.csv").string();
   options.output_dir = (scratch() / "out").string();
   options.warnings = false;
+  double cpu = 0.0;
   for (auto _ : state) {
+    const double start = process_cpu_seconds();
     const auto result = jaia_aie::run_replay(config, options);
     benchmark::DoNotOptimize(result.summary);
+    cpu += process_cpu_seconds() - start;
   }
+  state.counters["rows_per_process_cpu_s"] =
+      static_cast<double>(kRows) * static_cast<double>(state.iterations()) / cpu;
   state.counters["rows_per_s"] =
       benchmark::Counter(static_cast<double>(kRows) * static_cast<double>(state.iterations()),
                          benchmark::Counter::kIsRate);
