@@ -89,6 +89,7 @@ Command add_identify_command(CLI::App& parent) {
   struct ExperimentFlags {
     std::string data;
     std::optional<double> input;
+    std::string column;
     std::optional<double> t0;
     bool fit_initial_rate = false;
     double initial_rate = 0.0;
@@ -110,6 +111,9 @@ Command add_identify_command(CLI::App& parent) {
     sub->add_option("--input", flags.input,
                     std::string("Input level ") + (step ? "u0" : "r0") +
                         " (default: the constant non-zero 'input' column, else 1)");
+    sub->add_option("--column", flags.column,
+                    step ? "Fit speed_mps or distance_m (default: speed_mps if present)"
+                         : "Fit heading_deg or yaw_rate_dps (default: heading_deg if present)");
     sub->add_option("--t0", flags.t0, "Fix the input onset time [s] (default: fitted)");
     sub->add_flag("--fit-initial-rate", flags.fit_initial_rate,
                   step ? "Fit the speed before the onset, v0 (default: fixed at --initial-rate)"
@@ -187,8 +191,8 @@ Command add_identify_command(CLI::App& parent) {
     experiment.initial_rate = flags.initial_rate * unit;
     auto load = [&](const std::string& path) {
       const identify::CsvTable table = identify::CsvTable::read(path);
-      return step ? identify::load_step_data(table, flags.input)
-                  : identify::load_ramp_data(table, flags.input);
+      return step ? identify::load_step_data(table, flags.input, flags.column)
+                  : identify::load_ramp_data(table, flags.input, flags.column);
     };
     const identify::ExperimentData data = load(flags.data);
     identify::FitReport report = identify::fit_experiment(data, experiment, options);

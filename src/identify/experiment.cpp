@@ -268,20 +268,31 @@ FitDefinition make_definition(const ExperimentData& data, const ExperimentOption
 
 }  // namespace
 
-ExperimentData load_step_data(const CsvTable& table, std::optional<double> input) {
-  if (table.has("speed_mps")) return collect(table, "speed_mps", ResponseKind::kSpeed, 1.0, input);
-  if (table.has("distance_m"))
+ExperimentData load_step_data(const CsvTable& table, std::optional<double> input,
+                              const std::string& column) {
+  if (!column.empty() && column != "speed_mps" && column != "distance_m")
+    throw InputError("--column: a step test fits 'speed_mps' or 'distance_m', not '" + column +
+                     "'");
+  if (column == "distance_m" ||
+      (column.empty() && !table.has("speed_mps") && table.has("distance_m")))
     return collect(table, "distance_m", ResponseKind::kDistance, 1.0, input);
+  if (column == "speed_mps" || table.has("speed_mps"))
+    return collect(table, "speed_mps", ResponseKind::kSpeed, 1.0, input);
   (void)table.column("time_s");
   throw_input_error(table.source(), 1, 0,
                     "a step test needs a column 'speed_mps' or 'distance_m' next to 'time_s'");
 }
 
-ExperimentData load_ramp_data(const CsvTable& table, std::optional<double> input) {
-  if (table.has("heading_deg"))
-    return collect(table, "heading_deg", ResponseKind::kHeading, kPi / 180.0, input);
-  if (table.has("yaw_rate_dps"))
+ExperimentData load_ramp_data(const CsvTable& table, std::optional<double> input,
+                              const std::string& column) {
+  if (!column.empty() && column != "heading_deg" && column != "yaw_rate_dps")
+    throw InputError("--column: a ramp test fits 'heading_deg' or 'yaw_rate_dps', not '" + column +
+                     "'");
+  if (column == "yaw_rate_dps" ||
+      (column.empty() && !table.has("heading_deg") && table.has("yaw_rate_dps")))
     return collect(table, "yaw_rate_dps", ResponseKind::kYawRate, kPi / 180.0, input);
+  if (column == "heading_deg" || table.has("heading_deg"))
+    return collect(table, "heading_deg", ResponseKind::kHeading, kPi / 180.0, input);
   (void)table.column("time_s");
   throw_input_error(table.source(), 1, 0,
                     "a ramp test needs a column 'heading_deg' or 'yaw_rate_dps' next to 'time_s'");

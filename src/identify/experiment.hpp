@@ -25,9 +25,12 @@ struct ExperimentData {
 
 /// Columns time_s and speed_mps (preferred) or distance_m; the input level from `input`
 /// (--input), else from a constant non-zero `input` column, else 1.
-ExperimentData load_step_data(const CsvTable& table, std::optional<double> input);
+/// `column` chooses between the two when the file has both.
+ExperimentData load_step_data(const CsvTable& table, std::optional<double> input,
+                              const std::string& column = "");
 /// Columns time_s and heading_deg (preferred, unwrapped) or yaw_rate_dps, converted to radians.
-ExperimentData load_ramp_data(const CsvTable& table, std::optional<double> input);
+ExperimentData load_ramp_data(const CsvTable& table, std::optional<double> input,
+                              const std::string& column = "");
 
 struct ExperimentOptions {
   std::optional<double> t0;  ///< fixed input onset [s]; fitted when empty
