@@ -117,8 +117,8 @@ ExperimentData collect(const CsvTable& table, const std::string& value_column, R
 
 /// A starting point: on a grid of a and t0, b and the other linear parameters by linear least
 /// squares (the response is linear in b, the initial rate and the offset).
-std::vector<double> initial_guess(const ExperimentData& data, const ExperimentOptions& options,
-                                  const std::vector<bool>& fixed, std::vector<double> start) {
+std::vector<double> initial_guess(const ExperimentData& data, const std::vector<bool>& fixed,
+                                  const std::vector<double>& start) {
   const double span = data.t.back() - data.t.front();
   const std::size_t n = data.t.size();
   std::vector<double> t0_candidates;
@@ -186,7 +186,6 @@ std::vector<double> initial_guess(const ExperimentData& data, const ExperimentOp
       }
     }
   }
-  (void)options;
   return best;
 }
 
@@ -242,7 +241,7 @@ FitDefinition make_definition(const ExperimentData& data, const ExperimentOption
     fixed.push_back(spec.fixed);
     start.push_back(spec.initial);
   }
-  const std::vector<double> guess = initial_guess(data, options, fixed, start);
+  const std::vector<double> guess = initial_guess(data, fixed, start);
   for (std::size_t i = 0; i < kCount; ++i) definition.parameters[i].initial = guess[i];
   definition.parameters[kA].initial = std::max(definition.parameters[kA].initial, 2.0 * kMinimumA);
 

@@ -84,11 +84,11 @@ std::vector<double> initial_guess(const LogData& data, double b, double gain,
   const auto n = static_cast<Eigen::Index>(rows.size());
   double best_cost = std::numeric_limits<double>::infinity();
   std::vector<double> best = start;
+  LogData unit_input = data;  // the response to a constant unit command: the offset's column
+  std::fill(unit_input.commands.begin(), unit_input.commands.end(), 1.0);
   for (double a : a_candidates) {
     // ŷ = k s_cmd + (k c) s_one + v0 s_v0 (+ fixed parts): linear in k, k c and v0.
     const std::vector<double> s_cmd = simulate(data, b, gain, a, 1.0, 0.0, 0.0);
-    LogData unit_input = data;
-    std::fill(unit_input.commands.begin(), unit_input.commands.end(), 1.0);
     const std::vector<double> s_unit = simulate(unit_input, b, gain, a, 1.0, 0.0, 0.0);
     const std::vector<double> s_v0 = simulate(data, b, gain, a, 0.0, 0.0, 1.0);
     Eigen::MatrixXd design(n, 3);
