@@ -7,6 +7,10 @@ binary=$1
 work=$2
 data=$3
 failures=0
+if [ ! -x "$binary" ]; then
+  echo "FAIL: $binary is not an executable (build the jaia-aie target)"
+  exit 1
+fi
 rm -rf "$work"
 mkdir -p "$work"
 
