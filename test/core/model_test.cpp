@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <iostream>
+#include <limits>
 #include <stdexcept>
 
 #include "jaia_aie/model.hpp"
@@ -119,6 +121,39 @@ TEST(ModelDiscretisation, SmallDragLimit) {
 // to 1.1e-4 relative (A01, B1) and, through the cancellation in B0,
 // |∂B0/∂c| · 1.6e-4 = 0.37 · 1.6e-4 = 6e-5 absolute at T = 0.546 s: tolerances 2e-4 relative
 // and 1e-4 absolute.
+// The long double instantiation must be accurate to long double precision (the template is
+// documented for long double filters): tolerance 64 ulp of long double (7e-18) per entry, for
+// random parameters and across the aT → 0 branch switches. The reference is the same long
+// double Taylor exponential (accurate to a few ulp for these well-scaled 3×3 matrices).
+TEST(ModelDiscretisation, LongDoubleIsLongDoubleAccurate) {
+  const long double tol = 64.0L * std::numeric_limits<long double>::epsilon();
+  jaia_aie::testing::Random random(20261215);
+  long double worst = 0.0L;
+  long double worst_x = 0.0L;
+  for (int trial = 0; trial < 200; ++trial) {
+    const long double T = 0.546L;
+    const long double x =
+        trial < 100
+            ? static_cast<long double>(std::exp(random.uniform(std::log(1e-12), std::log(0.3))))
+            : static_cast<long double>(random.uniform(0.05, 3.0));
+    const long double a = x / T, b = 1.0L, gain = 1.0L;
+    const IncrementModel<long double> model(a, b, gain, T);
+    const Discrete ref = reference_discretisation(a, b, gain, T);
+    for (int i = 0; i < 2; ++i) {
+      const long double eb = std::fabs((model.B()(i) - ref.B(i)) / ref.B(i));
+      const long double ea = std::fabs((model.A()(i, 1) - ref.A(i, 1)) / ref.A(i, 1));
+      if (std::max(ea, eb) > worst) {
+        worst = std::max(ea, eb);
+        worst_x = x;
+      }
+    }
+  }
+  std::cout << "[ measured ] long double worst relative error " << static_cast<double>(worst)
+            << " at aT = " << static_cast<double>(worst_x) << " (tolerance "
+            << static_cast<double>(tol) << ")\n";
+  EXPECT_LE(worst, tol) << "at aT = " << static_cast<double>(worst_x);
+}
+
 TEST(ModelPaperEntries, Surge) {
   for (double T : {0.1, 0.546, 1.0, 2.0}) {
     SCOPED_TRACE(::testing::Message() << "T = " << T);

@@ -16,6 +16,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 namespace jaia_aie::testing {
@@ -174,8 +175,11 @@ class RunErrorTracker {
         }
       }
   }
-  void update(double actual, double expected, long step) {
-    update(Eigen::Matrix<double, 1, 1>(actual), Eigen::Matrix<double, 1, 1>(expected), step);
+  template <class A, class B,
+            class = std::enable_if_t<std::is_arithmetic_v<A> && std::is_arithmetic_v<B>>>
+  void update(A actual, B expected, long step) {
+    update(Eigen::Matrix<long double, 1, 1>(static_cast<long double>(actual)),
+           Eigen::Matrix<long double, 1, 1>(static_cast<long double>(expected)), step);
   }
 
   /// Worst error divided by max(scale, floor).
