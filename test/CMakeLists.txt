@@ -12,6 +12,8 @@ endfunction()
 
 add_subdirectory(support)
 add_subdirectory(core)
+add_subdirectory(realtime)
+add_subdirectory(install)
 if(JAIA_AIE_BUILD_TOOLS)
   add_subdirectory(io)
   add_subdirectory(sim)

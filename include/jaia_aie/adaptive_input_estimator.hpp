@@ -157,7 +157,7 @@ class AdaptiveInputEstimator {
     const bool measured = !status.has(kNoMeasurement);
     const Scalar z = kf_.innovation();
 
-    // 3. Markov parameters from past Ā's (histories start at zero, so H_i = 0 for i > k).
+    // 3. Markov parameters from past Ā's.
     const Scalar gamma = kf_.gain();
     const Scalar lag = kf_.lag();
     markov_(0) = gamma * kf_.input_to_increment();
@@ -165,6 +165,11 @@ class AdaptiveInputEstimator {
     for (int i = 1; i < nf; ++i) {
       markov_(i) = product * closed_loop_input_.lag(i - 1);
       product *= closed_loop_decay_.lag(i - 1);
+    }
+    // H_i = 0 for i > k (only the first nf steps; the products above already vanish beyond
+    // k + 1, but H_{k+1} would pair with Φ_{-1} = 0 and is zero by definition).
+    if (steps_ < nf) {
+      for (int i = static_cast<int>(steps_); i < nf; ++i) markov_(i) = Scalar(0.0);
     }
 
     // 4. Regressor Φ_k = [û_{k-1..k-ne}, z_{k..k-ne}].

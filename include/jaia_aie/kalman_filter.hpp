@@ -10,7 +10,7 @@
 // and Markov parameter unchanged; states and covariances are mapped back when read.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
+#include <Eigen/LU>  // determinant()
 #include <cmath>
 #include <stdexcept>
 
@@ -22,14 +22,21 @@ namespace jaia_aie {
 
 namespace detail {
 
+/// Symmetric positive semidefinite test for a 3×3 matrix: every principal minor >= 0 (within
+/// round-off of the matrix's scale). Cheaper to compile and run than an eigendecomposition.
 template <class Scalar>
 bool is_symmetric_positive_semidefinite(const Eigen::Matrix<Scalar, 3, 3>& m) {
-  using std::abs;
   if (!m.allFinite()) return false;
   const Scalar scale = m.cwiseAbs().maxCoeff();
-  if ((m - m.transpose()).cwiseAbs().maxCoeff() > Scalar(1e-12) * scale) return false;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<Scalar, 3, 3>> eigen(m, Eigen::EigenvaluesOnly);
-  return eigen.eigenvalues().minCoeff() >= -Scalar(1e-12) * scale;
+  const Scalar tolerance = Scalar(1e-12) * scale;
+  if ((m - m.transpose()).cwiseAbs().maxCoeff() > tolerance) return false;
+  for (int i = 0; i < 3; ++i) {
+    if (m(i, i) < -tolerance) return false;
+    for (int j = i + 1; j < 3; ++j) {
+      if (m(i, i) * m(j, j) - m(i, j) * m(j, i) < -tolerance * scale) return false;
+    }
+  }
+  return !(m.determinant() < -tolerance * scale * scale);
 }
 
 /// The increment Kalman filter in observable coordinates, shared by the known-input filter and

@@ -1,0 +1,160 @@
+#!/usr/bin/env python3
+"""Figures from a `jaia-aie replay` output directory, like the paper's figure set.
+
+Usage: scripts/plot.py OUT_DIR [--show]
+
+Reads OUT_DIR/estimates.csv (replay with --trace adds the theta coefficients) and writes PNGs
+into OUT_DIR:
+  surge_theta.png, heading_theta.png          θ coefficients over time (needs --trace)
+  surge_input.png, heading_input.png          estimated inputs (AIE, augmented KF) and means
+  surge_increments.png, heading_increments.png  measured vs AIE vs KF vs augmented KF
+  heading.png                                 absolute heading, measured and estimated
+  track.png                                   map of the measured and reconstructed tracks
+Needs matplotlib (Debian: python3-matplotlib).
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ESTIMATORS = [("meas", "measured", "tab:red", ":"), ("aie", "AIE", "black", "-"),
+              ("kf", "KF, nominal input", "tab:blue", "-"),
+              ("augkf", "augmented KF", "tab:green", "--")]
+
+
+def read_columns(path):
+    """Columns of a CSV as lists of floats (empty cell: NaN)."""
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        columns = {name: [] for name in header}
+        for row_number, row in enumerate(reader, start=2):
+            if len(row) != len(header):
+                sys.exit(f"{path}:{row_number}: expected {len(header)} fields, got {len(row)}")
+            for name, cell in zip(header, row):
+                columns[name].append(float(cell) if cell not in ("", "nan", "null") else math.nan)
+    return columns
+
+
+def save(fig, out_dir, name, written):
+    path = os.path.join(out_dir, name)
+    fig.tight_layout()
+    fig.savefig(path + ".tmp.png", dpi=110)
+    os.replace(path + ".tmp.png", path)
+    plt.close(fig)
+    written.append(path)
+
+
+def finite_mean(values):
+    finite = [v for v in values if math.isfinite(v)]
+    return sum(finite) / len(finite) if finite else math.nan
+
+
+def plot_theta(columns, channel, t, out_dir, written):
+    names = sorted((n for n in columns if n.startswith(f"theta_{channel}_")),
+                   key=lambda n: int(n.rsplit("_", 1)[1]))
+    if not names:
+        return False
+    fig, ax = plt.subplots(figsize=(8, 3.5))
+    for name in names:
+        ax.plot(t, columns[name], lw=0.8, label=f"θ{name.rsplit('_', 1)[1]}")
+    ax.set(xlabel="time [s]", ylabel="coefficient", title=f"{channel}: input-estimator coefficients θ")
+    ax.legend(ncol=min(len(names), 5), fontsize=7)
+    ax.grid(alpha=0.3)
+    save(fig, out_dir, f"{channel}_theta.png", written)
+    return True
+
+
+def plot_input(columns, channel, t, out_dir, written):
+    fig, ax = plt.subplots(figsize=(8, 3.5))
+    for estimator, label, color in (("aie", "AIE", "black"), ("augkf", "augmented KF", "tab:green")):
+        name = f"u_{channel}_{estimator}"
+        if name not in columns:
+            continue
+        values = columns[name]
+        mean = finite_mean(values)
+        ax.plot(t, values, lw=0.8, color=color, label=f"{label} û")
+        ax.axhline(mean, color=color, ls="--", lw=0.8, label=f"{label} mean {mean:.3g}")
+    ax.set(xlabel="time [s]", ylabel="estimated input (model units)",
+           title=f"{channel}: estimated input")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    save(fig, out_dir, f"{channel}_input.png", written)
+
+
+def plot_increments(columns, channel, t, out_dir, written):
+    quantity, unit = ("dS", "m") if channel == "surge" else ("dtheta", "rad")
+    fig, ax = plt.subplots(figsize=(8, 3.5))
+    for estimator, label, color, style in ESTIMATORS:
+        name = f"{quantity}_{estimator}_{unit}"
+        if name in columns:
+            ax.plot(t, columns[name], ls=style, lw=0.8 if estimator != "meas" else 0.7,
+                    color=color, label=label)
+    ax.set(xlabel="time [s]", ylabel=f"{'ΔS' if channel == 'surge' else 'Δθ'} [{unit}]",
+           title=f"{channel}: increments per step")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    save(fig, out_dir, f"{channel}_increments.png", written)
+
+
+def plot_heading(columns, t, out_dir, written):
+    fig, ax = plt.subplots(figsize=(8, 3.5))
+    for estimator, label, color, style in ESTIMATORS:
+        name = f"heading_{estimator}_deg"
+        if name in columns:
+            ax.plot(t, [v % 360.0 if math.isfinite(v) else v for v in columns[name]], ls=style,
+                    lw=0.8, color=color, label=label, marker="." if estimator == "meas" else None,
+                    ms=1.5)
+    ax.set(xlabel="time [s]", ylabel="heading [deg true]", title="heading", ylim=(0, 360))
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    save(fig, out_dir, "heading.png", written)
+
+
+def plot_track(columns, out_dir, written):
+    fig, ax = plt.subplots(figsize=(6.5, 6.5))
+    for estimator, label, color, style in ESTIMATORS:
+        north, east = f"north_{estimator}_m", f"east_{estimator}_m"
+        if north in columns and east in columns:
+            ax.plot(columns[east], columns[north], ls=style, lw=0.9, color=color, label=label)
+    ax.set(xlabel="east [m]", ylabel="north [m]", title="track (local tangent plane)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    save(fig, out_dir, "track.png", written)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("out_dir", help="a jaia-aie replay output directory")
+    args = parser.parse_args()
+    estimates = os.path.join(args.out_dir, "estimates.csv")
+    if not os.path.isfile(estimates):
+        sys.exit(f"plot.py: {estimates}: no such file (run jaia-aie replay first)")
+    columns = read_columns(estimates)
+    for required in ("t_s", "dS_aie_m", "dtheta_aie_rad", "north_aie_m"):
+        if required not in columns:
+            sys.exit(f"plot.py: {estimates}: missing column '{required}'")
+    t = columns["t_s"]
+    written = []
+    traced = [plot_theta(columns, channel, t, args.out_dir, written)
+              for channel in ("surge", "heading")]
+    for channel in ("surge", "heading"):
+        plot_input(columns, channel, t, args.out_dir, written)
+        plot_increments(columns, channel, t, args.out_dir, written)
+    plot_heading(columns, t, args.out_dir, written)
+    plot_track(columns, args.out_dir, written)
+    for path in written:
+        print(path)
+    if not all(traced):
+        print("plot.py: no theta columns; replay with --trace for the θ figures", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
