@@ -14,3 +14,7 @@ jaia_aie_add_gtest(jaia_aie_core_instantiation_test SOURCES instantiation_test.c
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(jaia_aie_core_instantiation_test PRIVATE -Wno-maybe-uninitialized)
 endif()
+# The Ceres Jet instantiation needs Ceres (found when the tools are built).
+if(TARGET Ceres::ceres)
+  jaia_aie_add_gtest(jaia_aie_core_jet_test SOURCES jet_test.cpp LIBS Ceres::ceres LABELS core)
+endif()
