@@ -128,6 +128,9 @@ class Node {
   const std::string& source_;
 };
 
+/// Default V2 of the "sog" surge measurement: (T × 0.1 m/s)².
+double sog_increment_variance(double step_s) { return (0.1 * step_s) * (0.1 * step_s); }
+
 bool positive(double x) { return x > 0.0; }
 bool non_negative(double x) { return x >= 0.0; }
 bool any(double) { return true; }
@@ -152,7 +155,7 @@ double default_rtheta_scale(Channel channel) {
   return preset.aie.Rtheta(0, 0);
 }
 
-void parse_channel(const Node& node, ChannelConfig& c) {
+void parse_channel(const Node& node, ChannelConfig& c, double step_s) {
   const bool surge = c.channel == Channel::kSurge;
   const std::string inertia_key = surge ? "m" : "I";
   const std::string drag_key = surge ? "d" : "c";
@@ -256,6 +259,11 @@ void parse_channel(const Node& node, ChannelConfig& c) {
       node.fail("measurement", "expected \"gps_difference\" or \"sog\", got " + describe(v));
     }
   }
+  // The measurement noise default follows the measurement: T × speed over ground is far less
+  // noisy than the distance between two fixes (a receiver's speed accuracy is ~0.1 m/s).
+  if (node.has("noise") && node.at("noise").contains("V2")) c.V2_given = true;
+  if (surge && c.measurement == SurgeMeasurement::kSog && !c.V2_given)
+    c.noise.V2 = sog_increment_variance(step_s);
 }
 
 json matrix_json(const Eigen::MatrixXd& m) {
@@ -349,6 +357,16 @@ Config default_config() {
   return config;
 }
 
+Config with_surge_measurement(Config config, SurgeMeasurement measurement) {
+  config.surge.measurement = measurement;
+  if (!config.surge.V2_given) {
+    config.surge.noise.V2 = measurement == SurgeMeasurement::kSog
+                                ? sog_increment_variance(config.step_s)
+                                : surge_preset<double>().noise.V2;
+  }
+  return config;
+}
+
 Config parse_config(const json& document, const std::string& source) {
   Config config = default_config();
   const Node root(document, "", source);
@@ -367,8 +385,8 @@ Config parse_config(const json& document, const std::string& source) {
       config.columns[item.key()] = item.value().get<std::string>();
     }
   }
-  if (root.has("surge")) parse_channel(root.child("surge"), config.surge);
-  if (root.has("heading")) parse_channel(root.child("heading"), config.heading);
+  if (root.has("surge")) parse_channel(root.child("surge"), config.surge, config.step_s);
+  if (root.has("heading")) parse_channel(root.child("heading"), config.heading, config.step_s);
   // The models must discretise at this step (a >= 0, b and gain non-zero were checked above).
   for (const ChannelConfig* c : {&config.surge, &config.heading}) {
     try {

@@ -38,6 +38,7 @@ struct ChannelConfig {
   double nominal_input = 1.0;  ///< kf.nominal_input: the known-input filter's constant input
   AugmentedKfSettings<double> augkf;
   SurgeMeasurement measurement = SurgeMeasurement::kGpsDifference;  ///< surge only
+  bool V2_given = false;  ///< noise.V2 set by the user (else it follows the measurement)
 
   IncrementModel<double> make_model(double step_s) const {
     return IncrementModel<double>(model.a, model.b, model.gain, step_s);
@@ -54,6 +55,10 @@ struct Config {
 
   const ChannelConfig& channel(Channel c) const { return c == Channel::kSurge ? surge : heading; }
 };
+
+/// `config` with the surge measurement switched; V2 follows the measurement's default unless
+/// the user set it.
+Config with_surge_measurement(Config config, SurgeMeasurement measurement);
 
 /// The built-in configuration: the paper's models and hyperparameters, documented noise.
 Config default_config();
