@@ -144,7 +144,9 @@ std::string TruthEvaluation::table() const {
 ReplayPipeline::ReplayPipeline(const Config& config, SurgeMeasurement surge_measurement,
                                bool geodetic)
     : surge_measurement_(surge_measurement), geodetic_(geodetic) {
-  make_filters(surge_, config.surge, config.step_s);
+  // The surge noise default (V2) depends on the measurement this pipeline uses.
+  const Config measured = with_surge_measurement(config, surge_measurement);
+  make_filters(surge_, measured.surge, config.step_s);
   make_filters(heading_, config.heading, config.step_s);
   truth_.surge_measurement = surge_measurement;
 }
