@@ -125,8 +125,9 @@ std::vector<double> initial_guess(const ExperimentData& data, const std::vector<
   if (fixed[kT0]) {
     t0_candidates.push_back(start[kT0]);
   } else {
-    for (int i = 0; i <= 20; ++i)
-      t0_candidates.push_back(data.t.front() - span * (0.3 - 0.045 * i));
+    // From before the first sample (a run that starts mid-response) to late in the file.
+    for (int i = 0; i <= 24; ++i)
+      t0_candidates.push_back(data.t.front() + span * (-0.3 + 0.05 * i));
   }
   std::vector<double> a_candidates;
   if (fixed[kA]) {
