@@ -5,6 +5,7 @@
 #include <random>
 #include <vector>
 
+#include "dense_reference.hpp"
 #include "jaia_aie/adaptive_input_estimator.hpp"
 #include "jaia_aie/augmented_kalman_filter.hpp"
 #include "jaia_aie/kalman_filter.hpp"
@@ -72,6 +73,21 @@ void BM_AugKfStep(benchmark::State& state, ChannelPreset<double> (*preset)(),
             [](AugmentedKalmanFilter<double>& f, double y) { return f.step(y); });
 }
 
+/// The dense MatrixXd transcription of §4 used as the tests' reference.
+void BM_AieStepDense(benchmark::State& state, ChannelPreset<double> (*preset)(),
+                     const std::vector<double>& (*data)()) {
+  const ChannelPreset<double> c = preset();
+  reference::DenseAie<double> dense(c.model(), c.noise, c.aie);
+  std::size_t k = 0;
+  const std::vector<double>& y = data();
+  for (auto _ : state) {
+    dense.step(y[k]);
+    benchmark::DoNotOptimize(dense.output());
+    k = (k + 1) & (y.size() - 1);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,6 +99,10 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("BM_AieStepRuntime/surge_paper", BM_AieStep<RuntimeAie>,
                                surge_preset<double>, surge_measurements);
   benchmark::RegisterBenchmark("BM_AieStepRuntime/heading_paper", BM_AieStep<RuntimeAie>,
+                               heading_preset<double>, heading_measurements);
+  benchmark::RegisterBenchmark("BM_AieStepDense/surge_paper", BM_AieStepDense, surge_preset<double>,
+                               surge_measurements);
+  benchmark::RegisterBenchmark("BM_AieStepDense/heading_paper", BM_AieStepDense,
                                heading_preset<double>, heading_measurements);
   benchmark::RegisterBenchmark("BM_KfStep/surge_paper", BM_KfStep, surge_preset<double>,
                                surge_measurements);
