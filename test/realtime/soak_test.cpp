@@ -17,7 +17,11 @@ namespace {
 
 using namespace jaia_aie;
 
+#ifdef JAIA_AIE_SOAK_STEPS
+constexpr long long kSteps = JAIA_AIE_SOAK_STEPS;
+#else
 constexpr long long kSteps = 10'000'000;
+#endif
 constexpr long long kCompared = 10'000;
 
 /// splitmix64: a counter-based generator, so both runs see the same noise without storing it.
