@@ -13,7 +13,7 @@ out="$JAIA_ROOT/out/lake_turns"
 echo "==> Replaying $log"
 "$build/apps/jaia-aie" replay "$log" -o "$out" --trace
 echo
-echo "==> Summary ($out/summary.json)"
+echo "==> Errors against the simulator's ground truth (jaia-aie evaluate)"
 "$build/apps/jaia-aie" evaluate "$log"
 
 if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
