@@ -124,7 +124,7 @@ class AugmentedKalmanFilter {
   static void symmetrise(Matrix4& m, Status& status) noexcept {
     using std::abs;
     const Scalar asymmetry = (m - m.transpose()).cwiseAbs().sum();
-    if (!(asymmetry <= Scalar(1e-8) * m.diagonal().cwiseAbs().sum()))
+    if (!(asymmetry <= detail::asymmetry_tolerance<Scalar>() * m.diagonal().cwiseAbs().sum()))
       status.set(kCovarianceAsymmetric);
     m = (m + m.transpose()).eval() * Scalar(0.5);
   }

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <Eigen/LU>  // determinant()
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "jaia_aie/model.hpp"
@@ -21,6 +22,13 @@
 namespace jaia_aie {
 
 namespace detail {
+
+/// Relative asymmetry of a freshly updated covariance beyond which symmetry counts as lost:
+/// 10⁴ units of round-off of the scalar type (2e-12 for double, 1e-3 for float).
+template <class Scalar>
+constexpr Scalar asymmetry_tolerance() {
+  return Scalar(1e4) * std::numeric_limits<Scalar>::epsilon();
+}
 
 /// Symmetric positive semidefinite test for a 3×3 matrix: every principal minor >= 0 (within
 /// round-off of the matrix's scale). Cheaper to compile and run than an eigendecomposition.
@@ -181,7 +189,7 @@ class IncrementKalmanCore {
     const Scalar asymmetry =
         abs(m(0, 1) - m(1, 0)) + abs(m(0, 2) - m(2, 0)) + abs(m(1, 2) - m(2, 1));
     const Scalar scale = abs(m(0, 0)) + abs(m(1, 1)) + abs(m(2, 2));
-    if (!(asymmetry <= Scalar(1e-8) * scale)) status.set(kCovarianceAsymmetric);
+    if (!(asymmetry <= asymmetry_tolerance<Scalar>() * scale)) status.set(kCovarianceAsymmetric);
     const Scalar m01 = Scalar(0.5) * (m(0, 1) + m(1, 0));
     const Scalar m02 = Scalar(0.5) * (m(0, 2) + m(2, 0));
     const Scalar m12 = Scalar(0.5) * (m(1, 2) + m(2, 1));

@@ -45,7 +45,8 @@ Scalar zoh_position_factor(const Scalar& x) {
 template <class Scalar>
 Scalar zoh_velocity_factor(const Scalar& x) {
   using std::expm1;
-  if (x < Scalar(1e-8)) return Scalar(1.0) - Scalar(0.5) * x;
+  // Below 1e-8 the next term, x³/24, is under 1e-25: exact to long double precision.
+  if (x < Scalar(1e-8)) return Scalar(1.0) - x * (Scalar(0.5) - x * Scalar(1.0 / 6.0));
   return -expm1(-x) / x;
 }
 

@@ -117,7 +117,7 @@ ExperimentData collect(const CsvTable& table, const std::string& value_column, R
 
 /// A starting point: on a grid of a and t0, b and the other linear parameters by linear least
 /// squares (the response is linear in b, the initial rate and the offset).
-std::vector<double> initial_guess(const ExperimentData& data, const std::vector<bool>& fixed,
+std::vector<double> initial_guess(const ExperimentData& data, const std::vector<char>& fixed,
                                   const std::vector<double>& start) {
   const double span = data.t.back() - data.t.front();
   const std::size_t n = data.t.size();
@@ -236,7 +236,8 @@ FitDefinition make_definition(const ExperimentData& data, const ExperimentOption
                           " fitted parameters (need at least " + std::to_string(p + 1) + ")");
   }
 
-  std::vector<bool> fixed;
+  std::vector<char>
+      fixed;  // not vector<bool>: GCC 12 warns of a null dereference in its bit iterator
   std::vector<double> start;
   for (const auto& spec : definition.parameters) {
     fixed.push_back(spec.fixed);
