@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "common/errors.hpp"
+#include "common/json_text.hpp"
 #include "jaia_aie/presets.hpp"
 
 namespace jaia_aie {
@@ -317,20 +318,6 @@ json channel_json(const ChannelConfig& c) {
   return out;
 }
 
-std::pair<long, long> line_and_column(const std::string& text, std::size_t byte) {
-  long line = 1;
-  long column = 1;
-  for (std::size_t i = 0; i + 1 < byte && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return {line, column};
-}
-
 }  // namespace
 
 const std::vector<std::string>& canonical_columns() {
@@ -404,17 +391,7 @@ Config load_config(const std::string& path) {
   std::stringstream buffer;
   buffer << file.rdbuf();
   const std::string text = buffer.str();
-  json document;
-  try {
-    document = json::parse(text);
-  } catch (const json::parse_error& error) {
-    const auto [line, column] = line_and_column(text, error.byte);
-    std::string what = error.what();
-    // nlohmann's message starts "[json.exception.parse_error.101] parse error at line ..., ";
-    const auto colon = what.find(": ");
-    if (colon != std::string::npos) what = what.substr(colon + 2);
-    throw_input_error(path, line, column, "invalid JSON: " + what);
-  }
+  const json document = parse_json_text(text, path);
   return parse_config(document, path);
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/errors.hpp"
+#include "common/json_text.hpp"
 
 namespace jaia_aie::sim {
 
@@ -245,21 +246,6 @@ void apply_overrides(Scenario& scenario, const ScenarioOverrides& overrides) {
   if (overrides.has_duration) scenario.duration_s = overrides.duration_s;
 }
 
-/// 1-based line and column of byte `offset` (0-based) in `text`.
-std::pair<std::int64_t, std::int64_t> line_and_column(const std::string& text, std::size_t offset) {
-  std::int64_t line = 1;
-  std::int64_t column = 1;
-  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return {line, column};
-}
-
 }  // namespace
 
 std::string mission_name(Mission mission) {
@@ -311,18 +297,7 @@ Scenario scenario_without_file(const ScenarioOverrides& overrides) {
 
 Scenario scenario_from_json_text(const std::string& text, const std::string& file,
                                  const ScenarioOverrides& overrides) {
-  json document;
-  try {
-    document = json::parse(text);
-  } catch (const json::parse_error& error) {
-    // error.byte is the 1-based index of the offending byte.
-    const auto [line, column] = line_and_column(text, error.byte > 0 ? error.byte - 1 : 0);
-    std::string what = error.what();
-    const auto detail = what.find("syntax error");
-    throw_input_error(
-        file, line, column,
-        "JSON syntax error: " + (detail == std::string::npos ? what : what.substr(detail)));
-  }
+  const json document = parse_json_text(text, file);
   if (!document.is_object()) {
     throw InputError(file + ": expected a JSON object at the top level, got " +
                      document.type_name());

@@ -74,7 +74,7 @@ grep -q "unknown.json: key 'colour': unknown key" "$work/stderr" || fail "unknow
 nothing_left unknown.csv
 printf '{\n  "seed": 3,\n  "gps": {,}\n}\n' >"$work/syntax.json"
 expect 1 "$binary" simulate -c "$work/syntax.json" -o "$work/syntax.csv"
-grep -q "syntax.json:3:[0-9]*: JSON syntax error" "$work/stderr" ||
+grep -q "syntax.json:3:[0-9]*: invalid JSON: syntax error" "$work/stderr" ||
   fail "syntax error message: $(cat "$work/stderr")"
 nothing_left syntax.csv
 expect 1 "$binary" simulate -c "$work/missing.json" -o "$work/missing.csv"
