@@ -79,14 +79,7 @@ class AugmentedKalmanFilter {
     if (isfinite(y)) {
       const Scalar S = innovation_variance_;
       if (!(S > Scalar(0.0))) status.set(kCovarianceNotPositiveDefinite);
-      innovation_ = gain_ * x_(0) - y;
-      K_ = P_.col(0) * (-gain_ / S);
-      xda_ = x_ + K_ * innovation_;
-      Matrix4 Q = P_;
-      Q.noalias() += (gain_ * K_) * P_.row(0);
-      Pda_ = Q;
-      Pda_.noalias() += Q.col(0) * (gain_ * K_).transpose();
-      Pda_.noalias() += (V2_ * K_) * K_.transpose();
+      detail::assimilate_first_state(x_, P_, gain_, V2_, S, y, K_, xda_, Pda_, innovation_);
       symmetrise(Pda_, status);
     } else {
       status.set(kNoMeasurement);

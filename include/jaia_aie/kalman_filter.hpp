@@ -47,6 +47,25 @@ bool is_symmetric_positive_semidefinite(const Eigen::Matrix<Scalar, 3, 3>& m) {
   return !(m.determinant() < -tolerance * scale * scale);
 }
 
+/// Data assimilation with C = γ e0ᵀ (both increment filters, N = 3 or 4 states): the innovation
+/// z = γ x0 - y, K = -P Cᵀ / S and the Joseph form (I + K C) P (I + K C)ᵀ + V2 K Kᵀ using the
+/// sparsity of C: Q = P + γ K P.row(0), Pda = Q + γ Q.col(0) Kᵀ + V2 K Kᵀ. Pda is not yet
+/// symmetrised (the caller measures its asymmetry first).
+template <class Scalar, int N>
+void assimilate_first_state(const Eigen::Matrix<Scalar, N, 1>& x,
+                            const Eigen::Matrix<Scalar, N, N>& P, const Scalar& gain,
+                            const Scalar& V2, const Scalar& S, const Scalar& y,
+                            Eigen::Matrix<Scalar, N, 1>& K, Eigen::Matrix<Scalar, N, 1>& xda,
+                            Eigen::Matrix<Scalar, N, N>& Pda, Scalar& innovation) noexcept {
+  innovation = gain * x(0) - y;
+  K = P.col(0) * (-gain / S);
+  xda = x + K * innovation;
+  const Eigen::Matrix<Scalar, N, 1> gain_k = gain * K;
+  Eigen::Matrix<Scalar, N, N> Q;
+  for (int j = 0; j < N; ++j) Q.col(j) = P.col(j) + gain_k * P(0, j);
+  for (int j = 0; j < N; ++j) Pda.col(j) = Q.col(j) + Q.col(0) * gain_k(j) + (V2 * K(j)) * K;
+}
+
 /// The increment Kalman filter in observable coordinates, shared by the known-input filter and
 /// the adaptive input estimator. State and covariance are those of x' = [d, v, p].
 template <class Scalar>
@@ -104,16 +123,7 @@ class IncrementKalmanCore {
     }
     const Scalar S = innovation_variance_;
     if (!(S > Scalar(0.0))) status.set(kCovarianceNotPositiveDefinite);
-    innovation_ = gain_ * x_(0) - y;
-    // K = -P C'ᵀ / S with C' = γ e0ᵀ.
-    K_ = P_.col(0) * (-gain_ / S);
-    xda_ = x_ + K_ * innovation_;
-    // Joseph form (I + K C) P (I + K C)ᵀ + V2 K Kᵀ, using the sparsity of C:
-    // Q = (I + K C) P = P + γ K P.row(0);  Pda = Q + γ Q.col(0) Kᵀ + V2 K Kᵀ.
-    const Vector3 gain_k = gain_ * K_;
-    Matrix3 Q;
-    for (int j = 0; j < 3; ++j) Q.col(j) = P_.col(j) + gain_k * P_(0, j);
-    for (int j = 0; j < 3; ++j) Pda_.col(j) = Q.col(j) + Q.col(0) * gain_k(j) + (V2_ * K_(j)) * K_;
+    assimilate_first_state(x_, P_, gain_, V2_, S, y, K_, xda_, Pda_, innovation_);
     // Only this product is formed in full; its asymmetry is the round-off of the update.
     check_and_symmetrise(Pda_, status);
   }
