@@ -31,7 +31,7 @@ Scalar zoh_position_factor(const Scalar& x) {
   using std::expm1;
   if (x < Scalar(0.1)) {
     // Σ_{n>=0} (-x)^n / (n+2)!, truncated where the next term is below 1e-19 for x < 0.1.
-    Scalar sum(0.0);
+    Scalar sum = Scalar(0.0);
     double factorial = 1.0 * 2.0 * 3.0 * 4.0 * 5.0 * 6.0 * 7.0 * 8.0 * 9.0 * 10.0 * 11.0;
     for (int n = 9; n >= 0; --n) {
       sum = Scalar(1.0 / factorial) - x * sum;

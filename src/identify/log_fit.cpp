@@ -33,7 +33,7 @@ std::vector<T> simulate(const LogData& data, double b, double gain, const T& a, 
       const Vector3 next = model.A() * x + model.B() * (scale * (T(data.commands[k - 1]) + offset));
       x = next;
     }
-    outputs.push_back(model.C() * x);
+    outputs.push_back((model.C() * x).value());
   }
   return outputs;
 }

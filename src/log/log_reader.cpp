@@ -483,7 +483,7 @@ void GridReader::finish() {
 
 void GridReader::emit(const ResampledStep& step, std::int64_t k) {
   if (!measurements_)
-    measurements_.emplace(config_.step_s, config_.surge.measurement, summary_.origin_lat_deg,
+    measurements_.emplace(config_.surge.measurement, summary_.origin_lat_deg,
                           summary_.origin_lon_deg);
   GridStep out = measurements_->build(step, k, step.t - resampler_.grid_t0());
   out.log_time_s = summary_.first_grid_time_s + out.t_s;

@@ -12,10 +12,9 @@ namespace jaia_aie::log {
 
 class MeasurementBuilder {
  public:
-  MeasurementBuilder(double step_s, SurgeMeasurement surge_measurement, double origin_lat_deg,
+  MeasurementBuilder(SurgeMeasurement surge_measurement, double origin_lat_deg,
                      double origin_lon_deg)
-      : step_(step_s),
-        surge_measurement_(surge_measurement),
+      : surge_measurement_(surge_measurement),
         origin_lat_deg_(origin_lat_deg),
         origin_lon_deg_(origin_lon_deg) {}
 
@@ -23,7 +22,6 @@ class MeasurementBuilder {
   GridStep build(const ResampledStep& step, std::int64_t k, double t_s);
 
  private:
-  double step_;
   SurgeMeasurement surge_measurement_;
   double origin_lat_deg_, origin_lon_deg_;
   GridStep previous_;

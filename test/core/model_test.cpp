@@ -61,6 +61,12 @@ Discrete reference_discretisation(long double a, long double b, long double gain
   return d;
 }
 
+/// The same for the double parameters of a model under test (double → long double is exact).
+Discrete reference_discretisation(double a, double b, double gain, double T) {
+  return reference_discretisation(static_cast<long double>(a), static_cast<long double>(b),
+                                  static_cast<long double>(gain), static_cast<long double>(T));
+}
+
 // Random a, b, T (fixed seed). Tolerance 1e-14 relative per entry (≈ 45 ulp): e and g come
 // from exp/expm1 (≤ 2 ulp), and the first entry of B, (aT + expm1(-aT))/(aT)² · T², loses at
 // most log2(2/x) ≈ 4 bits to cancellation at the switch point x = aT = 0.1 of its Taylor branch
