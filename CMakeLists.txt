@@ -12,6 +12,7 @@ option(JAIA_AIE_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(JAIA_AIE_BUILD_BENCHMARKS "Build the Google Benchmark executables" ${PROJECT_IS_TOP_LEVEL})
 option(JAIA_AIE_WERROR "Treat warnings as errors in this project's targets" OFF)
 option(JAIA_AIE_BUILD_PYTHON "Build the Python extension module (pyproject.toml turns it on)" OFF)
+option(JAIA_AIE_UNITY_BUILD "Compile the test executables and the command as unity builds (faster builds)" ON)
 option(JAIA_AIE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(JAIA_AIE_FUZZ "Build the libFuzzer targets (clang; test/fuzz, scripts/fuzz.sh)" OFF)
 
@@ -21,20 +22,18 @@ include(JaiaAieWarnings)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
-if(JAIA_AIE_SANITIZE)
+# The fuzz targets (JAIA_AIE_FUZZ) need the sanitizers too: one clang build with both options
+# serves the sanitizer tests and the fuzzers (scripts/test.sh).
+if(JAIA_AIE_SANITIZE OR JAIA_AIE_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Fuzzing: every library instrumented for libFuzzer's coverage and checked by ASan + UBSan; the
-# fuzz targets alone link libFuzzer's main (test/fuzz/CMakeLists.txt).
-if(JAIA_AIE_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    message(FATAL_ERROR "JAIA_AIE_FUZZ needs clang (CXX=clang++)")
-  endif()
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=all)
-  add_link_options(-fsanitize=address,undefined)
+# Fuzzing: the compiled libraries are instrumented for libFuzzer's coverage (src/CMakeLists.txt);
+# the fuzz targets alone link libFuzzer's main (test/fuzz/CMakeLists.txt). Tests and the command
+# link the instrumented libraries like any others (the sanitizer runtime provides the hooks).
+if(JAIA_AIE_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "JAIA_AIE_FUZZ needs clang (CXX=clang++)")
 endif()
 
 # ---- The header library: models and real-time filters (Eigen only) ----

@@ -4,6 +4,8 @@ target_include_directories(jaia-aie PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jaia-aie PRIVATE jaia_aie_common jaia_aie_config jaia_aie_replay jaia_aie_sim
                                        jaia_aie_identify jaia_aie_tune CLI11::CLI11)
 jaia_aie_set_warnings(jaia-aie)
+# The commands include the same CLI11, JSON and library headers: one translation unit.
+set_target_properties(jaia-aie PROPERTIES UNITY_BUILD ${JAIA_AIE_UNITY_BUILD})
 install(TARGETS jaia-aie RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The HDF5 fixture generator (docs/hdf5.md): a simulated log in goby_log_tool's HDF5 layout.

@@ -1,4 +1,8 @@
 # Compiled parts. Each component owns its directory; the filter headers never link Ceres.
+if(JAIA_AIE_FUZZ)
+  # libFuzzer's coverage instrumentation of the parsers it feeds (the root CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 add_subdirectory(common)    # errors, atomic files, number formatting, the CSV dialect, geodesy
 add_subdirectory(config)    # JSON configuration (nlohmann-json)
 add_subdirectory(log)       # log schema, reading, resampling, measurements

@@ -1,11 +1,34 @@
 include(GoogleTest)
 
-# jaia_aie_add_gtest(NAME SOURCES src... [LIBS lib...] [LABELS label...])
+# jaia_aie_add_gtest(NAME [SOURCES src...] [UNITY_GROUPS group src,src,... ...] [LIBS lib...]
+#                    [LABELS label...])
+# Test executables are unity builds: the sources of one executable share the same template
+# instantiations (filters, references, Eigen kernels), which one translation unit compiles once.
+# SOURCES are combined in batches; UNITY_GROUPS names the groups explicitly (one translation unit
+# per group) where a single batch would be too large to compile in parallel.
 function(jaia_aie_add_gtest name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
+  cmake_parse_arguments(ARG "" "" "SOURCES;UNITY_GROUPS;LIBS;LABELS" ${ARGN})
+  set(sources ${ARG_SOURCES})
+  set(groups ${ARG_UNITY_GROUPS})
+  while(groups)
+    list(POP_FRONT groups group members)
+    string(REPLACE "," ";" members "${members}")
+    set_source_files_properties(${members} PROPERTIES UNITY_GROUP ${group})
+    list(APPEND sources ${members})
+  endwhile()
+  add_executable(${name} ${sources})
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ${JAIA_AIE_UNITY_BUILD}
+                                           UNITY_BUILD_BATCH_SIZE 8)
+  if(ARG_UNITY_GROUPS)
+    set_target_properties(${name} PROPERTIES UNITY_BUILD_MODE GROUP)
+  endif()
   target_link_libraries(${name} PRIVATE jaia_aie::jaia_aie jaia_aie_test_support ${ARG_LIBS} GTest::gtest_main)
   jaia_aie_set_warnings(${name})
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    # GoogleTest's TYPED_TEST_SUITE(Suite, Types) leaves its variadic argument empty (not
+    # ISO C++17 before C++20; clang's -Wpedantic says so, GCC's does not).
+    target_compile_options(${name} PRIVATE -Wno-gnu-zero-variadic-macro-arguments)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "JAIA_AIE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()

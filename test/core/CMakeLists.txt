@@ -1,34 +1,24 @@
 # Core tests: the real-time header library against independent references written from
-# docs/algorithm.md (test/support/dense_reference.hpp). Label: core.
-jaia_aie_add_gtest(jaia_aie_core_model_test SOURCES model_test.cpp LABELS core)
-jaia_aie_add_gtest(jaia_aie_core_kalman_filter_test SOURCES kalman_filter_test.cpp LABELS core)
-jaia_aie_add_gtest(jaia_aie_core_aie_test SOURCES aie_test.cpp LABELS core)
-jaia_aie_add_gtest(jaia_aie_core_aie_health_test SOURCES aie_health_test.cpp LABELS core)
-jaia_aie_add_gtest(jaia_aie_core_aie_orders_test SOURCES aie_orders_test.cpp LABELS core)
-jaia_aie_add_gtest(jaia_aie_core_rls_markov_test SOURCES rls_markov_test.cpp LABELS core)
-jaia_aie_add_gtest(jaia_aie_core_estimation_quality_test SOURCES estimation_quality_test.cpp LABELS core)
-jaia_aie_add_gtest(jaia_aie_core_status_test SOURCES status_test.cpp LABELS core)
-jaia_aie_add_gtest(jaia_aie_core_augmented_kf_test SOURCES augmented_kf_test.cpp LABELS core)
-jaia_aie_add_gtest(jaia_aie_core_instantiation_test
-  SOURCES instantiation_test.cpp instantiate_float.cpp instantiate_double.cpp
-          instantiate_long_double.cpp
-  LABELS core)
-jaia_aie_add_gtest(jaia_aie_core_validation_test SOURCES validation_test.cpp LABELS core)
+# docs/algorithm.md (test/support/dense_reference.hpp and dense_navigation_reference.hpp).
+# Label: core. One executable, compiled as four unity groups: the files of a group instantiate
+# the same filters, references and Eigen kernels, which one translation unit compiles once
+# (about half the compiler time of separate files; docs/testing.md, "CI duration").
+jaia_aie_add_gtest(jaia_aie_core_tests LABELS core UNITY_GROUPS
+  core_aie aie_test.cpp,aie_health_test.cpp,aie_orders_test.cpp,rls_markov_test.cpp,status_test.cpp
+  core_kf kalman_filter_test.cpp,augmented_kf_test.cpp,estimation_quality_test.cpp,model_test.cpp,validation_test.cpp,instantiation_test.cpp
+  # Every member of the real-time templates for every scalar (explicit instantiations).
+  core_instances instantiate_float.cpp,instantiate_double.cpp,instantiate_long_double.cpp
+  # The navigation filter and smoother (docs/navigation.md): the dense transcription, fault
+  # scenarios and consistency on seeded runs (with the header-only streams of src/common/random.hpp).
+  core_navigation navigation_filter_test.cpp,navigation_fault_test.cpp,navigation_consistency_test.cpp)
+target_include_directories(jaia_aie_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's packet math for the long double,
 # run-time-sized AdaptiveInputEstimator (the vector is ThetaVector::Zero(n) just above); reported
-# to the header's owner. Only this target instantiates that combination.
+# to the header's owner.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(jaia_aie_core_instantiation_test PRIVATE -Wno-maybe-uninitialized)
+  target_compile_options(jaia_aie_core_tests PRIVATE -Wno-maybe-uninitialized)
 endif()
 # The Ceres Jet instantiation needs Ceres (found when the tools are built).
 if(TARGET Ceres::ceres)
   jaia_aie_add_gtest(jaia_aie_core_jet_test SOURCES jet_test.cpp LIBS Ceres::ceres LABELS core)
 endif()
-# The navigation filter and smoother (docs/navigation.md) against the dense transcription in
-# test/support/dense_navigation_reference.hpp, fault scenarios and consistency on seeded runs.
-# The simulated runs use the header-only seeded streams of src/common/random.hpp.
-foreach(nav_test filter fault consistency)
-  jaia_aie_add_gtest(jaia_aie_core_navigation_${nav_test}_test
-                     SOURCES navigation_${nav_test}_test.cpp LABELS core)
-  target_include_directories(jaia_aie_core_navigation_${nav_test}_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
-endforeach()

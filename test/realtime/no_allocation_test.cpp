@@ -20,12 +20,12 @@ namespace {
 
 using namespace jaia_aie;
 
-constexpr int kSteps = 10000;
+constexpr int kMeasuredSteps = 10000;
 
 /// Measurements prepared before arming: slow variation, every 37th missing, one infinity.
 std::vector<double> measurements() {
-  std::vector<double> y(kSteps);
-  for (int k = 0; k < kSteps; ++k) {
+  std::vector<double> y(kMeasuredSteps);
+  for (int k = 0; k < kMeasuredSteps; ++k) {
     y[k] = 1.0 + 0.3 * std::sin(0.01 * k) + 0.2 * std::sin(1.7 * k);
     if (k % 37 == 36) y[k] = std::numeric_limits<double>::quiet_NaN();
   }
@@ -65,7 +65,7 @@ TEST(NoAllocation, EveryStepFunction) {
   std::uint32_t all_bits = 0;
   double sink = 0.0;
   realtime_testing::arm_allocation_counter();
-  for (int k = 0; k < kSteps; ++k) {
+  for (int k = 0; k < kMeasuredSteps; ++k) {
     all_bits |= surge_aie.step(y[k]).bits | heading_aie.step(0.02 * y[k]).bits |
                 runtime_aie.step(y[k]).bits | runaway_aie.step(y[k]).bits |
                 kf.step(y[k], surge.nominal_input).bits | augkf.step(y[k]).bits;

@@ -20,9 +20,9 @@ namespace {
 using namespace jaia_aie;
 
 #ifdef JAIA_AIE_SOAK_STEPS
-constexpr long long kSteps = JAIA_AIE_SOAK_STEPS;
+constexpr long long kSoakSteps = JAIA_AIE_SOAK_STEPS;
 #else
-constexpr long long kSteps = 10'000'000;
+constexpr long long kSoakSteps = 10'000'000;
 #endif
 constexpr long long kCompared = 10'000;
 
@@ -57,13 +57,13 @@ void soak(ChannelPreset<double> (*preset_double)(), ChannelPreset<long double> (
   std::uint32_t faults = 0;
   long long non_finite = 0;
   double worst_output = 0.0, worst_input = 0.0, output_scale = 0.0, input_scale = 0.0;
-  for (long long k = 0; k < kSteps; ++k) {
+  for (long long k = 0; k < kSoakSteps; ++k) {
     const double y = measurement(k, mean, noise);
     const Status s = fast.step(y);
     faults |= s.bits & ~static_cast<std::uint32_t>(kNoMeasurement);
     if (!std::isfinite(fast.output()) || !std::isfinite(fast.input())) ++non_finite;
     reference.step(static_cast<long double>(y));
-    if (k >= kSteps - kCompared) {
+    if (k >= kSoakSteps - kCompared) {
       worst_output =
           std::max(worst_output, std::abs(fast.output() - static_cast<double>(reference.output())));
       worst_input =
@@ -132,7 +132,7 @@ struct NavigationSoak {
 };
 
 TEST(Soak, NavigationFilterTenthAsManyEvents) {
-  const long long events = kSteps / 10;
+  const long long events = kSoakSteps / 10;
   NavigationSoak<double> fast;
   NavigationSoak<long double> reference;
   const std::uint32_t allowed =
