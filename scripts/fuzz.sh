@@ -1,23 +1,32 @@
 #!/usr/bin/env bash
-# scripts/fuzz.sh [SECONDS]: builds the libFuzzer targets (clang, ASan + UBSan, build/fuzz), runs
-# every regression input of test/fuzz/corpus/<target>/ through its target, then fuzzes each
-# target for SECONDS (default 60), one after the other. Fails on any finding (crash, sanitizer
-# report, uncaught exception, > 1 s for one input, > 512 MB); each finding's input is copied into
-# test/fuzz/corpus/<target>/ to become a regression input. docs/testing.md, "Fuzzing".
+# scripts/fuzz.sh [SECONDS]: builds the libFuzzer targets (clang, ASan + UBSan), runs every
+# regression input of test/fuzz/corpus/<target>/ through its target, then fuzzes each target for
+# SECONDS (default 60), as many targets at a time as there are cores (JAIA_JOBS). Fails on any
+# finding (crash, sanitizer report, uncaught exception, > 1 s for one input, > 512 MB); each
+# finding's input is copied into test/fuzz/corpus/<target>/ to become a regression input.
+# docs/testing.md, "Fuzzing".
 #   JAIA_FUZZ_TARGETS="config scenario"  only these targets (log_reader config scenario csv_table)
 #   JAIA_FUZZ_KEEP_GOING=1               fork mode: record every finding and go on (long runs)
+#   JAIA_FUZZ_BUILD=DIR                  an existing clang build configured with
+#                                        -DJAIA_AIE_FUZZ=ON (scripts/test.sh passes its sanitizer
+#                                        build); default build/fuzz, configured here
 #   JAIA_FUZZ_WORK=DIR                   the growing corpora and logs (default build/fuzz/work)
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 jaia_install_packages
 seconds="${1:-60}"
-fuzz_dir="$JAIA_ROOT/build/fuzz"
-work="${JAIA_FUZZ_WORK:-$fuzz_dir/work}"
+fuzz_dir="${JAIA_FUZZ_BUILD:-$JAIA_ROOT/build/fuzz}"
+work="${JAIA_FUZZ_WORK:-$JAIA_ROOT/build/fuzz/work}"
 read -r -a targets <<<"${JAIA_FUZZ_TARGETS:-log_reader config scenario csv_table}"
 
-CC=clang CXX=clang++ jaia_configure "$fuzz_dir" -DCMAKE_BUILD_TYPE=Debug \
-  "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" -DJAIA_AIE_FUZZ=ON -DJAIA_AIE_BUILD_TESTS=OFF \
-  -DJAIA_AIE_BUILD_BENCHMARKS=OFF
+if [ -z "${JAIA_FUZZ_BUILD:-}" ]; then
+  CC=clang CXX=clang++ jaia_configure "$fuzz_dir" -DCMAKE_BUILD_TYPE=Debug \
+    "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" -DJAIA_AIE_FUZZ=ON -DJAIA_AIE_BUILD_TESTS=OFF \
+    -DJAIA_AIE_BUILD_BENCHMARKS=OFF
+elif ! grep -q "^JAIA_AIE_FUZZ:BOOL=ON" "$fuzz_dir/CMakeCache.txt" 2>/dev/null; then
+  echo "jaia-aie fuzz: JAIA_FUZZ_BUILD=$fuzz_dir is not a build configured with -DJAIA_AIE_FUZZ=ON" >&2
+  exit 1
+fi
 jaia_build "$fuzz_dir" --target jaia_aie_fuzzers
 
 # seed_sources TARGET: the repository's inputs of that kind (read, never written).
@@ -39,20 +48,21 @@ dictionary() {
 
 # libFuzzer's limits: one input > 1 s is a hang, > 512 MB resident an out-of-memory.
 limits=(-timeout=1 -rss_limit_mb=512 -max_len=16384)
-failed=()
-report=()
-for target in "${targets[@]}"; do
+
+# fuzz_target TARGET: the regression inputs, then SECONDS of fuzzing. Writes
+# $work/TARGET/report (one line) and, for each failure, a line to $work/TARGET/failed.
+fuzz_target() {
+  local target="$1" binary regressions inputs mode log status findings known finding coverage runs
   binary="$fuzz_dir/test/fuzz/fuzz_$target"
   regressions="$JAIA_ROOT/test/fuzz/corpus/$target"
-  jaia_stage "fuzz_$target: regression inputs (test/fuzz/corpus/$target)"
   mkdir -p "$work/$target"
+  rm -f "$work/$target/failed" "$work/$target/report"
   mapfile -t inputs < <(find "$regressions" -type f 2>/dev/null | sort)
   if [ ${#inputs[@]} -gt 0 ] && ! "$binary" "${limits[@]}" "${inputs[@]}" >"$work/$target/regressions.log" 2>&1; then
-    grep -E "Running:|ERROR|SUMMARY|what\(\)" "$work/$target/regressions.log" | tail -n 8
-    failed+=("$target (a regression input)")
+    grep -E "Running:|ERROR|SUMMARY|what\(\)" "$work/$target/regressions.log" | tail -n 8 || true
+    echo "$target (a regression input)" >>"$work/$target/failed"
   fi
 
-  jaia_stage "fuzz_$target: $seconds s"
   # Seeds: the first lines of each source file (the large logs would slow every execution).
   rm -rf "$work/$target/seeds" "$work/$target/artifacts"
   mkdir -p "$work/$target/seeds" "$work/$target/corpus" "$work/$target/artifacts"
@@ -77,15 +87,33 @@ for target in "${targets[@]}"; do
       grep -q "${finding##*-}" <<<"$known" && echo "    finding: a known regression input" && continue
       cp "$finding" "$regressions/" && echo "    finding: test/fuzz/corpus/$target/$(basename "$finding")"
     done
-    failed+=("$target (fuzzing: exit $status, log $log)")
+    echo "$target (fuzzing: exit $status, log $log)" >>"$work/$target/failed"
   fi
   # The last status line: "#RUNS ... cov: N ft: M" (fork mode prints no stat:: lines).
-  coverage=$(grep -Eo "cov: [0-9]+ ft: [0-9]+" "$log" | tail -n 1)
-  runs=$(grep -Eo "^#[0-9]+" "$log" | tail -n 1)
-  report+=("fuzz_$target: ${seconds} s, ${runs:-#?} runs, corpus $(find "$work/$target/corpus" -type f | wc -l) inputs, ${coverage:-no coverage line}")
+  coverage=$(grep -Eo "cov: [0-9]+ ft: [0-9]+" "$log" | tail -n 1 || true)
+  runs=$(grep -Eo "^#[0-9]+" "$log" | tail -n 1 || true)
+  echo "fuzz_$target: ${seconds} s, ${runs:-#?} runs, corpus $(find "$work/$target/corpus" -type f | wc -l) inputs, ${coverage:-no coverage line}" >"$work/$target/report"
+}
+
+# Several targets at a time (each libFuzzer process is single-threaded); their output goes to
+# their logs, so nothing interleaves.
+echo "==> Fuzzing ${targets[*]}: the regression inputs, then $seconds s each, $JAIA_JOBS at a time"
+running=0
+for target in "${targets[@]}"; do
+  if [ "$running" -ge "$JAIA_JOBS" ]; then
+    wait -n || true
+    running=$((running - 1))
+  fi
+  fuzz_target "$target" &
+  running=$((running + 1))
 done
-jaia_stage ""
-printf '%s\n' "${report[@]}"
+wait
+failed=()
+for target in "${targets[@]}"; do
+  cat "$work/$target/report" 2>/dev/null || echo "fuzz_$target: no report"
+  [ -s "$work/$target/failed" ] && mapfile -t -O ${#failed[@]} failed <"$work/$target/failed"
+  [ -e "$work/$target/report" ] || failed+=("$target (no report)")
+done
 if [ ${#failed[@]} -gt 0 ]; then
   printf 'jaia-aie fuzz: FINDINGS in %s\n' "${failed[@]}" >&2
   exit 1
