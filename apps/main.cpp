@@ -1,8 +1,9 @@
 // jaia-aie: filtered increments, estimated inputs and tracks from small-vehicle logs.
 // Exit status (docs/cli.md): 0 success, 1 bad input or environment (a file that cannot be read
-// or written, standard output included), 2 usage, 3 an internal error (a bug).
+// or written, standard output included; memory exhausted), 2 usage, 3 an internal error (a bug).
 #include <cstdio>
 #include <iostream>
+#include <new>
 #include <vector>
 
 #include "commands.hpp"
@@ -18,16 +19,16 @@ void flush_standard_output() {
   if (!ok) throw jaia_aie::InputError("standard output: write failed (disk full or closed pipe?)");
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+/// Parses the command line and runs the chosen command; `running` names it for the
+/// out-of-memory message (std::bad_alloc is left to main, wherever it is thrown).
+int run_command_line(int argc, char** argv, const char*& running) {
   CLI::App app{
       "jaia-aie: adaptive input estimation for small marine vehicles.\n"
       "Filters GPS/compass logs with a Kalman filter fed by retrospective-cost adaptive input\n"
       "estimation, identifies surge and heading models, and simulates logs with ground truth.",
       "jaia-aie"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "jaia-aie 0.1.0");
+  app.set_version_flag("--version", "jaia-aie " JAIA_AIE_VERSION);
 
   std::vector<jaia_aie::cli::Command> commands = {
       jaia_aie::cli::add_replay_command(app),   jaia_aie::cli::add_model_command(app),
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
   try {
     for (const auto& command : commands) {
       if (command.app->parsed()) {
+        running = command.app->get_name().c_str();
         const int status = command.run();
         flush_standard_output();
         return status;
@@ -53,9 +55,27 @@ int main(int argc, char** argv) {
   } catch (const jaia_aie::InputError& error) {
     std::cerr << "jaia-aie: error: " << error.what() << '\n';
     return 1;
+  } catch (const std::bad_alloc&) {
+    throw;
   } catch (const std::exception& error) {
     std::cerr << "jaia-aie: internal error: " << error.what() << '\n';
     return 3;
   }
   return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const char* running = "jaia-aie";
+  try {
+    return run_command_line(argc, argv, running);
+  } catch (const std::bad_alloc&) {
+    // The environment, not a bug: memory is bounded by the input's size (docs/cli.md), and this
+    // input needs more than the process may have. Printed without allocating.
+    std::cerr << "jaia-aie: error: out of memory while running '" << running
+              << "' (the input needs more memory than this process may use: free memory, "
+                 "ulimit -v)\n";
+    return 1;
+  }
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <new>
 #include <nlopt.hpp>
 #include <stdexcept>
 
@@ -77,6 +78,8 @@ Minimum minimize(const CostFunction& cost, const std::vector<double>& x0,
   double value = 0.0;
   try {
     opt.optimize(x, value);
+  } catch (const std::bad_alloc&) {
+    throw;  // the environment (out of memory), not the search: the caller reports it
   } catch (const std::exception&) {
     // Round-off or an exhausted model: the best point seen so far is kept.
   }

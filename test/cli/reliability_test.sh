@@ -215,6 +215,17 @@ case "$case_name" in
     tr -d ' \n' <out/summary.json | grep -q '"files":\[{"bytes":[0-9]*,"fnv1a64":"[0-9a-f]*","name":"track.geojson"}\]' ||
       fail "summary.json lists a file it did not write"
     ;;
+  out_of_memory)
+    # std::bad_alloc was an internal error (exit 3); memory is the environment: exit 1, said so.
+    [ "$memory_limit_kb" = unlimited ] && exit 77
+    # 4,000,000 empty arrays: 12 MB of JSON, about 370 MB as a document (the command starts in
+    # under 100 MB of address space).
+    awk 'BEGIN { printf "{\"x\": ["; for (i = 0; i < 4000000; i++) printf "[],"; print "[]]}" }' \
+      >huge.json
+    memory_limit_kb=250000
+    run 1 "$jaia" model -c huge.json
+    expect_stderr "jaia-aie: error: out of memory while running 'model'"
+    ;;
   *)
     fail "unknown case"
     ;;
