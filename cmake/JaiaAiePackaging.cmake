@@ -15,9 +15,9 @@ string(JOIN "\n" CPACK_PACKAGE_DESCRIPTION
   "A Kalman filter fed by retrospective-cost adaptive input estimation (AIE)"
   "for the surge and heading of small marine vehicles such as Jaiabots."
   ""
-  "This package holds the jaia-aie command (replay, evaluate, model, simulate"
-  "and identify, on vehicle logs), the header-only C++17 library for firmware"
-  "(include/jaia_aie, Eigen only) with its CMake package"
+  "This package holds the jaia-aie command (replay, evaluate, model, simulate,"
+  "identify and tune, on vehicle logs), the header-only C++17 library for"
+  "firmware (include/jaia_aie, Eigen only) with its CMake package"
   "(find_package(jaia_aie CONFIG)), and the documentation.")
 # Debian builds strip their binaries; a RelWithDebInfo build would otherwise ship its -g.
 set(CPACK_STRIP_FILES ON)
@@ -28,8 +28,8 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${JAIA_AIE_PACKAGE_MAINTAINER}")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
-# The command's shared libraries (GeographicLib, glog, the SuiteSparse and BLAS/LAPACK behind
-# Debian's static libceres.a, the C++ runtime) come from dpkg-shlibdeps, which needs dpkg-dev
+# The command's shared libraries (GeographicLib, HDF5, NLopt, glog, the SuiteSparse and
+# BLAS/LAPACK behind Debian's static libceres.a, the C++ runtime) come from dpkg-shlibdeps, which needs dpkg-dev
 # and file; the headers' compile-time dependency is explicit, since no binary shows it.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "libeigen3-dev (>= 3.4)")

@@ -62,9 +62,9 @@ get_filename_component(deb_name "${debs}" NAME)
 if(NOT deb_name STREQUAL "jaia-aie_${VERSION}_${host_arch}.deb")
   message(FATAL_ERROR "package file named ${deb_name}, expected jaia-aie_${VERSION}_${host_arch}.deb")
 endif()
-# The headers' explicit dependency, and dpkg-shlibdeps' work on the command (libc6 and
-# GeographicLib are in the NEEDED list of every build of it).
-foreach(dependency "libeigen3-dev (>= 3.4)" "libc6 (" "libgeographiclib")
+# The headers' explicit dependency, and dpkg-shlibdeps' work on the command (libc6,
+# GeographicLib, HDF5 and NLopt are in the NEEDED list of every build of it; docs/packaging.md).
+foreach(dependency "libeigen3-dev (>= 3.4)" "libc6 (" "libgeographiclib" "libhdf5" "libnlopt")
   string(FIND "${depends}" "${dependency}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "Depends lacks '${dependency}': ${depends}")
