@@ -4,38 +4,13 @@
 #include <unistd.h>
 
 #include <iostream>
-#include <sstream>
 
 #include "commands.hpp"
 #include "common/atomic_file.hpp"
-#include "common/errors.hpp"
 #include "config/config.hpp"
 #include "tune/tuner.hpp"
 
 namespace jaia_aie::cli {
-
-namespace {
-
-std::vector<Channel> parse_channels(const std::string& text) {
-  std::vector<Channel> channels;
-  std::stringstream list(text);
-  std::string name;
-  while (std::getline(list, name, ',')) {
-    if (name == "surge") {
-      channels.push_back(Channel::kSurge);
-    } else if (name == "heading") {
-      channels.push_back(Channel::kHeading);
-    } else if (name == "nav") {
-      throw InputError("--channels: 'nav': the navigation filter is not tuned yet");
-    } else {
-      throw InputError("--channels: '" + name + "': expected surge, heading");
-    }
-  }
-  if (channels.empty()) throw InputError("--channels: expected surge, heading or both");
-  return channels;
-}
-
-}  // namespace
 
 Command add_tune_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
@@ -71,7 +46,7 @@ Command add_tune_command(CLI::App& parent) {
   return {app, [flags]() {
             const Config base = load_configs(flags->configs);
             tune::TuneOptions options;
-            options.channels = parse_channels(flags->channels);
+            options.channels = tune::parse_channels(flags->channels, "--channels");
             options.progress = !flags->quiet;
             options.aie_lead = flags->lead;
             options.prefer_sog = !flags->keep_measurement;

@@ -6,12 +6,15 @@ find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(nanobind CONFIG REQUIRED)
 
 set(JAIA_AIE_PYTHON_LIBRARIES jaia_aie_common jaia_aie_config jaia_aie_log jaia_aie_replay
-                              jaia_aie_sim jaia_aie_identify)
+                              jaia_aie_sim jaia_aie_identify jaia_aie_tune)
 
 # NOMINSIZE: optimise for speed (nanobind's default is -Os), the filters' steps are inlined here.
 nanobind_add_module(_core NOMINSIZE
   src/module.cpp src/filters.cpp src/navigation.cpp src/commands.cpp)
 target_link_libraries(_core PRIVATE ${JAIA_AIE_PYTHON_LIBRARIES})
+# jaia_aie.__version__: the project's version (CMakeLists.txt, its one home; the command's too).
+set_source_files_properties(src/module.cpp PROPERTIES
+  COMPILE_DEFINITIONS "JAIA_AIE_VERSION=\"${PROJECT_VERSION}\"")
 # nanobind's headers as system headers: this project's warnings are for its own code.
 target_include_directories(_core SYSTEM PRIVATE ${NB_DIR}/include)
 jaia_aie_set_warnings(_core)

@@ -3,7 +3,7 @@
 The filters of the C++ header library (``AdaptiveInputEstimator``, ``KalmanFilter``,
 ``AugmentedKalmanFilter``, ``NavigationFilter``) and the commands of ``jaia-aie`` as functions:
 ``replay`` (a pandas DataFrame with the columns of estimates.csv, and summary.json as a dict),
-``evaluate``, ``identify_step``, ``identify_ramp`` and ``simulate``. Bad input raises
+``evaluate``, ``identify_step``, ``identify_ramp``, ``simulate`` and ``tune``. Bad input raises
 ``InputError`` (a ``ValueError``) with the command's message (``file:line:column: ...``).
 Fleet batches on Dask: ``jaia_aie.batch``. See docs/python.md.
 """
@@ -13,7 +13,7 @@ import enum
 import json
 import os
 import tempfile
-from typing import Any, Dict, Optional, Tuple, Union
+from typing import Any, Dict, Iterable, Optional, Tuple, Union
 
 from . import _core
 from ._core import (
@@ -29,9 +29,10 @@ from ._core import (
 __all__ = [
     "AdaptiveInputEstimator", "AugmentedKalmanFilter", "Config", "InputError", "KalmanFilter",
     "NavigationFilter", "NavigationFilterWithCompassBias", "Status", "estimates_columns",
-    "evaluate", "identify_ramp", "identify_step", "replay", "simulate",
+    "evaluate", "identify_ramp", "identify_step", "replay", "simulate", "tune",
 ]
-__version__ = "0.1.0"
+#: project(VERSION) in the repository's CMakeLists.txt, compiled into the extension module.
+__version__ = _core.__version__
 
 #: The status bits every step returns (jaia_aie/status.hpp): ``Status(aie.step(y))``.
 Status = enum.IntFlag("Status", {name.upper(): bit for name, bit in _core.STATUS_BITS.items()})
@@ -177,3 +178,30 @@ def simulate(scenario: Any = None, *, seed: Optional[int] = None, mission: Optio
     if as_text:
         return text
     return read_csv_exact(io.StringIO(text))
+
+
+def tune(log: Any, config: ConfigLike = None, channels: Union[None, str, Iterable[str]] = None, *,
+         keep_measurement: bool = False, lead: int = 1, warnings: bool = True) -> Dict[str, Any]:
+    """``jaia-aie tune``: each channel's noise, AIE and augmented-KF settings from the log's own
+    measurements (maximum predictive likelihood; no ground truth; docs/tuning.md).
+
+    ``log``: a path or a DataFrame, as for ``replay``; ``config``: the base configuration;
+    ``channels``: "surge", "heading", a comma-separated list or an iterable of names (default
+    both); ``keep_measurement`` and ``lead`` are the command's ``--keep-measurement`` and
+    ``--lead``. Returns what ``tune --json`` prints (``channels``: per channel the ``chosen``
+    values, the ``objective`` before and after and the ``evaluations``; ``evaluations``;
+    ``wall_time_s``) plus ``"config"``: the tuned configuration, equal to the file ``-o`` writes
+    (``jaia_aie.Config(result["config"])`` or ``replay(log, result["config"])`` use it). A log
+    with too few measurements of a channel (200) raises ``InputError``."""
+    cfg = _config(config)
+    if channels is None:
+        names = "surge,heading"
+    elif isinstance(channels, str):
+        names = channels
+    else:
+        names = ",".join(channels)
+    with _LogFile(log) as path:
+        result = _core.tune(path, cfg, names, keep_measurement, lead, warnings)
+    report = json.loads(result["report"])
+    report["config"] = json.loads(result["config"])
+    return report

@@ -10,6 +10,7 @@ FloatArray = npt.NDArray[np.float64]
 ArrayLike = npt.ArrayLike
 
 STATUS_BITS: Dict[str, int]
+__version__: str
 
 class InputError(ValueError):
     """Bad input (a log, a configuration, a scenario); the message names file:line:column
@@ -190,3 +191,7 @@ def estimates_header(config: ConfigLike, trace: bool) -> str: ...
 def identify(step: bool, path: str, text: str, arguments: FitArguments) -> str: ...
 def simulate(scenario: Any, seed: Optional[int], mission: Optional[str],
              duration_s: Optional[float], time_us: bool) -> str: ...
+def tune(log_path: str, config: ConfigLike, channels: str, keep_measurement: bool, lead: int,
+         warnings: bool) -> Dict[str, str]:
+    """`jaia-aie tune --json` on a file: {'config': the tuned configuration's JSON text (as -o
+    writes it), 'report': the JSON text --json prints}."""

@@ -1,12 +1,13 @@
-"""Fleet batches on Dask: replay or evaluate many logs, one DataFrame keyed by log.
+"""Fleet batches on Dask: replay, evaluate or tune many logs, one DataFrame keyed by log.
 
     from jaia_aie import batch
     table = batch.replay(sorted(glob.glob("fleet/*.csv")))             # a local cluster
     table = batch.evaluate(logs, address="tcp://scheduler:8786")       # a real cluster
+    table, configs = batch.tune(logs, configs=True)                    # one tuned config per log
 
 Each log is one task; the C++ work releases the GIL, so threads of one worker run in parallel.
 With no ``client`` or ``address`` a ``distributed.LocalCluster`` is started for the call and
-closed after it. There is no ``tune`` here yet: the C++ code has no tuning function to map.
+closed after it.
 """
 from __future__ import annotations
 
@@ -76,6 +77,19 @@ def _evaluate_task(key: str, log: Any, config: Any, compare: bool, errors: str) 
     return _flatten(result), None
 
 
+def _tune_task(key: str, log: Any, config: Any, channels: Any, keep_measurement: bool,
+               lead: int, errors: str) -> Any:
+    try:
+        result = jaia_aie.tune(log, config, channels, keep_measurement=keep_measurement,
+                               lead=lead, warnings=False)
+    except jaia_aie.InputError as error:
+        if errors == "raise":
+            raise
+        return {"error": str(error)}, None
+    tuned = result.pop("config")
+    return _flatten(result), tuned
+
+
 def _run(task: Callable, logs: Logs, arguments: Tuple, client: Any, address: Optional[str],
          cluster_options: Optional[Dict[str, Any]]) -> List[Tuple[str, Any]]:
     from distributed import Client, LocalCluster
@@ -141,3 +155,22 @@ def evaluate(logs: Logs, config: Any = None, *, compare_measurements: bool = Fal
                    (_portable_config(config), compare_measurements, errors), client, address,
                    cluster_options)
     return _table(results)
+
+
+def tune(logs: Logs, config: Any = None, channels: Any = None, *, keep_measurement: bool = False,
+         lead: int = 1, configs: bool = False, client: Any = None, address: Optional[str] = None,
+         errors: str = "raise", cluster_options: Optional[Dict[str, Any]] = None) -> Any:
+    """Tunes every log on Dask (``jaia_aie.tune``, one task per log); one row per log, what
+    ``jaia-aie tune --json`` prints as dotted columns (``channels.surge.chosen.aie.Rd``,
+    ``channels.heading.objective.aie.after``, ``evaluations``, ``wall_time_s``; a list such as
+    V1 stays one cell). ``config`` is the base configuration of every log; ``channels``,
+    ``keep_measurement`` and ``lead`` as for ``jaia_aie.tune``. ``configs=True`` returns
+    ``(table, {log: tuned configuration dict})``, each equal to what ``tune -o`` writes; a log
+    whose error was recorded has none. Other arguments as for ``replay``."""
+    results = _run(_tune_task, logs,
+                   (_portable_config(config), channels, keep_measurement, lead, errors), client,
+                   address, cluster_options)
+    table = _table(results)
+    if not configs:
+        return table
+    return table, {key: tuned for key, (_, tuned) in results if tuned is not None}

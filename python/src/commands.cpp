@@ -1,5 +1,5 @@
 // The commands as functions: replay (the estimates.csv columns as arrays, from the one column
-// table, and summary.json), evaluate, identify step/ramp and simulate. Each releases the GIL
+// table, and summary.json), evaluate, identify step/ramp, simulate and tune. Each releases the GIL
 // while C++ runs; the Python layer (jaia_aie/__init__.py) turns the results into pandas and
 // dict objects.
 #include <nanobind/stl/optional.h>
@@ -21,6 +21,7 @@
 #include "replay/replay.hpp"
 #include "sim/log_writer.hpp"
 #include "sim/scenario.hpp"
+#include "tune/tuner.hpp"
 
 namespace jaia_aie::python {
 
@@ -183,6 +184,34 @@ std::string simulate(nb::handle scenario, std::optional<std::uint64_t> seed,
   return out.str();
 }
 
+/// `jaia-aie tune --json` on a file: the tuned configuration (TUNED.json's text) and the report.
+nb::dict tune(const std::string& log_path, nb::handle config_object, const std::string& channels,
+              bool keep_measurement, int lead, bool warnings) {
+  const Config base = to_config(config_object);
+  tune::TuneOptions options;
+  options.channels = tune::parse_channels(channels, "channels");
+  if (lead < 1 || lead > 20)
+    throw InputError("lead: expected 1 ... 20, got " + std::to_string(lead));
+  options.aie_lead = lead;
+  options.prefer_sog = !keep_measurement;
+  std::string config_text, report_text;
+  {
+    nb::gil_scoped_release release;
+    LogReadOptions read_options;
+    read_options.warnings = warnings;
+    const tune::TuneLog log = tune::load_tune_log(log_path, base, read_options);
+    const tune::TuneResult result = tune::tune(log, base, options);
+    const nlohmann::json tuned = to_json(result.config);
+    (void)parse_config(tuned, "<tuned>");  // as the command checks before writing its file
+    config_text = tuned.dump(2);
+    report_text = result.to_json().dump(2);
+  }
+  nb::dict d;
+  d["config"] = config_text;
+  d["report"] = report_text;
+  return d;
+}
+
 }  // namespace
 
 void bind_commands(nb::module_& m) {
@@ -211,6 +240,8 @@ void bind_commands(nb::module_& m) {
         nb::arg("arguments"));
   m.def("simulate", &simulate, nb::arg("scenario").none(), nb::arg("seed").none(),
         nb::arg("mission").none(), nb::arg("duration_s").none(), nb::arg("time_us"));
+  m.def("tune", &tune, nb::arg("log_path"), nb::arg("config").none(), nb::arg("channels"),
+        nb::arg("keep_measurement"), nb::arg("lead"), nb::arg("warnings"));
 }
 
 }  // namespace jaia_aie::python

@@ -67,6 +67,7 @@ NB_MODULE(_core, m) {
   namespace nb = nanobind;
   using namespace jaia_aie;
   m.doc() = "C++ core of jaia_aie (use the package jaia_aie, not this module).";
+  m.attr("__version__") = JAIA_AIE_VERSION;  // project(VERSION) in CMakeLists.txt
   nb::exception<InputError>(m, "InputError", PyExc_ValueError);
   nb::dict bits;
   for (const auto& [bit, name] : kStatusBitNames) bits[name] = static_cast<std::uint32_t>(bit);

@@ -49,6 +49,22 @@ def test_batch_evaluate_keyed_mapping_and_recorded_errors(client, tmp_path):
         batch.evaluate({"bad": bad}, client=client)
 
 
+def test_batch_tune_equals_single_tunes_and_records_errors(client):
+    # A short log keeps this quick: the first 200 s of lake_turns (366 steps; tune needs 200).
+    head = read_csv_exact(DATA / "lake_turns.csv").query("time_s < 200")
+    logs = {"head": head, "short": DATA / "straight_run.csv"}
+    table, configs = batch.tune(logs, channels="heading", client=client, configs=True,
+                                errors="record")
+    assert list(table.index) == ["head", "short"] and list(configs) == ["head"]
+    single = jaia_aie.tune(head, channels="heading", warnings=False)
+    assert configs["head"] == single["config"]
+    chosen = single["channels"]["heading"]["chosen"]
+    assert table.loc["head", "channels.heading.chosen.aie.Rd"] == chosen["aie"]["Rd"]
+    assert table.loc["head", "channels.heading.chosen.noise.V1"] == chosen["noise"]["V1"]
+    assert table.loc["head", "evaluations"] == single["evaluations"]
+    assert "only 27 grid steps with a heading measurement" in table.loc["short", "error"]
+
+
 def test_batch_replay_starts_its_own_local_cluster():
     table = batch.replay([DATA / "straight_run.csv"],
                          cluster_options={"n_workers": 1, "threads_per_worker": 1})

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <utility>
 
@@ -134,6 +135,25 @@ ChannelConfig tune_aie(ChannelSearch& search, const ChannelConfig& start, const 
 }
 
 }  // namespace
+
+std::vector<Channel> parse_channels(const std::string& list, const std::string& option) {
+  std::vector<Channel> channels;
+  std::stringstream names(list);
+  std::string name;
+  while (std::getline(names, name, ',')) {
+    if (name == "surge") {
+      channels.push_back(Channel::kSurge);
+    } else if (name == "heading") {
+      channels.push_back(Channel::kHeading);
+    } else if (name == "nav") {
+      throw InputError(option + ": 'nav': the navigation filter is not tuned yet");
+    } else {
+      throw InputError(option + ": '" + name + "': expected surge, heading");
+    }
+  }
+  if (channels.empty()) throw InputError(option + ": expected surge, heading or both");
+  return channels;
+}
 
 TuneResult tune(const TuneLog& log, const Config& base, const TuneOptions& options) {
   SearchProgress progress(options.progress);

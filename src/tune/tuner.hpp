@@ -56,6 +56,10 @@ struct TuneResult {
   nlohmann::json to_json() const;
 };
 
+/// The channels of a comma-separated list of "surge" and "heading"; `option` names the list in
+/// errors (the command's "--channels", Python's "channels").
+std::vector<Channel> parse_channels(const std::string& list, const std::string& option);
+
 /// Tunes the channels of `options` on `log` (read with `base`); throws InputError when a channel
 /// has fewer than kMinimumMeasurements measurements.
 TuneResult tune(const TuneLog& log, const Config& base, const TuneOptions& options);

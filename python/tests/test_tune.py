@@ -1,0 +1,91 @@
+"""jaia_aie.tune gives what `jaia-aie tune` writes and prints, to the last bit."""
+import json
+
+import pytest
+
+import jaia_aie
+from jaia_aie import _core
+from jaia_aie._csv import read_csv_exact
+from conftest import DATA
+
+LAKE = DATA / "lake_turns.csv"  # 600 s: 1098 surge and heading steps (tune needs 200)
+
+
+def cli_tune(cli, tmp_path, *flags):
+    """(the file -o wrote, as text; what --json printed, without the wall time)."""
+    out = tmp_path / "tuned.json"
+    printed = json.loads(cli("tune", LAKE, "-o", out, "--json", "-q", *flags).stdout)
+    printed.pop("wall_time_s")
+    return out.read_text(), printed
+
+
+@pytest.fixture(scope="module")
+def default_tune(cli, tmp_path_factory):
+    return cli_tune(cli, tmp_path_factory.mktemp("tune"))
+
+
+def test_tune_equals_the_command(default_tune):
+    written, printed = default_tune
+    result = jaia_aie.tune(LAKE, warnings=False)
+    assert result.pop("config") == json.loads(written)
+    assert isinstance(result.pop("wall_time_s"), float)
+    assert result == printed
+    # The configuration's text byte for byte, as the command writes it (dump(2) and a newline).
+    text = _core.tune(str(LAKE), jaia_aie.Config(None), "surge,heading", False, 1, False)
+    assert text["config"] + "\n" == written
+
+
+def test_tune_with_options_equals_the_command(cli, tmp_path):
+    base = {"step_s": 0.5, "heading": {"aie": {"ne": 2}}}
+    path = tmp_path / "base.json"
+    path.write_text(json.dumps(base))
+    written, printed = cli_tune(cli, tmp_path, "-c", path, "--channels", "heading", "--lead",
+                                "2", "--keep-measurement")
+    result = jaia_aie.tune(LAKE, base, ["heading"], keep_measurement=True, lead=2,
+                           warnings=False)
+    assert result.pop("config") == json.loads(written)
+    result.pop("wall_time_s")
+    assert result == printed
+    assert list(result["channels"]) == ["heading"]
+
+
+def test_tune_of_a_dataframe_equals_the_tune_of_its_file(default_tune):
+    written, printed = default_tune
+    result = jaia_aie.tune(read_csv_exact(LAKE), channels="surge,heading", warnings=False)
+    assert result.pop("config") == json.loads(written)
+    result.pop("wall_time_s")
+    assert result == printed
+    # The tuned configuration is one the other functions accept.
+    estimates, summary = jaia_aie.replay(LAKE, json.loads(written), warnings=False)
+    assert summary["config"]["surge"]["measurement"] == "sog"
+
+
+def test_tune_errors_carry_the_commands_messages(cli, tmp_path):
+    short = DATA / "straight_run.csv"  # 27 surge steps
+    done = cli("tune", short, "-o", tmp_path / "t.json", "-q", check=False)
+    assert done.returncode == 1
+    with pytest.raises(jaia_aie.InputError) as error:
+        jaia_aie.tune(short)
+    assert str(error.value) == done.stderr.strip().removeprefix("jaia-aie: error: ")
+    assert "tune needs at least 200" in str(error.value)
+    frame = read_csv_exact(short)
+    with pytest.raises(jaia_aie.InputError, match=r"^<DataFrame>: only 27 grid steps"):
+        jaia_aie.tune(frame)
+    with pytest.raises(jaia_aie.InputError,
+                       match="channels: 'nav': the navigation filter is not tuned yet"):
+        jaia_aie.tune(LAKE, channels=["surge", "nav"])
+    with pytest.raises(jaia_aie.InputError, match="lead: expected 1 ... 20, got 0"):
+        jaia_aie.tune(LAKE, lead=0)
+    with pytest.raises(jaia_aie.InputError, match="<config>: key 'step_s'"):
+        jaia_aie.tune(LAKE, {"step_s": 0})
+
+
+def test_version_is_the_projects():
+    import re
+
+    cmake = (DATA.parent / "CMakeLists.txt").read_text()
+    version = re.search(r"project\(\s*jaia_aie\s+VERSION\s+([0-9.]+)", cmake).group(1)
+    assert jaia_aie.__version__ == version
+    from importlib.metadata import version as installed
+
+    assert installed("jaia-aie") == version
