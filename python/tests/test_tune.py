@@ -89,3 +89,25 @@ def test_version_is_the_projects():
     from importlib.metadata import version as installed
 
     assert installed("jaia-aie") == version
+
+
+def test_out_of_memory_is_a_memory_error(tmp_path):
+    # The command exits 1 for this (test/cli/reliability_test.sh, out_of_memory): the tuner holds
+    # the grid in memory, 600,000 steps at step_s = 0.001, far more than 150 MB above what the
+    # interpreter already maps. A child process, so that the limit binds nothing else.
+    import subprocess
+    import sys
+
+    script = f"""
+import resource, jaia_aie
+vm = int(open("/proc/self/status").read().split("VmSize:")[1].split()[0]) * 1024
+resource.setrlimit(resource.RLIMIT_AS, (vm + 150 * 2**20, resource.RLIM_INFINITY))
+try:
+    jaia_aie.tune({str(LAKE)!r}, {{"step_s": 0.001}}, warnings=False)
+except MemoryError:
+    print("MemoryError")
+"""
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "MemoryError"

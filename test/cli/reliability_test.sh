@@ -218,13 +218,14 @@ case "$case_name" in
   out_of_memory)
     # std::bad_alloc was an internal error (exit 3); memory is the environment: exit 1, said so.
     [ "$memory_limit_kb" = unlimited ] && exit 77
-    # 4,000,000 empty arrays: 12 MB of JSON, about 370 MB as a document (the command starts in
-    # under 100 MB of address space).
-    awk 'BEGIN { printf "{\"x\": ["; for (i = 0; i < 4000000; i++) printf "[],"; print "[]]}" }' \
-      >huge.json
+    # tune holds the log's grid in memory: 600 s at step_s = 0.001 are 600,000 steps, several
+    # hundred MB, and the command starts in under 100 MB of address space. (A huge JSON document
+    # is no honest case: nlohmann's destructor allocates, so unwinding may terminate.)
+    printf '{"step_s": 0.001}' >fine.json
     memory_limit_kb=250000
-    run 1 "$jaia" model -c huge.json
-    expect_stderr "jaia-aie: error: out of memory while running 'model'"
+    run 1 "$jaia" tune "$data/lake_turns.csv" -c fine.json -o tuned.json -q
+    expect_stderr "jaia-aie: error: out of memory while running 'tune'"
+    [ ! -e tuned.json ] || fail "a configuration was written"
     ;;
   *)
     fail "unknown case"
