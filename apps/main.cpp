@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 #include <new>
+#include <string>
 #include <vector>
 
 #include "commands.hpp"
@@ -20,8 +21,9 @@ void flush_standard_output() {
 }
 
 /// Parses the command line and runs the chosen command; `running` names it for the
-/// out-of-memory message (std::bad_alloc is left to main, wherever it is thrown).
-int run_command_line(int argc, char** argv, const char*& running) {
+/// out-of-memory message (std::bad_alloc is left to main, wherever it is thrown). A copy, since
+/// the App dies with this frame; a subcommand's name fits the string's inline buffer.
+int run_command_line(int argc, char** argv, std::string& running) {
   CLI::App app{
       "jaia-aie: adaptive input estimation for small marine vehicles.\n"
       "Filters GPS/compass logs with a Kalman filter fed by retrospective-cost adaptive input\n"
@@ -46,7 +48,7 @@ int run_command_line(int argc, char** argv, const char*& running) {
   try {
     for (const auto& command : commands) {
       if (command.app->parsed()) {
-        running = command.app->get_name().c_str();
+        running = command.app->get_name();
         const int status = command.run();
         flush_standard_output();
         return status;
@@ -67,7 +69,7 @@ int run_command_line(int argc, char** argv, const char*& running) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const char* running = "jaia-aie";
+  std::string running = "jaia-aie";
   try {
     return run_command_line(argc, argv, running);
   } catch (const std::bad_alloc&) {
