@@ -36,17 +36,19 @@ def test_tune_equals_the_command(default_tune):
 
 
 def test_tune_with_options_equals_the_command(cli, tmp_path):
-    base = {"step_s": 0.5, "heading": {"aie": {"ne": 2}}}
+    base = {"step_s": 0.5, "surge": {"aie": {"ne": 2}}}
     path = tmp_path / "base.json"
     path.write_text(json.dumps(base))
-    written, printed = cli_tune(cli, tmp_path, "-c", path, "--channels", "heading", "--lead",
-                                "2", "--keep-measurement")
-    result = jaia_aie.tune(LAKE, base, ["heading"], keep_measurement=True, lead=2,
-                           warnings=False)
+    # Each option changes the result: --lead the scored predictions, --keep-measurement the surge
+    # measurement (else sog, which the log has).
+    written, printed = cli_tune(cli, tmp_path, "-c", path, "--channels", "surge", "--lead", "2",
+                                "--keep-measurement")
+    result = jaia_aie.tune(LAKE, base, ["surge"], keep_measurement=True, lead=2, warnings=False)
     assert result.pop("config") == json.loads(written)
     result.pop("wall_time_s")
     assert result == printed
-    assert list(result["channels"]) == ["heading"]
+    assert list(result["channels"]) == ["surge"]
+    assert result["surge_measurement"] == "gps_difference"
 
 
 def test_tune_of_a_dataframe_equals_the_tune_of_its_file(default_tune):
