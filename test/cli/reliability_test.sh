@@ -215,6 +215,18 @@ case "$case_name" in
     tr -d ' \n' <out/summary.json | grep -q '"files":\[{"bytes":[0-9]*,"fnv1a64":"[0-9a-f]*","name":"track.geojson"}\]' ||
       fail "summary.json lists a file it did not write"
     ;;
+  out_of_memory)
+    # std::bad_alloc was an internal error (exit 3); memory is the environment: exit 1, said so.
+    [ "$memory_limit_kb" = unlimited ] && exit 77
+    # tune holds the log's grid in memory: 600 s at step_s = 0.001 are 600,000 steps, several
+    # hundred MB, and the command starts in under 100 MB of address space. (A huge JSON document
+    # is no honest case: nlohmann's destructor allocates, so unwinding may terminate.)
+    printf '{"step_s": 0.001}' >fine.json
+    memory_limit_kb=250000
+    run 1 "$jaia" tune "$data/lake_turns.csv" -c fine.json -o tuned.json -q
+    expect_stderr "jaia-aie: error: out of memory while running 'tune'"
+    [ ! -e tuned.json ] || fail "a configuration was written"
+    ;;
   *)
     fail "unknown case"
     ;;
