@@ -16,7 +16,7 @@ namespace jaia_aie::detail {
 template <int N, class Scalar>
 Scalar ordered_dot(const Scalar* a, const Scalar* b, int n) noexcept {
   const int count = N > 0 ? N : n;
-  Scalar even(0.0), odd(0.0);
+  Scalar even = Scalar(0.0), odd = Scalar(0.0);
   int i = 0;
   for (; i + 1 < count; i += 2) {
     even += a[i] * b[i];
@@ -97,7 +97,7 @@ class InnovationWindows {
   }
   void refresh() noexcept {
     for (int w = 0; w < kWindows; ++w) {
-      Scalar sum(0.0);
+      Scalar sum = Scalar(0.0);
       for (int j = 0; j < length_[w] && j < count_; ++j) {
         const int index = head_ - 1 - j;
         sum += values_[index < 0 ? index + kCapacity : index];

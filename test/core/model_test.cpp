@@ -86,9 +86,11 @@ TEST(ModelDiscretisation, MatchesMatrixExponentialForRandomParameters) {
     EXPECT_TRUE(MatricesNear(model.B(), ref.B.cast<double>(), 1e-14));
     EXPECT_TRUE(MatricesNear(model.C(), ref.C.cast<double>(), 0.0));
     for (int i = 0; i < 2; ++i) {
-      worst = std::max(worst, static_cast<double>(std::fabs((model.B()(i) - ref.B(i)) / ref.B(i))));
-      worst = std::max(
-          worst, static_cast<double>(std::fabs((model.A()(i, 1) - ref.A(i, 1)) / ref.A(i, 1))));
+      const auto model_b = static_cast<long double>(model.B()(i));
+      const auto model_a = static_cast<long double>(model.A()(i, 1));
+      worst = std::max(worst, static_cast<double>(std::fabs((model_b - ref.B(i)) / ref.B(i))));
+      worst =
+          std::max(worst, static_cast<double>(std::fabs((model_a - ref.A(i, 1)) / ref.A(i, 1))));
     }
     EXPECT_TRUE(ScalarsNear(model.decay(), ref.A(1, 1), 1e-14));
     EXPECT_TRUE(ScalarsNear(model.lag(), ref.A(0, 1), 1e-14));
@@ -221,7 +223,8 @@ TEST(ModelConstruction, RejectsInvalidParameters) {
   EXPECT_THROW(IncrementModel<double>(0.5, 1.0, 0.0, 0.5), std::invalid_argument);
   EXPECT_THROW(IncrementModel<double>(0.5, 1.0, 1.0, 0.0), std::invalid_argument);
   EXPECT_THROW(IncrementModel<double>(0.5, 1.0, 1.0, -1.0), std::invalid_argument);
-  EXPECT_THROW(IncrementModel<double>(0.5, 1.0, 1.0, INFINITY), std::invalid_argument);
+  EXPECT_THROW(IncrementModel<double>(0.5, 1.0, 1.0, std::numeric_limits<double>::infinity()),
+               std::invalid_argument);
   EXPECT_THROW(IncrementModel<double>::from_inertia_drag(0.0, 1.0, 1.0, 0.5),
                std::invalid_argument);
   EXPECT_THROW(IncrementModel<double>::from_inertia_drag(1.0, -1.0, 1.0, 0.5),

@@ -3,11 +3,10 @@
 #include <cmath>
 
 #include "identify/experiment.hpp"
+#include "jaia_aie/angles.hpp"
 #include "synthetic.hpp"
 
 namespace jaia_aie::identify::testing {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // The paper's surge model from m = 0.469, d = 0.311 (a = d/m, b = 1/m) at input 0.5.
 constexpr double kSurgeA = 0.311 / 0.469;

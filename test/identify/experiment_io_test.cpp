@@ -17,7 +17,6 @@ using testing::contains;
 using testing::fit_speed;
 using testing::kHeadingA;
 using testing::kHeadingB;
-using testing::kPi;
 using testing::kSurgeA;
 using testing::kSurgeB;
 using testing::kSurgeInput;
@@ -56,7 +55,7 @@ TEST(ModelFragment, ParsesWithParseConfigAndReproducesTheFit) {
   // Heading fragments go under "heading".
   testing::Samples s = sample(
       [](double t) {
-        return testing::ramp_heading(t, kHeadingA, kHeadingB, 1.0, 1.0, 0.0) * 180 / kPi;
+        return testing::ramp_heading(t, kHeadingA, kHeadingB, 1.0, 1.0, 0.0) * 180 / kPi<double>;
       },
       0.0, 0.1, 100, 0.3, 92);
   FitOptions heading_options;
@@ -92,7 +91,7 @@ TEST(ModelFragment, WrittenGainTimesBIsTheFittedGain) {
 
   const testing::Samples ramp = sample(
       [](double t) {
-        return testing::ramp_heading(t, kHeadingA, kHeadingB, 1.0, 1.0, 0.0) * 180 / kPi;
+        return testing::ramp_heading(t, kHeadingA, kHeadingB, 1.0, 1.0, 0.0) * 180 / kPi<double>;
       },
       0.0, 0.1, 100, 0.3, 94);
   const FitReport heading =

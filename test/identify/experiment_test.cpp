@@ -18,7 +18,6 @@ using testing::contains;
 using testing::fit_speed;
 using testing::kHeadingA;
 using testing::kHeadingB;
-using testing::kPi;
 using testing::kSurgeA;
 using testing::kSurgeB;
 using testing::kSurgeInput;
@@ -105,14 +104,14 @@ TEST(StepFit, NinetyFivePercentIntervalsCoverTheTruth) {
 
 // With σ given the intervals use the normal quantile and the unscaled covariance.
 TEST(RampFit, NinetyFivePercentIntervalsCoverTheTruthWithSigmaGiven) {
-  const double sigma_rad = 0.5 * kPi / 180.0;
+  const double sigma_rad = 0.5 * kPi<double> / 180.0;
   int a_covered = 0;
   int b_covered = 0;
   for (unsigned seed = 200; seed < 250; ++seed) {
     testing::Samples s = sample(
         [](double t) { return testing::ramp_heading(t, kHeadingA, kHeadingB, 1.0, 1.0, 0.3); }, 0.0,
         0.1, 120, sigma_rad, seed);
-    for (double& y : s.y) y *= 180.0 / kPi;
+    for (double& y : s.y) y *= 180.0 / kPi<double>;
     FitOptions options;
     options.sigma = sigma_rad;
     const FitReport report =
@@ -236,7 +235,7 @@ TEST(RampFit, UnwrapsHeadingThroughNorth) {
     testing::Samples s = sample(
         [](double t) { return testing::ramp_heading(t, kHeadingA, kHeadingB, 1.0, 1.0, 0.0); }, 0.0,
         0.1, 150, 0.004, 41);
-    for (double& y : s.y) y = std::fmod(y * 180.0 / kPi + theta0_deg + 720.0, 360.0);
+    for (double& y : s.y) y = std::fmod(y * 180.0 / kPi<double> + theta0_deg + 720.0, 360.0);
     return s;
   };
   const FitReport wrapped =
@@ -252,7 +251,9 @@ TEST(RampFit, UnwrapsHeadingThroughNorth) {
 
 TEST(RampFit, YawRateData) {
   testing::Samples s = sample(
-      [](double t) { return testing::step_speed(t, kHeadingA, kHeadingB, 1.0, 1.0) * 180.0 / kPi; },
+      [](double t) {
+        return testing::step_speed(t, kHeadingA, kHeadingB, 1.0, 1.0) * 180.0 / kPi<double>;
+      },
       0.0, 0.1, 100, 0.5, 51);
   const FitReport report = fit_experiment(load_ramp_data(to_table(s, "yaw_rate_dps"), 1.0), {}, {});
   EXPECT_EQ(report.quantity, "yaw_rate_dps");

@@ -13,11 +13,10 @@
 #include "common/errors.hpp"
 #include "common/random.hpp"
 #include "config/config.hpp"
+#include "jaia_aie/angles.hpp"
 
 namespace jaia_aie::identify {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 struct SyntheticLog {
   std::string path;
@@ -56,9 +55,10 @@ void write_log(const std::string& path, const Config& config, Channel channel, d
     double lon = 0.0;
     double height = 0.0;
     plane.Reverse(east, north, 0.0, lat, lon, height);
-    const double heading_deg = channel == Channel::kHeading
-                                   ? std::fmod((track + gaussian()) * 180.0 / kPi + 3600.0, 360.0)
-                                   : 0.0;
+    const double heading_deg =
+        channel == Channel::kHeading
+            ? std::fmod((track + gaussian()) * 180.0 / kPi<double> + 3600.0, 360.0)
+            : 0.0;
     out << k * config.step_s << "," << lat << "," << lon << "," << heading_deg << ","
         << (channel == Channel::kSurge ? command : 40.0) << ","
         << (channel == Channel::kHeading ? command : 0.0) << "\n";

@@ -149,9 +149,9 @@ TEST(Grid, HeadingInterpolatesAlongTheShorterArcAcrossNorth) {
     }
   }
   {  // Exactly half a turn apart: wrap() into (-π, π] makes it +π.
-    EXPECT_NEAR(wrap_pi(kPi), kPi, 1e-15);
-    EXPECT_NEAR(wrap_pi(-kPi), kPi, 1e-15);
-    EXPECT_NEAR(wrap_pi(3.0 * kPi / 2.0), -kPi / 2.0, 1e-15);
+    EXPECT_NEAR(wrap_pi(kPi<double>), kPi<double>, 1e-15);
+    EXPECT_NEAR(wrap_pi(-kPi<double>), kPi<double>, 1e-15);
+    EXPECT_NEAR(wrap_pi(3.0 * kPi<double> / 2.0), -kPi<double> / 2.0, 1e-15);
   }
 }
 

@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "jaia_aie/adaptive_input_estimator.hpp"
+#include "jaia_aie/angles.hpp"
 #include "jaia_aie/navigation_filter.hpp"
 #include "jaia_aie/presets.hpp"
 
@@ -43,7 +44,7 @@ double measurement(long long k, double mean, double noise) {
   // Sum of two uniforms minus one: zero mean, a triangular noise with variance 1/6.
   const double u = uniform(3 * static_cast<std::uint64_t>(k)) +
                    uniform(3 * static_cast<std::uint64_t>(k) + 1) - 1.0;
-  return mean * (1.0 + 0.4 * std::sin(2.0 * M_PI * t / 3000.0)) + noise * std::sqrt(6.0) * u;
+  return mean * (1.0 + 0.4 * std::sin(2.0 * kPi<double> * t / 3000.0)) + noise * std::sqrt(6.0) * u;
 }
 
 template <int Ne, int Nf>

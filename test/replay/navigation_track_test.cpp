@@ -23,12 +23,6 @@
 namespace jaia_aie::test {
 namespace {
 
-std::string synthetic(const ScratchDir& dir, const std::string& name, SyntheticLogOptions o) {
-  std::ofstream out(dir.file(name));
-  write_synthetic_log(out, o);
-  return dir.file(name);
-}
-
 TEST(SpillArray, ReadsBackWhatWasWrittenInEitherDirection) {
   SpillArray<double> spill(3);  // three in memory: most of the 20 go to the file
   for (int i = 0; i < 20; ++i) spill.push_back(i * 0.5);
@@ -112,7 +106,7 @@ TEST(Replay, NavigationColumnsSummaryAndTracks) {
   SyntheticLogOptions o;
   o.rows = 300;
   ReplayOptions options;
-  options.log_path = synthetic(dir, "sim.csv", o);
+  options.log_path = write_synthetic_log_file(dir.file("sim.csv"), o);
   options.output_dir = dir.file("out");
   options.warnings = false;
   const ReplayResult result = run_replay(default_config(), options);

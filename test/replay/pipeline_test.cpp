@@ -21,7 +21,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 TEST(Track, ConstantIncrementsTraceAChordPolygonOnTheKnownCircle) {
   // Constant ΔS and Δθ > 0 (clockwise) from the origin heading north: every vertex lies on the
   // circle of radius R = ΔS / (2 sin(Δθ/2)) centred R metres east, and n = 2π/Δθ steps close it.
-  const double dS = 0.7, dtheta = 2.0 * kPi / 90.0;
+  const double dS = 0.7, dtheta = 2.0 * kPi<double> / 90.0;
   const double radius = dS / (2.0 * std::sin(dtheta / 2.0));
   TrackPoint p{0.0, 0.0, 0.0};
   for (int k = 1; k <= 90; ++k) {
@@ -34,7 +34,7 @@ TEST(Track, ConstantIncrementsTraceAChordPolygonOnTheKnownCircle) {
   }
   EXPECT_NEAR(p.north_m, 0.0, 1e-12);
   EXPECT_NEAR(p.east_m, 0.0, 1e-12);
-  EXPECT_NEAR(p.heading_rad, 2.0 * kPi, 1e-12);
+  EXPECT_NEAR(p.heading_rad, 2.0 * kPi<double>, 1e-12);
 }
 
 TEST(Track, StraightLineAtAFixedHeading) {
@@ -80,7 +80,7 @@ TEST(Pipeline, TracksIntegrateTheFilteredIncrementsFromTheFirstFix) {
     const double angle = rate * k;
     const double north = 3.0 + radius * std::sin(angle);
     const double east = -1.0 + radius * (1.0 - std::cos(angle));
-    const double heading = std::remainder(angle, 2.0 * kPi);
+    const double heading = std::remainder(angle, 2.0 * kPi<double>);
     const StepEstimates& e = pipeline.step(grid_step(k, north, east, heading, pn, pe, ph));
     for (int est = kAie; est < kEstimatorCount; ++est) {
       if (k == 0) {
@@ -167,18 +167,12 @@ TEST(Pipeline, CorrelationAndRmsAccumulators) {
   EXPECT_TRUE(std::isnan(RmsAccumulator().rms()));
 }
 
-std::string synthetic(const ScratchDir& dir, const std::string& name, SyntheticLogOptions o) {
-  std::ofstream out(dir.file(name));
-  write_synthetic_log(out, o);
-  return dir.file(name);
-}
-
 TEST(Replay, WritesEstimatesSummaryAndTrack) {
   ScratchDir dir;
   SyntheticLogOptions o;
   o.rows = 300;
   ReplayOptions options;
-  options.log_path = synthetic(dir, "sim.csv", o);
+  options.log_path = write_synthetic_log_file(dir.file("sim.csv"), o);
   options.output_dir = dir.file("out");
   options.trace = true;
   options.warnings = false;
@@ -281,7 +275,7 @@ TEST(Evaluate, NeedsTruthAndSogForTheComparison) {
   o.rows = 100;
   o.truth = false;
   EvaluateOptions options;
-  options.log_path = synthetic(dir, "notruth.csv", o);
+  options.log_path = write_synthetic_log_file(dir.file("notruth.csv"), o);
   options.warnings = false;
   try {
     run_evaluate(default_config(), options);
@@ -291,7 +285,7 @@ TEST(Evaluate, NeedsTruthAndSogForTheComparison) {
   }
   o.truth = true;
   o.sog = false;
-  options.log_path = synthetic(dir, "nosog.csv", o);
+  options.log_path = write_synthetic_log_file(dir.file("nosog.csv"), o);
   options.compare_measurements = true;
   EXPECT_THROW(run_evaluate(default_config(), options), InputError);
 }
@@ -307,7 +301,7 @@ TEST(Evaluate, NoiseFreeMeasurementsMatchTheTruth) {
   o.sog_noise_mps = 0.0;
   o.gps_every = 1;
   EvaluateOptions options;
-  options.log_path = synthetic(dir, "clean.csv", o);
+  options.log_path = write_synthetic_log_file(dir.file("clean.csv"), o);
   options.compare_measurements = true;
   options.warnings = false;
   const EvaluateResult result = run_evaluate(default_config(), options);

@@ -13,12 +13,12 @@
 
 #include "config/config.hpp"
 #include "gtest/gtest.h"
+#include "jaia_aie/angles.hpp"
 #include "log/log_reader.hpp"
 
 namespace jaia_aie::test {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+constexpr double kDeg = kRadiansPerDegree;
 
 /// A fresh directory per test, removed at the end.
 class ScratchDir {

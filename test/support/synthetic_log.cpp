@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <initializer_list>
 #include <string>
 #include <utility>
@@ -120,6 +121,12 @@ void write_synthetic_log(std::ostream& out, const SyntheticLogOptions& o) {
     }
   }
   out.write(line.data(), static_cast<std::streamsize>(line.size()));
+}
+
+std::string write_synthetic_log_file(const std::string& path, const SyntheticLogOptions& options) {
+  std::ofstream out(path);
+  write_synthetic_log(out, options);
+  return path;
 }
 
 }  // namespace jaia_aie

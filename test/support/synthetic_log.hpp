@@ -6,6 +6,7 @@
 // platform). Used only by tests and the replay benchmark.
 #include <cstdint>
 #include <ostream>
+#include <string>
 
 namespace jaia_aie {
 
@@ -28,5 +29,7 @@ struct SyntheticLogOptions {
 
 /// Writes the header and `options.rows` rows.
 void write_synthetic_log(std::ostream& out, const SyntheticLogOptions& options);
+/// Writes the log to the file `path` and returns `path` (for tests that replay from a file).
+std::string write_synthetic_log_file(const std::string& path, const SyntheticLogOptions& options);
 
 }  // namespace jaia_aie

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/QR>
 
+#include "jaia_aie/angles.hpp"
 #include "jaia_aie/model.hpp"
 #include "jaia_aie/settings.hpp"
 
@@ -34,7 +35,7 @@ class Random {
       return spare_;
     }
     const double r = std::sqrt(-2.0 * std::log(uniform()));
-    const double phi = 2.0 * 3.14159265358979323846 * uniform();
+    const double phi = 2.0 * kPi<double> * uniform();
     spare_ = r * std::sin(phi);
     has_spare_ = true;
     return r * std::cos(phi);
@@ -105,7 +106,7 @@ inline NoiseSettings<double> random_noise(Random& random, double v1_scale = 1e-3
 
 /// The paper's slowly varying test input for surge: 0.5 + 0.3 sin(2π k / 400).
 inline double slow_surge_input(long k) {
-  return 0.5 + 0.3 * std::sin(2.0 * 3.14159265358979323846 * static_cast<double>(k) / 400.0);
+  return 0.5 + 0.3 * std::sin(2.0 * kPi<double> * static_cast<double>(k) / 400.0);
 }
 
 }  // namespace jaia_aie::testing

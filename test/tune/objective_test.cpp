@@ -87,7 +87,8 @@ TEST(Objective, AugmentedKfTermsAreTheGaussianDensityOfItsInnovations) {
   for (double y : series.measured) {
     filter.step(y);
     if (!std::isfinite(y)) continue;
-    const long double z = filter.innovation(), S = filter.innovation_variance();
+    const long double z = static_cast<long double>(filter.innovation()),
+                      S = static_cast<long double>(filter.innovation_variance());
     reference += std::log(std::exp(-z * z / (2.0L * S)) / std::sqrt(2.0L * kPi<long double> * S));
   }
   const Score score = score_channel(channel, 0.546, Filter::kAugKf, series);
