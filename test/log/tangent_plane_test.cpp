@@ -1,0 +1,103 @@
+// The header-only tangent plane (jaia_aie/tangent_plane.hpp) against GeographicLib's
+// LocalCartesian, the independent reference, over ±20 km at latitudes 0, 42, 70 and 89.9°.
+#include <gtest/gtest.h>
+#include <GeographicLib/LocalCartesian.hpp>
+
+#include <cmath>
+#include <string>
+
+#include "common/geodesy.hpp"
+#include "jaia_aie/tangent_plane.hpp"
+
+namespace jaia_aie::test {
+namespace {
+
+// Both compute geodetic → ECEF → ENU in double. GeographicLib subtracts two Earth-sized ECEF
+// vectors (ulp ≈ 1e-9 m at 6.4e6 m), so the two agree to a few 1e-9 m; 1e-6 m leaves room for
+// its trigonometry while catching any error in the formulas (a wrong e² term is metres off at
+// 20 km, a sign error kilometres).
+constexpr double kAgreementM = 1e-6;
+// The round trip is closed form both ways: ~1e-14° in practice. 1e-9° (0.1 mm) is the brief's
+// bound. Longitude is compared as an arc (× cos φ): near the pole a degree of longitude is a
+// short distance and longitude itself is undefined at the pole.
+constexpr double kRoundTripDeg = 1e-9;
+
+struct Origin {
+  double lat, lon;
+};
+
+class TangentPlaneAgainstGeographicLib : public ::testing::TestWithParam<Origin> {};
+
+TEST_P(TangentPlaneAgainstGeographicLib, ForwardReverseAndRoundTrip) {
+  const Origin origin = GetParam();
+  const TangentPlane plane(origin.lat, origin.lon);
+  const GeographicLib::LocalCartesian reference(origin.lat, origin.lon, 0.0,
+                                                GeographicLib::Geocentric::WGS84());
+  int points = 0;
+  for (double north = -20000.0; north <= 20000.0; north += 2500.0) {
+    for (double east = -20000.0; east <= 20000.0; east += 2500.0) {
+      // A point of the ellipsoid: reverse, checked by the reference's forward.
+      double lat = 0.0, lon = 0.0;
+      ASSERT_TRUE(plane.reverse(north, east, lat, lon)) << north << ' ' << east;
+      double ref_east = 0.0, ref_north = 0.0, ref_up = 0.0;
+      reference.Forward(lat, lon, 0.0, ref_east, ref_north, ref_up);
+      EXPECT_NEAR(ref_north, north, kAgreementM) << lat << ' ' << lon;
+      EXPECT_NEAR(ref_east, east, kAgreementM) << lat << ' ' << lon;
+      // Forward against the reference's forward.
+      double n = 0.0, e = 0.0;
+      plane.forward(lat, lon, n, e);
+      EXPECT_NEAR(n, ref_north, kAgreementM);
+      EXPECT_NEAR(e, ref_east, kAgreementM);
+      // Round trip in degrees.
+      double lat2 = 0.0, lon2 = 0.0;
+      ASSERT_TRUE(plane.reverse(n, e, lat2, lon2));
+      EXPECT_NEAR(lat2, lat, kRoundTripDeg);
+      EXPECT_NEAR(std::remainder(lon2 - lon, 360.0) * std::cos(lat * kRadiansPerDegree), 0.0,
+                  kRoundTripDeg);
+      ++points;
+    }
+  }
+  EXPECT_EQ(points, 17 * 17);
+}
+
+std::string origin_name(const ::testing::TestParamInfo<Origin>& param) {
+  static const char* const kNames[] = {"Equator", "Lat42", "Lat70", "Lat89_9", "Antimeridian"};
+  return kNames[param.index];
+}
+
+INSTANTIATE_TEST_SUITE_P(Latitudes, TangentPlaneAgainstGeographicLib,
+                         ::testing::Values(Origin{0.0, 0.0}, Origin{42.0, -71.0},
+                                           Origin{70.0, 25.0}, Origin{89.9, 135.0},
+                                           Origin{-42.0, 179.9}),
+                         origin_name);
+
+TEST(TangentPlane, OriginAndAntimeridian) {
+  const TangentPlane plane(-42.0, 179.9);
+  double north = 1.0, east = 1.0;
+  plane.forward(-42.0, 179.9, north, east);
+  EXPECT_EQ(north, 0.0);  // exactly: every term vanishes at the origin
+  EXPECT_EQ(east, 0.0);
+  // 20 km east of 179.9° crosses the antimeridian: the longitude comes back in [-180, 180].
+  double lat = 0.0, lon = 0.0;
+  ASSERT_TRUE(plane.reverse(0.0, 20000.0, lat, lon));
+  EXPECT_LT(lon, -179.0);
+  plane.forward(lat, lon, north, east);
+  EXPECT_NEAR(east, 20000.0, kAgreementM);
+  EXPECT_NEAR(north, 0.0, kAgreementM);
+}
+
+TEST(TangentPlane, ReverseRefusesWhatNoPointProjectsTo) {
+  const TangentPlane plane(42.0, -71.0);
+  double lat = 7.0, lon = 8.0;
+  EXPECT_FALSE(plane.reverse(2.0e7, 0.0, lat, lon));  // beyond the Earth's radius
+  EXPECT_FALSE(plane.reverse(std::nan(""), 0.0, lat, lon));
+  EXPECT_EQ(lat, 7.0);  // untouched
+  EXPECT_EQ(lon, 8.0);
+  // Replay's LocalPlane reports NaN there instead.
+  const LocalPlane local(42.0, -71.0);
+  local.reverse(2.0e7, 0.0, lat, lon);
+  EXPECT_TRUE(std::isnan(lat) && std::isnan(lon));
+}
+
+}  // namespace
+}  // namespace jaia_aie::test
