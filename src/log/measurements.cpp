@@ -1,14 +1,10 @@
 #include "log/measurements.hpp"
 
-#include <limits>
-
-#include "common/geodesy.hpp"
 #include "jaia_aie/angles.hpp"
 
 namespace jaia_aie::log {
 
 GridStep MeasurementBuilder::build(const ResampledStep& step, std::int64_t k, double t_s) {
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   const auto& v = step.v;
   GridStep out;
   out.k = k;
@@ -30,22 +26,14 @@ GridStep MeasurementBuilder::build(const ResampledStep& step, std::int64_t k, do
   out.held_north_m = v[kHeldNorth];
   out.held_east_m = v[kHeldEast];
   out.held_heading_rad = v[kHeldHeadingDeg] * kRadiansPerDegree;
-  if (k == 0 || k != previous_.k + 1) {  // the first step, or the first after a gap
-    out.dS_gps_difference_m = kNaN;
-    out.dS_sog_m = kNaN;
-    out.dtheta_meas_rad = kNaN;
-  } else {
-    out.dS_gps_difference_m = plane_distance(out.north_meas_m - previous_.north_meas_m,
-                                             out.east_meas_m - previous_.east_meas_m);
-    // T × the mean interpolated speed over the step: every sample inside it counts, not only
-    // the two ends (a 5 Hz log has two or three inside a 0.546 s step).
-    out.dS_sog_m = v[kSogIntegral] - previous_sog_integral_;
-    out.dtheta_meas_rad = wrap_pi(out.heading_meas_rad - previous_.heading_meas_rad);
-  }
+  // The rule is the firmware's (jaia_aie/step_grid.hpp): both give the same bits.
+  const grid::StepIncrements increments =
+      rule_.next(k, out.north_meas_m, out.east_meas_m, out.heading_meas_rad, v[kSogIntegral]);
+  out.dS_gps_difference_m = increments.dS_gps_difference_m;
+  out.dS_sog_m = increments.dS_sog_m;
+  out.dtheta_meas_rad = increments.dtheta_rad;
   out.dS_meas_m =
       surge_measurement_ == SurgeMeasurement::kSog ? out.dS_sog_m : out.dS_gps_difference_m;
-  previous_ = out;
-  previous_sog_integral_ = v[kSogIntegral];
   return out;
 }
 

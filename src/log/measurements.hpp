@@ -1,10 +1,12 @@
 #pragma once
 // The filters' measurements from the resampled grid (docs/algorithm.md §2): the surge increment
 // ΔS_k (GPS difference |r_k − r_{k−1}| or the integral of the interpolated speed over ground) and
-// the heading increment Δθ_k = wrap(θ_k − θ_{k−1}), with angles converted to radians.
+// the heading increment Δθ_k = wrap(θ_k − θ_{k−1}), with angles converted to radians. The rule is
+// grid::IncrementRule, shared with the firmware's IncrementBuilder.
 #include <cstdint>
 
 #include "config/config.hpp"
+#include "jaia_aie/step_grid.hpp"
 #include "log/grid_step.hpp"
 #include "log/resampler.hpp"
 
@@ -26,8 +28,7 @@ class MeasurementBuilder {
   double step_;
   SurgeMeasurement surge_measurement_;
   double origin_lat_deg_, origin_lon_deg_;
-  GridStep previous_;
-  double previous_sog_integral_ = 0.0;
+  grid::IncrementRule rule_;
 };
 
 }  // namespace jaia_aie::log

@@ -1,9 +1,10 @@
 #pragma once
-// Resampling onto the uniform grid t_k = t_0 + k T (docs/algorithm.md §2): linear interpolation
-// between the two samples that bracket t_k within max_gap_s (angles along the shorter arc,
-// positions in the tangent plane), sample-and-hold for the commands, and a held copy of the newest
-// position and heading for the start of the tracks. The grid starts at the first row at which both
-// a fix and a heading exist and ends at the last time with both.
+// Resampling onto the uniform grid t_k = t_0 + k T (docs/algorithm.md §2; the rules themselves
+// live in jaia_aie/step_grid.hpp, shared with the firmware's IncrementBuilder): linear
+// interpolation between the two samples that bracket t_k within max_gap_s (angles along the shorter
+// arc, positions in the tangent plane), sample-and-hold for the commands, and a held copy of the
+// newest position and heading for the start of the tracks. The grid starts at the first row at
+// which both a fix and a heading exist and ends at the last time with both.
 //
 // Memory stays bounded: the grid steps still waiting for a bracketing sample live in a ring
 // (PendingSteps); when a sensor stops for longer than kMaxStepsInMemory steps, resolved steps
@@ -19,7 +20,7 @@
 #include <memory>
 #include <vector>
 
-#include "common/geodesy.hpp"
+#include "jaia_aie/step_grid.hpp"
 
 namespace jaia_aie::log {
 
@@ -86,46 +87,35 @@ class Resampler {
   void begin_row(double t);
   /// The tangent plane's origin (the first usable fix); positions need it.
   void set_origin(double lat_deg, double lon_deg);
-  bool has_origin() const { return plane_ != nullptr; }
+  bool has_origin() const { return grid_.has_plane(); }
   /// A sample of `signal` at the current row's time t: (value, unused) or (lat, lon).
   void add(SignalId signal, double t, double a, double b = 0.0);
   /// After a row's samples: starts the grid at this row once a fix and a heading exist (returns
   /// true on that row) and hands on the steps that are ready.
   bool end_row(double t);
-  bool started() const { return grid_started_; }
-  double grid_t0() const { return grid_t0_; }
+  bool started() const { return grid_.started(); }
+  double grid_t0() const { return grid_.grid_t0(); }
   /// At the end of the log (the grid started): resolves and hands on the remaining steps.
   void finish();
   /// Gaps between rows longer than max_gap_s met after the grid started, and the grid steps
   /// skipped inside them.
-  std::int64_t gaps() const { return gaps_; }
-  std::int64_t skipped_steps() const { return skipped_steps_; }
+  std::int64_t gaps() const { return grid_.gaps(); }
+  std::int64_t skipped_steps() const { return grid_.skipped_steps(); }
 
  private:
-  struct Sample {
-    double t = 0.0;
-    double a = 0.0, b = 0.0;  // value (or lat, lon)
-    double north = 0.0, east = 0.0;
-    bool converted = false;
-  };
-  enum class Kind { kLinear, kAngleDegrees, kPosition, kHold };
-  struct Signal {
-    Kind kind = Kind::kLinear;
-    int value = 0;  // first Value slot (positions use value and value + 1)
-    bool has_prev = false, has_cur = false;
-    Sample prev, cur;
-    std::int64_t next_k = 0;        // first pending index not yet resolved for this signal
-    double integral_at_prev = 0.0;  // kSogSignal: ∫ from the first sample to prev.t
-  };
   /// A ring of pending grid steps indexed by an internal, consecutive number (the step's own k
-  /// jumps across a gap).
+  /// jumps across a gap); it grows, and StepSpill bounds it.
   class PendingSteps {
    public:
     PendingSteps() : steps_(16) {}
     std::int64_t front() const { return front_; }
     std::int64_t end() const { return end_; }
     bool empty() const { return front_ == end_; }
+    bool full() const { return false; }
     ResampledStep& operator[](std::int64_t k) {
+      return steps_[static_cast<std::size_t>(k) & (steps_.size() - 1)];
+    }
+    const ResampledStep& operator[](std::int64_t k) const {
       return steps_[static_cast<std::size_t>(k) & (steps_.size() - 1)];
     }
     ResampledStep& push(double t, std::int64_t k);
@@ -137,30 +127,11 @@ class Resampler {
     std::int64_t front_ = 0, end_ = 0;
   };
 
-  double grid_time(std::int64_t k) const { return grid_t0_ + static_cast<double>(k) * step_; }
-  void advance_time(double r);
-  void skip_gap(double r);
-  void resolve_before(double r);
-  void resolve_stale(Signal& signal, double r, bool at_end);
-  void resolve_bracketed(Signal& signal);
-  void convert(Sample& sample);
-  void store(Signal& signal, ResampledStep& step, Sample& a, Sample& b, double fraction);
-  bool resolved(std::int64_t k) const;
   void emit_ready();
   void drain_spill(double bound);
 
-  const double step_, max_gap_;
   Emit emit_;
-  std::unique_ptr<LocalPlane> plane_;
-  std::array<Signal, kSignalCount> signals_{};
-  bool have_row_time_ = false;
-  double last_row_time_ = 0.0;
-  std::int64_t held_next_k_ = 0;
-  bool grid_started_ = false;
-  double grid_t0_ = 0.0;
-  std::int64_t next_grid_k_ = 0;  // k of the next grid step to create
-  std::int64_t gaps_ = 0, skipped_steps_ = 0;
-  PendingSteps pending_;
+  grid::StepGrid<PendingSteps, kSignalCount> grid_;
   std::unique_ptr<StepSpill> spill_;
 };
 

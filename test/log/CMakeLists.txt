@@ -1,9 +1,14 @@
 # Tests of the log component: the CSV dialect, the reader and resampler, and bad logs through the
 # built CLI (exit 1, "FILE:LINE:COLUMN: what", no output file left behind).
+# Also: the tangent plane against GeographicLib, the firmware's increment builder against the
+# replay's grid (bit for bit), and the resampler's spill in $TMPDIR.
 jaia_aie_add_gtest(jaia_aie_log_tests
-  SOURCES csv_dialect_test.cpp log_reader_test.cpp
-  LIBS jaia_aie_log
+  SOURCES csv_dialect_test.cpp log_reader_test.cpp tangent_plane_test.cpp
+          increment_builder_test.cpp spill_tmpdir_test.cpp
+  LIBS jaia_aie_log GeographicLib::GeographicLib
   LABELS log)
+target_compile_definitions(jaia_aie_log_tests PRIVATE
+  JAIA_AIE_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
 
 # The HDF5 reader on small written files and bad files; JDV sample-and-hold copies on a simulated
 # log with GPS drop-outs (docs/hdf5.md).
