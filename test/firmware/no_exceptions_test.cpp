@@ -15,6 +15,8 @@
 #error "this test must be compiled with -fno-exceptions"
 #endif
 
+int firmware_path_failures();
+
 namespace {
 
 int failures = 0;
@@ -81,5 +83,6 @@ int main() {
         "fixed and run-time orders agree");
   check(std::fabs(augkf->output() - 1.2 * 0.546) < 0.05, "the augmented KF tracks the increment");
   if (failures == 0) std::printf("firmware_no_exceptions: all checks passed\n");
+  failures += firmware_path_failures();  // firmware_path_test.cpp
   return failures == 0 ? 0 : 1;
 }

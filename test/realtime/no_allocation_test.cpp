@@ -10,6 +10,7 @@
 
 #include "jaia_aie/adaptive_input_estimator.hpp"
 #include "jaia_aie/augmented_kalman_filter.hpp"
+#include "jaia_aie/increment_builder.hpp"
 #include "jaia_aie/kalman_filter.hpp"
 #include "jaia_aie/navigation_filter.hpp"
 #include "jaia_aie/presets.hpp"
@@ -134,6 +135,42 @@ TEST(NoAllocation, NavigationFilterAndSmoother) {
   for (StatusBit bit : {kNoMeasurement, kGpsRejected, kGpsReset, kHeadingRejected,
                         kInvalidMeasurementVariance, kTimeWentBackwards})
     EXPECT_NE(all_bits & bit, 0u) << bit;
+}
+
+TEST(NoAllocation, IncrementBuilderPushAndPop) {
+  // 2000 s of samples: fixes by latitude/longitude (the plane's origin set by the first), a
+  // compass drop-out longer than max_gap_s, a pause of every sensor (a gap), refused samples.
+  auto builder = IncrementBuilder<64>::create(IncrementBuilderSettings{});
+  ASSERT_TRUE(builder.has_value());
+  GridIncrements step;
+  double sink = 0.0;
+  long long steps = 0, refused = 0, without_dtheta = 0;
+  realtime_testing::arm_allocation_counter();
+  for (int i = 0; i < 20000; ++i) {
+    const double t = 0.1 * i + (i >= 15000 ? 30.0 : 0.0);
+    if (i % 2 == 0) {
+      builder->push_fix(t, 42.0 + 1e-6 * i, -71.0);
+      builder->push_sog(t, 1.0 + 0.001 * (i % 7));
+    }
+    if (!(i > 5000 && i < 5100)) builder->push_heading(t, 0.05 * i);
+    if (!builder->push_heading(t - 1.0, 0.0)) ++refused;  // backwards: refused
+    builder->advance_to(t);
+    while (builder->pop(step)) {
+      if (std::isnan(step.dtheta_rad)) ++without_dtheta;
+      if (std::isfinite(step.dS_m + step.dtheta_rad)) sink += step.dS_m + step.dtheta_rad;
+      ++steps;
+    }
+  }
+  builder->finish();
+  while (builder->pop(step)) ++steps;
+  EXPECT_EQ(realtime_testing::disarm_allocation_counter(), 0);
+  EXPECT_FALSE(builder->overflowed());
+  EXPECT_EQ(builder->gaps(), 1);
+  EXPECT_EQ(refused, 20000);
+  EXPECT_GT(steps, 3600);
+  EXPECT_TRUE(std::isfinite(sink));
+  // k = 0, the compass drop-out (10 s: ~14 steps) and the first step after the gap.
+  EXPECT_GT(without_dtheta, 10);
 }
 
 }  // namespace
