@@ -76,6 +76,10 @@ struct NavigationConfig {
   double heading_sd_deg = 2.0;
   /// Doppler speed over ground (u-blox M8: 0.05 m/s); the course's σ is this over the speed.
   double sog_sd_mps = 0.05;
+  /// The filter's process noise ("process_noise": speed.process_noise, yaw.process_noise,
+  /// heading_noise, current_noise of NavigationSettings); unset (null) = the library's default
+  /// for the input source. `jaia-aie tune --channels nav` sets them (docs/tuning.md).
+  std::optional<double> speed_noise, yaw_noise, heading_noise, current_noise;
 };
 
 const char* input_source_name(InputSource source);

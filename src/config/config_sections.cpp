@@ -50,6 +50,24 @@ InputSource parse_input_source(const JsonValue& value) {
   value.fail_expected("\"aie\", \"augkf\", \"nominal\" or \"none\"");
 }
 
+namespace {
+
+// A number, or null for "the library's default".
+JsonBinder bind_optional_number(std::optional<double>& target, NumberRule rule) {
+  return [&target, rule](const JsonValue& v) {
+    if (v.json().is_null())
+      target.reset();
+    else
+      target = v.number(rule);
+  };
+}
+
+json optional_json(const std::optional<double>& value) {
+  return value ? json(*value) : json(nullptr);
+}
+
+}  // namespace
+
 void parse_navigation(const JsonObject& node, NavigationConfig& n) {
   node.bind({
       {"input_source",
@@ -60,6 +78,13 @@ void parse_navigation(const JsonObject& node, NavigationConfig& n) {
       {"gps_sd_m", bind_number(n.gps_sd_m, rule::positive())},
       {"heading_sd_deg", bind_number(n.heading_sd_deg, rule::positive())},
       {"sog_sd_mps", bind_number(n.sog_sd_mps, rule::positive())},
+      {"process_noise",
+       bind_object({
+           {"speed", bind_optional_number(n.speed_noise, rule::non_negative())},
+           {"yaw", bind_optional_number(n.yaw_noise, rule::non_negative())},
+           {"heading", bind_optional_number(n.heading_noise, rule::non_negative())},
+           {"current", bind_optional_number(n.current_noise, rule::non_negative())},
+       })},
   });
 }
 
@@ -69,7 +94,12 @@ json navigation_json(const NavigationConfig& n) {
             {"heading", input_source_name(n.heading_source)}}},
           {"gps_sd_m", n.gps_sd_m},
           {"heading_sd_deg", n.heading_sd_deg},
-          {"sog_sd_mps", n.sog_sd_mps}};
+          {"sog_sd_mps", n.sog_sd_mps},
+          {"process_noise",
+           {{"speed", optional_json(n.speed_noise)},
+            {"yaw", optional_json(n.yaw_noise)},
+            {"heading", optional_json(n.heading_noise)},
+            {"current", optional_json(n.current_noise)}}}};
 }
 
 // ---- The HDF5 reader's block ("hdf5": {"paths": {...}, "heading": ..., ...}) ----

@@ -21,8 +21,23 @@ constexpr double kChiSquare95TwoDof = 5.991;
 constexpr double kNormal95 = 1.959964;
 const char* const kSensorNames[kNavigationSensors] = {"gps", "heading", "sog", "cog"};
 
-/// The filter's settings: the documented defaults with each channel's input source and the
-/// channel models of the configuration.
+NavigationFilter<double> make_filter(const Config& config) {
+  Validation validation;
+  auto filter = NavigationFilter<double>::create(navigation_settings(config), &validation);
+  if (!filter) throw InputError("configuration: " + std::string(validation.error));
+  return *filter;
+}
+
+nlohmann::json number_or_null(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+double fraction(std::int64_t inside, std::int64_t checked) {
+  return checked == 0 ? kNaN : static_cast<double>(inside) / static_cast<double>(checked);
+}
+
+}  // namespace
+
 NavigationSettings<double> navigation_settings(const Config& config) {
   NavigationSettings<double> s =
       default_navigation_settings<double>(config.navigation.surge_source);
@@ -33,17 +48,15 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   s.yaw.a = config.heading.model.a;
   s.yaw.b = config.heading.model.b;
   s.yaw.gain = config.heading.model.gain;
+  const NavigationConfig& n = config.navigation;
+  if (n.speed_noise) s.speed.process_noise = *n.speed_noise;
+  if (n.yaw_noise) s.yaw.process_noise = *n.yaw_noise;
+  if (n.heading_noise) s.heading_noise = *n.heading_noise;
+  if (n.current_noise) s.current_noise = *n.current_noise;
   return s;
 }
 
-NavigationFilter<double> make_filter(const Config& config) {
-  Validation validation;
-  auto filter = NavigationFilter<double>::create(navigation_settings(config), &validation);
-  if (!filter) throw InputError("configuration: " + std::string(validation.error));
-  return *filter;
-}
-
-double input_of(InputSource source, const StepEstimates::Channel& channel, double nominal) {
+double navigation_input(InputSource source, const StepEstimates::Channel& channel, double nominal) {
   switch (source) {
     case InputSource::kAie:
       return channel.input[kAie];
@@ -56,15 +69,38 @@ double input_of(InputSource source, const StepEstimates::Channel& channel, doubl
   }
 }
 
-nlohmann::json number_or_null(double value) {
-  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+Status fuse_sample(NavigationFilter<double>& filter, const NavigationConfig& config,
+                   const LocalPlane& plane, const LogSample& sample) {
+  Status status;
+  switch (sample.kind) {
+    case LogSample::kFix: {
+      double north = 0.0, east = 0.0;
+      plane.forward(sample.a, sample.b, north, east);
+      const double variance = config.gps_sd_m * config.gps_sd_m;
+      status = filter.fuse_gps(north, east, variance, variance);
+      break;
+    }
+    case LogSample::kHeading: {
+      const double sd = config.heading_sd_deg * kRadiansPerDegree;
+      status = filter.fuse_heading(wrap_pi(sample.a * kRadiansPerDegree), sd * sd);
+      break;
+    }
+    case LogSample::kSog:
+      status = filter.fuse_speed_over_ground(sample.a, config.sog_sd_mps * config.sog_sd_mps);
+      break;
+    case LogSample::kCog: {
+      // σ_course = σ_v / V, with V not below the filter's minimum course speed.
+      const double speed =
+          std::fmax(filter.ground_velocity().norm(), filter.settings().min_course_speed);
+      const double sd = config.sog_sd_mps / speed;
+      status = filter.fuse_course_over_ground(wrap_pi(sample.a * kRadiansPerDegree), sd * sd);
+      break;
+    }
+  }
+  status.bits &= ~static_cast<std::uint32_t>(
+      kNoMeasurement);  // a course or speed too slow to fuse is not a fault
+  return status;
 }
-
-double fraction(std::int64_t inside, std::int64_t checked) {
-  return checked == 0 ? kNaN : static_cast<double>(inside) / static_cast<double>(checked);
-}
-
-}  // namespace
 
 NavigationTrack::NavigationTrack(const Config& config, bool geodetic, std::size_t chunk)
     : config_(config.navigation),
@@ -105,39 +141,9 @@ void NavigationTrack::fuse(const LogSample& sample) {
                                                  kSensorCog};
   const NavigationSensor sensor = kSensor[sample.kind];
   const long long before = filter_.counts(sensor).fused + filter_.counts(sensor).rejected;
-  Status status;
-  double scale = 1.0;
-  switch (sample.kind) {
-    case LogSample::kFix: {
-      double north = 0.0, east = 0.0;
-      plane_->forward(sample.a, sample.b, north, east);
-      const double variance = config_.gps_sd_m * config_.gps_sd_m;
-      status = filter_.fuse_gps(north, east, variance, variance);
-      break;
-    }
-    case LogSample::kHeading: {
-      const double sd = config_.heading_sd_deg * kRadiansPerDegree;
-      status = filter_.fuse_heading(wrap_pi(sample.a * kRadiansPerDegree), sd * sd);
-      scale = kDegreesPerRadian;
-      break;
-    }
-    case LogSample::kSog:
-      status = filter_.fuse_speed_over_ground(sample.a, config_.sog_sd_mps * config_.sog_sd_mps);
-      break;
-    case LogSample::kCog: {
-      // σ_course = σ_v / V, with V not below the filter's minimum course speed.
-      const double speed =
-          std::fmax(filter_.ground_velocity().norm(), filter_.settings().min_course_speed);
-      const double sd = config_.sog_sd_mps / speed;
-      status = filter_.fuse_course_over_ground(wrap_pi(sample.a * kRadiansPerDegree), sd * sd);
-      scale = kDegreesPerRadian;
-      break;
-    }
-  }
-  status.bits &= ~static_cast<std::uint32_t>(
-      kNoMeasurement);  // a course or speed too slow to fuse is not a fault
-  since_grid_.bits |= status.bits;
-  note(sensor, before, scale);
+  since_grid_.bits |= fuse_sample(filter_, config_, *plane_, sample).bits;
+  const bool angle = sample.kind == LogSample::kHeading || sample.kind == LogSample::kCog;
+  note(sensor, before, angle ? kDegreesPerRadian : 1.0);
 }
 
 NavigationPoint NavigationTrack::point(const Filter::Vector& x, const Filter::Matrix& P) const {
@@ -194,8 +200,8 @@ const NavigationPoint& NavigationTrack::step(const GridStep& g) {
 }
 
 void NavigationTrack::hold_inputs(const StepEstimates& e) {
-  const double surge = input_of(config_.surge_source, e.surge, nominal_surge_);
-  const double yaw = input_of(config_.heading_source, e.heading, nominal_heading_);
+  const double surge = navigation_input(config_.surge_source, e.surge, nominal_surge_);
+  const double yaw = navigation_input(config_.heading_source, e.heading, nominal_heading_);
   // Before the input estimators have a value (NaN) the previous input stays.
   if (std::isfinite(surge) && std::isfinite(yaw))
     since_grid_.bits |= filter_.set_inputs(surge, yaw).bits;

@@ -20,11 +20,23 @@
 #include "log/log_sample.hpp"
 #include "replay/evaluation.hpp"
 #include "replay/grid_smoother.hpp"
+#include "replay/pipeline.hpp"
 #include "replay/spill_array.hpp"
 
 namespace jaia_aie {
 
-struct StepEstimates;
+/// The navigation filter's settings for `config` (the documented defaults for each channel's
+/// input source, the channel models, the configured process noise): the one place replay and
+/// `tune` build them.
+NavigationSettings<double> navigation_settings(const Config& config);
+
+/// The input a channel of source `source` holds after a grid step (replay's hold_inputs).
+double navigation_input(InputSource source, const StepEstimates::Channel& channel, double nominal);
+
+/// Fuses one raw sample into `filter` with `config`'s sensor variances (a fix projected onto
+/// `plane`), as replay does; kNoMeasurement (a course or speed too slow to fuse) is cleared.
+Status fuse_sample(NavigationFilter<double>& filter, const NavigationConfig& config,
+                   const LocalPlane& plane, const LogSample& sample);
 
 /// The navigation estimate at one grid time (angles in degrees, [0, 360); 1σ from the
 /// covariance; lat/lon NaN unless geodetic).

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <limits>
 
+#include "replay/navigation_track.hpp"
+#include "replay/pipeline.hpp"
+
 namespace jaia_aie::tune {
 
 namespace {
@@ -18,14 +21,40 @@ void blank_truth(GridStep& g) {
 TuneLog load_tune_log(const std::string& path, const Config& config,
                       const LogReadOptions& options) {
   TuneLog log;
+  LogReadOptions read = options;
+  read.on_sample = [&log](const LogSample& sample) { log.samples.push_back(sample); };
   log.summary = read_log_grid(
       path, config,
       [&log](const GridStep& g) {
         log.steps.push_back(g);
         blank_truth(log.steps.back());
       },
-      options);
+      read);
   return log;
+}
+
+NavigationSeries navigation_series(const TuneLog& log, const Config& config) {
+  NavigationSeries series;
+  series.samples = log.samples;
+  for (const LogSample& sample : log.samples)
+    if (sample.kind == LogSample::kFix) ++series.fixes;
+  series.grid_t_s.reserve(log.steps.size());
+  for (const GridStep& g : log.steps) series.grid_t_s.push_back(g.t_s);
+  if (!log.steps.empty()) {
+    series.origin_lat_deg = log.steps.front().origin_lat_deg;
+    series.origin_lon_deg = log.steps.front().origin_lon_deg;
+  }
+  const NavigationConfig& n = config.navigation;
+  if (n.surge_source == InputSource::kNone && n.heading_source == InputSource::kNone) return series;
+  ReplayPipeline pipeline(config, config.surge.measurement, false);
+  series.inputs.reserve(log.steps.size());
+  for (const GridStep& g : log.steps) {
+    const StepEstimates& e = pipeline.step(g);
+    series.inputs.push_back(
+        {navigation_input(n.surge_source, e.surge, config.surge.nominal_input),
+         navigation_input(n.heading_source, e.heading, config.heading.nominal_input)});
+  }
+  return series;
 }
 
 ChannelSeries channel_series(const TuneLog& log, Channel channel,

@@ -8,17 +8,24 @@
 #include "config/config.hpp"
 #include "log/grid_step.hpp"
 #include "log/log_reader.hpp"
+#include "log/log_sample.hpp"
+#include "tune/nav_objective.hpp"
 #include "tune/objective.hpp"
 
 namespace jaia_aie::tune {
 
 struct TuneLog {
   LogSummary summary;
-  std::vector<GridStep> steps;  ///< true_* fields NaN
+  std::vector<GridStep> steps;     ///< true_* fields NaN
+  std::vector<LogSample> samples;  ///< the raw sensor samples (no truth), in time order
 };
 
 /// Reads `path` with `config`'s step, columns and surge measurement.
 TuneLog load_tune_log(const std::string& path, const Config& config, const LogReadOptions& options);
+
+/// The navigation filter's view of `log`; with a driven input source, the increment filters of
+/// `config` run once over the log (as in replay) for the inputs held over each grid step.
+NavigationSeries navigation_series(const TuneLog& log, const Config& config);
 
 /// The measured increments of `channel` (surge: `surge_measurement`; heading: Δθ).
 ChannelSeries channel_series(const TuneLog& log, Channel channel,

@@ -184,6 +184,9 @@ TuneResult tune(const TuneLog& log, const Config& base, const TuneOptions& optio
     (channel == Channel::kSurge ? result.config.surge : result.config.heading) = tuned;
     result.channels.push_back(report);
   }
+  if (options.navigation)
+    result.navigation =
+        tune_navigation(log, result.config, options.holdout, options.max_evaluations, progress);
   progress.finish();
   result.evaluations = progress.evaluations();
   result.wall_time_s = progress.elapsed_s();
@@ -214,10 +217,12 @@ nlohmann::json TuneResult::to_json() const {
         {"evaluations", t.evaluations},
     };
   }
-  return {{"channels", channels_json},
-          {"surge_measurement", surge_measurement_name(config.surge.measurement)},
-          {"evaluations", evaluations},
-          {"wall_time_s", wall_time_s}};
+  nlohmann::json out = {{"channels", channels_json},
+                        {"surge_measurement", surge_measurement_name(config.surge.measurement)},
+                        {"evaluations", evaluations},
+                        {"wall_time_s", wall_time_s}};
+  if (navigation) out["navigation"] = navigation->to_json(config);
+  return out;
 }
 
 }  // namespace jaia_aie::tune

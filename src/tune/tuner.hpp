@@ -5,10 +5,12 @@
 // (tune/objective.hpp, docs/tuning.md). No ground truth is used.
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "config/config.hpp"
+#include "tune/nav_tuner.hpp"
 #include "tune/tune_log.hpp"
 
 namespace jaia_aie::tune {
@@ -20,6 +22,10 @@ inline constexpr std::int64_t kMinimumMeasurements = 200;
 
 struct TuneOptions {
   std::vector<Channel> channels = {Channel::kSurge, Channel::kHeading};
+  /// Also the navigation filter's process and sensor noise (after the channels, with their
+  /// tuned settings; tune/nav_tuner.hpp).
+  bool navigation = true;
+  FixHoldout holdout;     ///< the fixes withheld from the navigation filter's fit
   bool progress = false;  ///< a progress line on stderr once the run takes more than a second
   /// The grid of orders searched (every pair ne × nf).
   std::vector<int> ne_grid = {1, 2, 3, 4};
@@ -48,16 +54,18 @@ struct ChannelTuning {
 struct TuneResult {
   Config config;  ///< the base configuration with the tuned channels' settings replaced
   std::vector<ChannelTuning> channels;
+  std::optional<NavigationTuning> navigation;
   std::int64_t evaluations = 0;
   double wall_time_s = 0.0;
 
   /// {"channels": {"surge": {"chosen": {...}, "objective": {...}, "evaluations"}, ...},
-  ///  "evaluations", "wall_time_s"}
+  ///  "navigation": {...} (when tuned), "evaluations", "wall_time_s"}
   nlohmann::json to_json() const;
 };
 
 /// Tunes the channels of `options` on `log` (read with `base`); throws InputError when a channel
-/// has fewer than kMinimumMeasurements measurements.
+/// has fewer than kMinimumMeasurements measurements (or, with `navigation`, the log fewer than
+/// kMinimumFixes fixes).
 TuneResult tune(const TuneLog& log, const Config& base, const TuneOptions& options);
 
 }  // namespace jaia_aie::tune

@@ -1,7 +1,8 @@
-# Tests of the tuner: the objective against an independent dense Gaussian likelihood, recovery of
-# known noise on synthetic data, the too-short log, and independence from the truth columns.
+# Tests of the tuner: the objectives (channels and navigation filter) against independent Gaussian
+# likelihoods, recovery of known noise on synthetic data, the too-short log, and independence
+# from the truth columns.
 jaia_aie_add_gtest(jaia_aie_tune_tests
-  SOURCES objective_test.cpp tuner_test.cpp
+  SOURCES objective_test.cpp tuner_test.cpp nav_tune_test.cpp
   LIBS jaia_aie_tune jaia_aie_synthetic_log
   LABELS tune)
 

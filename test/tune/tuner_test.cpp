@@ -42,6 +42,7 @@ TEST(Tuner, RecoversKnownMeasurementNoiseAndInputRandomWalk) {
   TuneOptions options;
   options.channels = {Channel::kSurge};
   options.tune_aie = false;  // the augmented KF's model is the one that generated the data
+  options.navigation = false;
   const TuneResult result = tune(surge_only_log(data.y), base, options);
   // 6000 measurements: the maximum-likelihood V2 has a relative standard deviation of a few
   // per cent here, so 15 % is a real test (the default V2 is 4.46, 18× off).
@@ -95,6 +96,8 @@ TEST(Tuner, TruthColumnsChangeNothing) {
   options.max_evaluations = 80;
   const TuneResult a = tune(with, base, options);
   const TuneResult b = tune(without, base, options);
+  ASSERT_TRUE(a.navigation.has_value());  // the navigation filter is tuned too (1300 fixes)
+  EXPECT_EQ(with.samples.size(), without.samples.size());
   EXPECT_EQ(to_json(a.config), to_json(b.config));
   nlohmann::json ja = a.to_json(), jb = b.to_json();
   ja.erase("wall_time_s");

@@ -1,0 +1,147 @@
+#include "tune/nav_objective.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+#include "common/geodesy.hpp"
+#include "jaia_aie/angles.hpp"
+#include "jaia_aie/navigation_filter.hpp"
+#include "replay/navigation_track.hpp"
+
+namespace jaia_aie::tune {
+
+namespace {
+
+using Filter = NavigationFilter<double>;
+
+bool is_divergence(const Status& status) {
+  return status.has(kNonFiniteState) || status.has(kCovarianceNotPositiveDefinite);
+}
+
+const MeasurementGate<double>& gate_of(const Filter& filter, NavigationSensor sensor) {
+  const NavigationSettings<double>& s = filter.settings();
+  const MeasurementGate<double>* gates[] = {&s.gps, &s.heading, &s.sog, &s.cog};
+  return *gates[sensor];
+}
+
+/// One pass: the filter, the plane and the score being summed.
+class NavigationPass {
+ public:
+  NavigationPass(const Config& config, const NavigationSeries& series)
+      : config_(config.navigation),
+        filter_(navigation_settings(config)),
+        plane_(series.origin_lat_deg, series.origin_lon_deg) {}
+
+  void advance(double t) { check(filter_.predict_to(t)); }
+  void set_inputs(const std::array<double, 2>& u) {
+    if (std::isfinite(u[0]) && std::isfinite(u[1])) check(filter_.set_inputs(u[0], u[1]));
+  }
+
+  /// Fuses `sample` as replay does and scores the innovation it formed, if any.
+  void fuse(const LogSample& sample) {
+    static constexpr NavigationSensor kSensor[] = {kSensorGps, kSensorHeading, kSensorSog,
+                                                   kSensorCog};
+    const NavigationSensor sensor = kSensor[sample.kind];
+    const NavigationSensorCounts& counts = filter_.counts(sensor);
+    const long long formed = counts.fused + counts.rejected;
+    const long long fused = counts.fused;
+    check(fuse_sample(filter_, config_, plane_, sample));
+    if (counts.fused + counts.rejected == formed) return;  // skipped: no innovation
+    // The first fix (heading) re-initialises the position (heading) from a guess: not a
+    // prediction of the filter, so not scored.
+    const bool initialising = (sensor == kSensorGps || sensor == kSensorHeading) &&
+                              !initialised_[sensor] && counts.fused > fused;
+    if (counts.fused > fused) initialised_[sensor] = true;
+    if (initialising) return;
+    const int m = sensor == kSensorGps ? 2 : 1;
+    const Filter::Matrix2& S = filter_.innovation_covariance(sensor);
+    const double log_det =
+        m == 2 ? std::log(S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0)) : std::log(S(0, 0));
+    add(sensor,
+        gated_log_density(m, log_det, filter_.nis(sensor), gate_of(filter_, sensor).threshold));
+  }
+
+  /// A withheld fix: scored by the predicted position and covariance, not fused.
+  void withhold(const LogSample& fix) {
+    if (!initialised_[kSensorGps]) return;  // nothing to predict from yet
+    double north = 0.0, east = 0.0;
+    plane_.forward(fix.a, fix.b, north, east);
+    const Eigen::Vector2d nu(north - filter_.state()(kNavNorth), east - filter_.state()(kNavEast));
+    const double r = config_.gps_sd_m * config_.gps_sd_m;
+    const Eigen::Matrix2d S =
+        filter_.covariance().topLeftCorner<2, 2>() + Eigen::Matrix2d::Identity() * r;
+    const Eigen::LLT<Eigen::Matrix2d> llt(S);
+    if (llt.info() != Eigen::Success) {
+      score_.diverged = true;
+      return;
+    }
+    const Eigen::Matrix2d L = llt.matrixL();
+    const double log_det = 2.0 * std::log(L(0, 0) * L(1, 1));
+    add(NavigationScore::kWithheld,
+        gated_log_density(2, log_det, nu.dot(llt.solve(nu)), filter_.settings().gps.threshold));
+  }
+
+  const NavigationScore& score() const { return score_; }
+  bool diverged() const { return score_.diverged; }
+
+ private:
+  void check(const Status& status) {
+    if (is_divergence(status)) score_.diverged = true;
+  }
+  void add(int slot, double value) {
+    score_.log_likelihood[static_cast<std::size_t>(slot)] += value;
+    ++score_.terms[static_cast<std::size_t>(slot)];
+  }
+
+  const NavigationConfig& config_;
+  Filter filter_;
+  LocalPlane plane_;
+  NavigationScore score_;
+  std::array<bool, kNavigationSensors> initialised_{};
+};
+
+}  // namespace
+
+double NavigationScore::total() const {
+  double sum = 0.0;
+  for (double v : log_likelihood) sum += v;
+  return sum;
+}
+
+std::int64_t NavigationScore::total_terms() const {
+  std::int64_t sum = 0;
+  for (std::int64_t n : terms) sum += n;
+  return sum;
+}
+
+double gated_log_density(int dimension, double log_det_S, double nis, double gate) {
+  return -0.5 * (dimension * std::log(2.0 * kPi<double>) + log_det_S + std::min(nis, gate));
+}
+
+NavigationScore score_navigation(const Config& config, const NavigationSeries& series,
+                                 const FixHoldout& holdout) {
+  NavigationPass pass(config, series);
+  std::size_t next = 0;
+  std::int64_t fix_index = 0;
+  // As NavigationTrack::step: the samples up to each grid time, then the prediction to it, then
+  // the inputs the increment filters computed there.
+  for (std::size_t k = 0; k < series.grid_t_s.size() && !pass.diverged(); ++k) {
+    const double t = series.grid_t_s[k];
+    for (; next < series.samples.size() && series.samples[next].t_s <= t; ++next) {
+      const LogSample& sample = series.samples[next];
+      pass.advance(sample.t_s);
+      if (sample.kind == LogSample::kFix && holdout.withheld(fix_index++))
+        pass.withhold(sample);
+      else
+        pass.fuse(sample);
+    }
+    pass.advance(t);
+    if (!series.inputs.empty()) pass.set_inputs(series.inputs[k]);
+  }
+  NavigationScore score = pass.score();
+  if (!std::isfinite(score.total())) score.diverged = true;
+  return score;
+}
+
+}  // namespace jaia_aie::tune

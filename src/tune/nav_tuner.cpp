@@ -1,0 +1,154 @@
+#include "tune/nav_tuner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "common/errors.hpp"
+#include "replay/navigation_track.hpp"
+
+namespace jaia_aie::tune {
+
+namespace {
+
+NavigationSettings<double> settings_of(const Config& c) { return navigation_settings(c); }
+
+}  // namespace
+
+// The bounds are physical ranges for a small marine vehicle and its sensors, wide around the
+// documented defaults (docs/navigation.md): [log10 low, log10 high] of the searched value.
+const std::vector<NavigationParameter>& navigation_parameters() {
+  static const std::vector<NavigationParameter> parameters = {
+      {"navigation.process_noise.speed",  // q_U [m²/s³]
+       [](const Config& c) { return settings_of(c).speed.process_noise; },
+       [](Config& c, double v) { c.navigation.speed_noise = v; }, -6.0, 0.0},
+      {"navigation.process_noise.yaw",  // q_r [rad²/s³]
+       [](const Config& c) { return settings_of(c).yaw.process_noise; },
+       [](Config& c, double v) { c.navigation.yaw_noise = v; }, -7.0, -1.0},
+      {"navigation.process_noise.heading",  // q_ψ [rad²/s]
+       [](const Config& c) { return settings_of(c).heading_noise; },
+       [](Config& c, double v) { c.navigation.heading_noise = v; }, -10.0, -3.0},
+      {"navigation.process_noise.current",  // q_c [m²/s³]
+       [](const Config& c) { return settings_of(c).current_noise; },
+       [](Config& c, double v) { c.navigation.current_noise = v; }, -10.0, -2.0},
+      {"navigation.gps_sd_m",  // searched as the variance [m²]: 0.1 m … 20 m
+       [](const Config& c) { return c.navigation.gps_sd_m * c.navigation.gps_sd_m; },
+       [](Config& c, double v) { c.navigation.gps_sd_m = std::sqrt(v); }, -2.0, 2.6},
+      {"navigation.heading_sd_deg",  // [deg²]: 0.1° … 20°
+       [](const Config& c) { return c.navigation.heading_sd_deg * c.navigation.heading_sd_deg; },
+       [](Config& c, double v) { c.navigation.heading_sd_deg = std::sqrt(v); }, -2.0, 2.6},
+      {"navigation.sog_sd_mps",  // [(m/s)²]: 0.003 … 1 m/s (also the COG's σ_v)
+       [](const Config& c) { return c.navigation.sog_sd_mps * c.navigation.sog_sd_mps; },
+       [](Config& c, double v) { c.navigation.sog_sd_mps = std::sqrt(v); }, -5.0, 0.0},
+  };
+  return parameters;
+}
+
+namespace {
+
+/// −(Σ log-density) per scored term of the base: a fixed divisor, so that a setting cannot gain
+/// by making the filter skip measurements (a skipped SOG or COG loses its term).
+double cost_of(const NavigationScore& s, double divisor) {
+  if (s.diverged || s.total_terms() == 0) return kDivergedCost;
+  return -s.total() / divisor;
+}
+
+double withheld_mean(const NavigationScore& s) {
+  const auto n = s.terms[NavigationScore::kWithheld];
+  return n > 0 ? s.log_likelihood[NavigationScore::kWithheld] / static_cast<double>(n) : 0.0;
+}
+
+std::vector<double> coordinates(const Config& c, const ParameterSpace& space) {
+  std::vector<double> x;
+  const auto& parameters = navigation_parameters();
+  for (std::size_t i = 0; i < parameters.size(); ++i) {
+    const double v = parameters[i].get(c);
+    x.push_back(
+        std::clamp(v > 0.0 ? std::log10(v) : space.lower[i], space.lower[i], space.upper[i]));
+  }
+  return x;
+}
+
+void apply(const std::vector<double>& x, Config& c) {
+  const auto& parameters = navigation_parameters();
+  for (std::size_t i = 0; i < parameters.size(); ++i) parameters[i].set(c, std::pow(10.0, x[i]));
+}
+
+}  // namespace
+
+NavigationTuning tune_navigation(const TuneLog& log, Config& config, const FixHoldout& holdout,
+                                 int max_evaluations, SearchProgress& progress) {
+  const NavigationSeries series = navigation_series(log, config);
+  if (series.fixes < kMinimumFixes)
+    throw InputError(log.summary.file + ": only " + std::to_string(series.fixes) +
+                     " GPS fixes; tuning the navigation filter needs at least " +
+                     std::to_string(kMinimumFixes));
+  progress.set_stage("nav: noise (navigation filter)");
+  NavigationTuning report;
+  report.fixes = series.fixes;
+  const std::int64_t evaluations_before = progress.evaluations();
+  const NavigationScore base = score_navigation(config, series, holdout);
+  report.withheld_fixes = base.terms[NavigationScore::kWithheld];
+  report.scored = std::max<std::int64_t>(base.total_terms(), 1);
+  const double divisor = static_cast<double>(report.scored);
+  report.before = base.diverged ? -kDivergedCost : base.total() / divisor;
+  report.withheld_before = withheld_mean(base);
+  progress.count(cost_of(base, divisor));
+
+  ParameterSpace space;
+  for (const NavigationParameter& p : navigation_parameters()) {
+    space.lower.push_back(p.low);
+    space.upper.push_back(p.high);
+  }
+  const CostFunction cost = [&](const std::vector<double>& x) {
+    Config c = config;
+    apply(x, c);
+    double value = kDivergedCost;
+    try {
+      value = cost_of(score_navigation(c, series, holdout), divisor);
+    } catch (const std::invalid_argument&) {
+      // Settings the filter rejects.
+    }
+    progress.count(value);
+    return value;
+  };
+  const Minimum m = minimize(cost, coordinates(config, space), space, max_evaluations);
+  Config tuned = config;
+  apply(m.x, tuned);
+  const NavigationScore after = score_navigation(tuned, series, holdout);
+  // Never worse than the base in the objective (the search keeps the best point, which includes
+  // the start, but a clamped start can differ from the base).
+  if (!after.diverged && after.total() / divisor >= report.before) {
+    config = tuned;
+    report.after = after.total() / divisor;
+    report.withheld_after = withheld_mean(after);
+  } else {
+    report.after = report.before;
+    report.withheld_after = report.withheld_before;
+  }
+  report.evaluations = progress.evaluations() - evaluations_before;
+  return report;
+}
+
+nlohmann::json NavigationTuning::to_json(const Config& tuned) const {
+  nlohmann::json chosen = nlohmann::json::object();
+  const NavigationSettings<double> s = navigation_settings(tuned);
+  chosen["process_noise"] = {{"speed", s.speed.process_noise},
+                             {"yaw", s.yaw.process_noise},
+                             {"heading", s.heading_noise},
+                             {"current", s.current_noise}};
+  chosen["gps_sd_m"] = tuned.navigation.gps_sd_m;
+  chosen["heading_sd_deg"] = tuned.navigation.heading_sd_deg;
+  chosen["sog_sd_mps"] = tuned.navigation.sog_sd_mps;
+  return {{"chosen", chosen},
+          {"objective",
+           {{"unit", "log-likelihood per scored innovation or withheld fix"},
+            {"navigation", {{"before", before}, {"after", after}}},
+            {"withheld_fixes", {{"before", withheld_before}, {"after", withheld_after}}}}},
+          {"fixes", fixes},
+          {"withheld_fixes", withheld_fixes},
+          {"scored", scored},
+          {"evaluations", evaluations}};
+}
+
+}  // namespace jaia_aie::tune

@@ -1,0 +1,46 @@
+#pragma once
+// Tuning the navigation filter (docs/tuning.md, "The navigation filter"): its process noise and
+// its sensors' variances, by BOBYQA over log10 of each, maximising the navigation objective
+// (tune/nav_objective.hpp: the innovations' log-likelihood plus the withheld fixes').
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "config/config.hpp"
+#include "tune/nav_objective.hpp"
+#include "tune/search.hpp"
+#include "tune/tune_log.hpp"
+
+namespace jaia_aie::tune {
+
+/// Fewest GPS fixes the navigation tuning accepts (with the default holdout, 50 withheld).
+inline constexpr std::int64_t kMinimumFixes = 300;
+
+/// One tuned setting of the navigation filter: its configuration key, the value the search
+/// moves (a variance or a noise intensity: sd² for the sensors' standard deviations), read and
+/// written through the configuration, and the log10 bounds of that value.
+struct NavigationParameter {
+  const char* key;
+  double (*get)(const Config&);
+  void (*set)(Config&, double);
+  double low, high;
+};
+
+/// The searched settings, one entry each (docs/tuning.md, "Search space").
+const std::vector<NavigationParameter>& navigation_parameters();
+
+struct NavigationTuning {
+  std::int64_t fixes = 0, withheld_fixes = 0, scored = 0;
+  /// Σ log-density per scored term (innovations and withheld fixes), base and tuned; and the
+  /// withheld fixes' own mean.
+  double before = 0.0, after = 0.0, withheld_before = 0.0, withheld_after = 0.0;
+  std::int64_t evaluations = 0;
+  nlohmann::json to_json(const Config& tuned) const;
+};
+
+/// Tunes `config.navigation` on `log` (the channels' settings as they are in `config`); throws
+/// InputError when the log has fewer than kMinimumFixes fixes.
+NavigationTuning tune_navigation(const TuneLog& log, Config& config, const FixHoldout& holdout,
+                                 int max_evaluations, SearchProgress& progress);
+
+}  // namespace jaia_aie::tune
