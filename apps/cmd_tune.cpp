@@ -1,6 +1,6 @@
-// `jaia-aie tune LOG.csv [-c BASE.json]... -o TUNED.json [--channels surge,heading] [--json]
-// [--quiet]`: every channel's noise, AIE and augmented-KF settings from the log's own
-// measurements (src/tune/tuner.hpp, docs/tuning.md).
+// `jaia-aie tune LOG.csv [-c BASE.json]... -o TUNED.json [--channels surge,heading,nav] [--json]
+// [--quiet]`: every channel's noise, AIE and augmented-KF settings and the navigation filter's
+// noise from the log's own measurements (src/tune/tuner.hpp, docs/tuning.md).
 #include <unistd.h>
 
 #include <iostream>
@@ -16,23 +16,25 @@ namespace jaia_aie::cli {
 
 namespace {
 
-std::vector<Channel> parse_channels(const std::string& text) {
-  std::vector<Channel> channels;
+/// `--channels surge,heading,nav` into the options' channels and navigation flag.
+void parse_channels(const std::string& text, tune::TuneOptions& options) {
+  options.channels.clear();
+  options.navigation = false;
   std::stringstream list(text);
   std::string name;
   while (std::getline(list, name, ',')) {
     if (name == "surge") {
-      channels.push_back(Channel::kSurge);
+      options.channels.push_back(Channel::kSurge);
     } else if (name == "heading") {
-      channels.push_back(Channel::kHeading);
+      options.channels.push_back(Channel::kHeading);
     } else if (name == "nav") {
-      throw InputError("--channels: 'nav': the navigation filter is not tuned yet");
+      options.navigation = true;
     } else {
-      throw InputError("--channels: '" + name + "': expected surge, heading");
+      throw InputError("--channels: '" + name + "': expected surge, heading, nav");
     }
   }
-  if (channels.empty()) throw InputError("--channels: expected surge, heading or both");
-  return channels;
+  if (options.channels.empty() && !options.navigation)
+    throw InputError("--channels: expected one or more of surge, heading, nav");
 }
 
 }  // namespace
@@ -40,11 +42,11 @@ std::vector<Channel> parse_channels(const std::string& text) {
 Command add_tune_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "tune",
-      "Choose each channel's noise, AIE and augmented-KF settings from a log's own measurements\n"
-      "(maximum predictive likelihood of the innovations; no ground truth) and write a complete\n"
-      "configuration");
+      "Choose each channel's noise, AIE and augmented-KF settings and the navigation filter's\n"
+      "noise from a log's own measurements (maximum predictive likelihood of the innovations and\n"
+      "of withheld GPS fixes; no ground truth) and write a complete configuration");
   struct Flags {
-    std::string log, output, channels = "surge,heading";
+    std::string log, output, channels = "surge,heading,nav";
     std::vector<std::string> configs;
     bool json = false, quiet = false, keep_measurement = false;
     int lead = tune::TuneOptions{}.aie_lead;
@@ -57,7 +59,8 @@ Command add_tune_command(CLI::App& parent) {
                   "key by key)")
       ->allow_extra_args(false);
   app->add_option("-o,--output", flags->output, "The tuned configuration (JSON)")->required();
-  app->add_option("--channels", flags->channels, "Channels to tune: surge, heading (default both)");
+  app->add_option("--channels", flags->channels,
+                  "What to tune: surge, heading, nav (the navigation filter); default all three");
   app->add_flag("--json", flags->json,
                 "Print the chosen values, the objective before and after, the evaluations and "
                 "the wall time as JSON");
@@ -71,7 +74,7 @@ Command add_tune_command(CLI::App& parent) {
   return {app, [flags]() {
             const Config base = load_configs(flags->configs);
             tune::TuneOptions options;
-            options.channels = parse_channels(flags->channels);
+            parse_channels(flags->channels, options);
             options.progress = !flags->quiet;
             options.aie_lead = flags->lead;
             options.prefer_sog = !flags->keep_measurement;
@@ -91,6 +94,11 @@ Command add_tune_command(CLI::App& parent) {
                 std::cout << channel_name(t.channel) << ": AIE log-likelihood per measurement "
                           << t.aie_before << " -> " << t.aie_after << ", augmented KF "
                           << t.augkf_before << " -> " << t.augkf_after << '\n';
+              if (result.navigation)
+                std::cout << "nav: log-likelihood per scored term " << result.navigation->before
+                          << " -> " << result.navigation->after << " (withheld fixes "
+                          << result.navigation->withheld_before << " -> "
+                          << result.navigation->withheld_after << ")\n";
               std::cout << "jaia-aie: tuned configuration in " << flags->output << " ("
                         << result.evaluations << " evaluations, " << result.wall_time_s << " s)\n";
             }

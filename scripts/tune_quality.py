@@ -1,11 +1,14 @@
 #!/usr/bin/env python3
 """The tuner's quality check (docs/tuning.md): on simulated logs with ground truth, the AIE's RMS
-errors of ΔS and Δθ with the built-in defaults, with `jaia-aie tune`'s configuration (which never
-sees the truth) and with the best configuration of a truth-based grid search (the oracle).
+errors of ΔS and Δθ and the smoother's position and heading errors, with the built-in defaults,
+with `jaia-aie tune`'s configuration (which never sees the truth) and with the best
+configuration of a truth-based grid search (the oracle).
 
-    scripts/tune_quality.py BUILD/apps/jaia-aie OUTDIR [mission:seed ...]
+    scripts/tune_quality.py BUILD/apps/jaia-aie OUTDIR [--nav-only] [mission:seed ...]
 
-The surge and heading filters are independent, so one grid run scores both channels."""
+The surge and heading filters are independent, so one grid run scores both channels; the
+navigation filter (input source "none" by default) is independent of them and has its own grid.
+--nav-only skips the channels' oracle (the slow part) and prints only the navigation table."""
 import itertools
 import json
 import subprocess
@@ -13,7 +16,9 @@ import sys
 from pathlib import Path
 
 exe, out = sys.argv[1], Path(sys.argv[2])
-cases = sys.argv[3:] or ["zigzag:11", "survey:12", "turns:13", "straight:14"]
+nav_only = "--nav-only" in sys.argv[3:]
+cases = [a for a in sys.argv[3:] if a != "--nav-only"] or [
+    "zigzag:11", "survey:12", "turns:13", "survey:21", "zigzag:22"]
 out.mkdir(parents=True, exist_ok=True)
 
 
@@ -29,6 +34,26 @@ def evaluate(log, config=None):
 def rmse(result):
     r = result["rmse"]
     return r["dS_m"]["aie"], r["dtheta_rad"]["aie"]
+
+
+def nav_rmse(result):
+    r = result["rmse"]
+    return r["position_m"]["smooth"], r["heading_deg"]["smooth"]
+
+
+def nav_oracle(log):
+    """Grid over the GPS standard deviation x the speed process noise x the compass standard
+    deviation (the other navigation settings at their defaults); best of each metric."""
+    best = [float("inf"), float("inf")]
+    for gps_sd, q_speed, heading_sd in itertools.product(
+            [0.7, 1.5, 2.12, 3.5], [1e-3, 1e-2, 1e-1], [1.0, 2.5]):
+        config = {"navigation": {"gps_sd_m": gps_sd, "heading_sd_deg": heading_sd,
+                                 "process_noise": {"speed": q_speed}}}
+        path = out / "nav_oracle.json"
+        path.write_text(json.dumps(config))
+        position, heading = nav_rmse(evaluate(log, path))
+        best = [min(best[0], position), min(best[1], heading)]
+    return best
 
 
 def correlation(result):
@@ -62,7 +87,7 @@ def oracle(log, defaults):
 
 
 defaults = json.loads(run("model", "--effective-config"))["config"]
-rows = []
+rows, nav_rows = [], []
 for case in cases:
     mission, seed = case.split(":")
     log = out / f"{mission}_{seed}.csv"
@@ -70,13 +95,25 @@ for case in cases:
     tuned = out / f"{mission}_{seed}_tuned.json"
     run("tune", str(log), "-o", str(tuned), "-q")
     default_result, tuned_result = evaluate(log), evaluate(log, tuned)
+    nav_rows.append((case, nav_rmse(default_result), nav_rmse(tuned_result), nav_oracle(log)))
+    print(case, nav_rows[-1], flush=True)
+    if nav_only:
+        continue
     rows.append((case, rmse(default_result), rmse(tuned_result), oracle(log, defaults),
                  correlation(default_result), correlation(tuned_result)))
     print(case, rows[-1], flush=True)
 
-print("| log | ΔS default | ΔS tuned | ΔS oracle | Δθ default | Δθ tuned | Δθ oracle |"
-      " corr(û, thrust) default / tuned | corr(û, torque) default / tuned |")
-print("|---|---|---|---|---|---|---|---|---|")
+if rows:
+    print("| log | ΔS default | ΔS tuned | ΔS oracle | Δθ default | Δθ tuned | Δθ oracle |"
+          " corr(û, thrust) default / tuned | corr(û, torque) default / tuned |")
+    print("|---|---|---|---|---|---|---|---|---|")
 for case, d, t, o, cd, ct in rows:
     print(f"| {case} | {d[0]:.3f} | {t[0]:.3f} | {o[0]:.3f} | {d[1]:.4f} | {t[1]:.4f} | {o[1]:.4f} |"
           f" {cd[0]:.2f} / {ct[0]:.2f} | {cd[1]:.2f} / {ct[1]:.2f} |")
+print()
+print("| log | position [m] default | tuned | oracle | tuned / oracle | tuned / default |"
+      " heading [deg] default | tuned | oracle | tuned / oracle | tuned / default |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
+for case, d, t, o in nav_rows:
+    print(f"| {case} | {d[0]:.3f} | {t[0]:.3f} | {o[0]:.3f} | {t[0] / o[0]:.2f} | {t[0] / d[0]:.2f} |"
+          f" {d[1]:.3f} | {t[1]:.3f} | {o[1]:.3f} | {t[1] / o[1]:.2f} | {t[1] / d[1]:.2f} |")
