@@ -50,6 +50,7 @@ Command add_tune_command(CLI::App& parent) {
     std::vector<std::string> configs;
     bool json = false, quiet = false, keep_measurement = false;
     int lead = tune::TuneOptions{}.aie_lead;
+    std::vector<int> holdout = {tune::FixHoldout{}.block, tune::FixHoldout{}.period};
   };
   auto flags = std::make_shared<Flags>();
   app->add_option("LOG", flags->log, "CSV log (native or Jaia Data Vision export); '-' = stdin")
@@ -70,6 +71,11 @@ Command add_tune_command(CLI::App& parent) {
   app->add_option("--lead", flags->lead,
                   "Steps ahead of the AIE's scored predictions (docs/tuning.md; default 1)")
       ->check(CLI::Range(1, 20));
+  app->add_option("--holdout", flags->holdout,
+                  "GPS fixes withheld from the navigation filter's fit: BLOCK,PERIOD = blocks of "
+                  "BLOCK consecutive fixes in every PERIOD (default 10,60; 0,1 = none)")
+      ->delimiter(',')
+      ->expected(2);
   app->add_flag("-q,--quiet", flags->quiet, "No progress and no warnings on stderr");
   return {app, [flags]() {
             const Config base = load_configs(flags->configs);
@@ -78,6 +84,10 @@ Command add_tune_command(CLI::App& parent) {
             options.progress = !flags->quiet;
             options.aie_lead = flags->lead;
             options.prefer_sog = !flags->keep_measurement;
+            if (flags->holdout[0] < 0 || flags->holdout[1] < 1 ||
+                flags->holdout[0] >= flags->holdout[1])
+              throw InputError("--holdout: expected BLOCK,PERIOD with 0 <= BLOCK < PERIOD");
+            options.holdout = {flags->holdout[0], flags->holdout[1]};
             LogReadOptions read_options;
             read_options.warnings = !flags->quiet;
             read_options.progress = !flags->quiet && ::isatty(STDERR_FILENO) == 1;

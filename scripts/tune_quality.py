@@ -43,10 +43,11 @@ def nav_rmse(result):
 
 def nav_oracle(log):
     """Grid over the GPS standard deviation x the speed process noise x the compass standard
-    deviation (the other navigation settings at their defaults); best of each metric."""
+    deviation (the other navigation settings at their defaults; the grid holds the defaults
+    2.12 m, 0.04 m²/s³ of the kinematic filter, 2°); best of each metric."""
     best = [float("inf"), float("inf")]
     for gps_sd, q_speed, heading_sd in itertools.product(
-            [0.7, 1.5, 2.12, 3.5], [1e-3, 1e-2, 1e-1], [1.0, 2.5]):
+            [0.7, 1.5, 2.12, 3.5], [1e-3, 1e-2, 0.04, 0.2], [1.0, 2.0, 3.0]):
         config = {"navigation": {"gps_sd_m": gps_sd, "heading_sd_deg": heading_sd,
                                  "process_noise": {"speed": q_speed}}}
         path = out / "nav_oracle.json"

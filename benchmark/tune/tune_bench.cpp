@@ -1,9 +1,12 @@
 // One objective evaluation of `jaia-aie tune`: a filter pass over one channel of a 1 h log
-// (3600 s / 0.546 s = 6593 grid steps) and its log-likelihood, per filter and lead.
+// (3600 s / 0.546 s = 6593 grid steps) and its log-likelihood, per filter and lead; and one pass
+// of the navigation filter over a 1 h track (18000 fixes, SOG and COG, 36000 headings).
 #include <benchmark/benchmark.h>
 
 #include "jaia_aie/presets.hpp"
 #include "synthetic_channel.hpp"
+#include "synthetic_track.hpp"
+#include "tune/nav_objective.hpp"
 #include "tune/objective.hpp"
 
 namespace {
@@ -35,6 +38,18 @@ void BM_TuneObjective(benchmark::State& state) {
 }
 // {channel: 0 surge (ne 4, nf 8), 1 heading (ne 3, nf 4)} × {filter: 0 AIE, 1 KF, 2 augmented KF}
 BENCHMARK(BM_TuneObjective)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
+
+void BM_NavigationObjective(benchmark::State& state) {
+  const Config config = default_config();
+  const tune::TuneLog log = test::synthetic_track(config, test::TrackNoise{}, 3600.0, 1);
+  const tune::NavigationSeries series = tune::navigation_series(log, config);
+  for (auto _ : state) {
+    const tune::NavigationScore score = tune::score_navigation(config, series, tune::FixHoldout{});
+    benchmark::DoNotOptimize(score.log_likelihood);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(series.samples.size()));
+}
+BENCHMARK(BM_NavigationObjective)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

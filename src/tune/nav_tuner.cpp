@@ -69,7 +69,7 @@ std::vector<double> coordinates(const Config& c, const ParameterSpace& space) {
   return x;
 }
 
-void apply(const std::vector<double>& x, Config& c) {
+void set_coordinates(const std::vector<double>& x, Config& c) {
   const auto& parameters = navigation_parameters();
   for (std::size_t i = 0; i < parameters.size(); ++i) parameters[i].set(c, std::pow(10.0, x[i]));
 }
@@ -102,7 +102,7 @@ NavigationTuning tune_navigation(const TuneLog& log, Config& config, const FixHo
   }
   const CostFunction cost = [&](const std::vector<double>& x) {
     Config c = config;
-    apply(x, c);
+    set_coordinates(x, c);
     double value = kDivergedCost;
     try {
       value = cost_of(score_navigation(c, series, holdout), divisor);
@@ -112,9 +112,13 @@ NavigationTuning tune_navigation(const TuneLog& log, Config& config, const FixHo
     progress.count(value);
     return value;
   };
-  const Minimum m = minimize(cost, coordinates(config, space), space, max_evaluations);
+  Minimum m = minimize(cost, coordinates(config, space), space, max_evaluations);
+  // A restart from the first result with a fresh quadratic model: BOBYQA's first model, built
+  // from steps of a decade, often stops short in seven dimensions.
+  const Minimum again = minimize(cost, m.x, space, max_evaluations);
+  if (again.cost < m.cost) m = again;
   Config tuned = config;
-  apply(m.x, tuned);
+  set_coordinates(m.x, tuned);
   const NavigationScore after = score_navigation(tuned, series, holdout);
   // Never worse than the base in the objective (the search keeps the best point, which includes
   // the start, but a clamped start can differ from the base).
