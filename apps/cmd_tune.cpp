@@ -28,7 +28,7 @@ void parse_channels(const std::string& text, tune::TuneOptions& options) {
     } else if (name == "heading") {
       options.channels.push_back(Channel::kHeading);
     } else if (name == "nav") {
-      options.navigation = true;
+      options.navigation = options.navigation_required = true;
     } else {
       throw InputError("--channels: '" + name + "': expected surge, heading, nav");
     }
@@ -46,7 +46,7 @@ Command add_tune_command(CLI::App& parent) {
       "noise from a log's own measurements (maximum predictive likelihood of the innovations and\n"
       "of withheld GPS fixes; no ground truth) and write a complete configuration");
   struct Flags {
-    std::string log, output, channels = "surge,heading,nav";
+    std::string log, output, channels;
     std::vector<std::string> configs;
     bool json = false, quiet = false, keep_measurement = false;
     int lead = tune::TuneOptions{}.aie_lead;
@@ -60,8 +60,10 @@ Command add_tune_command(CLI::App& parent) {
                   "key by key)")
       ->allow_extra_args(false);
   app->add_option("-o,--output", flags->output, "The tuned configuration (JSON)")->required();
-  app->add_option("--channels", flags->channels,
-                  "What to tune: surge, heading, nav (the navigation filter); default all three");
+  app->add_option(
+      "--channels", flags->channels,
+      "What to tune: surge, heading, nav (the navigation filter); default all three, nav only "
+      "if the log has 300 fixes or more");
   app->add_flag("--json", flags->json,
                 "Print the chosen values, the objective before and after, the evaluations and "
                 "the wall time as JSON");
@@ -80,7 +82,8 @@ Command add_tune_command(CLI::App& parent) {
   return {app, [flags]() {
             const Config base = load_configs(flags->configs);
             tune::TuneOptions options;
-            parse_channels(flags->channels, options);
+            // Default: both channels, and the navigation filter if the log has enough fixes.
+            if (!flags->channels.empty()) parse_channels(flags->channels, options);
             options.progress = !flags->quiet;
             options.aie_lead = flags->lead;
             options.prefer_sog = !flags->keep_measurement;
@@ -104,6 +107,8 @@ Command add_tune_command(CLI::App& parent) {
                 std::cout << channel_name(t.channel) << ": AIE log-likelihood per measurement "
                           << t.aie_before << " -> " << t.aie_after << ", augmented KF "
                           << t.augkf_before << " -> " << t.augkf_after << '\n';
+              if (!result.navigation_skipped.empty())
+                std::cout << "nav: not tuned: " << result.navigation_skipped << '\n';
               if (result.navigation)
                 std::cout << "nav: log-likelihood per scored term " << result.navigation->before
                           << " -> " << result.navigation->after << " (withheld fixes "

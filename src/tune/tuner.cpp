@@ -184,9 +184,16 @@ TuneResult tune(const TuneLog& log, const Config& base, const TuneOptions& optio
     (channel == Channel::kSurge ? result.config.surge : result.config.heading) = tuned;
     result.channels.push_back(report);
   }
-  if (options.navigation)
-    result.navigation =
-        tune_navigation(log, result.config, options.holdout, options.max_evaluations, progress);
+  if (options.navigation) {
+    const auto fixes = std::count_if(log.samples.begin(), log.samples.end(),
+                                     [](const LogSample& s) { return s.kind == LogSample::kFix; });
+    if (fixes < kMinimumFixes && !options.navigation_required)
+      result.navigation_skipped = "only " + std::to_string(fixes) + " GPS fixes (at least " +
+                                  std::to_string(kMinimumFixes) + " needed)";
+    else
+      result.navigation =
+          tune_navigation(log, result.config, options.holdout, options.max_evaluations, progress);
+  }
   progress.finish();
   result.evaluations = progress.evaluations();
   result.wall_time_s = progress.elapsed_s();
@@ -222,6 +229,7 @@ nlohmann::json TuneResult::to_json() const {
                         {"evaluations", evaluations},
                         {"wall_time_s", wall_time_s}};
   if (navigation) out["navigation"] = navigation->to_json(config);
+  if (!navigation_skipped.empty()) out["navigation"] = {{"skipped", navigation_skipped}};
   return out;
 }
 

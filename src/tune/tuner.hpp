@@ -25,6 +25,9 @@ struct TuneOptions {
   /// Also the navigation filter's process and sensor noise (after the channels, with their
   /// tuned settings; tune/nav_tuner.hpp).
   bool navigation = true;
+  /// false: a log with fewer than kMinimumFixes fixes skips the navigation filter (and says so)
+  /// instead of being an error (the CLI's default set; `--channels ...,nav` requires it).
+  bool navigation_required = false;
   FixHoldout holdout;     ///< the fixes withheld from the navigation filter's fit
   bool progress = false;  ///< a progress line on stderr once the run takes more than a second
   /// The grid of orders searched (every pair ne × nf).
@@ -55,6 +58,7 @@ struct TuneResult {
   Config config;  ///< the base configuration with the tuned channels' settings replaced
   std::vector<ChannelTuning> channels;
   std::optional<NavigationTuning> navigation;
+  std::string navigation_skipped;  ///< why the navigation filter was not tuned, if it was not
   std::int64_t evaluations = 0;
   double wall_time_s = 0.0;
 

@@ -149,6 +149,14 @@ TEST(NavigationTuner, TooFewFixesIsAClearError) {
               std::string::npos)
         << error.what();
   }
+  // In the default set the navigation filter is skipped instead, and the result says why.
+  TuneOptions options;
+  options.channels.clear();
+  const TuneResult skipped = tune(log, config, options);
+  EXPECT_FALSE(skipped.navigation.has_value());
+  EXPECT_EQ(skipped.to_json()["navigation"]["skipped"], "only 251 GPS fixes (at least 300 needed)");
+  options.navigation_required = true;
+  EXPECT_THROW((void)tune(log, config, options), InputError);
 }
 
 }  // namespace
