@@ -1,6 +1,6 @@
-// `jaia-aie tune LOG.csv [-c BASE.json]... -o TUNED.json [--channels surge,heading] [--json]
-// [--quiet]`: every channel's noise, AIE and augmented-KF settings from the log's own
-// measurements (src/tune/tuner.hpp, docs/tuning.md).
+// `jaia-aie tune LOG.csv [-c BASE.json]... -o TUNED.json [--channels surge,heading,nav] [--json]
+// [--quiet]`: every channel's noise, AIE and augmented-KF settings and the navigation filter's
+// noise from the log's own measurements (src/tune/tuner.hpp, docs/tuning.md).
 #include <unistd.h>
 
 #include <iostream>
@@ -15,14 +15,15 @@ namespace jaia_aie::cli {
 Command add_tune_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "tune",
-      "Choose each channel's noise, AIE and augmented-KF settings from a log's own measurements\n"
-      "(maximum predictive likelihood of the innovations; no ground truth) and write a complete\n"
-      "configuration");
+      "Choose each channel's noise, AIE and augmented-KF settings and the navigation filter's\n"
+      "noise from a log's own measurements (maximum predictive likelihood of the innovations and\n"
+      "of withheld GPS fixes; no ground truth) and write a complete configuration");
   struct Flags {
-    std::string log, output, channels = "surge,heading";
+    std::string log, output, channels;
     std::vector<std::string> configs;
     bool json = false, quiet = false, keep_measurement = false;
     int lead = tune::TuneOptions{}.aie_lead;
+    std::vector<int> holdout = {tune::FixHoldout{}.block, tune::FixHoldout{}.period};
   };
   auto flags = std::make_shared<Flags>();
   app->add_option("LOG", flags->log, "CSV log (native or Jaia Data Vision export); '-' = stdin")
@@ -32,7 +33,10 @@ Command add_tune_command(CLI::App& parent) {
                   "key by key)")
       ->allow_extra_args(false);
   app->add_option("-o,--output", flags->output, "The tuned configuration (JSON)")->required();
-  app->add_option("--channels", flags->channels, "Channels to tune: surge, heading (default both)");
+  app->add_option(
+      "--channels", flags->channels,
+      "What to tune: surge, heading, nav (the navigation filter); default all three, nav only "
+      "if the log has 300 fixes or more");
   app->add_flag("--json", flags->json,
                 "Print the chosen values, the objective before and after, the evaluations and "
                 "the wall time as JSON");
@@ -42,14 +46,24 @@ Command add_tune_command(CLI::App& parent) {
   app->add_option("--lead", flags->lead,
                   "Steps ahead of the AIE's scored predictions (docs/tuning.md; default 1)")
       ->check(CLI::Range(1, 20));
+  app->add_option("--holdout", flags->holdout,
+                  "GPS fixes withheld from the navigation filter's fit: BLOCK,PERIOD = blocks of "
+                  "BLOCK consecutive fixes in every PERIOD (default 10,60; 0,1 = none)")
+      ->delimiter(',')
+      ->expected(2);
   app->add_flag("-q,--quiet", flags->quiet, "No progress and no warnings on stderr");
   return {app, [flags]() {
             const Config base = load_configs(flags->configs);
             tune::TuneOptions options;
-            options.channels = tune::parse_channels(flags->channels, "--channels");
+            // Default: both channels, and the navigation filter if the log has enough fixes.
+            tune::parse_channels(flags->channels, "--channels", options);
             options.progress = !flags->quiet;
             options.aie_lead = flags->lead;
             options.prefer_sog = !flags->keep_measurement;
+            if (flags->holdout[0] < 0 || flags->holdout[1] < 1 ||
+                flags->holdout[0] >= flags->holdout[1])
+              throw InputError("--holdout: expected BLOCK,PERIOD with 0 <= BLOCK < PERIOD");
+            options.holdout = {flags->holdout[0], flags->holdout[1]};
             LogReadOptions read_options;
             read_options.warnings = !flags->quiet;
             read_options.progress = !flags->quiet && ::isatty(STDERR_FILENO) == 1;
@@ -66,6 +80,13 @@ Command add_tune_command(CLI::App& parent) {
                 std::cout << channel_name(t.channel) << ": AIE log-likelihood per measurement "
                           << t.aie_before << " -> " << t.aie_after << ", augmented KF "
                           << t.augkf_before << " -> " << t.augkf_after << '\n';
+              if (!result.navigation_skipped.empty())
+                std::cout << "nav: not tuned: " << result.navigation_skipped << '\n';
+              if (result.navigation)
+                std::cout << "nav: log-likelihood per scored term " << result.navigation->before
+                          << " -> " << result.navigation->after << " (withheld fixes "
+                          << result.navigation->withheld_before << " -> "
+                          << result.navigation->withheld_after << ")\n";
               std::cout << "jaia-aie: tuned configuration in " << flags->output << " ("
                         << result.evaluations << " evaluations, " << result.wall_time_s << " s)\n";
             }

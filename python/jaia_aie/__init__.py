@@ -186,8 +186,9 @@ def tune(log: Any, config: ConfigLike = None, channels: Union[None, str, Iterabl
     measurements (maximum predictive likelihood; no ground truth; docs/tuning.md).
 
     ``log``: a path or a DataFrame, as for ``replay``; ``config``: the base configuration;
-    ``channels``: "surge", "heading", a comma-separated list or an iterable of names (default
-    both); ``keep_measurement`` and ``lead`` are the command's ``--keep-measurement`` and
+    ``channels``: "surge", "heading", "nav", a comma-separated list or an iterable of names
+    (default: as the command, both channels and the navigation filter when the log has 300
+    fixes or more); ``keep_measurement`` and ``lead`` are the command's ``--keep-measurement`` and
     ``--lead``. Returns what ``tune --json`` prints (``channels``: per channel the ``chosen``
     values, the ``objective`` before and after and the ``evaluations``; ``evaluations``;
     ``wall_time_s``) plus ``"config"``: the tuned configuration, equal to the file ``-o`` writes
@@ -195,7 +196,7 @@ def tune(log: Any, config: ConfigLike = None, channels: Union[None, str, Iterabl
     with too few measurements of a channel (200) raises ``InputError``."""
     cfg = _config(config)
     if channels is None:
-        names = "surge,heading"
+        names = ""  # the command's default: both channels, and nav when the log has enough fixes
     elif isinstance(channels, str):
         names = channels
     else:

@@ -189,7 +189,7 @@ nb::dict tune(const std::string& log_path, nb::handle config_object, const std::
               bool keep_measurement, int lead, bool warnings) {
   const Config base = to_config(config_object);
   tune::TuneOptions options;
-  options.channels = tune::parse_channels(channels, "channels");
+  tune::parse_channels(channels, "channels", options);
   if (lead < 1 || lead > 20)
     throw InputError("lead: expected 1 ... 20, got " + std::to_string(lead));
   options.aie_lead = lead;

@@ -31,7 +31,7 @@ def test_tune_equals_the_command(default_tune):
     assert isinstance(result.pop("wall_time_s"), float)
     assert result == printed
     # The configuration's text byte for byte, as the command writes it (dump(2) and a newline).
-    text = _core.tune(str(LAKE), jaia_aie.Config(None), "surge,heading", False, 1, False)
+    text = _core.tune(str(LAKE), jaia_aie.Config(None), "", False, 1, False)
     assert text["config"] + "\n" == written
 
 
@@ -53,7 +53,7 @@ def test_tune_with_options_equals_the_command(cli, tmp_path):
 
 def test_tune_of_a_dataframe_equals_the_tune_of_its_file(default_tune):
     written, printed = default_tune
-    result = jaia_aie.tune(read_csv_exact(LAKE), channels="surge,heading", warnings=False)
+    result = jaia_aie.tune(read_csv_exact(LAKE), warnings=False)
     assert result.pop("config") == json.loads(written)
     result.pop("wall_time_s")
     assert result == printed
@@ -74,8 +74,8 @@ def test_tune_errors_carry_the_commands_messages(cli, tmp_path):
     with pytest.raises(jaia_aie.InputError, match=r"^<DataFrame>: only 27 grid steps"):
         jaia_aie.tune(frame)
     with pytest.raises(jaia_aie.InputError,
-                       match="channels: 'nav': the navigation filter is not tuned yet"):
-        jaia_aie.tune(LAKE, channels=["surge", "nav"])
+                       match="channels: 'wind': expected surge, heading, nav"):
+        jaia_aie.tune(LAKE, channels=["surge", "wind"])
     with pytest.raises(jaia_aie.InputError, match="lead: expected 1 ... 20, got 0"):
         jaia_aie.tune(LAKE, lead=0)
     with pytest.raises(jaia_aie.InputError, match="<config>: key 'step_s'"):

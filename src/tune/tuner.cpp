@@ -136,23 +136,25 @@ ChannelConfig tune_aie(ChannelSearch& search, const ChannelConfig& start, const 
 
 }  // namespace
 
-std::vector<Channel> parse_channels(const std::string& list, const std::string& option) {
-  std::vector<Channel> channels;
+void parse_channels(const std::string& list, const std::string& option, TuneOptions& options) {
+  if (list.empty()) return;
+  options.channels.clear();
+  options.navigation = false;
   std::stringstream names(list);
   std::string name;
   while (std::getline(names, name, ',')) {
     if (name == "surge") {
-      channels.push_back(Channel::kSurge);
+      options.channels.push_back(Channel::kSurge);
     } else if (name == "heading") {
-      channels.push_back(Channel::kHeading);
+      options.channels.push_back(Channel::kHeading);
     } else if (name == "nav") {
-      throw InputError(option + ": 'nav': the navigation filter is not tuned yet");
+      options.navigation = options.navigation_required = true;
     } else {
-      throw InputError(option + ": '" + name + "': expected surge, heading");
+      throw InputError(option + ": '" + name + "': expected surge, heading, nav");
     }
   }
-  if (channels.empty()) throw InputError(option + ": expected surge, heading or both");
-  return channels;
+  if (options.channels.empty() && !options.navigation)
+    throw InputError(option + ": expected one or more of surge, heading, nav");
 }
 
 TuneResult tune(const TuneLog& log, const Config& base, const TuneOptions& options) {
@@ -204,6 +206,16 @@ TuneResult tune(const TuneLog& log, const Config& base, const TuneOptions& optio
     (channel == Channel::kSurge ? result.config.surge : result.config.heading) = tuned;
     result.channels.push_back(report);
   }
+  if (options.navigation) {
+    const auto fixes = std::count_if(log.samples.begin(), log.samples.end(),
+                                     [](const LogSample& s) { return s.kind == LogSample::kFix; });
+    if (fixes < kMinimumFixes && !options.navigation_required)
+      result.navigation_skipped = "only " + std::to_string(fixes) + " GPS fixes (at least " +
+                                  std::to_string(kMinimumFixes) + " needed)";
+    else
+      result.navigation =
+          tune_navigation(log, result.config, options.holdout, options.max_evaluations, progress);
+  }
   progress.finish();
   result.evaluations = progress.evaluations();
   result.wall_time_s = progress.elapsed_s();
@@ -234,10 +246,13 @@ nlohmann::json TuneResult::to_json() const {
         {"evaluations", t.evaluations},
     };
   }
-  return {{"channels", channels_json},
-          {"surge_measurement", surge_measurement_name(config.surge.measurement)},
-          {"evaluations", evaluations},
-          {"wall_time_s", wall_time_s}};
+  nlohmann::json out = {{"channels", channels_json},
+                        {"surge_measurement", surge_measurement_name(config.surge.measurement)},
+                        {"evaluations", evaluations},
+                        {"wall_time_s", wall_time_s}};
+  if (navigation) out["navigation"] = navigation->to_json(config);
+  if (!navigation_skipped.empty()) out["navigation"] = {{"skipped", navigation_skipped}};
+  return out;
 }
 
 }  // namespace jaia_aie::tune
