@@ -23,6 +23,21 @@ struct ChannelPreset {
   }
 };
 
+/// The fastest steady speed through the water [m/s] and yaw rate [rad/s] any small survey boat
+/// holds: 10 m/s is five times a Jaiabot's top speed, 2 rad/s (115°/s) a turn on the spot. The
+/// AIE's default bound on |û| (`max_abs_input`) is the input that would hold them.
+inline constexpr double kMaxSteadySpeedMps = 10.0;
+inline constexpr double kMaxSteadyYawRateRadPerS = 2.0;
+
+/// The constant input u that holds the steady rate p' = γ b u / a of the model p'' = -a p' + b u
+/// with output gain γ at `steady_rate` (in the output's unit per second): a |steady_rate| / |γ b|.
+template <class Scalar>
+Scalar steady_input_bound(const Scalar& a, const Scalar& b, const Scalar& gain,
+                          const Scalar& steady_rate) {
+  using std::abs;
+  return a * abs(steady_rate) / abs(gain * b);
+}
+
 /// Surge: a = 0.66397, b = 1, γ = 1.4162; ne = 4, nf = 8, Rz = 1, Rd = 50, Rθ = 10^-0.01 I9.
 /// V2 = 2 × 2.23 m²: the difference of two independent fixes with the paper's V_GPS per axis.
 /// V1 = diag(1e-4, 1e-2, 0): a small random walk on path length and speed, none on the copied
@@ -43,7 +58,7 @@ ChannelPreset<Scalar> surge_preset() {
   c.aie.Rd = Scalar(50.0);
   c.aie.Rtheta = AieSettings<Scalar>::ThetaMatrix::Identity(9, 9) * Scalar(std::pow(10.0, -0.01));
   c.aie.lambda = Scalar(1.0);
-  c.aie.max_abs_input = Scalar(1e4);
+  c.aie.max_abs_input = steady_input_bound(c.a, c.b, c.gain, Scalar(kMaxSteadySpeedMps));
   c.nominal_input = Scalar(1.0);
   c.augkf.q_u = Scalar(1e-2);
   c.augkf.input_variance0 = Scalar(1.0);
@@ -69,6 +84,7 @@ ChannelPreset<Scalar> heading_preset() {
   c.aie.Rz = Scalar(1.0);
   c.aie.Rd = Scalar(0.1);
   c.aie.Rtheta = AieSettings<Scalar>::ThetaMatrix::Identity(7, 7) * Scalar(1e-2);
+  c.aie.max_abs_input = steady_input_bound(c.a, c.b, c.gain, Scalar(kMaxSteadyYawRateRadPerS));
   c.augkf.q_u = Scalar(1e-1);
   return c;
 }

@@ -61,7 +61,8 @@ struct AieSettings {
   Scalar Rd = Scalar(50.0);
   ThetaMatrix Rtheta = ThetaMatrix::Identity(9, 9);  ///< lθ×lθ, positive definite
   Scalar lambda = Scalar(1.0);                       ///< forgetting factor in (0, 1]
-  Scalar max_abs_input = Scalar(1e4);                ///< |û| above this raises kInputRunaway
+  /// |û| above this raises kInputRunaway (the presets derive it: steady_input_bound)
+  Scalar max_abs_input = Scalar(1e4);
   AieHealthSettings<Scalar> health;
   AieForgetting forgetting = AieForgetting::kConstant;
   VariableForgettingSettings<Scalar> variable_forgetting;  ///< used with AieForgetting::kVariable

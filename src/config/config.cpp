@@ -146,6 +146,7 @@ void parse_aie(const JsonObject& a, ChannelConfig& c) {
   c.aie.Rd = a.number("Rd", c.aie.Rd, rule::positive());
   c.aie.lambda = a.number("lambda", c.aie.lambda, rule::unit_interval_open_closed());
   c.aie.max_abs_input = a.number("max_abs_input", c.aie.max_abs_input, rule::positive());
+  c.max_abs_input_given = c.max_abs_input_given || a.has("max_abs_input");
   const int size = 2 * c.aie.ne + 1;
   if (size != old_size) {
     c.aie.Rtheta =
@@ -199,6 +200,11 @@ void parse_channel(const JsonObject& node, ChannelConfig& c, double step_s) {
   // noisy than the distance between two fixes (a receiver's speed accuracy is ~0.1 m/s).
   if (surge && c.measurement == SurgeMeasurement::kSog && !c.V2_given)
     c.noise.V2 = sog_increment_variance(step_s);
+  // The bound on |û| follows the model (an identified one included), unless it is given.
+  if (!c.max_abs_input_given) {
+    c.aie.max_abs_input = steady_input_bound(c.model.a, c.model.b, c.model.gain,
+                                             surge ? kMaxSteadySpeedMps : kMaxSteadyYawRateRadPerS);
+  }
 }
 
 json matrix_json(const Eigen::MatrixXd& m) {

@@ -49,6 +49,9 @@ struct ChannelConfig {
   AugmentedKfSettings<double> augkf;
   SurgeMeasurement measurement = SurgeMeasurement::kGpsDifference;  ///< surge only
   bool V2_given = false;  ///< noise.V2 set by the user (else it follows the measurement)
+  /// aie.max_abs_input set by the user (else it follows the model: steady_input_bound of
+  /// kMaxSteadySpeedMps or kMaxSteadyYawRateRadPerS, jaia_aie/presets.hpp)
+  bool max_abs_input_given = false;
 
   /// The known-input KF's input for a command of `command_pct` (NaN: none yet, taken as 0).
   double command_input(double command_pct) const {

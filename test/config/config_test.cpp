@@ -169,6 +169,25 @@ TEST(Config, LaterFilesOverrideEarlierOnesKeyByKey) {
   }
 }
 
+// The bound on |û| is the input that would hold 10 m/s (surge) or 2 rad/s (heading) on the
+// channel's model, an identified one included, unless a file gives it; a later file's model
+// moves it, a given bound stays.
+TEST(Config, MaxAbsInputFollowsTheModelUnlessGiven) {
+  const Config defaults = default_config();
+  EXPECT_DOUBLE_EQ(defaults.surge.aie.max_abs_input, 0.66397 * 10.0 / 1.4162);
+  EXPECT_DOUBLE_EQ(defaults.heading.aie.max_abs_input, 1.82249 * 2.0 / 0.200474);
+  EXPECT_EQ(defaults.surge.aie.max_abs_input, surge_preset<double>().aie.max_abs_input);
+  const std::string dir = ::testing::TempDir();
+  std::ofstream(dir + "model.json") << R"({"surge": {"model": {"a": 0.5, "b": 2.0, "gain": 1}}})";
+  std::ofstream(dir + "bound.json") << R"({"surge": {"aie": {"max_abs_input": 7}}})";
+  const Config identified = load_configs({dir + "model.json"});
+  EXPECT_DOUBLE_EQ(identified.surge.aie.max_abs_input, 0.5 * 10.0 / 2.0);
+  EXPECT_EQ(load_configs({dir + "bound.json", dir + "model.json"}).surge.aie.max_abs_input, 7.0);
+  // The effective configuration reads back to the same bound.
+  EXPECT_EQ(parse_config(to_json(identified), "effective.json").surge.aie.max_abs_input,
+            identified.surge.aie.max_abs_input);
+}
+
 TEST(Config, KnownInputKfCanTakeTheLoggedCommand) {
   const Config c = parse_config(nlohmann::json::parse(R"({"heading": {"kf": {"input": "command",
       "command_scale": 2, "command_offset": -1, "command_dead_band": 3}}})"),

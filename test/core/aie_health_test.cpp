@@ -92,16 +92,17 @@ TEST(AieHealth, DivergingConfigurationRunsAwayWithoutMonitor) {
   EXPECT_EQ(r.resets, 0);
 }
 
-// With the monitor and max_abs_input = 4 (5× the true peak: the bound a user sets from the
-// vehicle's largest thrust), |û| stays below 10× the true peak and the ΔS error within 1.5× the
-// stable paper configuration's. Measured: ratios 1.22–1.28 on these seeds (the monitor resets
-// every few steps: the configuration diverges again from every restart).
+// With the monitor and the default bound of the surge preset and configuration (the input that
+// would hold 10 m/s on the paper's model: 4.69, 5.9× the true peak; presets.hpp), |û| stays
+// below 10× the true peak and the ΔS error within 1.5× the stable paper configuration's (the
+// monitor resets every few steps: the configuration diverges again from every restart).
 class DivergingWithMonitor : public ::testing::TestWithParam<std::uint64_t> {};
 
 TEST_P(DivergingWithMonitor, SurvivesWithinTheQualityBar) {
   const SyntheticRun data = surge_run(20000, GetParam());
   AieSettings<double> s = diverging();
-  s.max_abs_input = 4.0;
+  s.max_abs_input = jaia_aie::surge_preset<double>().aie.max_abs_input;
+  ASSERT_NEAR(s.max_abs_input, 0.66397 * 10.0 / 1.4162, 1e-12);
   const RunSummary r = run(s, data);
   const RunSummary paper = run(jaia_aie::surge_preset<double>().aie, data);
   std::cout << "[ measured ] seed " << GetParam() << ": max |u_hat| = " << r.max_abs_input
@@ -115,7 +116,8 @@ TEST_P(DivergingWithMonitor, SurvivesWithinTheQualityBar) {
 
 INSTANTIATE_TEST_SUITE_P(Seeds, DivergingWithMonitor, ::testing::Values(7, 1, 2));
 
-// With the default bound (1e4) only the NIS window catches the runaway: the run stays finite.
+// With AieSettings's own bound (1e4, for settings built by hand without a model) only the NIS
+// window catches the runaway: the run stays finite.
 TEST(AieHealth, DivergingConfigurationStaysFiniteWithDefaultBound) {
   const SyntheticRun data = surge_run(20000, 7);
   const RunSummary r = run(diverging(), data);
