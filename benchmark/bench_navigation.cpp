@@ -94,12 +94,12 @@ BENCHMARK(BM_NavFuseHeading);
 // One backward RTS step (a 7×7 Cholesky solve and the gain products).
 void BM_NavRtsStep(benchmark::State& state) {
   NavigationFilter<double> f = filter_under_way();
-  const NavigationRecord<double, 7> current = f.record();
+  const NavigationFilter<double>::Record current = f.record();
   f.predict_to(f.time() + 0.1);
   f.fuse_heading(f.state()(kNavHeading), 3e-4);
-  const NavigationRecord<double, 7> next = f.record();
-  const SmoothedEstimate<double, 7> next_smoothed = rts_start(next);
-  SmoothedEstimate<double, 7> out;
+  const NavigationFilter<double>::Record next = f.record();
+  const SmoothedEstimate<double, kNavMaxStates> next_smoothed = rts_start(next);
+  SmoothedEstimate<double, kNavMaxStates> out;
   for (auto _ : state) {
     benchmark::DoNotOptimize(rts_step(current, next, next_smoothed, out));
     benchmark::DoNotOptimize(out.state.data());

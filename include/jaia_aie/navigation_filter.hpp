@@ -4,7 +4,8 @@
 // dynamics are the identified channel models driven by the inputs the AIE estimates:
 //
 //     N' = U cos ψ + cN,  E' = U sin ψ + cE,  ψ' = r,
-//     U' = −a_s U + γ_s b_s u_s + w_U,  r' = −a_h r + γ_h b_h u_h + w_r,  c' = w_c  (b' = w_b)
+//     U' = −a_s U + γ_s b_s u_s + w_U,  r' = −a_h r + γ_h b_h u_h + w_r,  c' = w_c,
+//     b_gps' = −b_gps / τ + w_g (fix = position + b_gps + white),  bψ' = w_b (optional)
 //
 // Each sensor sample is fused at its own time: predict_to(t), then fuse_*(). Innovations are
 // ν = y − h(x) (angles wrapped to (−π, π]), K = P Hᵀ S⁻¹ by a Cholesky solve, the Joseph form
@@ -37,10 +38,11 @@ struct NavigationSensorCounts {
   long long fused = 0, rejected = 0, resets = 0, skipped = 0;
 };
 
-template <class Scalar = double, bool CompassBias = false>
+template <class Scalar = double>
 class NavigationFilter {
  public:
-  static constexpr int kStates = CompassBias ? 8 : 7;
+  /// Always all states; the biases switched off in the settings stay inert (navigation_settings).
+  static constexpr int kStates = kNavMaxStates;
   using Vector = Eigen::Matrix<Scalar, kStates, 1>;
   using Matrix = Eigen::Matrix<Scalar, kStates, kStates>;
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
@@ -48,9 +50,7 @@ class NavigationFilter {
   using Record = NavigationRecord<Scalar, kStates>;
   using Settings = NavigationSettings<Scalar>;
 
-  static Validation validate(const Settings& s) noexcept {
-    return validate_navigation_settings(s, kStates);
-  }
+  static Validation validate(const Settings& s) noexcept { return validate_navigation_settings(s); }
 
   static std::optional<NavigationFilter> create(const Settings& s,
                                                 Validation* validation = nullptr) noexcept {
@@ -63,8 +63,10 @@ class NavigationFilter {
 
   /// Back to x0, P0, no time and no inputs.
   void reset() noexcept {
-    x_ = settings_.x0.template head<kStates>();
-    P_ = settings_.P0_diagonal.template head<kStates>().asDiagonal();
+    x_ = settings_.x0;
+    if (!settings_.gps_bias) x_(kNavGpsBiasNorth) = x_(kNavGpsBiasEast) = Scalar(0);
+    if (!settings_.compass_bias) x_(kNavCompassBias) = Scalar(0);
+    P_ = settings_.P0_diagonal.asDiagonal();
     x_predicted_ = x_;
     P_predicted_ = P_;
     transition_.setIdentity();
@@ -121,7 +123,8 @@ class NavigationFilter {
     return status;
   }
 
-  /// GPS fix in the local plane [m] with its per-axis variances [m²].
+  /// GPS fix in the local plane [m] with the per-axis variances of its white part [m²]; with
+  /// gps_bias the fix is predicted as position + b_gps.
   Status fuse_gps(const Scalar& north, const Scalar& east, const Scalar& variance_north,
                   const Scalar& variance_east) noexcept {
     using std::isfinite;
@@ -131,7 +134,12 @@ class NavigationFilter {
       return status;
     Eigen::Matrix<Scalar, 2, kStates> H = Eigen::Matrix<Scalar, 2, kStates>::Zero();
     H(0, kNavNorth) = H(1, kNavEast) = Scalar(1);
-    const Vector2 innovation(north - x_(kNavNorth), east - x_(kNavEast));
+    Vector2 predicted(x_(kNavNorth), x_(kNavEast));
+    if (settings_.gps_bias) {
+      H(0, kNavGpsBiasNorth) = H(1, kNavGpsBiasEast) = Scalar(1);
+      predicted += Vector2(x_(kNavGpsBiasNorth), x_(kNavGpsBiasEast));
+    }
+    const Vector2 innovation(north - predicted(0), east - predicted(1));
     const Matrix2 R = Vector2(variance_north, variance_east).asDiagonal();
     return update<2>(kSensorGps, innovation, H, R, kGpsRejected, kGpsReset);
   }
@@ -150,7 +158,7 @@ class NavigationFilter {
     Eigen::Matrix<Scalar, 1, kStates> H = Eigen::Matrix<Scalar, 1, kStates>::Zero();
     H(0, kNavHeading) = Scalar(1);
     Scalar predicted = x_(kNavHeading);
-    if constexpr (CompassBias) {
+    if (settings_.compass_bias) {
       H(0, kNavCompassBias) = Scalar(1);
       predicted += x_(kNavCompassBias);
     }
@@ -327,11 +335,14 @@ class NavigationFilter {
   }
 
   /// The states a persistent run of rejections re-initialises (to P0's variance, no
-  /// correlation) before the measurement is fused ungated.
-  static std::uint32_t reset_mask(NavigationSensor sensor) noexcept {
+  /// correlation) before the measurement is fused ungated. A GPS jump resets the position and
+  /// the GPS bias (its variance back to σ²: the old estimate says little about the new error);
+  /// the ungated fix then apportions the jump between them by those variances.
+  std::uint32_t reset_mask(NavigationSensor sensor) const noexcept {
     switch (sensor) {
       case kSensorGps:
-        return (1u << kNavNorth) | (1u << kNavEast);
+        return (1u << kNavNorth) | (1u << kNavEast) |
+               (settings_.gps_bias ? (1u << kNavGpsBiasNorth) | (1u << kNavGpsBiasEast) : 0u);
       case kSensorHeading:
         return 1u << kNavHeading;
       case kSensorSog:

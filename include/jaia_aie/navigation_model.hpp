@@ -29,11 +29,12 @@ NavigationChannelStep<Scalar> navigation_channel_step(const NavigationChannel<Sc
 }
 
 /// The non-identity entries of a sub-step's Jacobian F. The yaw-rate column of the position
-/// rows is the heading column times lag/2 (r moves the mid-step heading).
+/// rows is the heading column times lag/2 (r moves the mid-step heading); gps_bias_decay is
+/// e^(−h/τ) of the GPS-bias rows (1 with the bias off).
 template <class Scalar>
 struct NavigationJacobian {
   Scalar north_speed, north_heading, east_speed, east_heading, heading_yaw, speed_decay, yaw_decay,
-      h;
+      h, gps_bias_decay;
 };
 
 /// M ← F M in place (rows that others read are overwritten last).
@@ -49,16 +50,20 @@ void apply_navigation_jacobian(const NavigationJacobian<Scalar>& F,
   M.row(kNavHeading) += F.heading_yaw * M.row(kNavYawRate);
   M.row(kNavSpeed) *= F.speed_decay;
   M.row(kNavYawRate) *= F.yaw_decay;
+  M.row(kNavGpsBiasNorth) *= F.gps_bias_decay;
+  M.row(kNavGpsBiasEast) *= F.gps_bias_decay;
 }
 
 /// One sub-step of length h with the inputs held: x by the discretised dynamics,
-/// P ← F P Fᵀ + Q h (first-order white-noise discretisation, Q diagonal) and Φ ← F Φ.
+/// P ← F P Fᵀ + Q h (first-order white-noise discretisation, Q diagonal) and Φ ← F Φ. The GPS
+/// bias is discretised exactly: b ← e b, Q_b = σ² (1 − e²), e = e^(−h/τ).
 template <class Scalar, int N>
 void navigation_substep(const NavigationSettings<Scalar>& settings, const Scalar& speed_input,
                         const Scalar& yaw_input, const Scalar& h, Eigen::Matrix<Scalar, N, 1>& x,
                         Eigen::Matrix<Scalar, N, N>& P,
                         Eigen::Matrix<Scalar, N, N>& transition) noexcept {
   using std::cos;
+  using std::exp;
   using std::sin;
   const NavigationChannelStep<Scalar> sp = navigation_channel_step(settings.speed, speed_input, h);
   const NavigationChannelStep<Scalar> yw = navigation_channel_step(settings.yaw, yaw_input, h);
@@ -66,13 +71,17 @@ void navigation_substep(const NavigationSettings<Scalar>& settings, const Scalar
   const Scalar turn = yw.lag * r + yw.input_lag * yw.drive;
   const Scalar mid = psi + Scalar(0.5) * turn;  // the heading half-way through the sub-step
   const Scalar c = cos(mid), s = sin(mid);
-  const NavigationJacobian<Scalar> F{h * c,  -h * U * s, h * s,    h * U * c,
-                                     yw.lag, sp.decay,   yw.decay, h};
+  const Scalar bias_decay =
+      settings.gps_bias ? Scalar(exp(-h / settings.gps_bias_time_constant)) : Scalar(1);
+  const NavigationJacobian<Scalar> F{h * c,    -h * U * s, h * s, h * U * c, yw.lag,
+                                     sp.decay, yw.decay,   h,     bias_decay};
   x(kNavNorth) += h * (U * c + x(kNavCurrentNorth));
   x(kNavEast) += h * (U * s + x(kNavCurrentEast));
   x(kNavHeading) = wrap_pi(psi + turn);
   x(kNavSpeed) = sp.decay * U + sp.lag * sp.drive;
   x(kNavYawRate) = yw.decay * r + yw.lag * yw.drive;
+  x(kNavGpsBiasNorth) *= bias_decay;
+  x(kNavGpsBiasEast) *= bias_decay;
   apply_navigation_jacobian(F, P);
   P.transposeInPlace();
   apply_navigation_jacobian(F, P);
@@ -81,8 +90,13 @@ void navigation_substep(const NavigationSettings<Scalar>& settings, const Scalar
   P(kNavYawRate, kNavYawRate) += settings.yaw.process_noise * h;
   P(kNavCurrentNorth, kNavCurrentNorth) += settings.current_noise * h;
   P(kNavCurrentEast, kNavCurrentEast) += settings.current_noise * h;
-  if constexpr (N > kNavCompassBias)
-    P(kNavCompassBias, kNavCompassBias) += settings.compass_bias_noise * h;
+  if (settings.gps_bias) {
+    const Scalar bias_noise =
+        settings.gps_bias_sd * settings.gps_bias_sd * (Scalar(1) - bias_decay * bias_decay);
+    P(kNavGpsBiasNorth, kNavGpsBiasNorth) += bias_noise;
+    P(kNavGpsBiasEast, kNavGpsBiasEast) += bias_noise;
+  }
+  if (settings.compass_bias) P(kNavCompassBias, kNavCompassBias) += settings.compass_bias_noise * h;
   apply_navigation_jacobian(F, transition);
 }
 

@@ -11,9 +11,12 @@
 
 namespace jaia_aie {
 
-/// Indices of the navigation state x = [N, E, ψ, U, r, cN, cE, (b)]: position north and east
-/// [m], heading [rad, clockwise from north], speed through the water [m/s], yaw rate [rad/s],
-/// water current north and east [m/s] and, in the variant with a compass bias, the bias [rad].
+/// Indices of the navigation state x = [N, E, ψ, U, r, cN, cE, bN, bE, bψ]: position north and
+/// east [m], heading [rad, clockwise from north], speed through the water [m/s], yaw rate
+/// [rad/s], water current north and east [m/s], the GPS fixes' correlated error north and east
+/// [m] and the compass bias [rad]. The state always has all ten; a bias that is switched off
+/// (NavigationSettings::gps_bias, compass_bias) stays 0 with its P0 variance and no
+/// correlation, so it changes nothing else (one instantiation per scalar).
 enum NavigationIndex : int {
   kNavNorth = 0,
   kNavEast = 1,
@@ -22,9 +25,11 @@ enum NavigationIndex : int {
   kNavYawRate = 4,
   kNavCurrentNorth = 5,
   kNavCurrentEast = 6,
-  kNavCompassBias = 7,
+  kNavGpsBiasNorth = 7,
+  kNavGpsBiasEast = 8,
+  kNavCompassBias = 9,
 };
-inline constexpr int kNavMaxStates = 8;
+inline constexpr int kNavMaxStates = 10;
 
 /// Where a channel's input u comes from. The filter only distinguishes "none" (a random walk:
 /// a = 0 and no input term, the generic kinematic filter) from the others (the caller passes u
@@ -64,7 +69,13 @@ struct NavigationSettings {
   NavigationChannel<Scalar> yaw;    ///< r' = -a_h r + γ_h b_h u_h
   Scalar heading_noise{};           ///< q_ψ [rad²/s]
   Scalar current_noise{};           ///< q_c per axis [m²/s³] (random walk)
-  Scalar compass_bias_noise{};      ///< q_b [rad²/s] (random walk; bias variant only)
+  Scalar compass_bias_noise{};      ///< q_b [rad²/s] (random walk; with compass_bias only)
+  /// The fix is position + b_gps + white noise, b_gps per axis a first-order Gauss–Markov
+  /// process b' = −b / τ + w of stationary std gps_bias_sd (off: the fix is position + white).
+  bool gps_bias = true;
+  Scalar gps_bias_sd{};             ///< σ of b_gps per axis [m]
+  Scalar gps_bias_time_constant{};  ///< τ of b_gps [s]
+  bool compass_bias = false;        ///< the compass reads ψ + bψ (bψ a random walk)
   StateVector x0 = StateVector::Zero();
   StateVector P0_diagonal = StateVector::Ones();  ///< initial variances (diagonal P0)
   MeasurementGate<Scalar> gps, heading, sog, cog;
@@ -97,8 +108,15 @@ NavigationSettings<Scalar> default_navigation_settings(InputSource source = Inpu
   s.heading_noise = Scalar(1e-6);       // 0.06°/√s: keeps P positive definite when r ≈ 0
   s.current_noise = Scalar(2.5e-5);     // 0.05 m/s over 100 s
   s.compass_bias_noise = Scalar(5e-7);  // 1° over 10 min
+  // A u-blox NEO-M8's 2.5 m CEP split as the simulator documents it (docs/simulator.md, "GPS"):
+  // white 2.23 m² per axis, correlated σ 1.5 m with τ 120 s (docs/navigation.md, "Defaults").
+  s.gps_bias = true;
+  s.gps_bias_sd = Scalar(1.5);
+  s.gps_bias_time_constant = Scalar(120.0);
+  s.compass_bias = false;
   s.P0_diagonal << Scalar(100.0), Scalar(100.0), kPi<Scalar> * kPi<Scalar>,  //
       Scalar(1.0), Scalar(0.01), Scalar(0.25), Scalar(0.25),                 //
+      s.gps_bias_sd * s.gps_bias_sd, s.gps_bias_sd * s.gps_bias_sd,          // stationary
       Scalar(kRadiansPerDegree * kRadiansPerDegree * 25.0);                  // bias σ 5°
   s.gps = {Scalar(kChiSquare999TwoDof), 5, Scalar(3.0)};
   s.heading = {Scalar(kChiSquare999OneDof), 5, Scalar(3.0)};
@@ -113,10 +131,10 @@ NavigationSettings<Scalar> default_navigation_settings(InputSource source = Inpu
   return s;
 }
 
-/// The check behind NavigationFilter::validate and create(), for a filter with `states` states
-/// (7, or 8 with the compass bias): a static text naming the first invalid setting.
+/// The check behind NavigationFilter::validate and create(): a static text naming the first
+/// invalid setting.
 template <class Scalar>
-Validation validate_navigation_settings(const NavigationSettings<Scalar>& s, int states) noexcept {
+Validation validate_navigation_settings(const NavigationSettings<Scalar>& s) noexcept {
   using std::isfinite;
   auto non_negative = [](const Scalar& v) { return isfinite(v) && !(v < Scalar(0)); };
   auto positive = [](const Scalar& v) { return isfinite(v) && v > Scalar(0); };
@@ -137,8 +155,10 @@ Validation validate_navigation_settings(const NavigationSettings<Scalar>& s, int
     return {
         "navigation: 'heading_noise', 'current_noise' and 'compass_bias_noise' must be "
         "finite and >= 0"};
+  if (s.gps_bias && (!positive(s.gps_bias_sd) || !positive(s.gps_bias_time_constant)))
+    return {"navigation: 'gps_bias.sd_m' and 'gps_bias.time_constant_s' must be finite and > 0"};
   if (!s.x0.allFinite()) return {"navigation: 'x0' must be finite"};
-  for (int i = 0; i < states; ++i)
+  for (int i = 0; i < kNavMaxStates; ++i)
     if (!positive(s.P0_diagonal(i))) return {"navigation: 'P0_diagonal' must be finite and > 0"};
   for (const MeasurementGate<Scalar>* g : {&s.gps, &s.heading, &s.sog, &s.cog})
     if (!positive(g->threshold) || g->reset_rejections < 0 || !non_negative(g->reset_seconds))

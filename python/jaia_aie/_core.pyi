@@ -167,8 +167,7 @@ class NavigationFilter:
     def counts(self, sensor: str) -> Dict[str, int]: ...
 
 class NavigationFilterWithCompassBias(NavigationFilter):
-    """The navigation EKF with the compass-bias state (8 states). Typed as a subclass for
-    brevity: at run time a separate class with the same methods."""
+    """NavigationFilter with the compass-bias state switched on (the same 10 states)."""
 
 class FitArguments:
     input: Optional[float]

@@ -1,7 +1,7 @@
 // The navigation filter (jaia_aie/navigation_filter.hpp) as the Python classes NavigationFilter
-// and NavigationFilterWithCompassBias: settings are the documented defaults for an input
-// source, with overrides from a dict whose keys are the C++ field names; the event-driven
-// methods as in C++, and run() over a table of events in C++ without the GIL.
+// and its subclass NavigationFilterWithCompassBias (compass_bias on): settings are the documented
+// defaults for an input source, with overrides from a dict whose keys are the C++ field names; the
+// event-driven methods as in C++, and run() over a table of events in C++ without the GIL.
 #include <nanobind/eigen/dense.h>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
@@ -11,6 +11,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "bindings.hpp"
 #include "jaia_aie/navigation_filter.hpp"
@@ -61,11 +62,16 @@ void apply(const std::map<std::string, Setter>& fields, nb::handle overrides,
   }
 }
 
-Setter vector8(Settings::StateVector& field) {
+Setter boolean(bool& field) {
+  return [&field](nb::handle v, const std::string&) { field = nb::cast<bool>(v); };
+}
+
+Setter state_vector(Settings::StateVector& field) {
   return [&field](nb::handle v, const std::string& key) {
     const auto values = nb::cast<std::vector<double>>(v);
     if (values.size() > static_cast<std::size_t>(kNavMaxStates))
-      throw std::invalid_argument("navigation settings '" + key + "': at most 8 numbers");
+      throw std::invalid_argument("navigation settings '" + key + "': at most " +
+                                  std::to_string(kNavMaxStates) + " numbers");
     for (std::size_t i = 0; i < values.size(); ++i) field(static_cast<Eigen::Index>(i)) = values[i];
   };
 }
@@ -95,8 +101,12 @@ Settings make_settings(const std::string& input_source, nb::handle overrides) {
       {"heading_noise", number(s.heading_noise)},
       {"current_noise", number(s.current_noise)},
       {"compass_bias_noise", number(s.compass_bias_noise)},
-      {"x0", vector8(s.x0)},
-      {"P0_diagonal", vector8(s.P0_diagonal)},
+      {"gps_bias", boolean(s.gps_bias)},
+      {"gps_bias_sd", number(s.gps_bias_sd)},
+      {"gps_bias_time_constant", number(s.gps_bias_time_constant)},
+      {"compass_bias", boolean(s.compass_bias)},
+      {"x0", state_vector(s.x0)},
+      {"P0_diagonal", state_vector(s.P0_diagonal)},
       {"gps", gate(s.gps)},
       {"heading", gate(s.heading)},
       {"sog", gate(s.sog)},
@@ -203,12 +213,23 @@ void bind_accessors(nb::class_<Filter>& cls) {
           nb::arg("sensor"));
 }
 
-template <bool CompassBias>
-void bind_navigation_filter(nb::module_& m, const char* name) {
-  using Filter = NavigationFilter<double, CompassBias>;
-  nb::class_<Filter> cls(m, name,
+using Filter = NavigationFilter<double>;
+
+/// The filter with the compass-bias state switched on: a distinct C++ type for its Python
+/// subclass (the state has the same ten entries, docs/navigation.md).
+struct NavigationFilterWithCompassBias : Filter {
+  explicit NavigationFilterWithCompassBias(Settings s) : Filter(with_compass_bias(std::move(s))) {}
+  static Settings with_compass_bias(Settings s) {
+    s.compass_bias = true;
+    return s;
+  }
+};
+
+void bind_navigation_filter(nb::module_& m) {
+  nb::class_<Filter> cls(m, "NavigationFilter",
                          "The event-driven navigation EKF (docs/navigation.md): position, heading, "
-                         "speed through the water, yaw rate, current (and the compass bias).");
+                         "speed through the water, yaw rate, current, the GPS bias (and the "
+                         "compass bias).");
   cls.attr("STATES") = Filter::kStates;
   cls.def(nb::new_([](const std::string& input_source, nb::handle settings) {
             return new Filter(make_settings(input_source, settings));
@@ -216,7 +237,7 @@ void bind_navigation_filter(nb::module_& m, const char* name) {
           nb::arg("input_source") = "aie", nb::arg("settings").none() = nb::none(),
           "The documented defaults for the input source ('aie', 'augkf', 'nominal', 'none'), "
           "with overrides from a dict keyed by the C++ field names (e.g. {'gps': "
-          "{'threshold': 9.0}, 'max_substep_s': 0.1}).")
+          "{'threshold': 9.0}, 'max_substep_s': 0.1, 'gps_bias': False}).")
       .def("reset", &Filter::reset)
       .def(
           "set_inputs",
@@ -258,13 +279,17 @@ void bind_navigation_filter(nb::module_& m, const char* name) {
           "value is finite (GPS with gps_variance on both axes). Returns {'state', 'variance' "
           "(the covariance's diagonal), 'status'} after each row.");
   bind_accessors(cls);
+  nb::class_<NavigationFilterWithCompassBias, Filter>(
+      m, "NavigationFilterWithCompassBias",
+      "NavigationFilter with the compass-bias state switched on ('compass_bias': True).")
+      .def(nb::new_([](const std::string& input_source, nb::handle settings) {
+             return new NavigationFilterWithCompassBias(make_settings(input_source, settings));
+           }),
+           nb::arg("input_source") = "aie", nb::arg("settings").none() = nb::none());
 }
 
 }  // namespace
 
-void bind_navigation(nb::module_& m) {
-  bind_navigation_filter<false>(m, "NavigationFilter");
-  bind_navigation_filter<true>(m, "NavigationFilterWithCompassBias");
-}
+void bind_navigation(nb::module_& m) { bind_navigation_filter(m); }
 
 }  // namespace jaia_aie::python

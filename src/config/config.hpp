@@ -70,8 +70,16 @@ struct NavigationConfig {
   // unseen simulated logs (docs/evaluation.md, "Navigation goals"); "aie" stays selectable.
   InputSource surge_source = InputSource::kNone;
   InputSource heading_source = InputSource::kNone;
-  /// Per axis, white plus correlated: a u-blox M8's CEP 2.5 m is σ = 2.5 / 1.1774 = 2.12 m.
-  double gps_sd_m = 2.12;
+  /// Per axis, the white part of a fix's error: a u-blox M8's CEP 2.5 m is σ = 2.12 m per axis
+  /// in all, split as the simulator documents it into white √2.23 = 1.49 m and a correlated
+  /// part (gps_bias). Without the bias state the white part must carry it all: 2.12 m.
+  double gps_sd_m = 1.49;
+  /// The GPS-bias states (first-order Gauss–Markov per axis): on, σ 1.5 m, τ 120 s.
+  bool gps_bias = true;
+  double gps_bias_sd_m = 1.5;
+  double gps_bias_time_constant_s = 120.0;
+  /// The compass-bias state (a random walk), off: poorly observable without COG.
+  bool compass_bias = false;
   /// An AHRS heading's white noise plus its slowly drifting bias (BNO08x class: ~2°).
   double heading_sd_deg = 2.0;
   /// Doppler speed over ground (u-blox M8: 0.05 m/s); the course's σ is this over the speed.

@@ -8,15 +8,18 @@ namespace jaia_aie::config_sections {
 using json = nlohmann::json;
 namespace rule = number_rule;
 
+namespace {
+bool boolean(const JsonValue& v) {
+  if (!v.json().is_boolean()) v.fail_expected("true or false");
+  return v.json().get<bool>();
+}
+}  // namespace
+
 // The divergence monitor and the variable-rate forgetting (algorithm.md §4); the filter's
 // validate() checks the cross-key rules (short_window < long_window) with its own text.
 void parse_aie_health(const JsonObject& h, AieHealthSettings<double>& health) {
   h.allow_only({"enabled", "window", "nis_threshold", "covariance_growth"});
-  if (h.has("enabled")) {
-    const JsonValue v = h.member("enabled");
-    if (!v.json().is_boolean()) v.fail_expected("true or false");
-    health.enabled = v.json().get<bool>();
-  }
+  if (h.has("enabled")) health.enabled = boolean(h.member("enabled"));
   health.window = h.integer("window", health.window, 1, kMaxInnovationWindow);
   health.nis_threshold = h.number("nis_threshold", health.nis_threshold, rule::positive());
   health.covariance_growth = h.number("covariance_growth", health.covariance_growth,
@@ -60,6 +63,13 @@ void parse_navigation(const JsonObject& node, NavigationConfig& n) {
       {"gps_sd_m", bind_number(n.gps_sd_m, rule::positive())},
       {"heading_sd_deg", bind_number(n.heading_sd_deg, rule::positive())},
       {"sog_sd_mps", bind_number(n.sog_sd_mps, rule::positive())},
+      {"gps_bias",
+       bind_object({
+           {"enabled", [&n](const JsonValue& v) { n.gps_bias = boolean(v); }},
+           {"sd_m", bind_number(n.gps_bias_sd_m, rule::positive())},
+           {"time_constant_s", bind_number(n.gps_bias_time_constant_s, rule::positive())},
+       })},
+      {"compass_bias", [&n](const JsonValue& v) { n.compass_bias = boolean(v); }},
   });
 }
 
@@ -69,7 +79,12 @@ json navigation_json(const NavigationConfig& n) {
             {"heading", input_source_name(n.heading_source)}}},
           {"gps_sd_m", n.gps_sd_m},
           {"heading_sd_deg", n.heading_sd_deg},
-          {"sog_sd_mps", n.sog_sd_mps}};
+          {"sog_sd_mps", n.sog_sd_mps},
+          {"gps_bias",
+           {{"enabled", n.gps_bias},
+            {"sd_m", n.gps_bias_sd_m},
+            {"time_constant_s", n.gps_bias_time_constant_s}}},
+          {"compass_bias", n.compass_bias}};
 }
 
 // ---- The HDF5 reader's block ("hdf5": {"paths": {...}, "heading": ..., ...}) ----

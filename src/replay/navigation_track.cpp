@@ -33,6 +33,11 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   s.yaw.a = config.heading.model.a;
   s.yaw.b = config.heading.model.b;
   s.yaw.gain = config.heading.model.gain;
+  s.gps_bias = config.navigation.gps_bias;
+  s.gps_bias_sd = config.navigation.gps_bias_sd_m;
+  s.gps_bias_time_constant = config.navigation.gps_bias_time_constant_s;
+  s.P0_diagonal(kNavGpsBiasNorth) = s.P0_diagonal(kNavGpsBiasEast) = s.gps_bias_sd * s.gps_bias_sd;
+  s.compass_bias = config.navigation.compass_bias;
   return s;
 }
 

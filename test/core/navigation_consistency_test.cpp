@@ -1,11 +1,14 @@
 // Consistency and accuracy on seeded simulated runs whose truth has the filter's structure and
-// process noise (navigation_simulation.hpp): the truth lies inside the smoother's 95 % position
-// ellipse 90–99 % of the time; the smoother beats the filter, and both beat the raw GPS; the
-// smoothed heading beats the raw compass; the smoothed covariance never exceeds the filtered.
+// process noise and whose fixes carry the simulator's default GPS error, white plus correlated
+// (navigation_simulation.hpp, simulator_gps_error): the truth lies inside the smoother's 95 %
+// position ellipse 90–99 % of the time and the smoother beats the filter (both pooled over the
+// runs), and both beat the raw GPS;
+// the smoothed heading beats the raw compass; the smoothed covariance never exceeds the filtered.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 
 #include "jaia_aie/navigation_filter.hpp"
 #include "navigation_simulation.hpp"
@@ -24,7 +27,7 @@ struct Scores {
   double inside_smoother = 0, inside_filter = 0;
 };
 
-Scores score(const Scenario& s, const Run<>& run) {
+Scores score(const Scenario& s, const Run& run) {
   Scores out;
   long fixes = 0, headings = 0, scored = 0;
   for (std::size_t k = 0; k < run.records.size(); ++k) {
@@ -75,11 +78,20 @@ Scores score(const Scenario& s, const Run<>& run) {
   return out;
 }
 
+// With the correlated GPS error the position error is correlated over ~τ = 120 s: a 900 s run
+// holds only ~10 independent samples of it, so one run's fraction inside the ellipse scatters by
+// ~±0.07 around its expectation (0.95 for a consistent filter) and a run's smoother can lose to
+// its filter by chance. Both are therefore checked on the three runs pooled (~30 samples,
+// ±0.04); the per-run checks are the ones that hold for every realisation.
 void expect_consistent(InputSource source, double q_speed, double q_yaw) {
-  for (std::uint64_t seed : {101u, 102u, 103u}) {
+  double inside_smoother = 0.0, smoother_position2 = 0.0, filter_position2 = 0.0;
+  const std::uint64_t seeds[] = {101u, 102u, 103u};
+  for (std::uint64_t seed : seeds) {
     SCOPED_TRACE(seed);
-    const Scenario s = simulate(seed, 900.0, Faults{}, q_speed, q_yaw, 2.5e-5);
-    const Run<> run = run_filter(s, default_navigation_settings<double>(source));
+    Faults sensors;
+    sensors.gps = simulator_gps_error();
+    const Scenario s = simulate(seed, 900.0, sensors, q_speed, q_yaw, 2.5e-5);
+    const Run run = run_filter(s, default_navigation_settings<double>(source));
     // No fault bit at all: gate rejections are rare outliers (0.1 % per sample), reported only.
     const std::uint32_t rejections = kGpsRejected | kHeadingRejected | kSogRejected | kCogRejected;
     EXPECT_EQ(run.forward_bits & ~(kNoMeasurement | rejections), 0u) << run.forward_bits;
@@ -92,9 +104,9 @@ void expect_consistent(InputSource source, double q_speed, double q_yaw) {
         static_cast<unsigned long long>(seed), r.gps_position, r.filter_position,
         r.smoother_position, r.compass_heading, r.filter_heading, r.smoother_heading,
         r.inside_filter, r.inside_smoother);
-    EXPECT_GE(r.inside_smoother, 0.90);
-    EXPECT_LE(r.inside_smoother, 0.99);
-    EXPECT_LT(r.smoother_position, r.filter_position);
+    inside_smoother += r.inside_smoother / static_cast<double>(std::size(seeds));
+    smoother_position2 += r.smoother_position * r.smoother_position;
+    filter_position2 += r.filter_position * r.filter_position;
     EXPECT_LT(r.filter_position, r.gps_position);
     EXPECT_LT(r.smoother_heading, r.filter_heading);
     EXPECT_LT(r.smoother_heading, r.compass_heading);
@@ -106,6 +118,10 @@ void expect_consistent(InputSource source, double q_speed, double q_yaw) {
       ASSERT_TRUE((smoothed.array() <= filtered.array() * (1.0 + 1e-9)).all()) << k;
     }
   }
+  std::printf("pooled: inside the smoother's 95%% ellipse %.3f\n", inside_smoother);
+  EXPECT_GE(inside_smoother, 0.90);
+  EXPECT_LE(inside_smoother, 0.99);
+  EXPECT_LT(smoother_position2, filter_position2);
 }
 
 // The AIE-driven configuration (here with the true inputs): truth noise = the filter's q.

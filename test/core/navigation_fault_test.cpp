@@ -97,10 +97,12 @@ TEST(NavigationFaults, GpsJumpIsRejectedThenResetOnceItPersists) {
 }
 
 // GPS outage: no fix (nor SOG/COG) from 200 s to 260 s. Expected: dead reckoning on the compass
-// and the speed model; the position's standard deviation grows (by > 4× at the end of the
-// outage, from ~0.3 m) and the truth stays within 3σ on each axis at every sample; no fix is
-// rejected when they return (the grown covariance takes the first one in), and the error is
-// back under 1.5 m within 10 s.
+// and the speed model; the position's standard deviation grows: from ~1.2 m (the GPS bias,
+// which the fixes cannot separate from the position, sets that floor) by more than 1.2 m in
+// quadrature by the end of the outage (2.4 m measured; before the bias state the start was
+// ~0.3 m and the bar "> 4×", the same growth), and the truth stays within 3σ on each axis at every
+// sample; no fix is rejected when they return (the grown covariance takes the first one in), and
+// the error is back under 1.5 m within 10 s.
 TEST(NavigationFaults, GpsOutageGrowsTheCovarianceAndKeepsTheTruthInside3Sigma) {
   Faults faults;
   faults.gps_outage_start = 200.0;
@@ -127,7 +129,8 @@ TEST(NavigationFaults, GpsOutageGrowsTheCovarianceAndKeepsTheTruthInside3Sigma) 
     }
   });
   EXPECT_GT(outage_samples, 500);
-  EXPECT_GT(sd_at_end, 4.0 * sd_at_start) << sd_at_start << " → " << sd_at_end;
+  EXPECT_GT(std::sqrt(sd_at_end * sd_at_end - sd_at_start * sd_at_start), 1.2)
+      << sd_at_start << " → " << sd_at_end;
 }
 
 // Compass stuck: from 300 s to 330 s every reading repeats the last good one while the vehicle
@@ -247,7 +250,8 @@ TEST(NavigationFaults, StartWhileStillIsQuietAndRecovers) {
                                         x.speed * std::sin(x.heading) + x.current_east);
             // Under the filter's own velocity covariance G P Gᵀ: inside the 99.9 % ellipse.
             const double U = nf.state()(kNavSpeed), psi = nf.state()(kNavHeading);
-            Eigen::Matrix<double, 2, 7> G = Eigen::Matrix<double, 2, 7>::Zero();
+            Eigen::Matrix<double, 2, kNavMaxStates> G =
+                Eigen::Matrix<double, 2, kNavMaxStates>::Zero();
             G(0, kNavSpeed) = std::cos(psi);
             G(0, kNavHeading) = -U * std::sin(psi);
             G(0, kNavCurrentNorth) = 1.0;

@@ -18,10 +18,9 @@
 #include "matrix_testing.hpp"
 #include "navigation_simulation.hpp"
 
-// Every member compiles for every scalar and both state sizes.
-template class jaia_aie::NavigationFilter<float, false>;
-template class jaia_aie::NavigationFilter<long double, true>;
-template class jaia_aie::NavigationFilter<double, true>;
+// Every member compiles for every scalar (the biases are run-time switches: one size).
+template class jaia_aie::NavigationFilter<float>;
+template class jaia_aie::NavigationFilter<long double>;
 
 namespace {
 
@@ -38,10 +37,13 @@ using jaia_aie::testing::NormwiseRelativeError;
 // are ~1e-13. 1e-9 is the bar and still catches any difference in the model.
 constexpr double kAgreement = 1e-9;
 
-/// The header filter's state with its heading replaced by the dense one plus the wrapped
-/// difference, so a heading on either side of ±π compares as the small difference it is.
-Eigen::VectorXd comparable(const Eigen::VectorXd& actual, const Eigen::VectorXd& expected) {
-  Eigen::VectorXd out = actual;
+/// The header filter's state restricted to the dense filter's states, with its heading replaced
+/// by the dense one plus the wrapped difference, so a heading on either side of ±π compares as
+/// the small difference it is.
+Eigen::VectorXd comparable(const Eigen::VectorXd& full, const Eigen::VectorXd& expected,
+                           const std::vector<int>& states) {
+  Eigen::VectorXd out = full(states);
+  const Eigen::VectorXd& actual = out;
   out(kNavHeading) = expected(kNavHeading) + wrap_pi(actual(kNavHeading) - expected(kNavHeading));
   return out;
 }
@@ -49,15 +51,15 @@ Eigen::VectorXd comparable(const Eigen::VectorXd& actual, const Eigen::VectorXd&
 /// The header filter's counts per sensor at the end of the run (to prove the paths ran).
 using SensorCounts = std::array<NavigationSensorCounts, kNavigationSensors>;
 
-template <bool Bias>
 void expect_matches_dense(const Scenario& scenario, const NavigationSettings<double>& settings,
                           SensorCounts& counts) {
-  NavigationFilter<double, Bias> filter(settings);
-  DenseNavigationFilter dense(settings, Bias);
+  NavigationFilter<double> filter(settings);
+  DenseNavigationFilter dense(settings);
+  const std::vector<int>& states = dense.states();
   jaia_aie::testing::RunErrorTracker position("position"), heading("heading"),
-      speed("speed, yaw rate"), current("current"), nis("nis");
+      speed("speed, yaw rate"), current("current"), biases("biases"), nis("nis");
   double worst_covariance = 0.0;
-  std::vector<typename NavigationFilter<double, Bias>::Record> records;
+  std::vector<NavigationFilter<double>::Record> records;
   std::vector<reference::DenseRecord> dense_records;
   for (std::size_t i = 0; i < scenario.events.size(); ++i) {
     const nav_testing::Event& e = scenario.events[i];
@@ -65,19 +67,23 @@ void expect_matches_dense(const Scenario& scenario, const NavigationSettings<dou
     ASSERT_TRUE(dense.predict_to(e.time));
     nav_testing::feed(filter, e);
     nav_testing::feed(dense, e);
-    const Eigen::VectorXd x = comparable(filter.state(), dense.x);
+    const Eigen::VectorXd x = comparable(filter.state(), dense.x, states);
     position.update(x.head<2>(), dense.x.head(2), static_cast<long>(i));
     heading.update(x.segment<1>(kNavHeading), dense.x.segment(kNavHeading, 1),
                    static_cast<long>(i));
     speed.update(x.segment<2>(kNavSpeed), dense.x.segment(kNavSpeed, 2), static_cast<long>(i));
     current.update(x.segment<2>(kNavCurrentNorth), dense.x.segment(kNavCurrentNorth, 2),
                    static_cast<long>(i));
+    if (dense.size() > kNavGpsBiasNorth)
+      biases.update(x.tail(dense.size() - kNavGpsBiasNorth),
+                    dense.x.tail(dense.size() - kNavGpsBiasNorth), static_cast<long>(i));
     const int sensor = static_cast<int>(e.kind) - 1;
     if (sensor >= 0 && std::isfinite(e.a))
       nis.update(filter.nis(static_cast<NavigationSensor>(sensor)), dense.last_nis[sensor],
                  static_cast<long>(i));
-    worst_covariance =
-        std::max(worst_covariance, NormwiseRelativeError(filter.covariance(), dense.P));
+    worst_covariance = std::max(
+        worst_covariance,
+        NormwiseRelativeError(Eigen::MatrixXd(filter.covariance()(states, states)), dense.P));
     if (nav_testing::last_at_its_time(scenario, i)) {
       records.push_back(filter.record());
       dense_records.push_back(reference::dense_record(dense));
@@ -87,13 +93,16 @@ void expect_matches_dense(const Scenario& scenario, const NavigationSettings<dou
   EXPECT_TRUE(heading.check(kAgreement));
   EXPECT_TRUE(speed.check(kAgreement));
   EXPECT_TRUE(current.check(kAgreement));
+  if (dense.size() > kNavGpsBiasNorth) {
+    EXPECT_TRUE(biases.check(kAgreement));
+  }
   EXPECT_TRUE(nis.check(kAgreement));
   EXPECT_LE(worst_covariance, kAgreement);
   std::printf(
-      "relative differences: position %.2e heading %.2e speed %.2e current %.2e nis %.2e "
-      "covariance %.2e\n",
-      position.relative_error(), heading.relative_error(), speed.relative_error(),
-      current.relative_error(), nis.relative_error(), worst_covariance);
+      "relative differences (%d states): position %.2e heading %.2e speed %.2e current %.2e "
+      "biases %.2e nis %.2e covariance %.2e\n",
+      dense.size(), position.relative_error(), heading.relative_error(), speed.relative_error(),
+      current.relative_error(), biases.relative_error(), nis.relative_error(), worst_covariance);
   std::printf(
       "gps fused %lld rejected %lld resets %lld skipped %lld; heading rejected %lld "
       "resets %lld; sog skipped %lld; cog skipped %lld\n",
@@ -104,8 +113,7 @@ void expect_matches_dense(const Scenario& scenario, const NavigationSettings<dou
   counts = {filter.counts(kSensorGps), filter.counts(kSensorHeading), filter.counts(kSensorSog),
             filter.counts(kSensorCog)};
 
-  std::vector<SmoothedEstimate<double, NavigationFilter<double, Bias>::kStates>> smoothed(
-      records.size());
+  std::vector<SmoothedEstimate<double, NavigationFilter<double>::kStates>> smoothed(records.size());
   const Status status = rts_smooth(records.data(), records.size(), smoothed.data());
   EXPECT_TRUE(status.ok()) << status.bits;
   std::vector<Eigen::VectorXd> xs;
@@ -114,9 +122,11 @@ void expect_matches_dense(const Scenario& scenario, const NavigationSettings<dou
   jaia_aie::testing::RunErrorTracker smoothed_state("smoothed state");
   double worst_smoothed_covariance = 0.0;
   for (std::size_t k = 0; k < records.size(); ++k) {
-    smoothed_state.update(comparable(smoothed[k].state, xs[k]), xs[k], static_cast<long>(k));
-    worst_smoothed_covariance =
-        std::max(worst_smoothed_covariance, NormwiseRelativeError(smoothed[k].covariance, Ps[k]));
+    smoothed_state.update(comparable(smoothed[k].state, xs[k], states), xs[k],
+                          static_cast<long>(k));
+    worst_smoothed_covariance = std::max(
+        worst_smoothed_covariance,
+        NormwiseRelativeError(Eigen::MatrixXd(smoothed[k].covariance(states, states)), Ps[k]));
   }
   // The backward pass multiplies by gains C_k with |C| ≲ 1: the forward differences carry over
   // without growth (measured ~1e-12).
@@ -126,12 +136,23 @@ void expect_matches_dense(const Scenario& scenario, const NavigationSettings<dou
               worst_smoothed_covariance);
 }
 
+// The default settings: driven by inputs, with the GPS bias.
 TEST(NavigationFilter, MatchesDenseReferenceDrivenByInputs) {
   const Scenario s = nav_testing::simulate(11, 600.0, Faults{}, 0.01, 0.0025, 2.5e-5);
   SensorCounts counts;
-  expect_matches_dense<false>(s, default_navigation_settings<double>(InputSource::kAie), counts);
+  expect_matches_dense(s, default_navigation_settings<double>(InputSource::kAie), counts);
   EXPECT_GT(counts[kSensorSog].fused, 500);
   EXPECT_GT(counts[kSensorCog].fused, 500);
+}
+
+// Without the GPS bias (the inert states must change nothing) and without inputs.
+TEST(NavigationFilter, MatchesDenseReferenceWithoutBiases) {
+  const Scenario s = nav_testing::simulate(14, 300.0, Faults{}, 0.01, 0.0025, 2.5e-5);
+  NavigationSettings<double> settings = default_navigation_settings<double>(InputSource::kNone);
+  settings.gps_bias = false;
+  SensorCounts counts;
+  expect_matches_dense(s, settings, counts);
+  EXPECT_GT(counts[kSensorGps].fused, 250);
 }
 
 // Faults exercise the gates, the resets and the skipped samples in both implementations.
@@ -145,8 +166,10 @@ TEST(NavigationFilter, MatchesDenseReferenceKinematicWithBiasAndFaults) {
   faults.compass_stuck_end = 330.0;
   faults.still_until = 20.0;
   const Scenario s = nav_testing::simulate(12, 400.0, faults, 0.04, 0.01, 2.5e-5);
+  NavigationSettings<double> settings = default_navigation_settings<double>(InputSource::kNone);
+  settings.compass_bias = true;  // both biases: all ten states
   SensorCounts counts;
-  expect_matches_dense<true>(s, default_navigation_settings<double>(InputSource::kNone), counts);
+  expect_matches_dense(s, settings, counts);
   EXPECT_GE(counts[kSensorGps].rejected, 4);
   EXPECT_GE(counts[kSensorGps].resets, 1);
   EXPECT_GE(counts[kSensorGps].skipped, 50);  // the outage
@@ -158,14 +181,15 @@ TEST(NavigationFilter, MatchesDenseReferenceKinematicWithBiasAndFaults) {
 // with a driven yaw channel (so the input term of the mid-step heading is exercised).
 TEST(NavigationJacobians, TransitionMatchesCentralDifferences) {
   NavigationSettings<double> settings = default_navigation_settings<double>();
-  DenseNavigationFilter dense(settings, true);
+  settings.compass_bias = true;
+  DenseNavigationFilter dense(settings);
   dense.set_inputs(0.8, -0.3);
-  Eigen::VectorXd x(8);
-  x << 10.0, -5.0, kPi<double> - 0.02, 1.4, 0.07, 0.2, -0.1, 0.01;
+  Eigen::VectorXd x(10);
+  x << 10.0, -5.0, kPi<double> - 0.02, 1.4, 0.07, 0.2, -0.1, 0.8, -1.1, 0.01;
   const double h = 0.25, step = 1e-6;
   const Eigen::MatrixXd F = dense.jacobian(x, h);
-  Eigen::MatrixXd numeric(8, 8);
-  for (int j = 0; j < 8; ++j) {
+  Eigen::MatrixXd numeric(10, 10);
+  for (int j = 0; j < 10; ++j) {
     Eigen::VectorXd plus = x, minus = x;
     plus(j) += step;
     minus(j) -= step;
@@ -178,13 +202,13 @@ TEST(NavigationJacobians, TransitionMatchesCentralDifferences) {
 }
 
 TEST(NavigationJacobians, GroundVelocityMeasurementsMatchCentralDifferences) {
-  DenseNavigationFilter dense(default_navigation_settings<double>(), false);
-  Eigen::VectorXd x(7);
-  x << 0.0, 0.0, -0.3, 1.2, 0.0, 0.3, -0.2;
+  DenseNavigationFilter dense(default_navigation_settings<double>());
+  Eigen::VectorXd x(9);
+  x << 0.0, 0.0, -0.3, 1.2, 0.0, 0.3, -0.2, 0.5, -0.4;
   dense.x = x;
   const Eigen::MatrixXd G = dense.ground_velocity_jacobian();
   const double step = 1e-6;
-  for (int j = 0; j < 7; ++j) {
+  for (int j = 0; j < 9; ++j) {
     auto velocity = [&](double delta) {
       Eigen::VectorXd y = x;
       y(j) += delta;
@@ -302,7 +326,7 @@ TEST(NavigationAngles, SmootherWrapsAcrossPi) {
     f.fuse_heading(wrap_pi(kPi<double> - 0.05 + 0.1 * t), 1e-4);
     records.push_back(f.record());
   }
-  std::vector<SmoothedEstimate<double, 7>> smoothed(records.size());
+  std::vector<SmoothedEstimate<double, kNavMaxStates>> smoothed(records.size());
   ASSERT_TRUE(rts_smooth(records.data(), records.size(), smoothed.data()).ok());
   for (std::size_t k = 0; k < smoothed.size(); ++k) {
     const double expected = wrap_pi(kPi<double> - 0.05 + 0.01 * static_cast<double>(k));
@@ -328,14 +352,15 @@ TEST(NavigationTime, DuplicatedBackwardsAndLongGaps) {
   EXPECT_TRUE(MatricesNear(f.covariance(), P, 0.0));
   EXPECT_EQ(f.time(), 1.0);
   // A 10⁶ s gap is max_substeps sub-steps (bounded work), and matches the dense filter's.
-  DenseNavigationFilter dense(f.settings(), false);
-  dense.x = f.state();
-  dense.P = f.covariance();
+  DenseNavigationFilter dense(f.settings());
+  dense.x = f.state()(dense.states());
+  dense.P = f.covariance()(dense.states(), dense.states());
   dense.predict_to(1.0);
   ASSERT_TRUE(f.predict_to(1e6 + 1.0).ok());
   dense.predict_to(1e6 + 1.0);
-  EXPECT_TRUE(MatricesNearNormwise(comparable(f.state(), dense.x), dense.x, 1e-12));
-  EXPECT_TRUE(MatricesNearNormwise(f.covariance(), dense.P, 1e-12));
+  EXPECT_TRUE(MatricesNearNormwise(comparable(f.state(), dense.x, dense.states()), dense.x, 1e-12));
+  EXPECT_TRUE(MatricesNearNormwise(Eigen::MatrixXd(f.covariance()(dense.states(), dense.states())),
+                                   dense.P, 1e-12));
 }
 
 TEST(NavigationTime, NonFiniteAndInvalidMeasurementsAreNotFused) {

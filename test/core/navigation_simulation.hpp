@@ -16,6 +16,7 @@
 #include "jaia_aie/angles.hpp"
 #include "jaia_aie/navigation_filter.hpp"
 #include "jaia_aie/navigation_settings.hpp"
+#include "sim/scenario.hpp"  // GpsParameters: the simulator's GPS error
 
 namespace jaia_aie::nav_testing {
 
@@ -32,12 +33,26 @@ struct Truth {
   double north, east, heading, speed, yaw_rate, current_north, current_east;
 };
 
+/// The fixes' error per axis: white plus a first-order Gauss–Markov part (bias_sd 0: none).
+struct GpsError {
+  double white_sd = 1.5, bias_sd = 0.0, bias_time_constant = 120.0;
+};
+
+/// The simulator's default GPS error (a u-blox NEO-M8, sim/scenario.hpp): the white part is
+/// √2.23 m, the correlated 1.5 m with τ 120 s.
+inline GpsError simulator_gps_error() {
+  const sim::GpsParameters defaults;
+  return {std::sqrt(defaults.noise_variance_m2), defaults.bias_std_m,
+          defaults.bias_time_constant_s};
+}
+
 struct Faults {
   double gps_outage_start = -1.0, gps_outage_end = -1.0;
   double gps_jump_start = -1.0, gps_jump_end = -1.0, gps_jump_north_m = 30.0;
   double compass_stuck_start = -1.0, compass_stuck_end = -1.0;
   bool sog_cog = true;
   double still_until = 0.0;  ///< no thrust and no turn before this time
+  GpsError gps;              ///< not a fault: the sensor's error model
 };
 
 struct Scenario {
@@ -46,12 +61,21 @@ struct Scenario {
 };
 
 constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
-constexpr double kGpsSigma = 1.5, kCompassSigma = kRadiansPerDegree, kSogSigma = 0.05;
+constexpr double kCompassSigma = kRadiansPerDegree, kSogSigma = 0.05;
 
 /// `q_speed`, `q_yaw`, `q_current`: the truth's process-noise intensities.
 inline Scenario simulate(std::uint64_t seed, double duration_s, const Faults& faults,
                          double q_speed, double q_yaw, double q_current) {
-  RandomStream timing(seed, 1), noise(seed, 2), process(seed, 3), manoeuvre(seed, 4);
+  RandomStream timing(seed, 1), noise(seed, 2), process(seed, 3), manoeuvre(seed, 4),
+      correlated(seed, 5);
+  GaussMarkov bias_north(faults.gps.bias_sd, faults.gps.bias_time_constant),
+      bias_east(faults.gps.bias_sd, faults.gps.bias_time_constant);
+  const bool gps_bias = faults.gps.bias_sd > 0.0;
+  if (gps_bias) {
+    bias_north.start(correlated);
+    bias_east.start(correlated);
+  }
+  double last_fix_time = 0.0;
   const NavigationSettings<double> model = default_navigation_settings<double>();
   Scenario out;
   auto jitter = [&] { return timing.uniform(-0.04, 0.04); };
@@ -100,14 +124,20 @@ inline Scenario simulate(std::uint64_t seed, double duration_s, const Faults& fa
         break;
       }
       case kGpsEvent: {
+        if (gps_bias) {  // stepped exactly between fixes, as the simulator does
+          bias_north.step(correlated, e.time - last_fix_time);
+          bias_east.step(correlated, e.time - last_fix_time);
+          last_fix_time = e.time;
+        }
+        const double sd = faults.gps.white_sd;
         const bool out_of_service =
             e.time >= faults.gps_outage_start && e.time < faults.gps_outage_end;
         const bool jumped = e.time >= faults.gps_jump_start && e.time < faults.gps_jump_end;
-        e.a = out_of_service
-                  ? kMissing
-                  : x.north + kGpsSigma * noise.normal() + (jumped ? faults.gps_jump_north_m : 0.0);
-        e.b = out_of_service ? kMissing : x.east + kGpsSigma * noise.normal();
-        e.variance_a = e.variance_b = kGpsSigma * kGpsSigma;
+        e.a = out_of_service ? kMissing
+                             : x.north + sd * noise.normal() + bias_north.value() +
+                                   (jumped ? faults.gps_jump_north_m : 0.0);
+        e.b = out_of_service ? kMissing : x.east + sd * noise.normal() + bias_east.value();
+        e.variance_a = e.variance_b = sd * sd;
         break;
       }
       case kHeadingEvent: {
@@ -173,20 +203,18 @@ inline bool last_at_its_time(const Scenario& s, std::size_t i) {
 namespace jaia_aie::nav_testing {
 
 /// A forward pass with one record per distinct time and its RTS smoothing, beside the truth.
-template <bool Bias = false>
 struct Run {
-  static constexpr int kStates = NavigationFilter<double, Bias>::kStates;
-  std::vector<typename NavigationFilter<double, Bias>::Record> records;
+  static constexpr int kStates = NavigationFilter<double>::kStates;
+  std::vector<NavigationFilter<double>::Record> records;
   std::vector<SmoothedEstimate<double, kStates>> smoothed;
   std::vector<std::size_t> event;  ///< the last event of each record's time
   std::uint32_t forward_bits = 0, smoother_bits = 0;
   std::array<NavigationSensorCounts, kNavigationSensors> counts;
 };
 
-template <bool Bias = false>
-Run<Bias> run_filter(const Scenario& s, const NavigationSettings<double>& settings) {
-  NavigationFilter<double, Bias> filter(settings);
-  Run<Bias> run;
+inline Run run_filter(const Scenario& s, const NavigationSettings<double>& settings) {
+  NavigationFilter<double> filter(settings);
+  Run run;
   for (std::size_t i = 0; i < s.events.size(); ++i) {
     const Event& e = s.events[i];
     run.forward_bits |= filter.predict_to(e.time).bits;

@@ -84,13 +84,14 @@ TEST(NoAllocation, EveryStepFunction) {
   EXPECT_NE(all_bits & kInputReset, 0u);
 }
 
-// The navigation filter (both state sizes) and the RTS smoother: every fuse, including missing
-// samples, bad variances, gate rejections, resets, a frozen compass, a backwards time and a
-// long gap, then the backward pass over records stored before arming.
-template <bool Bias>
-void navigation_steps(InputSource source, std::uint32_t& all_bits, double& sink) {
-  using Filter = NavigationFilter<double, Bias>;
-  std::optional<Filter> created = Filter::create(default_navigation_settings<double>(source));
+// The navigation filter (with and without its optional biases) and the RTS smoother: every fuse,
+// including missing samples, bad variances, gate rejections, resets, a frozen compass, a backwards
+// time and a long gap, then the backward pass over records stored before arming.
+void navigation_steps(InputSource source, bool biases, std::uint32_t& all_bits, double& sink) {
+  using Filter = NavigationFilter<double>;
+  NavigationSettings<double> settings = default_navigation_settings<double>(source);
+  settings.gps_bias = settings.compass_bias = biases;
+  std::optional<Filter> created = Filter::create(settings);
   ASSERT_TRUE(created.has_value());
   Filter& f = *created;
   constexpr int kEvents = 4000;
@@ -127,8 +128,8 @@ void navigation_steps(InputSource source, std::uint32_t& all_bits, double& sink)
 TEST(NoAllocation, NavigationFilterAndSmoother) {
   std::uint32_t all_bits = 0;
   double sink = 0.0;
-  navigation_steps<false>(InputSource::kAie, all_bits, sink);
-  navigation_steps<true>(InputSource::kNone, all_bits, sink);
+  navigation_steps(InputSource::kAie, false, all_bits, sink);
+  navigation_steps(InputSource::kNone, true, all_bits, sink);
   EXPECT_TRUE(std::isfinite(sink));
   // Guards against a run that missed the paths it is meant to cover.
   for (StatusBit bit : {kNoMeasurement, kGpsRejected, kGpsReset, kHeadingRejected,

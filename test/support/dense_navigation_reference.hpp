@@ -5,6 +5,8 @@
 // solve, the Joseph form (I − K H) P (I − K H)ᵀ + K R Kᵀ literally. Same conventions as the
 // header filter: ν = y − h(x), angle innovations wrapped to (−π, π], heading kept wrapped,
 // gates and resets by the documented rules. The independent reference of the navigation tests.
+// It carries only the states the settings switch on (7 to 10: the GPS bias and the compass bias
+// are optional), in the header filter's order; states() lists their indices there.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
@@ -21,16 +23,36 @@ class DenseNavigationFilter {
   using Vec = Eigen::VectorXd;
   enum Sensor { kGps, kHeading, kSog, kCog };
 
-  DenseNavigationFilter(const NavigationSettings<double>& s, bool compass_bias)
-      : s_(s), n_(compass_bias ? 8 : 7), bias_(compass_bias) {
-    x = s.x0.head(n_);
-    P = Mat(s.P0_diagonal.head(n_).asDiagonal());
+  explicit DenseNavigationFilter(const NavigationSettings<double>& s) : s_(s) {
+    for (int i = 0; i < kNavGpsBiasNorth; ++i) states_.push_back(i);
+    if (s.gps_bias) {
+      gps_bias_north_ = static_cast<int>(states_.size());
+      states_.push_back(kNavGpsBiasNorth);
+      states_.push_back(kNavGpsBiasEast);
+    }
+    if (s.compass_bias) {
+      compass_bias_ = static_cast<int>(states_.size());
+      states_.push_back(kNavCompassBias);
+    }
+    n_ = static_cast<int>(states_.size());
+    x = Vec(n_);
+    P = Mat::Zero(n_, n_);
+    for (int i = 0; i < n_; ++i) {
+      x(i) = s.x0(states_[static_cast<std::size_t>(i)]);
+      P(i, i) = s.P0_diagonal(states_[static_cast<std::size_t>(i)]);
+    }
     predicted_x = x;
     predicted_P = P;
     Phi = Mat::Identity(n_, n_);
   }
 
   int size() const { return n_; }
+  /// The header filter's index of each state of this one.
+  const std::vector<int>& states() const { return states_; }
+  /// This filter's index of the GPS bias north (east is the next) and of the compass bias, or
+  /// -1 when they are off.
+  int gps_bias_index() const { return gps_bias_north_; }
+  int compass_bias_index() const { return compass_bias_; }
 
   void set_inputs(double us, double uh) {
     u_speed_ = us;
@@ -70,12 +92,23 @@ class DenseNavigationFilter {
     Mat H = Mat::Zero(2, n_);
     H(0, kNavNorth) = 1.0;
     H(1, kNavEast) = 1.0;
+    Vec predicted(2);
+    predicted << x(kNavNorth), x(kNavEast);
+    std::vector<int> reset = {kNavNorth, kNavEast};
+    if (gps_bias_north_ >= 0) {  // fix = position + b_gps + white
+      H(0, gps_bias_north_) = 1.0;
+      H(1, gps_bias_north_ + 1) = 1.0;
+      predicted(0) += x(gps_bias_north_);
+      predicted(1) += x(gps_bias_north_ + 1);
+      reset.push_back(gps_bias_north_);
+      reset.push_back(gps_bias_north_ + 1);
+    }
     Vec nu(2);
-    nu << north - x(kNavNorth), east - x(kNavEast);
+    nu << north - predicted(0), east - predicted(1);
     Mat R = Mat::Zero(2, 2);
     R(0, 0) = var_n;
     R(1, 1) = var_e;
-    return update(kGps, nu, H, R, s_.gps, {kNavNorth, kNavEast});
+    return update(kGps, nu, H, R, s_.gps, reset);
   }
 
   int fuse_heading(double psi, double var) {
@@ -90,9 +123,9 @@ class DenseNavigationFilter {
     Mat H = Mat::Zero(1, n_);
     H(0, kNavHeading) = 1.0;
     double predicted = x(kNavHeading);
-    if (bias_) {
-      H(0, kNavCompassBias) = 1.0;
-      predicted += x(kNavCompassBias);
+    if (compass_bias_ >= 0) {
+      H(0, compass_bias_) = 1.0;
+      predicted += x(compass_bias_);
     }
     return update(kHeading, scalar(wrap_pi(psi - predicted)), H, scalar_matrix(var), s_.heading,
                   {kNavHeading});
@@ -180,6 +213,10 @@ class DenseNavigationFilter {
     out(kNavHeading) = wrap_pi(x0(kNavHeading) + dpsi);
     out(kNavSpeed) = sp.e * x0(kNavSpeed) + sp.g * sp.d;
     out(kNavYawRate) = yw.e * x0(kNavYawRate) + yw.g * yw.d;
+    if (gps_bias_north_ >= 0) {
+      out(gps_bias_north_) = gps_bias_decay(h) * x0(gps_bias_north_);
+      out(gps_bias_north_ + 1) = gps_bias_decay(h) * x0(gps_bias_north_ + 1);
+    }
     return out;
   }
 
@@ -199,6 +236,10 @@ class DenseNavigationFilter {
     F(kNavHeading, kNavYawRate) = yw.g;
     F(kNavSpeed, kNavSpeed) = sp.e;
     F(kNavYawRate, kNavYawRate) = yw.e;
+    if (gps_bias_north_ >= 0) {
+      F(gps_bias_north_, gps_bias_north_) = gps_bias_decay(h);
+      F(gps_bias_north_ + 1, gps_bias_north_ + 1) = gps_bias_decay(h);
+    }
     return F;
   }
 
@@ -209,9 +250,16 @@ class DenseNavigationFilter {
     Q(kNavYawRate, kNavYawRate) = s_.yaw.process_noise * h;
     Q(kNavCurrentNorth, kNavCurrentNorth) = s_.current_noise * h;
     Q(kNavCurrentEast, kNavCurrentEast) = s_.current_noise * h;
-    if (bias_) Q(kNavCompassBias, kNavCompassBias) = s_.compass_bias_noise * h;
+    if (gps_bias_north_ >= 0) {
+      // Exact discretisation of b' = −b / τ + w with stationary variance σ².
+      const double e = gps_bias_decay(h);
+      Q(gps_bias_north_, gps_bias_north_) = Q(gps_bias_north_ + 1, gps_bias_north_ + 1) =
+          s_.gps_bias_sd * s_.gps_bias_sd * (1.0 - e * e);
+    }
+    if (compass_bias_ >= 0) Q(compass_bias_, compass_bias_) = s_.compass_bias_noise * h;
     return Q;
   }
+  double gps_bias_decay(double h) const { return std::exp(-h / s_.gps_bias_time_constant); }
 
   int update(Sensor sensor, const Vec& nu, const Mat& H, const Mat& R,
              const MeasurementGate<double>& gate, std::vector<int> reset_states) {
@@ -236,7 +284,7 @@ class DenseNavigationFilter {
       for (int i : reset_states) {
         P.row(i).setZero();
         P.col(i).setZero();
-        P(i, i) = s_.P0_diagonal(i);
+        P(i, i) = s_.P0_diagonal(states_[static_cast<std::size_t>(i)]);
       }
       S = H * P * H.transpose() + R;
     }
@@ -254,8 +302,8 @@ class DenseNavigationFilter {
 
  private:
   NavigationSettings<double> s_;
-  int n_;
-  bool bias_;
+  std::vector<int> states_;
+  int n_ = 0, gps_bias_north_ = -1, compass_bias_ = -1;
   bool started_ = false;
   double u_speed_ = 0.0, u_yaw_ = 0.0;
   bool initialised_[4] = {false, false, false, false};
