@@ -54,6 +54,30 @@ struct SmoothedEstimate {
   Eigen::Matrix<Scalar, N, N> covariance;
 };
 
+namespace detail {
+
+/// B ← A⁻¹ B for a factorised A = L Lᵀ (`lower`: LLT::matrixLLT(), only its lower triangle is
+/// read), by forward then back substitution over fixed sizes. The same solve as LLT::solve,
+/// without its blocked path for a matrix right-hand side, which costs ~3× more at these sizes.
+template <class Scalar, int N>
+void cholesky_solve_in_place(const Eigen::Matrix<Scalar, N, N>& lower,
+                             Eigen::Matrix<Scalar, N, N>& B) noexcept {
+  for (int j = 0; j < N; ++j) {
+    for (int i = 0; i < N; ++i) {  // L y = b
+      Scalar sum = B(i, j);
+      for (int k = 0; k < i; ++k) sum -= lower(i, k) * B(k, j);
+      B(i, j) = sum / lower(i, i);
+    }
+    for (int i = N - 1; i >= 0; --i) {  // Lᵀ x = y
+      Scalar sum = B(i, j);
+      for (int k = i + 1; k < N; ++k) sum -= lower(k, i) * B(k, j);
+      B(i, j) = sum / lower(i, i);
+    }
+  }
+}
+
+}  // namespace detail
+
 /// The last smoothed estimate is the last filtered one.
 template <class Scalar, int N>
 SmoothedEstimate<Scalar, N> rts_start(const NavigationRecord<Scalar, N>& last) noexcept {
@@ -88,7 +112,8 @@ Status rts_step(const NavigationRecord<Scalar, N>& current, const NavigationReco
     return status;
   }
   // Cᵀ = P_k+1|k⁻¹ Φ P_k|k (P_k+1|k and P_k|k symmetric).
-  const Matrix gain_transposed = predicted.solve(next.transition_matrix() * current.filtered_cov());
+  Matrix gain_transposed = next.transition_matrix() * current.filtered_cov();
+  detail::cholesky_solve_in_place(predicted.matrixLLT(), gain_transposed);
   Vector difference = next_smoothed.state - next.predicted_state();
   difference(kNavHeading) = wrap_pi(difference(kNavHeading));
   out.state.noalias() += gain_transposed.transpose() * difference;
@@ -115,7 +140,7 @@ Status rts_smooth(const NavigationRecord<Scalar, N>* records, std::size_t count,
   return status;
 }
 
-static_assert(std::is_trivially_copyable_v<NavigationRecord<double, 7>>,
+static_assert(std::is_trivially_copyable_v<NavigationRecord<double, kNavMaxStates>>,
               "records are spilled to files as raw bytes");
 
 }  // namespace jaia_aie

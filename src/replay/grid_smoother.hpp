@@ -45,7 +45,9 @@ class GridSmoother {
       const Eigen::LLT<Matrix> predicted(r.predicted_cov());
       Matrix gain = Matrix::Zero();  // not positive definite: the smoothed is the filtered
       if (predicted.info() == Eigen::Success) {
-        gain = predicted.solve(r.transition_matrix() * previous_filtered_cov_).transpose();
+        Matrix gain_transposed = r.transition_matrix() * previous_filtered_cov_;
+        detail::cholesky_solve_in_place(predicted.matrixLLT(), gain_transposed);
+        gain = gain_transposed.transpose();
       } else {
         status_.set(kCovarianceNotPositiveDefinite);
       }
