@@ -82,9 +82,11 @@ def main():
                 cells["nav_kin"] = m(generic, "nav")
                 cells["smooth_kin"] = m(generic, "smooth")
                 rows.append((mission, label, key, cells))
-            consistency.append((mission, mean([r["consistency"]["smooth"][
-                "position_inside_95_ellipse"] for r in driven]), mean([r["consistency"]["smooth"][
-                    "position_inside_95_ellipse"] for r in generic])))
+            def inside(results, estimator):
+                return mean([r["consistency"][estimator]["position_inside_95_ellipse"]
+                             for r in results])
+            consistency.append((mission, inside(driven, "smooth"), inside(driven, "nav"),
+                                inside(generic, "smooth"), inside(generic, "nav")))
     print(f"Seeds {' '.join(map(str, args.seeds))}; surge measurement gps_difference; mean RMS "
           "error over the seeds. nav/smooth: forward filter and RTS smoother driven by the AIE's "
           "inputs (input source \"aie\"); kin.: the generic kinematic filter (input source \"none\").\n")
@@ -102,10 +104,12 @@ def main():
               " | ".join(cell(v) for v in ratios) + " |")
     print("\n(ΔS and Δθ rows: the ratios are to the best increment filter, as the goal says; "
           "speed has no raw measurement.)\n")
-    print("| mission | truth inside the smoother's 95 % ellipse (AIE-driven) | (kinematic) |")
-    print("|---|---|---|")
-    for mission, driven, generic in consistency:
-        print(f"| {mission} | {cell(driven)} | {cell(generic)} |")
+    print("Fraction of the grid times at which the truth lies inside the 95 % position "
+          "ellipse (mean over the seeds; goal 0.90–0.99):\n")
+    print("| mission | smooth (AIE-driven) | nav (AIE-driven) | smooth kin. | nav kin. |")
+    print("|---|---|---|---|---|")
+    for mission, *fractions in consistency:
+        print(f"| {mission} | " + " | ".join(cell(f) for f in fractions) + " |")
 
 
 if __name__ == "__main__":
