@@ -22,21 +22,13 @@
 #include "jaia_aie/angles.hpp"
 #include "jaia_aie/kalman_filter.hpp"  // detail::asymmetry_tolerance
 #include "jaia_aie/navigation_model.hpp"
+#include "jaia_aie/navigation_sensors.hpp"
 #include "jaia_aie/navigation_settings.hpp"
 #include "jaia_aie/rts_smoother.hpp"
 #include "jaia_aie/status.hpp"
 #include "jaia_aie/validation.hpp"
 
 namespace jaia_aie {
-
-enum NavigationSensor : int { kSensorGps = 0, kSensorHeading, kSensorSog, kSensorCog };
-inline constexpr int kNavigationSensors = 4;
-
-/// Per-sensor counts: fused (including resets), rejected by the gate, resets, and samples not
-/// fused because they were missing or below the minimum speed.
-struct NavigationSensorCounts {
-  long long fused = 0, rejected = 0, resets = 0, skipped = 0;
-};
 
 template <class Scalar = double>
 class NavigationFilter {
@@ -246,15 +238,7 @@ class NavigationFilter {
 
  private:
   struct Unchecked {};
-  struct SensorState {
-    Vector2 innovation = Vector2::Zero();
-    Matrix2 innovation_covariance = Matrix2::Zero();
-    Scalar nis = Scalar(0);
-    NavigationSensorCounts counts;
-    int rejection_run = 0;
-    double run_start = 0.0;
-    bool initialised = false;
-  };
+  using SensorState = detail::NavigationSensorState<Scalar>;
   static const Settings& checked(const Settings& s) {
     detail::throw_if_invalid(validate(s));
     return s;
@@ -334,24 +318,6 @@ class NavigationFilter {
                      Eigen::Matrix<Scalar, 1, 1>(variance), rejected, reset);
   }
 
-  /// The states a persistent run of rejections re-initialises (to P0's variance, no
-  /// correlation) before the measurement is fused ungated. A GPS jump resets the position and
-  /// the GPS bias (its variance back to σ²: the old estimate says little about the new error);
-  /// the ungated fix then apportions the jump between them by those variances.
-  std::uint32_t reset_mask(NavigationSensor sensor) const noexcept {
-    switch (sensor) {
-      case kSensorGps:
-        return (1u << kNavNorth) | (1u << kNavEast) |
-               (settings_.gps_bias ? (1u << kNavGpsBiasNorth) | (1u << kNavGpsBiasEast) : 0u);
-      case kSensorHeading:
-        return 1u << kNavHeading;
-      case kSensorSog:
-        return 1u << kNavSpeed;
-      default:  // The course disagrees persistently: the heading or the current is wrong (the
-                // course cannot tell which), so both start again and it re-apportions them.
-        return (1u << kNavHeading) | (1u << kNavCurrentNorth) | (1u << kNavCurrentEast);
-    }
-  }
   const MeasurementGate<Scalar>& gate(NavigationSensor sensor) const noexcept {
     const MeasurementGate<Scalar>* gates[] = {&settings_.gps, &settings_.heading, &settings_.sog,
                                               &settings_.cog};
@@ -396,7 +362,7 @@ class NavigationFilter {
       reinitialised = true;
     }
     if (reinitialised) {
-      reinitialise(reset_mask(sensor));
+      reinitialise(detail::navigation_reset_mask(sensor, settings_.gps_bias));
       PHt = P_ * H.transpose();
       S = H * PHt + R;
       llt.compute(S);
@@ -411,14 +377,7 @@ class NavigationFilter {
     const Eigen::Matrix<Scalar, kStates, M> K = llt.solve(PHt.transpose()).transpose();
     x_.noalias() += K * innovation;
     x_(kNavHeading) = wrap_pi(x_(kNavHeading));
-    // Joseph form with A = I − K H applied as a rank-M correction: A P = P − K (H P) with
-    // H P = (P Hᵀ)ᵀ, then (A P) Aᵀ = A P − (A P Hᵀ) Kᵀ, plus K R Kᵀ.
-    Matrix AP = P_;
-    AP.noalias() -= K * PHt.transpose();
-    const Eigen::Matrix<Scalar, kStates, M> APHt = AP * H.transpose();
-    P_ = AP;
-    P_.noalias() -= APHt * K.transpose();
-    P_.noalias() += K * (R * K.transpose());
+    detail::joseph_update(K, PHt, H, R, P_);
     check_and_symmetrise(status);
     return status;
   }
