@@ -78,8 +78,10 @@ struct NavigationConfig {
   bool gps_bias = true;
   double gps_bias_sd_m = 1.5;
   double gps_bias_time_constant_s = 120.0;
-  /// The compass-bias state (a random walk), off: poorly observable without COG.
-  bool compass_bias = false;
+  /// The compass-bias state (a random walk): on in replay, whose logs have COG (measured on
+  /// unseen seeds 21-22, docs/evaluation.md); the library's default is off (without COG the
+  /// bias is unobservable).
+  bool compass_bias = true;
   /// An AHRS heading's white noise plus its slowly drifting bias (BNO08x class: ~2°).
   double heading_sd_deg = 2.0;
   /// Doppler speed over ground (u-blox M8: 0.05 m/s); the course's σ is this over the speed.
