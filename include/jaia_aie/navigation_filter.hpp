@@ -331,7 +331,7 @@ class NavigationFilter {
     using MatrixM = Eigen::Matrix<Scalar, M, M>;
     Status status;
     SensorState& state = sensors_[sensor];
-    Eigen::Matrix<Scalar, kStates, M> PHt = P_ * H.transpose();
+    Eigen::Matrix<Scalar, kStates, M> PHt = P_.lazyProduct(H.transpose());
     MatrixM S = H * PHt + R;
     state.innovation.setZero();
     state.innovation.template head<M>() = innovation;
@@ -363,7 +363,7 @@ class NavigationFilter {
     }
     if (reinitialised) {
       reinitialise(detail::navigation_reset_mask(sensor, settings_.gps_bias));
-      PHt = P_ * H.transpose();
+      PHt = P_.lazyProduct(H.transpose());
       S = H * PHt + R;
       llt.compute(S);
       if (llt.info() != Eigen::Success) {

@@ -58,12 +58,13 @@ template <class Scalar, int N, int M>
 void joseph_update(const Eigen::Matrix<Scalar, N, M>& K, const Eigen::Matrix<Scalar, N, M>& PHt,
                    const Eigen::Matrix<Scalar, M, N>& H, const Eigen::Matrix<Scalar, M, M>& R,
                    Eigen::Matrix<Scalar, N, N>& P) noexcept {
+  // Lazy (coefficient-based) products: Eigen's general kernels cost more at these sizes.
   Eigen::Matrix<Scalar, N, N> AP = P;
-  AP.noalias() -= K * PHt.transpose();
-  const Eigen::Matrix<Scalar, N, M> APHt = AP * H.transpose();
+  AP.noalias() -= K.lazyProduct(PHt.transpose());
+  const Eigen::Matrix<Scalar, N, M> APHt = AP.lazyProduct(H.transpose());
   P = AP;
-  P.noalias() -= APHt * K.transpose();
-  P.noalias() += K * (R * K.transpose());
+  P.noalias() -= APHt.lazyProduct(K.transpose());
+  P.noalias() += K.lazyProduct(Eigen::Matrix<Scalar, M, N>(R.lazyProduct(K.transpose())));
 }
 
 }  // namespace detail

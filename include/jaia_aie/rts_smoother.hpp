@@ -56,24 +56,23 @@ struct SmoothedEstimate {
 
 namespace detail {
 
-/// B ← A⁻¹ B for a factorised A = L Lᵀ (`lower`: LLT::matrixLLT(), only its lower triangle is
-/// read), by forward then back substitution over fixed sizes. The same solve as LLT::solve,
-/// without its blocked path for a matrix right-hand side, which costs ~3× more at these sizes.
+/// (A⁻¹ M)ᵀ = Mᵀ A⁻¹ for a factorised A = L Lᵀ (`lower`: LLT::matrixLLT(), only its lower
+/// triangle is read), by forward then back substitution over fixed sizes on Mᵀ's contiguous
+/// columns. The same solve as LLT::solve, without its blocked path for a matrix right-hand
+/// side, which costs several times more at these sizes.
 template <class Scalar, int N>
-void cholesky_solve_in_place(const Eigen::Matrix<Scalar, N, N>& lower,
-                             Eigen::Matrix<Scalar, N, N>& B) noexcept {
-  for (int j = 0; j < N; ++j) {
-    for (int i = 0; i < N; ++i) {  // L y = b
-      Scalar sum = B(i, j);
-      for (int k = 0; k < i; ++k) sum -= lower(i, k) * B(k, j);
-      B(i, j) = sum / lower(i, i);
-    }
-    for (int i = N - 1; i >= 0; --i) {  // Lᵀ x = y
-      Scalar sum = B(i, j);
-      for (int k = i + 1; k < N; ++k) sum -= lower(k, i) * B(k, j);
-      B(i, j) = sum / lower(i, i);
-    }
+Eigen::Matrix<Scalar, N, N> cholesky_solve_transposed(
+    const Eigen::Matrix<Scalar, N, N>& lower, const Eigen::Matrix<Scalar, N, N>& M) noexcept {
+  Eigen::Matrix<Scalar, N, N> X = M.transpose();  // column i of X is row i of the solution
+  for (int k = 0; k < N; ++k) {                   // L Y = M
+    X.col(k) /= lower(k, k);
+    for (int i = k + 1; i < N; ++i) X.col(i) -= lower(i, k) * X.col(k);
   }
+  for (int k = N - 1; k >= 0; --k) {  // Lᵀ Z = Y
+    X.col(k) /= lower(k, k);
+    for (int i = 0; i < k; ++i) X.col(i) -= lower(k, i) * X.col(k);
+  }
+  return X;
 }
 
 }  // namespace detail
@@ -111,15 +110,16 @@ Status rts_step(const NavigationRecord<Scalar, N>& current, const NavigationReco
     status.set(kCovarianceNotPositiveDefinite);
     return status;
   }
-  // Cᵀ = P_k+1|k⁻¹ Φ P_k|k (P_k+1|k and P_k|k symmetric).
-  Matrix gain_transposed = next.transition_matrix() * current.filtered_cov();
-  detail::cholesky_solve_in_place(predicted.matrixLLT(), gain_transposed);
+  // C = (P_k+1|k⁻¹ Φ P_k|k)ᵀ (P_k+1|k and P_k|k symmetric).
+  const Matrix gain = detail::cholesky_solve_transposed(
+      predicted.matrixLLT(), Matrix(next.transition_matrix().lazyProduct(current.filtered_cov())));
   Vector difference = next_smoothed.state - next.predicted_state();
   difference(kNavHeading) = wrap_pi(difference(kNavHeading));
-  out.state.noalias() += gain_transposed.transpose() * difference;
+  out.state.noalias() += gain.lazyProduct(difference);
   out.state(kNavHeading) = wrap_pi(out.state(kNavHeading));
   const Matrix covariance_change = next_smoothed.covariance - next.predicted_cov();
-  out.covariance.noalias() += gain_transposed.transpose() * (covariance_change * gain_transposed);
+  out.covariance.noalias() +=
+      gain.lazyProduct(Matrix(covariance_change.lazyProduct(gain.transpose())));
   out.covariance = (out.covariance + out.covariance.transpose()).eval() * Scalar(0.5);
   if (!out.state.allFinite()) status.set(kNonFiniteState);
   if (Eigen::LLT<Matrix>(out.covariance).info() != Eigen::Success)

@@ -45,9 +45,9 @@ class GridSmoother {
       const Eigen::LLT<Matrix> predicted(r.predicted_cov());
       Matrix gain = Matrix::Zero();  // not positive definite: the smoothed is the filtered
       if (predicted.info() == Eigen::Success) {
-        Matrix gain_transposed = r.transition_matrix() * previous_filtered_cov_;
-        detail::cholesky_solve_in_place(predicted.matrixLLT(), gain_transposed);
-        gain = gain_transposed.transpose();
+        gain = detail::cholesky_solve_transposed(
+            predicted.matrixLLT(),
+            Matrix(r.transition_matrix().lazyProduct(previous_filtered_cov_)));
       } else {
         status_.set(kCovarianceNotPositiveDefinite);
       }
@@ -67,9 +67,10 @@ class GridSmoother {
         intervals_.push_back(step);
         start(r, k);
       } else {
-        L_ = (L_ * gain).eval();
-        h_.noalias() += L_ * correction;
-        H_.noalias() += L_ * change * L_.transpose();
+        // Lazy (coefficient-based) products: Eigen's general kernel costs more at N = 10.
+        L_ = L_.lazyProduct(gain).eval();
+        h_.noalias() += L_.lazyProduct(correction);
+        H_.noalias() += Matrix(L_.lazyProduct(change)).lazyProduct(L_.transpose());
         if (k >= 0) {
           push();
           start(r, k);
@@ -95,11 +96,11 @@ class GridSmoother {
       if (e.wrap) {  // one step: δ_j = C wrap(δ_j+1 + ν_j+1), Δ_j = C (Δ_j+1 + D_j+1) Cᵀ
         Vector difference = delta + Eigen::Map<const Vector>(e.h);
         difference(kNavHeading) = wrap_pi(difference(kNavHeading));
-        delta = L * difference;
-        Delta = (L * (Delta + H) * L.transpose()).eval();
+        delta = L.lazyProduct(difference);
+        Delta = Matrix(L.lazyProduct(Delta + H)).lazyProduct(L.transpose());
       } else {
-        delta = Eigen::Map<const Vector>(e.h) + L * delta;
-        Delta = (H + L * Delta * L.transpose()).eval();
+        delta = Eigen::Map<const Vector>(e.h) + L.lazyProduct(delta);
+        Delta = H + Matrix(L.lazyProduct(Delta)).lazyProduct(L.transpose());
       }
       if (e.k < 0) continue;
       Vector x = Eigen::Map<const Vector>(e.x) + delta;
