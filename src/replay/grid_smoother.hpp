@@ -99,7 +99,7 @@ class GridSmoother {
         delta = L.lazyProduct(difference);
         Delta = Matrix(L.lazyProduct(Delta + H)).lazyProduct(L.transpose());
       } else {
-        delta = Eigen::Map<const Vector>(e.h) + L.lazyProduct(delta);
+        delta = (Eigen::Map<const Vector>(e.h) + L.lazyProduct(delta)).eval();  // reads delta
         Delta = H + Matrix(L.lazyProduct(Delta)).lazyProduct(L.transpose());
       }
       if (e.k < 0) continue;
