@@ -4,7 +4,8 @@
 // dynamics are the identified channel models driven by the inputs the AIE estimates:
 //
 //     N' = U cos ψ + cN,  E' = U sin ψ + cE,  ψ' = r,
-//     U' = −a_s U + γ_s b_s u_s + w_U,  r' = −a_h r + γ_h b_h u_h + w_r,  c' = w_c  (b' = w_b)
+//     U' = −a_s U + γ_s b_s u_s + w_U,  r' = −a_h r + γ_h b_h u_h + w_r,  c' = w_c,
+//     b_gps' = −b_gps / τ + w_g (fix = position + b_gps + white),  bψ' = w_b (optional)
 //
 // Each sensor sample is fused at its own time: predict_to(t), then fuse_*(). Innovations are
 // ν = y − h(x) (angles wrapped to (−π, π]), K = P Hᵀ S⁻¹ by a Cholesky solve, the Joseph form
@@ -21,6 +22,7 @@
 #include "jaia_aie/angles.hpp"
 #include "jaia_aie/kalman_filter.hpp"  // detail::asymmetry_tolerance
 #include "jaia_aie/navigation_model.hpp"
+#include "jaia_aie/navigation_sensors.hpp"
 #include "jaia_aie/navigation_settings.hpp"
 #include "jaia_aie/rts_smoother.hpp"
 #include "jaia_aie/status.hpp"
@@ -28,19 +30,11 @@
 
 namespace jaia_aie {
 
-enum NavigationSensor : int { kSensorGps = 0, kSensorHeading, kSensorSog, kSensorCog };
-inline constexpr int kNavigationSensors = 4;
-
-/// Per-sensor counts: fused (including resets), rejected by the gate, resets, and samples not
-/// fused because they were missing or below the minimum speed.
-struct NavigationSensorCounts {
-  long long fused = 0, rejected = 0, resets = 0, skipped = 0;
-};
-
-template <class Scalar = double, bool CompassBias = false>
+template <class Scalar = double>
 class NavigationFilter {
  public:
-  static constexpr int kStates = CompassBias ? 8 : 7;
+  /// Always all states; the biases switched off in the settings stay inert (navigation_settings).
+  static constexpr int kStates = kNavMaxStates;
   using Vector = Eigen::Matrix<Scalar, kStates, 1>;
   using Matrix = Eigen::Matrix<Scalar, kStates, kStates>;
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
@@ -48,9 +42,7 @@ class NavigationFilter {
   using Record = NavigationRecord<Scalar, kStates>;
   using Settings = NavigationSettings<Scalar>;
 
-  static Validation validate(const Settings& s) noexcept {
-    return validate_navigation_settings(s, kStates);
-  }
+  static Validation validate(const Settings& s) noexcept { return validate_navigation_settings(s); }
 
   static std::optional<NavigationFilter> create(const Settings& s,
                                                 Validation* validation = nullptr) noexcept {
@@ -63,8 +55,10 @@ class NavigationFilter {
 
   /// Back to x0, P0, no time and no inputs.
   void reset() noexcept {
-    x_ = settings_.x0.template head<kStates>();
-    P_ = settings_.P0_diagonal.template head<kStates>().asDiagonal();
+    x_ = settings_.x0;
+    if (!settings_.gps_bias) x_(kNavGpsBiasNorth) = x_(kNavGpsBiasEast) = Scalar(0);
+    if (!settings_.compass_bias) x_(kNavCompassBias) = Scalar(0);
+    P_ = settings_.P0_diagonal.asDiagonal();
     x_predicted_ = x_;
     P_predicted_ = P_;
     transition_.setIdentity();
@@ -121,7 +115,8 @@ class NavigationFilter {
     return status;
   }
 
-  /// GPS fix in the local plane [m] with its per-axis variances [m²].
+  /// GPS fix in the local plane [m] with the per-axis variances of its white part [m²]; with
+  /// gps_bias the fix is predicted as position + b_gps.
   Status fuse_gps(const Scalar& north, const Scalar& east, const Scalar& variance_north,
                   const Scalar& variance_east) noexcept {
     using std::isfinite;
@@ -129,11 +124,20 @@ class NavigationFilter {
     if (!precheck(kSensorGps, isfinite(north) && isfinite(east),
                   valid_variance(variance_north) && valid_variance(variance_east), status))
       return status;
-    Eigen::Matrix<Scalar, 2, kStates> H = Eigen::Matrix<Scalar, 2, kStates>::Zero();
-    H(0, kNavNorth) = H(1, kNavEast) = Scalar(1);
-    const Vector2 innovation(north - x_(kNavNorth), east - x_(kNavEast));
+    Eigen::Matrix<Scalar, 2, kStates> H;
+    Vector2 predicted;
+    gps_model(H, predicted);
+    const Vector2 innovation(north - predicted(0), east - predicted(1));
     const Matrix2 R = Vector2(variance_north, variance_east).asDiagonal();
     return update<2>(kSensorGps, innovation, H, R, kGpsRejected, kGpsReset);
+  }
+
+  /// The fix predicted now (position, + b_gps with gps_bias) and its covariance H P Hᵀ without
+  /// the fix's own noise: what a fix withheld from the filter is scored against (tune).
+  void predicted_fix(Vector2& mean, Matrix2& covariance) const noexcept {
+    Eigen::Matrix<Scalar, 2, kStates> H;
+    gps_model(H, mean);
+    covariance.noalias() = H * P_ * H.transpose();
   }
 
   /// Compass heading [rad, clockwise from north] (plus the bias state when present).
@@ -150,7 +154,7 @@ class NavigationFilter {
     Eigen::Matrix<Scalar, 1, kStates> H = Eigen::Matrix<Scalar, 1, kStates>::Zero();
     H(0, kNavHeading) = Scalar(1);
     Scalar predicted = x_(kNavHeading);
-    if constexpr (CompassBias) {
+    if (settings_.compass_bias) {
       H(0, kNavCompassBias) = Scalar(1);
       predicted += x_(kNavCompassBias);
     }
@@ -237,16 +241,18 @@ class NavigationFilter {
   const Settings& settings() const noexcept { return settings_; }
 
  private:
+  /// The GPS fix's measurement model: its Jacobian and the predicted fix.
+  void gps_model(Eigen::Matrix<Scalar, 2, kStates>& H, Vector2& predicted) const noexcept {
+    H.setZero();
+    H(0, kNavNorth) = H(1, kNavEast) = Scalar(1);
+    predicted = Vector2(x_(kNavNorth), x_(kNavEast));
+    if (settings_.gps_bias) {
+      H(0, kNavGpsBiasNorth) = H(1, kNavGpsBiasEast) = Scalar(1);
+      predicted += Vector2(x_(kNavGpsBiasNorth), x_(kNavGpsBiasEast));
+    }
+  }
   struct Unchecked {};
-  struct SensorState {
-    Vector2 innovation = Vector2::Zero();
-    Matrix2 innovation_covariance = Matrix2::Zero();
-    Scalar nis = Scalar(0);
-    NavigationSensorCounts counts;
-    int rejection_run = 0;
-    double run_start = 0.0;
-    bool initialised = false;
-  };
+  using SensorState = detail::NavigationSensorState<Scalar>;
   static const Settings& checked(const Settings& s) {
     detail::throw_if_invalid(validate(s));
     return s;
@@ -326,21 +332,6 @@ class NavigationFilter {
                      Eigen::Matrix<Scalar, 1, 1>(variance), rejected, reset);
   }
 
-  /// The states a persistent run of rejections re-initialises (to P0's variance, no
-  /// correlation) before the measurement is fused ungated.
-  static std::uint32_t reset_mask(NavigationSensor sensor) noexcept {
-    switch (sensor) {
-      case kSensorGps:
-        return (1u << kNavNorth) | (1u << kNavEast);
-      case kSensorHeading:
-        return 1u << kNavHeading;
-      case kSensorSog:
-        return 1u << kNavSpeed;
-      default:  // The course disagrees persistently: the heading or the current is wrong (the
-                // course cannot tell which), so both start again and it re-apportions them.
-        return (1u << kNavHeading) | (1u << kNavCurrentNorth) | (1u << kNavCurrentEast);
-    }
-  }
   const MeasurementGate<Scalar>& gate(NavigationSensor sensor) const noexcept {
     const MeasurementGate<Scalar>* gates[] = {&settings_.gps, &settings_.heading, &settings_.sog,
                                               &settings_.cog};
@@ -354,7 +345,7 @@ class NavigationFilter {
     using MatrixM = Eigen::Matrix<Scalar, M, M>;
     Status status;
     SensorState& state = sensors_[sensor];
-    Eigen::Matrix<Scalar, kStates, M> PHt = P_ * H.transpose();
+    Eigen::Matrix<Scalar, kStates, M> PHt = P_.lazyProduct(H.transpose());
     MatrixM S = H * PHt + R;
     state.innovation.setZero();
     state.innovation.template head<M>() = innovation;
@@ -385,8 +376,8 @@ class NavigationFilter {
       reinitialised = true;
     }
     if (reinitialised) {
-      reinitialise(reset_mask(sensor));
-      PHt = P_ * H.transpose();
+      reinitialise(detail::navigation_reset_mask(sensor, settings_.gps_bias));
+      PHt = P_.lazyProduct(H.transpose());
       S = H * PHt + R;
       llt.compute(S);
       if (llt.info() != Eigen::Success) {
@@ -400,14 +391,7 @@ class NavigationFilter {
     const Eigen::Matrix<Scalar, kStates, M> K = llt.solve(PHt.transpose()).transpose();
     x_.noalias() += K * innovation;
     x_(kNavHeading) = wrap_pi(x_(kNavHeading));
-    // Joseph form with A = I − K H applied as a rank-M correction: A P = P − K (H P) with
-    // H P = (P Hᵀ)ᵀ, then (A P) Aᵀ = A P − (A P Hᵀ) Kᵀ, plus K R Kᵀ.
-    Matrix AP = P_;
-    AP.noalias() -= K * PHt.transpose();
-    const Eigen::Matrix<Scalar, kStates, M> APHt = AP * H.transpose();
-    P_ = AP;
-    P_.noalias() -= APHt * K.transpose();
-    P_.noalias() += K * (R * K.transpose());
+    detail::joseph_update(K, PHt, H, R, P_);
     check_and_symmetrise(status);
     return status;
   }

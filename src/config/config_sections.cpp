@@ -8,15 +8,18 @@ namespace jaia_aie::config_sections {
 using json = nlohmann::json;
 namespace rule = number_rule;
 
+namespace {
+bool boolean(const JsonValue& v) {
+  if (!v.json().is_boolean()) v.fail_expected("true or false");
+  return v.json().get<bool>();
+}
+}  // namespace
+
 // The divergence monitor and the variable-rate forgetting (algorithm.md §4); the filter's
 // validate() checks the cross-key rules (short_window < long_window) with its own text.
 void parse_aie_health(const JsonObject& h, AieHealthSettings<double>& health) {
   h.allow_only({"enabled", "window", "nis_threshold", "covariance_growth"});
-  if (h.has("enabled")) {
-    const JsonValue v = h.member("enabled");
-    if (!v.json().is_boolean()) v.fail_expected("true or false");
-    health.enabled = v.json().get<bool>();
-  }
+  if (h.has("enabled")) health.enabled = boolean(h.member("enabled"));
   health.window = h.integer("window", health.window, 1, kMaxInnovationWindow);
   health.nis_threshold = h.number("nis_threshold", health.nis_threshold, rule::positive());
   health.covariance_growth = h.number("covariance_growth", health.covariance_growth,
@@ -85,6 +88,13 @@ void parse_navigation(const JsonObject& node, NavigationConfig& n) {
            {"heading", bind_optional_number(n.heading_noise, rule::non_negative())},
            {"current", bind_optional_number(n.current_noise, rule::non_negative())},
        })},
+      {"gps_bias",
+       bind_object({
+           {"enabled", [&n](const JsonValue& v) { n.gps_bias = boolean(v); }},
+           {"sd_m", bind_number(n.gps_bias_sd_m, rule::positive())},
+           {"time_constant_s", bind_number(n.gps_bias_time_constant_s, rule::positive())},
+       })},
+      {"compass_bias", [&n](const JsonValue& v) { n.compass_bias = boolean(v); }},
   });
 }
 
@@ -99,7 +109,12 @@ json navigation_json(const NavigationConfig& n) {
            {{"speed", optional_json(n.speed_noise)},
             {"yaw", optional_json(n.yaw_noise)},
             {"heading", optional_json(n.heading_noise)},
-            {"current", optional_json(n.current_noise)}}}};
+            {"current", optional_json(n.current_noise)}}},
+          {"gps_bias",
+           {{"enabled", n.gps_bias},
+            {"sd_m", n.gps_bias_sd_m},
+            {"time_constant_s", n.gps_bias_time_constant_s}}},
+          {"compass_bias", n.compass_bias}};
 }
 
 // ---- The HDF5 reader's block ("hdf5": {"paths": {...}, "heading": ..., ...}) ----

@@ -53,6 +53,11 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   if (n.yaw_noise) s.yaw.process_noise = *n.yaw_noise;
   if (n.heading_noise) s.heading_noise = *n.heading_noise;
   if (n.current_noise) s.current_noise = *n.current_noise;
+  s.gps_bias = n.gps_bias;
+  s.gps_bias_sd = n.gps_bias_sd_m;
+  s.gps_bias_time_constant = n.gps_bias_time_constant_s;
+  s.P0_diagonal(kNavGpsBiasNorth) = s.P0_diagonal(kNavGpsBiasEast) = s.gps_bias_sd * s.gps_bias_sd;
+  s.compass_bias = n.compass_bias;
   return s;
 }
 

@@ -67,10 +67,12 @@ class NavigationPass {
     if (!initialised_[kSensorGps]) return;  // nothing to predict from yet
     double north = 0.0, east = 0.0;
     plane_.forward(fix.a, fix.b, north, east);
-    const Eigen::Vector2d nu(north - filter_.state()(kNavNorth), east - filter_.state()(kNavEast));
+    Filter::Vector2 predicted;
+    Filter::Matrix2 S;
+    filter_.predicted_fix(predicted, S);  // position + GPS bias, with its covariance
+    const Eigen::Vector2d nu(north - predicted(0), east - predicted(1));
     const double r = config_.gps_sd_m * config_.gps_sd_m;
-    const Eigen::Matrix2d S =
-        filter_.covariance().topLeftCorner<2, 2>() + Eigen::Matrix2d::Identity() * r;
+    S += Eigen::Matrix2d::Identity() * r;
     const Eigen::LLT<Eigen::Matrix2d> llt(S);
     if (llt.info() != Eigen::Success) {
       score_.diverged = true;

@@ -57,9 +57,16 @@ double reference_log_likelihood(const Config& config, const NavigationSeries& se
         plane.forward(s.a, s.b, north, east);
         if (holdout.withheld(fix++)) {
           if (!gps_seen) continue;
-          const Eigen::Vector2d nu(north - f.state()(kNavNorth), east - f.state()(kNavEast));
-          const Eigen::Matrix2d S =
+          // The fix is position + GPS bias (when on): both blocks of the covariance, written out.
+          Eigen::Vector2d nu(north - f.state()(kNavNorth), east - f.state()(kNavEast));
+          Eigen::Matrix2d S =
               f.covariance().topLeftCorner<2, 2>() + gps_var * Eigen::Matrix2d::Identity();
+          if (f.settings().gps_bias) {
+            const int b = kNavGpsBiasNorth;  // north and east bias are adjacent states
+            nu -= Eigen::Vector2d(f.state()(b), f.state()(b + 1));
+            S += f.covariance().block<2, 2>(0, b) + f.covariance().block<2, 2>(b, 0) +
+                 f.covariance().block<2, 2>(b, b);
+          }
           sum += density(nu, S, 2, f.settings().gps.threshold);
           ++terms;
           continue;
