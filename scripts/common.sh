@@ -28,18 +28,22 @@ jaia_install_packages() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
 }
 
+# Both builds use clang: it compiles this template-heavy code base about twice as fast as GCC
+# (docs/testing.md, "CI duration"), and libFuzzer needs it. GCC, Debian's default compiler, still
+# compiles every public header with warnings as errors in the install_consumer test.
+JAIA_CLANG=(-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++)
+
 # The optimised build that the demo, the tests, the benchmarks and the Python package share:
 # -O2 without debug information (it makes the template-heavy tests compile markedly slower),
 # position-independent so that the Python extension module links its libraries.
 JAIA_RELEASE_DIR="$JAIA_ROOT/build/release"
-JAIA_RELEASE_ARGS=(-DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG"
+JAIA_RELEASE_ARGS=("${JAIA_CLANG[@]}" -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG"
   -DJAIA_AIE_WERROR=ON -DCMAKE_POSITION_INDEPENDENT_CODE=ON)
 
-# The sanitizer build, which also builds the fuzz targets: clang (libFuzzer needs it, and it
-# compiles this code base about 1.8 times faster than GCC under the sanitizers), -O1 and line
-# tables for the sanitizers' stack traces, no benchmarks.
+# The sanitizer build, which also builds the fuzz targets: -O1 and line tables for the
+# sanitizers' stack traces, no benchmarks.
 JAIA_SANITIZE_DIR="$JAIA_ROOT/build/sanitize"
-JAIA_SANITIZE_ARGS=(-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug
+JAIA_SANITIZE_ARGS=("${JAIA_CLANG[@]}" -DCMAKE_BUILD_TYPE=Debug
   "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -gline-tables-only" -DJAIA_AIE_WERROR=ON -DJAIA_AIE_SANITIZE=ON
   -DJAIA_AIE_FUZZ=ON -DJAIA_AIE_BUILD_BENCHMARKS=OFF)
 
