@@ -75,8 +75,11 @@ TEST(TangentPlane, OriginAndAntimeridian) {
   const TangentPlane plane(-42.0, 179.9);
   double north = 1.0, east = 1.0;
   plane.forward(-42.0, 179.9, north, east);
-  EXPECT_EQ(north, 0.0);  // exactly: every term vanishes at the origin
-  EXPECT_EQ(east, 0.0);
+  // At the origin every term cancels in exact arithmetic; what is left is the rounding of
+  // Earth-radius-sized intermediates (6.4e6 m × 2.2e-16 ≈ 1.4e-9 m per operation). GCC's
+  // evaluation happens to give exactly 0, clang's 6e-13 m.
+  EXPECT_NEAR(north, 0.0, 2e-9);
+  EXPECT_NEAR(east, 0.0, 2e-9);
   // 20 km east of 179.9° crosses the antimeridian: the longitude comes back in [-180, 180].
   double lat = 0.0, lon = 0.0;
   ASSERT_TRUE(plane.reverse(0.0, 20000.0, lat, lon));
