@@ -49,10 +49,10 @@ settings=()
 if [ -n "${JAIA_PYTHON_BUILD_DIR:-}" ]; then
   # pyproject.toml turns the tests and benchmarks off for a build of its own; in a shared build
   # they stay as they are, so that the next build of the tests compiles nothing again.
-  settings=(-C "build-dir=$JAIA_PYTHON_BUILD_DIR")
+  settings=(--config-settings "build-dir=$JAIA_PYTHON_BUILD_DIR")
   for option in JAIA_AIE_BUILD_TESTS JAIA_AIE_BUILD_BENCHMARKS; do
     value=$(sed -n "s/^$option:BOOL=//p" "$JAIA_PYTHON_BUILD_DIR/CMakeCache.txt")
-    settings+=(-C "cmake.define.$option=${value:-ON}")
+    settings+=(--config-settings "cmake.define.$option=${value:-ON}")
   done
 fi
 start=$SECONDS
