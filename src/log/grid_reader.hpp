@@ -1,0 +1,103 @@
+#pragma once
+// The log reader's internals (log_reader.cpp, grid_reader_rows.cpp): one pass over a log, its
+// header and rows parsed into fields and fed to the resampler. Internal to jaia_aie_log.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/errors.hpp"
+#include "log/columns.hpp"
+#include "log/held_copies.hpp"
+#include "log/log_reader.hpp"
+#include "log/measurements.hpp"
+#include "log/resampler.hpp"
+#include "log/row_source.hpp"
+
+namespace jaia_aie::log {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// One data row's values by field (NaN: missing) and where each field's cell begins.
+struct Row {
+  std::array<double, kFieldCount> value;
+  std::array<std::int64_t, kFieldCount> cell_column{};
+  std::int64_t time_us = 0;
+  bool have_time = false;
+};
+
+class GridReader {
+ public:
+  GridReader(const std::string& path, const Config& config,
+             const std::function<void(const GridStep&)>& on_step, const LogReadOptions& options)
+      : path_(path),
+        config_(config),
+        on_step_(on_step),
+        options_(options),
+        resampler_(config.step_s, config.max_gap_s,
+                   [this](const ResampledStep& step, std::int64_t k) { emit(step, k); }) {
+    summary_.file = path == "-" ? "<stdin>" : path;
+    summary_.origin_lat_deg = kNaN;
+    summary_.origin_lon_deg = kNaN;
+    summary_.first_grid_time_s = kNaN;
+    summary_.step_s = config.step_s;
+    summary_.surge_measurement = config.surge.measurement;
+  }
+
+  LogSummary run();
+
+ private:
+  LogSummary run_source(RowSource& source);
+  void parse_header(std::string_view line);
+  void use_header(std::vector<std::string> names,
+                  const std::map<std::string, std::string>& mapping);
+  void accept_row(Row& row);
+  void require_columns();
+  void parse_row(std::string_view line);
+  void check_ranges(const Row& row);
+  void tokenise(std::string_view line, Row& row) const;
+  double row_time(const Row& row);
+  void add_samples(const Row& row, double t);
+  void forward_samples(const Row& row, double t);
+  void finish();
+  void emit(const ResampledStep& step, std::int64_t k);
+
+  bool has(int field) const { return columns_.has(field); }
+  void warn(const std::string& message) {
+    summary_.warnings.push_back(message);
+    if (options_.warnings) std::cerr << "jaia-aie: warning: " << message << '\n';
+  }
+  [[noreturn]] void fail(std::int64_t column, const std::string& what) const {
+    throw_input_error(summary_.file, line_number_, column, what);
+  }
+
+  const std::string& path_;
+  const Config& config_;
+  const std::function<void(const GridStep&)>& on_step_;
+  const LogReadOptions& options_;
+  LogSummary summary_;
+  std::int64_t line_number_ = 0;
+  ColumnMap columns_;
+  bool time_in_us_ = false;
+  bool have_first_time_ = false;
+  std::int64_t first_time_us_ = 0, last_time_us_ = 0;
+  double first_time_s_ = 0.0, last_time_s_raw_ = 0.0;
+  Resampler resampler_;
+  std::optional<MeasurementBuilder> measurements_;
+  struct WrapCount {
+    std::int64_t values = 0;
+    std::string first;  // "FILE:LINE:COL: "
+  };
+  std::array<WrapCount, kFieldCount> wrapped_{};
+  std::array<LogSample, 4> pre_grid_samples_{};  ///< newest of each kind before the grid starts
+  std::array<bool, 4> have_pre_grid_sample_{};
+  std::optional<HeldCopies> held_copies_;  // JDV exports only
+};
+
+}  // namespace jaia_aie::log

@@ -1,0 +1,189 @@
+// The GridReader's header and row parsing: column mapping and required columns, splitting a row
+// into fields, the row's time, and the plausible-range checks (the driver is log_reader.cpp).
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "common/csv.hpp"
+#include "common/errors.hpp"
+#include "common/number_format.hpp"
+#include "log/grid_reader.hpp"
+
+namespace jaia_aie::log {
+
+void GridReader::parse_header(std::string_view line) {
+  std::vector<std::string> names;
+  csv::for_each_cell(line, [&](std::string_view cell, std::int64_t) {
+    names.emplace_back(csv::trim(cell));
+    return true;
+  });
+  use_header(std::move(names), config_.columns);
+  if (columns_.jdv) held_copies_.emplace(columns_);
+}
+
+void GridReader::use_header(std::vector<std::string> names,
+                            const std::map<std::string, std::string>& mapping) {
+  columns_ = map_columns(std::move(names), mapping, summary_.file, line_number_);
+  for (int field = 0; field < kFieldCount; ++field)
+    if (has(field))
+      summary_.columns_used[kColumns[static_cast<std::size_t>(field)].name] =
+          columns_.names[static_cast<std::size_t>(columns_.column_of_field[field])];
+  for (std::size_t c = 0; c < columns_.names.size(); ++c)
+    if (columns_.field_of_column[c] < 0) summary_.columns_ignored.push_back(columns_.names[c]);
+  summary_.format = columns_.jdv ? "jdv" : "native";
+  require_columns();
+  time_in_us_ = !has(kTimeS);
+  summary_.time_column = time_in_us_ ? "time_us" : "time_s";
+  summary_.has_sog = has(kSog);
+  summary_.has_commands = has(kThrottle) || has(kRudder);
+  summary_.has_truth_position = has(kTrueLat) && has(kTrueLon);
+  summary_.has_truth_heading = has(kTrueHeading);
+  summary_.has_truth = summary_.has_truth_position || summary_.has_truth_heading ||
+                       has(kTrueSpeed) || has(kTrueThrust) || has(kTrueYawTorque);
+  if (!summary_.columns_ignored.empty()) {
+    std::string list;
+    for (const auto& name : summary_.columns_ignored) list += (list.empty() ? "" : ", ") + name;
+    warn(summary_.file + ": ignoring " + std::to_string(summary_.columns_ignored.size()) +
+         " unrecognised column(s): " + list);
+  }
+  if (columns_.jdv)
+    warn(summary_.file +
+         ": Jaia Data Vision CSV export detected: its 1 s sample-and-hold loses most of a 5 Hz "
+         "GPS; prefer a full-rate log (goby_log_tool HDF5 converted to CSV)");
+}
+
+namespace {
+
+// "expected 'lat_deg' (GPS latitude, WGS-84; JDV '.../TimePositionVelocity/location/lat', ...)",
+// from the schema.
+std::string expected_column(int field) {
+  const ColumnSpec& column = kColumns[static_cast<std::size_t>(field)];
+  std::string out = std::string("expected '") + column.name + "' (" + column.meaning;
+  for (const auto& [jdv_field, suffixes] : jdv_suffixes()) {
+    if (jdv_field != field) continue;
+    for (std::size_t i = 0; i < suffixes.size(); ++i)
+      out += (i == 0                     ? "; JDV '.../"
+              : i + 1 == suffixes.size() ? " or '.../"
+                                         : ", '.../") +
+             suffixes[i] + "'";
+  }
+  return out + ")";
+}
+
+}  // namespace
+
+void GridReader::require_columns() {
+  auto require = [&](bool ok, const std::string& what) {
+    if (!ok) throw_input_error(summary_.file, line_number_, 0, what);
+  };
+  require(has(kTimeS) || has(kTimeUs),
+          "missing required column: expected 'time_s' (seconds) or 'time_us' (microseconds "
+          "since the epoch, JDV '_utime_')");
+  for (const int field : {kLat, kLon, kHeading})
+    require(has(field), "missing required column: " + expected_column(field));
+  if (config_.surge.measurement == SurgeMeasurement::kSog)
+    require(has(kSog),
+            "surge.measurement is \"sog\" but the log has no speed over ground column: " +
+                expected_column(kSog));
+}
+
+// Splits the row into the fields it maps; checks the field count and every number.
+void GridReader::tokenise(std::string_view line, Row& row) const {
+  const std::size_t expected = columns_.names.size();
+  std::size_t column = 0;
+  const std::size_t found = csv::for_each_cell(line, [&](std::string_view raw, std::int64_t at) {
+    if (column >= expected) fail(at, csv::field_count_message(expected, "more"));
+    const int field = columns_.field_of_column[column];
+    if (field >= 0) {
+      const std::string_view text = csv::trim(raw);
+      row.cell_column[static_cast<std::size_t>(field)] = at;
+      if (!csv::is_missing(text)) {
+        double value = 0.0;
+        bool integer_us = false;  // time_us is read exactly as an integer when it is one
+        if (field == kTimeUs) {
+          const auto parsed = std::from_chars(text.data(), text.data() + text.size(), row.time_us);
+          integer_us = parsed.ec == std::errc() && parsed.ptr == text.data() + text.size();
+        }
+        if (!integer_us && !csv::parse_number(text, value))
+          fail(at, csv::expected_number_message(columns_.names[column], text));
+        if (field == kTimeUs && !integer_us) {
+          if (std::fabs(value) > 9.0e18) fail(at, "time_us out of range");
+          row.time_us = std::llround(value);
+        }
+        if (field != kTimeUs) row.value[static_cast<std::size_t>(field)] = value;
+        if (field == kTimeS || field == kTimeUs) row.have_time = true;
+      }
+    }
+    ++column;
+    return true;
+  });
+  if (found != expected)
+    fail(static_cast<std::int64_t>(line.size()) + 1,
+         csv::field_count_message(expected, std::to_string(found)));
+}
+
+// The row's time relative to the first row; it must not go backwards.
+double GridReader::row_time(const Row& row) {
+  const int time_field = time_in_us_ ? kTimeUs : kTimeS;
+  const std::int64_t at = row.cell_column[static_cast<std::size_t>(time_field)];
+  if (!row.have_time)
+    fail(at, "expected a time in column '" +
+                 columns_.names[static_cast<std::size_t>(columns_.column_of_field[time_field])] +
+                 "'");
+  double t = 0.0;
+  if (time_in_us_) {
+    if (!have_first_time_) {
+      first_time_us_ = row.time_us;
+      first_time_s_ = static_cast<double>(row.time_us) * 1e-6;
+    } else if (row.time_us < last_time_us_) {
+      fail(at, "time goes backwards: " + std::to_string(row.time_us) + " after " +
+                   std::to_string(last_time_us_));
+    }
+    last_time_us_ = row.time_us;
+    // Not before the first row, so only a negative first time can overflow the difference.
+    if (first_time_us_ < 0 &&
+        row.time_us > std::numeric_limits<std::int64_t>::max() + first_time_us_)
+      fail(at, "time_us out of range: " + std::to_string(row.time_us) +
+                   " is more than 2^63 µs after " + std::to_string(first_time_us_));
+    t = static_cast<double>(row.time_us - first_time_us_) * 1e-6;
+  } else {
+    const double seconds = row.value[kTimeS];
+    if (!have_first_time_) {
+      first_time_s_ = seconds;
+    } else if (seconds < last_time_s_raw_) {
+      char buffer[96];
+      std::snprintf(buffer, sizeof buffer, "time goes backwards: %.17g after %.17g", seconds,
+                    last_time_s_raw_);
+      fail(at, buffer);
+    }
+    last_time_s_raw_ = seconds;
+    t = seconds - first_time_s_;
+  }
+  have_first_time_ = true;
+  return t;
+}
+
+// Every value against its column's plausible range (log/schema.hpp): an error at the cell, or
+// for angles a count reported once at the end (finish()).
+void GridReader::check_ranges(const Row& row) {
+  for (int field = 0; field < kFieldCount; ++field) {
+    const ColumnSpec& spec = kColumns[static_cast<std::size_t>(field)];
+    const double v = field == kTimeUs ? static_cast<double>(row.time_us)
+                                      : row.value[static_cast<std::size_t>(field)];
+    if (field == kTimeUs ? !row.have_time || !time_in_us_ : !std::isfinite(v)) continue;
+    if (v >= spec.low && v <= spec.high) continue;
+    const std::int64_t at = row.cell_column[static_cast<std::size_t>(field)];
+    if (spec.out_of_range == OutOfRange::kWrapWarn) {
+      WrapCount& count = wrapped_[static_cast<std::size_t>(field)];
+      if (count.values++ == 0) count.first = located_message(summary_.file, line_number_, at, "");
+      continue;
+    }
+    const int column = columns_.column_of_field[static_cast<std::size_t>(field)];
+    fail(at, "column '" + columns_.names[static_cast<std::size_t>(column)] + "': " + shortest(v) +
+                 " is outside the plausible range " + shortest(spec.low) + ".." +
+                 shortest(spec.high) + " " + spec.unit);
+  }
+}
+
+}  // namespace jaia_aie::log
