@@ -10,7 +10,7 @@ jaia_aie_add_gtest(jaia_aie_core_tests LABELS core UNITY_GROUPS
   core_instances instantiate_float.cpp,instantiate_double.cpp,instantiate_long_double.cpp
   # The navigation filter and smoother (docs/navigation.md): the dense transcription, fault
   # scenarios and consistency on seeded runs (with the header-only streams of src/common/random.hpp).
-  core_navigation navigation_filter_test.cpp,navigation_fault_test.cpp,navigation_consistency_test.cpp)
+  core_navigation navigation_filter_test.cpp,navigation_edges_test.cpp,navigation_fault_test.cpp,navigation_consistency_test.cpp)
 target_include_directories(jaia_aie_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's packet math for the long double,
 # run-time-sized AdaptiveInputEstimator (the vector is ThetaVector::Zero(n) just above); reported
