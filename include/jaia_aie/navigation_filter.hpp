@@ -172,11 +172,8 @@ class NavigationFilter {
                   valid_variance(variance), status))
       return status;
     const Scalar c = cos_heading(), s = sin_heading();
-    Eigen::Matrix<Scalar, 1, kStates> H = Eigen::Matrix<Scalar, 1, kStates>::Zero();
-    H(0, kNavSpeed) = (v(0) * c + v(1) * s) / speed;
-    H(0, kNavHeading) = x_(kNavSpeed) * (v(1) * c - v(0) * s) / speed;
-    H(0, kNavCurrentNorth) = v(0) / speed;
-    H(0, kNavCurrentEast) = v(1) / speed;
+    Eigen::Matrix<Scalar, 1, kStates> H;
+    detail::sog_jacobian(v, speed, x_(kNavSpeed), c, s, H);
     return update_scalar(kSensorSog, sog - speed, H, variance, kSogRejected, kSogReset);
   }
 
@@ -192,11 +189,8 @@ class NavigationFilter {
                   valid_variance(variance), status))
       return status;
     const Scalar c = cos_heading(), s = sin_heading();
-    Eigen::Matrix<Scalar, 1, kStates> H = Eigen::Matrix<Scalar, 1, kStates>::Zero();
-    H(0, kNavSpeed) = (v(0) * s - v(1) * c) / speed2;
-    H(0, kNavHeading) = x_(kNavSpeed) * (v(0) * c + v(1) * s) / speed2;
-    H(0, kNavCurrentNorth) = -v(1) / speed2;
-    H(0, kNavCurrentEast) = v(0) / speed2;
+    Eigen::Matrix<Scalar, 1, kStates> H;
+    detail::cog_jacobian(v, speed2, x_(kNavSpeed), c, s, H);
     return update_scalar(kSensorCog, wrap_pi(cog - atan2(v(1), v(0))), H, variance, kCogRejected,
                          kCogReset);
   }
@@ -243,13 +237,7 @@ class NavigationFilter {
  private:
   /// The GPS fix's measurement model: its Jacobian and the predicted fix.
   void gps_model(Eigen::Matrix<Scalar, 2, kStates>& H, Vector2& predicted) const noexcept {
-    H.setZero();
-    H(0, kNavNorth) = H(1, kNavEast) = Scalar(1);
-    predicted = Vector2(x_(kNavNorth), x_(kNavEast));
-    if (settings_.gps_bias) {
-      H(0, kNavGpsBiasNorth) = H(1, kNavGpsBiasEast) = Scalar(1);
-      predicted += Vector2(x_(kNavGpsBiasNorth), x_(kNavGpsBiasEast));
-    }
+    detail::gps_measurement_model(x_, settings_.gps_bias, H, predicted);
   }
   struct Unchecked {};
   using SensorState = detail::NavigationSensorState<Scalar>;
@@ -278,16 +266,8 @@ class NavigationFilter {
   /// −U would push U further from the truth).
   bool velocity_significant(const Scalar& minimum) const noexcept {
     const Vector2 v = ground_velocity();
-    const Scalar U = x_(kNavSpeed), c = cos_heading(), s = sin_heading();
-    const int index[3] = {kNavHeading, kNavSpeed, kNavCurrentNorth};
-    const Scalar north[3] = {-U * s, c, Scalar(1)};
-    const int east_index[3] = {kNavHeading, kNavSpeed, kNavCurrentEast};
-    const Scalar east[3] = {U * c, s, Scalar(1)};
-    Scalar variance(0);
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        variance += north[i] * north[j] * P_(index[i], index[j]) +
-                    east[i] * east[j] * P_(east_index[i], east_index[j]);
+    const Scalar variance =
+        detail::ground_velocity_variance(P_, x_(kNavSpeed), cos_heading(), sin_heading());
     const Scalar speed2 = v.squaredNorm();
     const Scalar k = settings_.velocity_significance;
     return !(speed2 < minimum * minimum) && !(speed2 < k * k * variance);
@@ -333,9 +313,7 @@ class NavigationFilter {
   }
 
   const MeasurementGate<Scalar>& gate(NavigationSensor sensor) const noexcept {
-    const MeasurementGate<Scalar>* gates[] = {&settings_.gps, &settings_.heading, &settings_.sog,
-                                              &settings_.cog};
-    return *gates[sensor];
+    return detail::navigation_gate(settings_, sensor);
   }
 
   template <int M>
@@ -397,12 +375,7 @@ class NavigationFilter {
   }
 
   void reinitialise(std::uint32_t mask) noexcept {
-    for (int i = 0; i < kStates; ++i) {
-      if ((mask & (1u << i)) == 0) continue;
-      P_.row(i).setZero();
-      P_.col(i).setZero();
-      P_(i, i) = settings_.P0_diagonal(i);
-    }
+    detail::reinitialise_states(mask, settings_.P0_diagonal, P_);
   }
 
   void check_and_symmetrise(Status& status) noexcept {

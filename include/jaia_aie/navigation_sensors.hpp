@@ -1,6 +1,7 @@
 #pragma once
 // The navigation filter's sensors (navigation_filter.hpp): their names, per-sensor counts and
-// gate state, which states a persistent run of rejections resets, and the Joseph-form
+// gate state, their measurement models (GPS, and the Jacobians of SOG and COG about the ground
+// velocity), which states a persistent run of rejections resets, and the Joseph-form
 // covariance update every measurement shares.
 #include <Eigen/Core>
 #include <cstdint>
@@ -33,6 +34,69 @@ struct NavigationSensorState {
   bool initialised = false;
 };
 
+/// The gate settings of a sensor.
+template <class Scalar>
+const MeasurementGate<Scalar>& navigation_gate(const NavigationSettings<Scalar>& settings,
+                                               NavigationSensor sensor) noexcept {
+  const MeasurementGate<Scalar>* gates[] = {&settings.gps, &settings.heading, &settings.sog,
+                                            &settings.cog};
+  return *gates[sensor];
+}
+
+/// The GPS fix's measurement model: its Jacobian and the predicted fix (position, + b_gps).
+template <class Scalar, int N>
+void gps_measurement_model(const Eigen::Matrix<Scalar, N, 1>& x, bool gps_bias,
+                           Eigen::Matrix<Scalar, 2, N>& H,
+                           Eigen::Matrix<Scalar, 2, 1>& predicted) noexcept {
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  H.setZero();
+  H(0, kNavNorth) = H(1, kNavEast) = Scalar(1);
+  predicted = Vector2(x(kNavNorth), x(kNavEast));
+  if (gps_bias) {
+    H(0, kNavGpsBiasNorth) = H(1, kNavGpsBiasEast) = Scalar(1);
+    predicted += Vector2(x(kNavGpsBiasNorth), x(kNavGpsBiasEast));
+  }
+}
+
+/// H of speed over ground |v| about the ground velocity v = U (c, s) + (cN, cE), c = cos ψ,
+/// s = sin ψ, speed = |v|.
+template <class Scalar, int N>
+void sog_jacobian(const Eigen::Matrix<Scalar, 2, 1>& v, const Scalar& speed, const Scalar& U,
+                  const Scalar& c, const Scalar& s, Eigen::Matrix<Scalar, 1, N>& H) noexcept {
+  H.setZero();
+  H(0, kNavSpeed) = (v(0) * c + v(1) * s) / speed;
+  H(0, kNavHeading) = U * (v(1) * c - v(0) * s) / speed;
+  H(0, kNavCurrentNorth) = v(0) / speed;
+  H(0, kNavCurrentEast) = v(1) / speed;
+}
+
+/// H of course over ground atan2(vE, vN) about the same ground velocity, speed2 = |v|².
+template <class Scalar, int N>
+void cog_jacobian(const Eigen::Matrix<Scalar, 2, 1>& v, const Scalar& speed2, const Scalar& U,
+                  const Scalar& c, const Scalar& s, Eigen::Matrix<Scalar, 1, N>& H) noexcept {
+  H.setZero();
+  H(0, kNavSpeed) = (v(0) * s - v(1) * c) / speed2;
+  H(0, kNavHeading) = U * (v(0) * c + v(1) * s) / speed2;
+  H(0, kNavCurrentNorth) = -v(1) / speed2;
+  H(0, kNavCurrentEast) = v(0) / speed2;
+}
+
+/// trace G P Gᵀ, the variance of the ground velocity, G its Jacobian in (ψ, U, cN, cE).
+template <class Scalar, int N>
+Scalar ground_velocity_variance(const Eigen::Matrix<Scalar, N, N>& P, const Scalar& U,
+                                const Scalar& c, const Scalar& s) noexcept {
+  const int index[3] = {kNavHeading, kNavSpeed, kNavCurrentNorth};
+  const Scalar north[3] = {-U * s, c, Scalar(1)};
+  const int east_index[3] = {kNavHeading, kNavSpeed, kNavCurrentEast};
+  const Scalar east[3] = {U * c, s, Scalar(1)};
+  Scalar variance(0);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      variance += north[i] * north[j] * P(index[i], index[j]) +
+                  east[i] * east[j] * P(east_index[i], east_index[j]);
+  return variance;
+}
+
 /// The states a persistent run of rejections re-initialises (to P0's variance, no correlation)
 /// before the measurement is fused ungated. A GPS jump resets the position and, when it is on,
 /// the GPS bias (its variance back to σ²: the old estimate says little about the new error);
@@ -49,6 +113,18 @@ inline std::uint32_t navigation_reset_mask(NavigationSensor sensor, bool gps_bia
     default:  // The course disagrees persistently: the heading or the current is wrong (the
               // course cannot tell which), so both start again and it re-apportions them.
       return (1u << kNavHeading) | (1u << kNavCurrentNorth) | (1u << kNavCurrentEast);
+  }
+}
+
+/// The states in `mask` start again: P0's variance, no correlation.
+template <class Scalar, int N>
+void reinitialise_states(std::uint32_t mask, const Eigen::Matrix<Scalar, N, 1>& P0_diagonal,
+                         Eigen::Matrix<Scalar, N, N>& P) noexcept {
+  for (int i = 0; i < N; ++i) {
+    if ((mask & (1u << i)) == 0) continue;
+    P.row(i).setZero();
+    P.col(i).setZero();
+    P(i, i) = P0_diagonal(i);
   }
 }
 
