@@ -1,0 +1,118 @@
+// The configuration written back as JSON (to_json: every key, as parse_config reads it) and the
+// discretised models (models_json); the parsing is in config.cpp and config_sections.cpp.
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "config/config.hpp"
+#include "config/config_sections.hpp"
+
+namespace jaia_aie {
+
+namespace {
+
+using json = nlohmann::json;
+using namespace config_sections;  // the sections' writers (config_sections.hpp)
+
+json matrix_json(const Eigen::MatrixXd& m) {
+  if (m.rows() == m.cols() &&
+      m.isApprox(Eigen::MatrixXd::Identity(m.rows(), m.cols()) * m(0, 0), 0.0))
+    return m(0, 0);
+  json rows = json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    json row = json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json vector_json(const Eigen::VectorXd& v) {
+  json out = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v(i));
+  return out;
+}
+
+json channel_json(const ChannelConfig& c) {
+  const bool surge = c.channel == Channel::kSurge;
+  json out;
+  json model;
+  if (c.model.inertia && c.model.drag) {
+    model[surge ? "m" : "I"] = *c.model.inertia;
+    model[surge ? "d" : "c"] = *c.model.drag;
+  } else {
+    model["a"] = c.model.a;
+    model["b"] = c.model.b;
+  }
+  model["gain"] = c.model.gain;
+  out["model"] = model;
+  out["noise"] = {{"V1", matrix_json(c.noise.V1)},
+                  {"V2", c.noise.V2},
+                  {"P0", matrix_json(c.noise.P0)},
+                  {"x0", vector_json(c.noise.x0)}};
+  out["aie"] = {
+      {"ne", c.aie.ne},
+      {"nf", c.aie.nf},
+      {"Rz", c.aie.Rz},
+      {"Rd", c.aie.Rd},
+      {"Rtheta", matrix_json(c.aie.Rtheta)},
+      {"lambda", c.aie.lambda},
+      {"max_abs_input", c.aie.max_abs_input},
+      {"health",
+       {{"enabled", c.aie.health.enabled},
+        {"window", c.aie.health.window},
+        {"nis_threshold", c.aie.health.nis_threshold},
+        {"covariance_growth", c.aie.health.covariance_growth}}},
+      {"forgetting", c.aie.forgetting == AieForgetting::kVariable ? "variable" : "constant"},
+      {"variable_forgetting",
+       {{"eta", c.aie.variable_forgetting.eta},
+        {"short_window", c.aie.variable_forgetting.short_window},
+        {"long_window", c.aie.variable_forgetting.long_window},
+        {"min_lambda", c.aie.variable_forgetting.min_lambda}}}};
+  out["kf"] = {{"nominal_input", c.nominal_input},
+               {"input", c.kf_input == KfInput::kCommand ? "command" : "nominal"},
+               {"command_scale", c.command_scale},
+               {"command_offset", c.command_offset},
+               {"command_dead_band", c.command_dead_band}};
+  out["augkf"] = {{"q_u", c.augkf.q_u},
+                  {"input_variance0", c.augkf.input_variance0},
+                  {"input0", c.augkf.input0}};
+  if (surge) out["measurement"] = surge_measurement_name(c.measurement);
+  return out;
+}
+
+}  // namespace
+
+json to_json(const Config& config) {
+  json out;
+  out["step_s"] = config.step_s;
+  out["max_gap_s"] = config.max_gap_s;
+  json columns = json::object();
+  for (const auto& [canonical, name] : config.columns) columns[canonical] = name;
+  out["columns"] = columns;
+  out["hdf5"] = hdf5_json(config.hdf5);
+  out["surge"] = channel_json(config.surge);
+  out["heading"] = channel_json(config.heading);
+  out["navigation"] = navigation_json(config.navigation);
+  return out;
+}
+
+json models_json(const Config& config) {
+  json out;
+  for (const ChannelConfig* c : {&config.surge, &config.heading}) {
+    const IncrementModel<double> model = c->make_model(config.step_s);
+    json A = json::array();
+    for (int i = 0; i < 3; ++i) A.push_back({model.A()(i, 0), model.A()(i, 1), model.A()(i, 2)});
+    out[channel_name(c->channel)] = {
+        {"A", A},
+        {"B", {model.B()(0), model.B()(1), model.B()(2)}},
+        {"C", {model.C()(0), model.C()(1), model.C()(2)}},
+        {"a", model.a()},
+        {"b", model.b()},
+        {"gain", model.gain()},
+        {"step_s", config.step_s},
+    };
+  }
+  return out;
+}
+
+}  // namespace jaia_aie
