@@ -12,20 +12,70 @@
 
 namespace jaia_aie::cli {
 
+namespace {
+
+struct TuneFlags {
+  std::string log, output, channels;
+  std::vector<std::string> configs;
+  bool json = false, quiet = false, keep_measurement = false;
+  int lead = tune::TuneOptions{}.aie_lead;
+  std::vector<int> holdout = {tune::FixHoldout{}.block, tune::FixHoldout{}.period};
+};
+
+/// The one-line-per-channel summary on stdout (without --json).
+void print_tune_summary(const tune::TuneResult& result, const std::string& output) {
+  for (const tune::ChannelTuning& t : result.channels)
+    std::cout << channel_name(t.channel) << ": AIE log-likelihood per measurement " << t.aie_before
+              << " -> " << t.aie_after << ", augmented KF " << t.augkf_before << " -> "
+              << t.augkf_after << '\n';
+  if (!result.navigation_skipped.empty())
+    std::cout << "nav: not tuned: " << result.navigation_skipped << '\n';
+  if (result.navigation)
+    std::cout << "nav: log-likelihood per scored term " << result.navigation->before << " -> "
+              << result.navigation->after << " (withheld fixes "
+              << result.navigation->withheld_before << " -> " << result.navigation->withheld_after
+              << ")\n";
+  std::cout << "jaia-aie: tuned configuration in " << output << " (" << result.evaluations
+            << " evaluations, " << result.wall_time_s << " s)\n";
+}
+
+int run_tune(const TuneFlags& flags) {
+  const Config base = load_configs(flags.configs);
+  tune::TuneOptions options;
+  // Default: both channels, and the navigation filter if the log has enough fixes.
+  tune::parse_channels(flags.channels, "--channels", options);
+  options.progress = !flags.quiet;
+  options.aie_lead = flags.lead;
+  options.prefer_sog = !flags.keep_measurement;
+  if (flags.holdout[0] < 0 || flags.holdout[1] < 1 || flags.holdout[0] >= flags.holdout[1])
+    throw InputError("--holdout: expected BLOCK,PERIOD with 0 <= BLOCK < PERIOD");
+  options.holdout = {flags.holdout[0], flags.holdout[1]};
+  LogReadOptions read_options;
+  read_options.warnings = !flags.quiet;
+  read_options.progress = !flags.quiet && ::isatty(STDERR_FILENO) == 1;
+  const tune::TuneLog log = tune::load_tune_log(flags.log, base, read_options);
+  const tune::TuneResult result = tune::tune(log, base, options);
+  const nlohmann::json tuned = to_json(result.config);
+  // The written file must be one that replay -c accepts: parse it before writing.
+  (void)parse_config(tuned, flags.output);
+  write_file_atomically(flags.output, tuned.dump(2) + "\n");
+  if (flags.json) {
+    std::cout << result.to_json().dump(2) << '\n';
+  } else {
+    print_tune_summary(result, flags.output);
+  }
+  return 0;
+}
+
+}  // namespace
+
 Command add_tune_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "tune",
       "Choose each channel's noise, AIE and augmented-KF settings and the navigation filter's\n"
       "noise from a log's own measurements (maximum predictive likelihood of the innovations and\n"
       "of withheld GPS fixes; no ground truth) and write a complete configuration");
-  struct Flags {
-    std::string log, output, channels;
-    std::vector<std::string> configs;
-    bool json = false, quiet = false, keep_measurement = false;
-    int lead = tune::TuneOptions{}.aie_lead;
-    std::vector<int> holdout = {tune::FixHoldout{}.block, tune::FixHoldout{}.period};
-  };
-  auto flags = std::make_shared<Flags>();
+  auto flags = std::make_shared<TuneFlags>();
   app->add_option("LOG", flags->log, "CSV log (native or Jaia Data Vision export); '-' = stdin")
       ->required();
   app->add_option("-c,--config", flags->configs,
@@ -52,46 +102,7 @@ Command add_tune_command(CLI::App& parent) {
       ->delimiter(',')
       ->expected(2);
   app->add_flag("-q,--quiet", flags->quiet, "No progress and no warnings on stderr");
-  return {app, [flags]() {
-            const Config base = load_configs(flags->configs);
-            tune::TuneOptions options;
-            // Default: both channels, and the navigation filter if the log has enough fixes.
-            tune::parse_channels(flags->channels, "--channels", options);
-            options.progress = !flags->quiet;
-            options.aie_lead = flags->lead;
-            options.prefer_sog = !flags->keep_measurement;
-            if (flags->holdout[0] < 0 || flags->holdout[1] < 1 ||
-                flags->holdout[0] >= flags->holdout[1])
-              throw InputError("--holdout: expected BLOCK,PERIOD with 0 <= BLOCK < PERIOD");
-            options.holdout = {flags->holdout[0], flags->holdout[1]};
-            LogReadOptions read_options;
-            read_options.warnings = !flags->quiet;
-            read_options.progress = !flags->quiet && ::isatty(STDERR_FILENO) == 1;
-            const tune::TuneLog log = tune::load_tune_log(flags->log, base, read_options);
-            const tune::TuneResult result = tune::tune(log, base, options);
-            const nlohmann::json tuned = to_json(result.config);
-            // The written file must be one that replay -c accepts: parse it before writing.
-            (void)parse_config(tuned, flags->output);
-            write_file_atomically(flags->output, tuned.dump(2) + "\n");
-            if (flags->json) {
-              std::cout << result.to_json().dump(2) << '\n';
-            } else {
-              for (const tune::ChannelTuning& t : result.channels)
-                std::cout << channel_name(t.channel) << ": AIE log-likelihood per measurement "
-                          << t.aie_before << " -> " << t.aie_after << ", augmented KF "
-                          << t.augkf_before << " -> " << t.augkf_after << '\n';
-              if (!result.navigation_skipped.empty())
-                std::cout << "nav: not tuned: " << result.navigation_skipped << '\n';
-              if (result.navigation)
-                std::cout << "nav: log-likelihood per scored term " << result.navigation->before
-                          << " -> " << result.navigation->after << " (withheld fixes "
-                          << result.navigation->withheld_before << " -> "
-                          << result.navigation->withheld_after << ")\n";
-              std::cout << "jaia-aie: tuned configuration in " << flags->output << " ("
-                        << result.evaluations << " evaluations, " << result.wall_time_s << " s)\n";
-            }
-            return 0;
-          }};
+  return {app, [flags]() { return run_tune(*flags); }};
 }
 
 }  // namespace jaia_aie::cli
