@@ -8,7 +8,7 @@ jaia_aie_add_gtest(jaia_aie_core_tests LABELS core UNITY_GROUPS
   core_kf kalman_filter_test.cpp,augmented_kf_test.cpp,estimation_quality_test.cpp,model_test.cpp,validation_test.cpp,instantiation_test.cpp
   # The navigation filter and smoother (docs/navigation.md): the dense transcription, fault
   # scenarios and consistency on seeded runs (with the header-only streams of src/common/random.hpp).
-  core_navigation navigation_filter_test.cpp,navigation_fault_test.cpp,navigation_consistency_test.cpp)
+  core_navigation navigation_filter_test.cpp,navigation_edges_test.cpp,navigation_fault_test.cpp,navigation_consistency_test.cpp)
 target_include_directories(jaia_aie_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # Every member of the real-time templates compiles for every scalar (explicit instantiations):
 # a check of the compiler's, with nothing to run, so the optimised build makes it and the
