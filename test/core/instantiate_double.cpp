@@ -4,6 +4,7 @@
 #include "jaia_aie/augmented_kalman_filter.hpp"
 #include "jaia_aie/kalman_filter.hpp"
 #include "jaia_aie/model.hpp"
+#include "jaia_aie/navigation_filter.hpp"
 
 template class jaia_aie::IncrementModel<double>;
 template class jaia_aie::KalmanFilter<double>;
@@ -13,3 +14,5 @@ template class jaia_aie::AdaptiveInputEstimator<double, 3, 4>;
 template class jaia_aie::AdaptiveInputEstimator<double, 1, 1>;
 template class jaia_aie::AdaptiveInputEstimator<double, 8, 16>;
 template class jaia_aie::AdaptiveInputEstimator<double, Eigen::Dynamic, Eigen::Dynamic>;
+// The biases are run-time switches: one size per scalar.
+template class jaia_aie::NavigationFilter<double>;

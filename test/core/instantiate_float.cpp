@@ -4,9 +4,12 @@
 #include "jaia_aie/augmented_kalman_filter.hpp"
 #include "jaia_aie/kalman_filter.hpp"
 #include "jaia_aie/model.hpp"
+#include "jaia_aie/navigation_filter.hpp"
 
 template class jaia_aie::IncrementModel<float>;
 template class jaia_aie::KalmanFilter<float>;
 template class jaia_aie::AugmentedKalmanFilter<float>;
 template class jaia_aie::AdaptiveInputEstimator<float, 4, 8>;
 template class jaia_aie::AdaptiveInputEstimator<float, Eigen::Dynamic, Eigen::Dynamic>;
+// The biases are run-time switches: one size per scalar.
+template class jaia_aie::NavigationFilter<float>;

@@ -15,10 +15,6 @@
 #include "matrix_testing.hpp"
 #include "navigation_simulation.hpp"
 
-// Every member compiles for every scalar (the biases are run-time switches: one size).
-template class jaia_aie::NavigationFilter<float>;
-template class jaia_aie::NavigationFilter<long double>;
-
 namespace {
 
 using namespace jaia_aie;
