@@ -29,6 +29,11 @@ function(jaia_aie_add_gtest name)
     # ISO C++17 before C++20; clang's -Wpedantic says so, GCC's does not).
     target_compile_options(${name} PRIVATE -Wno-gnu-zero-variadic-macro-arguments)
   endif()
+  if(JAIA_AIE_SANITIZE)
+    # Tests whose long searches repeat the same code paths run a shorter version under the
+    # sanitizers (each says what it shortens).
+    target_compile_definitions(${name} PRIVATE JAIA_AIE_UNDER_SANITIZERS=1)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "JAIA_AIE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
@@ -36,8 +41,13 @@ endfunction()
 add_subdirectory(support)
 add_subdirectory(core)
 add_subdirectory(realtime)
-add_subdirectory(firmware)
-add_subdirectory(install)
+# The firmware build (-fno-exceptions) and the installed-header consumer check how the headers
+# compile, which the optimised build does; the code they run is the core tests', which the
+# sanitizer build runs.
+if(NOT JAIA_AIE_SANITIZE)
+  add_subdirectory(firmware)
+  add_subdirectory(install)
+endif()
 if(JAIA_AIE_BUILD_TOOLS)
   add_subdirectory(config)
   add_subdirectory(log)

@@ -37,15 +37,20 @@ TEST(Tuner, RecoversKnownMeasurementNoiseAndInputRandomWalk) {
   truth.V1 = Eigen::Vector3d(1e-5, 1e-4, 0.0).asDiagonal();
   truth.V2 = 0.25;
   const double q_u = 2e-3;
+#ifdef JAIA_AIE_UNDER_SANITIZERS
+  const long steps = 2000;  // a third of the search's work; still 5σ inside the bar below
+#else
+  const long steps = 6000;
+#endif
   const test::SyntheticChannel data =
-      test::synthetic_channel(base.surge.make_model(base.step_s), truth, q_u, 1.0, 6000, 21);
+      test::synthetic_channel(base.surge.make_model(base.step_s), truth, q_u, 1.0, steps, 21);
   TuneOptions options;
   options.channels = {Channel::kSurge};
   options.tune_aie = false;  // the augmented KF's model is the one that generated the data
   options.navigation = false;
   const TuneResult result = tune(surge_only_log(data.y), base, options);
-  // 6000 measurements: the maximum-likelihood V2 has a relative standard deviation of a few
-  // per cent here, so 15 % is a real test (the default V2 is 4.46, 18× off).
+  // 6000 (2000) measurements: the maximum-likelihood V2 has a relative standard deviation of
+  // about √(2/n) = 2 (3) % here, so 15 % is a real test (the default V2 is 4.46, 18× off).
   EXPECT_NEAR(result.config.surge.noise.V2, truth.V2, 0.15 * truth.V2);
   // q_u is seen only through two integrations of the input into the increments: within a
   // factor of 2 (the default 1e-2 is 5× off).
@@ -93,7 +98,11 @@ TEST(Tuner, TruthColumnsChangeNothing) {
   options.ne_grid = {2};
   options.nf_grid = {2, 4};
   options.local_searches = 1;
+#ifdef JAIA_AIE_UNDER_SANITIZERS
+  options.max_evaluations = 20;  // identical results hold for any budget
+#else
   options.max_evaluations = 80;
+#endif
   const TuneResult a = tune(with, base, options);
   const TuneResult b = tune(without, base, options);
   ASSERT_TRUE(a.navigation.has_value());  // the navigation filter is tuned too (1300 fixes)
