@@ -18,4 +18,6 @@ set_source_files_properties(src/module.cpp PROPERTIES
 # nanobind's headers as system headers: this project's warnings are for its own code.
 target_include_directories(_core SYSTEM PRIVATE ${NB_DIR}/include)
 jaia_aie_set_warnings(_core)
-install(TARGETS _core LIBRARY DESTINATION jaia_aie COMPONENT python)
+# Only a component install (scikit-build-core asks for "python") takes it: the optimised build is
+# also the Python build in scripts/test.sh, and its Debian package and plain installs stay without it.
+install(TARGETS _core LIBRARY DESTINATION jaia_aie COMPONENT python EXCLUDE_FROM_ALL)
