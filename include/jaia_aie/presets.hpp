@@ -31,11 +31,14 @@ inline constexpr double kMaxSteadyYawRateRadPerS = 2.0;
 
 /// The constant input u that holds the steady rate p' = γ b u / a of the model p'' = -a p' + b u
 /// with output gain γ at `steady_rate` (in the output's unit per second): a |steady_rate| / |γ b|.
+/// Without drag (a = 0) no input holds a steady rate: then AieSettings's own bound (1e4).
 template <class Scalar>
 Scalar steady_input_bound(const Scalar& a, const Scalar& b, const Scalar& gain,
                           const Scalar& steady_rate) {
   using std::abs;
-  return a * abs(steady_rate) / abs(gain * b);
+  using std::isfinite;
+  const Scalar bound = a * abs(steady_rate) / abs(gain * b);
+  return bound > Scalar(0) && isfinite(bound) ? bound : AieSettings<Scalar>{}.max_abs_input;
 }
 
 /// Surge: a = 0.66397, b = 1, γ = 1.4162; ne = 4, nf = 8, Rz = 1, Rd = 50, Rθ = 10^-0.01 I9.

@@ -183,6 +183,12 @@ TEST(Config, MaxAbsInputFollowsTheModelUnlessGiven) {
   const Config identified = load_configs({dir + "model.json"});
   EXPECT_DOUBLE_EQ(identified.surge.aie.max_abs_input, 0.5 * 10.0 / 2.0);
   EXPECT_EQ(load_configs({dir + "bound.json", dir + "model.json"}).surge.aie.max_abs_input, 7.0);
+  // Without drag no input holds a steady speed: the library's own bound (found by fuzz_config:
+  // the bound was 0, and the effective configuration did not read back).
+  std::ofstream(dir + "no_drag.json") << R"({"surge": {"model": {"m": 20, "d": 0, "gain": 1}}})";
+  const Config no_drag = load_configs({dir + "no_drag.json"});
+  EXPECT_EQ(no_drag.surge.aie.max_abs_input, AieSettings<double>{}.max_abs_input);
+  EXPECT_EQ(parse_config(to_json(no_drag), "effective.json").surge.aie.max_abs_input, 1e4);
   // The effective configuration reads back to the same bound.
   EXPECT_EQ(parse_config(to_json(identified), "effective.json").surge.aie.max_abs_input,
             identified.surge.aie.max_abs_input);
