@@ -22,7 +22,7 @@ if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
 fi
 echo
 echo "Results are in $out:"
-echo "  estimates.csv   one row per grid step (measured, AIE, KF, augmented KF)"
+echo "  estimates.csv   one row per grid step (measured, AIE, KF, augmented KF, navigation filter and smoother)"
 echo "  summary.json    configuration, models, counts, innovation RMS, errors against truth"
 echo "  track.geojson   measured and estimated tracks for any map viewer"
 ls "$out"/*.png >/dev/null 2>&1 && echo "  *.png           figures"

@@ -153,6 +153,7 @@ def plot_heading(columns, t, out_dir, written):
 
 def plot_track(columns, out_dir, written):
     from matplotlib.collections import EllipseCollection
+    from matplotlib.patches import Patch
 
     fig, ax = plt.subplots(figsize=(6.5, 6.5))
     for estimator, label, color, style in ESTIMATORS + NAVIGATION:
@@ -160,6 +161,7 @@ def plot_track(columns, out_dir, written):
         if north in columns and east in columns:
             ax.plot(columns[east], columns[north], ls=style, lw=0.9, color=color, label=label)
     names = ("north_smooth_m", "east_smooth_m", "sd_north_smooth_m", "sd_east_smooth_m")
+    ellipses = None
     if all(name in columns for name in names):
         # 95 % ellipses (axis-aligned, the per-axis 1σ scaled by √χ²₂(0.95) = 2.448) at ~300
         # points along the smoothed track.
@@ -171,10 +173,13 @@ def plot_track(columns, out_dir, written):
             ax.add_collection(EllipseCollection(
                 [scale * r[3] for r in rows], [scale * r[2] for r in rows], 0.0, units="xy",
                 offsets=[(r[1], r[0]) for r in rows], offset_transform=ax.transData,
-                facecolors="tab:purple", alpha=0.12, label="smoother 95 %"))
+                facecolors="tab:purple", alpha=0.12))
+            # A legend cannot draw an EllipseCollection: a patch of its colour stands for it.
+            ellipses = Patch(facecolor="tab:purple", alpha=0.12, label="smoother 95 %")
     ax.set(xlabel="east [m]", ylabel="north [m]", title="track (local tangent plane)")
     ax.set_aspect("equal", adjustable="datalim")
-    ax.legend(fontsize=7)
+    handles, _ = ax.get_legend_handles_labels()
+    ax.legend(handles=handles + ([ellipses] if ellipses else []), fontsize=7)
     ax.grid(alpha=0.3)
     save(fig, out_dir, "track.png", written)
 
