@@ -20,8 +20,10 @@ namespace {
 
 using namespace jaia_aie;
 
-#ifdef JAIA_AIE_SOAK_STEPS
-constexpr long long kSoakSteps = JAIA_AIE_SOAK_STEPS;
+#ifdef JAIA_AIE_UNDER_SANITIZERS
+// Under the sanitizers 10⁶ steps check the same code paths for memory errors in a tenth of the
+// time; the 10⁷-step soak is the optimised build's.
+constexpr long long kSoakSteps = 1'000'000;
 #else
 constexpr long long kSoakSteps = 10'000'000;
 #endif
