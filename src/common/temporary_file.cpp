@@ -11,7 +11,7 @@
 
 namespace jaia_aie {
 
-std::FILE* anonymous_temporary_file(const std::string& purpose) {
+int anonymous_temporary_descriptor(const std::string& purpose) {
   const char* from_environment = std::getenv("TMPDIR");
   const std::string directory =
       from_environment != nullptr && *from_environment != '\0' ? from_environment : "/tmp";
@@ -23,6 +23,11 @@ std::FILE* anonymous_temporary_file(const std::string& purpose) {
     throw InputError("cannot create a temporary file for " + purpose + " in " + directory +
                      " (set TMPDIR to a writable directory): " + std::strerror(errno));
   ::unlink(name.data());
+  return fd;
+}
+
+std::FILE* anonymous_temporary_file(const std::string& purpose) {
+  const int fd = anonymous_temporary_descriptor(purpose);
   std::FILE* file = ::fdopen(fd, "w+b");
   if (file == nullptr) {
     ::close(fd);

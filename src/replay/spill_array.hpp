@@ -1,20 +1,20 @@
 #pragma once
 // An append-only array of plain records whose older part lives in an anonymous temporary file
 // once it outgrows a fixed in-memory chunk, so that memory does not grow with a log's length
-// (the approach of the resampler's step spill, log/resampler.cpp). The file is created in
-// $TMPDIR (default /tmp) and unlinked at once, so nothing is left behind even after a crash.
+// (the approach of the resampler's step spill, log/resampler.cpp). The file is an anonymous
+// temporary file (common/temporary_file.hpp): nothing is left behind even after a crash.
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstdint>
-#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include "common/errors.hpp"
+#include "common/temporary_file.hpp"
 
 namespace jaia_aie {
 
@@ -61,16 +61,7 @@ class SpillArray {
   }
 
  private:
-  void open() {
-    const char* dir = std::getenv("TMPDIR");
-    std::string name =
-        std::string(dir != nullptr && *dir != '\0' ? dir : "/tmp") + "/jaia-aie-spill-XXXXXX";
-    fd_ = ::mkstemp(name.data());
-    if (fd_ < 0)
-      throw InputError("cannot create a temporary file in " + name.substr(0, name.rfind('/')) +
-                       " (set TMPDIR): " + std::strerror(errno));
-    ::unlink(name.c_str());
-  }
+  void open() { fd_ = anonymous_temporary_descriptor("a spilled replay array"); }
   void flush() {
     if (fd_ < 0) open();
     const std::size_t bytes = tail_.size() * sizeof(T);
