@@ -23,6 +23,8 @@ add_executable(firmware_no_exceptions_test no_exceptions_test.cpp firmware_path_
 target_include_directories(firmware_no_exceptions_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(firmware_no_exceptions_test PRIVATE jaia_aie::jaia_aie)
 target_compile_options(firmware_no_exceptions_test PRIVATE -fno-exceptions -fno-rtti)
+# One translation unit: both files instantiate the same filters.
+set_target_properties(firmware_no_exceptions_test PROPERTIES UNITY_BUILD ${JAIA_AIE_UNITY_BUILD})
 jaia_aie_set_warnings(firmware_no_exceptions_test)
 add_test(NAME firmware_no_exceptions COMMAND firmware_no_exceptions_test)
 set_tests_properties(firmware_no_exceptions PROPERTIES LABELS "core;realtime")

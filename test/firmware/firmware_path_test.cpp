@@ -5,20 +5,15 @@
 #include <cstdio>
 #include <cstring>
 
+#include "firmware_check.hpp"
 #include "jaia_aie/increment_builder.hpp"
 #include "jaia_aie/status.hpp"
 #include "jaia_aie/tangent_plane.hpp"
 #include "library_md_firmware_loop.hpp"
 
+using firmware_test::check;
+
 namespace {
-
-int failures = 0;
-
-void check(bool condition, const char* what) {
-  if (condition) return;
-  std::printf("FAILED: %s\n", what);
-  ++failures;
-}
 
 // The vehicle: due north at 1.5 m/s from (42, -71), its heading turning at 1°/s from 358°.
 constexpr double kSpeed = 1.5, kTurnDegPerS = 1.0, kStartHeadingDeg = 358.0;
@@ -108,9 +103,8 @@ void documented_loop() {
 
 }  // namespace
 
-int firmware_path_failures() {
+void firmware_path_checks() {
   tangent_plane();
   increment_builder();
   documented_loop();
-  return failures;
 }

@@ -15,17 +15,14 @@
 #error "this test must be compiled with -fno-exceptions"
 #endif
 
-int firmware_path_failures();
+#include "firmware_check.hpp"
+
+void firmware_path_checks();  // firmware_path_test.cpp
+
+using firmware_test::check;
+using firmware_test::failures;
 
 namespace {
-
-int failures = 0;
-
-void check(bool condition, const char* what) {
-  if (condition) return;
-  std::printf("FAILED: %s\n", what);
-  ++failures;
-}
 
 /// True when `v` is invalid and its text starts with `prefix`.
 bool rejects(const jaia_aie::Validation& v, const char* prefix) {
@@ -82,7 +79,7 @@ int main() {
   check(std::fabs(aie->output() - runtime_aie->output()) <= 1e-12 * std::fabs(aie->output()),
         "fixed and run-time orders agree");
   check(std::fabs(augkf->output() - 1.2 * 0.546) < 0.05, "the augmented KF tracks the increment");
+  firmware_path_checks();
   if (failures == 0) std::printf("firmware_no_exceptions: all checks passed\n");
-  failures += firmware_path_failures();  // firmware_path_test.cpp
   return failures == 0 ? 0 : 1;
 }
