@@ -7,7 +7,7 @@ include(GoogleTest)
 # SOURCES are combined in batches; UNITY_GROUPS names the groups explicitly (one translation unit
 # per group) where a single batch would be too large to compile in parallel.
 function(jaia_aie_add_gtest name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;UNITY_GROUPS;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "LONG" "" "SOURCES;UNITY_GROUPS;LIBS;LABELS" ${ARGN})
   set(sources ${ARG_SOURCES})
   set(groups ${ARG_UNITY_GROUPS})
   while(groups)
@@ -34,8 +34,15 @@ function(jaia_aie_add_gtest name)
     # sanitizers (each says what it shortens).
     target_compile_definitions(${name} PRIVATE JAIA_AIE_UNDER_SANITIZERS=1)
   endif()
+  # LONG: the executable holds tests of tens of seconds. ctest starts tests of a higher COST
+  # first; on a fresh clone, with no timing history, the long ones would otherwise run last,
+  # alone on one core.
+  set(cost)
+  if(ARG_LONG)
+    set(cost COST 100)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "JAIA_AIE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "JAIA_AIE_SOURCE_DIR=${PROJECT_SOURCE_DIR}" ${cost})
 endfunction()
 
 add_subdirectory(support)

@@ -1,5 +1,5 @@
 // Every member of the real-time templates compiles for long double (explicit
-// instantiation): a compile error here is a build failure of jaia_aie_core_tests.
+// instantiation): a compile error here is a build failure (jaia_aie_instantiation_check).
 #include "jaia_aie/adaptive_input_estimator.hpp"
 #include "jaia_aie/augmented_kalman_filter.hpp"
 #include "jaia_aie/kalman_filter.hpp"

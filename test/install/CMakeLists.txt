@@ -7,4 +7,4 @@ add_test(NAME install_consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
     -DGENERATOR=${CMAKE_GENERATOR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
-set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 300)
+set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 300 COST 100) # long: first

@@ -20,4 +20,4 @@ add_test(NAME package_deb
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_deb
     -DGENERATOR=${CMAKE_GENERATOR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_package_test.cmake)
-set_tests_properties(package_deb PROPERTIES LABELS package TIMEOUT 300)
+set_tests_properties(package_deb PROPERTIES LABELS package TIMEOUT 300 COST 100) # long: first

@@ -21,9 +21,10 @@ namespace {
 using namespace jaia_aie;
 
 #ifdef JAIA_AIE_UNDER_SANITIZERS
-// Under the sanitizers 10⁶ steps check the same code paths for memory errors in a tenth of the
-// time; the 10⁷-step soak is the optimised build's.
-constexpr long long kSoakSteps = 1'000'000;
+// Under the sanitizers 2·10⁵ steps (2·10⁴ navigation events) check the same code paths for
+// memory errors and undefined behaviour in a fiftieth of the time; the 10⁷-step soak, which
+// shows that round-off does not pile up, is the optimised build's.
+constexpr long long kSoakSteps = 200'000;
 #else
 constexpr long long kSoakSteps = 10'000'000;
 #endif

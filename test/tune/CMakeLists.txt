@@ -4,7 +4,7 @@
 jaia_aie_add_gtest(jaia_aie_tune_tests
   SOURCES objective_test.cpp tuner_test.cpp nav_tune_test.cpp
   LIBS jaia_aie_tune jaia_aie_synthetic_log
-  LABELS tune)
+  LABELS tune LONG)
 
 include(${PROJECT_SOURCE_DIR}/test/support/cli_test.cmake)
 jaia_aie_cli_test(tune_cli_too_short tune

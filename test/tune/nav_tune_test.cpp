@@ -133,11 +133,20 @@ TEST(NavigationTuner, RecoversAKnownGpsVariance) {
   Config config = default_config();
   test::TrackNoise noise;
   noise.gps_sd_m = 3.0;  // 9 m²; the default 2.12 m is 4.5 m², 2× off
-  const TuneLog log = test::synthetic_track(config, noise, 1200.0, 11);
-  SearchProgress progress(false);
-  const NavigationTuning report = tune_navigation(log, config, FixHoldout{}, 400, progress);
+#ifdef JAIA_AIE_UNDER_SANITIZERS
+  // A third of the search's work under the sanitizers: 2000 fixes, ~1700 fused, a relative
+  // standard deviation of the variance of ~3.5 %, so the 15 % bar is still 4σ away.
+  const double duration_s = 400.0;
+  const int evaluations = 200;
+#else
   // 6000 fixes, 5000 fused: the maximum-likelihood variance has a relative standard deviation
   // of ~2 %, so 15 % is a real test of the objective and the search.
+  const double duration_s = 1200.0;
+  const int evaluations = 400;
+#endif
+  const TuneLog log = test::synthetic_track(config, noise, duration_s, 11);
+  SearchProgress progress(false);
+  const NavigationTuning report = tune_navigation(log, config, FixHoldout{}, evaluations, progress);
   const double variance = config.navigation.gps_sd_m * config.navigation.gps_sd_m;
   EXPECT_NEAR(variance, 9.0, 0.15 * 9.0);
   EXPECT_GT(report.after, report.before);
