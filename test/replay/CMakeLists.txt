@@ -2,8 +2,8 @@
 # `replay` / `evaluate` through the built CLI.
 jaia_aie_add_gtest(jaia_aie_replay_tests
   SOURCES pipeline_test.cpp golden_test.cpp estimate_cells_test.cpp navigation_track_test.cpp
-          channel_aie_test.cpp
-  LIBS jaia_aie_replay jaia_aie_synthetic_log
+          channel_aie_test.cpp navigation_simulator_test.cpp
+  LIBS jaia_aie_replay jaia_aie_synthetic_log jaia_aie_sim
   LABELS replay)
 target_compile_definitions(jaia_aie_replay_tests PRIVATE
   JAIA_AIE_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
