@@ -5,8 +5,7 @@
 //
 //     N' = U cos ψ + cN,  E' = U sin ψ + cE,  ψ' = r,
 //     U' = −a_s U + γ_s b_s u_s + w_U,  r' = −a_h r + γ_h b_h u_h + w_r,  c' = w_c,
-//     b_gps' = −b_gps / τ + w_g (fix = position + b_gps + white),  bψ' = w_b (optional),
-//     v' = −v / τ_v + w_v (optional sway: position' and the ground velocity + v (−sin ψ, cos ψ))
+//     b_gps' = −b_gps / τ + w_g (fix = position + b_gps + white),  bψ' = w_b (optional)
 //
 // Each sensor sample is fused at its own time: predict_to(t), then fuse_*(). Innovations are
 // ν = y − h(x) (angles wrapped to (−π, π]), K = P Hᵀ S⁻¹ by a Cholesky solve, the Joseph form
@@ -59,7 +58,6 @@ class NavigationFilter {
     x_ = settings_.x0;
     if (!settings_.gps_bias) x_(kNavGpsBiasNorth) = x_(kNavGpsBiasEast) = Scalar(0);
     if (!settings_.compass_bias) x_(kNavCompassBias) = Scalar(0);
-    if (!settings_.sway) x_(kNavSway) = Scalar(0);
     P_ = settings_.P0_diagonal.asDiagonal();
     x_predicted_ = x_;
     P_predicted_ = P_;
@@ -173,8 +171,9 @@ class NavigationFilter {
     if (!precheck(kSensorSog, isfinite(sog) && velocity_significant(settings_.min_sog_speed),
                   valid_variance(variance), status))
       return status;
+    const Scalar c = cos_heading(), s = sin_heading();
     Eigen::Matrix<Scalar, 1, kStates> H;
-    detail::sog_jacobian(v, speed, ground_velocity_jacobian(), H);
+    detail::sog_jacobian(v, speed, x_(kNavSpeed), c, s, H);
     return update_scalar(kSensorSog, sog - speed, H, variance, kSogRejected, kSogReset);
   }
 
@@ -189,8 +188,9 @@ class NavigationFilter {
     if (!precheck(kSensorCog, isfinite(cog) && velocity_significant(settings_.min_course_speed),
                   valid_variance(variance), status))
       return status;
+    const Scalar c = cos_heading(), s = sin_heading();
     Eigen::Matrix<Scalar, 1, kStates> H;
-    detail::cog_jacobian(v, speed2, ground_velocity_jacobian(), H);
+    detail::cog_jacobian(v, speed2, x_(kNavSpeed), c, s, H);
     return update_scalar(kSensorCog, wrap_pi(cog - atan2(v(1), v(0))), H, variance, kCogRejected,
                          kCogReset);
   }
@@ -215,9 +215,10 @@ class NavigationFilter {
   const Vector& predicted_state() const noexcept { return x_predicted_; }
   const Matrix& predicted_covariance() const noexcept { return P_predicted_; }
   const Matrix& transition() const noexcept { return transition_; }
-  /// U (cos ψ, sin ψ) + c [m/s], north and east, + v (−sin ψ, cos ψ) with sway.
+  /// U (cos ψ, sin ψ) + c [m/s], north and east.
   Vector2 ground_velocity() const noexcept {
-    return ground_velocity_jacobian().velocity(x_(kNavCurrentNorth), x_(kNavCurrentEast));
+    return Vector2(x_(kNavSpeed) * cos_heading() + x_(kNavCurrentNorth),
+                   x_(kNavSpeed) * sin_heading() + x_(kNavCurrentEast));
   }
   /// The last innovation of a sensor (the second entry is 0 except for GPS), its covariance
   /// S = H P Hᵀ + R, and its NIS νᵀ S⁻¹ ν (also for a rejected measurement).
@@ -250,8 +251,13 @@ class NavigationFilter {
     using std::isfinite;
     return isfinite(v) && v > Scalar(0);
   }
-  detail::GroundVelocityJacobian<Scalar> ground_velocity_jacobian() const noexcept {
-    return detail::ground_velocity_model(x_, settings_.sway);
+  Scalar cos_heading() const noexcept {
+    using std::cos;
+    return cos(x_(kNavHeading));
+  }
+  Scalar sin_heading() const noexcept {
+    using std::sin;
+    return sin(x_(kNavHeading));
   }
 
   /// SOG and COG are linearised about the predicted ground velocity: fused only when its speed
@@ -260,7 +266,8 @@ class NavigationFilter {
   /// −U would push U further from the truth).
   bool velocity_significant(const Scalar& minimum) const noexcept {
     const Vector2 v = ground_velocity();
-    const Scalar variance = detail::ground_velocity_variance(P_, ground_velocity_jacobian());
+    const Scalar variance =
+        detail::ground_velocity_variance(P_, x_(kNavSpeed), cos_heading(), sin_heading());
     const Scalar speed2 = v.squaredNorm();
     const Scalar k = settings_.velocity_significance;
     return !(speed2 < minimum * minimum) && !(speed2 < k * k * variance);

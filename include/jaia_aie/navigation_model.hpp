@@ -2,8 +2,7 @@
 // The navigation filter's process model over one sub-step (docs/navigation.md, "Dynamics"):
 // the channel models x' = −a x + γ b u integrated exactly under the held input, the heading
 // from the yaw rate, the position with the mid-step heading, and its Jacobian F applied as row
-// operations (F is the identity but for five rows, six with sway), so P ← F P Fᵀ + Q h costs ~5 row
-// updates.
+// operations (F is the identity but for five rows), so P ← F P Fᵀ + Q h costs ~5 row updates.
 #include <Eigen/Core>
 #include <cmath>
 
@@ -31,14 +30,11 @@ NavigationChannelStep<Scalar> navigation_channel_step(const NavigationChannel<Sc
 
 /// The non-identity entries of a sub-step's Jacobian F. The yaw-rate column of the position
 /// rows is the heading column times lag/2 (r moves the mid-step heading); gps_bias_decay is
-/// e^(−h/τ) of the GPS-bias rows (1 with the bias off); with `sway` the position rows also
-/// read the sway state (north_sway, east_sway) and its row decays by sway_decay.
+/// e^(−h/τ) of the GPS-bias rows (1 with the bias off).
 template <class Scalar>
 struct NavigationJacobian {
   Scalar north_speed, north_heading, east_speed, east_heading, heading_yaw, speed_decay, yaw_decay,
       h, gps_bias_decay;
-  bool sway = false;
-  Scalar north_sway{}, east_sway{}, sway_decay{};
 };
 
 /// M ← F M in place (rows that others read are overwritten last).
@@ -51,11 +47,6 @@ void apply_navigation_jacobian(const NavigationJacobian<Scalar>& F,
       F.north_speed * M.row(kNavSpeed) + F.north_heading * turn + F.h * M.row(kNavCurrentNorth);
   M.row(kNavEast) +=
       F.east_speed * M.row(kNavSpeed) + F.east_heading * turn + F.h * M.row(kNavCurrentEast);
-  if (F.sway) {
-    M.row(kNavNorth) += F.north_sway * M.row(kNavSway);
-    M.row(kNavEast) += F.east_sway * M.row(kNavSway);
-    M.row(kNavSway) *= F.sway_decay;
-  }
   M.row(kNavHeading) += F.heading_yaw * M.row(kNavYawRate);
   M.row(kNavSpeed) *= F.speed_decay;
   M.row(kNavYawRate) *= F.yaw_decay;
@@ -65,8 +56,7 @@ void apply_navigation_jacobian(const NavigationJacobian<Scalar>& F,
 
 /// One sub-step of length h with the inputs held: x by the discretised dynamics,
 /// P ← F P Fᵀ + Q h (first-order white-noise discretisation, Q diagonal) and Φ ← F Φ. The GPS
-/// bias and the sway are discretised exactly: b ← e b, Q_b = σ² (1 − e²), e = e^(−h/τ). The
-/// sway v moves the position along (−sin ψ, cos ψ) at the mid-step heading.
+/// bias is discretised exactly: b ← e b, Q_b = σ² (1 − e²), e = e^(−h/τ).
 template <class Scalar, int N>
 void navigation_substep(const NavigationSettings<Scalar>& settings, const Scalar& speed_input,
                         const Scalar& yaw_input, const Scalar& h, Eigen::Matrix<Scalar, N, 1>& x,
@@ -83,23 +73,10 @@ void navigation_substep(const NavigationSettings<Scalar>& settings, const Scalar
   const Scalar c = cos(mid), s = sin(mid);
   const Scalar bias_decay =
       settings.gps_bias ? Scalar(exp(-h / settings.gps_bias_time_constant)) : Scalar(1);
-  NavigationJacobian<Scalar> F{h * c,    -h * U * s, h * s, h * U * c, yw.lag,
-                               sp.decay, yw.decay,   h,     bias_decay};
-  if (settings.sway) {
-    const Scalar v = x(kNavSway);
-    F.sway = true;
-    F.north_heading = -h * (U * s + v * c);
-    F.east_heading = h * (U * c - v * s);
-    F.north_sway = -h * s;
-    F.east_sway = h * c;
-    F.sway_decay = exp(-h / settings.sway_time_constant);
-    x(kNavNorth) += h * (U * c - v * s + x(kNavCurrentNorth));
-    x(kNavEast) += h * (U * s + v * c + x(kNavCurrentEast));
-    x(kNavSway) *= F.sway_decay;
-  } else {
-    x(kNavNorth) += h * (U * c + x(kNavCurrentNorth));
-    x(kNavEast) += h * (U * s + x(kNavCurrentEast));
-  }
+  const NavigationJacobian<Scalar> F{h * c,    -h * U * s, h * s, h * U * c, yw.lag,
+                                     sp.decay, yw.decay,   h,     bias_decay};
+  x(kNavNorth) += h * (U * c + x(kNavCurrentNorth));
+  x(kNavEast) += h * (U * s + x(kNavCurrentEast));
   x(kNavHeading) = wrap_pi(psi + turn);
   x(kNavSpeed) = sp.decay * U + sp.lag * sp.drive;
   x(kNavYawRate) = yw.decay * r + yw.lag * yw.drive;
@@ -120,9 +97,6 @@ void navigation_substep(const NavigationSettings<Scalar>& settings, const Scalar
     P(kNavGpsBiasEast, kNavGpsBiasEast) += bias_noise;
   }
   if (settings.compass_bias) P(kNavCompassBias, kNavCompassBias) += settings.compass_bias_noise * h;
-  if (settings.sway)
-    P(kNavSway, kNavSway) +=
-        settings.sway_sd * settings.sway_sd * (Scalar(1) - F.sway_decay * F.sway_decay);
   apply_navigation_jacobian(F, transition);
 }
 

@@ -4,7 +4,6 @@
 // velocity), which states a persistent run of rejections resets, and the Joseph-form
 // covariance update every measurement shares.
 #include <Eigen/Core>
-#include <cmath>
 #include <cstdint>
 
 #include "jaia_aie/navigation_settings.hpp"
@@ -59,73 +58,40 @@ void gps_measurement_model(const Eigen::Matrix<Scalar, N, 1>& x, bool gps_bias,
   }
 }
 
-/// The ground velocity v_g = U (c, s) + v (−s, c) + (cN, cE) (c = cos ψ, s = sin ψ; the
-/// sway term only with the sway state) and its partial derivatives north and east in ψ and U.
-template <class Scalar>
-struct GroundVelocityJacobian {
-  Scalar U, c, s;
-  bool sway;
-  Scalar v;
-  Scalar north_heading() const noexcept { return sway ? -(U * s + v * c) : -U * s; }
-  Scalar east_heading() const noexcept { return sway ? U * c - v * s : U * c; }
-  /// v_g itself, given the current.
-  Eigen::Matrix<Scalar, 2, 1> velocity(const Scalar& current_north,
-                                       const Scalar& current_east) const noexcept {
-    if (!sway) return {U * c + current_north, U * s + current_east};
-    return {U * c - v * s + current_north, U * s + v * c + current_east};
-  }
-};
-
-/// The ground-velocity model about the state x (the sway term only with `sway`).
+/// H of speed over ground |v| about the ground velocity v = U (c, s) + (cN, cE), c = cos ψ,
+/// s = sin ψ, speed = |v|.
 template <class Scalar, int N>
-GroundVelocityJacobian<Scalar> ground_velocity_model(const Eigen::Matrix<Scalar, N, 1>& x,
-                                                     bool sway) noexcept {
-  using std::cos;
-  using std::sin;
-  return {x(kNavSpeed), cos(x(kNavHeading)), sin(x(kNavHeading)), sway, x(kNavSway)};
-}
-
-/// H of speed over ground |v_g| about the predicted ground velocity vg, speed = |vg|.
-template <class Scalar, int N>
-void sog_jacobian(const Eigen::Matrix<Scalar, 2, 1>& vg, const Scalar& speed,
-                  const GroundVelocityJacobian<Scalar>& G,
-                  Eigen::Matrix<Scalar, 1, N>& H) noexcept {
+void sog_jacobian(const Eigen::Matrix<Scalar, 2, 1>& v, const Scalar& speed, const Scalar& U,
+                  const Scalar& c, const Scalar& s, Eigen::Matrix<Scalar, 1, N>& H) noexcept {
   H.setZero();
-  H(0, kNavSpeed) = (vg(0) * G.c + vg(1) * G.s) / speed;
-  H(0, kNavHeading) = G.sway ? (vg(0) * G.north_heading() + vg(1) * G.east_heading()) / speed
-                             : G.U * (vg(1) * G.c - vg(0) * G.s) / speed;
-  H(0, kNavCurrentNorth) = vg(0) / speed;
-  H(0, kNavCurrentEast) = vg(1) / speed;
-  if (G.sway) H(0, kNavSway) = (vg(1) * G.c - vg(0) * G.s) / speed;
+  H(0, kNavSpeed) = (v(0) * c + v(1) * s) / speed;
+  H(0, kNavHeading) = U * (v(1) * c - v(0) * s) / speed;
+  H(0, kNavCurrentNorth) = v(0) / speed;
+  H(0, kNavCurrentEast) = v(1) / speed;
 }
 
-/// H of course over ground atan2(vE, vN) about the same ground velocity, speed2 = |vg|².
+/// H of course over ground atan2(vE, vN) about the same ground velocity, speed2 = |v|².
 template <class Scalar, int N>
-void cog_jacobian(const Eigen::Matrix<Scalar, 2, 1>& vg, const Scalar& speed2,
-                  const GroundVelocityJacobian<Scalar>& G,
-                  Eigen::Matrix<Scalar, 1, N>& H) noexcept {
+void cog_jacobian(const Eigen::Matrix<Scalar, 2, 1>& v, const Scalar& speed2, const Scalar& U,
+                  const Scalar& c, const Scalar& s, Eigen::Matrix<Scalar, 1, N>& H) noexcept {
   H.setZero();
-  H(0, kNavSpeed) = (vg(0) * G.s - vg(1) * G.c) / speed2;
-  H(0, kNavHeading) = G.sway ? (vg(0) * G.east_heading() - vg(1) * G.north_heading()) / speed2
-                             : G.U * (vg(0) * G.c + vg(1) * G.s) / speed2;
-  H(0, kNavCurrentNorth) = -vg(1) / speed2;
-  H(0, kNavCurrentEast) = vg(0) / speed2;
-  if (G.sway) H(0, kNavSway) = (vg(0) * G.c + vg(1) * G.s) / speed2;
+  H(0, kNavSpeed) = (v(0) * s - v(1) * c) / speed2;
+  H(0, kNavHeading) = U * (v(0) * c + v(1) * s) / speed2;
+  H(0, kNavCurrentNorth) = -v(1) / speed2;
+  H(0, kNavCurrentEast) = v(0) / speed2;
 }
 
-/// trace G P Gᵀ, the variance of the ground velocity, G its Jacobian in (ψ, U, cN, cE) and,
-/// with sway, v.
+/// trace G P Gᵀ, the variance of the ground velocity, G its Jacobian in (ψ, U, cN, cE).
 template <class Scalar, int N>
-Scalar ground_velocity_variance(const Eigen::Matrix<Scalar, N, N>& P,
-                                const GroundVelocityJacobian<Scalar>& G) noexcept {
-  const int n = G.sway ? 4 : 3;
-  const int index[4] = {kNavHeading, kNavSpeed, kNavCurrentNorth, kNavSway};
-  const Scalar north[4] = {G.north_heading(), G.c, Scalar(1), -G.s};
-  const int east_index[4] = {kNavHeading, kNavSpeed, kNavCurrentEast, kNavSway};
-  const Scalar east[4] = {G.east_heading(), G.s, Scalar(1), G.c};
+Scalar ground_velocity_variance(const Eigen::Matrix<Scalar, N, N>& P, const Scalar& U,
+                                const Scalar& c, const Scalar& s) noexcept {
+  const int index[3] = {kNavHeading, kNavSpeed, kNavCurrentNorth};
+  const Scalar north[3] = {-U * s, c, Scalar(1)};
+  const int east_index[3] = {kNavHeading, kNavSpeed, kNavCurrentEast};
+  const Scalar east[3] = {U * c, s, Scalar(1)};
   Scalar variance(0);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
       variance += north[i] * north[j] * P(index[i], index[j]) +
                   east[i] * east[j] * P(east_index[i], east_index[j]);
   return variance;

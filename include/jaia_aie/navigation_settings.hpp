@@ -11,12 +11,11 @@
 
 namespace jaia_aie {
 
-/// Indices of the navigation state x = [N, E, ψ, U, r, cN, cE, bN, bE, bψ, v]: position north
-/// and east [m], heading [rad, clockwise from north], speed through the water [m/s], yaw rate
+/// Indices of the navigation state x = [N, E, ψ, U, r, cN, cE, bN, bE, bψ]: position north and
+/// east [m], heading [rad, clockwise from north], speed through the water [m/s], yaw rate
 /// [rad/s], water current north and east [m/s], the GPS fixes' correlated error north and east
-/// [m], the compass bias [rad] and the sway (sideslip) velocity through the water [m/s, to
-/// starboard]. The state always has all eleven; an optional state that is switched off
-/// (NavigationSettings::gps_bias, compass_bias, sway) stays 0 with its P0 variance and no
+/// [m] and the compass bias [rad]. The state always has all ten; a bias that is switched off
+/// (NavigationSettings::gps_bias, compass_bias) stays 0 with its P0 variance and no
 /// correlation, so it changes nothing else (one instantiation per scalar).
 enum NavigationIndex : int {
   kNavNorth = 0,
@@ -29,9 +28,8 @@ enum NavigationIndex : int {
   kNavGpsBiasNorth = 7,
   kNavGpsBiasEast = 8,
   kNavCompassBias = 9,
-  kNavSway = 10,
 };
-inline constexpr int kNavMaxStates = 11;
+inline constexpr int kNavMaxStates = 10;
 
 /// Where a channel's input u comes from. The filter only distinguishes "none" (a random walk:
 /// a = 0 and no input term, the generic kinematic filter) from the others (the caller passes u
@@ -78,12 +76,6 @@ struct NavigationSettings {
   Scalar gps_bias_sd{};             ///< σ of b_gps per axis [m]
   Scalar gps_bias_time_constant{};  ///< τ of b_gps [s]
   bool compass_bias = false;        ///< the compass reads ψ + bψ (bψ a random walk)
-  /// The vehicle slides sideways through the water at v (first-order Gauss–Markov
-  /// v' = −v / τ + w of stationary std sway_sd): the ground velocity is U (cos ψ, sin ψ) +
-  /// v (−sin ψ, cos ψ) + current (off: the vehicle moves along its heading).
-  bool sway = false;
-  Scalar sway_sd{};             ///< σ of v [m/s]
-  Scalar sway_time_constant{};  ///< τ of v [s]
   StateVector x0 = StateVector::Zero();
   StateVector P0_diagonal = StateVector::Ones();  ///< initial variances (diagonal P0)
   MeasurementGate<Scalar> gps, heading, sog, cog;
@@ -97,12 +89,6 @@ struct NavigationSettings {
   Scalar max_substep_s{};  ///< longest integration sub-step [s]
   int max_substeps = 40;   ///< most sub-steps per prediction (a longer gap uses this many)
 };
-
-/// The sway state's σ [m/s] and τ [s] (docs/navigation.md, "Defaults"): the default vehicle's
-/// full-rudder turn at 2 m/s slides at v ≈ m_u U r_max / Y_v ≈ 0.14 m/s (with Y_v|v|), taken as
-/// 2σ, for about as long as the turn lasts (180° at r_max ≈ 3 s).
-inline constexpr double kDefaultSwaySd = 0.07;
-inline constexpr double kDefaultSwayTimeConstant = 3.0;
 
 /// The documented defaults (docs/navigation.md, "Defaults"): the paper's channel models, and
 /// process noise from a plausible small-vehicle manoeuvre. With an input source the model
@@ -132,17 +118,10 @@ NavigationSettings<Scalar> default_navigation_settings(InputSource source = Inpu
   s.gps_bias_sd = Scalar(1.5);
   s.gps_bias_time_constant = Scalar(120.0);
   s.compass_bias = false;
-  // Sway in a turn: the hull's side force balances the centripetal term, Y_v v ≈ m_u U r
-  // (docs/navigation.md, "Defaults": σ and τ from the vehicle model of docs/simulator.md).
-  // Off: measured, it did not help (docs/navigation.md, "Sway").
-  s.sway = false;
-  s.sway_sd = Scalar(kDefaultSwaySd);
-  s.sway_time_constant = Scalar(kDefaultSwayTimeConstant);
   s.P0_diagonal << Scalar(100.0), Scalar(100.0), kPi<Scalar> * kPi<Scalar>,  //
       Scalar(1.0), Scalar(0.01), Scalar(0.25), Scalar(0.25),                 //
       s.gps_bias_sd * s.gps_bias_sd, s.gps_bias_sd * s.gps_bias_sd,          // stationary
-      Scalar(kRadiansPerDegree * kRadiansPerDegree * 25.0),                  // bias σ 5°
-      s.sway_sd * s.sway_sd;                                                 // stationary
+      Scalar(kRadiansPerDegree * kRadiansPerDegree * 25.0);                  // bias σ 5°
   s.gps = {Scalar(kChiSquare999TwoDof), 5, Scalar(3.0)};
   s.heading = {Scalar(kChiSquare999OneDof), 5, Scalar(3.0)};
   s.sog = {Scalar(kChiSquare999OneDof), 5, Scalar(3.0)};
@@ -182,8 +161,6 @@ Validation validate_navigation_settings(const NavigationSettings<Scalar>& s) noe
         "finite and >= 0"};
   if (s.gps_bias && (!positive(s.gps_bias_sd) || !positive(s.gps_bias_time_constant)))
     return {"navigation: 'gps_bias.sd_m' and 'gps_bias.time_constant_s' must be finite and > 0"};
-  if (s.sway && (!positive(s.sway_sd) || !positive(s.sway_time_constant)))
-    return {"navigation: 'sway.sd_mps' and 'sway.time_constant_s' must be finite and > 0"};
   if (!s.x0.allFinite()) return {"navigation: 'x0' must be finite"};
   for (int i = 0; i < kNavMaxStates; ++i)
     if (!positive(s.P0_diagonal(i))) return {"navigation: 'P0_diagonal' must be finite and > 0"};

@@ -168,7 +168,7 @@ class NavigationFilter:
     def counts(self, sensor: str) -> Dict[str, int]: ...
 
 class NavigationFilterWithCompassBias(NavigationFilter):
-    """NavigationFilter with the compass-bias state switched on (the same 11 states)."""
+    """NavigationFilter with the compass-bias state switched on (the same 10 states)."""
 
 class FitArguments:
     input: Optional[float]

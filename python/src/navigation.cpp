@@ -216,7 +216,7 @@ void bind_accessors(nb::class_<Filter>& cls) {
 using Filter = NavigationFilter<double>;
 
 /// The filter with the compass-bias state switched on: a distinct C++ type for its Python
-/// subclass (the state has the same eleven entries, docs/navigation.md).
+/// subclass (the state has the same ten entries, docs/navigation.md).
 struct NavigationFilterWithCompassBias : Filter {
   explicit NavigationFilterWithCompassBias(Settings s) : Filter(with_compass_bias(std::move(s))) {}
   static Settings with_compass_bias(Settings s) {

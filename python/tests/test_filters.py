@@ -127,12 +127,12 @@ def test_navigation_run_equals_event_loop():
     # The simulated ground speed is |(1.5, 0.2)| = 1.51 m/s; 0.3 m/s allows for the 1 m GPS
     # noise over 40 s and the current states sharing the velocity.
     assert abs(np.hypot(*nav.ground_velocity) - 1.51) < 0.3
-    assert jaia_aie.NavigationFilterWithCompassBias().STATES == 11  # one size, options switched
+    assert jaia_aie.NavigationFilterWithCompassBias().STATES == 10  # one size, biases switched
 
 
 def test_navigation_settings_overrides_and_errors():
     nav = jaia_aie.NavigationFilter("none", {"gps": {"threshold": 9.0}, "max_substep_s": 0.1})
-    assert nav.state.shape == (11,)
+    assert nav.state.shape == (10,)
     with pytest.raises(ValueError, match="unknown key 'gps.thresh'"):
         jaia_aie.NavigationFilter("aie", {"gps": {"thresh": 1.0}})
     with pytest.raises(ValueError, match="max_substep_s"):

@@ -85,11 +85,6 @@ struct NavigationConfig {
   /// unseen seeds 21-22, docs/evaluation.md); the library's default is off (without COG the
   /// bias is unobservable).
   bool compass_bias = true;
-  /// The sway-velocity state (first-order Gauss–Markov through the water): off, it did not
-  /// help on simulated logs (docs/navigation.md, "Sway").
-  bool sway = false;
-  double sway_sd_mps = kDefaultSwaySd;
-  double sway_time_constant_s = kDefaultSwayTimeConstant;
   /// An AHRS heading's white noise plus its slowly drifting bias (BNO08x class: ~2°).
   double heading_sd_deg = 2.0;
   /// Doppler speed over ground (u-blox M8: 0.05 m/s); the course's σ is this over the speed.

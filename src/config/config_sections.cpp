@@ -95,11 +95,6 @@ void parse_navigation(const JsonObject& node, NavigationConfig& n) {
            {"time_constant_s", bind_number(n.gps_bias_time_constant_s, rule::positive())},
        })},
       {"compass_bias", [&n](const JsonValue& v) { n.compass_bias = boolean(v); }},
-      {"sway", bind_object({
-                   {"enabled", [&n](const JsonValue& v) { n.sway = boolean(v); }},
-                   {"sd_mps", bind_number(n.sway_sd_mps, rule::positive())},
-                   {"time_constant_s", bind_number(n.sway_time_constant_s, rule::positive())},
-               })},
   });
 }
 
@@ -119,11 +114,7 @@ json navigation_json(const NavigationConfig& n) {
            {{"enabled", n.gps_bias},
             {"sd_m", n.gps_bias_sd_m},
             {"time_constant_s", n.gps_bias_time_constant_s}}},
-          {"compass_bias", n.compass_bias},
-          {"sway",
-           {{"enabled", n.sway},
-            {"sd_mps", n.sway_sd_mps},
-            {"time_constant_s", n.sway_time_constant_s}}}};
+          {"compass_bias", n.compass_bias}};
 }
 
 // ---- The HDF5 reader's block ("hdf5": {"paths": {...}, "heading": ..., ...}) ----

@@ -58,10 +58,6 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   s.gps_bias_time_constant = n.gps_bias_time_constant_s;
   s.P0_diagonal(kNavGpsBiasNorth) = s.P0_diagonal(kNavGpsBiasEast) = s.gps_bias_sd * s.gps_bias_sd;
   s.compass_bias = n.compass_bias;
-  s.sway = n.sway;
-  s.sway_sd = n.sway_sd_mps;
-  s.sway_time_constant = n.sway_time_constant_s;
-  s.P0_diagonal(kNavSway) = s.sway_sd * s.sway_sd;
   return s;
 }
 

@@ -83,7 +83,9 @@ Scores score(const Scenario& s, const Run& run) {
 // ~±0.07 around its expectation (0.95 for a consistent filter) and a run's smoother can lose to
 // its filter by chance. Both are therefore checked on the three runs pooled (~30 samples,
 // ±0.04); the per-run checks are the ones that hold for every realisation.
-void expect_consistent(InputSource source, double q_speed, double q_yaw) {
+// upper: the highest pooled fraction a filter of this truth may reach (0.99, the bar,
+// for a filter whose q is the truth's).
+void expect_consistent(InputSource source, double q_speed, double q_yaw, double upper) {
   double inside_smoother = 0.0, smoother_position2 = 0.0, filter_position2 = 0.0;
   const std::uint64_t seeds[] = {101u, 102u, 103u};
   for (std::uint64_t seed : seeds) {
@@ -120,19 +122,26 @@ void expect_consistent(InputSource source, double q_speed, double q_yaw) {
   }
   std::printf("pooled: inside the smoother's 95%% ellipse %.3f\n", inside_smoother);
   EXPECT_GE(inside_smoother, 0.90);
-  EXPECT_LE(inside_smoother, 0.99);
+  EXPECT_LE(inside_smoother, upper);
   EXPECT_LT(smoother_position2, filter_position2);
 }
 
+// The driven model's process noise, the truth's of both tests.
+const NavigationSettings<double> kDriven = default_navigation_settings<double>(InputSource::kAie);
+
 // The AIE-driven configuration (here with the true inputs): truth noise = the filter's q.
 TEST(NavigationConsistency, DrivenFilterAndSmoother) {
-  expect_consistent(InputSource::kAie, 0.01, 0.0025);
+  expect_consistent(InputSource::kAie, kDriven.speed.process_noise, kDriven.yaw.process_noise,
+                    0.99);
 }
 
 // The generic kinematic filter on the same kind of truth: its random walks over-cover the
-// driven truth (q is larger), so it is consistent too, only less sharp.
+// driven truth by design (q 4× larger), so it is consistent too, only less sharp, and its
+// fraction may come closer to 1 than a matched filter's (measured 0.995); 0.999 still catches
+// a covariance inflated until nothing can be outside.
 TEST(NavigationConsistency, KinematicFilterAndSmoother) {
-  expect_consistent(InputSource::kNone, 0.01, 0.0025);
+  expect_consistent(InputSource::kNone, kDriven.speed.process_noise, kDriven.yaw.process_noise,
+                    0.999);
 }
 
 }  // namespace

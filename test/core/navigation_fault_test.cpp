@@ -136,10 +136,12 @@ TEST(NavigationFaults, GpsOutageGrowsTheCovarianceAndKeepsTheTruthInside3Sigma) 
 // Compass stuck: from 300 s to 330 s every reading repeats the last good one while the vehicle
 // keeps turning. Expected: the filter follows the frozen reading only until it has repeated
 // bit for bit for compass_stuck_seconds (2 s: heading error at most r × 2 s); from then on the
-// readings are rejected as stuck (kHeadingRejected); the course over ground, rejected while
-// it disagrees, resets heading and current once (kCogReset) and then holds the heading within
-// 3σ of the truth; the position stays within 3 m throughout; when the compass recovers the
-// heading is within 3° of the truth within 2 s.
+// readings are rejected as stuck (kHeadingRejected); the course over ground holds the heading
+// within 3σ of the truth, either fused directly (with q_r derived from the hard turn, 0.1, the
+// heading variance grows fast enough for the gate) or after at most one reset of heading and
+// current (kCogReset) if it disagrees persistently (with the earlier q_r 0.01 it did, once); the
+// position stays within 3 m throughout; when the compass recovers the heading is within 3° of the
+// truth within 2 s.
 TEST(NavigationFaults, StuckCompassIsRejectedAndCourseHoldsTheHeading) {
   Faults faults;
   faults.compass_stuck_start = 300.0;
@@ -165,7 +167,7 @@ TEST(NavigationFaults, StuckCompassIsRejectedAndCourseHoldsTheHeading) {
   });
   // 30 s at 10 Hz, less the first 2 s that look like a vehicle holding its heading.
   EXPECT_GE(stuck_rejections, 270);
-  EXPECT_EQ(cog_resets, 1);
+  EXPECT_LE(cog_resets, 1);
 }
 
 // No Doppler SOG/COG at all (an older receiver or a log without the columns). Expected: GPS and

@@ -170,41 +170,19 @@ TEST(NavigationFilter, MatchesDenseReferenceKinematicWithBiasAndFaults) {
   EXPECT_GE(counts[kSensorCog].skipped, 20);  // the still start
 }
 
-// The sway state (off by default) with both biases: all eleven states, the sway moving the
-// position and the ground velocity of SOG and COG, through a GPS jump and outage.
-TEST(NavigationFilter, MatchesDenseReferenceWithSway) {
-  Faults faults;
-  faults.gps_jump_start = 100.0;
-  faults.gps_jump_end = 120.0;
-  faults.gps_outage_start = 150.0;
-  faults.gps_outage_end = 180.0;
-  const Scenario s = nav_testing::simulate(15, 300.0, faults, 0.04, 0.1, 2.5e-5);
-  NavigationSettings<double> settings = default_navigation_settings<double>(InputSource::kNone);
-  settings.compass_bias = true;
-  settings.sway = true;
-  DenseNavigationFilter dense(settings);
-  ASSERT_EQ(dense.size(), kNavMaxStates);
-  SensorCounts counts;
-  expect_matches_dense(s, settings, counts);
-  EXPECT_GE(counts[kSensorGps].resets, 1);
-  EXPECT_GT(counts[kSensorCog].fused, 200);
-}
-
 // F of one sub-step against central differences of the dense propagation, at a state near ±π
-// with a driven yaw channel (so the input term of the mid-step heading is exercised) and every
-// optional state on, the sway non-zero.
+// with a driven yaw channel (so the input term of the mid-step heading is exercised).
 TEST(NavigationJacobians, TransitionMatchesCentralDifferences) {
   NavigationSettings<double> settings = default_navigation_settings<double>();
   settings.compass_bias = true;
-  settings.sway = true;
   DenseNavigationFilter dense(settings);
   dense.set_inputs(0.8, -0.3);
-  Eigen::VectorXd x(11);
-  x << 10.0, -5.0, kPi<double> - 0.02, 1.4, 0.07, 0.2, -0.1, 0.8, -1.1, 0.01, 0.12;
+  Eigen::VectorXd x(10);
+  x << 10.0, -5.0, kPi<double> - 0.02, 1.4, 0.07, 0.2, -0.1, 0.8, -1.1, 0.01;
   const double h = 0.25, step = 1e-6;
   const Eigen::MatrixXd F = dense.jacobian(x, h);
-  Eigen::MatrixXd numeric(11, 11);
-  for (int j = 0; j < 11; ++j) {
+  Eigen::MatrixXd numeric(10, 10);
+  for (int j = 0; j < 10; ++j) {
     Eigen::VectorXd plus = x, minus = x;
     plus(j) += step;
     minus(j) -= step;
@@ -216,24 +194,19 @@ TEST(NavigationJacobians, TransitionMatchesCentralDifferences) {
   EXPECT_TRUE(MatricesNear(F, numeric, 1e-7, 1e-8));
 }
 
-// With the sway state (the last of the ten: GPS bias on, compass bias off), v = 0.15 m/s.
 TEST(NavigationJacobians, GroundVelocityMeasurementsMatchCentralDifferences) {
-  NavigationSettings<double> settings = default_navigation_settings<double>();
-  settings.sway = true;
-  DenseNavigationFilter dense(settings);
-  ASSERT_EQ(dense.sway_index(), 9);
-  Eigen::VectorXd x(10);
-  x << 0.0, 0.0, -0.3, 1.2, 0.0, 0.3, -0.2, 0.5, -0.4, 0.15;
+  DenseNavigationFilter dense(default_navigation_settings<double>());
+  Eigen::VectorXd x(9);
+  x << 0.0, 0.0, -0.3, 1.2, 0.0, 0.3, -0.2, 0.5, -0.4;
   dense.x = x;
   const Eigen::MatrixXd G = dense.ground_velocity_jacobian();
   const double step = 1e-6;
-  for (int j = 0; j < 10; ++j) {
+  for (int j = 0; j < 9; ++j) {
     auto velocity = [&](double delta) {
       Eigen::VectorXd y = x;
       y(j) += delta;
-      const double psi = y(kNavHeading), U = y(kNavSpeed), v = y(9);
-      return Eigen::Vector2d(U * std::cos(psi) - v * std::sin(psi) + y(kNavCurrentNorth),
-                             U * std::sin(psi) + v * std::cos(psi) + y(kNavCurrentEast));
+      return Eigen::Vector2d(y(kNavSpeed) * std::cos(y(kNavHeading)) + y(kNavCurrentNorth),
+                             y(kNavSpeed) * std::sin(y(kNavHeading)) + y(kNavCurrentEast));
     };
     const Eigen::Vector2d numeric = (velocity(step) - velocity(-step)) / (2.0 * step);
     EXPECT_TRUE(MatricesNear(G.col(j), numeric, 1e-7, 1e-9)) << "column " << j;
