@@ -103,8 +103,12 @@ NavigationSettings<Scalar> default_navigation_settings(InputSource source = Inpu
   // Speed: a manoeuvre changes U by ~0.2 m/s within 1 s → q = (0.2 m/s²)² · 1 s; the residual
   // of a driven model is taken as half of that acceleration.
   s.speed = {surge.a, surge.b, surge.gain, source, Scalar(driven ? 0.01 : 0.04)};
-  // Yaw rate: a rudder step changes r by ~0.1 rad/s within 1 s → q = (0.1 rad/s²)² · 1 s.
-  s.yaw = {heading.a, heading.b, heading.gain, source, Scalar(driven ? 0.0025 : 0.01)};
+  // Yaw rate: the heading PID's turn puts the rudder hard over, which takes r from 0 to the
+  // full-rudder rate r_max ≈ 0.96 rad/s within ~1 s (the default vehicle: 0.82 N·m over
+  // I = 0.35 kg·m², N_r = 0.81 N·m·s); as a 3σ change of the random walk over 1 s,
+  // q = (0.96 / 3 rad/s²)² · 1 s ≈ 0.1 (docs/navigation.md, "Defaults"). The earlier 0.01 took
+  // 0.1 rad/s per second, 10σ below a hard turn, and the filter lagged every turn.
+  s.yaw = {heading.a, heading.b, heading.gain, source, Scalar(driven ? 0.025 : 0.1)};
   s.heading_noise = Scalar(1e-6);       // 0.06°/√s: keeps P positive definite when r ≈ 0
   s.current_noise = Scalar(2.5e-5);     // 0.05 m/s over 100 s
   s.compass_bias_noise = Scalar(5e-7);  // 1° over 10 min
