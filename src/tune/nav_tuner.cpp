@@ -16,32 +16,47 @@ NavigationSettings<double> settings_of(const Config& c) { return navigation_sett
 }  // namespace
 
 // The bounds are physical ranges for a small marine vehicle and its sensors, wide around the
-// documented defaults (docs/navigation.md): [log10 low, log10 high] of the searched value.
+// documented defaults (docs/navigation.md): [log10 low, log10 high] of the searched value. q_r's
+// upper bound is a decade above its default 0.1 (the default was 0.01 when the bounds were set).
 const std::vector<NavigationParameter>& navigation_parameters() {
   static const std::vector<NavigationParameter> parameters = {
       {"navigation.process_noise.speed",  // q_U [m²/s³]
        [](const Config& c) { return settings_of(c).speed.process_noise; },
-       [](Config& c, double v) { c.navigation.speed_noise = v; }, -6.0, 0.0},
+       [](Config& c, double v) { c.navigation.speed_noise = v; }, -6.0, 0.0, true},
       {"navigation.process_noise.yaw",  // q_r [rad²/s³]
        [](const Config& c) { return settings_of(c).yaw.process_noise; },
-       [](Config& c, double v) { c.navigation.yaw_noise = v; }, -7.0, -1.0},
+       [](Config& c, double v) { c.navigation.yaw_noise = v; }, -7.0, 0.0, true},
       {"navigation.process_noise.heading",  // q_ψ [rad²/s]
        [](const Config& c) { return settings_of(c).heading_noise; },
-       [](Config& c, double v) { c.navigation.heading_noise = v; }, -10.0, -3.0},
+       [](Config& c, double v) { c.navigation.heading_noise = v; }, -10.0, -3.0, false},
       {"navigation.process_noise.current",  // q_c [m²/s³]
        [](const Config& c) { return settings_of(c).current_noise; },
-       [](Config& c, double v) { c.navigation.current_noise = v; }, -10.0, -2.0},
+       [](Config& c, double v) { c.navigation.current_noise = v; }, -10.0, -2.0, false},
       {"navigation.gps_sd_m",  // searched as the variance [m²]: 0.1 m … 20 m
        [](const Config& c) { return c.navigation.gps_sd_m * c.navigation.gps_sd_m; },
-       [](Config& c, double v) { c.navigation.gps_sd_m = std::sqrt(v); }, -2.0, 2.6},
+       [](Config& c, double v) { c.navigation.gps_sd_m = std::sqrt(v); }, -2.0, 2.6, false},
       {"navigation.heading_sd_deg",  // [deg²]: 0.1° … 20°
        [](const Config& c) { return c.navigation.heading_sd_deg * c.navigation.heading_sd_deg; },
-       [](Config& c, double v) { c.navigation.heading_sd_deg = std::sqrt(v); }, -2.0, 2.6},
+       [](Config& c, double v) { c.navigation.heading_sd_deg = std::sqrt(v); }, -2.0, 2.6, false},
       {"navigation.sog_sd_mps",  // [(m/s)²]: 0.003 … 1 m/s (also the COG's σ_v)
        [](const Config& c) { return c.navigation.sog_sd_mps * c.navigation.sog_sd_mps; },
-       [](Config& c, double v) { c.navigation.sog_sd_mps = std::sqrt(v); }, -5.0, 0.0},
+       [](Config& c, double v) { c.navigation.sog_sd_mps = std::sqrt(v); }, -5.0, 0.0, false},
   };
   return parameters;
+}
+
+ParameterSpace navigation_space(const Config& config) {
+  Config derived = config;  // the library's defaults for the configured input sources
+  derived.navigation.speed_noise.reset();
+  derived.navigation.yaw_noise.reset();
+  ParameterSpace space;
+  for (const NavigationParameter& p : navigation_parameters()) {
+    double low = p.low;
+    if (p.manoeuvre) low = std::max(low, std::log10(p.get(derived)));
+    space.lower.push_back(low);
+    space.upper.push_back(p.high);
+  }
+  return space;
 }
 
 namespace {
@@ -95,11 +110,7 @@ NavigationTuning tune_navigation(const TuneLog& log, Config& config, const FixHo
   report.withheld_before = withheld_mean(base);
   progress.count(cost_of(base, divisor));
 
-  ParameterSpace space;
-  for (const NavigationParameter& p : navigation_parameters()) {
-    space.lower.push_back(p.low);
-    space.upper.push_back(p.high);
-  }
+  const ParameterSpace space = navigation_space(config);
   const CostFunction cost = [&](const std::vector<double>& x) {
     Config c = config;
     set_coordinates(x, c);
@@ -120,9 +131,10 @@ NavigationTuning tune_navigation(const TuneLog& log, Config& config, const FixHo
   Config tuned = config;
   set_coordinates(m.x, tuned);
   const NavigationScore after = score_navigation(tuned, series, holdout);
-  // Never worse than the base in the objective (the search keeps the best point, which includes
-  // the start, but a clamped start can differ from the base).
-  if (!after.diverged && after.total() / divisor >= report.before) {
+  // The search keeps the best point it saw, the start included, so the result is never worse
+  // than the start: the base clamped into the box. A base below the manoeuvre floor can score
+  // higher than any admissible point; the floor wins then (the JSON's "after" < "before").
+  if (!after.diverged) {
     config = tuned;
     report.after = after.total() / divisor;
     report.withheld_after = withheld_mean(after);
