@@ -22,7 +22,7 @@ const std::vector<NavigationParameter>& navigation_parameters() {
   static const std::vector<NavigationParameter> parameters = {
       {"navigation.process_noise.speed",  // q_U [m²/s³]
        [](const Config& c) { return settings_of(c).speed.process_noise; },
-       [](Config& c, double v) { c.navigation.speed_noise = v; }, -6.0, 0.0, true},
+       [](Config& c, double v) { c.navigation.speed_noise = v; }, -6.0, 0.0, false},
       {"navigation.process_noise.yaw",  // q_r [rad²/s³]
        [](const Config& c) { return settings_of(c).yaw.process_noise; },
        [](Config& c, double v) { c.navigation.yaw_noise = v; }, -7.0, 0.0, true},
@@ -46,13 +46,12 @@ const std::vector<NavigationParameter>& navigation_parameters() {
 }
 
 ParameterSpace navigation_space(const Config& config) {
-  Config derived = config;  // the library's defaults for the configured input sources
-  derived.navigation.speed_noise.reset();
+  Config derived = config;  // the library's default for the configured input source
   derived.navigation.yaw_noise.reset();
   ParameterSpace space;
   for (const NavigationParameter& p : navigation_parameters()) {
     double low = p.low;
-    if (p.manoeuvre) low = std::max(low, std::log10(p.get(derived)));
+    if (p.floored) low = std::max(low, std::log10(p.get(derived)));
     space.lower.push_back(low);
     space.upper.push_back(p.high);
   }
@@ -132,7 +131,7 @@ NavigationTuning tune_navigation(const TuneLog& log, Config& config, const FixHo
   set_coordinates(m.x, tuned);
   const NavigationScore after = score_navigation(tuned, series, holdout);
   // The search keeps the best point it saw, the start included, so the result is never worse
-  // than the start: the base clamped into the box. A base below the manoeuvre floor can score
+  // than the start: the base clamped into the box. A base below the hard-turn floor can score
   // higher than any admissible point; the floor wins then (the JSON's "after" < "before").
   if (!after.diverged) {
     config = tuned;

@@ -18,24 +18,25 @@ inline constexpr std::int64_t kMinimumFixes = 300;
 
 /// One tuned setting of the navigation filter: its configuration key, the value the search
 /// moves (a variance or a noise intensity: sd² for the sensors' standard deviations), read and
-/// written through the configuration, and the log10 bounds of that value. A `manoeuvre` noise
-/// (q_U, q_r: sized for the vehicle's hardest manoeuvre, docs/navigation.md "Defaults") has its
-/// lower bound raised to that derived default (docs/tuning.md, "The manoeuvre floor").
+/// written through the configuration, and the log10 bounds of that value. A `floored` setting
+/// (the yaw-rate noise q_r, derived from the vehicle's hardest turn: docs/navigation.md,
+/// "Defaults") has its lower bound raised to that derived default (docs/tuning.md, "The
+/// hard-turn floor").
 struct NavigationParameter {
   const char* key;
   double (*get)(const Config&);
   void (*set)(Config&, double);
   double low, high;
-  bool manoeuvre = false;
+  bool floored = false;
 };
 
 /// The searched settings, one entry each (docs/tuning.md, "Search space").
 const std::vector<NavigationParameter>& navigation_parameters();
 
-/// The search box for `config` (log10 of each parameter's value): the table's bounds, with each
-/// manoeuvre noise's lower bound at the library's default for the configured input sources
-/// (whatever `navigation.process_noise` says: the floor is the vehicle's, not the base's). Within
-/// a log's steady stretches the likelihood prefers a stiffer model than the turns need.
+/// The search box for `config` (log10 of each parameter's value): the table's bounds, with a
+/// floored setting's lower bound at the library's default for the configured input source
+/// (whatever `navigation.process_noise` says: the floor is the vehicle's, not the base's).
+/// Within a log's steady stretches the likelihood prefers a yaw model too stiff for its turns.
 ParameterSpace navigation_space(const Config& config);
 
 struct NavigationTuning {
