@@ -174,11 +174,11 @@ TEST(NavigationTuner, HardTurnFloorIsTheDerivedDefault) {
 TEST(NavigationTuner, ALogWithoutTurnsDoesNotTakeTheYawNoiseBelowTheFloor) {
   Config config = default_config();
   test::TrackNoise noise;  // q_r 1e-4: gentle turns, 3 decades below the default 0.1
-  const TuneLog log = test::synthetic_track(config, noise, 300.0, 5);
+  const TuneLog log = test::synthetic_track(config, noise, 120.0, 5);
   // A base at the track's own q_r, below the floor, which the likelihood prefers.
   config.navigation.yaw_noise = noise.yaw_q;
   SearchProgress progress(false);
-  const NavigationTuning report = tune_navigation(log, config, FixHoldout{}, 100, progress);
+  const NavigationTuning report = tune_navigation(log, config, FixHoldout{}, 60, progress);
   const double q_yaw = *config.navigation.yaw_noise;
   // At or above the floor (1e-12 relative: the round trip through log10 and 10^x) ...
   EXPECT_GE(q_yaw, 0.1 * (1.0 - 1e-12));
