@@ -18,16 +18,26 @@ inline constexpr std::int64_t kMinimumFixes = 300;
 
 /// One tuned setting of the navigation filter: its configuration key, the value the search
 /// moves (a variance or a noise intensity: sd² for the sensors' standard deviations), read and
-/// written through the configuration, and the log10 bounds of that value.
+/// written through the configuration, and the log10 bounds of that value. A `floored` setting
+/// (the yaw-rate noise q_r, derived from the vehicle's hardest turn: docs/navigation.md,
+/// "Defaults") has its lower bound raised to that derived default (docs/tuning.md, "The
+/// hard-turn floor").
 struct NavigationParameter {
   const char* key;
   double (*get)(const Config&);
   void (*set)(Config&, double);
   double low, high;
+  bool floored = false;
 };
 
 /// The searched settings, one entry each (docs/tuning.md, "Search space").
 const std::vector<NavigationParameter>& navigation_parameters();
+
+/// The search box for `config` (log10 of each parameter's value): the table's bounds, with a
+/// floored setting's lower bound at the library's default for the configured input source
+/// (whatever `navigation.process_noise` says: the floor is the vehicle's, not the base's).
+/// Within a log's steady stretches the likelihood prefers a yaw model too stiff for its turns.
+ParameterSpace navigation_space(const Config& config);
 
 struct NavigationTuning {
   std::int64_t fixes = 0, withheld_fixes = 0, scored = 0;
