@@ -91,7 +91,7 @@ void BM_NavFuseHeading(benchmark::State& state) {
 }
 BENCHMARK(BM_NavFuseHeading);
 
-// One backward RTS step (a 7×7 Cholesky solve and the gain products).
+// One backward RTS step (a 10×10 L D Lᵀ factorisation and solve, the gain products).
 void BM_NavRtsStep(benchmark::State& state) {
   NavigationFilter<double> f = filter_under_way();
   const NavigationFilter<double>::Record current = f.record();

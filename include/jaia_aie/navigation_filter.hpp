@@ -11,7 +11,6 @@
 // ν = y − h(x) (angles wrapped to (−π, π]), K = P Hᵀ S⁻¹ by a Cholesky solve, the Joseph form
 // (I − K H) P (I − K H)ᵀ + K R Kᵀ, a χ² gate per sensor and a reset after a persistent run of
 // rejections. Real-time: fixed sizes; no allocation, exception or I/O after construction.
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
@@ -20,6 +19,7 @@
 #include <optional>
 
 #include "jaia_aie/angles.hpp"
+#include "jaia_aie/fixed_symmetric.hpp"
 #include "jaia_aie/kalman_filter.hpp"  // detail::asymmetry_tolerance
 #include "jaia_aie/navigation_model.hpp"
 #include "jaia_aie/navigation_sensors.hpp"
@@ -106,7 +106,7 @@ class NavigationFilter {
     const Scalar h = Scalar(dt / substeps);
     transition_.setIdentity();
     for (int i = 0; i < substeps; ++i) substep(h);
-    P_ = (P_ + P_.transpose()).eval() * Scalar(0.5);
+    detail::symmetrise(P_);
     x_predicted_ = x_;
     P_predicted_ = P_;
     time_ = t;
@@ -329,12 +329,12 @@ class NavigationFilter {
     state.innovation.template head<M>() = innovation;
     state.innovation_covariance.setZero();
     state.innovation_covariance.template topLeftCorner<M, M>() = S;
-    Eigen::LLT<MatrixM> llt(S);
-    if (llt.info() != Eigen::Success) {
+    detail::FixedLdlt<Scalar, M> factor = detail::fixed_ldlt<Scalar, M>(S);
+    if (!factor.positive_definite) {
       status.set(kCovarianceNotPositiveDefinite);
       return status;
     }
-    state.nis = innovation.dot(llt.solve(innovation));
+    state.nis = detail::ldlt_quadratic_form(factor, innovation);
     bool reinitialised = false;
     if (!state.initialised && (sensor == kSensorGps || sensor == kSensorHeading)) {
       // x0 is a guess: the first fix (heading) re-initialises position (heading) ungated.
@@ -357,8 +357,8 @@ class NavigationFilter {
       reinitialise(detail::navigation_reset_mask(sensor, settings_.gps_bias));
       PHt = P_.lazyProduct(H.transpose());
       S = H * PHt + R;
-      llt.compute(S);
-      if (llt.info() != Eigen::Success) {
+      factor = detail::fixed_ldlt<Scalar, M>(S);
+      if (!factor.positive_definite) {
         status.set(kCovarianceNotPositiveDefinite);
         return status;
       }
@@ -366,10 +366,11 @@ class NavigationFilter {
     state.initialised = true;
     state.rejection_run = 0;
     ++state.counts.fused;
-    const Eigen::Matrix<Scalar, kStates, M> K = llt.solve(PHt.transpose()).transpose();
+    const Eigen::Matrix<Scalar, kStates, M> K =
+        detail::ldlt_solve_transposed<Scalar, M, kStates>(factor, PHt.transpose());
     x_.noalias() += K * innovation;
     x_(kNavHeading) = wrap_pi(x_(kNavHeading));
-    detail::joseph_update(K, PHt, H, R, P_);
+    detail::joseph_update(K, PHt, S, P_);
     check_and_symmetrise(status);
     return status;
   }
@@ -379,12 +380,11 @@ class NavigationFilter {
   }
 
   void check_and_symmetrise(Status& status) noexcept {
-    const Scalar asymmetry = (P_ - P_.transpose()).cwiseAbs().sum();
+    const Scalar asymmetry = detail::symmetrise(P_);
     if (!(asymmetry <= detail::asymmetry_tolerance<Scalar>() * P_.diagonal().cwiseAbs().sum()))
       status.set(kCovarianceAsymmetric);
-    P_ = (P_ + P_.transpose()).eval() * Scalar(0.5);
     if (!x_.allFinite()) status.set(kNonFiniteState);
-    if (Eigen::LLT<Matrix>(P_).info() != Eigen::Success) status.set(kCovarianceNotPositiveDefinite);
+    if (!detail::positive_definite(P_)) status.set(kCovarianceNotPositiveDefinite);
   }
 
   Settings settings_;

@@ -128,19 +128,19 @@ void reinitialise_states(std::uint32_t mask, const Eigen::Matrix<Scalar, N, 1>& 
   }
 }
 
-/// P ← (I − K H) P (I − K H)ᵀ + K R Kᵀ (Joseph form) with A = I − K H applied as a rank-M
-/// correction: A P = P − K (H P) with H P = (P Hᵀ)ᵀ, then (A P) Aᵀ = A P − (A P Hᵀ) Kᵀ.
+/// P ← (I − K H) P (I − K H)ᵀ + K R Kᵀ (Joseph form), expanded with G = P Hᵀ and
+/// S = H P Hᵀ + R into P − K Gᵀ − G Kᵀ + K S Kᵀ: the same matrix for any gain K, at rank-M cost
+/// (≈ 2 N² M products against ≈ 4 N² M for the factored form), and as insensitive to an error
+/// δK in the gain: the first-order change −δK (G − K S)ᵀ − (G − K S) δKᵀ vanishes at K = G S⁻¹.
 template <class Scalar, int N, int M>
 void joseph_update(const Eigen::Matrix<Scalar, N, M>& K, const Eigen::Matrix<Scalar, N, M>& PHt,
-                   const Eigen::Matrix<Scalar, M, N>& H, const Eigen::Matrix<Scalar, M, M>& R,
-                   Eigen::Matrix<Scalar, N, N>& P) noexcept {
+                   const Eigen::Matrix<Scalar, M, M>& S, Eigen::Matrix<Scalar, N, N>& P) noexcept {
   // Lazy (coefficient-based) products: Eigen's general kernels cost more at these sizes.
-  Eigen::Matrix<Scalar, N, N> AP = P;
-  AP.noalias() -= K.lazyProduct(PHt.transpose());
-  const Eigen::Matrix<Scalar, N, M> APHt = AP.lazyProduct(H.transpose());
-  P = AP;
-  P.noalias() -= APHt.lazyProduct(K.transpose());
-  P.noalias() += K.lazyProduct(Eigen::Matrix<Scalar, M, N>(R.lazyProduct(K.transpose())));
+  const Eigen::Matrix<Scalar, N, M> KS_minus_G = K.lazyProduct(S) - PHt;
+  Eigen::Matrix<Scalar, N, N> correction;
+  correction.noalias() = KS_minus_G.lazyProduct(K.transpose());  // K S Kᵀ − G Kᵀ
+  correction.noalias() -= K.lazyProduct(PHt.transpose());        // − K Gᵀ
+  P += correction;
 }
 
 }  // namespace detail

@@ -8,12 +8,12 @@
 // Φ_k+1 is the transition Jacobian from the filtered estimate at t_k to the prediction at t_k+1.
 // A record is plain fixed-size data (trivially copyable), so a long replay can spill the forward
 // pass to a file and run rts_step backwards from it; rts_smooth runs over an in-memory array.
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cstddef>
 #include <type_traits>
 
 #include "jaia_aie/angles.hpp"
+#include "jaia_aie/fixed_symmetric.hpp"
 #include "jaia_aie/navigation_settings.hpp"
 #include "jaia_aie/status.hpp"
 
@@ -54,29 +54,6 @@ struct SmoothedEstimate {
   Eigen::Matrix<Scalar, N, N> covariance;
 };
 
-namespace detail {
-
-/// (A⁻¹ M)ᵀ = Mᵀ A⁻¹ for a factorised A = L Lᵀ (`lower`: LLT::matrixLLT(), only its lower
-/// triangle is read), by forward then back substitution over fixed sizes on Mᵀ's contiguous
-/// columns. The same solve as LLT::solve, without its blocked path for a matrix right-hand
-/// side, which costs several times more at these sizes.
-template <class Scalar, int N>
-Eigen::Matrix<Scalar, N, N> cholesky_solve_transposed(
-    const Eigen::Matrix<Scalar, N, N>& lower, const Eigen::Matrix<Scalar, N, N>& M) noexcept {
-  Eigen::Matrix<Scalar, N, N> X = M.transpose();  // column i of X is row i of the solution
-  for (int k = 0; k < N; ++k) {                   // L Y = M
-    X.col(k) /= lower(k, k);
-    for (int i = k + 1; i < N; ++i) X.col(i) -= lower(i, k) * X.col(k);
-  }
-  for (int k = N - 1; k >= 0; --k) {  // Lᵀ Z = Y
-    X.col(k) /= lower(k, k);
-    for (int i = 0; i < k; ++i) X.col(i) -= lower(k, i) * X.col(k);
-  }
-  return X;
-}
-
-}  // namespace detail
-
 /// The last smoothed estimate is the last filtered one.
 template <class Scalar, int N>
 SmoothedEstimate<Scalar, N> rts_start(const NavigationRecord<Scalar, N>& last) noexcept {
@@ -105,14 +82,15 @@ Status rts_step(const NavigationRecord<Scalar, N>& current, const NavigationReco
     status.set(kTimeWentBackwards);
     return status;
   }
-  const Eigen::LLT<Matrix> predicted(next.predicted_cov());
-  if (predicted.info() != Eigen::Success) {
+  const detail::FixedLdlt<Scalar, N> predicted =
+      detail::fixed_ldlt<Scalar, N>(next.predicted_cov());
+  if (!predicted.positive_definite) {
     status.set(kCovarianceNotPositiveDefinite);
     return status;
   }
   // C = (P_k+1|k⁻¹ Φ P_k|k)ᵀ (P_k+1|k and P_k|k symmetric).
-  const Matrix gain = detail::cholesky_solve_transposed(
-      predicted.matrixLLT(), Matrix(next.transition_matrix().lazyProduct(current.filtered_cov())));
+  const Matrix gain = detail::ldlt_solve_transposed(
+      predicted, Matrix(next.transition_matrix().lazyProduct(current.filtered_cov())));
   Vector difference = next_smoothed.state - next.predicted_state();
   difference(kNavHeading) = wrap_pi(difference(kNavHeading));
   out.state.noalias() += gain.lazyProduct(difference);
@@ -120,10 +98,9 @@ Status rts_step(const NavigationRecord<Scalar, N>& current, const NavigationReco
   const Matrix covariance_change = next_smoothed.covariance - next.predicted_cov();
   out.covariance.noalias() +=
       gain.lazyProduct(Matrix(covariance_change.lazyProduct(gain.transpose())));
-  out.covariance = (out.covariance + out.covariance.transpose()).eval() * Scalar(0.5);
+  detail::symmetrise(out.covariance);
   if (!out.state.allFinite()) status.set(kNonFiniteState);
-  if (Eigen::LLT<Matrix>(out.covariance).info() != Eigen::Success)
-    status.set(kCovarianceNotPositiveDefinite);
+  if (!detail::positive_definite(out.covariance)) status.set(kCovarianceNotPositiveDefinite);
   return status;
 }
 

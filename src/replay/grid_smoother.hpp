@@ -13,12 +13,12 @@
 // Δ_k = H + L Δ_k+1 Lᵀ (L the product of the gains). The backward pass then needs only
 // (x_k|k, P_k|k, L, h, H) per grid step. Same mathematics as rts_step, different rounding: a
 // test holds it to rts_smooth within 1e-9.
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 
 #include "jaia_aie/angles.hpp"
+#include "jaia_aie/fixed_symmetric.hpp"
 #include "jaia_aie/navigation_settings.hpp"
 #include "jaia_aie/rts_smoother.hpp"
 #include "jaia_aie/status.hpp"
@@ -42,12 +42,12 @@ class GridSmoother {
     ++records_;
     if (open_) {
       // The gain from the previous filter time to this one: Cᵀ = P_j+1|j⁻¹ Φ P_j|j.
-      const Eigen::LLT<Matrix> predicted(r.predicted_cov());
+      const detail::FixedLdlt<double, N> predicted =
+          detail::fixed_ldlt<double, N>(r.predicted_cov());
       Matrix gain = Matrix::Zero();  // not positive definite: the smoothed is the filtered
-      if (predicted.info() == Eigen::Success) {
-        gain = detail::cholesky_solve_transposed(
-            predicted.matrixLLT(),
-            Matrix(r.transition_matrix().lazyProduct(previous_filtered_cov_)));
+      if (predicted.positive_definite) {
+        gain = detail::ldlt_solve_transposed(
+            predicted, Matrix(r.transition_matrix().lazyProduct(previous_filtered_cov_)));
       } else {
         status_.set(kCovarianceNotPositiveDefinite);
       }
@@ -106,11 +106,10 @@ class GridSmoother {
       Vector x = Eigen::Map<const Vector>(e.x) + delta;
       x(kNavHeading) = wrap_pi(x(kNavHeading));
       Matrix covariance = P + Delta;
-      covariance = (covariance + covariance.transpose()).eval() * 0.5;
+      detail::symmetrise(covariance);
       Status status;
       if (!x.allFinite()) status.set(kNonFiniteState);
-      if (Eigen::LLT<Matrix>(covariance).info() != Eigen::Success)
-        status.set(kCovarianceNotPositiveDefinite);
+      if (!detail::positive_definite(covariance)) status.set(kCovarianceNotPositiveDefinite);
       status_.bits |= status.bits;
       out(e.k, x, covariance, status);
     }

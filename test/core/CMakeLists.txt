@@ -17,7 +17,8 @@ target_include_directories(jaia_aie_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src
 # then run seconds longer (the AIE's and the navigation's would run 6–12× longer; docs/testing.md,
 # "CI duration").
 jaia_aie_add_gtest(jaia_aie_core_kf_tests LABELS core UNITY_GROUPS
-  core_kf kalman_filter_test.cpp,augmented_kf_test.cpp,estimation_quality_test.cpp,model_test.cpp,validation_test.cpp,instantiation_test.cpp)
+  core_kf kalman_filter_test.cpp,fixed_symmetric_test.cpp,augmented_kf_test.cpp,estimation_quality_test.cpp,model_test.cpp,validation_test.cpp,instantiation_test.cpp)
+target_include_directories(jaia_aie_core_kf_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # random.hpp
 if(JAIA_AIE_SANITIZE)
   target_compile_options(jaia_aie_core_kf_tests PRIVATE -O0)
 endif()
