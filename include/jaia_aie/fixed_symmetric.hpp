@@ -57,21 +57,27 @@ bool positive_definite(const Eigen::Matrix<Scalar, N, N>& A) noexcept {
   return ldlt_steps<Scalar, N, 0>(work, inverse);
 }
 
-/// (A⁻¹ B)ᵀ for a factorised A (positive_definite) and B with C columns, by forward
+/// (A⁻¹ B)ᵀ from Bᵀ, for a factorised A (positive_definite) and B with C columns, by forward
 /// substitution, the pivots, then back substitution on Bᵀ's contiguous columns: column i of the
-/// result is row i of A⁻¹ B. B = M (square) gives the smoother's gain; B = P Hᵀ transposed with
-/// A = S gives the Kalman gain P Hᵀ S⁻¹.
+/// result is row i of A⁻¹ B. A = S and Bᵀ = P Hᵀ give the Kalman gain P Hᵀ S⁻¹; A = P_k+1|k and
+/// Bᵀ = P_k|k Φᵀ the smoother's gain.
 template <class Scalar, int N, int C>
-Eigen::Matrix<Scalar, C, N> ldlt_solve_transposed(const FixedLdlt<Scalar, N>& f,
-                                                  const Eigen::Matrix<Scalar, N, C>& B) noexcept {
+Eigen::Matrix<Scalar, C, N> ldlt_solve_from_transposed(const FixedLdlt<Scalar, N>& f,
+                                                       Eigen::Matrix<Scalar, C, N> X) noexcept {
   const Eigen::Matrix<Scalar, N, N>& L = f.factor;
-  Eigen::Matrix<Scalar, C, N> X = B.transpose();
   for (int k = 0; k < N; ++k)  // L Y = B
     for (int i = k + 1; i < N; ++i) X.col(i) -= L(i, k) * X.col(k);
   for (int k = 0; k < N; ++k) X.col(k) *= f.inverse_pivots(k);  // D Z = Y
   for (int k = N - 1; k >= 0; --k)                              // Lᵀ X = Z
     for (int i = 0; i < k; ++i) X.col(i) -= L(k, i) * X.col(k);
   return X;
+}
+
+/// (A⁻¹ B)ᵀ (ldlt_solve_from_transposed with Bᵀ formed here).
+template <class Scalar, int N, int C>
+Eigen::Matrix<Scalar, C, N> ldlt_solve_transposed(const FixedLdlt<Scalar, N>& f,
+                                                  const Eigen::Matrix<Scalar, N, C>& B) noexcept {
+  return ldlt_solve_from_transposed<Scalar, N, C>(f, B.transpose());
 }
 
 /// bᵀ A⁻¹ b = Σ y_k² / D_k with L y = b, for a factorised A (positive_definite).

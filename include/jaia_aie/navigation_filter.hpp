@@ -62,6 +62,8 @@ class NavigationFilter {
     x_predicted_ = x_;
     P_predicted_ = P_;
     transition_.setIdentity();
+    change_factor_.setZero();
+    change_rank_ = 0;
     time_ = 0.0;
     started_ = false;
     input_speed_ = input_yaw_ = Scalar(0);
@@ -109,6 +111,7 @@ class NavigationFilter {
     detail::symmetrise(P_);
     x_predicted_ = x_;
     P_predicted_ = P_;
+    change_rank_ = 0;
     time_ = t;
     if (!x_.allFinite()) status.set(kNonFiniteState);
     if (!(P_.diagonal().array() > Scalar(0)).all()) status.set(kCovarianceNotPositiveDefinite);
@@ -205,6 +208,8 @@ class NavigationFilter {
     Eigen::Map<Vector>(r.filtered) = x_;
     Eigen::Map<Matrix>(r.filtered_covariance) = P_;
     Eigen::Map<Matrix>(r.transition) = transition_;
+    Eigen::Map<ChangeFactor>(r.change_factor) = change_factor_;
+    r.change_rank = change_rank_;
     return r;
   }
 
@@ -371,12 +376,31 @@ class NavigationFilter {
     x_.noalias() += K * innovation;
     x_(kNavHeading) = wrap_pi(x_(kNavHeading));
     detail::joseph_update(K, PHt, S, P_);
+    append_change(K, factor);
     check_and_symmetrise(status);
     return status;
   }
 
   void reinitialise(std::uint32_t mask) noexcept {
     detail::reinitialise_states(mask, settings_.P0_diagonal, P_);
+    change_rank_ = -1;  // not a low-rank change of the prediction any more
+  }
+
+  /// The update's P change −K S Kᵀ as −W Wᵀ: with S = L D Lᵀ (L unit lower), W = K L √D.
+  template <int M>
+  void append_change(const Eigen::Matrix<Scalar, kStates, M>& K,
+                     const detail::FixedLdlt<Scalar, M>& factor) noexcept {
+    using std::sqrt;
+    if (change_rank_ < 0) return;
+    if (change_rank_ + M > kNavMaxChangeRank) {
+      change_rank_ = -1;
+      return;
+    }
+    for (int c = 0; c < M; ++c) {
+      Vector w = K.col(c);
+      for (int i = c + 1; i < M; ++i) w += factor.factor(i, c) * K.col(i);
+      change_factor_.col(change_rank_++) = w * sqrt(factor.factor(c, c));
+    }
   }
 
   void check_and_symmetrise(Status& status) noexcept {
@@ -389,7 +413,10 @@ class NavigationFilter {
 
   Settings settings_;
   Vector x_, x_predicted_;
+  using ChangeFactor = Eigen::Matrix<Scalar, kStates, kNavMaxChangeRank>;
   Matrix P_, P_predicted_, transition_;
+  ChangeFactor change_factor_;  ///< W of the updates since the last prediction (Record)
+  int change_rank_ = 0;
   double time_ = 0.0;
   bool started_ = false;
   Scalar input_speed_{}, input_yaw_{};

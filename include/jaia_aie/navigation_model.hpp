@@ -5,6 +5,7 @@
 // operations (F is the identity but for five rows), so P ← F P Fᵀ + Q h costs ~5 row updates.
 #include <Eigen/Core>
 #include <cmath>
+#include <initializer_list>
 
 #include "jaia_aie/angles.hpp"
 #include "jaia_aie/model.hpp"  // detail::zoh_*_factor
@@ -52,6 +53,31 @@ void apply_navigation_jacobian(const NavigationJacobian<Scalar>& F,
   M.row(kNavYawRate) *= F.yaw_decay;
   M.row(kNavGpsBiasNorth) *= F.gps_bias_decay;
   M.row(kNavGpsBiasEast) *= F.gps_bias_decay;
+}
+
+/// P Φᵀ = (Φ P)ᵀ for a symmetric P and a transition Φ built by apply_navigation_jacobian from
+/// the identity. Such a Φ keeps F's pattern: the identity but for the north and east rows
+/// (their own column, speed, heading, yaw rate, their current), the heading row (heading, yaw
+/// rate) and the scaled speed, yaw-rate and GPS-bias diagonals. So P Φᵀ takes 17 columns of P
+/// (~170 products) instead of a dense product (1,000); the smoother's gains need it at every
+/// filter time. navigation_edges_test checks the pattern on long driven predictions.
+template <class Scalar, int N, class Transition, class Covariance>
+Eigen::Matrix<Scalar, N, N> covariance_times_transition_transposed(const Transition& transition,
+                                                                   const Covariance& P) noexcept {
+  static_assert(N == kNavMaxStates, "the pattern is the navigation filter's");
+  const auto& T = transition;
+  Eigen::Matrix<Scalar, N, N> X = P;  // the identity rows (currents, compass bias)
+  for (const int row : {kNavNorth, kNavEast}) {
+    const int current = row == kNavNorth ? kNavCurrentNorth : kNavCurrentEast;
+    X.col(row) = T(row, row) * P.col(row) + T(row, kNavHeading) * P.col(kNavHeading) +
+                 T(row, kNavSpeed) * P.col(kNavSpeed) + T(row, kNavYawRate) * P.col(kNavYawRate) +
+                 T(row, current) * P.col(current);
+  }
+  X.col(kNavHeading) = T(kNavHeading, kNavHeading) * P.col(kNavHeading) +
+                       T(kNavHeading, kNavYawRate) * P.col(kNavYawRate);
+  for (const int diagonal : {kNavSpeed, kNavYawRate, kNavGpsBiasNorth, kNavGpsBiasEast})
+    X.col(diagonal) = T(diagonal, diagonal) * P.col(diagonal);
+  return X;
 }
 
 /// One sub-step of length h with the inputs held: x by the discretised dynamics,

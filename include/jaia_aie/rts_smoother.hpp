@@ -14,14 +14,23 @@
 
 #include "jaia_aie/angles.hpp"
 #include "jaia_aie/fixed_symmetric.hpp"
+#include "jaia_aie/navigation_model.hpp"
 #include "jaia_aie/navigation_settings.hpp"
 #include "jaia_aie/status.hpp"
 
 namespace jaia_aie {
 
+/// Columns a record's change factor holds: one per scalar measurement fused at one time (GPS 2,
+/// compass, SOG and COG 1 each) and one to spare for a duplicated sample.
+inline constexpr int kNavMaxChangeRank = 6;
+
 /// One step of the forward pass: the prediction to `time` (before the updates at that time), the
 /// filtered estimate after them, and the transition Jacobian from the previous record's filtered
-/// estimate. Matrices are column-major N×N arrays.
+/// estimate. Matrices are column-major arrays. The updates' change of the covariance is also
+/// kept in factored form, filtered − predicted = −W Wᵀ with W the first `change_rank` columns of
+/// `change_factor` (N×kNavMaxChangeRank), so that a smoother can apply it at that rank instead of
+/// N; `change_rank` −1 means the change is not of that form (a state was re-initialised, or more
+/// columns were needed): use filtered − predicted.
 template <class Scalar, int N>
 struct NavigationRecord {
   using Vector = Eigen::Matrix<Scalar, N, 1>;
@@ -32,6 +41,8 @@ struct NavigationRecord {
   Scalar filtered[N];
   Scalar filtered_covariance[N * N];
   Scalar transition[N * N];
+  Scalar change_factor[N * kNavMaxChangeRank];
+  int change_rank = -1;
 
   Eigen::Map<const Vector> predicted_state() const { return Eigen::Map<const Vector>(predicted); }
   Eigen::Map<const Matrix> predicted_cov() const {
@@ -43,6 +54,10 @@ struct NavigationRecord {
   }
   Eigen::Map<const Matrix> transition_matrix() const {
     return Eigen::Map<const Matrix>(transition);
+  }
+  /// Column c < change_rank of W.
+  Eigen::Map<const Vector> change_column(int c) const {
+    return Eigen::Map<const Vector>(change_factor + N * c);
   }
 };
 
@@ -89,8 +104,9 @@ Status rts_step(const NavigationRecord<Scalar, N>& current, const NavigationReco
     return status;
   }
   // C = (P_k+1|k⁻¹ Φ P_k|k)ᵀ (P_k+1|k and P_k|k symmetric).
-  const Matrix gain = detail::ldlt_solve_transposed(
-      predicted, Matrix(next.transition_matrix().lazyProduct(current.filtered_cov())));
+  const Matrix gain = detail::ldlt_solve_from_transposed<Scalar, N, N>(
+      predicted, detail::covariance_times_transition_transposed<Scalar, N>(next.transition_matrix(),
+                                                                           current.filtered_cov()));
   Vector difference = next_smoothed.state - next.predicted_state();
   difference(kNavHeading) = wrap_pi(difference(kNavHeading));
   out.state.noalias() += gain.lazyProduct(difference);

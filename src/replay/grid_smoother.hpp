@@ -19,6 +19,7 @@
 
 #include "jaia_aie/angles.hpp"
 #include "jaia_aie/fixed_symmetric.hpp"
+#include "jaia_aie/navigation_model.hpp"
 #include "jaia_aie/navigation_settings.hpp"
 #include "jaia_aie/rts_smoother.hpp"
 #include "jaia_aie/status.hpp"
@@ -46,17 +47,18 @@ class GridSmoother {
           detail::fixed_ldlt<double, N>(r.predicted_cov());
       Matrix gain = Matrix::Zero();  // not positive definite: the smoothed is the filtered
       if (predicted.positive_definite) {
-        gain = detail::ldlt_solve_transposed(
-            predicted, Matrix(r.transition_matrix().lazyProduct(previous_filtered_cov_)));
+        gain = detail::ldlt_solve_from_transposed<double, N, N>(
+            predicted, detail::covariance_times_transition_transposed<double, N>(
+                           r.transition_matrix(), previous_filtered_cov_));
       } else {
         status_.set(kCovarianceNotPositiveDefinite);
       }
       Vector correction = r.filtered_state() - r.predicted_state();
       correction(kNavHeading) = wrap_pi(correction(kNavHeading));
-      const Matrix change = r.filtered_cov() - r.predicted_cov();
       if (wide(r, correction)) {
         // rts_step wraps δ_j+1 + ν_j+1 to (−π, π]; where that sum could leave it, the step
         // stays on its own, wrapped in the backward pass (same numbers as rts_step).
+        const Matrix change = r.filtered_cov() - r.predicted_cov();
         push();
         Entry step{};
         step.k = -1;
@@ -70,7 +72,7 @@ class GridSmoother {
         // Lazy (coefficient-based) products: Eigen's general kernel costs more at N = 10.
         L_ = L_.lazyProduct(gain).eval();
         h_.noalias() += L_.lazyProduct(correction);
-        H_.noalias() += Matrix(L_.lazyProduct(change)).lazyProduct(L_.transpose());
+        add_change(r);
         if (k >= 0) {
           push();
           start(r, k);
@@ -132,6 +134,19 @@ class GridSmoother {
     using std::fabs;
     return fabs(correction(kNavHeading)) > limit ||
            r.predicted_cov()(kNavHeading, kNavHeading) > limit * limit;
+  }
+  /// H += L D Lᵀ for the record's update change D: −Σ (L w)(L w)ᵀ over its factor's columns
+  /// (rank 1–6: ~200 products a column against 2,000 for the dense form).
+  void add_change(const Record& r) {
+    if (r.change_rank < 0) {
+      const Matrix change = r.filtered_cov() - r.predicted_cov();
+      H_.noalias() += Matrix(L_.lazyProduct(change)).lazyProduct(L_.transpose());
+      return;
+    }
+    for (int c = 0; c < r.change_rank; ++c) {
+      const Vector t = L_.lazyProduct(r.change_column(c));
+      H_.noalias() -= t * t.transpose();
+    }
   }
   void start(const Record& r, std::int64_t k) {
     open_ = true;

@@ -1,6 +1,7 @@
 // The navigation filter's behaviour at the edges: angle wrap in every path (filter and smoother),
-// time handling (duplicates, backwards, gaps, non-finite inputs), settings validation and the
-// status bit names. The dense-reference comparisons are in navigation_filter_test.cpp.
+// time handling (duplicates, backwards, gaps, non-finite inputs), settings validation, the
+// status bit names and the transition's sparsity pattern. The dense-reference comparisons are in
+// navigation_filter_test.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,6 +22,91 @@ using namespace jaia_aie;
 using jaia_aie::reference::DenseNavigationFilter;
 using jaia_aie::testing::MatricesNear;
 using jaia_aie::testing::MatricesNearNormwise;
+
+// ---- The transition's pattern (navigation_model.hpp's structured product relies on it) ----
+
+// Driven inputs, both biases on, a turning state and predictions of 1 to 40 sub-steps: every
+// entry of Φ outside the pattern stays exactly 0 (the sub-step Jacobians only add rows inside
+// it), and the structured P Φᵀ agrees with the dense (Φ P)ᵀ to round-off (~10 ε relative: the
+// same products summed in another order).
+TEST(NavigationTransition, KeepsThePatternTheStructuredProductUses) {
+  NavigationSettings<double> s = default_navigation_settings<double>(InputSource::kAie);
+  s.gps_bias = true;
+  s.compass_bias = true;
+  s.x0(kNavSpeed) = 1.5;
+  s.x0(kNavYawRate) = 0.3;
+  NavigationFilter<double> f(s);
+  f.set_inputs(0.8, -0.4);
+  f.predict_to(0.0);
+  bool allowed[kNavMaxStates][kNavMaxStates] = {};
+  for (int i = 0; i < kNavMaxStates; ++i) allowed[i][i] = true;
+  for (const int row : {kNavNorth, kNavEast})
+    for (const int column : {kNavHeading, kNavSpeed, kNavYawRate}) allowed[row][column] = true;
+  allowed[kNavNorth][kNavCurrentNorth] = allowed[kNavEast][kNavCurrentEast] = true;
+  allowed[kNavHeading][kNavYawRate] = true;
+  double t = 0.0;
+  for (const double dt : {0.1, 0.25, 0.6, 3.0, 10.0}) {
+    t += dt;
+    f.predict_to(t);
+    f.fuse_heading(f.state()(kNavHeading) + 0.01, 3e-4);
+    const NavigationFilter<double>::Matrix& phi = f.transition();
+    for (int i = 0; i < kNavMaxStates; ++i)
+      for (int j = 0; j < kNavMaxStates; ++j)
+        if (!allowed[i][j]) EXPECT_EQ(phi(i, j), 0.0) << "dt " << dt << " at " << i << ", " << j;
+    EXPECT_NE(phi(kNavNorth, kNavHeading), 0.0);
+    const NavigationFilter<double>::Matrix& P = f.covariance();
+    const NavigationFilter<double>::Matrix dense = (phi * P).transpose();
+    const NavigationFilter<double>::Matrix structured =
+        detail::covariance_times_transition_transposed<double, kNavMaxStates>(phi, P);
+    EXPECT_LE((structured - dense).norm(), 1e-14 * phi.norm() * P.norm()) << "dt " << dt;
+  }
+}
+
+// Each record's factor reproduces its updates' change, filtered − predicted = −W Wᵀ, to
+// round-off of P (the Joseph form equals P − K S Kᵀ only in exact arithmetic): with one to five
+// measurements at one time (heading; GPS; heading + GPS + SOG + COG), and rank −1 (the dense
+// change) where a state was re-initialised (the first fix and heading) or a duplicated time
+// needs more than kNavMaxChangeRank columns.
+TEST(NavigationRecordChange, FactorReproducesTheUpdatesChange) {
+  NavigationSettings<double> s = default_navigation_settings<double>(InputSource::kNone);
+  s.gps_bias = true;
+  s.compass_bias = true;
+  NavigationFilter<double> f(s);
+  f.predict_to(0.0);
+  f.fuse_gps(1.0, 2.0, 2.25, 2.25);
+  f.fuse_heading(0.3, 3e-4);
+  EXPECT_EQ(f.record().change_rank, -1);  // the first fix and heading re-initialise
+  int ranks_seen[kNavMaxChangeRank + 1] = {};
+  for (int k = 1; k <= 200; ++k) {
+    const double t = 0.1 * k;
+    f.predict_to(t);
+    f.fuse_heading(0.3 + 0.1 * t + 0.01 * std::sin(3.0 * k), 3e-4);
+    if (k % 2 == 0) f.fuse_gps(1.0 + 1.5 * t, 2.0 + 0.5 * t + std::cos(k), 2.25, 2.25);
+    if (k % 4 == 0) {
+      f.fuse_speed_over_ground(1.58, 0.0025);
+      f.fuse_course_over_ground(0.32, 0.001);
+    }
+    const NavigationFilter<double>::Record r = f.record();
+    ASSERT_GE(r.change_rank, 1) << k;
+    ++ranks_seen[r.change_rank];
+    NavigationFilter<double>::Matrix reconstructed = r.predicted_cov();
+    for (int c = 0; c < r.change_rank; ++c)
+      reconstructed.noalias() -= r.change_column(c) * r.change_column(c).transpose();
+    EXPECT_LE((reconstructed - r.filtered_cov()).norm(), 1e-13 * r.predicted_cov().norm()) << k;
+  }
+  EXPECT_GT(ranks_seen[1], 0);  // heading only
+  EXPECT_GT(ranks_seen[3], 0);  // heading + GPS
+  EXPECT_GT(ranks_seen[5], 0);  // all four sensors
+  // A duplicated time keeps adding columns: one more fix (where the filter expects it, so the
+  // gate passes it) needs 5 + 2 > kNavMaxChangeRank.
+  NavigationFilter<double>::Vector2 fix;
+  NavigationFilter<double>::Matrix2 fix_covariance;
+  f.predicted_fix(fix, fix_covariance);
+  ASSERT_EQ(f.fuse_gps(fix(0), fix(1), 2.25, 2.25).bits, 0u);
+  EXPECT_EQ(f.record().change_rank, -1);
+  f.predict_to(20.1);  // a new time starts a new factor
+  EXPECT_EQ(f.record().change_rank, 0);
+}
 
 // ---- Angle wrap in every path ----
 
