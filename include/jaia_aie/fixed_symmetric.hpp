@@ -1,10 +1,10 @@
 #pragma once
 // Fixed-size symmetric matrices (the navigation filter's covariances): symmetrisation, and
-// A = L D Lᵀ written out with compile-time loop bounds: Eigen's LLT runs its unblocked algorithm
-// over run-time-sized blocks and costs about twice as much at N = 10 (measured with Google
-// Benchmark: 211 ns against 103 ns), and the filter checks the covariance after every update.
-// Without pivoting, which a symmetric positive definite matrix does not need: a pivot that is not >
-// 0 (or not finite) means A is not positive definite, and the factorisation stops there.
+// A = L D Lᵀ written out with compile-time loop bounds. Eigen's LLT runs its unblocked algorithm
+// over run-time-sized blocks and costs about twice as much at N = 10 (Google Benchmark: 211 ns
+// against 103 ns), and the filter checks its covariance after every update. No pivoting, which
+// a symmetric positive definite matrix does not need: a pivot that is not positive (or not
+// finite) means A is not positive definite, and the factorisation stops there.
 #include <Eigen/Core>
 #include <cmath>
 

@@ -8,7 +8,7 @@
 //     b_gps' = −b_gps / τ + w_g (fix = position + b_gps + white),  bψ' = w_b (optional)
 //
 // Each sensor sample is fused at its own time: predict_to(t), then fuse_*(). Innovations are
-// ν = y − h(x) (angles wrapped to (−π, π]), K = P Hᵀ S⁻¹ by a Cholesky solve, the Joseph form
+// ν = y − h(x) (angles wrapped to (−π, π]), K = P Hᵀ S⁻¹ by an L D Lᵀ solve, the Joseph form
 // (I − K H) P (I − K H)ᵀ + K R Kᵀ, a χ² gate per sensor and a reset after a persistent run of
 // rejections. Real-time: fixed sizes; no allocation, exception or I/O after construction.
 #include <Eigen/Core>
