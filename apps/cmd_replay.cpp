@@ -1,5 +1,6 @@
-// `jaia-aie replay LOG.csv [-c CONFIG] [-o DIR] [--trace] [--stdout] [--quiet]`: filtered
-// increments, estimated inputs and reconstructed tracks from a log (src/replay/replay.hpp).
+// `jaia-aie replay LOG.csv [-c CONFIG] [-o DIR] [--trace] [--stdout] [--every-sample] [--quiet]`:
+// filtered increments, estimated inputs and reconstructed tracks from a log
+// (src/replay/replay.hpp).
 #include <unistd.h>
 
 #include <iostream>
@@ -18,7 +19,7 @@ Command add_replay_command(CLI::App& parent) {
   struct Flags {
     std::string log, output_dir;
     std::vector<std::string> configs;
-    bool trace = false, to_stdout = false, quiet = false;
+    bool trace = false, to_stdout = false, quiet = false, every_sample = false;
   };
   auto flags = std::make_shared<Flags>();
   app->add_option("LOG", flags->log, "CSV log (native or Jaia Data Vision export); '-' = stdin")
@@ -34,6 +35,9 @@ Command add_replay_command(CLI::App& parent) {
   app->add_flag("--stdout", flags->to_stdout,
                 "Write estimates.csv to standard output (summary.json and track.geojson still go "
                 "to the output directory)");
+  app->add_flag("--every-sample", flags->every_sample,
+                "Also write navigation_samples.csv: the navigation filter's forward and exact "
+                "RTS-smoothed estimates at every sample time (costs a spill of the forward pass)");
   app->add_flag("-q,--quiet", flags->quiet, "No progress, warnings or closing line");
   return {app, [flags]() {
             const Config config = load_configs(flags->configs);
@@ -41,6 +45,7 @@ Command add_replay_command(CLI::App& parent) {
             options.log_path = flags->log;
             options.output_dir = flags->output_dir;
             options.trace = flags->trace;
+            options.every_sample = flags->every_sample;
             options.warnings = !flags->quiet;
             options.progress = !flags->quiet && ::isatty(STDERR_FILENO) == 1;
             if (flags->to_stdout) {
@@ -52,7 +57,8 @@ Command add_replay_command(CLI::App& parent) {
             if (!flags->quiet)
               (flags->to_stdout ? std::cerr : std::cout)
                   << "jaia-aie: replay outputs in " << result.output_dir
-                  << " (estimates.csv, summary.json, track.geojson)\n";
+                  << " (estimates.csv, summary.json, track.geojson"
+                  << (flags->every_sample ? ", navigation_samples.csv" : "") << ")\n";
             return 0;
           }};
 }

@@ -90,13 +90,17 @@ void add_navigation(std::vector<EstimateColumn>& out, bool smooth) {
   column("sd_speed_" + e + "_mps", "m/s", "1σ of the speed", &NavigationPoint::sd_speed_mps);
 }
 
-void add_navigation_status(std::vector<EstimateColumn>& out) {
+// `per_sample`: navigation_samples.csv's rows, one per filter time, instead of grid steps.
+void add_navigation_status(std::vector<EstimateColumn>& out, bool per_sample) {
   for (const bool smooth : {false, true}) {
     EstimateColumn column;
     column.name = smooth ? "status_smooth" : "status_nav";
     column.meaning = smooth ? "status bits (jaia_aie/status.hpp) of the smoother's step"
-                            : "status bits (jaia_aie/status.hpp) the navigation filter raised "
-                              "since the previous grid step (rejections, resets per sensor)";
+                     : per_sample
+                         ? "status bits (jaia_aie/status.hpp) the navigation filter raised at "
+                           "this time (its prediction and updates: rejections, resets per sensor)"
+                         : "status bits (jaia_aie/status.hpp) the navigation filter raised "
+                           "since the previous grid step (rejections, resets per sensor)";
     column.format = Format::kStatus;
     column.status = [smooth](const EstimateRecord& r) {
       return smooth ? r.nav.smooth.status : r.nav.nav.status;
@@ -130,7 +134,7 @@ std::vector<EstimateColumn> estimate_columns(bool trace, int theta_surge, int th
   add(out, "dtheta_smooth_rad", "rad", "heading increment Δθ_k from the smoothed heading",
       [](const EstimateRecord& r) { return r.nav.dtheta_smooth_rad; });
   for (int est = kFirstFilter; est < kEstimatorCount; ++est) add_status(out, est);
-  add_navigation_status(out);
+  add_navigation_status(out, false);
   if (!trace) return out;
   add(out, "z_surge", "m", "AIE surge innovation z_k = y_k - C x̂_k|k-1",
       [](const EstimateRecord& r) { return r.e.surge.innovation[kAie]; });
@@ -145,6 +149,19 @@ std::vector<EstimateColumn> estimate_columns(bool trace, int theta_surge, int th
         [i, theta_surge](const EstimateRecord& r) {
           return r.theta[static_cast<std::size_t>(theta_surge + i)];
         });
+  return out;
+}
+
+std::vector<EstimateColumn> navigation_sample_columns() {
+  std::vector<EstimateColumn> out;
+  add(out, "t_s", "s", "the filter time (a sample's or a grid step's), on t_s's clock",
+      [](const EstimateRecord& r) { return r.t_s; });
+  add(out, "log_time_s", "s",
+      "the same time on the log's own clock: seconds of time_s, or Unix seconds (time_us)",
+      [](const EstimateRecord& r) { return r.log_time_s; });
+  add_navigation(out, false);
+  add_navigation(out, true);
+  add_navigation_status(out, true);
   return out;
 }
 

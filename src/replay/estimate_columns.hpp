@@ -39,6 +39,10 @@ struct EstimateColumn {
 /// (2 ne + 1), used only with `trace`.
 std::vector<EstimateColumn> estimate_columns(bool trace, int theta_surge, int theta_heading);
 
+/// The columns of navigation_samples.csv (`replay --every-sample`): t_s, log_time_s and the
+/// navigation groups of estimate_columns, read from EstimateRecord's t_s, log_time_s and nav.
+std::vector<EstimateColumn> navigation_sample_columns();
+
 /// The header line (no newline).
 std::string estimates_header(const std::vector<EstimateColumn>& columns);
 

@@ -9,6 +9,7 @@
 
 #include "common/errors.hpp"
 #include "jaia_aie/angles.hpp"
+#include "replay/navigation_samples.hpp"
 #include "replay/pipeline.hpp"
 
 namespace jaia_aie {
@@ -116,18 +117,39 @@ NavigationTrack::NavigationTrack(const Config& config, bool geodetic, std::size_
       grid_(chunk),
       smoothed_(chunk),
       nominal_surge_(config.surge.nominal_input),
-      nominal_heading_(config.heading.nominal_input) {}
+      nominal_heading_(config.heading.nominal_input),
+      chunk_(chunk) {}
+
+NavigationTrack::~NavigationTrack() = default;
+
+void NavigationTrack::keep_every_sample() {
+  every_sample_ = std::make_unique<NavigationSamples>(
+      chunk_, [this](const Filter::Vector& x, const Filter::Matrix& P) { return point(x, P); });
+}
+
+std::int64_t NavigationTrack::sample_rows() const {
+  return every_sample_ ? every_sample_->rows() : 0;
+}
+
+NavigationSampleRow NavigationTrack::sample_row(std::int64_t i) { return every_sample_->row(i); }
 
 void NavigationTrack::add_sample(const LogSample& sample) { samples_.push_back(sample); }
 
 // To time t; the record of the time left behind (with its grid step, if any) is kept.
 void NavigationTrack::advance(double t) {
-  if (started_ && t > filter_.time()) {
-    smoother_.add(filter_.record(), pending_k_);
-    pending_k_ = -1;
-  }
+  if (started_ && t > filter_.time()) add_record();
   started_ = true;
-  since_grid_.bits |= filter_.predict_to(t).bits;
+  const Status status = filter_.predict_to(t);
+  since_grid_.bits |= status.bits;
+  since_time_.bits |= status.bits;
+}
+
+void NavigationTrack::add_record() {
+  const Record record = filter_.record();
+  smoother_.add(record, pending_k_);
+  if (every_sample_) every_sample_->add(record, since_time_, pending_k_);
+  since_time_ = Status{};
+  pending_k_ = -1;
 }
 
 void NavigationTrack::note(NavigationSensor sensor, long long before, double scale) {
@@ -146,7 +168,9 @@ void NavigationTrack::fuse(const LogSample& sample) {
                                                  kSensorCog};
   const NavigationSensor sensor = kSensor[sample.kind];
   const long long before = filter_.counts(sensor).fused + filter_.counts(sensor).rejected;
-  since_grid_.bits |= fuse_sample(filter_, config_, *plane_, sample).bits;
+  const Status status = fuse_sample(filter_, config_, *plane_, sample);
+  since_grid_.bits |= status.bits;
+  since_time_.bits |= status.bits;
   const bool angle = sample.kind == LogSample::kHeading || sample.kind == LogSample::kCog;
   note(sensor, before, angle ? kDegreesPerRadian : 1.0);
 }
@@ -214,13 +238,13 @@ void NavigationTrack::hold_inputs(const StepEstimates& e) {
 
 void NavigationTrack::smooth() {
   if (!started_) return;
-  smoother_.add(filter_.record(), pending_k_);
-  pending_k_ = -1;
+  add_record();
   smoother_.smooth(
-      [this](std::int64_t, const Filter::Vector& x, const Filter::Matrix& P, Status status) {
+      [this](std::int64_t k, const Filter::Vector& x, const Filter::Matrix& P, Status status) {
         NavigationPoint p = point(x, P);
         p.status = status;
         smoothed_.push_back(p);
+        if (every_sample_) every_sample_->smooth_back_from(k, x, P, status);
       });
   if (smoothed_.size() != grid_.size())
     throw InputError("navigation: the smoother's records do not match the grid (internal)");

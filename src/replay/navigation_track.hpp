@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
@@ -55,6 +56,16 @@ struct NavigationEstimates {
   double dS_smooth_m = 0.0, dtheta_smooth_rad = 0.0;  ///< NaN at k = 0
 };
 
+/// One filter time of navigation_samples.csv (--every-sample): both estimates there.
+struct NavigationSampleRow {
+  double t_s = 0.0;  ///< the filter time, on the grid's clock (GridStep::t_s)
+  /// Forward: the filtered estimate; status: the bits its prediction and updates raised.
+  /// Smooth: the RTS estimate; status: its backward step's.
+  NavigationPoint nav, smooth;
+};
+
+class NavigationSamples;  // replay/navigation_samples.hpp
+
 /// Errors of the forward filter and the smoother against the truth, and their consistency.
 struct NavigationEvaluation {
   struct Errors {
@@ -74,6 +85,11 @@ class NavigationTrack {
  public:
   /// `chunk`: records per in-memory chunk of each spill (a test makes it small).
   NavigationTrack(const Config& config, bool geodetic, std::size_t chunk = 1024);
+  ~NavigationTrack();
+
+  /// Before the first sample: also keep every forward record (spilled), so that smooth() gives
+  /// the exact RTS estimate at every filter time, not only on the grid (--every-sample).
+  void keep_every_sample();
 
   /// A raw sample (before the grid step at or after its time).
   void add_sample(const LogSample& sample);
@@ -87,6 +103,10 @@ class NavigationTrack {
   /// next step; also evaluates against the truth).
   NavigationEstimates next_smoothed();
   std::int64_t grid_steps() const { return grid_.size(); }
+  /// After smooth(), with keep_every_sample(): the rows of navigation_samples.csv, in time
+  /// order (0 <= i < sample_rows()); none without it.
+  std::int64_t sample_rows() const;
+  NavigationSampleRow sample_row(std::int64_t i);
 
   const NavigationEvaluation& evaluation() const { return evaluation_; }
   /// summary.json's "navigation": input sources, per-sensor counts, innovation RMS, mean NIS.
@@ -106,6 +126,7 @@ class NavigationTrack {
   };
 
   void advance(double t);
+  void add_record();
   void fuse(const LogSample& sample);
   void note(NavigationSensor sensor, long long before, double scale);
   NavigationPoint point(const Filter::Vector& x, const Filter::Matrix& P) const;
@@ -123,6 +144,8 @@ class NavigationTrack {
   SpillArray<NavigationPoint> smoothed_;  ///< in reverse order of k
   std::int64_t pending_k_ = -1;           ///< the grid step at the filter's current time
   Status since_grid_;
+  Status since_time_;  ///< the bits raised at the filter's current time (every-sample rows)
+  std::unique_ptr<NavigationSamples> every_sample_;  ///< null without keep_every_sample()
   NavigationPoint current_;
   std::array<SensorStatistics, kNavigationSensors> statistics_{};
   std::int64_t next_k_ = 0;
@@ -131,6 +154,7 @@ class NavigationTrack {
   bool started_ = false;
   NavigationEvaluation evaluation_;
   double nominal_surge_, nominal_heading_;
+  std::size_t chunk_;
 };
 
 }  // namespace jaia_aie

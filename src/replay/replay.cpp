@@ -183,11 +183,13 @@ struct ReplayPass {
   std::vector<EstimateColumn> columns;
   LogSummary log;
 
-  ReplayPass(const Config& config, bool trace)
+  ReplayPass(const Config& config, bool trace, bool every_sample = false)
       : pipeline(config, config.surge.measurement, true),
         navigation(config, true),
         columns(estimate_columns(trace, pipeline.theta_size(Channel::kSurge),
-                                 pipeline.theta_size(Channel::kHeading))) {}
+                                 pipeline.theta_size(Channel::kHeading))) {
+    if (every_sample) navigation.keep_every_sample();
+  }
 
   template <class Emit>
   void run(const Config& config, const std::string& log_path, bool trace, bool warnings,
@@ -243,6 +245,33 @@ std::vector<std::string> infinite_warnings(const std::vector<EstimateColumn>& co
   return out;
 }
 
+/// navigation_samples.csv's rows, after the smoother, in the column table's format (empty cells
+/// for non-finite values); returns summary.json's "navigation_samples".
+nlohmann::json write_navigation_samples(NavigationTrack& navigation, double first_grid_time_s,
+                                        AtomicOutputFile& file) {
+  const std::vector<EstimateColumn> columns = navigation_sample_columns();
+  std::vector<NonFiniteCount> counts(columns.size());
+  std::string out = estimates_header(columns) + "\n";
+  EstimateRecord record;
+  for (std::int64_t i = 0; i < navigation.sample_rows(); ++i) {
+    const NavigationSampleRow row = navigation.sample_row(i);
+    record.t_s = row.t_s;
+    record.log_time_s = first_grid_time_s + row.t_s;  // as GridStep::log_time_s
+    record.nav.nav = row.nav;
+    record.nav.smooth = row.smooth;
+    append_estimates_row(out, columns, record, &counts);
+    if (out.size() > (std::size_t{1} << 18)) {
+      file.stream().write(out.data(), static_cast<std::streamsize>(out.size()));
+      out.clear();
+    }
+  }
+  file.stream().write(out.data(), static_cast<std::streamsize>(out.size()));
+  if (!file.stream()) throw InputError(file.path() + ": write failed (disk full?)");
+  return {{"rows", navigation.sample_rows()},
+          {"columns", columns_json(columns)},
+          {"non_finite_cells", non_finite_json(columns, counts)}};
+}
+
 nlohmann::json file_json(const std::string& name, const AtomicOutputFile& file) {
   return {{"name", name}, {"bytes", file.bytes()}, {"fnv1a64", checksum_hex(file.fnv1a64())}};
 }
@@ -251,8 +280,9 @@ nlohmann::json file_json(const std::string& name, const AtomicOutputFile& file) 
 /// (docs/outputs.md): the old summary.json goes first, each file is synced and renamed, and the
 /// new summary.json, written last, records the name, size and checksum of each sibling.
 /// With --stdout, an estimates.csv left by an earlier run is removed: it is not of this set.
+/// Likewise navigation_samples.csv (--every-sample), removed when not of this set.
 void commit_file_set(const std::filesystem::path& dir, AtomicOutputFile* estimates,
-                     AtomicOutputFile& track, nlohmann::json& summary) {
+                     AtomicOutputFile& track, AtomicOutputFile* samples, nlohmann::json& summary) {
   std::remove((dir / "summary.json").string().c_str());
   nlohmann::json files = nlohmann::json::array();
   if (estimates != nullptr) {
@@ -263,6 +293,12 @@ void commit_file_set(const std::filesystem::path& dir, AtomicOutputFile* estimat
   }
   track.commit();
   files.push_back(file_json("track.geojson", track));
+  if (samples != nullptr) {
+    samples->commit();
+    files.push_back(file_json("navigation_samples.csv", *samples));
+  } else {
+    std::remove((dir / "navigation_samples.csv").string().c_str());
+  }
   summary["files"] = files;
   write_file_atomically((dir / "summary.json").string(), summary.dump(2) + "\n");
 }
@@ -291,7 +327,8 @@ ReplayResult run_replay(const Config& config, const ReplayOptions& options) {
                      ": cannot create the output directory: " + error.message());
   const std::filesystem::path dir(result.output_dir);
   // Refuse a symlink, pipe or device among the outputs before any work (common/atomic_file.hpp).
-  for (const char* name : {"estimates.csv", "track.geojson", "summary.json"})
+  for (const char* name :
+       {"estimates.csv", "track.geojson", "summary.json", "navigation_samples.csv"})
     require_regular_file_or_absent((dir / name).string());
 
   std::unique_ptr<AtomicOutputFile> estimates_file;
@@ -302,7 +339,7 @@ ReplayResult run_replay(const Config& config, const ReplayOptions& options) {
   }
   std::array<TrackSpool, kTrackCount> tracks;
 
-  ReplayPass pass(config, options.trace);
+  ReplayPass pass(config, options.trace, options.every_sample);
   const std::vector<EstimateColumn>& columns = pass.columns;
   EstimatesWriter writer(columns, *estimates, tracks);
   try {
@@ -325,18 +362,26 @@ ReplayResult run_replay(const Config& config, const ReplayOptions& options) {
   AtomicOutputFile track_file((dir / "track.geojson").string());
   write_track(tracks, track_file);
   result.summary = pass.summary(config);
+  std::unique_ptr<AtomicOutputFile> samples_file;
+  if (options.every_sample) {
+    samples_file = std::make_unique<AtomicOutputFile>((dir / "navigation_samples.csv").string());
+    result.summary["navigation_samples"] =
+        write_navigation_samples(pass.navigation, pass.log.first_grid_time_s, *samples_file);
+  }
   result.summary["outputs"] = {
       {"estimates", options.estimates_stream != nullptr ? std::string("<stdout>")
                                                         : (dir / "estimates.csv").string()},
       {"track", (dir / "track.geojson").string()},
       {"summary", (dir / "summary.json").string()}};
+  if (options.every_sample)
+    result.summary["outputs"]["navigation_samples"] = (dir / "navigation_samples.csv").string();
   result.summary["non_finite_cells"] = non_finite_json(columns, writer.non_finite_counts());
   result.fault_warnings = fault_warnings(pass.pipeline);
   for (std::string& warning : infinite_warnings(columns, writer.non_finite_counts()))
     result.fault_warnings.push_back(std::move(warning));
   print_fault_warnings(result, options.warnings);
 
-  commit_file_set(dir, estimates_file.get(), track_file, result.summary);
+  commit_file_set(dir, estimates_file.get(), track_file, samples_file.get(), result.summary);
   return result;
 }
 

@@ -23,6 +23,9 @@ struct ReplayOptions {
   std::ostream* estimates_stream = nullptr;
   bool warnings = true;
   bool progress = false;
+  /// Also write navigation_samples.csv: the navigation filter's forward and exact RTS estimates
+  /// at every filter time (replay/navigation_samples.hpp). Without it a stale one is removed.
+  bool every_sample = false;
 };
 
 struct ReplayResult {
