@@ -2,6 +2,7 @@
 # `replay` / `evaluate` through the built CLI.
 jaia_aie_add_gtest(jaia_aie_replay_tests
   SOURCES pipeline_test.cpp golden_test.cpp estimate_cells_test.cpp navigation_track_test.cpp
+          navigation_samples_test.cpp
           channel_aie_test.cpp navigation_simulator_test.cpp
   LIBS jaia_aie_replay jaia_aie_synthetic_log jaia_aie_sim
   LABELS replay)
@@ -43,6 +44,13 @@ jaia_aie_cli_test(replay_cli_evaluate_json replay
 jaia_aie_cli_test(replay_cli_evaluate_table replay
   "-DCOMMAND=$<TARGET_FILE:jaia-aie>|evaluate|${replay_data}/golden_log.csv|-q"
   -DEXPECT_CODE=0 "-DEXPECT_STDOUT=position \\[m\\]")
+
+# --every-sample: navigation_samples.csv joins the set, and the closing line names it.
+jaia_aie_cli_test(replay_cli_every_sample replay
+  "-DCOMMAND=$<TARGET_FILE:jaia-aie>|replay|${replay_data}/golden_log.csv|-o|${cli_out}/every|--every-sample"
+  -DEXPECT_CODE=0 -DCLEAN=${cli_out}/every
+  "-DEXPECT_FILES=${cli_out}/every/estimates.csv|${cli_out}/every/summary.json|${cli_out}/every/track.geojson|${cli_out}/every/navigation_samples.csv"
+  "-DEXPECT_STDOUT=track.geojson, navigation_samples.csv\\)")
 
 # A fault bit that fires: one warning with its count on stderr; the closing line on stdout.
 jaia_aie_cli_test(replay_cli_fault_warning replay

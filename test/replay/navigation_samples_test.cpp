@@ -1,0 +1,277 @@
+// `replay --every-sample` (replay/navigation_samples.hpp): the smoothed estimate at every filter
+// time is the RTS smoother's over every forward record (an independent in-memory pass with
+// rts_smooth), the grid rows are estimates.csv's, and navigation_samples.csv is one of the
+// output set only with the flag.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "common/geodesy.hpp"
+#include "common/random.hpp"
+#include "jaia_aie/angles.hpp"
+#include "jaia_aie/rts_smoother.hpp"
+#include "log_testing.hpp"
+#include "replay/navigation_track.hpp"
+#include "replay/replay.hpp"
+#include "synthetic_log.hpp"
+
+namespace jaia_aie::test {
+namespace {
+
+using Filter = NavigationFilter<double>;
+
+/// A noisy circle of radius 40 m at 1.5 m/s starting at heading −170° (it crosses the ±180°
+/// seam): compass at ~10 Hz, fix, SOG and COG at ~5 Hz, at jittered times, the compass sharing
+/// the fix's time on every second fix (duplicated filter times), a second of samples before
+/// the first grid step, grid steps every 0.5 s.
+struct CircleLog {
+  std::vector<LogSample> samples;  ///< in time order
+  std::vector<GridStep> grid;
+  std::vector<double> surge_input, yaw_input;  ///< what the increment filters would hold
+};
+
+CircleLog circle_log(int grid_steps) {
+  CircleLog log;
+  const double origin_lat = 42.0, origin_lon = -71.0, radius = 40.0, speed = 1.5;
+  const LocalPlane plane(origin_lat, origin_lon);
+  RandomStream noise(23, 0);
+  auto heading_at = [&](double t) { return -170.0 * kRadiansPerDegree + speed * t / radius; };
+  const double end = 0.5 * (grid_steps - 1);
+  for (int i = -10; 0.1 * i <= end; ++i) {
+    const double t = 0.1 * i + 0.02 * noise.uniform();
+    const double psi = heading_at(t);
+    const double heading_deg =
+        wrap_360((psi + kRadiansPerDegree * noise.normal()) * kDegreesPerRadian);
+    if (i % 2 != 0) {
+      log.samples.push_back({LogSample::kHeading, t, heading_deg, 0.0});
+      continue;
+    }
+    // Clockwise at U along ψ: (north, east)' = U (cos ψ, sin ψ), radius U / ψ'.
+    const double psi0 = heading_at(0.0);
+    const double north = radius * (std::sin(psi) - std::sin(psi0)) + 0.5 * noise.normal();
+    const double east = -radius * (std::cos(psi) - std::cos(psi0)) + 0.5 * noise.normal();
+    double lat = 0.0, lon = 0.0;
+    plane.reverse(north, east, lat, lon);
+    log.samples.push_back({LogSample::kFix, t, lat, lon});
+    if (i % 4 == 0) log.samples.push_back({LogSample::kHeading, t, heading_deg, 0.0});
+    log.samples.push_back({LogSample::kSog, t, speed + 0.05 * noise.normal(), 0.0});
+    log.samples.push_back({LogSample::kCog, t, wrap_360(psi * kDegreesPerRadian), 0.0});
+  }
+  for (int k = 0; k < grid_steps; ++k) {
+    GridStep g;
+    g.k = k;
+    g.t_s = 0.5 * k;
+    g.origin_lat_deg = origin_lat;
+    g.origin_lon_deg = origin_lon;
+    g.true_north_m = g.true_east_m = g.true_heading_rad = g.true_speed_mps = std::nan("");
+    log.grid.push_back(g);
+    log.surge_input.push_back(0.8 + 0.1 * std::sin(0.05 * k));
+    log.yaw_input.push_back(0.1 + 0.02 * std::cos(0.07 * k));
+  }
+  return log;
+}
+
+StepEstimates inputs_at(const CircleLog& log, std::size_t k) {
+  StepEstimates e;
+  e.surge.input.fill(log.surge_input[k]);
+  e.heading.input.fill(log.yaw_input[k]);
+  return e;
+}
+
+Config aie_driven_config() {
+  Config config = default_config();
+  config.navigation.surge_source = InputSource::kAie;  // the held inputs drive the dynamics
+  config.navigation.heading_source = InputSource::kAie;
+  return config;
+}
+
+/// The independent forward pass: the same filter fed the same samples and inputs in the same
+/// order, one record per distinct time, all kept in memory.
+std::vector<Filter::Record> forward_records(const Config& config, const CircleLog& log) {
+  Filter filter(navigation_settings(config));
+  const LocalPlane plane(log.grid[0].origin_lat_deg, log.grid[0].origin_lon_deg);
+  std::vector<Filter::Record> records;
+  bool started = false;
+  auto advance = [&](double t) {
+    if (started && t > filter.time()) records.push_back(filter.record());
+    started = true;
+    filter.predict_to(t);
+  };
+  std::size_t next = 0;
+  for (std::size_t k = 0; k < log.grid.size(); ++k) {
+    for (; next < log.samples.size() && log.samples[next].t_s <= log.grid[k].t_s; ++next) {
+      advance(log.samples[next].t_s);
+      fuse_sample(filter, config.navigation, plane, log.samples[next]);
+    }
+    advance(log.grid[k].t_s);
+    filter.set_inputs(log.surge_input[k], log.yaw_input[k]);
+  }
+  records.push_back(filter.record());
+  return records;
+}
+
+/// |a − b| ≤ 1e-9 (1 + |b|): the grid smoother composes the recursion over each grid step in
+/// another order than rts_smooth (grid_smoother.hpp), so the two differ by round-off only.
+void expect_close(double a, double b, const char* what, std::size_t i) {
+  EXPECT_LE(std::fabs(a - b), 1e-9 * (1.0 + std::fabs(b))) << what << " at record " << i;
+}
+
+TEST(NavigationSamples, EverySampleSmoothedIsRtsOverEveryRecord) {
+  const Config config = aie_driven_config();
+  const CircleLog log = circle_log(240);
+  NavigationTrack track(config, true, 7);  // a chunk of 7: every spill is read back from file
+  track.keep_every_sample();
+  std::size_t next = 0;
+  std::vector<NavigationPoint> forward_at_grid;
+  for (std::size_t k = 0; k < log.grid.size(); ++k) {
+    for (; next < log.samples.size() && log.samples[next].t_s <= log.grid[k].t_s; ++next)
+      track.add_sample(log.samples[next]);
+    forward_at_grid.push_back(track.step(log.grid[k]));
+    track.hold_inputs(inputs_at(log, k));
+  }
+  track.smooth();
+
+  const std::vector<Filter::Record> records = forward_records(config, log);
+  std::vector<SmoothedEstimate<double, Filter::kStates>> reference(records.size());
+  EXPECT_TRUE(rts_smooth(records.data(), records.size(), reference.data()).ok());
+  ASSERT_GT(records.size(), 2 * log.grid.size());  // several records per grid step
+  ASSERT_EQ(track.sample_rows(), static_cast<std::int64_t>(records.size()));
+
+  std::size_t grid_k = 0, wrapped = 0;
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const NavigationSampleRow row = track.sample_row(static_cast<std::int64_t>(i));
+    const Filter::Record& r = records[i];
+    ASSERT_EQ(row.t_s, r.time) << i;
+    // The forward estimate is the record's, bit for bit (the same filter, the same calls).
+    EXPECT_EQ(row.nav.north_m, r.filtered[kNavNorth]) << i;
+    EXPECT_EQ(row.nav.east_m, r.filtered[kNavEast]) << i;
+    EXPECT_EQ(row.nav.heading_rad, wrap_pi(r.filtered[kNavHeading])) << i;
+    EXPECT_EQ(row.nav.speed_mps, r.filtered[kNavSpeed]) << i;
+    EXPECT_EQ(row.nav.sd_north_m, std::sqrt(r.filtered_cov()(kNavNorth, kNavNorth))) << i;
+    // The smoothed estimate is rts_smooth's over all the records.
+    const auto& s = reference[i];
+    expect_close(row.smooth.north_m, s.state(kNavNorth), "north", i);
+    expect_close(row.smooth.east_m, s.state(kNavEast), "east", i);
+    expect_close(row.smooth.speed_mps, s.state(kNavSpeed), "speed", i);
+    EXPECT_LE(std::fabs(wrap_pi(row.smooth.heading_rad - s.state(kNavHeading))), 1e-9) << i;
+    expect_close(row.smooth.sd_north_m, std::sqrt(s.covariance(kNavNorth, kNavNorth)), "sd", i);
+    expect_close(row.smooth.sd_heading_deg,
+                 std::sqrt(s.covariance(kNavHeading, kNavHeading)) * kDegreesPerRadian,
+                 "sd heading", i);
+    if (std::fabs(row.smooth.heading_rad) > 170.0 * kRadiansPerDegree) ++wrapped;
+    // The grid rows are estimates.csv's: the same numbers as next_smoothed().
+    if (grid_k < log.grid.size() && r.time == log.grid[grid_k].t_s) {
+      const NavigationEstimates e = track.next_smoothed();
+      EXPECT_EQ(row.smooth.north_m, e.smooth.north_m) << grid_k;
+      EXPECT_EQ(row.smooth.east_m, e.smooth.east_m) << grid_k;
+      EXPECT_EQ(row.smooth.heading_deg, e.smooth.heading_deg) << grid_k;
+      EXPECT_EQ(row.smooth.sd_east_m, e.smooth.sd_east_m) << grid_k;
+      EXPECT_EQ(row.smooth.status.bits, e.smooth.status.bits) << grid_k;
+      EXPECT_EQ(row.nav.north_m, forward_at_grid[grid_k].north_m) << grid_k;
+      EXPECT_EQ(row.nav.heading_deg, forward_at_grid[grid_k].heading_deg) << grid_k;
+      EXPECT_EQ(row.nav.sd_speed_mps, forward_at_grid[grid_k].sd_speed_mps) << grid_k;
+      ++grid_k;
+    }
+  }
+  EXPECT_EQ(grid_k, log.grid.size());    // every grid step is a row
+  EXPECT_GT(wrapped, 10u);               // the seam was crossed, so the wrapped paths ran
+  EXPECT_LT(records.front().time, 0.0);  // and the records before the first grid step are rows
+}
+
+TEST(NavigationSamples, WithoutTheFlagNoRows) {
+  const Config config = default_config();
+  const CircleLog log = circle_log(20);
+  NavigationTrack track(config, true);
+  std::size_t next = 0;
+  for (std::size_t k = 0; k < log.grid.size(); ++k) {
+    for (; next < log.samples.size() && log.samples[next].t_s <= log.grid[k].t_s; ++next)
+      track.add_sample(log.samples[next]);
+    track.step(log.grid[k]);
+    track.hold_inputs(inputs_at(log, k));
+  }
+  track.smooth();
+  EXPECT_EQ(track.sample_rows(), 0);
+}
+
+bool finite_number(const std::string& cell) {
+  if (cell.empty()) return false;
+  char* end = nullptr;
+  const double value = std::strtod(cell.c_str(), &end);
+  return *end == '\0' && std::isfinite(value);
+}
+
+TEST(Replay, EverySampleFileIsOfTheSetOnlyWithTheFlag) {
+  ScratchDir dir;
+  SyntheticLogOptions o;
+  o.rows = 300;
+  ReplayOptions options;
+  options.log_path = write_synthetic_log_file(dir.file("sim.csv"), o);
+  options.output_dir = dir.file("out");
+  options.warnings = false;
+  options.every_sample = true;
+  const ReplayResult result = run_replay(default_config(), options);
+  const std::string samples_path = dir.file("out/navigation_samples.csv");
+  const auto samples = read_csv(samples_path);
+  const auto estimates = read_csv(dir.file("out/estimates.csv"));
+  ASSERT_GT(samples.size(), 1u);
+
+  // The header: t_s, log_time_s, then estimates.csv's navigation columns in its order.
+  std::vector<std::string> expected = {"t_s", "log_time_s"};
+  for (const std::string& name : estimates[0])
+    if (name.find("_nav_") != std::string::npos || name.find("_smooth_") != std::string::npos ||
+        name == "status_nav" || name == "status_smooth")
+      if (name != "dS_smooth_m" && name != "dtheta_smooth_rad") expected.push_back(name);
+  EXPECT_EQ(samples[0], expected);
+
+  // One row per forward record, in time order, every cell a finite number (geodetic log).
+  const auto& summary = result.summary;
+  EXPECT_EQ(static_cast<std::int64_t>(samples.size() - 1),
+            summary["navigation"]["forward_records"].get<std::int64_t>());
+  EXPECT_EQ(summary["navigation_samples"]["rows"].get<std::size_t>(), samples.size() - 1);
+  for (std::size_t i = 1; i < samples.size(); ++i) {
+    ASSERT_EQ(samples[i].size(), expected.size()) << i;
+    for (std::size_t c = 0; c < expected.size(); ++c)
+      EXPECT_TRUE(finite_number(samples[i][c])) << i << " " << expected[c] << " " << samples[i][c];
+    if (i > 1) {
+      EXPECT_LT(std::stod(samples[i - 1][0]), std::stod(samples[i][0])) << i;
+    }
+  }
+
+  // The rows at the grid times carry estimates.csv's cells exactly.
+  std::size_t row = 1, matched = 0;
+  const int t_column = column_index(estimates[0], "t_s");
+  for (std::size_t k = 1; k < estimates.size(); ++k) {
+    while (row < samples.size() && samples[row][0] != estimates[k][t_column]) ++row;
+    ASSERT_LT(row, samples.size()) << "no row at grid time " << estimates[k][t_column];
+    for (std::size_t c = 1; c < expected.size(); ++c)
+      EXPECT_EQ(samples[row][c], estimates[k][column_index(estimates[0], expected[c])])
+          << k << " " << expected[c];
+    ++matched;
+  }
+  EXPECT_EQ(matched, estimates.size() - 1);
+
+  // Recorded in summary.json's file set with its size.
+  bool listed = false;
+  for (const auto& file : summary["files"])
+    if (file["name"] == "navigation_samples.csv") {
+      listed = true;
+      EXPECT_EQ(file["bytes"].get<std::uintmax_t>(), std::filesystem::file_size(samples_path));
+      EXPECT_EQ(file["fnv1a64"].get<std::string>().size(), 16u);
+    }
+  EXPECT_TRUE(listed);
+
+  // Without the flag the stale file of the earlier run is removed, and not listed.
+  options.every_sample = false;
+  const ReplayResult again = run_replay(default_config(), options);
+  EXPECT_FALSE(std::filesystem::exists(samples_path));
+  for (const auto& file : again.summary["files"]) EXPECT_NE(file["name"], "navigation_samples.csv");
+  EXPECT_FALSE(again.summary.contains("navigation_samples"));
+}
+
+}  // namespace
+}  // namespace jaia_aie::test
