@@ -1,6 +1,7 @@
 // Property test of the replay outputs (issue 11): for random valid logs and configurations, every
 // file that `replay` writes parses — estimates.csv has the header's field count on every row and
-// a finite number or an empty cell in every field, summary.json and track.geojson are JSON — and
+// a finite number or an empty cell in every field (so has navigation_samples.csv, on every second
+// case, with --every-sample), summary.json and track.geojson are JSON — and
 // none holds non-finite text (nan, inf). The cases are drawn from a fixed seed, so a failure
 // reproduces; the case's parameters are in the failure message.
 #include <algorithm>
@@ -29,6 +30,7 @@ struct Case {
   SyntheticLogOptions log;
   Config config = default_config();
   bool trace = false;
+  bool every_sample = false;
   std::string description;
 };
 
@@ -58,12 +60,13 @@ Case draw_case(RandomStream& random, int index) {
   if (o.sog && random.uniform() < 0.5)
     c.config = with_surge_measurement(c.config, SurgeMeasurement::kSog);
   c.trace = random.uniform() < 0.5;
+  c.every_sample = index % 2 == 1;  // not drawn: the other cases stay as they were
   std::ostringstream d;
   d << "case " << index << ": rows " << o.rows << ", rate " << o.rate_hz << " Hz, gps_every "
     << o.gps_every << ", truth " << o.truth << ", sog " << o.sog << ", time_us " << o.time_us
     << ", origin " << o.origin_lat_deg << ' ' << o.origin_lon_deg << ", step_s " << c.config.step_s
     << ", measurement " << surge_measurement_name(c.config.surge.measurement) << ", trace "
-    << c.trace;
+    << c.trace << ", every_sample " << c.every_sample;
   c.description = d.str();
   return c;
 }
@@ -153,9 +156,11 @@ TEST(ReplayProperty, EveryOutputOfARandomValidLogParsesAndIsFinite) {
     options.log_path = dir.file("log.csv");
     options.output_dir = dir.file("out");
     options.trace = c.trace;
+    options.every_sample = c.every_sample;
     options.warnings = false;
     ASSERT_NO_THROW(run_replay(c.config, options));
     expect_estimates_parse(dir.file("out/estimates.csv"));
+    if (c.every_sample) expect_estimates_parse(dir.file("out/navigation_samples.csv"));
     expect_json_parses(dir.file("out/summary.json"));
     const nlohmann::json track = expect_json_parses(dir.file("out/track.geojson"));
     EXPECT_EQ(track.value("type", ""), "FeatureCollection");
