@@ -1,10 +1,25 @@
 #include "replay/navigation_samples.hpp"
 
+#include <memory>
 #include <utility>
 
 #include "common/errors.hpp"
 
 namespace jaia_aie {
+
+// NavigationTrack's every-sample members: here, with the type they hold.
+NavigationTrack::~NavigationTrack() = default;
+
+void NavigationTrack::keep_every_sample() {
+  every_sample_ = std::make_unique<NavigationSamples>(
+      chunk_, [this](const Filter::Vector& x, const Filter::Matrix& P) { return point(x, P); });
+}
+
+std::int64_t NavigationTrack::sample_rows() const {
+  return every_sample_ ? every_sample_->rows() : 0;
+}
+
+NavigationSampleRow NavigationTrack::sample_row(std::int64_t i) { return every_sample_->row(i); }
 
 NavigationSamples::NavigationSamples(std::size_t chunk, ToPoint point)
     : point_(std::move(point)), records_(chunk), rows_(chunk) {}

@@ -9,7 +9,7 @@
 
 #include "common/errors.hpp"
 #include "jaia_aie/angles.hpp"
-#include "replay/navigation_samples.hpp"
+#include "replay/navigation_samples.hpp"  // NavigationTrack::every_sample_
 #include "replay/pipeline.hpp"
 
 namespace jaia_aie {
@@ -119,19 +119,6 @@ NavigationTrack::NavigationTrack(const Config& config, bool geodetic, std::size_
       nominal_surge_(config.surge.nominal_input),
       nominal_heading_(config.heading.nominal_input),
       chunk_(chunk) {}
-
-NavigationTrack::~NavigationTrack() = default;
-
-void NavigationTrack::keep_every_sample() {
-  every_sample_ = std::make_unique<NavigationSamples>(
-      chunk_, [this](const Filter::Vector& x, const Filter::Matrix& P) { return point(x, P); });
-}
-
-std::int64_t NavigationTrack::sample_rows() const {
-  return every_sample_ ? every_sample_->rows() : 0;
-}
-
-NavigationSampleRow NavigationTrack::sample_row(std::int64_t i) { return every_sample_->row(i); }
 
 void NavigationTrack::add_sample(const LogSample& sample) { samples_.push_back(sample); }
 
