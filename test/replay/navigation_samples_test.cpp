@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -198,6 +200,21 @@ TEST(NavigationSamples, WithoutTheFlagNoRows) {
   EXPECT_EQ(track.sample_rows(), 0);
 }
 
+/// 64-bit FNV-1a of a file's bytes as 16 hex digits, written out here from its definition
+/// (docs/outputs.md), not with common/checksum.hpp.
+std::string fnv1a64_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  char c = 0;
+  while (in.get(c)) {
+    hash ^= static_cast<unsigned char>(c);
+    hash *= 0x100000001b3ULL;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return hex;
+}
+
 bool finite_number(const std::string& cell) {
   if (cell.empty()) return false;
   char* end = nullptr;
@@ -255,13 +272,13 @@ TEST(Replay, EverySampleFileIsOfTheSetOnlyWithTheFlag) {
   }
   EXPECT_EQ(matched, estimates.size() - 1);
 
-  // Recorded in summary.json's file set with its size.
+  // Recorded in summary.json's file set with its size and checksum.
   bool listed = false;
   for (const auto& file : summary["files"])
     if (file["name"] == "navigation_samples.csv") {
       listed = true;
       EXPECT_EQ(file["bytes"].get<std::uintmax_t>(), std::filesystem::file_size(samples_path));
-      EXPECT_EQ(file["fnv1a64"].get<std::string>().size(), 16u);
+      EXPECT_EQ(file["fnv1a64"].get<std::string>(), fnv1a64_of(samples_path));
     }
   EXPECT_TRUE(listed);
 
