@@ -28,9 +28,9 @@ namespace {
 using Filter = NavigationFilter<double>;
 
 /// A noisy circle of radius 40 m at 1.5 m/s starting at heading −170° (it crosses the ±180°
-/// seam): compass at ~10 Hz, fix, SOG and COG at ~5 Hz, at jittered times, the compass sharing
-/// the fix's time on every second fix (duplicated filter times), a second of samples before
-/// the first grid step, grid steps every 0.5 s.
+/// seam): fix, SOG and COG at 5 Hz sharing one time, the compass between them and on every
+/// second fix's time too (7.5 Hz; several samples per filter time), all at times jittered by up
+/// to 20 ms, a second of samples before the first grid step, grid steps every 0.5 s.
 struct CircleLog {
   std::vector<LogSample> samples;  ///< in time order
   std::vector<GridStep> grid;
