@@ -245,6 +245,9 @@ std::vector<std::string> infinite_warnings(const std::vector<EstimateColumn>& co
   return out;
 }
 
+/// Text gathered before each write of navigation_samples.csv (as estimates.csv's writer).
+constexpr std::size_t kSamplesFlushBytes = std::size_t{1} << 18;
+
 /// navigation_samples.csv's rows, after the smoother, in the column table's format (empty cells
 /// for non-finite values); returns summary.json's "navigation_samples".
 nlohmann::json write_navigation_samples(NavigationTrack& navigation, double first_grid_time_s,
@@ -260,7 +263,7 @@ nlohmann::json write_navigation_samples(NavigationTrack& navigation, double firs
     record.nav.nav = row.nav;
     record.nav.smooth = row.smooth;
     append_estimates_row(out, columns, record, &counts);
-    if (out.size() > (std::size_t{1} << 18)) {
+    if (out.size() > kSamplesFlushBytes) {
       file.stream().write(out.data(), static_cast<std::streamsize>(out.size()));
       out.clear();
     }
