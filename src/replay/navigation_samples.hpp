@@ -8,7 +8,7 @@
 //
 // A forward record is plain fixed-size data (trivially copyable); the filter itself is not
 // (its Eigen members), so the records are spilled rather than a filter snapshot re-run: about
-// 2.6 kB of temporary file per filter time, two chunks of them in memory, and no second
+// 3.3 kB of temporary file per filter time, two chunks of them in memory, and no second
 // forward pass.
 #include <cstddef>
 #include <cstdint>
