@@ -1,9 +1,8 @@
 #include "replay/navigation_samples.hpp"
 
 #include <memory>
+#include <stdexcept>
 #include <utility>
-
-#include "common/errors.hpp"
 
 namespace jaia_aie {
 
@@ -44,7 +43,7 @@ void NavigationSamples::smooth_back_from(std::int64_t k, const Filter::Vector& x
     cursor_ = records_.size() - 1;
   }
   if (cursor_ < 0 || records_[cursor_].k != k)
-    throw InputError("navigation: the every-sample records do not match the grid (internal)");
+    throw std::logic_error("navigation: the every-sample records do not match the grid");  // a bug
   Entry later = records_[cursor_];  // copies: a read may reload the spill's cache
   SmoothedEstimate<double, Filter::kStates> smoothed{later.record.time, x, P};
   NavigationPoint point = point_(x, P);
