@@ -55,12 +55,38 @@ void apply_navigation_jacobian(const NavigationJacobian<Scalar>& F,
   M.row(kNavGpsBiasEast) *= F.gps_bias_decay;
 }
 
-/// P Φᵀ = (Φ P)ᵀ for a symmetric P and a transition Φ built by apply_navigation_jacobian from
-/// the identity. Such a Φ keeps F's pattern: the identity but for the north and east rows
-/// (their own column, speed, heading, yaw rate, their current), the heading row (heading, yaw
-/// rate) and the scaled speed, yaw-rate and GPS-bias diagonals. So P Φᵀ takes 17 columns of P
-/// (~170 products) instead of a dense product (1,000); the smoother's gains need it at every
-/// filter time. navigation_edges_test checks the pattern on long driven predictions.
+/// The entries of a transition Φ (a product of sub-step Jacobians from apply_navigation_jacobian)
+/// that can differ from the identity's; every other entry is exactly the identity's.
+/// covariance_times_transition_transposed is written out for this pattern, replay's
+/// --every-sample spills only these entries, and navigation_edges_test checks the pattern.
+struct NavigationTransitionEntry {
+  int row, column;
+};
+inline constexpr NavigationTransitionEntry kNavTransitionPattern[] = {
+    {kNavNorth, kNavNorth},
+    {kNavNorth, kNavHeading},
+    {kNavNorth, kNavSpeed},
+    {kNavNorth, kNavYawRate},
+    {kNavNorth, kNavCurrentNorth},
+    {kNavEast, kNavEast},
+    {kNavEast, kNavHeading},
+    {kNavEast, kNavSpeed},
+    {kNavEast, kNavYawRate},
+    {kNavEast, kNavCurrentEast},
+    {kNavHeading, kNavHeading},
+    {kNavHeading, kNavYawRate},
+    {kNavSpeed, kNavSpeed},
+    {kNavYawRate, kNavYawRate},
+    {kNavGpsBiasNorth, kNavGpsBiasNorth},
+    {kNavGpsBiasEast, kNavGpsBiasEast}};
+inline constexpr int kNavTransitionPatternSize =
+    static_cast<int>(sizeof kNavTransitionPattern / sizeof kNavTransitionPattern[0]);
+
+/// P Φᵀ = (Φ P)ᵀ for a symmetric P and a transition Φ of kNavTransitionPattern: the identity
+/// but for the north and east rows (their own column, speed, heading, yaw rate, their current),
+/// the heading row (heading, yaw rate) and the scaled speed, yaw-rate and GPS-bias diagonals. So
+/// P Φᵀ takes 16 columns of P (~160 products) instead of a dense product (1,000); the smoother's
+/// gains need it at every filter time.
 template <class Scalar, int N, class Transition, class Covariance>
 Eigen::Matrix<Scalar, N, N> covariance_times_transition_transposed(const Transition& transition,
                                                                    const Covariance& P) noexcept {

@@ -1,5 +1,6 @@
 #include "replay/navigation_samples.hpp"
 
+#include <algorithm>
 #include <memory>
 #include <stdexcept>
 #include <utility>
@@ -23,14 +24,64 @@ NavigationSampleRow NavigationTrack::sample_row(std::int64_t i) { return every_s
 NavigationSamples::NavigationSamples(std::size_t chunk, ToPoint point)
     : point_(std::move(point)), records_(chunk), rows_(chunk) {}
 
-void NavigationSamples::add(const Filter::Record& record, Status status, std::int64_t k) {
-  records_.push_back(Entry{record, status, k});
+namespace {
+
+constexpr int kStates = NavigationFilter<double>::kStates;
+
+void pack_lower(const double* full, double* lower) {
+  for (int j = 0, n = 0; j < kStates; ++j)
+    for (int i = j; i < kStates; ++i) lower[n++] = full[j * kStates + i];
 }
 
-void NavigationSamples::push_row(const Entry& entry, const NavigationPoint& smooth) {
+void unpack_lower(const double* lower, double* full) {
+  for (int j = 0, n = 0; j < kStates; ++j)
+    for (int i = j; i < kStates; ++i, ++n) full[j * kStates + i] = full[i * kStates + j] = lower[n];
+}
+
+}  // namespace
+
+NavigationSamples::Entry NavigationSamples::pack(const Filter::Record& r, Status status,
+                                                 std::int64_t k) {
+  Entry e;
+  e.time = r.time;
+  std::copy(r.predicted, r.predicted + kStates, e.predicted);
+  std::copy(r.filtered, r.filtered + kStates, e.filtered);
+  pack_lower(r.predicted_covariance, e.predicted_covariance);
+  pack_lower(r.filtered_covariance, e.filtered_covariance);
+  for (int n = 0; n < detail::kNavTransitionPatternSize; ++n) {
+    const detail::NavigationTransitionEntry& p = detail::kNavTransitionPattern[n];
+    e.transition[n] = r.transition[p.column * kStates + p.row];
+  }
+  e.status = status;
+  e.k = k;
+  return e;
+}
+
+NavigationSamples::Filter::Record NavigationSamples::unpack(const Entry& e) {
+  Filter::Record r{};
+  r.time = e.time;
+  std::copy(e.predicted, e.predicted + kStates, r.predicted);
+  std::copy(e.filtered, e.filtered + kStates, r.filtered);
+  unpack_lower(e.predicted_covariance, r.predicted_covariance);
+  unpack_lower(e.filtered_covariance, r.filtered_covariance);
+  Eigen::Map<Filter::Matrix>(r.transition).setIdentity();
+  for (int n = 0; n < detail::kNavTransitionPatternSize; ++n) {
+    const detail::NavigationTransitionEntry& p = detail::kNavTransitionPattern[n];
+    r.transition[p.column * kStates + p.row] = e.transition[n];
+  }
+  r.change_rank = -1;  // not kept: rts_step does not read it
+  return r;
+}
+
+void NavigationSamples::add(const Filter::Record& record, Status status, std::int64_t k) {
+  records_.push_back(pack(record, status, k));
+}
+
+void NavigationSamples::push_row(const Entry& entry, const Filter::Record& record,
+                                 const NavigationPoint& smooth) {
   NavigationSampleRow row;
-  row.t_s = entry.record.time;
-  row.nav = point_(entry.record.filtered_state(), entry.record.filtered_cov());
+  row.t_s = record.time;
+  row.nav = point_(record.filtered_state(), record.filtered_cov());
   row.nav.status = entry.status;
   row.smooth = smooth;
   rows_.push_back(row);
@@ -45,20 +96,22 @@ void NavigationSamples::smooth_back_from(std::int64_t k, const Filter::Vector& x
   if (cursor_ < 0 || records_[cursor_].k != k)
     throw std::logic_error("navigation: the every-sample records do not match the grid");  // a bug
   Entry later = records_[cursor_];  // copies: a read may reload the spill's cache
-  SmoothedEstimate<double, Filter::kStates> smoothed{later.record.time, x, P};
+  Filter::Record later_record = unpack(later);
+  SmoothedEstimate<double, Filter::kStates> smoothed{later_record.time, x, P};
   NavigationPoint point = point_(x, P);
   point.status = status;
-  push_row(later, point);
+  push_row(later, later_record, point);
   while (--cursor_ >= 0) {
     const Entry entry = records_[cursor_];
     if (entry.k >= 0) break;  // the previous grid step: its own call
+    const Filter::Record record = unpack(entry);
     SmoothedEstimate<double, Filter::kStates> earlier;
-    const Status step = rts_step(entry.record, later.record, smoothed, earlier);
+    const Status step = rts_step(record, later_record, smoothed, earlier);
     point = point_(earlier.state, earlier.covariance);
     point.status = step;
-    push_row(entry, point);
+    push_row(entry, record, point);
     smoothed = earlier;
-    later = entry;
+    later_record = record;
   }
 }
 

@@ -7,14 +7,15 @@
 // grid times are estimates.csv's, and every other row is one RTS step from the next.
 //
 // A forward record is plain fixed-size data (trivially copyable); the filter itself is not
-// (its Eigen members), so the records are spilled rather than a filter snapshot re-run: about
-// 3.3 kB of temporary file per filter time, two chunks of them in memory, and no second
-// forward pass.
+// (its Eigen members), so the records are spilled rather than a filter snapshot re-run, packed
+// to what rts_step reads (about 1.4 kB of temporary file per filter time with its row), two
+// chunks of them in memory, and no second forward pass.
 #include <cstddef>
 #include <cstdint>
 #include <functional>
 
 #include "jaia_aie/navigation_filter.hpp"
+#include "jaia_aie/navigation_model.hpp"  // kNavTransitionPattern
 #include "jaia_aie/rts_smoother.hpp"
 #include "replay/navigation_track.hpp"
 #include "replay/spill_array.hpp"
@@ -39,17 +40,28 @@ class NavigationSamples {
   void smooth_back_from(std::int64_t k, const Filter::Vector& x, const Filter::Matrix& P,
                         Status status);
 
+  static constexpr int kStates = Filter::kStates;
+  static constexpr int kTriangle = kStates * (kStates + 1) / 2;
+  /// A forward record as rts_step reads it, packed without loss: the covariances' lower
+  /// triangles (the filter symmetrises both exactly) and the transition's entries of
+  /// kNavTransitionPattern (every other entry is the identity's): 1.2 kB against 3.1 kB.
+  struct Entry {
+    double time;
+    double predicted[kStates], filtered[kStates];
+    double predicted_covariance[kTriangle], filtered_covariance[kTriangle];
+    double transition[detail::kNavTransitionPatternSize];
+    Status status;
+    std::int64_t k;
+  };
+  static Entry pack(const Filter::Record& record, Status status, std::int64_t k);
+  static Filter::Record unpack(const Entry& entry);
+
   std::int64_t rows() const { return rows_.size(); }
   /// Row i in time order (0 <= i < rows()).
   NavigationSampleRow row(std::int64_t i) { return rows_[rows_.size() - 1 - i]; }
 
  private:
-  struct Entry {
-    Filter::Record record;
-    Status status;
-    std::int64_t k;
-  };
-  void push_row(const Entry& entry, const NavigationPoint& smooth);
+  void push_row(const Entry& entry, const Filter::Record& record, const NavigationPoint& smooth);
 
   ToPoint point_;
   SpillArray<Entry> records_;

@@ -26,9 +26,9 @@ using jaia_aie::testing::MatricesNearNormwise;
 // ---- The transition's pattern (navigation_model.hpp's structured product relies on it) ----
 
 // Driven inputs, both biases on, a turning state and predictions of 1 to 40 sub-steps: every
-// entry of Φ outside the pattern stays exactly 0 (the sub-step Jacobians only add rows inside
-// it), and the structured P Φᵀ agrees with the dense (Φ P)ᵀ to round-off (~10 ε relative: the
-// same products summed in another order).
+// entry of Φ outside kNavTransitionPattern stays exactly the identity's (the sub-step Jacobians
+// only add rows inside it), and the structured P Φᵀ agrees with the dense (Φ P)ᵀ to round-off
+// (~10 ε relative: the same products summed in another order).
 TEST(NavigationTransition, KeepsThePatternTheStructuredProductUses) {
   NavigationSettings<double> s = default_navigation_settings<double>(InputSource::kAie);
   s.gps_bias = true;
@@ -39,11 +39,8 @@ TEST(NavigationTransition, KeepsThePatternTheStructuredProductUses) {
   f.set_inputs(0.8, -0.4);
   f.predict_to(0.0);
   bool allowed[kNavMaxStates][kNavMaxStates] = {};
-  for (int i = 0; i < kNavMaxStates; ++i) allowed[i][i] = true;
-  for (const int row : {kNavNorth, kNavEast})
-    for (const int column : {kNavHeading, kNavSpeed, kNavYawRate}) allowed[row][column] = true;
-  allowed[kNavNorth][kNavCurrentNorth] = allowed[kNavEast][kNavCurrentEast] = true;
-  allowed[kNavHeading][kNavYawRate] = true;
+  for (const detail::NavigationTransitionEntry& e : detail::kNavTransitionPattern)
+    allowed[e.row][e.column] = true;
   double t = 0.0;
   for (const double dt : {0.1, 0.25, 0.6, 3.0, 10.0}) {
     t += dt;
@@ -52,7 +49,8 @@ TEST(NavigationTransition, KeepsThePatternTheStructuredProductUses) {
     const NavigationFilter<double>::Matrix& phi = f.transition();
     for (int i = 0; i < kNavMaxStates; ++i)
       for (int j = 0; j < kNavMaxStates; ++j)
-        if (!allowed[i][j]) EXPECT_EQ(phi(i, j), 0.0) << "dt " << dt << " at " << i << ", " << j;
+        if (!allowed[i][j])
+          EXPECT_EQ(phi(i, j), i == j ? 1.0 : 0.0) << "dt " << dt << " at " << i << ", " << j;
     EXPECT_NE(phi(kNavNorth, kNavHeading), 0.0);
     const NavigationFilter<double>::Matrix& P = f.covariance();
     const NavigationFilter<double>::Matrix dense = (phi * P).transpose();

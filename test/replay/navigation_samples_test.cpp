@@ -18,6 +18,7 @@
 #include "jaia_aie/angles.hpp"
 #include "jaia_aie/rts_smoother.hpp"
 #include "log_testing.hpp"
+#include "replay/navigation_samples.hpp"
 #include "replay/navigation_track.hpp"
 #include "replay/replay.hpp"
 #include "synthetic_log.hpp"
@@ -183,6 +184,25 @@ TEST(NavigationSamples, EverySampleSmoothedIsRtsOverEveryRecord) {
   EXPECT_EQ(grid_k, log.grid.size());    // every grid step is a row
   EXPECT_GT(wrapped, 10u);               // the seam was crossed, so the wrapped paths ran
   EXPECT_LT(records.front().time, 0.0);  // and the records before the first grid step are rows
+}
+
+// The spilled entry loses nothing rts_step reads: every record of an AIE-driven run across the
+// ±180° seam comes back bit for bit (the covariances are exactly symmetric, and the
+// transition's entries outside kNavTransitionPattern exactly the identity's).
+TEST(NavigationSamples, PackedEntriesRestoreTheRecordsExactly) {
+  const CircleLog log = circle_log(40);
+  const std::vector<Filter::Record> records = forward_records(aie_driven_config(), log);
+  ASSERT_GT(records.size(), 100u);
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const Filter::Record& r = records[i];
+    const Filter::Record back = NavigationSamples::unpack(NavigationSamples::pack(r, Status{}, 0));
+    ASSERT_EQ(back.time, r.time) << i;
+    EXPECT_EQ(back.predicted_state(), r.predicted_state()) << i;
+    EXPECT_EQ(back.filtered_state(), r.filtered_state()) << i;
+    EXPECT_EQ(back.predicted_cov(), r.predicted_cov()) << i;
+    EXPECT_EQ(back.filtered_cov(), r.filtered_cov()) << i;
+    EXPECT_EQ(back.transition_matrix(), r.transition_matrix()) << i;
+  }
 }
 
 TEST(NavigationSamples, WithoutTheFlagNoRows) {
