@@ -21,6 +21,7 @@
 #include "replay/navigation_samples.hpp"
 #include "replay/navigation_track.hpp"
 #include "replay/replay.hpp"
+#include "replay_testing.hpp"
 #include "synthetic_log.hpp"
 
 namespace jaia_aie::test {
@@ -244,12 +245,7 @@ bool finite_number(const std::string& cell) {
 
 TEST(Replay, EverySampleFileIsOfTheSetOnlyWithTheFlag) {
   ScratchDir dir;
-  SyntheticLogOptions o;
-  o.rows = 300;
-  ReplayOptions options;
-  options.log_path = write_synthetic_log_file(dir.file("sim.csv"), o);
-  options.output_dir = dir.file("out");
-  options.warnings = false;
+  ReplayOptions options = synthetic_replay_options(dir);
   options.every_sample = true;
   const ReplayResult result = run_replay(default_config(), options);
   const std::string samples_path = dir.file("out/navigation_samples.csv");

@@ -18,6 +18,7 @@
 #include "replay/grid_smoother.hpp"
 #include "replay/pipeline.hpp"
 #include "replay/replay.hpp"
+#include "replay_testing.hpp"
 #include "synthetic_log.hpp"
 
 namespace jaia_aie::test {
@@ -103,12 +104,7 @@ TEST(NavigationTrack, SpilledForwardPassSmoothsToTheSameNumbersAsInMemory) {
 
 TEST(Replay, NavigationColumnsSummaryAndTracks) {
   ScratchDir dir;
-  SyntheticLogOptions o;
-  o.rows = 300;
-  ReplayOptions options;
-  options.log_path = write_synthetic_log_file(dir.file("sim.csv"), o);
-  options.output_dir = dir.file("out");
-  options.warnings = false;
+  ReplayOptions options = synthetic_replay_options(dir);
   const ReplayResult result = run_replay(default_config(), options);
   const auto rows = read_csv(dir.file("out/estimates.csv"));
   const auto& header = rows[0];

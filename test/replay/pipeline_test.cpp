@@ -11,6 +11,7 @@
 #include "common/errors.hpp"
 #include "log_testing.hpp"
 #include "replay/replay.hpp"
+#include "replay_testing.hpp"
 #include "synthetic_log.hpp"
 
 namespace jaia_aie::test {
@@ -169,13 +170,8 @@ TEST(Pipeline, CorrelationAndRmsAccumulators) {
 
 TEST(Replay, WritesEstimatesSummaryAndTrack) {
   ScratchDir dir;
-  SyntheticLogOptions o;
-  o.rows = 300;
-  ReplayOptions options;
-  options.log_path = write_synthetic_log_file(dir.file("sim.csv"), o);
-  options.output_dir = dir.file("out");
+  ReplayOptions options = synthetic_replay_options(dir);
   options.trace = true;
-  options.warnings = false;
   const ReplayResult result = run_replay(default_config(), options);
   const auto rows = read_csv(dir.file("out/estimates.csv"));
   const auto& header = rows[0];
