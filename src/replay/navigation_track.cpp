@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 
 #include "common/errors.hpp"
@@ -234,7 +235,7 @@ void NavigationTrack::smooth() {
         if (every_sample_) every_sample_->smooth_back_from(k, x, P, status);
       });
   if (smoothed_.size() != grid_.size())
-    throw InputError("navigation: the smoother's records do not match the grid (internal)");
+    throw std::logic_error("navigation: the smoother's records do not match the grid");  // a bug
 }
 
 NavigationEstimates NavigationTrack::next_smoothed() {
