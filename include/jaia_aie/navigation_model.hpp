@@ -5,7 +5,6 @@
 // operations (F is the identity but for five rows), so P ← F P Fᵀ + Q h costs ~5 row updates.
 #include <Eigen/Core>
 #include <cmath>
-#include <initializer_list>
 
 #include "jaia_aie/angles.hpp"
 #include "jaia_aie/model.hpp"  // detail::zoh_*_factor
@@ -57,7 +56,7 @@ void apply_navigation_jacobian(const NavigationJacobian<Scalar>& F,
 
 /// The entries of a transition Φ (a product of sub-step Jacobians from apply_navigation_jacobian)
 /// that can differ from the identity's; every other entry is exactly the identity's.
-/// covariance_times_transition_transposed is written out for this pattern, replay's
+/// covariance_times_transition_transposed is built from this list, replay's
 /// --every-sample spills only these entries, and navigation_edges_test checks the pattern.
 struct NavigationTransitionEntry {
   int row, column;
@@ -82,27 +81,33 @@ inline constexpr NavigationTransitionEntry kNavTransitionPattern[] = {
 inline constexpr int kNavTransitionPatternSize =
     static_cast<int>(sizeof kNavTransitionPattern / sizeof kNavTransitionPattern[0]);
 
-/// P Φᵀ = (Φ P)ᵀ for a symmetric P and a transition Φ of kNavTransitionPattern: the identity
-/// but for the north and east rows (their own column, speed, heading, yaw rate, their current),
-/// the heading row (heading, yaw rate) and the scaled speed, yaw-rate and GPS-bias diagonals. So
-/// P Φᵀ takes 16 columns of P (~160 products) instead of a dense product (1,000); the smoother's
+/// Each row of kNavTransitionPattern lists its diagonal entry first (the product below starts
+/// each column there).
+constexpr bool transition_pattern_rows_start_on_the_diagonal() {
+  bool seen[kNavMaxStates] = {};
+  for (const NavigationTransitionEntry& e : kNavTransitionPattern) {
+    if (!seen[e.row] && e.row != e.column) return false;
+    seen[e.row] = true;
+  }
+  return true;
+}
+static_assert(transition_pattern_rows_start_on_the_diagonal());
+
+/// P Φᵀ = (Φ P)ᵀ for a symmetric P and a transition Φ of kNavTransitionPattern: column i is
+/// Σ_j Φ_ij P.col(j) over the row's pattern entries, and P.col(i) for an identity row. So P Φᵀ
+/// takes 16 columns of P (~160 products) instead of a dense product (1,000); the smoother's
 /// gains need it at every filter time.
 template <class Scalar, int N, class Transition, class Covariance>
 Eigen::Matrix<Scalar, N, N> covariance_times_transition_transposed(const Transition& transition,
                                                                    const Covariance& P) noexcept {
   static_assert(N == kNavMaxStates, "the pattern is the navigation filter's");
-  const auto& T = transition;
   Eigen::Matrix<Scalar, N, N> X = P;  // the identity rows (currents, compass bias)
-  for (const int row : {kNavNorth, kNavEast}) {
-    const int current = row == kNavNorth ? kNavCurrentNorth : kNavCurrentEast;
-    X.col(row) = T(row, row) * P.col(row) + T(row, kNavHeading) * P.col(kNavHeading) +
-                 T(row, kNavSpeed) * P.col(kNavSpeed) + T(row, kNavYawRate) * P.col(kNavYawRate) +
-                 T(row, current) * P.col(current);
+  for (const NavigationTransitionEntry& e : kNavTransitionPattern) {
+    if (e.row == e.column)
+      X.col(e.row) = transition(e.row, e.row) * P.col(e.row);
+    else
+      X.col(e.row) += transition(e.row, e.column) * P.col(e.column);
   }
-  X.col(kNavHeading) = T(kNavHeading, kNavHeading) * P.col(kNavHeading) +
-                       T(kNavHeading, kNavYawRate) * P.col(kNavYawRate);
-  for (const int diagonal : {kNavSpeed, kNavYawRate, kNavGpsBiasNorth, kNavGpsBiasEast})
-    X.col(diagonal) = T(diagonal, diagonal) * P.col(diagonal);
   return X;
 }
 
