@@ -63,6 +63,9 @@ class NavigationFilter {
     P_predicted_ = P_;
     transition_.setIdentity();
     change_factor_.setZero();
+    change_direction_.setZero();
+    change_innovation_.setZero();
+    change_update_start_ = {};
     change_rank_ = 0;
     time_ = 0.0;
     started_ = false;
@@ -209,6 +212,9 @@ class NavigationFilter {
     Eigen::Map<Matrix>(r.filtered_covariance) = P_;
     Eigen::Map<Matrix>(r.transition) = transition_;
     Eigen::Map<ChangeFactor>(r.change_factor) = change_factor_;
+    Eigen::Map<ChangeFactor>(r.change_direction) = change_direction_;
+    Eigen::Map<ChangeVector>(r.change_innovation) = change_innovation_;
+    for (int c = 0; c < kNavMaxChangeRank; ++c) r.change_update_start[c] = change_update_start_[c];
     r.change_rank = change_rank_;
     return r;
   }
@@ -376,7 +382,7 @@ class NavigationFilter {
     x_.noalias() += K * innovation;
     x_(kNavHeading) = wrap_pi(x_(kNavHeading));
     detail::joseph_update(K, PHt, S, P_);
-    append_change(K, factor);
+    append_change(K, H, innovation, factor);
     check_and_symmetrise(status);
     return status;
   }
@@ -386,9 +392,12 @@ class NavigationFilter {
     change_rank_ = -1;  // not a low-rank change of the prediction any more
   }
 
-  /// The update's P change −K S Kᵀ as −W Wᵀ: with S = L D Lᵀ (L unit lower), W = K L √D.
+  /// The update's P change −K S Kᵀ as −W Wᵀ: with S = L D Lᵀ (L unit lower), W = K L √D; and
+  /// its whitened directions V = Hᵀ L⁻ᵀ D^−½ and innovations e = D^−½ L⁻¹ ν (Record).
   template <int M>
   void append_change(const Eigen::Matrix<Scalar, kStates, M>& K,
+                     const Eigen::Matrix<Scalar, M, kStates>& H,
+                     const Eigen::Matrix<Scalar, M, 1>& innovation,
                      const detail::FixedLdlt<Scalar, M>& factor) noexcept {
     using std::sqrt;
     if (change_rank_ < 0) return;
@@ -396,10 +405,23 @@ class NavigationFilter {
       change_rank_ = -1;
       return;
     }
+    Eigen::Matrix<Scalar, M, kStates> whitened = H;  // L⁻¹ H, then L⁻¹ ν, by forward substitution
+    Eigen::Matrix<Scalar, M, 1> whitened_innovation = innovation;
+    for (int c = 0; c < M; ++c) {
+      for (int k = 0; k < c; ++k) {
+        whitened.row(c) -= factor.factor(c, k) * whitened.row(k);
+        whitened_innovation(c) -= factor.factor(c, k) * whitened_innovation(k);
+      }
+    }
     for (int c = 0; c < M; ++c) {
       Vector w = K.col(c);
       for (int i = c + 1; i < M; ++i) w += factor.factor(i, c) * K.col(i);
-      change_factor_.col(change_rank_++) = w * sqrt(factor.factor(c, c));
+      const Scalar scale = sqrt(factor.inverse_pivots(c));
+      change_factor_.col(change_rank_) = w * sqrt(factor.factor(c, c));
+      change_direction_.col(change_rank_) = whitened.row(c).transpose() * scale;
+      change_innovation_(change_rank_) = whitened_innovation(c) * scale;
+      change_update_start_[change_rank_] = c == 0;
+      ++change_rank_;
     }
   }
 
@@ -414,8 +436,12 @@ class NavigationFilter {
   Settings settings_;
   Vector x_, x_predicted_;
   using ChangeFactor = Eigen::Matrix<Scalar, kStates, kNavMaxChangeRank>;
+  using ChangeVector = Eigen::Matrix<Scalar, kNavMaxChangeRank, 1>;
   Matrix P_, P_predicted_, transition_;
-  ChangeFactor change_factor_;  ///< W of the updates since the last prediction (Record)
+  /// W, V, e and the updates' first columns since the last prediction (Record).
+  ChangeFactor change_factor_, change_direction_;
+  ChangeVector change_innovation_;
+  std::array<bool, kNavMaxChangeRank> change_update_start_{};
   int change_rank_ = 0;
   double time_ = 0.0;
   bool started_ = false;

@@ -93,10 +93,10 @@ constexpr bool transition_pattern_rows_start_on_the_diagonal() {
 }
 static_assert(transition_pattern_rows_start_on_the_diagonal());
 
-/// P Φᵀ = (Φ P)ᵀ for a symmetric P and a transition Φ of kNavTransitionPattern: column i is
-/// Σ_j Φ_ij P.col(j) over the row's pattern entries, and P.col(i) for an identity row. So P Φᵀ
-/// takes 16 columns of P (~160 products) instead of a dense product (1,000); the smoother's
-/// gains need it at every filter time.
+/// P Φᵀ for a transition Φ of kNavTransitionPattern (any P; (Φ P)ᵀ for a symmetric one):
+/// column i is Σ_j Φ_ij P.col(j) over the row's pattern entries, and P.col(i) for an identity
+/// row. So P Φᵀ takes 16 columns of P (~160 products) instead of a dense product (1,000); the
+/// smoothers need it at every filter time (rts_step's gain, the grid smoother's Σ Φᵀ).
 template <class Scalar, int N, class Transition, class Covariance>
 Eigen::Matrix<Scalar, N, N> covariance_times_transition_transposed(const Transition& transition,
                                                                    const Covariance& P) noexcept {

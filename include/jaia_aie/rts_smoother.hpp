@@ -31,6 +31,14 @@ inline constexpr int kNavMaxChangeRank = 6;
 /// `change_factor` (N×kNavMaxChangeRank), so that a smoother can apply it at that rank instead of
 /// N; `change_rank` −1 means the change is not of that form (a state was re-initialised, or more
 /// columns were needed): use filtered − predicted.
+///
+/// Each update (Jacobian H, innovation ν, prior P⁻, S = H P⁻ Hᵀ + R = L D Lᵀ) also leaves its
+/// whitened directions V = Hᵀ L⁻ᵀ D^−½ (its columns of `change_direction`) and whitened
+/// innovations e = D^−½ L⁻¹ ν (its entries of `change_innovation`): its W is P⁻ V, its
+/// correction K ν = W e and Hᵀ S⁻¹ H = V Vᵀ. That is what a fixed-point smoother needs to carry
+/// a cross-covariance through the update without solving with P⁻ (grid_smoother.hpp).
+/// `change_update_start[c]`: column c is the first of its update (the columns after it, up to
+/// the next start, share its prior).
 template <class Scalar, int N>
 struct NavigationRecord {
   using Vector = Eigen::Matrix<Scalar, N, 1>;
@@ -42,6 +50,9 @@ struct NavigationRecord {
   Scalar filtered_covariance[N * N];
   Scalar transition[N * N];
   Scalar change_factor[N * kNavMaxChangeRank];
+  Scalar change_direction[N * kNavMaxChangeRank];
+  Scalar change_innovation[kNavMaxChangeRank];
+  bool change_update_start[kNavMaxChangeRank];
   int change_rank = -1;
 
   Eigen::Map<const Vector> predicted_state() const { return Eigen::Map<const Vector>(predicted); }
@@ -58,6 +69,10 @@ struct NavigationRecord {
   /// Column c < change_rank of W.
   Eigen::Map<const Vector> change_column(int c) const {
     return Eigen::Map<const Vector>(change_factor + N * c);
+  }
+  /// Column c < change_rank of V.
+  Eigen::Map<const Vector> change_direction_column(int c) const {
+    return Eigen::Map<const Vector>(change_direction + N * c);
   }
 };
 

@@ -2,17 +2,26 @@
 // The RTS smoother of the navigation filter, read out on the grid only, with one spilled entry
 // per grid step instead of one per filter time (a replay has several samples per step).
 //
-// Between filter times j and j+1 the RTS recursion (jaia_aie/rts_smoother.hpp) is, with
-// δ_j = x_j|n − x_j|j, Δ_j = P_j|n − P_j|j and C_j = P_j|j Φ_j+1ᵀ P_j+1|j⁻¹:
+// Between grid steps k and k+1 (filter times s < … < e) the smoothed estimate at s follows from
+// the one at e through the Gaussian of x_s given x_e and the data up to e (the data after e say
+// nothing more about x_s once x_e is known):
 //
-//     δ_j = C_j (δ_j+1 + ν_j+1),   Δ_j = C_j (Δ_j+1 + D_j+1) C_jᵀ,
+//     x_s|n = m + C (x_e|n − x_e|e),   P_s|n = M + C (P_e|n − P_e|e) Cᵀ,   C = Σ P_e|e⁻¹,
 //
-// ν_j+1 = x_j+1|j+1 − x_j+1|j (heading wrapped) and D_j+1 = P_j+1|j+1 − P_j+1|j, the update's
-// corrections. Both are affine in the later term, so over the filter times from grid step k to
-// grid step k+1 they compose, in the forward pass, to δ_k = h + L δ_k+1 and
-// Δ_k = H + L Δ_k+1 Lᵀ (L the product of the gains). The backward pass then needs only
-// (x_k|k, P_k|k, L, h, H) per grid step. Same mathematics as rts_step, different rounding: a
-// test holds it to rts_smooth within 1e-9.
+// with m, M the mean and covariance of x_s given the data up to e, and Σ = Cov(x_s, x_e | ·).
+// The forward pass carries them from (x_s|s, P_s|s, P_s|s) like a fixed-point smoother: a
+// prediction maps Σ to Σ Φᵀ; an update with whitened directions V and innovations e
+// (rts_smoother.hpp's Record) maps, with T = Σ V, m to m + T e, M to M − T Tᵀ and Σ to
+// Σ − T Wᵀ (W = P⁻ V). So a step costs a few rank-1 products instead of a 10×10 factorisation
+// and solve per filter time; the one solve, for C, comes at the grid step. In the differences
+// δ = x|n − x|e, Δ = P|n − P|e the backward pass is then δ_k = h + L δ_k+1 and
+// Δ_k = H + L Δ_k+1 Lᵀ with L = C, h = m − x_s|s, H = M − P_s|s: (x_s|s, P_s|s, L, h, H) per
+// grid step. Same estimate as rts_step for the linearised model (the RTS gains telescope to C),
+// different rounding: a test holds it to rts_smooth within 1e-9.
+//
+// A record whose update re-initialised a state (or needed more columns than a record keeps), or
+// whose heading correction or spread is wide (below), is instead taken as one RTS step of its
+// own, wrapped in the backward pass as rts_step wraps it.
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
@@ -42,39 +51,16 @@ class GridSmoother {
   void add(const Record& r, std::int64_t k) {
     ++records_;
     if (open_) {
-      // The gain from the previous filter time to this one: Cᵀ = P_j+1|j⁻¹ Φ P_j|j.
-      const detail::FixedLdlt<double, N> predicted =
-          detail::fixed_ldlt<double, N>(r.predicted_cov());
-      Matrix gain = Matrix::Zero();  // not positive definite: the smoothed is the filtered
-      if (predicted.positive_definite) {
-        gain = detail::ldlt_solve_from_transposed<double, N, N>(
-            predicted, detail::covariance_times_transition_transposed<double, N>(
-                           r.transition_matrix(), previous_filtered_cov_));
-      } else {
-        status_.set(kCovarianceNotPositiveDefinite);
-      }
       Vector correction = r.filtered_state() - r.predicted_state();
       correction(kNavHeading) = wrap_pi(correction(kNavHeading));
-      if (wide(r, correction)) {
-        // rts_step wraps δ_j+1 + ν_j+1 to (−π, π]; where that sum could leave it, the step
-        // stays on its own, wrapped in the backward pass (same numbers as rts_step).
-        const Matrix change = r.filtered_cov() - r.predicted_cov();
-        push();
-        Entry step{};
-        step.k = -1;
-        step.wrap = true;
-        Eigen::Map<Matrix>(step.L) = gain;
-        Eigen::Map<Vector>(step.h) = correction;
-        Eigen::Map<Matrix>(step.H) = change;
-        intervals_.push_back(step);
+      if (r.change_rank < 0 || wide(r, correction)) {
+        close(previous_filtered_cov_);
+        add_single_step(r, correction);
         start(r, k);
       } else {
-        // Lazy (coefficient-based) products: Eigen's general kernel costs more at N = 10.
-        L_ = L_.lazyProduct(gain).eval();
-        h_.noalias() += L_.lazyProduct(correction);
-        add_change(r);
+        absorb(r);
         if (k >= 0) {
-          push();
+          close(r.filtered_cov());
           start(r, k);
         }
       }
@@ -88,7 +74,7 @@ class GridSmoother {
   /// grid step, from the last to the first.
   template <class Out>
   void smooth(Out&& out) {
-    if (open_) push();  // after the last record δ = 0 and Δ = 0 (smoothed = filtered)
+    if (open_) close(previous_filtered_cov_);  // after the last record δ = 0 and Δ = 0
     open_ = false;
     Vector delta = Vector::Zero();
     Matrix Delta = Matrix::Zero();
@@ -135,18 +121,63 @@ class GridSmoother {
     return fabs(correction(kNavHeading)) > limit ||
            r.predicted_cov()(kNavHeading, kNavHeading) > limit * limit;
   }
-  /// H += L D Lᵀ for the record's update change D: −Σ (L w)(L w)ᵀ over its factor's columns
-  /// (rank 1–6: ~200 products a column against 2,000 for the dense form).
-  void add_change(const Record& r) {
-    if (r.change_rank < 0) {
-      const Matrix change = r.filtered_cov() - r.predicted_cov();
-      H_.noalias() += Matrix(L_.lazyProduct(change)).lazyProduct(L_.transpose());
-      return;
+  /// Carries m, M and Σ through the record's prediction and updates (the header comment).
+  void absorb(const Record& r) {
+    cross_ =
+        detail::covariance_times_transition_transposed<double, N>(r.transition_matrix(), cross_);
+    for (int first = 0; first < r.change_rank;) {
+      int last = first + 1;
+      while (last < r.change_rank && !r.change_update_start[last]) ++last;
+      // T = Σ V over the update's columns, all from Σ before the update.
+      Eigen::Matrix<double, N, kNavMaxChangeRank> T;
+      for (int c = first; c < last; ++c)
+        T.col(c - first) = cross_.lazyProduct(r.change_direction_column(c));
+      for (int c = first; c < last; ++c) {
+        const auto t = T.col(c - first);
+        h_ += t * r.change_innovation[c];
+        H_.noalias() -= t * t.transpose();
+        cross_.noalias() -= t * r.change_column(c).transpose();
+      }
+      first = last;
     }
-    for (int c = 0; c < r.change_rank; ++c) {
-      const Vector t = L_.lazyProduct(r.change_column(c));
-      H_.noalias() -= t * t.transpose();
+    ++absorbed_;
+  }
+  /// Ends the open interval at the record of filtered covariance `end_cov`: C = Σ P_e|e⁻¹.
+  void close(const Matrix& end_cov) {
+    Matrix gain = Matrix::Identity();  // nothing absorbed: the interval is one record
+    if (absorbed_ > 0) {
+      const detail::FixedLdlt<double, N> factor = detail::fixed_ldlt<double, N>(end_cov);
+      if (factor.positive_definite) {
+        gain = detail::ldlt_solve_from_transposed<double, N, N>(factor, cross_);
+      } else {
+        gain.setZero();  // the smoothed is m, M: the data up to e only
+        status_.set(kCovarianceNotPositiveDefinite);
+      }
     }
+    Eigen::Map<Matrix>(entry_.L) = gain;
+    Eigen::Map<Vector>(entry_.h) = h_;
+    Eigen::Map<Matrix>(entry_.H) = H_;
+    intervals_.push_back(entry_);
+  }
+  /// rts_step's step from the previous record to `r`: C = P_j|j Φᵀ P_j+1|j⁻¹, ν the correction,
+  /// D = P_j+1|j+1 − P_j+1|j (any change, not only an update's).
+  void add_single_step(const Record& r, const Vector& correction) {
+    const detail::FixedLdlt<double, N> predicted = detail::fixed_ldlt<double, N>(r.predicted_cov());
+    Matrix gain = Matrix::Zero();  // not positive definite: the smoothed is the filtered
+    if (predicted.positive_definite) {
+      gain = detail::ldlt_solve_from_transposed<double, N, N>(
+          predicted, detail::covariance_times_transition_transposed<double, N>(
+                         r.transition_matrix(), previous_filtered_cov_));
+    } else {
+      status_.set(kCovarianceNotPositiveDefinite);
+    }
+    Entry step{};
+    step.k = -1;
+    step.wrap = true;
+    Eigen::Map<Matrix>(step.L) = gain;
+    Eigen::Map<Vector>(step.h) = correction;
+    Eigen::Map<Matrix>(step.H) = r.filtered_cov() - r.predicted_cov();
+    intervals_.push_back(step);
   }
   void start(const Record& r, std::int64_t k) {
     open_ = true;
@@ -154,22 +185,19 @@ class GridSmoother {
     entry_.wrap = false;
     Eigen::Map<Vector>(entry_.x) = r.filtered_state();
     Eigen::Map<Matrix>(entry_.P) = r.filtered_cov();
-    L_.setIdentity();
+    cross_ = r.filtered_cov();
+    absorbed_ = 0;
     h_.setZero();
     H_.setZero();
-  }
-  void push() {
-    Eigen::Map<Matrix>(entry_.L) = L_;
-    Eigen::Map<Vector>(entry_.h) = h_;
-    Eigen::Map<Matrix>(entry_.H) = H_;
-    intervals_.push_back(entry_);
   }
 
   SpillArray<Entry> intervals_;
   Entry entry_{};
   bool open_ = false;
-  Matrix L_ = Matrix::Identity(), H_ = Matrix::Zero(), previous_filtered_cov_ = Matrix::Zero();
+  /// The open interval's Σ, M − P_s|s and m − x_s|s, and how many records it absorbed.
+  Matrix cross_ = Matrix::Zero(), H_ = Matrix::Zero(), previous_filtered_cov_ = Matrix::Zero();
   Vector h_ = Vector::Zero();
+  std::int64_t absorbed_ = 0;
   std::int64_t records_ = 0;
   Status status_;
 };

@@ -106,6 +106,51 @@ TEST(NavigationRecordChange, FactorReproducesTheUpdatesChange) {
   EXPECT_EQ(f.record().change_rank, 0);
 }
 
+/// The whitened directions and innovations against the update written out from S: for a
+/// compass update (H = e_ψ + e_b, S = H P⁻ Hᵀ + R) V Vᵀ = Hᵀ S⁻¹ H and W = P⁻ V; for every
+/// record the correction is Σ W_c e_c over the updates, sequential or not.
+TEST(NavigationRecordChange, WhitenedDirectionsGiveTheGainAndTheCorrection) {
+  NavigationSettings<double> s = default_navigation_settings<double>(InputSource::kNone);
+  s.gps_bias = true;
+  s.compass_bias = true;
+  NavigationFilter<double> f(s);
+  f.predict_to(0.0);
+  f.fuse_gps(1.0, 2.0, 2.25, 2.25);
+  f.fuse_heading(0.3, 3e-4);
+  using Vector = NavigationFilter<double>::Vector;
+  using Matrix = NavigationFilter<double>::Matrix;
+  for (int k = 1; k <= 80; ++k) {
+    const double t = 0.1 * k;
+    f.predict_to(t);
+    f.fuse_heading(0.3 + 0.1 * t + 0.01 * std::sin(3.0 * k), 3e-4);
+    if (k % 2 == 0) f.fuse_gps(1.0 + 1.5 * t, 2.0 + 0.5 * t + std::cos(k), 2.25, 2.25);
+    const NavigationFilter<double>::Record r = f.record();
+    ASSERT_EQ(r.change_rank, k % 2 == 0 ? 3 : 1) << k;
+    EXPECT_TRUE(r.change_update_start[0]) << k;  // the compass, then the fix's two columns
+    if (r.change_rank == 3) {
+      EXPECT_TRUE(r.change_update_start[1]) << k;
+      EXPECT_FALSE(r.change_update_start[2]) << k;
+    }
+    Vector correction = r.filtered_state() - r.predicted_state();
+    correction(kNavHeading) = wrap_pi(correction(kNavHeading));
+    Vector sum = Vector::Zero();
+    for (int c = 0; c < r.change_rank; ++c) sum += r.change_column(c) * r.change_innovation[c];
+    // Both are K ν summed in another order: round-off of the largest term (~1e-16 of it).
+    EXPECT_LE((sum - correction).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + correction.norm())) << k;
+
+    // The compass update is the first, from the prediction.
+    Vector H = Vector::Zero();
+    H(kNavHeading) = H(kNavCompassBias) = 1.0;
+    const Matrix& prior = r.predicted_cov();
+    const double S = H.dot(prior * H) + 3e-4;
+    const Vector v = r.change_direction_column(0);
+    EXPECT_LE((v * v.transpose() - H * H.transpose() / S).cwiseAbs().maxCoeff(), 1e-12 / S) << k;
+    EXPECT_LE((prior * v - r.change_column(0)).cwiseAbs().maxCoeff(),
+              1e-12 * r.change_column(0).norm())
+        << k;
+  }
+}
+
 // ---- Angle wrap in every path ----
 
 NavigationFilter<double> filter_at(double heading_rad, double speed, double yaw_rate) {

@@ -206,5 +206,52 @@ TEST(GridSmoother, MatchesRtsSmoothOverEveryRecordAtTheGridSteps) {
   EXPECT_EQ(checked, 600);
 }
 
+/// The records the fixed-point composition cannot take go through as single RTS steps: a GPS
+/// jump of 30 m for 20 s (rejected, then the position reset: change_rank −1) and a duplicated
+/// time with more columns than a record keeps (−1 as well); and a 60 s outage. Same 1e-9 bar
+/// (measured: ≤ 1.1e-12).
+TEST(GridSmoother, MatchesRtsSmoothAcrossResetsAndDuplicatedTimes) {
+  using Filter = NavigationFilter<double>;
+  Filter filter(default_navigation_settings<double>(InputSource::kNone));
+  RandomStream noise(12, 0);
+  std::vector<Filter::Record> records;
+  GridSmoother<Filter::kStates> smoother(7);  // spills
+  int dense_changes = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const double t = 0.1 * i, psi = wrap_pi(0.5 + 1.5 * t / 40.0);
+    filter.predict_to(t);
+    filter.fuse_heading(wrap_pi(psi + kRadiansPerDegree * noise.normal()),
+                        kRadiansPerDegree * kRadiansPerDegree);
+    const bool outage = t >= 250.0 && t < 310.0;
+    const double jump = t >= 100.0 && t < 120.0 ? 30.0 : 0.0;
+    const double north = 40.0 * std::sin(1.5 * t / 40.0) + jump;
+    const double east = 40.0 * (1.0 - std::cos(1.5 * t / 40.0));
+    if (i % 2 == 0 && !outage) {
+      filter.fuse_gps(north + 1.5 * noise.normal(), east + 1.5 * noise.normal(), 2.25, 2.25);
+      if (i % 50 == 0)  // the same fix three more times: 1 + 2 + 2 + 2 columns > 6
+        for (int repeat = 0; repeat < 3; ++repeat)
+          filter.fuse_gps(north + 1.5 * noise.normal(), east + 1.5 * noise.normal(), 2.25, 2.25);
+    }
+    records.push_back(filter.record());
+    if (i > 0 && records.back().change_rank < 0) ++dense_changes;
+    smoother.add(records.back(), i % 5 == 0 ? i / 5 : -1);
+  }
+  EXPECT_GT(filter.counts(kSensorGps).resets, 0);
+  EXPECT_GT(dense_changes, 10);  // the resets and the repeated fixes
+  std::vector<SmoothedEstimate<double, Filter::kStates>> reference(records.size());
+  rts_smooth(records.data(), records.size(), reference.data());
+  std::int64_t checked = 0;
+  smoother.smooth([&](std::int64_t k, const Filter::Vector& x, const Filter::Matrix& P, Status) {
+    const auto& r = reference[static_cast<std::size_t>(k * 5)];
+    for (int i = 0; i < Filter::kStates; ++i) {
+      const double difference = i == kNavHeading ? wrap_pi(x(i) - r.state(i)) : x(i) - r.state(i);
+      EXPECT_LE(std::fabs(difference), 1e-9 * (1.0 + std::fabs(r.state(i)))) << k << " " << i;
+    }
+    EXPECT_LE((P - r.covariance).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + r.covariance.norm())) << k;
+    ++checked;
+  });
+  EXPECT_EQ(checked, 800);
+}
+
 }  // namespace
 }  // namespace jaia_aie::test
