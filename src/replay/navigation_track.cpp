@@ -216,12 +216,15 @@ const NavigationPoint& NavigationTrack::step(const GridStep& g) {
   return current_;
 }
 
-void NavigationTrack::hold_inputs(const StepEstimates& e) {
-  const double surge = navigation_input(config_.surge_source, e.surge, nominal_surge_);
-  const double yaw = navigation_input(config_.heading_source, e.heading, nominal_heading_);
+NavigationInputs NavigationTrack::inputs(const StepEstimates& e) const {
+  return {navigation_input(config_.surge_source, e.surge, nominal_surge_),
+          navigation_input(config_.heading_source, e.heading, nominal_heading_)};
+}
+
+void NavigationTrack::hold_inputs(const NavigationInputs& inputs) {
   // Before the input estimators have a value (NaN) the previous input stays.
-  if (std::isfinite(surge) && std::isfinite(yaw))
-    since_grid_.bits |= filter_.set_inputs(surge, yaw).bits;
+  if (std::isfinite(inputs.surge) && std::isfinite(inputs.yaw))
+    since_grid_.bits |= filter_.set_inputs(inputs.surge, inputs.yaw).bits;
 }
 
 void NavigationTrack::smooth() {

@@ -39,6 +39,12 @@ double navigation_input(InputSource source, const StepEstimates::Channel& channe
 Status fuse_sample(NavigationFilter<double>& filter, const NavigationConfig& config,
                    const LocalPlane& plane, const LogSample& sample);
 
+/// The inputs the increment filters leave at a grid step, held by the navigation filter until
+/// the next one (NaN: none yet; the previous inputs stay).
+struct NavigationInputs {
+  double surge = 0.0, yaw = 0.0;
+};
+
 /// The navigation estimate at one grid time (angles in degrees, [0, 360); 1σ from the
 /// covariance; lat/lon NaN unless geodetic).
 struct NavigationPoint {
@@ -96,7 +102,11 @@ class NavigationTrack {
   /// Fuses the samples up to g's time, predicts to it and returns the forward estimate there.
   const NavigationPoint& step(const GridStep& g);
   /// After the increment filters ran step g: their inputs, held until the next grid step.
-  void hold_inputs(const StepEstimates& e);
+  void hold_inputs(const StepEstimates& e) { hold_inputs(inputs(e)); }
+  void hold_inputs(const NavigationInputs& inputs);
+  /// The inputs of the configured sources in e. Reads only what the constructor set, so another
+  /// thread may call it while this one runs (replay/navigation_thread.hpp).
+  NavigationInputs inputs(const StepEstimates& e) const;
   /// After the last step: the backward pass. Then smoothed(k) is available.
   void smooth();
   /// The estimates at grid step k, after smooth(), in order k = 0, 1, ... (each call is the

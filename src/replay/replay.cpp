@@ -12,6 +12,7 @@
 #include "common/checksum.hpp"
 #include "common/errors.hpp"
 #include "replay/estimate_columns.hpp"
+#include "replay/navigation_thread.hpp"
 #include "replay/navigation_track.hpp"
 #include "replay/pipeline.hpp"
 #include "replay/writer.hpp"
@@ -195,11 +196,11 @@ struct ReplayPass {
   void run(const Config& config, const std::string& log_path, bool trace, bool warnings,
            bool progress, Emit&& emit) {
     SpillArray<EstimateRecord> rows;
+    NavigationThread navigation_thread(navigation);  // navigation's own until finish()
     auto on_step = [&](const GridStep& g) {
-      EstimateRecord record;
-      record.nav.nav = navigation.step(g);
+      EstimateRecord record;  // its navigation estimates come after the smoother, below
       const StepEstimates& e = pipeline.step(g);
-      navigation.hold_inputs(e);
+      navigation_thread.step(g, navigation.inputs(e));
       fill_record(record, g, e, pipeline, trace);
       rows.push_back(record);
     };
@@ -209,8 +210,9 @@ struct ReplayPass {
     read_options.on_header = [&config](const LogSummary& header) {
       check_command_columns(config, header);
     };
-    read_options.on_sample = [&](const LogSample& sample) { navigation.add_sample(sample); };
+    read_options.on_sample = [&](const LogSample& sample) { navigation_thread.add_sample(sample); };
     log = read_log_grid(log_path, config, on_step, read_options);
+    navigation_thread.finish();
     navigation.smooth();
     for (std::int64_t k = 0; k < rows.size(); ++k) {
       EstimateRecord record = rows[k];

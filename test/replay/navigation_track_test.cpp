@@ -6,16 +6,21 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 #include <vector>
 
+#include "common/errors.hpp"
 #include "common/geodesy.hpp"
 #include "common/random.hpp"
 #include "jaia_aie/angles.hpp"
 #include "log_testing.hpp"
 #include "replay/grid_smoother.hpp"
+#include "replay/navigation_thread.hpp"
 #include "replay/pipeline.hpp"
 #include "replay/replay.hpp"
 #include "replay_testing.hpp"
@@ -39,9 +44,19 @@ TEST(SpillArray, ReadsBackWhatWasWrittenInEitherDirection) {
 
 /// A vehicle on a circle of radius 50 m at 1.5 m/s: noise-free GPS at 5 Hz, compass at 10 Hz,
 /// SOG and COG with the fixes, grid steps every 0.5 s; every estimate of the run, in order.
-std::vector<NavigationEstimates> run_circle(std::size_t chunk, int grid_steps) {
+/// `threaded`: fed through a NavigationThread, as replay does.
+std::vector<NavigationEstimates> run_circle(std::size_t chunk, int grid_steps,
+                                            bool threaded = false) {
   const Config config = default_config();
   NavigationTrack track(config, true, chunk);
+  std::optional<NavigationThread> thread;
+  if (threaded) thread.emplace(track);
+  auto add_sample = [&](const LogSample& s) {
+    if (thread)
+      thread->add_sample(s);
+    else
+      track.add_sample(s);
+  };
   const double origin_lat = 42.0, origin_lon = -71.0, radius = 50.0, speed = 1.5;
   const LocalPlane plane(origin_lat, origin_lon);
   auto heading_at = [&](double t) { return speed * t / radius; };  // clockwise from north
@@ -53,15 +68,15 @@ std::vector<NavigationEstimates> run_circle(std::size_t chunk, int grid_steps) {
     const double t = 0.5 * k;
     for (; sample * 0.1 <= t + 1e-12; ++sample) {
       const double ts = sample * 0.1, psi = heading_at(ts);
-      track.add_sample({LogSample::kHeading, ts, wrap_360(psi * kDegreesPerRadian), 0.0});
+      add_sample({LogSample::kHeading, ts, wrap_360(psi * kDegreesPerRadian), 0.0});
       if (sample % 2 != 0) continue;
       // The centre of the circle lies to starboard of the start (0, 0) heading north.
       const double north = radius * std::sin(psi), east = radius * (1.0 - std::cos(psi));
       double lat = 0.0, lon = 0.0;
       plane.reverse(north, east, lat, lon);
-      track.add_sample({LogSample::kFix, ts, lat, lon});
-      track.add_sample({LogSample::kSog, ts, speed, 0.0});
-      track.add_sample({LogSample::kCog, ts, wrap_360(psi * kDegreesPerRadian), 0.0});
+      add_sample({LogSample::kFix, ts, lat, lon});
+      add_sample({LogSample::kSog, ts, speed, 0.0});
+      add_sample({LogSample::kCog, ts, wrap_360(psi * kDegreesPerRadian), 0.0});
     }
     GridStep g;
     g.k = k;
@@ -73,13 +88,45 @@ std::vector<NavigationEstimates> run_circle(std::size_t chunk, int grid_steps) {
     g.true_east_m = radius * (1.0 - std::cos(psi));
     g.true_heading_rad = psi;
     g.true_speed_mps = speed;
-    track.step(g);
-    track.hold_inputs(inputs);
+    if (thread) {
+      thread->step(g, track.inputs(inputs));
+    } else {
+      track.step(g);
+      track.hold_inputs(inputs);
+    }
   }
+  if (thread) thread->finish();
   track.smooth();
   std::vector<NavigationEstimates> out;
   for (std::int64_t k = 0; k < track.grid_steps(); ++k) out.push_back(track.next_smoothed());
   return out;
+}
+
+TEST(NavigationThread, GivesTheSingleThreadedNumbersBitForBit) {
+  // ~8000 samples and 400 steps: several of the thread's batches (4096 samples each).
+  const auto threaded = run_circle(7, 400, true);
+  const auto direct = run_circle(7, 400);
+  ASSERT_EQ(threaded.size(), 400u);
+  ASSERT_EQ(threaded.size(), direct.size());
+  for (std::size_t k = 0; k < threaded.size(); ++k)
+    EXPECT_EQ(std::memcmp(&threaded[k], &direct[k], sizeof(NavigationEstimates)), 0) << k;
+}
+
+TEST(NavigationThread, PassesTheThreadsErrorOnInsteadOfHanging) {
+  // The spills open their temporary file on the thread, at the first full chunk of 7.
+  const char* saved = std::getenv("TMPDIR");
+  const std::string restore = saved != nullptr ? saved : "";
+  ::setenv("TMPDIR", "/nonexistent/jaia-aie-test", 1);
+  try {
+    run_circle(7, 400, true);
+    ADD_FAILURE() << "the thread's error was lost";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("temporary file"), std::string::npos) << error.what();
+  }
+  if (saved != nullptr)
+    ::setenv("TMPDIR", restore.c_str(), 1);
+  else
+    ::unsetenv("TMPDIR");
 }
 
 TEST(NavigationTrack, SpilledForwardPassSmoothsToTheSameNumbersAsInMemory) {
