@@ -91,7 +91,7 @@ void AtomicOutputFile::commit() {
   unregister_temporary_path(signal_slot_);
   signal_slot_ = -1;
   bytes_ = fingerprint.bytes;
-  fnv1a64_ = fingerprint.fnv1a64;
+  xxh3_64_ = fingerprint.xxh3_64;
   sync_path(directory_of(path_), O_DIRECTORY);  // the rename itself; best effort
 }
 

@@ -29,9 +29,9 @@ class AtomicOutputFile {
   /// final path (then fsyncs the directory); throws InputError on failure.
   void commit();
   const std::string& path() const { return path_; }
-  /// After commit(): the file's size in bytes and its 64-bit FNV-1a (common/checksum.hpp).
+  /// After commit(): the file's size in bytes and its XXH3-64 (common/checksum.hpp).
   std::uint64_t bytes() const { return bytes_; }
-  std::uint64_t fnv1a64() const { return fnv1a64_; }
+  std::uint64_t xxh3_64() const { return xxh3_64_; }
 
  private:
   std::string path_;
@@ -39,7 +39,7 @@ class AtomicOutputFile {
   std::ofstream stream_;
   int signal_slot_ = -1;
   bool committed_ = false;
-  std::uint64_t bytes_ = 0, fnv1a64_ = 0;
+  std::uint64_t bytes_ = 0, xxh3_64_ = 0;
 };
 
 /// Writes `contents` to `path` atomically.

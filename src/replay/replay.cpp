@@ -278,7 +278,7 @@ nlohmann::json write_navigation_samples(NavigationTrack& navigation, double firs
 }
 
 nlohmann::json file_json(const std::string& name, const AtomicOutputFile& file) {
-  return {{"name", name}, {"bytes", file.bytes()}, {"fnv1a64", checksum_hex(file.fnv1a64())}};
+  return {{"name", name}, {"bytes", file.bytes()}, {"xxh3_64", checksum_hex(file.xxh3_64())}};
 }
 
 /// Commits the file set so that a reader can tell a complete set from a mixed one

@@ -206,13 +206,19 @@ case "$case_name" in
     run 0 "$jaia" replay "$data/straight_run.csv" -o out -q
     for name in estimates.csv track.geojson; do
       bytes=$(wc -c <out/$name | tr -d ' ')
-      tr -d ' \n' <out/summary.json | grep -q "{\"bytes\":$bytes,\"fnv1a64\":\"[0-9a-f]\{16\}\",\"name\":\"$name\"}" ||
+      tr -d ' \n' <out/summary.json | grep -q "{\"bytes\":$bytes,\"name\":\"$name\",\"xxh3_64\":\"[0-9a-f]\{16\}\"}" ||
         fail "summary.json does not record $name with $bytes bytes"
+      # The checksum is the one xxHash's own command prints (package xxhash; scripts/common.sh).
+      if command -v xxhsum >/dev/null; then
+        sum=$(xxhsum -H3 out/$name | sed 's/.* = //')
+        tr -d ' \n' <out/summary.json | grep -q "\"name\":\"$name\",\"xxh3_64\":\"$sum\"" ||
+          fail "summary.json's checksum of $name is not xxhsum -H3's ($sum)"
+      fi
     done
     # --stdout over that directory: the old estimates.csv is not of the new set.
     run 0 "$jaia" replay "$data/straight_run.csv" -o out -q --stdout
     [ ! -e out/estimates.csv ] || fail "a stale estimates.csv was left beside the new summary"
-    tr -d ' \n' <out/summary.json | grep -q '"files":\[{"bytes":[0-9]*,"fnv1a64":"[0-9a-f]*","name":"track.geojson"}\]' ||
+    tr -d ' \n' <out/summary.json | grep -q '"files":\[{"bytes":[0-9]*,"name":"track.geojson","xxh3_64":"[0-9a-f]*"}\]' ||
       fail "summary.json lists a file it did not write"
     ;;
   out_of_memory)

@@ -53,16 +53,11 @@ TEST(NumberRule, RangeStatesItsBoundsAsWritten) {
   EXPECT_FALSE(quantum.valid(5e-324));
 }
 
-TEST(Checksum, Fnv1a64MatchesThePublishedTestVectors) {
-  // Vectors from the FNV reference (Fowler, Noll, Vo: "FNV-1a 64-bit" test suite).
-  auto of = [](const std::string& text) {
-    Fnv1a64 hash;
-    hash.update(text.data(), text.size());
-    return checksum_hex(hash.value());
-  };
-  EXPECT_EQ(of(""), "cbf29ce484222325");
-  EXPECT_EQ(of("a"), "af63dc4c8601ec8c");
-  EXPECT_EQ(of("foobar"), "85944171f73967e8");
+TEST(Checksum, Xxh3MatchesXxhsum) {
+  // Values printed by xxhsum 0.8.1 (`xxhsum -H3`, another program) for the same bytes.
+  auto of = [](const std::string& text) { return checksum_hex(xxh3_64(text.data(), text.size())); };
+  EXPECT_EQ(of(""), "2d06800538d394c2");
+  EXPECT_EQ(of("abc"), "78af5f94892f3950");
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -23,6 +24,9 @@
 #include "replay/replay.hpp"
 #include "replay_testing.hpp"
 #include "synthetic_log.hpp"
+
+#define XXH_INLINE_ALL  // header-only, as src/common/checksum.cpp
+#include <xxhash.h>
 
 namespace jaia_aie::test {
 namespace {
@@ -221,18 +225,14 @@ TEST(NavigationSamples, WithoutTheFlagNoRows) {
   EXPECT_EQ(track.sample_rows(), 0);
 }
 
-/// 64-bit FNV-1a of a file's bytes as 16 hex digits, written out here from its definition
-/// (docs/outputs.md), not with common/checksum.hpp.
-std::string fnv1a64_of(const std::string& path) {
+/// XXH3-64 of a file's bytes as 16 hex digits, by xxHash's one-shot call over the whole file
+/// (docs/outputs.md), not by common/checksum.hpp's streaming read.
+std::string xxh3_of(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  char c = 0;
-  while (in.get(c)) {
-    hash ^= static_cast<unsigned char>(c);
-    hash *= 0x100000001b3ULL;
-  }
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  std::snprintf(hex, sizeof hex, "%016llx",
+                static_cast<unsigned long long>(XXH3_64bits(bytes.data(), bytes.size())));
   return hex;
 }
 
@@ -294,7 +294,7 @@ TEST(Replay, EverySampleFileIsOfTheSetOnlyWithTheFlag) {
     if (file["name"] == "navigation_samples.csv") {
       listed = true;
       EXPECT_EQ(file["bytes"].get<std::uintmax_t>(), std::filesystem::file_size(samples_path));
-      EXPECT_EQ(file["fnv1a64"].get<std::string>(), fnv1a64_of(samples_path));
+      EXPECT_EQ(file["xxh3_64"].get<std::string>(), xxh3_of(samples_path));
     }
   EXPECT_TRUE(listed);
 
