@@ -1,18 +1,12 @@
 #include "replay/writer.hpp"
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 
 #include "common/errors.hpp"
 #include "common/number_format.hpp"
 #include "common/temporary_file.hpp"
 
 namespace jaia_aie {
-
-namespace {
-constexpr std::size_t kFlushBytes = 1 << 18;
-}  // namespace
 
 BatchQueue::BatchQueue() {
   for (auto& batch : batches_) free_.push_back(&batch);
@@ -31,6 +25,7 @@ EstimateBatch* BatchQueue::next_empty() {
 void BatchQueue::push_full(EstimateBatch* batch) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    batch->sequence = pushed_++;
     full_.push_back(batch);
   }
   changed_.notify_all();
@@ -69,72 +64,123 @@ void BatchQueue::abort() {
   changed_.notify_all();
 }
 
-TrackSpool::TrackSpool() {
-  for (Spool* spool : {&coordinates_, &times_}) {
-    spool->file = anonymous_temporary_file("the track");
+bool WriteTurns::wait_for(std::int64_t sequence) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [&] { return aborted_ || next_ == sequence; });
+  return !aborted_;
+}
+
+void WriteTurns::done() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++next_;
   }
+  changed_.notify_all();
+}
+
+void WriteTurns::abort() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    aborted_ = true;
+  }
+  changed_.notify_all();
+}
+
+void TrackText::add(double lon_deg, double lat_deg, std::string_view time_json) {
+  if (!std::isfinite(lon_deg) || !std::isfinite(lat_deg)) return;
+  coordinates += ",[";
+  append_shortest(coordinates, lon_deg);
+  coordinates += ',';
+  append_shortest(coordinates, lat_deg);
+  coordinates += ']';
+  times += ',';
+  times += time_json;
+  ++points;
+}
+
+void TrackText::clear() {
+  coordinates.clear();
+  times.clear();
+  points = 0;
+}
+
+TrackSpool::TrackSpool() {
+  coordinates_ = anonymous_temporary_file("the track");
+  times_ = anonymous_temporary_file("the track");
 }
 
 TrackSpool::~TrackSpool() {
-  for (Spool* spool : {&coordinates_, &times_})
-    if (spool->file != nullptr) std::fclose(spool->file);
+  for (std::FILE* file : {coordinates_, times_})
+    if (file != nullptr) std::fclose(file);
 }
 
-void TrackSpool::add(double lon_deg, double lat_deg, std::string_view time_json) {
-  if (!std::isfinite(lon_deg) || !std::isfinite(lat_deg)) return;
-  std::string& xy = coordinates_.buffer;
-  if (points_ > 0) {
-    xy += ',';
-    times_.buffer += ',';
-  }
-  xy += '[';
-  append_shortest(xy, lon_deg);
-  xy += ',';
-  append_shortest(xy, lat_deg);
-  xy += ']';
-  times_.buffer += time_json;
-  ++points_;
-  if (xy.size() > kFlushBytes) {
-    flush(coordinates_);
-    flush(times_);
-  }
+void TrackSpool::append(const TrackText& text) {
+  if (text.points == 0) return;
+  const std::size_t first = points_ == 0 ? 1 : 0;  // the track's first point has no comma
+  write(coordinates_, std::string_view(text.coordinates).substr(first));
+  write(times_, std::string_view(text.times).substr(first));
+  points_ += text.points;
 }
 
-void TrackSpool::flush(Spool& spool) {
-  if (!spool.buffer.empty() &&
-      std::fwrite(spool.buffer.data(), 1, spool.buffer.size(), spool.file) != spool.buffer.size())
+void TrackSpool::write(std::FILE* file, std::string_view text) {
+  if (std::fwrite(text.data(), 1, text.size(), file) != text.size())
     throw InputError("cannot write the temporary track file (disk full?)");
-  spool.buffer.clear();
 }
 
-void TrackSpool::copy(Spool& spool, std::ostream& out) {
-  flush(spool);
-  std::rewind(spool.file);
+void TrackSpool::copy(std::FILE* file, std::ostream& out) {
+  // fflush first: rewind() would clear the error of a failed buffered write.
+  if (std::fflush(file) != 0)
+    throw InputError("cannot write the temporary track file (disk full?)");
+  std::rewind(file);
   char chunk[1 << 16];
   std::size_t got = 0;
-  while ((got = std::fread(chunk, 1, sizeof chunk, spool.file)) > 0)
+  while ((got = std::fread(chunk, 1, sizeof chunk, file)) > 0)
     out.write(chunk, static_cast<std::streamsize>(got));
-  if (std::ferror(spool.file)) throw InputError("cannot read back the temporary track file");
+  if (std::ferror(file)) throw InputError("cannot read back the temporary track file");
 }
 
 EstimatesWriter::EstimatesWriter(const std::vector<EstimateColumn>& columns, std::ostream& out,
                                  std::array<TrackSpool, kTrackCount>& tracks)
-    : non_finite_(columns.size()), thread_([this, &columns, &out, &tracks] {
+    : non_finite_(columns.size()) {
+  const std::string header = estimates_header(columns) + "\n";
+  out.write(header.data(), static_cast<std::streamsize>(header.size()));
+  try {
+    for (Formatter& formatter : formatters_) {
+      formatter.non_finite.resize(columns.size());
+      formatter.thread = std::thread([this, &formatter, &columns, &out, &tracks] {
         try {
-          run(columns, out, tracks);
+          run(formatter, columns, out, tracks);
         } catch (...) {
-          error_ = std::current_exception();
-          queue_.abort();
+          fail(std::current_exception());
         }
-      }) {}
-
-EstimatesWriter::~EstimatesWriter() { stop(); }
-
-void EstimatesWriter::stop() {
-  if (thread_.joinable()) {
-    queue_.abort();
-    thread_.join();
+      });
+    }
+  } catch (...) {
+    join();  // the first thread, if the second could not start
+    throw;
   }
+}
+
+EstimatesWriter::~EstimatesWriter() { join(); }
+
+void EstimatesWriter::fail(std::exception_ptr error) {
+  {
+    std::lock_guard<std::mutex> lock(error_mutex_);
+    if (!error_) error_ = std::move(error);
+  }
+  queue_.abort();
+  turns_.abort();
+}
+
+// Stops the formatters (a no-op for those that already ended) and joins them.
+void EstimatesWriter::join() {
+  bool running = false;
+  for (const Formatter& formatter : formatters_) running = running || formatter.thread.joinable();
+  if (!running) return;
+  queue_.abort();
+  turns_.abort();
+  for (Formatter& formatter : formatters_)
+    if (formatter.thread.joinable()) formatter.thread.join();
 }
 
 EstimateRecord& EstimatesWriter::next() {
@@ -153,41 +199,53 @@ void EstimatesWriter::finish() {
   if (batch_ != nullptr) queue_.push_full(batch_);
   batch_ = nullptr;
   queue_.finish();
-  thread_.join();
+  for (Formatter& formatter : formatters_) formatter.thread.join();
   if (error_) std::rethrow_exception(error_);
+  for (const Formatter& formatter : formatters_) {
+    for (std::size_t c = 0; c < non_finite_.size(); ++c) {
+      non_finite_[c].nan += formatter.non_finite[c].nan;
+      non_finite_[c].inf += formatter.non_finite[c].inf;
+    }
+  }
 }
 
 void EstimatesWriter::abort() {
-  stop();
+  join();
   if (error_) std::rethrow_exception(error_);
 }
 
-void EstimatesWriter::run(const std::vector<EstimateColumn>& columns, std::ostream& estimates,
-                          std::array<TrackSpool, kTrackCount>& tracks) {
-  std::string out = estimates_header(columns) + "\n";
-  out.reserve(kFlushBytes + 8192);
-  std::string time_json;
+void EstimatesWriter::run(Formatter& formatter, const std::vector<EstimateColumn>& columns,
+                          std::ostream& estimates, std::array<TrackSpool, kTrackCount>& tracks) {
   while (EstimateBatch* batch = queue_.next_full()) {
-    for (std::size_t i = 0; i < batch->size; ++i) {
-      const EstimateRecord& record = batch->records[i];
-      append_estimates_row(out, columns, record, &non_finite_);
-      time_json.clear();
-      if (std::isfinite(record.log_time_s))
-        append_shortest(time_json, record.log_time_s);
-      else
-        time_json = "null";
-      for (int est = 0; est < kEstimatorCount; ++est)
-        tracks[est].add(record.e.lon_deg[est], record.e.lat_deg[est], time_json);
-      tracks[kNavTrack].add(record.nav.nav.lon_deg, record.nav.nav.lat_deg, time_json);
-      tracks[kSmoothTrack].add(record.nav.smooth.lon_deg, record.nav.smooth.lat_deg, time_json);
-      if (out.size() > kFlushBytes) {
-        estimates.write(out.data(), static_cast<std::streamsize>(out.size()));
-        out.clear();
-      }
-    }
+    const std::int64_t sequence = batch->sequence;
+    format(*batch, columns, formatter);
     queue_.recycle(batch);
+    if (!turns_.wait_for(sequence)) return;
+    estimates.write(formatter.rows.data(), static_cast<std::streamsize>(formatter.rows.size()));
+    for (int track = 0; track < kTrackCount; ++track) tracks[track].append(formatter.tracks[track]);
+    turns_.done();
   }
-  estimates.write(out.data(), static_cast<std::streamsize>(out.size()));
+}
+
+void EstimatesWriter::format(const EstimateBatch& batch, const std::vector<EstimateColumn>& columns,
+                             Formatter& formatter) {
+  formatter.rows.clear();
+  for (TrackText& track : formatter.tracks) track.clear();
+  std::string time_json;
+  for (std::size_t i = 0; i < batch.size; ++i) {
+    const EstimateRecord& record = batch.records[i];
+    append_estimates_row(formatter.rows, columns, record, &formatter.non_finite);
+    time_json.clear();
+    if (std::isfinite(record.log_time_s))
+      append_shortest(time_json, record.log_time_s);
+    else
+      time_json = "null";
+    for (int est = 0; est < kEstimatorCount; ++est)
+      formatter.tracks[est].add(record.e.lon_deg[est], record.e.lat_deg[est], time_json);
+    formatter.tracks[kNavTrack].add(record.nav.nav.lon_deg, record.nav.nav.lat_deg, time_json);
+    formatter.tracks[kSmoothTrack].add(record.nav.smooth.lon_deg, record.nav.smooth.lat_deg,
+                                       time_json);
+  }
 }
 
 }  // namespace jaia_aie

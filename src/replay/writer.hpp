@@ -1,10 +1,13 @@
 #pragma once
 // The replay's writer side: formatting the numbers costs as much as reading and filtering them,
-// so it runs on a second thread. The reader's thread fills batches of records, the writer formats
-// and writes them; a fixed number of batches circulates, so memory stays bounded whatever the
-// log's length. The tracks for track.geojson are spooled to temporary files on the way.
+// so it runs on two threads of its own. The reader's thread fills batches of records; each
+// formatting thread takes the next full batch, formats it into its own text (estimates rows and
+// each track's points) and then, in batch order, writes that text, so the outputs are those of
+// a single formatter. A fixed number of batches and texts circulates, so memory stays bounded
+// whatever the log's length. The tracks for track.geojson are spooled to temporary files.
 #include <array>
 #include <condition_variable>
+#include <cstdint>
 #include <cstdio>
 #include <deque>
 #include <exception>
@@ -26,16 +29,18 @@ inline constexpr int kTrackCount = kEstimatorCount + 2;
 struct EstimateBatch {
   std::vector<EstimateRecord> records = std::vector<EstimateRecord>(512);
   std::size_t size = 0;
+  std::int64_t sequence = 0;  ///< its place in the output (set by BatchQueue::push_full)
 };
 
-/// A bounded single-producer single-consumer hand-over of batches between two threads.
+/// A bounded hand-over of batches from one producer to the formatting threads.
 class BatchQueue {
  public:
   BatchQueue();
   /// Producer: an empty batch (waits for one); nullptr once aborted.
   EstimateBatch* next_empty();
+  /// Producer: numbers the batch in push order.
   void push_full(EstimateBatch* batch);
-  /// Consumer: the next full batch; nullptr when finished (all consumed) or aborted.
+  /// Consumers: the next full batch, in push order; nullptr when finished (all taken) or aborted.
   EstimateBatch* next_full();
   void recycle(EstimateBatch* batch);
   void finish();
@@ -44,9 +49,36 @@ class BatchQueue {
  private:
   std::array<EstimateBatch, 4> batches_;
   std::deque<EstimateBatch*> free_, full_;
+  std::int64_t pushed_ = 0;
   std::mutex mutex_;
   std::condition_variable changed_;
   bool finished_ = false, aborted_ = false;
+};
+
+/// Lets threads that finished formatting their batches out of order write them in order.
+class WriteTurns {
+ public:
+  /// Waits until batch `sequence` is the next to write; false once aborted.
+  bool wait_for(std::int64_t sequence);
+  /// The batch whose turn it was is written: the next one's turn.
+  void done();
+  void abort();
+
+ private:
+  std::int64_t next_ = 0;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  bool aborted_ = false;
+};
+
+/// A run of one track's points, formatted: each point and each time preceded by a comma.
+struct TrackText {
+  std::string coordinates, times;
+  std::int64_t points = 0;
+  /// A point at a time already formatted as a JSON number (or null); skipped when the position
+  /// is missing. (The tracks share each step's time: it is formatted once.)
+  void add(double lon_deg, double lat_deg, std::string_view time_json);
+  void clear();
 };
 
 /// One track's points and their times, spooled to anonymous temporary files so that memory does
@@ -58,9 +90,8 @@ class TrackSpool {
   TrackSpool& operator=(const TrackSpool&) = delete;
   ~TrackSpool();
 
-  /// A point at a time already formatted as a JSON number (or null); skipped when the position
-  /// is missing. (The four tracks share each step's time: it is formatted once.)
-  void add(double lon_deg, double lat_deg, std::string_view time_json);
+  /// Appends the next run of points (the first comma of the track is dropped).
+  void append(const TrackText& text);
   std::int64_t points() const { return points_; }
   /// "[lon,lat],[lon,lat],..." (no brackets around the list).
   void copy_coordinates_to(std::ostream& out) { copy(coordinates_, out); }
@@ -68,23 +99,20 @@ class TrackSpool {
   void copy_times_to(std::ostream& out) { copy(times_, out); }
 
  private:
-  struct Spool {
-    std::FILE* file = nullptr;
-    std::string buffer;
-  };
-  static void flush(Spool& spool);
-  static void copy(Spool& spool, std::ostream& out);
-  Spool coordinates_, times_;
+  static void write(std::FILE* file, std::string_view text);
+  static void copy(std::FILE* file, std::ostream& out);
+  std::FILE* coordinates_ = nullptr;
+  std::FILE* times_ = nullptr;
   std::int64_t points_ = 0;
 };
 
-/// estimates.csv written on a second thread: the reader's thread fills records, the writer
-/// formats them (header, then rows) into `out` and feeds the tracks.
+/// estimates.csv written by two formatting threads: the reader's thread fills records, the
+/// formatters format them (header, then rows, in order) into `out` and feed the tracks.
 class EstimatesWriter {
  public:
   EstimatesWriter(const std::vector<EstimateColumn>& columns, std::ostream& out,
                   std::array<TrackSpool, kTrackCount>& tracks);
-  /// Stops and joins the thread if finish() or abort() was not called (an exception).
+  /// Stops and joins the threads if finish() or abort() was not called (an exception).
   ~EstimatesWriter();
   EstimatesWriter(const EstimatesWriter&) = delete;
   EstimatesWriter& operator=(const EstimatesWriter&) = delete;
@@ -100,15 +128,27 @@ class EstimatesWriter {
   void abort();
 
  private:
-  void run(const std::vector<EstimateColumn>& columns, std::ostream& out,
+  /// What each formatting thread owns: its batch's text and its share of the counts.
+  struct Formatter {
+    std::string rows;
+    std::array<TrackText, kTrackCount> tracks;
+    std::vector<NonFiniteCount> non_finite;
+    std::thread thread;
+  };
+  void run(Formatter& formatter, const std::vector<EstimateColumn>& columns, std::ostream& out,
            std::array<TrackSpool, kTrackCount>& tracks);
-  void stop();
+  void format(const EstimateBatch& batch, const std::vector<EstimateColumn>& columns,
+              Formatter& formatter);
+  void fail(std::exception_ptr error);
+  void join();
 
   BatchQueue queue_;
+  WriteTurns turns_;
   EstimateBatch* batch_ = nullptr;
-  std::exception_ptr error_;
-  std::vector<NonFiniteCount> non_finite_;  // written by the writer's thread until joined
-  std::thread thread_;
+  std::mutex error_mutex_;
+  std::exception_ptr error_;  // the first formatter's error
+  std::array<Formatter, 2> formatters_;
+  std::vector<NonFiniteCount> non_finite_;  // the formatters' counts, summed once joined
 };
 
 }  // namespace jaia_aie
