@@ -156,12 +156,12 @@ EstimatesWriter::EstimatesWriter(const std::vector<EstimateColumn>& columns, std
       });
     }
   } catch (...) {
-    join();  // the first thread, if the second could not start
+    stop();  // the first thread, if the second could not start
     throw;
   }
 }
 
-EstimatesWriter::~EstimatesWriter() { join(); }
+EstimatesWriter::~EstimatesWriter() { stop(); }
 
 void EstimatesWriter::fail(std::exception_ptr error) {
   {
@@ -173,7 +173,7 @@ void EstimatesWriter::fail(std::exception_ptr error) {
 }
 
 // Stops the formatters (a no-op for those that already ended) and joins them.
-void EstimatesWriter::join() {
+void EstimatesWriter::stop() {
   bool running = false;
   for (const Formatter& formatter : formatters_) running = running || formatter.thread.joinable();
   if (!running) return;
@@ -210,7 +210,7 @@ void EstimatesWriter::finish() {
 }
 
 void EstimatesWriter::abort() {
-  join();
+  stop();
   if (error_) std::rethrow_exception(error_);
 }
 

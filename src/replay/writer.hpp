@@ -140,7 +140,7 @@ class EstimatesWriter {
   void format(const EstimateBatch& batch, const std::vector<EstimateColumn>& columns,
               Formatter& formatter);
   void fail(std::exception_ptr error);
-  void join();
+  void stop();
 
   BatchQueue queue_;
   WriteTurns turns_;
