@@ -40,6 +40,7 @@ class NavigationFilter {
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
   using Matrix2 = Eigen::Matrix<Scalar, 2, 2>;
   using Record = NavigationRecord<Scalar, kStates>;
+  using RecordView = NavigationRecordView<Scalar, kStates>;
   using Settings = NavigationSettings<Scalar>;
 
   static Validation validate(const Settings& s) noexcept { return validate_navigation_settings(s); }
@@ -217,6 +218,21 @@ class NavigationFilter {
     for (int c = 0; c < kNavMaxChangeRank; ++c) r.change_update_start[c] = change_update_start_[c];
     r.change_rank = change_rank_;
     return r;
+  }
+
+  /// record()'s fields in place, without its copy (rts_smoother.hpp).
+  RecordView record_view() const noexcept {
+    return {time_,
+            x_predicted_,
+            P_predicted_,
+            x_,
+            P_,
+            transition_,
+            change_factor_,
+            change_direction_,
+            change_innovation_.data(),
+            change_update_start_.data(),
+            change_rank_};
   }
 
   double time() const noexcept { return time_; }

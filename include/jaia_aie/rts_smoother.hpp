@@ -76,6 +76,35 @@ struct NavigationRecord {
   }
 };
 
+/// A record's fields read in place from the filter (NavigationFilter::record_view), under the
+/// record's names: for a consumer that takes them at once, without the ~3.6 kB copy of
+/// record(). Valid until the filter's next call.
+template <class Scalar, int N>
+struct NavigationRecordView {
+  using Vector = Eigen::Matrix<Scalar, N, 1>;
+  using Matrix = Eigen::Matrix<Scalar, N, N>;
+  using Factor = Eigen::Matrix<Scalar, N, kNavMaxChangeRank>;
+  double time;
+  const Vector& predicted;
+  const Matrix& predicted_covariance;
+  const Vector& filtered;
+  const Matrix& filtered_covariance;
+  const Matrix& transition;
+  const Factor& change_factor;
+  const Factor& change_direction;
+  const Scalar* change_innovation;
+  const bool* change_update_start;
+  int change_rank;
+
+  const Vector& predicted_state() const { return predicted; }
+  const Matrix& predicted_cov() const { return predicted_covariance; }
+  const Vector& filtered_state() const { return filtered; }
+  const Matrix& filtered_cov() const { return filtered_covariance; }
+  const Matrix& transition_matrix() const { return transition; }
+  auto change_column(int c) const { return change_factor.col(c); }
+  auto change_direction_column(int c) const { return change_direction.col(c); }
+};
+
 /// A smoothed estimate x_k|n, P_k|n.
 template <class Scalar, int N>
 struct SmoothedEstimate {

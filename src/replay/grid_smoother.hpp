@@ -45,10 +45,11 @@ class GridSmoother {
 
   explicit GridSmoother(std::size_t chunk = 1024) : intervals_(chunk) {}
 
-  /// The forward pass's record at each filter time, in time order (after the updates at that
-  /// time); k: the grid step at that time, or -1. Records before the first grid step are not
-  /// needed and are dropped.
-  void add(const Record& r, std::int64_t k) {
+  /// The forward pass's record (a Record or a NavigationRecordView) at each filter time, in time
+  /// order (after the updates at that time); k: the grid step at that time, or -1. Records
+  /// before the first grid step are not needed and are dropped.
+  template <class R>
+  void add(const R& r, std::int64_t k) {
     ++records_;
     if (open_) {
       Vector correction = r.filtered_state() - r.predicted_state();
@@ -115,14 +116,16 @@ class GridSmoother {
   };
   /// Heading angles of more than π/8 in the update's correction or the predicted 1σ: the
   /// smoothed difference could then approach ±π.
-  static bool wide(const Record& r, const Vector& correction) {
+  template <class R>
+  static bool wide(const R& r, const Vector& correction) {
     const double limit = kPi<double> / 8.0;
     using std::fabs;
     return fabs(correction(kNavHeading)) > limit ||
            r.predicted_cov()(kNavHeading, kNavHeading) > limit * limit;
   }
   /// Carries m, M and Σ through the record's prediction and updates (the header comment).
-  void absorb(const Record& r) {
+  template <class R>
+  void absorb(const R& r) {
     cross_ =
         detail::covariance_times_transition_transposed<double, N>(r.transition_matrix(), cross_);
     for (int first = 0; first < r.change_rank;) {
@@ -161,7 +164,8 @@ class GridSmoother {
   }
   /// rts_step's step from the previous record to `r`: C = P_j|j Φᵀ P_j+1|j⁻¹, ν the correction,
   /// D = P_j+1|j+1 − P_j+1|j (any change, not only an update's).
-  void add_single_step(const Record& r, const Vector& correction) {
+  template <class R>
+  void add_single_step(const R& r, const Vector& correction) {
     const detail::FixedLdlt<double, N> predicted = detail::fixed_ldlt<double, N>(r.predicted_cov());
     Matrix gain = Matrix::Zero();  // not positive definite: the smoothed is the filtered
     if (predicted.positive_definite) {
@@ -179,7 +183,8 @@ class GridSmoother {
     Eigen::Map<Matrix>(step.H) = r.filtered_cov() - r.predicted_cov();
     intervals_.push_back(step);
   }
-  void start(const Record& r, std::int64_t k) {
+  template <class R>
+  void start(const R& r, std::int64_t k) {
     open_ = true;
     entry_.k = k;
     entry_.wrap = false;

@@ -133,9 +133,13 @@ void NavigationTrack::advance(double t) {
 }
 
 void NavigationTrack::add_record() {
-  const Record record = filter_.record();
-  smoother_.add(record, pending_k_);
-  if (every_sample_) every_sample_->add(record, since_time_, pending_k_);
+  if (every_sample_) {
+    const Record record = filter_.record();
+    smoother_.add(record, pending_k_);
+    every_sample_->add(record, since_time_, pending_k_);
+  } else {
+    smoother_.add(filter_.record_view(), pending_k_);  // read in place: no copy
+  }
   since_time_ = Status{};
   pending_k_ = -1;
 }

@@ -222,7 +222,8 @@ TEST(GridSmoother, MatchesRtsSmoothOverEveryRecordAtTheGridSteps) {
   RandomStream noise(11, 0);
   std::vector<Filter::Record> records;
   std::vector<std::int64_t> grid;
-  GridSmoother<Filter::kStates> smoother(5);  // spills
+  GridSmoother<Filter::kStates> smoother(5);    // spills
+  GridSmoother<Filter::kStates> from_views(5);  // the same records read in place
   for (int i = 0; i < 3000; ++i) {
     const double t = 0.1 * i, psi = wrap_pi(-3.0 + 1.5 * t / 40.0);
     filter.predict_to(t);
@@ -235,10 +236,13 @@ TEST(GridSmoother, MatchesRtsSmoothOverEveryRecordAtTheGridSteps) {
     const std::int64_t k = i % 5 == 0 ? i / 5 : -1;
     grid.push_back(k);
     smoother.add(records.back(), k);
+    from_views.add(filter.record_view(), k);
   }
   std::vector<SmoothedEstimate<double, Filter::kStates>> reference(records.size());
   rts_smooth(records.data(), records.size(), reference.data());
   std::int64_t checked = 0;
+  std::vector<Filter::Vector> states;
+  std::vector<Filter::Matrix> covariances;
   smoother.smooth([&](std::int64_t k, const Filter::Vector& x, const Filter::Matrix& P, Status) {
     const auto& r = reference[static_cast<std::size_t>(k * 5)];
     // 1e-9 relative (plus 1e-9 absolute for entries near zero): the same recursion, composed
@@ -249,8 +253,18 @@ TEST(GridSmoother, MatchesRtsSmoothOverEveryRecordAtTheGridSteps) {
     }
     EXPECT_LE((P - r.covariance).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + r.covariance.norm())) << k;
     ++checked;
+    states.push_back(x);
+    covariances.push_back(P);
   });
   EXPECT_EQ(checked, 600);
+  // A view is the record's numbers in place: the same smoother bit for bit.
+  std::size_t i = 0;
+  from_views.smooth([&](std::int64_t k, const Filter::Vector& x, const Filter::Matrix& P, Status) {
+    ASSERT_LT(i, states.size());
+    EXPECT_TRUE(x == states[i] && P == covariances[i]) << k;
+    ++i;
+  });
+  EXPECT_EQ(i, states.size());
 }
 
 /// The records the fixed-point composition cannot take go through as single RTS steps: a GPS
