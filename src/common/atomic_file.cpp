@@ -7,6 +7,8 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <streambuf>
+#include <vector>
 
 #include "common/checksum.hpp"
 #include "common/errors.hpp"
@@ -42,6 +44,74 @@ std::string directory_of(const std::string& path) {
 
 }  // namespace
 
+/// A std::streambuf over a file descriptor that checksums every byte it writes, in order.
+class AtomicOutputFile::Buffer : public std::streambuf {
+ public:
+  explicit Buffer(int fd) : fd_(fd), buffer_(std::size_t{1} << 16) {
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+  }
+  Buffer(const Buffer&) = delete;
+  Buffer& operator=(const Buffer&) = delete;
+  ~Buffer() override { close(); }
+
+  /// Writes what is buffered; false (errno set) if a write failed.
+  bool flush() { return drain(); }
+  /// fsync; false (errno set) if it failed.
+  bool sync_to_disk() { return ::fsync(fd_) == 0 || errno == EINVAL; }  // EINVAL: cannot sync
+  /// Closes the descriptor; false (errno set) if close reports a delayed write error.
+  bool close() {
+    if (fd_ < 0) return true;
+    const int fd = fd_;
+    fd_ = -1;
+    return ::close(fd) == 0;
+  }
+  std::uint64_t bytes() const { return bytes_; }
+  std::uint64_t checksum() const { return hash_.digest(); }
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (!drain()) return traits_type::eof();
+    if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+    *pptr() = traits_type::to_char_type(c);
+    pbump(1);
+    return c;
+  }
+  std::streamsize xsputn(const char* data, std::streamsize count) override {
+    const auto size = static_cast<std::size_t>(count);
+    if (size < buffer_.size() / 4) return std::streambuf::xsputn(data, count);
+    // Large pieces (the writers' 256 kB texts) go straight to the file, after what is buffered.
+    if (!drain() || !write_all(data, size)) return 0;
+    return count;
+  }
+  int sync() override { return drain() ? 0 : -1; }
+
+ private:
+  bool drain() {
+    const auto size = static_cast<std::size_t>(pptr() - pbase());
+    if (size > 0 && !write_all(pbase(), size)) return false;
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+    return true;
+  }
+  bool write_all(const char* data, std::size_t size) {
+    if (fd_ < 0) return false;
+    hash_.update(data, size);
+    bytes_ += size;
+    while (size > 0) {
+      const ssize_t written = ::write(fd_, data, size);
+      if (written < 0 && errno == EINTR) continue;
+      if (written <= 0) return false;
+      data += written;
+      size -= static_cast<std::size_t>(written);
+    }
+    return true;
+  }
+
+  int fd_;
+  std::vector<char> buffer_;
+  Xxh3Stream hash_;
+  std::uint64_t bytes_ = 0;
+};
+
 void require_regular_file_or_absent(const std::string& path) {
   struct stat info {};
   if (::lstat(path.c_str(), &info) != 0 || S_ISREG(info.st_mode)) return;
@@ -52,21 +122,25 @@ void require_regular_file_or_absent(const std::string& path) {
 
 AtomicOutputFile::AtomicOutputFile(std::string path)
     : path_(std::move(path)),
-      temporary_path_(path_ + ".tmp-" + std::to_string(static_cast<long>(::getpid()))) {
+      temporary_path_(path_ + ".tmp-" + std::to_string(static_cast<long>(::getpid()))),
+      stream_(nullptr) {
   require_regular_file_or_absent(path_);
   ::unlink(temporary_path_.c_str());  // a stale one (or a link planted there) is not followed
   signal_slot_ = register_temporary_path(temporary_path_);
-  stream_.open(temporary_path_, std::ios::out | std::ios::trunc | std::ios::binary);
-  if (!stream_) {
+  const int fd =
+      ::open(temporary_path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+  if (fd < 0) {
     const int error = errno;
     unregister_temporary_path(signal_slot_);
     throw InputError(path_ + ": cannot open for writing: " + std::strerror(error));
   }
+  buffer_ = std::make_unique<Buffer>(fd);
+  stream_.rdbuf(buffer_.get());
 }
 
 AtomicOutputFile::~AtomicOutputFile() {
   if (!committed_) {
-    stream_.close();
+    buffer_->close();
     std::remove(temporary_path_.c_str());
   }
   unregister_temporary_path(signal_slot_);
@@ -74,14 +148,15 @@ AtomicOutputFile::~AtomicOutputFile() {
 
 void AtomicOutputFile::commit() {
   stream_.flush();
-  const bool write_ok = static_cast<bool>(stream_);
-  stream_.close();
-  if (!write_ok || stream_.fail()) {
+  if (!stream_ || !buffer_->flush()) {
+    buffer_->close();
     throw InputError(path_ + ": write failed (disk full or file system error)");
   }
-  const FileFingerprint fingerprint = fingerprint_file(temporary_path_);
-  if (!sync_path(temporary_path_, 0))
+  if (!buffer_->sync_to_disk())
     throw InputError(path_ + ": cannot sync the finished file to disk: " + std::strerror(errno));
+  if (!buffer_->close())  // NFS and others report a delayed write error here
+    throw InputError(path_ +
+                     ": write failed (disk full or file system error): " + std::strerror(errno));
   require_regular_file_or_absent(path_);  // again: something may have appeared meanwhile
   if (std::rename(temporary_path_.c_str(), path_.c_str()) != 0) {
     throw InputError(path_ +
@@ -90,8 +165,8 @@ void AtomicOutputFile::commit() {
   committed_ = true;
   unregister_temporary_path(signal_slot_);
   signal_slot_ = -1;
-  bytes_ = fingerprint.bytes;
-  xxh3_64_ = fingerprint.xxh3_64;
+  bytes_ = buffer_->bytes();
+  xxh3_64_ = buffer_->checksum();
   sync_path(directory_of(path_), O_DIRECTORY);  // the rename itself; best effort
 }
 

@@ -3,9 +3,11 @@
 // directory, synced to disk and renamed on commit(), so a failed or interrupted run never leaves
 // a file that looks finished. Outputs go to regular files only: an existing symbolic link, named
 // pipe, device or directory at the path is refused, never replaced. The temporary file is
-// removed on SIGINT/SIGTERM/SIGHUP too (common/signals.hpp).
+// removed on SIGINT/SIGTERM/SIGHUP too (common/signals.hpp). The checksum is taken of the bytes
+// as they are written, so the file is never read back.
 #include <cstdint>
-#include <fstream>
+#include <memory>
+#include <ostream>
 #include <string>
 
 namespace jaia_aie {
@@ -34,9 +36,11 @@ class AtomicOutputFile {
   std::uint64_t xxh3_64() const { return xxh3_64_; }
 
  private:
+  class Buffer;  // the stream's buffer: writes to the file descriptor, hashing what it writes
   std::string path_;
   std::string temporary_path_;
-  std::ofstream stream_;
+  std::unique_ptr<Buffer> buffer_;
+  std::ostream stream_;
   int signal_slot_ = -1;
   bool committed_ = false;
   std::uint64_t bytes_ = 0, xxh3_64_ = 0;

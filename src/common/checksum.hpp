@@ -12,16 +12,18 @@ namespace jaia_aie {
 /// XXH3-64 of `size` bytes at `data`.
 std::uint64_t xxh3_64(const void* data, std::size_t size);
 
-/// 16 lowercase hexadecimal digits.
-std::string checksum_hex(std::uint64_t value);
+/// XXH3-64 of bytes given in pieces: the value of xxh3_64 over their concatenation.
+class Xxh3Stream {
+ public:
+  Xxh3Stream();
+  void update(const void* data, std::size_t size);
+  std::uint64_t digest() const;
 
-/// Size in bytes and XXH3-64 checksum of a file's contents.
-struct FileFingerprint {
-  std::uint64_t bytes = 0;
-  std::uint64_t xxh3_64 = 0;
+ private:
+  alignas(64) unsigned char state_[640];  // XXH3_state_t (checked in checksum.cpp)
 };
 
-/// Reads the file at `path`; throws InputError if it cannot.
-FileFingerprint fingerprint_file(const std::string& path);
+/// 16 lowercase hexadecimal digits.
+std::string checksum_hex(std::uint64_t value);
 
 }  // namespace jaia_aie

@@ -2,8 +2,12 @@
 // range rule of the binder, and the checksum of the replay's file set.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <string>
 
+#include "common/atomic_file.hpp"
 #include "common/checksum.hpp"
 #include "common/errors.hpp"
 #include "common/json_binding.hpp"
@@ -51,6 +55,32 @@ TEST(NumberRule, RangeStatesItsBoundsAsWritten) {
   const NumberRule quantum = number_rule::zero_or_range(1e-9, 1.0);
   EXPECT_TRUE(quantum.valid(0.0));
   EXPECT_FALSE(quantum.valid(5e-324));
+}
+
+TEST(AtomicOutputFile, ChecksumsTheBytesAsWrittenInAnyPieces) {
+  // Single characters, small writes and writes larger than the stream's 64 kB buffer, mixed:
+  // the file holds exactly the bytes, and its checksum is the one-shot hash of them.
+  const std::string path = ::testing::TempDir() + "jaia-aie-atomic-checksum.txt";
+  std::string expected;
+  {
+    AtomicOutputFile file(path);
+    for (int round = 0; round < 40; ++round) {
+      const std::string piece(static_cast<std::size_t>(round * round * 97 % 150001),
+                              static_cast<char>('a' + round % 26));
+      file.stream() << round << ',';
+      file.stream().write(piece.data(), static_cast<std::streamsize>(piece.size()));
+      file.stream().put('\n');
+      expected += std::to_string(round) + "," + piece + "\n";
+    }
+    file.commit();
+    EXPECT_EQ(file.bytes(), expected.size());
+    EXPECT_EQ(checksum_hex(file.xxh3_64()),
+              checksum_hex(xxh3_64(expected.data(), expected.size())));
+  }
+  std::ifstream in(path, std::ios::binary);
+  const std::string written((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(written, expected);
+  std::remove(path.c_str());
 }
 
 TEST(Checksum, Xxh3MatchesXxhsum) {
