@@ -32,6 +32,7 @@
 #include "jaia_aie/navigation_settings.hpp"
 #include "jaia_aie/rts_smoother.hpp"
 #include "jaia_aie/status.hpp"
+#include "replay/packed_symmetric.hpp"
 #include "replay/spill_array.hpp"
 
 namespace jaia_aie {
@@ -81,7 +82,10 @@ class GridSmoother {
     Matrix Delta = Matrix::Zero();
     for (std::int64_t i = intervals_.size(); i-- > 0;) {
       const Entry e = intervals_[i];
-      const Eigen::Map<const Matrix> L(e.L), H(e.H), P(e.P);
+      const Eigen::Map<const Matrix> L(e.L);
+      Matrix H, P;
+      unpack_lower<N>(e.H, H.data());
+      unpack_lower<N>(e.P, P.data());
       if (e.wrap) {  // one step: δ_j = C wrap(δ_j+1 + ν_j+1), Δ_j = C (Δ_j+1 + D_j+1) Cᵀ
         Vector difference = delta + Eigen::Map<const Vector>(e.h);
         difference(kNavHeading) = wrap_pi(difference(kNavHeading));
@@ -109,10 +113,12 @@ class GridSmoother {
   Status status() const { return status_; }
 
  private:
+  /// P and H exactly symmetric (the filter symmetrises P; H is built of symmetric terms), so
+  /// kept as lower triangles: 1.9 kB a grid step instead of 2.6 kB.
   struct Entry {
     std::int64_t k;  ///< the grid step at the entry's first record; -1: none (a wrapped step)
     bool wrap;       ///< one step, wrapped (L = C, h = ν, H = D), else a composite
-    double x[N], P[N * N], L[N * N], h[N], H[N * N];
+    double x[N], P[kPackedSymmetricSize<N>], L[N * N], h[N], H[kPackedSymmetricSize<N>];
   };
   /// Heading angles of more than π/8 in the update's correction or the predicted 1σ: the
   /// smoothed difference could then approach ±π.
@@ -159,7 +165,7 @@ class GridSmoother {
     }
     Eigen::Map<Matrix>(entry_.L) = gain;
     Eigen::Map<Vector>(entry_.h) = h_;
-    Eigen::Map<Matrix>(entry_.H) = H_;
+    pack_lower<N>(H_.data(), entry_.H);
     intervals_.push_back(entry_);
   }
   /// rts_step's step from the previous record to `r`: C = P_j|j Φᵀ P_j+1|j⁻¹, ν the correction,
@@ -180,7 +186,8 @@ class GridSmoother {
     step.wrap = true;
     Eigen::Map<Matrix>(step.L) = gain;
     Eigen::Map<Vector>(step.h) = correction;
-    Eigen::Map<Matrix>(step.H) = r.filtered_cov() - r.predicted_cov();
+    const Matrix change = r.filtered_cov() - r.predicted_cov();
+    pack_lower<N>(change.data(), step.H);
     intervals_.push_back(step);
   }
   template <class R>
@@ -189,7 +196,7 @@ class GridSmoother {
     entry_.k = k;
     entry_.wrap = false;
     Eigen::Map<Vector>(entry_.x) = r.filtered_state();
-    Eigen::Map<Matrix>(entry_.P) = r.filtered_cov();
+    pack_lower<N>(r.filtered_cov().data(), entry_.P);
     cross_ = r.filtered_cov();
     absorbed_ = 0;
     h_.setZero();

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "replay/packed_symmetric.hpp"
+
 namespace jaia_aie {
 
 // NavigationTrack's every-sample members: here, with the type they hold.
@@ -24,30 +26,14 @@ NavigationSampleRow NavigationTrack::sample_row(std::int64_t i) { return every_s
 NavigationSamples::NavigationSamples(std::size_t chunk, ToPoint point)
     : point_(std::move(point)), records_(chunk), rows_(chunk) {}
 
-namespace {
-
-constexpr int kStates = NavigationFilter<double>::kStates;
-
-void pack_lower(const double* full, double* lower) {
-  for (int j = 0, n = 0; j < kStates; ++j)
-    for (int i = j; i < kStates; ++i) lower[n++] = full[j * kStates + i];
-}
-
-void unpack_lower(const double* lower, double* full) {
-  for (int j = 0, n = 0; j < kStates; ++j)
-    for (int i = j; i < kStates; ++i, ++n) full[j * kStates + i] = full[i * kStates + j] = lower[n];
-}
-
-}  // namespace
-
 NavigationSamples::Entry NavigationSamples::pack(const Filter::Record& r, Status status,
                                                  std::int64_t k) {
   Entry e;
   e.time = r.time;
   std::copy(r.predicted, r.predicted + kStates, e.predicted);
   std::copy(r.filtered, r.filtered + kStates, e.filtered);
-  pack_lower(r.predicted_covariance, e.predicted_covariance);
-  pack_lower(r.filtered_covariance, e.filtered_covariance);
+  pack_lower<kStates>(r.predicted_covariance, e.predicted_covariance);
+  pack_lower<kStates>(r.filtered_covariance, e.filtered_covariance);
   for (int n = 0; n < detail::kNavTransitionPatternSize; ++n) {
     const detail::NavigationTransitionEntry& p = detail::kNavTransitionPattern[n];
     e.transition[n] = r.transition[p.column * kStates + p.row];
@@ -62,8 +48,8 @@ NavigationSamples::Filter::Record NavigationSamples::unpack(const Entry& e) {
   r.time = e.time;
   std::copy(e.predicted, e.predicted + kStates, r.predicted);
   std::copy(e.filtered, e.filtered + kStates, r.filtered);
-  unpack_lower(e.predicted_covariance, r.predicted_covariance);
-  unpack_lower(e.filtered_covariance, r.filtered_covariance);
+  unpack_lower<kStates>(e.predicted_covariance, r.predicted_covariance);
+  unpack_lower<kStates>(e.filtered_covariance, r.filtered_covariance);
   Eigen::Map<Filter::Matrix>(r.transition).setIdentity();
   for (int n = 0; n < detail::kNavTransitionPatternSize; ++n) {
     const detail::NavigationTransitionEntry& p = detail::kNavTransitionPattern[n];

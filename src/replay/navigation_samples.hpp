@@ -18,6 +18,7 @@
 #include "jaia_aie/navigation_model.hpp"  // kNavTransitionPattern
 #include "jaia_aie/rts_smoother.hpp"
 #include "replay/navigation_track.hpp"
+#include "replay/packed_symmetric.hpp"
 #include "replay/spill_array.hpp"
 
 namespace jaia_aie {
@@ -41,7 +42,7 @@ class NavigationSamples {
                         Status status);
 
   static constexpr int kStates = Filter::kStates;
-  static constexpr int kTriangle = kStates * (kStates + 1) / 2;
+  static constexpr int kTriangle = kPackedSymmetricSize<kStates>;
   /// A forward record as rts_step reads it, packed without loss: the covariances' lower
   /// triangles (the filter symmetrises both exactly) and the transition's entries of
   /// kNavTransitionPattern (every other entry is the identity's): 1.2 kB against 3.1 kB.
