@@ -1,7 +1,8 @@
 #pragma once
-// A bounded hand-over of batches from one producer thread to one consumer thread: a fixed number
-// of batches circulates (empty → filled by the producer → consumed → empty again), so memory
-// stays bounded whatever the length of the stream, and neither side spins.
+// A bounded hand-over of batches from one producer thread to one or more consumer threads (each
+// batch to one of them, in push order): a fixed number of batches circulates (empty → filled by
+// the producer → consumed → empty again), so memory stays bounded whatever the length of the
+// stream, and nobody spins.
 #include <array>
 #include <condition_variable>
 #include <cstddef>

@@ -8,62 +8,6 @@
 
 namespace jaia_aie {
 
-BatchQueue::BatchQueue() {
-  for (auto& batch : batches_) free_.push_back(&batch);
-}
-
-EstimateBatch* BatchQueue::next_empty() {
-  std::unique_lock<std::mutex> lock(mutex_);
-  changed_.wait(lock, [&] { return aborted_ || !free_.empty(); });
-  if (aborted_) return nullptr;
-  EstimateBatch* batch = free_.front();
-  free_.pop_front();
-  batch->size = 0;
-  return batch;
-}
-
-void BatchQueue::push_full(EstimateBatch* batch) {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    batch->sequence = pushed_++;
-    full_.push_back(batch);
-  }
-  changed_.notify_all();
-}
-
-EstimateBatch* BatchQueue::next_full() {
-  std::unique_lock<std::mutex> lock(mutex_);
-  changed_.wait(lock, [&] { return aborted_ || finished_ || !full_.empty(); });
-  if (aborted_ || full_.empty()) return nullptr;
-  EstimateBatch* batch = full_.front();
-  full_.pop_front();
-  return batch;
-}
-
-void BatchQueue::recycle(EstimateBatch* batch) {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    free_.push_back(batch);
-  }
-  changed_.notify_all();
-}
-
-void BatchQueue::finish() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    finished_ = true;
-  }
-  changed_.notify_all();
-}
-
-void BatchQueue::abort() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    aborted_ = true;
-  }
-  changed_.notify_all();
-}
-
 bool WriteTurns::wait_for(std::int64_t sequence) {
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait(lock, [&] { return aborted_ || next_ == sequence; });
@@ -184,20 +128,23 @@ void EstimatesWriter::stop() {
 }
 
 EstimateRecord& EstimatesWriter::next() {
-  if (batch_ != nullptr && batch_->size == batch_->records.size()) {
-    queue_.push_full(batch_);
-    batch_ = nullptr;
-  }
+  if (batch_ != nullptr && batch_->size == batch_->records.size()) push();
   if (batch_ == nullptr) {
     batch_ = queue_.next_empty();
     if (batch_ == nullptr) throw InputError("estimates: the writer stopped");  // see error_
+    batch_->size = 0;
   }
   return batch_->records[batch_->size++];
 }
 
-void EstimatesWriter::finish() {
-  if (batch_ != nullptr) queue_.push_full(batch_);
+void EstimatesWriter::push() {
+  batch_->sequence = pushed_++;
+  queue_.push_full(batch_);
   batch_ = nullptr;
+}
+
+void EstimatesWriter::finish() {
+  if (batch_ != nullptr) push();
   queue_.finish();
   for (Formatter& formatter : formatters_) formatter.thread.join();
   if (error_) std::rethrow_exception(error_);

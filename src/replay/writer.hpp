@@ -9,7 +9,6 @@
 #include <condition_variable>
 #include <cstdint>
 #include <cstdio>
-#include <deque>
 #include <exception>
 #include <mutex>
 #include <ostream>
@@ -18,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/hand_off.hpp"
 #include "replay/estimate_columns.hpp"
 
 namespace jaia_aie {
@@ -29,30 +29,7 @@ inline constexpr int kTrackCount = kEstimatorCount + 2;
 struct EstimateBatch {
   std::vector<EstimateRecord> records = std::vector<EstimateRecord>(512);
   std::size_t size = 0;
-  std::int64_t sequence = 0;  ///< its place in the output (set by BatchQueue::push_full)
-};
-
-/// A bounded hand-over of batches from one producer to the formatting threads.
-class BatchQueue {
- public:
-  BatchQueue();
-  /// Producer: an empty batch (waits for one); nullptr once aborted.
-  EstimateBatch* next_empty();
-  /// Producer: numbers the batch in push order.
-  void push_full(EstimateBatch* batch);
-  /// Consumers: the next full batch, in push order; nullptr when finished (all taken) or aborted.
-  EstimateBatch* next_full();
-  void recycle(EstimateBatch* batch);
-  void finish();
-  void abort();
-
- private:
-  std::array<EstimateBatch, 4> batches_;
-  std::deque<EstimateBatch*> free_, full_;
-  std::int64_t pushed_ = 0;
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  bool finished_ = false, aborted_ = false;
+  std::int64_t sequence = 0;  ///< its place in the output (set by EstimatesWriter::next)
 };
 
 /// Lets threads that finished formatting their batches out of order write them in order.
@@ -141,10 +118,13 @@ class EstimatesWriter {
               Formatter& formatter);
   void fail(std::exception_ptr error);
   void stop();
+  /// Hands the filled batch on, numbered in push order.
+  void push();
 
-  BatchQueue queue_;
+  HandOff<EstimateBatch> queue_;  // to whichever formatter is free; turns_ restores the order
   WriteTurns turns_;
   EstimateBatch* batch_ = nullptr;
+  std::int64_t pushed_ = 0;
   std::mutex error_mutex_;
   std::exception_ptr error_;  // the first formatter's error
   std::array<Formatter, 2> formatters_;

@@ -60,12 +60,8 @@ TEST(NavigationTransition, KeepsThePatternTheStructuredProductUses) {
   }
 }
 
-// Each record's factor reproduces its updates' change, filtered − predicted = −W Wᵀ, to
-// round-off of P (the Joseph form equals P − K S Kᵀ only in exact arithmetic): with one to five
-// measurements at one time (heading; GPS; heading + GPS + SOG + COG), and rank −1 (the dense
-// change) where a state was re-initialised (the first fix and heading) or a duplicated time
-// needs more than kNavMaxChangeRank columns.
-TEST(NavigationRecordChange, FactorReproducesTheUpdatesChange) {
+/// Both bias states on, initialised at t = 0 by a first fix and heading.
+NavigationFilter<double> initialised_biased_filter() {
   NavigationSettings<double> s = default_navigation_settings<double>(InputSource::kNone);
   s.gps_bias = true;
   s.compass_bias = true;
@@ -73,6 +69,16 @@ TEST(NavigationRecordChange, FactorReproducesTheUpdatesChange) {
   f.predict_to(0.0);
   f.fuse_gps(1.0, 2.0, 2.25, 2.25);
   f.fuse_heading(0.3, 3e-4);
+  return f;
+}
+
+// Each record's factor reproduces its updates' change, filtered − predicted = −W Wᵀ, to
+// round-off of P (the Joseph form equals P − K S Kᵀ only in exact arithmetic): with one to five
+// measurements at one time (heading; GPS; heading + GPS + SOG + COG), and rank −1 (the dense
+// change) where a state was re-initialised (the first fix and heading) or a duplicated time
+// needs more than kNavMaxChangeRank columns.
+TEST(NavigationRecordChange, FactorReproducesTheUpdatesChange) {
+  NavigationFilter<double> f = initialised_biased_filter();
   EXPECT_EQ(f.record().change_rank, -1);  // the first fix and heading re-initialise
   int ranks_seen[kNavMaxChangeRank + 1] = {};
   for (int k = 1; k <= 200; ++k) {
@@ -110,13 +116,7 @@ TEST(NavigationRecordChange, FactorReproducesTheUpdatesChange) {
 /// compass update (H = e_ψ + e_b, S = H P⁻ Hᵀ + R) V Vᵀ = Hᵀ S⁻¹ H and W = P⁻ V; for every
 /// record the correction is Σ W_c e_c over the updates, sequential or not.
 TEST(NavigationRecordChange, WhitenedDirectionsGiveTheGainAndTheCorrection) {
-  NavigationSettings<double> s = default_navigation_settings<double>(InputSource::kNone);
-  s.gps_bias = true;
-  s.compass_bias = true;
-  NavigationFilter<double> f(s);
-  f.predict_to(0.0);
-  f.fuse_gps(1.0, 2.0, 2.25, 2.25);
-  f.fuse_heading(0.3, 3e-4);
+  NavigationFilter<double> f = initialised_biased_filter();
   using Vector = NavigationFilter<double>::Vector;
   using Matrix = NavigationFilter<double>::Matrix;
   for (int k = 1; k <= 80; ++k) {

@@ -212,6 +212,19 @@ TEST(Config, NavigationInputSourceKeys) {
 namespace jaia_aie::test {
 namespace {
 
+/// The grid smoother's estimate at grid step k against rts_smooth's over every record: 1e-9
+/// relative (plus 1e-9 absolute for entries near zero); the same estimate, composed in another
+/// order, differs by round-off only.
+void expect_near_rts(const SmoothedEstimate<double, NavigationFilter<double>::kStates>& r,
+                     const NavigationFilter<double>::Vector& x,
+                     const NavigationFilter<double>::Matrix& P, std::int64_t k) {
+  for (int i = 0; i < NavigationFilter<double>::kStates; ++i) {
+    const double difference = i == kNavHeading ? wrap_pi(x(i) - r.state(i)) : x(i) - r.state(i);
+    EXPECT_LE(std::fabs(difference), 1e-9 * (1.0 + std::fabs(r.state(i)))) << k << " " << i;
+  }
+  EXPECT_LE((P - r.covariance).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + r.covariance.norm())) << k;
+}
+
 /// Forward records of a navigation filter on a noisy circle (GPS 5 Hz, compass 10 Hz), every
 /// fifth marked as a grid step; the heading starts 170° off so that it crosses the ±180° seam.
 TEST(GridSmoother, MatchesRtsSmoothOverEveryRecordAtTheGridSteps) {
@@ -244,14 +257,7 @@ TEST(GridSmoother, MatchesRtsSmoothOverEveryRecordAtTheGridSteps) {
   std::vector<Filter::Vector> states;
   std::vector<Filter::Matrix> covariances;
   smoother.smooth([&](std::int64_t k, const Filter::Vector& x, const Filter::Matrix& P, Status) {
-    const auto& r = reference[static_cast<std::size_t>(k * 5)];
-    // 1e-9 relative (plus 1e-9 absolute for entries near zero): the same recursion, composed
-    // in a different order over five records, differs by round-off only.
-    for (int i = 0; i < Filter::kStates; ++i) {
-      const double difference = i == kNavHeading ? wrap_pi(x(i) - r.state(i)) : x(i) - r.state(i);
-      EXPECT_LE(std::fabs(difference), 1e-9 * (1.0 + std::fabs(r.state(i)))) << k << " " << i;
-    }
-    EXPECT_LE((P - r.covariance).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + r.covariance.norm())) << k;
+    expect_near_rts(reference[static_cast<std::size_t>(k * 5)], x, P, k);
     ++checked;
     states.push_back(x);
     covariances.push_back(P);
@@ -303,12 +309,7 @@ TEST(GridSmoother, MatchesRtsSmoothAcrossResetsAndDuplicatedTimes) {
   rts_smooth(records.data(), records.size(), reference.data());
   std::int64_t checked = 0;
   smoother.smooth([&](std::int64_t k, const Filter::Vector& x, const Filter::Matrix& P, Status) {
-    const auto& r = reference[static_cast<std::size_t>(k * 5)];
-    for (int i = 0; i < Filter::kStates; ++i) {
-      const double difference = i == kNavHeading ? wrap_pi(x(i) - r.state(i)) : x(i) - r.state(i);
-      EXPECT_LE(std::fabs(difference), 1e-9 * (1.0 + std::fabs(r.state(i)))) << k << " " << i;
-    }
-    EXPECT_LE((P - r.covariance).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + r.covariance.norm())) << k;
+    expect_near_rts(reference[static_cast<std::size_t>(k * 5)], x, P, k);
     ++checked;
   });
   EXPECT_EQ(checked, 800);
