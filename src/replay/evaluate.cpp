@@ -5,6 +5,7 @@
 
 #include "common/errors.hpp"
 #include "log/schema.hpp"
+#include "replay/navigation_thread.hpp"
 #include "replay/navigation_track.hpp"
 #include "replay/pipeline.hpp"
 #include "replay/replay.hpp"
@@ -26,9 +27,12 @@ EvaluateResult run_evaluate(const Config& config, const EvaluateOptions& options
   }
   for (std::size_t i = 0; i < pipelines.size(); ++i)
     navigation.push_back(std::make_unique<NavigationTrack>(config, false));
+  // Each track on a thread of its own, as in replay (declared after the tracks: joined first).
+  std::vector<std::unique_ptr<NavigationThread>> threads;
+  for (auto& track : navigation) threads.push_back(std::make_unique<NavigationThread>(*track));
   LogReadOptions read_options;
   read_options.on_sample = [&](const LogSample& sample) {
-    for (auto& track : navigation) track->add_sample(sample);
+    for (auto& thread : threads) thread->add_sample(sample);
   };
   read_options.warnings = options.warnings;
   read_options.progress = options.progress;
@@ -46,12 +50,11 @@ EvaluateResult run_evaluate(const Config& config, const EvaluateOptions& options
   read_log_grid(
       options.log_path, read_config,
       [&](const GridStep& g) {
-        for (std::size_t i = 0; i < pipelines.size(); ++i) {
-          navigation[i]->step(g);
-          navigation[i]->hold_inputs(pipelines[i]->step(g));
-        }
+        for (std::size_t i = 0; i < pipelines.size(); ++i)
+          threads[i]->step(g, navigation[i]->inputs(pipelines[i]->step(g)));
       },
       read_options);
+  for (auto& thread : threads) thread->finish();
   // The smoother's backward pass, then the smoothed estimates in order (evaluated on the way).
   std::vector<nlohmann::json> truth;
   std::string table;
