@@ -207,9 +207,10 @@ class GridSmoother {
   Entry entry_{};
   bool open_ = false;
   /// The open interval's Σ, M − P_s|s and m − x_s|s, and how many records it absorbed.
-  Matrix cross_ = Matrix::Zero(), H_ = Matrix::Zero(), previous_filtered_cov_ = Matrix::Zero();
+  Matrix cross_ = Matrix::Zero(), H_ = Matrix::Zero();
   Vector h_ = Vector::Zero();
   std::int64_t absorbed_ = 0;
+  Matrix previous_filtered_cov_ = Matrix::Zero();  ///< for a single step, or to close before it
   std::int64_t records_ = 0;
   Status status_;
 };
