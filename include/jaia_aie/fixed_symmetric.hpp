@@ -80,6 +80,17 @@ Eigen::Matrix<Scalar, C, N> ldlt_solve_transposed(const FixedLdlt<Scalar, N>& f,
   return ldlt_solve_from_transposed<Scalar, N, C>(f, B.transpose());
 }
 
+/// B ← D^−½ L⁻¹ B for a factorised A = L D Lᵀ (positive_definite), by forward substitution
+/// over B's rows, then each row scaled: a measurement's rows decorrelated to unit variance
+/// (A = S: the whitened Jacobian and innovation).
+template <class Scalar, int N, int C>
+void ldlt_whiten(const FixedLdlt<Scalar, N>& f, Eigen::Matrix<Scalar, N, C>& B) noexcept {
+  using std::sqrt;
+  for (int r = 0; r < N; ++r)
+    for (int k = 0; k < r; ++k) B.row(r) -= f.factor(r, k) * B.row(k);
+  for (int r = 0; r < N; ++r) B.row(r) *= sqrt(f.inverse_pivots(r));
+}
+
 /// bᵀ A⁻¹ b = Σ y_k² / D_k with L y = b, for a factorised A (positive_definite).
 template <class Scalar, int N>
 Scalar ldlt_quadratic_form(const FixedLdlt<Scalar, N>& f,

@@ -421,21 +421,16 @@ class NavigationFilter {
       change_rank_ = -1;
       return;
     }
-    Eigen::Matrix<Scalar, M, kStates> whitened = H;  // L⁻¹ H, then L⁻¹ ν, by forward substitution
-    Eigen::Matrix<Scalar, M, 1> whitened_innovation = innovation;
-    for (int c = 0; c < M; ++c) {
-      for (int k = 0; k < c; ++k) {
-        whitened.row(c) -= factor.factor(c, k) * whitened.row(k);
-        whitened_innovation(c) -= factor.factor(c, k) * whitened_innovation(k);
-      }
-    }
+    Eigen::Matrix<Scalar, M, kStates> V = H;  // transposed below
+    Eigen::Matrix<Scalar, M, 1> e = innovation;
+    detail::ldlt_whiten(factor, V);
+    detail::ldlt_whiten(factor, e);
     for (int c = 0; c < M; ++c) {
       Vector w = K.col(c);
       for (int i = c + 1; i < M; ++i) w += factor.factor(i, c) * K.col(i);
-      const Scalar scale = sqrt(factor.inverse_pivots(c));
       change_factor_.col(change_rank_) = w * sqrt(factor.factor(c, c));
-      change_direction_.col(change_rank_) = whitened.row(c).transpose() * scale;
-      change_innovation_(change_rank_) = whitened_innovation(c) * scale;
+      change_direction_.col(change_rank_) = V.row(c).transpose();
+      change_innovation_(change_rank_) = e(c);
       change_update_start_[change_rank_] = c == 0;
       ++change_rank_;
     }

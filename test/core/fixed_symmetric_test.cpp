@@ -91,6 +91,21 @@ TEST(FixedSymmetric, QuadraticFormIsTheSolvesDotProduct) {
             9.0 / 4.0);
 }
 
+TEST(FixedSymmetric, WhitenedRowsGiveTheInverseQuadraticForm) {
+  // (D^−½ L⁻¹ B)ᵀ (D^−½ L⁻¹ B) = Bᵀ S⁻¹ B, with S⁻¹ from Eigen's LLT; condition ≤ 10³, so
+  // 1e-11 of the largest entry is a few hundred ulps.
+  RandomStream random(12, 0);
+  const Matrix S = random_spd(random, 3.0);
+  Eigen::Matrix<double, kN, 3> B;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < kN; ++i) B(i, j) = random.normal();
+  const Eigen::Matrix3d reference = B.transpose() * Eigen::LLT<Matrix>(S).solve(B);
+  Eigen::Matrix<double, kN, 3> W = B;
+  detail::ldlt_whiten(detail::fixed_ldlt<double, kN>(S), W);
+  EXPECT_LE((W.transpose() * W - reference).cwiseAbs().maxCoeff(),
+            1e-11 * reference.cwiseAbs().maxCoeff());
+}
+
 TEST(FixedSymmetric, RejectsWhatIsNotPositiveDefinite) {
   RandomStream random(3, 0);
   const Matrix S = random_spd(random, 2.0);
