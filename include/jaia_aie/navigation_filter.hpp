@@ -204,21 +204,7 @@ class NavigationFilter {
 
   /// The forward pass's record at the current time: take one after the updates at each time
   /// the filter advanced to, before the next predict_to (rts_smoother.hpp).
-  Record record() const noexcept {
-    Record r;
-    r.time = time_;
-    Eigen::Map<Vector>(r.predicted) = x_predicted_;
-    Eigen::Map<Matrix>(r.predicted_covariance) = P_predicted_;
-    Eigen::Map<Vector>(r.filtered) = x_;
-    Eigen::Map<Matrix>(r.filtered_covariance) = P_;
-    Eigen::Map<Matrix>(r.transition) = transition_;
-    Eigen::Map<ChangeFactor>(r.change_factor) = change_factor_;
-    Eigen::Map<ChangeFactor>(r.change_direction) = change_direction_;
-    Eigen::Map<ChangeVector>(r.change_innovation) = change_innovation_;
-    for (int c = 0; c < kNavMaxChangeRank; ++c) r.change_update_start[c] = change_update_start_[c];
-    r.change_rank = change_rank_;
-    return r;
-  }
+  Record record() const noexcept { return record_view().copy(); }
 
   /// record()'s fields in place, without its copy (rts_smoother.hpp).
   RecordView record_view() const noexcept {

@@ -103,6 +103,25 @@ struct NavigationRecordView {
   const Matrix& transition_matrix() const { return transition; }
   auto change_column(int c) const { return change_factor.col(c); }
   auto change_direction_column(int c) const { return change_direction.col(c); }
+
+  /// The record these fields make (NavigationFilter::record).
+  NavigationRecord<Scalar, N> copy() const noexcept {
+    NavigationRecord<Scalar, N> r;
+    r.time = time;
+    Eigen::Map<Vector>(r.predicted) = predicted;
+    Eigen::Map<Matrix>(r.predicted_covariance) = predicted_covariance;
+    Eigen::Map<Vector>(r.filtered) = filtered;
+    Eigen::Map<Matrix>(r.filtered_covariance) = filtered_covariance;
+    Eigen::Map<Matrix>(r.transition) = transition;
+    Eigen::Map<Factor>(r.change_factor) = change_factor;
+    Eigen::Map<Factor>(r.change_direction) = change_direction;
+    for (int c = 0; c < kNavMaxChangeRank; ++c) {
+      r.change_innovation[c] = change_innovation[c];
+      r.change_update_start[c] = change_update_start[c];
+    }
+    r.change_rank = change_rank;
+    return r;
+  }
 };
 
 /// A smoothed estimate x_k|n, P_k|n.
