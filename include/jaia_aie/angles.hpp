@@ -15,6 +15,9 @@ inline constexpr double kRadiansPerDegree = kPi<double> / 180.0;
 template <class Scalar>
 Scalar wrap_pi(const Scalar& angle_rad) noexcept {
   using std::remainder;
+  // Most angles are already in range, and remainder() is exact there (it returns its argument):
+  // the early return gives the same bits without the library call.
+  if (-kPi<Scalar> < angle_rad && angle_rad <= kPi<Scalar>) return angle_rad;
   const Scalar two_pi = Scalar(2) * kPi<Scalar>;
   Scalar w = remainder(angle_rad, two_pi);
   if (w <= -kPi<Scalar>) w += two_pi;
