@@ -22,6 +22,11 @@ include(JaiaAieWarnings)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
+# Nothing here reads errno after a math function, and without that obligation the compiler may
+# fuse sin and cos of one angle into one sincos call and inline sqrt (same results, fewer calls
+# in the filters' steps). Only this project's own targets: a consumer's flags are its own.
+add_compile_options(-fno-math-errno)
+
 # The fuzz targets (JAIA_AIE_FUZZ) need the sanitizers too: one clang build with both options
 # serves the sanitizer tests and the fuzzers (scripts/test.sh).
 if(JAIA_AIE_SANITIZE OR JAIA_AIE_FUZZ)
