@@ -12,7 +12,7 @@ void append_shortest(std::string& out, double value) {
   }
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  out.append(buffer, result.ptr);
+  out.append(buffer, static_cast<std::size_t>(result.ptr - buffer));
 }
 
 std::string shortest(double value) {
@@ -25,7 +25,7 @@ void append_fixed(std::string& out, double value, int decimals) {
   char buffer[400];  // 309 integer digits of DBL_MAX, the sign, the point and the decimals
   const auto result =
       std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed, decimals);
-  out.append(buffer, result.ptr);
+  out.append(buffer, static_cast<std::size_t>(result.ptr - buffer));
 }
 
 }  // namespace jaia_aie

@@ -112,7 +112,7 @@ void add_navigation_status(std::vector<EstimateColumn>& out, bool per_sample) {
 void append_integer(std::string& out, std::int64_t value) {
   char buffer[24];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  out.append(buffer, result.ptr);
+  out.append(buffer, static_cast<std::size_t>(result.ptr - buffer));
 }
 
 }  // namespace
