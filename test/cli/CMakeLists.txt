@@ -18,3 +18,16 @@ foreach(case IN ITEMS deep_json json_overflow time_jump long_span temporary_dir 
             ${CMAKE_CURRENT_BINARY_DIR}/reliability ${PROJECT_SOURCE_DIR}/data ${case})
   set_tests_properties(reliability_${case} PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 120)
 endforeach()
+
+# scripts/navigation_floor.py (issue 10's information floor, docs/evaluation.md): its oracle
+# against the batch GLS solution, then one short log end to end through the built command.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME navigation_floor_self_test
+    COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/navigation_floor.py --self-test)
+  add_test(NAME navigation_floor_one_log
+    COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/navigation_floor.py
+            --jaia-aie $<TARGET_FILE:jaia-aie> --missions straight --seeds 7)
+  set_tests_properties(navigation_floor_self_test navigation_floor_one_log
+    PROPERTIES LABELS cli TIMEOUT 120)
+endif()
