@@ -85,8 +85,13 @@ struct NavigationConfig {
   /// unseen seeds 21-22, docs/evaluation.md); the library's default is off (without COG the
   /// bias is unobservable).
   bool compass_bias = true;
-  /// An AHRS heading's white noise plus its slowly drifting bias (BNO08x class: ~2°).
-  double heading_sd_deg = 2.0;
+  /// The white part of a compass heading's error, 1° (the simulator's documented split of a
+  /// BNO08x-class AHRS's ~2.1°: white 1°, constant bias 1.5°, drift σ 1° over τ 600 s). The
+  /// compass-bias state (on by default) carries the constant and drifting parts, so counting them
+  /// here as well would count them twice, as gps_sd_m is the fix's white part with gps_bias on:
+  /// with 2° the compass's mean NIS was 0.33 and the filter leaned on COG and the fixes for fast
+  /// heading (docs/navigation.md, "The compass variance"). Without compass_bias set ~2.1.
+  double heading_sd_deg = 1.0;
   /// Doppler speed over ground (u-blox M8: 0.05 m/s); the course's σ is this over the speed.
   double sog_sd_mps = 0.05;
   /// The filter's process noise ("process_noise": speed.process_noise, yaw.process_noise,
