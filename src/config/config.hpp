@@ -73,10 +73,8 @@ struct NavigationConfig {
   // unseen simulated logs (docs/evaluation.md, "Navigation goals"); "aie" stays selectable.
   InputSource surge_source = InputSource::kNone;
   InputSource heading_source = InputSource::kNone;
-  /// Per axis, the white part of a fix's error: a u-blox M8's CEP 2.5 m is σ = 2.12 m per axis
-  /// in all, split as the simulator documents it into white √2.23 = 1.49 m and a correlated
-  /// part (gps_bias). Without the bias state the white part must carry it all: 2.12 m.
-  double gps_sd_m = 1.49;
+  /// Per axis, the σ of a fix's error the filter assumes; unset (null): fix_sd_m() below.
+  std::optional<double> gps_sd_m;
   /// The GPS-bias states (first-order Gauss–Markov per axis): on, σ 1.5 m, τ 120 s.
   bool gps_bias = true;
   double gps_bias_sd_m = 1.5;
@@ -85,13 +83,8 @@ struct NavigationConfig {
   /// unseen seeds 21-22, docs/evaluation.md); the library's default is off (without COG the
   /// bias is unobservable).
   bool compass_bias = true;
-  /// The white part of a compass heading's error, 1° (the simulator's documented split of a
-  /// BNO08x-class AHRS's ~2.1°: white 1°, constant bias 1.5°, drift σ 1° over τ 600 s). The
-  /// compass-bias state (on by default) carries the constant and drifting parts, so counting them
-  /// here as well would count them twice, as gps_sd_m is the fix's white part with gps_bias on:
-  /// with 2° the compass's mean NIS was 0.33 and the filter leaned on COG and the fixes for fast
-  /// heading (docs/navigation.md, "The compass variance"). Without compass_bias set ~2.1.
-  double heading_sd_deg = 1.0;
+  /// The σ of a compass heading's error the filter assumes; unset (null): compass_sd_deg().
+  std::optional<double> heading_sd_deg;
   /// Doppler speed over ground (u-blox M8: 0.05 m/s); the course's σ is this over the speed.
   double sog_sd_mps = 0.05;
   /// The filter's process noise ("process_noise": speed.process_noise, yaw.process_noise,
@@ -101,6 +94,31 @@ struct NavigationConfig {
 };
 
 const char* input_source_name(InputSource source);
+
+/// A u-blox M8's CEP of 2.5 m is σ = 2.12 m per axis in all, split as the simulator documents it
+/// into white √2.23 = 1.49 m and a correlated part. With the GPS-bias states (gps_bias) the
+/// correlated part is theirs and a fix's σ is the white part; without them the white part must
+/// carry it all.
+inline constexpr double kFixWhiteSdM = 1.49, kFixWholeSdM = 2.12;
+/// A BNO08x-class AHRS's ~2.1° split the same way: white 1°, a constant 1.5° and a drift of σ 1°
+/// over τ 600 s. With the compass-bias state the bias is the state's, and counting it in the
+/// heading's σ as well would count it twice: with 2° the compass's mean NIS was 0.33 and the
+/// filter leaned on COG and the fixes for fast heading (docs/navigation.md, "The compass
+/// variance").
+inline constexpr double kCompassWhiteSdDeg = 1.0, kCompassWholeSdDeg = 2.1;
+
+/// The fix's σ per axis the filter uses: gps_sd_m if set, else the white or the whole error as
+/// gps_bias is on or off.
+inline double fix_sd_m(const NavigationConfig& n) {
+  return n.gps_sd_m ? *n.gps_sd_m : n.gps_bias ? kFixWhiteSdM : kFixWholeSdM;
+}
+/// The compass heading's σ the filter uses: heading_sd_deg if set, else the white or the whole
+/// error as compass_bias is on or off.
+inline double compass_sd_deg(const NavigationConfig& n) {
+  return n.heading_sd_deg ? *n.heading_sd_deg
+         : n.compass_bias ? kCompassWhiteSdDeg
+                          : kCompassWholeSdDeg;
+}
 
 /// Where an HDF5 log (goby_log_tool --format HDF5; docs/hdf5.md) keeps each canonical column.
 enum class Hdf5Heading { kNodeStatus, kImu };

@@ -83,12 +83,13 @@ Status fuse_sample(NavigationFilter<double>& filter, const NavigationConfig& con
     case LogSample::kFix: {
       double north = 0.0, east = 0.0;
       plane.forward(sample.a, sample.b, north, east);
-      const double variance = config.gps_sd_m * config.gps_sd_m;
+      const double sd = fix_sd_m(config);
+      const double variance = sd * sd;
       status = filter.fuse_gps(north, east, variance, variance);
       break;
     }
     case LogSample::kHeading: {
-      const double sd = config.heading_sd_deg * kRadiansPerDegree;
+      const double sd = compass_sd_deg(config) * kRadiansPerDegree;
       status = filter.fuse_heading(wrap_pi(sample.a * kRadiansPerDegree), sd * sd);
       break;
     }

@@ -71,7 +71,7 @@ class NavigationPass {
     Filter::Matrix2 S;
     filter_.predicted_fix(predicted, S);  // position + GPS bias, with its covariance
     const Eigen::Vector2d nu(north - predicted(0), east - predicted(1));
-    const double r = config_.gps_sd_m * config_.gps_sd_m;
+    const double r = std::pow(fix_sd_m(config_), 2);
     S += Eigen::Matrix2d::Identity() * r;
     const Eigen::LLT<Eigen::Matrix2d> llt(S);
     if (llt.info() != Eigen::Success) {

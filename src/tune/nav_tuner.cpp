@@ -33,10 +33,10 @@ const std::vector<NavigationParameter>& navigation_parameters() {
        [](const Config& c) { return settings_of(c).current_noise; },
        [](Config& c, double v) { c.navigation.current_noise = v; }, -10.0, -2.0, false},
       {"navigation.gps_sd_m",  // searched as the variance [m²]: 0.1 m … 20 m
-       [](const Config& c) { return c.navigation.gps_sd_m * c.navigation.gps_sd_m; },
+       [](const Config& c) { return std::pow(fix_sd_m(c.navigation), 2); },
        [](Config& c, double v) { c.navigation.gps_sd_m = std::sqrt(v); }, -2.0, 2.6, false},
       {"navigation.heading_sd_deg",  // [deg²]: 0.1° … 20°
-       [](const Config& c) { return c.navigation.heading_sd_deg * c.navigation.heading_sd_deg; },
+       [](const Config& c) { return std::pow(compass_sd_deg(c.navigation), 2); },
        [](Config& c, double v) { c.navigation.heading_sd_deg = std::sqrt(v); }, -2.0, 2.6, false},
       {"navigation.sog_sd_mps",  // [(m/s)²]: 0.003 … 1 m/s (also the COG's σ_v)
        [](const Config& c) { return c.navigation.sog_sd_mps * c.navigation.sog_sd_mps; },
@@ -152,8 +152,8 @@ nlohmann::json NavigationTuning::to_json(const Config& tuned) const {
                              {"yaw", s.yaw.process_noise},
                              {"heading", s.heading_noise},
                              {"current", s.current_noise}};
-  chosen["gps_sd_m"] = tuned.navigation.gps_sd_m;
-  chosen["heading_sd_deg"] = tuned.navigation.heading_sd_deg;
+  chosen["gps_sd_m"] = fix_sd_m(tuned.navigation);
+  chosen["heading_sd_deg"] = compass_sd_deg(tuned.navigation);
   chosen["sog_sd_mps"] = tuned.navigation.sog_sd_mps;
   return {{"chosen", chosen},
           {"objective",

@@ -206,6 +206,31 @@ TEST(Config, NavigationInputSourceKeys) {
   }
 }
 
+// Unset, the fix's and the compass's σ follow their bias states: the white part when the state
+// carries the rest, the whole error when it does not (counting a bias twice, or not at all,
+// would mis-weight the sensor); a value set is kept whatever the states; null round-trips.
+TEST(Config, SensorSigmasFollowTheBiasStates) {
+  const auto parse = [](const char* text) {
+    return parse_config(nlohmann::json::parse(text), "test.json").navigation;
+  };
+  const NavigationConfig defaults = parse("{}");
+  EXPECT_EQ(fix_sd_m(defaults), kFixWhiteSdM);
+  EXPECT_EQ(compass_sd_deg(defaults), kCompassWhiteSdDeg);
+  const NavigationConfig without =
+      parse(R"({"navigation": {"gps_bias": {"enabled": false}, "compass_bias": false}})");
+  EXPECT_EQ(fix_sd_m(without), kFixWholeSdM);
+  EXPECT_EQ(compass_sd_deg(without), kCompassWholeSdDeg);
+  const NavigationConfig set =
+      parse(R"({"navigation": {"gps_sd_m": 3, "heading_sd_deg": 0.5, "compass_bias": false}})");
+  EXPECT_EQ(fix_sd_m(set), 3.0);
+  EXPECT_EQ(compass_sd_deg(set), 0.5);
+  const Config config = parse_config(nlohmann::json::object(), "defaults");
+  const Config round_trip = parse_config(to_json(config), "round trip");
+  EXPECT_FALSE(round_trip.navigation.gps_sd_m.has_value());
+  EXPECT_FALSE(round_trip.navigation.heading_sd_deg.has_value());
+  EXPECT_TRUE(to_json(config)["navigation"]["heading_sd_deg"].is_null());
+}
+
 }  // namespace
 }  // namespace jaia_aie::test
 

@@ -40,8 +40,8 @@ double reference_log_likelihood(const Config& config, const NavigationSeries& se
   NavigationFilter<double> f(navigation_settings(config));
   const LocalPlane plane(series.origin_lat_deg, series.origin_lon_deg);
   const NavigationConfig& n = config.navigation;
-  const double gps_var = n.gps_sd_m * n.gps_sd_m;
-  const double heading_var = std::pow(n.heading_sd_deg * kRadiansPerDegree, 2);
+  const double gps_var = std::pow(fix_sd_m(n), 2);
+  const double heading_var = std::pow(compass_sd_deg(n) * kRadiansPerDegree, 2);
   double sum = 0.0;
   terms = 0;
   std::int64_t fix = 0;
@@ -148,7 +148,7 @@ TEST(NavigationTuner, RecoversAKnownGpsVariance) {
   const TuneLog log = test::synthetic_track(config, noise, duration_s, 11);
   SearchProgress progress(false);
   const NavigationTuning report = tune_navigation(log, config, FixHoldout{}, evaluations, progress);
-  const double variance = config.navigation.gps_sd_m * config.navigation.gps_sd_m;
+  const double variance = std::pow(fix_sd_m(config.navigation), 2);
   EXPECT_NEAR(variance, 9.0, 0.15 * 9.0);
   EXPECT_GT(report.after, report.before);
   EXPECT_GT(report.withheld_after, report.withheld_before);
