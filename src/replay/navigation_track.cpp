@@ -63,14 +63,14 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   return s;
 }
 
-double navigation_input(InputSource source, const StepEstimates::Channel& channel, double nominal) {
+double navigation_input(InputSource source, const StepEstimates::Channel& channel) {
   switch (source) {
     case InputSource::kAie:
       return channel.input[kAie];
     case InputSource::kAugkf:
       return channel.input[kAugKf];
-    case InputSource::kNominal:
-      return nominal;
+    case InputSource::kNominal:  // the known-input KF's: kf.nominal_input, or the command
+      return channel.input[kKf];
     default:
       return 0.0;
   }
@@ -118,8 +118,6 @@ NavigationTrack::NavigationTrack(const Config& config, bool geodetic, std::size_
       smoother_(chunk),
       grid_(chunk),
       smoothed_(chunk),
-      nominal_surge_(config.surge.nominal_input),
-      nominal_heading_(config.heading.nominal_input),
       chunk_(chunk) {}
 
 void NavigationTrack::add_sample(const LogSample& sample) { samples_.push_back(sample); }
@@ -222,8 +220,8 @@ const NavigationPoint& NavigationTrack::step(const GridStep& g) {
 }
 
 NavigationInputs NavigationTrack::inputs(const StepEstimates& e) const {
-  return {navigation_input(config_.surge_source, e.surge, nominal_surge_),
-          navigation_input(config_.heading_source, e.heading, nominal_heading_)};
+  return {navigation_input(config_.surge_source, e.surge),
+          navigation_input(config_.heading_source, e.heading)};
 }
 
 void NavigationTrack::hold_inputs(const NavigationInputs& inputs) {

@@ -31,8 +31,10 @@ namespace jaia_aie {
 /// `tune` build them.
 NavigationSettings<double> navigation_settings(const Config& config);
 
-/// The input a channel of source `source` holds after a grid step (replay's hold_inputs).
-double navigation_input(InputSource source, const StepEstimates::Channel& channel, double nominal);
+/// The input a channel of source `source` holds after a grid step (replay's hold_inputs):
+/// "nominal" is the known-input KF's (kf.nominal_input, or the logged command with kf.input
+/// "command").
+double navigation_input(InputSource source, const StepEstimates::Channel& channel);
 
 /// Fuses one raw sample into `filter` with `config`'s sensor variances (a fix projected onto
 /// `plane`), as replay does; kNoMeasurement (a course or speed too slow to fuse) is cleared.
@@ -163,7 +165,6 @@ class NavigationTrack {
   GridEntry previous_grid_{}, previous_forward_{};
   bool started_ = false;
   NavigationEvaluation evaluation_;
-  double nominal_surge_, nominal_heading_;
   std::size_t chunk_;
 };
 

@@ -67,7 +67,7 @@ void ReplayPipeline::run_channel(ChannelFilters& f, double y, double command,
   out.increment[kAie] = f.aie->output();
   out.increment[kKf] = f.kf->output();
   out.increment[kAugKf] = f.augkf->output();
-  out.input = {kNaN, f.aie->input(), kNaN, f.augkf->input()};
+  out.input = {kNaN, f.aie->input(), u, f.augkf->input()};  // the KF's: the input it was given
   out.innovation = {kNaN, f.aie->innovation(), f.kf->innovation(), f.augkf->innovation()};
   for (int filter = kFirstFilter; filter < kEstimatorCount; ++filter) {
     for (std::size_t b = 0; b < kStatusBitNames.size(); ++b)

@@ -51,8 +51,7 @@ NavigationSeries navigation_series(const TuneLog& log, const Config& config) {
   for (const GridStep& g : log.steps) {
     const StepEstimates& e = pipeline.step(g);
     series.inputs.push_back(
-        {navigation_input(n.surge_source, e.surge, config.surge.nominal_input),
-         navigation_input(n.heading_source, e.heading, config.heading.nominal_input)});
+        {navigation_input(n.surge_source, e.surge), navigation_input(n.heading_source, e.heading)});
   }
   return series;
 }

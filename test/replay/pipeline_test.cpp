@@ -10,6 +10,7 @@
 
 #include "common/errors.hpp"
 #include "log_testing.hpp"
+#include "replay/navigation_track.hpp"
 #include "replay/replay.hpp"
 #include "replay_testing.hpp"
 #include "synthetic_log.hpp"
@@ -68,6 +69,29 @@ GridStep grid_step(std::int64_t k, double north, double east, double heading_rad
   g.held_east_m = east;
   g.held_heading_rad = heading_rad;
   return g;
+}
+
+// The navigation filter's "nominal" input is the known-input KF's, whatever that is: the constant
+// kf.nominal_input, or the logged command through kf.command_* (held between samples, 0 inside
+// the dead band) with kf.input "command".
+TEST(Pipeline, NominalNavigationInputIsTheKnownInputKfsInput) {
+  Config config = default_config();
+  config.heading.kf_input = KfInput::kCommand;
+  config.heading.command_scale = 0.02;
+  config.heading.command_offset = -0.5;
+  config.heading.command_dead_band = 3.0;
+  config.surge.nominal_input = 0.7;
+  ReplayPipeline pipeline(config, SurgeMeasurement::kGpsDifference, false);
+  const double rudder[] = {kNaN, 40.0, kNaN, -2.0, -30.0};
+  const double expected[] = {0.0, 0.02 * 39.5, 0.02 * 39.5, 0.0, 0.02 * -30.5};
+  for (int k = 0; k < 5; ++k) {
+    GridStep g = grid_step(k, 0.5 * k, 0.0, 0.0, 0.0, 0.0, 0.0);
+    g.rudder_pct = rudder[k];
+    const StepEstimates& e = pipeline.step(g);
+    EXPECT_DOUBLE_EQ(navigation_input(InputSource::kNominal, e.heading), expected[k]) << k;
+    EXPECT_EQ(navigation_input(InputSource::kNominal, e.surge), 0.7) << k;
+    EXPECT_EQ(navigation_input(InputSource::kNone, e.heading), 0.0) << k;
+  }
 }
 
 TEST(Pipeline, TracksIntegrateTheFilteredIncrementsFromTheFirstFix) {
