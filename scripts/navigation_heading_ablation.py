@@ -30,53 +30,16 @@ import csv
 import json
 import math
 import os
-import subprocess
 import sys
 import tempfile
 
+# The decomposition's helpers and constants, as navigation_floor.py defines them (the script's
+# own directory is on the module path).
+from navigation_floor import (SLOW_WINDOW_S, TURNING_RATE_DEG_S, centred_running_mean,
+                              read_estimates, rms, run, wrap_deg)
+
 MISSIONS = {"turns": 600, "zigzag": 600, "survey": 600, "straight": 120}
-SLOW_WINDOW_S = 60.0  # as scripts/navigation_floor.py
-TURNING_RATE_DEG_S = 1.0  # a grid step is "turning" above this true heading rate
 EDITS = {"nocog": ("cog_deg",), "nosog": ("sog_mps",), "nosogcog": ("sog_mps", "cog_deg")}
-
-
-def wrap_deg(a):
-    a = math.fmod(a, 360.0)
-    if a > 180.0:
-        a -= 360.0
-    elif a <= -180.0:
-        a += 360.0
-    return a
-
-
-def run(command):
-    result = subprocess.run(command, capture_output=True, text=True)
-    if result.returncode != 0:
-        sys.exit(f"{' '.join(command)} failed ({result.returncode}):\n{result.stderr}")
-    return result.stdout
-
-
-def rms(values):
-    values = [v for v in values if not math.isnan(v)]
-    return math.sqrt(sum(v * v for v in values) / len(values)) if values else math.nan
-
-
-def centred_running_mean(times, values, half_window):
-    """The mean of the values within ±half_window of each time (NaN skipped; cut at the ends)."""
-    out, total, count, lo, hi = [], 0.0, 0, 0, 0
-    for t in times:
-        while hi < len(times) and times[hi] <= t + half_window:
-            if not math.isnan(values[hi]):
-                total += values[hi]
-                count += 1
-            hi += 1
-        while times[lo] < t - half_window:
-            if not math.isnan(values[lo]):
-                total -= values[lo]
-                count -= 1
-            lo += 1
-        out.append(total / count if count else math.nan)
-    return out
 
 
 def read_truth(path):
@@ -110,16 +73,6 @@ def edit_log(source, target, columns):
             for c in columns:
                 row[c] = ""
             writer.writerow(row)
-
-
-def read_estimates(path):
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-
-    def column(name):
-        return [float(r[name]) if r[name] not in ("", "nan") else math.nan for r in rows]
-    return {n: column(n) for n in ("log_time_s", "heading_meas_deg", "heading_nav_deg",
-                                   "heading_smooth_deg")}
 
 
 def decompose(grid_t, errors, turning):
