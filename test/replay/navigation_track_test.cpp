@@ -179,6 +179,10 @@ TEST(Replay, NavigationColumnsSummaryAndTracks) {
     for (const char* key : {"fused", "rejected", "reset", "innovation_rms", "mean_nis"})
       EXPECT_TRUE(navigation["sensors"][sensor].contains(key)) << sensor << " " << key;
   EXPECT_GT(navigation["sensors"]["gps"]["fused"].get<int>(), 0);
+  // The noise in use, nulls resolved: the defaults carry both bias states.
+  EXPECT_EQ(navigation["noise"]["gps_sd_m"].get<double>(), kFixWhiteSdM);
+  EXPECT_EQ(navigation["noise"]["heading_sd_deg"].get<double>(), kCompassWhiteSdDeg);
+  EXPECT_GT(navigation["noise"]["process_noise"]["yaw"].get<double>(), 0.0);
   const auto& truth = result.summary["truth"];
   for (const char* metric : {"position_m", "heading_deg", "speed_mps", "dS_m", "dtheta_rad"})
     for (const char* e : {"nav", "smooth"})
