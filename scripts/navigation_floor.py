@@ -417,6 +417,12 @@ def cell(value):
     return f"{value:.3g}"
 
 
+def band_cells(heading, first, last):
+    """The cells of columns first..last-1 of the heading decomposition, for raw, nav, smooth."""
+    return " | ".join(cell(v) for key in ("meas", "nav", "smooth")
+                      for v in heading[key][first:last])
+
+
 def print_tables(seeds, results):
     print(f"Seeds {seeds[0]}–{seeds[-1]} ({len(seeds)}), default configuration (the kinematic "
           "filter). Mean over the seeds of the per-log RMS horizontal position error [m], ratios "
@@ -494,8 +500,7 @@ def print_tables(seeds, results):
     for mission, logs in results:
         h = headings[mission]
         print(f"| {mission} | {mean([r['turning_fraction'] for r in logs]) * 100:.3g} % | " +
-              " | ".join(cell(v) for key in ("meas", "nav", "smooth") for v in h[key][3:5]) +
-              " |")
+              band_cells(h, 3, 5) + " |")
     print(f"\nThe fast part split at {MID_WINDOW_S:g} s [deg]: mid = the centred "
           f"{MID_WINDOW_S:g} s mean minus the {SLOW_WINDOW_S:g} s mean, high = the error minus "
           f"the {MID_WINDOW_S:g} s mean (mean over the seeds of the per-log RMS):\n")
@@ -503,9 +508,7 @@ def print_tables(seeds, results):
     print("|---|---|---|---|---|---|---|")
     for mission, _ in results:
         h = headings[mission]
-        print(f"| {mission} | " +
-              " | ".join(cell(v) for key in ("meas", "nav", "smooth") for v in h[key][5:7]) +
-              " |")
+        print(f"| {mission} | " + band_cells(h, 5, 7) + " |")
 
     # The checks: the raw and the heading RMS recomputed here against evaluate's.
     all_logs = [r for _, logs in results for r in logs]
