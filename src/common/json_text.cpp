@@ -9,6 +9,10 @@
 
 namespace jaia_aie {
 
+nlohmann::json number_or_null(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
 namespace {
 
 /// 1-based line and column of the 0-based byte `offset` in `text`.

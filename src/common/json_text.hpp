@@ -15,4 +15,8 @@ inline constexpr int kMaxJsonDepth = 64;
 /// for a double (e.g. 1e999).
 nlohmann::json parse_json_text(const std::string& text, const std::string& file);
 
+/// A number for an output document: null when it is not finite (JSON has no NaN or infinity;
+/// the outputs write null for "not available").
+nlohmann::json number_or_null(double value);
+
 }  // namespace jaia_aie

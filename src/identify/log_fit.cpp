@@ -15,7 +15,13 @@ namespace jaia_aie::identify {
 namespace {
 
 // The log fit's parameters, in the order of FitDefinition::parameters.
-enum LogParameter : std::size_t { kA = 0, kScale = 1, kOffset = 2, kVelocity0 = 3, kCount = 4 };
+enum LogParameter : std::size_t {
+  kLogA = 0,
+  kLogScale = 1,
+  kLogOffset = 2,
+  kLogVelocity0 = 3,
+  kLogParameterCount = 4
+};
 
 /// The simulated increments ŷ_k = C x_k, x_{k+1} = A x_k + B k (command_k + offset),
 /// x_0 = [0, v0, 0], for every grid step (the model the filters run, discretised by the same
@@ -49,8 +55,8 @@ struct LogResidual {
   template <typename T>
   bool operator()(T const* const* parameters, T* residuals) const {
     const std::vector<T> predicted =
-        simulate(*data, b, gain, parameters[kA][0], parameters[kScale][0], parameters[kOffset][0],
-                 parameters[kVelocity0][0]);
+        simulate(*data, b, gain, parameters[kLogA][0], parameters[kLogScale][0],
+                 parameters[kLogOffset][0], parameters[kLogVelocity0][0]);
     int r = 0;
     for (std::size_t k = 0; k < predicted.size(); ++k) {
       if (std::isnan(data->measured[k])) continue;
@@ -64,7 +70,7 @@ struct LogResidual {
                                      int residual_count) {
     auto* cost = new ceres::DynamicAutoDiffCostFunction<LogResidual, 4>(
         new LogResidual{std::move(data), b, gain, inverse_sigma, robust});
-    for (std::size_t i = 0; i < kCount; ++i) cost->AddParameterBlock(1);
+    for (std::size_t i = 0; i < kLogParameterCount; ++i) cost->AddParameterBlock(1);
     cost->SetNumResiduals(residual_count);
     return cost;
   }
@@ -73,8 +79,8 @@ struct LogResidual {
 std::vector<double> initial_guess(const LogData& data, double b, double gain,
                                   const std::vector<char>& fixed,
                                   const std::vector<double>& start) {
-  std::vector<double> a_candidates{start[kA]};
-  if (!fixed[kA]) {
+  std::vector<double> a_candidates{start[kLogA]};
+  if (!fixed[kLogA]) {
     a_candidates.clear();
     for (int i = 0; i <= 30; ++i) a_candidates.push_back(std::pow(10.0, -1.5 + 3.0 * i / 30.0));
   }
@@ -97,41 +103,41 @@ std::vector<double> initial_guess(const LogData& data, double b, double gain,
       const std::size_t k = rows[static_cast<std::size_t>(i)];
       int column = 0;
       double known = 0.0;
-      if (!fixed[kScale]) {
+      if (!fixed[kLogScale]) {
         design(i, column++) = s_cmd[k];
-        if (!fixed[kOffset])
+        if (!fixed[kLogOffset])
           design(i, column++) = s_unit[k];
         else
-          known += start[kScale] * start[kOffset] * s_unit[k];
+          known += start[kLogScale] * start[kLogOffset] * s_unit[k];
       } else {
-        known += start[kScale] * (s_cmd[k] + start[kOffset] * s_unit[k]);
+        known += start[kLogScale] * (s_cmd[k] + start[kLogOffset] * s_unit[k]);
       }
-      if (!fixed[kVelocity0])
+      if (!fixed[kLogVelocity0])
         design(i, column++) = s_v0[k];
       else
-        known += start[kVelocity0] * s_v0[k];
+        known += start[kLogVelocity0] * s_v0[k];
       target(i) = data.measured[k] - known;
       columns = column;
     }
     std::vector<double> trial = start;
-    trial[kA] = a;
+    trial[kLogA] = a;
     if (columns > 0) {
       const Eigen::VectorXd solution = linear_least_squares(design, target, columns);
       int column = 0;
-      if (!fixed[kScale]) {
-        trial[kScale] = solution(column++);
-        if (!fixed[kOffset]) {
+      if (!fixed[kLogScale]) {
+        trial[kLogScale] = solution(column++);
+        if (!fixed[kLogOffset]) {
           const double product = solution(column++);
-          trial[kOffset] = trial[kScale] != 0.0 ? product / trial[kScale] : 0.0;
+          trial[kLogOffset] = trial[kLogScale] != 0.0 ? product / trial[kLogScale] : 0.0;
         }
       }
-      if (!fixed[kVelocity0]) trial[kVelocity0] = solution(column++);
+      if (!fixed[kLogVelocity0]) trial[kLogVelocity0] = solution(column++);
     }
-    const std::vector<double> predicted =
-        simulate(data, b, gain, trial[kA], trial[kScale], trial[kOffset], trial[kVelocity0]);
+    const std::vector<double> predicted = simulate(data, b, gain, trial[kLogA], trial[kLogScale],
+                                                   trial[kLogOffset], trial[kLogVelocity0]);
     double cost = 0.0;
     for (std::size_t k : rows) cost += std::pow(data.measured[k] - predicted[k], 2);
-    if (trial[kScale] != 0.0) search.offer(trial, cost);
+    if (trial[kLogScale] != 0.0) search.offer(trial, cost);
   }
   return search.best();
 }
@@ -153,8 +159,8 @@ class LogModel final : public FitModel {
   }
 
   std::vector<double> predict(const std::vector<double>& values) const override {
-    const std::vector<double> all = simulate(*data_, b_, gain_, values[kA], values[kScale],
-                                             values[kOffset], values[kVelocity0]);
+    const std::vector<double> all = simulate(*data_, b_, gain_, values[kLogA], values[kLogScale],
+                                             values[kLogOffset], values[kLogVelocity0]);
     std::vector<double> predicted;
     for (std::size_t k = 0; k < all.size(); ++k)
       if (!std::isnan(data_->measured[k])) predicted.push_back(all[k]);
@@ -170,19 +176,19 @@ class LogModel final : public FitModel {
 std::vector<ParameterSpec> log_parameters(const LogData& data, const ModelConfig& model,
                                           const LogFitOptions& log_options) {
   const bool surge = data.channel == Channel::kSurge;
-  std::vector<ParameterSpec> parameters(kCount);
-  parameters[kA] = {"a", "1/s", "decay rate (drag over inertia)", model.a, false, kMinimumA};
-  parameters[kScale] = {"k",
-                        "model input per % of command",
-                        "input scale: u = k (command + offset)",
-                        1.0,
-                        false,
-                        std::nullopt};
-  parameters[kOffset] = {"offset",    "%", "command offset", 0.0, !log_options.fit_offset,
-                         std::nullopt};
-  parameters[kVelocity0] = {surge ? "v0" : "omega0",       surge ? "model units/s" : "rad/s",
-                            "model velocity at t_0",       0.0,
-                            !log_options.fit_initial_rate, std::nullopt};
+  std::vector<ParameterSpec> parameters(kLogParameterCount);
+  parameters[kLogA] = {"a", "1/s", "decay rate (drag over inertia)", model.a, false, kMinimumA};
+  parameters[kLogScale] = {"k",
+                           "model input per % of command",
+                           "input scale: u = k (command + offset)",
+                           1.0,
+                           false,
+                           std::nullopt};
+  parameters[kLogOffset] = {"offset",    "%", "command offset", 0.0, !log_options.fit_offset,
+                            std::nullopt};
+  parameters[kLogVelocity0] = {surge ? "v0" : "omega0",       surge ? "model units/s" : "rad/s",
+                               "model velocity at t_0",       0.0,
+                               !log_options.fit_initial_rate, std::nullopt};
   return parameters;
 }
 
@@ -194,7 +200,7 @@ FitDefinition make_definition(const LogData& data, const Config& config,
   definition.source = data.source;
   definition.parameters = log_parameters(data, model, log_options);
   if (fixed_values) {
-    for (std::size_t i : {kA, kScale, kOffset}) {
+    for (std::size_t i : {kLogA, kLogScale, kLogOffset}) {
       definition.parameters[i].initial = (*fixed_values)[i];
       definition.parameters[i].fixed = true;
     }
@@ -212,7 +218,7 @@ FitDefinition make_definition(const LogData& data, const Config& config,
   set_initial_guess(definition,
                     initial_guess(data, model.b, model.gain, fixed_flags(definition.parameters),
                                   initial_values(definition.parameters)),
-                    kA);
+                    kLogA);
   definition.model =
       std::make_shared<LogModel>(std::make_shared<const LogData>(data), model.b, model.gain);
   return definition;
@@ -350,10 +356,10 @@ FitReport fit_log(const LogData& data, const Config& config, const LogFitOptions
 
 double validate_log(const FitReport& report, const LogData& other, const Config& config,
                     const LogFitOptions& log_options, const FitOptions& options) {
-  std::vector<double> values(kCount, 0.0);
-  values[kA] = report.find("a")->value;
-  values[kScale] = report.find("k")->value;
-  values[kOffset] = report.find("offset")->value;
+  std::vector<double> values(kLogParameterCount, 0.0);
+  values[kLogA] = report.find("a")->value;
+  values[kLogScale] = report.find("k")->value;
+  values[kLogOffset] = report.find("offset")->value;
   return validation_fit_percent(make_definition(other, config, log_options, values), options);
 }
 

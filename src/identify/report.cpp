@@ -4,13 +4,13 @@
 #include <iomanip>
 #include <sstream>
 
+#include "common/json_text.hpp"
+
 namespace jaia_aie::identify {
 
 namespace {
 
 using json = nlohmann::json;
-
-json number_or_null(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 
 json optional_number(const std::optional<double>& value) {
   return value ? number_or_null(*value) : json(nullptr);

@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <functional>
 #include <iostream>
-#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -22,7 +21,7 @@
 
 namespace jaia_aie::log {
 
-inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using grid::kNaN;
 
 /// One data row's values by field (NaN: missing) and where each field's cell begins.
 struct Row {

@@ -16,13 +16,14 @@
 #include <memory>
 
 #include "common/errors.hpp"
+#include "jaia_aie/step_grid.hpp"  // grid::kNaN
 #include "log/hdf5_layout.hpp"
 
 namespace jaia_aie::log {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using grid::kNaN;
 
 /// An HDF5 identifier closed by `close` when it goes out of scope.
 class Handle {

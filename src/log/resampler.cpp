@@ -4,7 +4,6 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <limits>
 #include <string>
 
 #include "common/errors.hpp"
@@ -14,7 +13,7 @@ namespace jaia_aie::log {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using grid::kNaN;
 constexpr int kChunkSteps = 1024;
 constexpr std::int64_t kMaxStepsInMemory = 4096;
 

@@ -1,19 +1,17 @@
 #include "replay/evaluation.hpp"
 
 #include <cstdio>
-#include <limits>
 #include <nlohmann/json.hpp>
 #include <utility>
+
+#include "common/json_text.hpp"
+#include "jaia_aie/step_grid.hpp"  // grid::kNaN
 
 namespace jaia_aie {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-nlohmann::json number_or_null(double value) {
-  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
-}
+using grid::kNaN;
 
 /// The error metrics: JSON key, table label, accumulators (one list for both outputs).
 struct Metric {

@@ -3,13 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 
 #include "common/errors.hpp"
+#include "common/json_text.hpp"
 #include "jaia_aie/angles.hpp"
+#include "jaia_aie/step_grid.hpp"         // grid::kNaN
 #include "replay/navigation_samples.hpp"  // NavigationTrack::every_sample_
 #include "replay/pipeline.hpp"
 
@@ -17,7 +18,7 @@ namespace jaia_aie {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using grid::kNaN;
 /// 95 % quantiles of χ² with 2 degrees of freedom and of the standard normal (two-sided).
 constexpr double kChiSquare95TwoDof = 5.991;
 constexpr double kNormal95 = 1.959964;
@@ -28,10 +29,6 @@ NavigationFilter<double> make_filter(const Config& config) {
   auto filter = NavigationFilter<double>::create(navigation_settings(config), &validation);
   if (!filter) throw InputError("configuration: " + std::string(validation.error));
   return *filter;
-}
-
-nlohmann::json number_or_null(double value) {
-  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
 }
 
 double fraction(std::int64_t inside, std::int64_t checked) {

@@ -2,17 +2,17 @@
 
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <stdexcept>
 
 #include "common/errors.hpp"
 #include "jaia_aie/angles.hpp"
+#include "jaia_aie/step_grid.hpp"  // grid::kNaN
 
 namespace jaia_aie {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using grid::kNaN;
 
 double degrees_0_360(double rad) { return wrap_360(rad * kDegreesPerRadian); }
 

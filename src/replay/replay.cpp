@@ -11,6 +11,7 @@
 #include "common/atomic_file.hpp"
 #include "common/checksum.hpp"
 #include "common/errors.hpp"
+#include "common/json_text.hpp"
 #include "replay/estimate_columns.hpp"
 #include "replay/navigation_thread.hpp"
 #include "replay/navigation_track.hpp"
@@ -89,10 +90,6 @@ std::vector<std::string> fault_warnings(const ReplayPipeline& pipeline) {
     }
   }
   return out;
-}
-
-nlohmann::json number_or_null(double value) {
-  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
 }
 
 /// {"aie": {"surge": {"no_measurement": n, ...}, "heading": {...}}, "kf": ..., "augkf": ...}

@@ -15,7 +15,7 @@ namespace {
 
 using Filter = NavigationFilter<double>;
 
-bool is_divergence(const Status& status) {
+bool navigation_diverged(const Status& status) {
   return status.has(kNonFiniteState) || status.has(kCovarianceNotPositiveDefinite);
 }
 
@@ -89,7 +89,7 @@ class NavigationPass {
 
  private:
   void check(const Status& status) {
-    if (is_divergence(status)) score_.diverged = true;
+    if (navigation_diverged(status)) score_.diverged = true;
   }
   void add(int slot, double value) {
     score_.log_likelihood[static_cast<std::size_t>(slot)] += value;

@@ -15,7 +15,7 @@ namespace jaia_aie::tune {
 namespace {
 
 /// Faults after which a filter's predictions mean nothing: the pass is scored −∞.
-bool is_divergence(const Status& status) {
+bool filter_diverged(const Status& status) {
   return status.has(kNonFiniteState) || status.has(kCovarianceNotPositiveDefinite) ||
          status.has(kNonFiniteCoefficients) || status.has(kInputRunaway) ||
          status.has(kNonFiniteInput);
@@ -28,7 +28,7 @@ Score run(FilterType& filter, const ChannelSeries& series, StepFunction&& step) 
   for (std::size_t k = 0; k < series.measured.size(); ++k) {
     const double y = series.measured[k];
     const Status status = step(filter, k, y);
-    if (is_divergence(status)) {
+    if (filter_diverged(status)) {
       score.diverged = true;
       break;
     }
@@ -90,7 +90,7 @@ Score score_aie_lead(const ChannelConfig& channel, double step_s, const ChannelS
   for (std::size_t k = 0; k < series.measured.size(); ++k) {
     const double y = series.measured[k];
     const Status status = aie.step(y);
-    if (is_divergence(status)) {
+    if (filter_diverged(status)) {
       score.diverged = true;
       break;
     }

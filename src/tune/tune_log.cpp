@@ -1,8 +1,8 @@
 #include "tune/tune_log.hpp"
 
 #include <cmath>
-#include <limits>
 
+#include "jaia_aie/step_grid.hpp"  // grid::kNaN
 #include "replay/navigation_track.hpp"
 #include "replay/pipeline.hpp"
 
@@ -11,7 +11,7 @@ namespace jaia_aie::tune {
 namespace {
 
 void blank_truth(GridStep& g) {
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  using grid::kNaN;
   g.true_north_m = g.true_east_m = g.true_heading_rad = g.true_speed_mps = kNaN;
   g.true_thrust_n = g.true_yaw_torque_nm = kNaN;
 }
