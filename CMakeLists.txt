@@ -12,7 +12,7 @@ option(JAIA_AIE_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(JAIA_AIE_BUILD_BENCHMARKS "Build the Google Benchmark executables" ${PROJECT_IS_TOP_LEVEL})
 option(JAIA_AIE_WERROR "Treat warnings as errors in this project's targets" OFF)
 option(JAIA_AIE_BUILD_PYTHON "Build the Python extension module (pyproject.toml turns it on)" OFF)
-option(JAIA_AIE_UNITY_BUILD "Compile the test executables and the command as unity builds (faster builds)" ON)
+option(JAIA_AIE_UNITY_BUILD "Compile the libraries, the test executables and the command as unity builds (faster builds)" ON)
 option(JAIA_AIE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(JAIA_AIE_FUZZ "Build the libFuzzer targets (clang; test/fuzz, scripts/fuzz.sh)" OFF)
 

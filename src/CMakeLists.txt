@@ -3,6 +3,10 @@ if(JAIA_AIE_FUZZ)
   # libFuzzer's coverage instrumentation of the parsers it feeds (the root CMakeLists.txt).
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
+# Unity builds (batches of 8 files; JAIA_AIE_UNITY_BUILD): the files of a library share the
+# JSON, Eigen and filter headers and their instantiations, so batches compile in about 55 % of
+# the compiler time of separate files (docs/testing.md, "CI duration").
+set(CMAKE_UNITY_BUILD ${JAIA_AIE_UNITY_BUILD})
 add_subdirectory(common)    # errors, atomic files, number formatting, the CSV dialect, geodesy
 add_subdirectory(config)    # JSON configuration (nlohmann-json)
 add_subdirectory(log)       # log schema, reading, resampling, measurements
