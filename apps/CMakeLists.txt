@@ -1,9 +1,9 @@
 add_executable(jaia-aie main.cpp cmd_replay.cpp cmd_model.cpp cmd_simulate.cpp cmd_evaluate.cpp
                         cmd_identify.cpp cmd_tune.cpp)
 target_include_directories(jaia-aie PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-# `jaia-aie --version`: the project's version, whose one home is project(VERSION).
-set_source_files_properties(main.cpp PROPERTIES
-  COMPILE_DEFINITIONS "JAIA_AIE_VERSION=\"${PROJECT_VERSION}\"")
+# `jaia-aie --version`: the project's version, whose one home is project(VERSION). Defined for
+# the whole target, so that main.cpp stays in the unity translation unit below.
+target_compile_definitions(jaia-aie PRIVATE JAIA_AIE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(jaia-aie PRIVATE jaia_aie_common jaia_aie_config jaia_aie_replay jaia_aie_sim
                                        jaia_aie_identify jaia_aie_tune CLI11::CLI11)
 jaia_aie_set_warnings(jaia-aie)
