@@ -129,7 +129,8 @@ class NavigationFilter {
     using std::isfinite;
     Status status;
     if (!precheck(kSensorGps, isfinite(north) && isfinite(east),
-                  valid_variance(variance_north) && valid_variance(variance_east), status))
+                  detail::finite_positive(variance_north) && detail::finite_positive(variance_east),
+                  status))
       return status;
     Eigen::Matrix<Scalar, 2, kStates> H;
     Vector2 predicted;
@@ -151,7 +152,7 @@ class NavigationFilter {
   Status fuse_heading(const Scalar& heading, const Scalar& variance) noexcept {
     using std::isfinite;
     Status status;
-    if (!precheck(kSensorHeading, isfinite(heading), valid_variance(variance), status))
+    if (!precheck(kSensorHeading, isfinite(heading), detail::finite_positive(variance), status))
       return status;
     if (compass_stuck(heading)) {
       ++sensors_[kSensorHeading].counts.rejected;
@@ -176,7 +177,7 @@ class NavigationFilter {
     const Vector2 v = ground_velocity();
     const Scalar speed = v.norm();
     if (!precheck(kSensorSog, isfinite(sog) && velocity_significant(settings_.min_sog_speed),
-                  valid_variance(variance), status))
+                  detail::finite_positive(variance), status))
       return status;
     const Scalar c = cos_heading(), s = sin_heading();
     Eigen::Matrix<Scalar, 1, kStates> H;
@@ -193,7 +194,7 @@ class NavigationFilter {
     const Vector2 v = ground_velocity();
     const Scalar speed2 = v.squaredNorm();
     if (!precheck(kSensorCog, isfinite(cog) && velocity_significant(settings_.min_course_speed),
-                  valid_variance(variance), status))
+                  detail::finite_positive(variance), status))
       return status;
     const Scalar c = cos_heading(), s = sin_heading();
     Eigen::Matrix<Scalar, 1, kStates> H;
@@ -260,10 +261,6 @@ class NavigationFilter {
   }
   NavigationFilter(const Settings& s, Unchecked) : settings_(s) { reset(); }
 
-  static bool valid_variance(const Scalar& v) noexcept {
-    using std::isfinite;
-    return isfinite(v) && v > Scalar(0);
-  }
   Scalar cos_heading() const noexcept {
     using std::cos;
     return cos(x_(kNavHeading));

@@ -135,13 +135,22 @@ NavigationSettings<Scalar> default_navigation_settings(InputSource source = Inpu
   return s;
 }
 
+namespace detail {
+/// Finite and > 0: what a setting's time constant or variance and a measurement's variance must
+/// be (NaN fails both tests).
+template <class Scalar>
+bool finite_positive(const Scalar& v) noexcept {
+  using std::isfinite;
+  return isfinite(v) && v > Scalar(0);
+}
+}  // namespace detail
+
 /// The check behind NavigationFilter::validate and create(): a static text naming the first
 /// invalid setting.
 template <class Scalar>
 Validation validate_navigation_settings(const NavigationSettings<Scalar>& s) noexcept {
   using std::isfinite;
   auto non_negative = [](const Scalar& v) { return isfinite(v) && !(v < Scalar(0)); };
-  auto positive = [](const Scalar& v) { return isfinite(v) && v > Scalar(0); };
   for (const NavigationChannel<Scalar>* c : {&s.speed, &s.yaw}) {
     const bool speed = c == &s.speed;
     if (c->driven() && !non_negative(c->a))
@@ -159,23 +168,27 @@ Validation validate_navigation_settings(const NavigationSettings<Scalar>& s) noe
     return {
         "navigation: 'heading_noise', 'current_noise' and 'compass_bias_noise' must be "
         "finite and >= 0"};
-  if (s.gps_bias && (!positive(s.gps_bias_sd) || !positive(s.gps_bias_time_constant)))
+  if (s.gps_bias && (!detail::finite_positive(s.gps_bias_sd) ||
+                     !detail::finite_positive(s.gps_bias_time_constant)))
     return {"navigation: 'gps_bias.sd_m' and 'gps_bias.time_constant_s' must be finite and > 0"};
   if (!s.x0.allFinite()) return {"navigation: 'x0' must be finite"};
   for (int i = 0; i < kNavMaxStates; ++i)
-    if (!positive(s.P0_diagonal(i))) return {"navigation: 'P0_diagonal' must be finite and > 0"};
+    if (!detail::finite_positive(s.P0_diagonal(i)))
+      return {"navigation: 'P0_diagonal' must be finite and > 0"};
   for (const MeasurementGate<Scalar>* g : {&s.gps, &s.heading, &s.sog, &s.cog})
-    if (!positive(g->threshold) || g->reset_rejections < 0 || !non_negative(g->reset_seconds))
+    if (!detail::finite_positive(g->threshold) || g->reset_rejections < 0 ||
+        !non_negative(g->reset_seconds))
       return {
           "navigation: a gate needs 'threshold' > 0, 'reset_rejections' >= 0 and "
           "'reset_seconds' >= 0"};
-  if (!positive(s.min_sog_speed) || !positive(s.min_course_speed))
+  if (!detail::finite_positive(s.min_sog_speed) || !detail::finite_positive(s.min_course_speed))
     return {"navigation: 'min_sog_speed' and 'min_course_speed' must be finite and > 0"};
   if (!non_negative(s.velocity_significance))
     return {"navigation: 'velocity_significance' must be finite and >= 0"};
   if (!non_negative(s.compass_stuck_seconds))
     return {"navigation: 'compass_stuck_seconds' must be finite and >= 0"};
-  if (!positive(s.max_substep_s)) return {"navigation: 'max_substep_s' must be finite and > 0"};
+  if (!detail::finite_positive(s.max_substep_s))
+    return {"navigation: 'max_substep_s' must be finite and > 0"};
   if (s.max_substeps < 1 || s.max_substeps > 10000)
     return {"navigation: 'max_substeps' must be in 1..10000"};
   return {};
