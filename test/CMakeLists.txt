@@ -1,13 +1,13 @@
 include(GoogleTest)
 
-# jaia_aie_add_gtest(NAME [SOURCES src...] [UNITY_GROUPS group src,src,... ...] [LIBS lib...]
-#                    [LABELS label...])
+# jaia_aie_add_gtest(NAME [LONG] [SANITIZE_AT_O0] [SOURCES src...]
+#                    [UNITY_GROUPS group src,src,... ...] [LIBS lib...] [LABELS label...])
 # Test executables are unity builds: the sources of one executable share the same template
 # instantiations (filters, references, Eigen kernels), which one translation unit compiles once.
 # SOURCES are combined in batches; UNITY_GROUPS names the groups explicitly (one translation unit
 # per group) where a single batch would be too large to compile in parallel.
 function(jaia_aie_add_gtest name)
-  cmake_parse_arguments(ARG "LONG" "" "SOURCES;UNITY_GROUPS;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "LONG;SANITIZE_AT_O0" "" "SOURCES;UNITY_GROUPS;LIBS;LABELS" ${ARGN})
   set(sources ${ARG_SOURCES})
   set(groups ${ARG_UNITY_GROUPS})
   while(groups)
@@ -33,6 +33,15 @@ function(jaia_aie_add_gtest name)
     # Tests whose long searches repeat the same code paths run a shorter version under the
     # sanitizers (each says what it shortens).
     target_compile_definitions(${name} PRIVATE JAIA_AIE_UNDER_SANITIZERS=1)
+    # SANITIZE_AT_O0: compiled at -O0 under the sanitizers, for a third to a half of the
+    # compiler time, where the tests run seconds longer at most. Not for an executable whose
+    # tests run header code for long, nor for one that instantiates what a compiled library runs
+    # (the filters, Ceres' Jets): the linker keeps one copy of each inline function, the test's,
+    # and the library would run it at -O0 too (the tuner's tests ran 3-22x longer; docs/testing.md,
+    # "CI duration").
+    if(ARG_SANITIZE_AT_O0)
+      target_compile_options(${name} PRIVATE -O0)
+    endif()
   endif()
   # LONG: the executable holds tests of tens of seconds. ctest starts tests of a higher COST
   # first; on a fresh clone, with no timing history, the long ones would otherwise run last,

@@ -3,4 +3,4 @@
 jaia_aie_add_gtest(config_tests
   SOURCES config_test.cpp json_binding_test.cpp robust_input_test.cpp
   LIBS jaia_aie_config
-  LABELS config)
+  LABELS config SANITIZE_AT_O0)

@@ -16,12 +16,9 @@ target_include_directories(jaia_aie_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src
 # own so that the sanitizer build can compile it at -O0: 2.9× less compiler time for tests that
 # then run seconds longer (the AIE's and the navigation's would run 6–12× longer; docs/testing.md,
 # "CI duration").
-jaia_aie_add_gtest(jaia_aie_core_kf_tests LABELS core UNITY_GROUPS
+jaia_aie_add_gtest(jaia_aie_core_kf_tests LABELS core SANITIZE_AT_O0 UNITY_GROUPS
   core_kf kalman_filter_test.cpp,fixed_symmetric_test.cpp,augmented_kf_test.cpp,estimation_quality_test.cpp,model_test.cpp,validation_test.cpp,instantiation_test.cpp)
 target_include_directories(jaia_aie_core_kf_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # random.hpp
-if(JAIA_AIE_SANITIZE)
-  target_compile_options(jaia_aie_core_kf_tests PRIVATE -O0)
-endif()
 # Every member of the real-time templates compiles for every scalar (explicit instantiations):
 # a check of the compiler's, with nothing to run. So the objects link into nothing and compile
 # at -O0 (a third of the compiler time at -O2), and only the optimised build makes them: in the
@@ -47,5 +44,6 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 # The Ceres Jet instantiation needs Ceres (found when the tools are built).
 if(TARGET Ceres::ceres)
-  jaia_aie_add_gtest(jaia_aie_core_jet_test SOURCES jet_test.cpp LIBS Ceres::ceres LABELS core)
+  jaia_aie_add_gtest(jaia_aie_core_jet_test SOURCES jet_test.cpp LIBS Ceres::ceres LABELS core
+                     SANITIZE_AT_O0)
 endif()

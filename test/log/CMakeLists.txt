@@ -6,7 +6,7 @@ jaia_aie_add_gtest(jaia_aie_log_tests
   SOURCES csv_dialect_test.cpp log_reader_test.cpp log_reader_columns_test.cpp
           tangent_plane_test.cpp increment_builder_test.cpp spill_tmpdir_test.cpp
   LIBS jaia_aie_log GeographicLib::GeographicLib
-  LABELS log)
+  LABELS log SANITIZE_AT_O0)
 target_compile_definitions(jaia_aie_log_tests PRIVATE
   JAIA_AIE_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
 
@@ -15,7 +15,7 @@ target_compile_definitions(jaia_aie_log_tests PRIVATE
 jaia_aie_add_gtest(jaia_aie_hdf5_tests
   SOURCES hdf5_test.cpp held_copies_test.cpp
   LIBS jaia_aie_log jaia_aie_sim
-  LABELS log)
+  LABELS log SANITIZE_AT_O0)
 
 include(${PROJECT_SOURCE_DIR}/test/support/cli_test.cmake)
 set(log_data ${CMAKE_CURRENT_SOURCE_DIR}/data)
