@@ -1,5 +1,6 @@
 #pragma once
-// Parsing a JSON document from text with errors that name FILE:LINE:COLUMN.
+// JSON text: parsing a document with errors that name FILE:LINE:COLUMN, and the numbers the
+// output documents write.
 #include <nlohmann/json.hpp>
 #include <string>
 
