@@ -36,9 +36,9 @@ function(jaia_aie_add_gtest name)
     # SANITIZE_AT_O0: compiled at -O0 under the sanitizers, for a third to a half of the
     # compiler time, where the tests run seconds longer at most. Not for an executable whose
     # tests run header code for long, nor for one that instantiates what a compiled library runs
-    # (the filters, Ceres' Jets): the linker keeps one copy of each inline function, the test's,
-    # and the library would run it at -O0 too (the tuner's tests ran 3-22x longer; docs/testing.md,
-    # "CI duration").
+    # (the filters, the identify fits' Jets): the linker keeps one copy of each inline function,
+    # the test's, and the library would run it at -O0 too (the tuner's tests ran 3-22x longer;
+    # docs/testing.md, "CI duration").
     if(ARG_SANITIZE_AT_O0)
       target_compile_options(${name} PRIVATE -O0)
     endif()
