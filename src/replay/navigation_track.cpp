@@ -60,6 +60,18 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   return s;
 }
 
+nlohmann::json navigation_noise_json(const NavigationConfig& config,
+                                     const NavigationSettings<double>& s) {
+  return {{"gps_sd_m", fix_sd_m(config)},
+          {"heading_sd_deg", compass_sd_deg(config)},
+          {"sog_sd_mps", config.sog_sd_mps},
+          {"process_noise",
+           {{"speed", s.speed.process_noise},
+            {"yaw", s.yaw.process_noise},
+            {"heading", s.heading_noise},
+            {"current", s.current_noise}}}};
+}
+
 double navigation_input(InputSource source, const StepEstimates::Channel& channel) {
   switch (source) {
     case InputSource::kAie:
@@ -316,21 +328,10 @@ nlohmann::json NavigationTrack::summary_json() const {
   nlohmann::json smoother = nlohmann::json::object();
   for (const auto& [bit, name] : kStatusBitNames)
     if (smoother_.status().has(bit)) smoother[name] = true;
-  // The noise the filter ran with: the configuration's nulls resolved (its bias states, the
-  // library's defaults for the input source), so a reader need not derive them.
-  const NavigationSettings<double>& s = filter_.settings();
-  const nlohmann::json noise = {{"gps_sd_m", fix_sd_m(config_)},
-                                {"heading_sd_deg", compass_sd_deg(config_)},
-                                {"sog_sd_mps", config_.sog_sd_mps},
-                                {"process_noise",
-                                 {{"speed", s.speed.process_noise},
-                                  {"yaw", s.yaw.process_noise},
-                                  {"heading", s.heading_noise},
-                                  {"current", s.current_noise}}}};
   return {{"input_source",
            {{"surge", input_source_name(config_.surge_source)},
             {"heading", input_source_name(config_.heading_source)}}},
-          {"noise", noise},
+          {"noise", navigation_noise_json(config_, filter_.settings())},
           {"sensors", sensors},
           {"innovation_units",
            {{"gps", "m (per axis)"}, {"heading", "deg"}, {"sog", "m/s"}, {"cog", "deg"}}},

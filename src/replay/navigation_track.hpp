@@ -31,6 +31,12 @@ namespace jaia_aie {
 /// `tune` build them.
 NavigationSettings<double> navigation_settings(const Config& config);
 
+/// The sensor σs and process noise a navigation filter of `settings` runs with under `config`,
+/// the configuration's nulls resolved: summary.json's `navigation.noise` and `tune`'s chosen
+/// values.
+nlohmann::json navigation_noise_json(const NavigationConfig& config,
+                                     const NavigationSettings<double>& settings);
+
 /// The input a channel of source `source` holds after a grid step (replay's hold_inputs):
 /// "nominal" is the known-input KF's (kf.nominal_input, or the logged command with kf.input
 /// "command").

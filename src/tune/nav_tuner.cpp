@@ -146,15 +146,8 @@ NavigationTuning tune_navigation(const TuneLog& log, Config& config, const FixHo
 }
 
 nlohmann::json NavigationTuning::to_json(const Config& tuned) const {
-  nlohmann::json chosen = nlohmann::json::object();
-  const NavigationSettings<double> s = navigation_settings(tuned);
-  chosen["process_noise"] = {{"speed", s.speed.process_noise},
-                             {"yaw", s.yaw.process_noise},
-                             {"heading", s.heading_noise},
-                             {"current", s.current_noise}};
-  chosen["gps_sd_m"] = fix_sd_m(tuned.navigation);
-  chosen["heading_sd_deg"] = compass_sd_deg(tuned.navigation);
-  chosen["sog_sd_mps"] = tuned.navigation.sog_sd_mps;
+  // The noise the filter runs with, the configuration's nulls resolved.
+  const nlohmann::json chosen = navigation_noise_json(tuned.navigation, navigation_settings(tuned));
   return {{"chosen", chosen},
           {"objective",
            {{"unit", "log-likelihood per scored innovation or withheld fix"},
