@@ -13,8 +13,12 @@ nanobind_add_module(_core NOMINSIZE
   src/module.cpp src/filters.cpp src/navigation.cpp src/commands.cpp)
 target_link_libraries(_core PRIVATE ${JAIA_AIE_PYTHON_LIBRARIES})
 # jaia_aie.__version__: the project's version (CMakeLists.txt, its one home; the command's too).
-set_source_files_properties(src/module.cpp PROPERTIES
-  COMPILE_DEFINITIONS "JAIA_AIE_VERSION=\"${PROJECT_VERSION}\"")
+# Defined for the target, not for module.cpp alone: a source with properties of its own would
+# leave the unity build.
+target_compile_definitions(_core PRIVATE JAIA_AIE_VERSION="${PROJECT_VERSION}")
+# One translation unit: the bindings instantiate the same filters and Eigen kernels (compiler
+# CPU 61 s as four files, 36 s as one; docs/testing.md, "CI duration").
+set_target_properties(_core PROPERTIES UNITY_BUILD ${JAIA_AIE_UNITY_BUILD})
 # nanobind's headers as system headers: this project's warnings are for its own code.
 target_include_directories(_core SYSTEM PRIVATE ${NB_DIR}/include)
 jaia_aie_set_warnings(_core)
