@@ -71,6 +71,7 @@ class NavigationFilter {
     time_ = 0.0;
     started_ = false;
     input_speed_ = input_yaw_ = Scalar(0);
+    yaw_noise_ = detail::scheduled_yaw_noise(settings_, Scalar(0));
     sensors_ = {};
     stuck_value_ = std::numeric_limits<Scalar>::quiet_NaN();
     stuck_since_ = 0.0;
@@ -87,6 +88,20 @@ class NavigationFilter {
     }
     input_speed_ = speed_input;
     input_yaw_ = yaw_input;
+    return status;
+  }
+
+  /// The rudder command held over the following predictions, for the yaw-rate noise schedule
+  /// (settings().yaw_noise_schedule; without it the command changes nothing). A non-finite
+  /// command is not taken (the previous one stays) and is reported.
+  Status set_yaw_command(const Scalar& command) noexcept {
+    using std::isfinite;
+    Status status;
+    if (!isfinite(command)) {
+      status.set(kNonFiniteInput);
+      return status;
+    }
+    yaw_noise_ = detail::scheduled_yaw_noise(settings_, command);
     return status;
   }
 
@@ -312,7 +327,8 @@ class NavigationFilter {
 
   /// One sub-step of length h (navigation_model.hpp).
   void substep(const Scalar& h) noexcept {
-    detail::navigation_substep(settings_, input_speed_, input_yaw_, h, x_, P_, transition_);
+    detail::navigation_substep(settings_, input_speed_, input_yaw_, yaw_noise_, h, x_, P_,
+                               transition_);
   }
 
   Status update_scalar(NavigationSensor sensor, const Scalar& innovation,
@@ -440,6 +456,7 @@ class NavigationFilter {
   double time_ = 0.0;
   bool started_ = false;
   Scalar input_speed_{}, input_yaw_{};
+  Scalar yaw_noise_{};  ///< q_r under the held command (set_yaw_command)
   std::array<SensorState, kNavigationSensors> sensors_{};
   Scalar stuck_value_{};  ///< the last compass reading and the time it was first seen
   double stuck_since_ = 0.0;

@@ -113,11 +113,12 @@ Eigen::Matrix<Scalar, N, N> covariance_times_transition_transposed(const Transit
 
 /// One sub-step of length h with the inputs held: x by the discretised dynamics,
 /// P ← F P Fᵀ + Q h (first-order white-noise discretisation, Q diagonal) and Φ ← F Φ. The GPS
-/// bias is discretised exactly: b ← e b, Q_b = σ² (1 − e²), e = e^(−h/τ).
+/// bias is discretised exactly: b ← e b, Q_b = σ² (1 − e²), e = e^(−h/τ). yaw_noise is the yaw
+/// rate's intensity q_r for this sub-step (scheduled_yaw_noise).
 template <class Scalar, int N>
 void navigation_substep(const NavigationSettings<Scalar>& settings, const Scalar& speed_input,
-                        const Scalar& yaw_input, const Scalar& h, Eigen::Matrix<Scalar, N, 1>& x,
-                        Eigen::Matrix<Scalar, N, N>& P,
+                        const Scalar& yaw_input, const Scalar& yaw_noise, const Scalar& h,
+                        Eigen::Matrix<Scalar, N, 1>& x, Eigen::Matrix<Scalar, N, N>& P,
                         Eigen::Matrix<Scalar, N, N>& transition) noexcept {
   using std::cos;
   using std::exp;
@@ -144,7 +145,7 @@ void navigation_substep(const NavigationSettings<Scalar>& settings, const Scalar
   apply_navigation_jacobian(F, P);
   P(kNavHeading, kNavHeading) += settings.heading_noise * h;
   P(kNavSpeed, kNavSpeed) += settings.speed.process_noise * h;
-  P(kNavYawRate, kNavYawRate) += settings.yaw.process_noise * h;
+  P(kNavYawRate, kNavYawRate) += yaw_noise * h;
   P(kNavCurrentNorth, kNavCurrentNorth) += settings.current_noise * h;
   P(kNavCurrentEast, kNavCurrentEast) += settings.current_noise * h;
   if (settings.gps_bias) {

@@ -47,6 +47,18 @@ struct NavigationChannel {
   bool driven() const noexcept { return source != InputSource::kNone; }
 };
 
+/// The yaw-rate noise scheduled by the rudder command (off by default). The vehicle turns when
+/// its rudder is over, so its yaw rate may change fast then and slowly on a steady leg:
+/// q_r(c) = q + (full_noise − q) · min(1, (c / full_command)²), with q = yaw.process_noise and c
+/// the command last given to set_yaw_command (0 before the first). Only the process noise follows
+/// the command, never the dynamics (docs/navigation.md, "The yaw-rate noise schedule").
+template <class Scalar>
+struct YawNoiseSchedule {
+  bool enabled = false;
+  Scalar full_noise{};    ///< q_r at |c| >= full_command [rad²/s³]
+  Scalar full_command{};  ///< the command of full noise, in the command's unit (% of rudder)
+};
+
 /// The χ² gate and the recovery rule of one sensor: an innovation whose NIS exceeds `threshold`
 /// is rejected; after at least `reset_rejections` consecutive rejections spanning at least
 /// `reset_seconds` (a jump, not an outlier) the measured states are reset (reset_rejections = 0:
@@ -65,11 +77,12 @@ inline constexpr double kChiSquare999OneDof = 10.83;
 template <class Scalar>
 struct NavigationSettings {
   using StateVector = Eigen::Matrix<Scalar, kNavMaxStates, 1>;
-  NavigationChannel<Scalar> speed;  ///< U' = -a_s U + γ_s b_s u_s
-  NavigationChannel<Scalar> yaw;    ///< r' = -a_h r + γ_h b_h u_h
-  Scalar heading_noise{};           ///< q_ψ [rad²/s]
-  Scalar current_noise{};           ///< q_c per axis [m²/s³] (random walk)
-  Scalar compass_bias_noise{};      ///< q_b [rad²/s] (random walk; with compass_bias only)
+  NavigationChannel<Scalar> speed;              ///< U' = -a_s U + γ_s b_s u_s
+  NavigationChannel<Scalar> yaw;                ///< r' = -a_h r + γ_h b_h u_h
+  YawNoiseSchedule<Scalar> yaw_noise_schedule;  ///< yaw.process_noise scheduled by the command
+  Scalar heading_noise{};                       ///< q_ψ [rad²/s]
+  Scalar current_noise{};                       ///< q_c per axis [m²/s³] (random walk)
+  Scalar compass_bias_noise{};  ///< q_b [rad²/s] (random walk; with compass_bias only)
   /// The fix is position + b_gps + white noise, b_gps per axis a first-order Gauss–Markov
   /// process b' = −b / τ + w of stationary std gps_bias_sd (off: the fix is position + white).
   bool gps_bias = true;
@@ -145,6 +158,18 @@ bool finite_positive(const Scalar& v) noexcept {
 }
 }  // namespace detail
 
+namespace detail {
+/// The yaw rate's process-noise intensity under a held command (YawNoiseSchedule).
+template <class Scalar>
+Scalar scheduled_yaw_noise(const NavigationSettings<Scalar>& s, const Scalar& command) noexcept {
+  const Scalar q = s.yaw.process_noise;
+  if (!s.yaw_noise_schedule.enabled) return q;
+  const Scalar ratio = command / s.yaw_noise_schedule.full_command;
+  const Scalar weight = ratio * ratio < Scalar(1) ? ratio * ratio : Scalar(1);
+  return q + (s.yaw_noise_schedule.full_noise - q) * weight;
+}
+}  // namespace detail
+
 /// The check behind NavigationFilter::validate and create(): a static text naming the first
 /// invalid setting.
 template <class Scalar>
@@ -168,6 +193,11 @@ Validation validate_navigation_settings(const NavigationSettings<Scalar>& s) noe
     return {
         "navigation: 'heading_noise', 'current_noise' and 'compass_bias_noise' must be "
         "finite and >= 0"};
+  if (s.yaw_noise_schedule.enabled && (!non_negative(s.yaw_noise_schedule.full_noise) ||
+                                       !detail::finite_positive(s.yaw_noise_schedule.full_command)))
+    return {
+        "navigation: 'yaw_noise_schedule' needs 'full_noise' finite and >= 0 and "
+        "'full_command' finite and > 0"};
   if (s.gps_bias && (!detail::finite_positive(s.gps_bias_sd) ||
                      !detail::finite_positive(s.gps_bias_time_constant)))
     return {"navigation: 'gps_bias.sd_m' and 'gps_bias.time_constant_s' must be finite and > 0"};

@@ -44,8 +44,12 @@ Eigen::VectorXd comparable(const Eigen::VectorXd& full, const Eigen::VectorXd& e
 /// The header filter's counts per sensor at the end of the run (to prove the paths ran).
 using SensorCounts = std::array<NavigationSensorCounts, kNavigationSensors>;
 
+/// A rudder command for the yaw-rate noise schedule, given to both filters before each
+/// prediction (none: nothing is given).
+using Command = double (*)(double time);
+
 void expect_matches_dense(const Scenario& scenario, const NavigationSettings<double>& settings,
-                          SensorCounts& counts) {
+                          SensorCounts& counts, Command command = nullptr) {
   NavigationFilter<double> filter(settings);
   DenseNavigationFilter dense(settings);
   const std::vector<int>& states = dense.states();
@@ -56,6 +60,10 @@ void expect_matches_dense(const Scenario& scenario, const NavigationSettings<dou
   std::vector<reference::DenseRecord> dense_records;
   for (std::size_t i = 0; i < scenario.events.size(); ++i) {
     const nav_testing::Event& e = scenario.events[i];
+    if (command) {
+      ASSERT_TRUE(filter.set_yaw_command(command(e.time)).ok());
+      dense.set_yaw_command(command(e.time));
+    }
     ASSERT_TRUE(filter.predict_to(e.time).ok());
     ASSERT_TRUE(dense.predict_to(e.time));
     nav_testing::feed(filter, e);
@@ -145,6 +153,18 @@ TEST(NavigationFilter, MatchesDenseReferenceWithoutBiases) {
   settings.gps_bias = false;
   SensorCounts counts;
   expect_matches_dense(s, settings, counts);
+  EXPECT_GT(counts[kSensorGps].fused, 250);
+}
+
+// The yaw-rate noise scheduled by a rudder command that sweeps through zero, the quadratic part
+// and saturation (|c| up to 1.5 full_command), in the kinematic filter.
+TEST(NavigationFilter, MatchesDenseReferenceWithScheduledYawNoise) {
+  const Scenario s = nav_testing::simulate(15, 300.0, Faults{}, 0.01, 0.0025, 2.5e-5);
+  NavigationSettings<double> settings = default_navigation_settings<double>(InputSource::kNone);
+  settings.yaw.process_noise = 0.02;
+  settings.yaw_noise_schedule = {true, 0.3, 50.0};
+  SensorCounts counts;
+  expect_matches_dense(s, settings, counts, [](double t) { return 75.0 * std::sin(0.05 * t); });
   EXPECT_GT(counts[kSensorGps].fused, 250);
 }
 

@@ -85,13 +85,15 @@ TEST(NoAllocation, EveryStepFunction) {
   EXPECT_NE(all_bits & kInputReset, 0u);
 }
 
-// The navigation filter (with and without its optional biases) and the RTS smoother: every fuse,
-// including missing samples, bad variances, gate rejections, resets, a frozen compass, a backwards
-// time and a long gap, then the backward pass over records stored before arming.
+// The navigation filter (with and without its optional biases and yaw-noise schedule) and the
+// RTS smoother: every fuse, including missing samples, bad variances, gate rejections, resets, a
+// frozen compass, a backwards time and a long gap, then the backward pass over records stored
+// before arming.
 void navigation_steps(InputSource source, bool biases, std::uint32_t& all_bits, double& sink) {
   using Filter = NavigationFilter<double>;
   NavigationSettings<double> settings = default_navigation_settings<double>(source);
   settings.gps_bias = settings.compass_bias = biases;
+  settings.yaw_noise_schedule = {biases, 0.3, 50.0};  // scheduled with the biases
   std::optional<Filter> created = Filter::create(settings);
   ASSERT_TRUE(created.has_value());
   Filter& f = *created;
@@ -107,6 +109,7 @@ void navigation_steps(InputSource source, bool biases, std::uint32_t& all_bits, 
     const bool frozen = k > 1000 && k < 1100;
     if (k % 10 == 0) {
       all_bits |= f.set_inputs(0.7, 0.18).bits;
+      all_bits |= f.set_yaw_command(60.0 * std::sin(0.05 * t)).bits;
       const double jump = (k > 3000 && k < 3300) ? 40.0 : 0.0;  // rejected, then reset
       const double north = 75.0 * std::sin(psi) + 0.5 * std::sin(1.7 * k) + jump;
       all_bits |= f.fuse_gps(k % 370 == 0 ? nan : north, -75.0 * std::cos(psi), 2.25, 2.25).bits;

@@ -59,6 +59,11 @@ class DenseNavigationFilter {
     u_yaw_ = uh;
   }
 
+  /// The rudder command of the yaw-rate noise schedule, written out from its definition
+  /// (navigation_settings.hpp, YawNoiseSchedule): full noise at |c| >= full_command, q at 0,
+  /// quadratic between.
+  void set_yaw_command(double c) { yaw_command_ = c; }
+
   /// Returns false for a time before the current one (nothing changes).
   bool predict_to(double t) {
     if (started_ && t < time) return false;
@@ -247,7 +252,13 @@ class DenseNavigationFilter {
     Mat Q = Mat::Zero(n_, n_);
     Q(kNavHeading, kNavHeading) = s_.heading_noise * h;
     Q(kNavSpeed, kNavSpeed) = s_.speed.process_noise * h;
-    Q(kNavYawRate, kNavYawRate) = s_.yaw.process_noise * h;
+    double q_yaw = s_.yaw.process_noise;
+    if (s_.yaw_noise_schedule.enabled) {
+      const double c = std::abs(yaw_command_), full = s_.yaw_noise_schedule.full_command;
+      const double fraction = c >= full ? 1.0 : (c * c) / (full * full);
+      q_yaw = (1.0 - fraction) * s_.yaw.process_noise + fraction * s_.yaw_noise_schedule.full_noise;
+    }
+    Q(kNavYawRate, kNavYawRate) = q_yaw * h;
     Q(kNavCurrentNorth, kNavCurrentNorth) = s_.current_noise * h;
     Q(kNavCurrentEast, kNavCurrentEast) = s_.current_noise * h;
     if (gps_bias_north_ >= 0) {
@@ -306,6 +317,7 @@ class DenseNavigationFilter {
   int n_ = 0, gps_bias_north_ = -1, compass_bias_ = -1;
   bool started_ = false;
   double u_speed_ = 0.0, u_yaw_ = 0.0;
+  double yaw_command_ = 0.0;
   bool initialised_[4] = {false, false, false, false};
   int run_[4] = {0, 0, 0, 0};
   double run_start_[4] = {0, 0, 0, 0};
