@@ -73,8 +73,7 @@ class NavigationFilter {
     input_speed_ = input_yaw_ = Scalar(0);
     yaw_noise_ = detail::scheduled_yaw_noise(settings_, Scalar(0));
     sensors_ = {};
-    stuck_value_ = std::numeric_limits<Scalar>::quiet_NaN();
-    stuck_since_ = 0.0;
+    compass_stuck_ = {};
   }
 
   /// Inputs u_s, u_h held over the following predictions (ignored by a channel of source
@@ -91,17 +90,15 @@ class NavigationFilter {
     return status;
   }
 
-  /// The rudder command held over the following predictions, for the yaw-rate noise schedule
-  /// (settings().yaw_noise_schedule; without it the command changes nothing). A non-finite
-  /// command is not taken (the previous one stays) and is reported.
+  /// The rudder command held over the following predictions, for settings().yaw_noise_schedule
+  /// (without it the command changes nothing); a non-finite one is reported, not taken.
   Status set_yaw_command(const Scalar& command) noexcept {
     using std::isfinite;
     Status status;
-    if (!isfinite(command)) {
+    if (isfinite(command))
+      yaw_noise_ = detail::scheduled_yaw_noise(settings_, command);
+    else
       status.set(kNonFiniteInput);
-      return status;
-    }
-    yaw_noise_ = detail::scheduled_yaw_noise(settings_, command);
     return status;
   }
 
@@ -169,7 +166,7 @@ class NavigationFilter {
     Status status;
     if (!precheck(kSensorHeading, isfinite(heading), detail::finite_positive(variance), status))
       return status;
-    if (compass_stuck(heading)) {
+    if (compass_stuck_.frozen(heading, time_, settings_.compass_stuck_seconds)) {
       ++sensors_[kSensorHeading].counts.rejected;
       status.set(kHeadingRejected);
       return status;
@@ -296,19 +293,6 @@ class NavigationFilter {
     const Scalar speed2 = v.squaredNorm();
     const Scalar k = settings_.velocity_significance;
     return !(speed2 < minimum * minimum) && !(speed2 < k * k * variance);
-  }
-
-  /// A reading bit-identical to the previous ones for at least compass_stuck_seconds is a
-  /// frozen sensor (a noisy compass never repeats itself that long; sample-and-hold duplicates
-  /// of a slower sensor last one of its periods): rejected until the value changes.
-  bool compass_stuck(const Scalar& heading) noexcept {
-    if (!(heading == stuck_value_)) {
-      stuck_value_ = heading;
-      stuck_since_ = time_;
-      return false;
-    }
-    const Scalar limit = settings_.compass_stuck_seconds;
-    return limit > Scalar(0) && time_ - stuck_since_ >= static_cast<double>(limit);
   }
 
   /// A missing (or too slow) sample is skipped with kNoMeasurement; a bad variance reported.
@@ -458,8 +442,7 @@ class NavigationFilter {
   Scalar input_speed_{}, input_yaw_{};
   Scalar yaw_noise_{};  ///< q_r under the held command (set_yaw_command)
   std::array<SensorState, kNavigationSensors> sensors_{};
-  Scalar stuck_value_{};  ///< the last compass reading and the time it was first seen
-  double stuck_since_ = 0.0;
+  detail::FrozenSensorCheck<Scalar> compass_stuck_{};
 };
 
 }  // namespace jaia_aie

@@ -5,6 +5,7 @@
 // covariance update every measurement shares.
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 
 #include "jaia_aie/navigation_settings.hpp"
 
@@ -32,6 +33,23 @@ struct NavigationSensorState {
   int rejection_run = 0;
   double run_start = 0.0;
   bool initialised = false;
+};
+
+/// A reading bit-identical to the previous ones for at least `limit` seconds is a frozen sensor
+/// (a noisy compass never repeats itself that long; sample-and-hold duplicates of a slower
+/// sensor last one of its periods): rejected until the value changes (limit 0: no check).
+template <class Scalar>
+struct FrozenSensorCheck {
+  Scalar value = std::numeric_limits<Scalar>::quiet_NaN();  ///< the last reading
+  double since = 0.0;                                       ///< when it was first seen
+  bool frozen(const Scalar& reading, double time, const Scalar& limit) noexcept {
+    if (!(reading == value)) {
+      value = reading;
+      since = time;
+      return false;
+    }
+    return limit > Scalar(0) && time - since >= static_cast<double>(limit);
+  }
 };
 
 /// The gate settings of a sensor.
