@@ -156,9 +156,7 @@ bool finite_positive(const Scalar& v) noexcept {
   using std::isfinite;
   return isfinite(v) && v > Scalar(0);
 }
-}  // namespace detail
 
-namespace detail {
 /// The yaw rate's process-noise intensity under a held command (YawNoiseSchedule).
 template <class Scalar>
 Scalar scheduled_yaw_noise(const NavigationSettings<Scalar>& s, const Scalar& command) noexcept {
