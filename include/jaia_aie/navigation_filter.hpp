@@ -71,7 +71,7 @@ class NavigationFilter {
     time_ = 0.0;
     started_ = false;
     input_speed_ = input_yaw_ = Scalar(0);
-    yaw_noise_ = detail::scheduled_yaw_noise(settings_, Scalar(0));
+    yaw_noise_ = settings_.yaw.process_noise;  // no command yet: the unscheduled noise
     sensors_ = {};
     compass_stuck_ = {};
   }

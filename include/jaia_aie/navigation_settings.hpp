@@ -49,12 +49,15 @@ struct NavigationChannel {
 
 /// The yaw-rate noise scheduled by the rudder command (off by default). The vehicle turns when
 /// its rudder is over, so its yaw rate may change fast then and slowly on a steady leg:
-/// q_r(c) = q + (full_noise − q) · min(1, (c / full_command)²), with q = yaw.process_noise and c
-/// the command last given to set_yaw_command (0 before the first). Only the process noise follows
-/// the command, never the dynamics (docs/navigation.md, "The yaw-rate noise schedule").
+/// q_r(c) = quiet_noise + (full_noise − quiet_noise) · min(1, (c / full_command)²), with c the
+/// command last given to set_yaw_command. Before the first command (and after reset()) the
+/// filter has no command to schedule by and uses yaw.process_noise, so a log or a vehicle
+/// without commands runs the unscheduled filter. Only the process noise follows the command,
+/// never the dynamics (docs/navigation.md, "The yaw-rate noise schedule").
 template <class Scalar>
 struct YawNoiseSchedule {
   bool enabled = false;
+  Scalar quiet_noise{};   ///< q_r at c = 0 [rad²/s³]
   Scalar full_noise{};    ///< q_r at |c| >= full_command [rad²/s³]
   Scalar full_command{};  ///< the command of full noise, in the command's unit (% of rudder)
 };
@@ -122,6 +125,13 @@ NavigationSettings<Scalar> default_navigation_settings(InputSource source = Inpu
   // q = (0.96 / 3 rad/s²)² · 1 s ≈ 0.1 (docs/navigation.md, "Defaults"). The earlier 0.01 took
   // 0.1 rad/s per second, 10σ below a hard turn, and the filter lagged every turn.
   s.yaw = {heading.a, heading.b, heading.gain, source, Scalar(driven ? 0.025 : 0.1)};
+  // The schedule's values for a kinematic yaw rate (off here; replay turns it on for source
+  // "none"). The rudder's share of the yaw acceleration is b c, so its variance goes as c².
+  // Full rudder takes r to r_max ≈ 0.96 rad/s within the yaw time constant I / N_r ≈ 0.43 s: a
+  // 3σ change over it gives q₁ = (0.96 / 3)² / 0.43 ≈ 0.24 at c₁ = 100 %. With the rudder
+  // centred q₀ covers what no command explains (a wave, a gust): 0.045 rad/s² over 1 s, 0.002
+  // (docs/navigation.md, "The yaw-rate noise schedule").
+  s.yaw_noise_schedule = {false, Scalar(0.002), Scalar(0.24), Scalar(100.0)};
   s.heading_noise = Scalar(1e-6);       // 0.06°/√s: keeps P positive definite when r ≈ 0
   s.current_noise = Scalar(2.5e-5);     // 0.05 m/s over 100 s
   s.compass_bias_noise = Scalar(5e-7);  // 1° over 10 min
@@ -160,11 +170,11 @@ bool finite_positive(const Scalar& v) noexcept {
 /// The yaw rate's process-noise intensity under a held command (YawNoiseSchedule).
 template <class Scalar>
 Scalar scheduled_yaw_noise(const NavigationSettings<Scalar>& s, const Scalar& command) noexcept {
-  const Scalar q = s.yaw.process_noise;
-  if (!s.yaw_noise_schedule.enabled) return q;
-  const Scalar ratio = command / s.yaw_noise_schedule.full_command;
+  const YawNoiseSchedule<Scalar>& schedule = s.yaw_noise_schedule;
+  if (!schedule.enabled) return s.yaw.process_noise;
+  const Scalar ratio = command / schedule.full_command;
   const Scalar weight = ratio * ratio < Scalar(1) ? ratio * ratio : Scalar(1);
-  return q + (s.yaw_noise_schedule.full_noise - q) * weight;
+  return schedule.quiet_noise + (schedule.full_noise - schedule.quiet_noise) * weight;
 }
 }  // namespace detail
 
@@ -191,11 +201,13 @@ Validation validate_navigation_settings(const NavigationSettings<Scalar>& s) noe
     return {
         "navigation: 'heading_noise', 'current_noise' and 'compass_bias_noise' must be "
         "finite and >= 0"};
-  if (s.yaw_noise_schedule.enabled && (!non_negative(s.yaw_noise_schedule.full_noise) ||
-                                       !detail::finite_positive(s.yaw_noise_schedule.full_command)))
+  const YawNoiseSchedule<Scalar>& schedule = s.yaw_noise_schedule;
+  if (schedule.enabled &&
+      (!non_negative(schedule.quiet_noise) || !non_negative(schedule.full_noise) ||
+       !detail::finite_positive(schedule.full_command)))
     return {
-        "navigation: 'yaw_noise_schedule' needs 'full_noise' finite and >= 0 and "
-        "'full_command' finite and > 0"};
+        "navigation: 'yaw_noise_schedule' needs 'quiet_noise' and 'full_noise' finite and >= 0 "
+        "and 'full_command' finite and > 0"};
   if (s.gps_bias && (!detail::finite_positive(s.gps_bias_sd) ||
                      !detail::finite_positive(s.gps_bias_time_constant)))
     return {"navigation: 'gps_bias.sd_m' and 'gps_bias.time_constant_s' must be finite and > 0"};

@@ -298,25 +298,27 @@ TEST(NavigationValidation, CreateReportsAndConstructorThrows) {
   s.min_course_speed = -0.1;
   expect_invalid(s, "min_course_speed");
   s = good;
-  s.yaw_noise_schedule = {true, 0.3, 0.0};
+  s.yaw_noise_schedule = {true, 0.02, 0.3, 0.0};
   expect_invalid(s, "full_command");
-  s.yaw_noise_schedule = {true, -0.1, 50.0};
+  s.yaw_noise_schedule = {true, 0.02, -0.1, 50.0};
   expect_invalid(s, "full_noise");
+  s.yaw_noise_schedule = {true, std::numeric_limits<double>::quiet_NaN(), 0.3, 50.0};
+  expect_invalid(s, "quiet_noise");
   // A kinematic channel ignores a and b; a schedule that is off is not read.
   s = good;
   s.speed.source = InputSource::kNone;
   s.speed.a = std::numeric_limits<double>::quiet_NaN();
-  s.yaw_noise_schedule = {false, -1.0, 0.0};
+  s.yaw_noise_schedule = {false, -1.0, -1.0, 0.0};
   EXPECT_TRUE(NavigationFilter<double>::create(s).has_value());
 }
 
 // The yaw rate's variance grows by q_r(c) h over one prediction of a random-walk yaw rate (its
-// row of F is the identity's), with q_r(c) = q + (q_full − q) min(1, (c / c_full)²): written
-// out here for q = 0.02, q_full = 0.3, c_full = 50.
+// row of F is the identity's), with q_r(c) = q₀ + (q₁ − q₀) min(1, (c / c₁)²): written out here
+// for q₀ = 0.02, q₁ = 0.3, c₁ = 50, and yaw.process_noise = 0.1 until a command is given.
 TEST(NavigationYawNoiseSchedule, VarianceGrowsByTheScheduledIntensity) {
   NavigationSettings<double> s = default_navigation_settings<double>(InputSource::kNone);
-  s.yaw.process_noise = 0.02;
-  s.yaw_noise_schedule = {true, 0.3, 50.0};
+  s.yaw.process_noise = 0.1;
+  s.yaw_noise_schedule = {true, 0.02, 0.3, 50.0};
   const double h = 0.1;  // one sub-step (max_substep_s 0.25)
   auto growth = [&](const NavigationSettings<double>& settings, double command) {
     NavigationFilter<double> f(settings);
@@ -328,7 +330,7 @@ TEST(NavigationYawNoiseSchedule, VarianceGrowsByTheScheduledIntensity) {
   };
   // Differences of entries of O(0.01): their round-off is ~1e-17.
   constexpr double kTolerance = 1e-15;
-  EXPECT_NEAR(growth(s, std::numeric_limits<double>::quiet_NaN()), 0.02 * h, kTolerance);
+  EXPECT_NEAR(growth(s, std::numeric_limits<double>::quiet_NaN()), 0.1 * h, kTolerance);
   EXPECT_NEAR(growth(s, 0.0), 0.02 * h, kTolerance);
   EXPECT_NEAR(growth(s, 25.0), (0.02 + 0.28 * 0.25) * h, kTolerance);
   EXPECT_NEAR(growth(s, -25.0), (0.02 + 0.28 * 0.25) * h, kTolerance);
@@ -336,7 +338,7 @@ TEST(NavigationYawNoiseSchedule, VarianceGrowsByTheScheduledIntensity) {
   EXPECT_NEAR(growth(s, -80.0), 0.3 * h, kTolerance);
   NavigationSettings<double> off = s;
   off.yaw_noise_schedule.enabled = false;
-  EXPECT_NEAR(growth(off, 80.0), 0.02 * h, kTolerance);
+  EXPECT_NEAR(growth(off, 80.0), 0.1 * h, kTolerance);
 
   // A non-finite command is reported and not taken: the previous one stays.
   NavigationFilter<double> f(s);
@@ -346,12 +348,12 @@ TEST(NavigationYawNoiseSchedule, VarianceGrowsByTheScheduledIntensity) {
   const double before = f.covariance()(kNavYawRate, kNavYawRate);
   f.predict_to(h);
   EXPECT_NEAR(f.covariance()(kNavYawRate, kNavYawRate) - before, 0.3 * h, kTolerance);
-  // reset() forgets the command.
+  // reset() forgets the command: the unscheduled noise again.
   f.reset();
   f.predict_to(0.0);
   const double at_rest = f.covariance()(kNavYawRate, kNavYawRate);
   f.predict_to(h);
-  EXPECT_NEAR(f.covariance()(kNavYawRate, kNavYawRate) - at_rest, 0.02 * h, kTolerance);
+  EXPECT_NEAR(f.covariance()(kNavYawRate, kNavYawRate) - at_rest, 0.1 * h, kTolerance);
 }
 
 TEST(NavigationStatus, BitNamesAreUniqueAndSnakeCase) {

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <vector>
 
 #include "dense_navigation_reference.hpp"
@@ -45,7 +46,7 @@ Eigen::VectorXd comparable(const Eigen::VectorXd& full, const Eigen::VectorXd& e
 using SensorCounts = std::array<NavigationSensorCounts, kNavigationSensors>;
 
 /// A rudder command for the yaw-rate noise schedule, given to both filters before each
-/// prediction (none: nothing is given).
+/// prediction (none, or NaN at that time: nothing is given).
 using Command = double (*)(double time);
 
 void expect_matches_dense(const Scenario& scenario, const NavigationSettings<double>& settings,
@@ -60,7 +61,7 @@ void expect_matches_dense(const Scenario& scenario, const NavigationSettings<dou
   std::vector<reference::DenseRecord> dense_records;
   for (std::size_t i = 0; i < scenario.events.size(); ++i) {
     const nav_testing::Event& e = scenario.events[i];
-    if (command) {
+    if (command && std::isfinite(command(e.time))) {
       ASSERT_TRUE(filter.set_yaw_command(command(e.time)).ok());
       dense.set_yaw_command(command(e.time));
     }
@@ -157,14 +158,16 @@ TEST(NavigationFilter, MatchesDenseReferenceWithoutBiases) {
 }
 
 // The yaw-rate noise scheduled by a rudder command that sweeps through zero, the quadratic part
-// and saturation (|c| up to 1.5 full_command), in the kinematic filter.
+// and saturation (|c| up to 1.5 full_command), in the kinematic filter; no command for the first
+// 30 s (the unscheduled yaw.process_noise).
 TEST(NavigationFilter, MatchesDenseReferenceWithScheduledYawNoise) {
   const Scenario s = nav_testing::simulate(15, 300.0, Faults{}, 0.01, 0.0025, 2.5e-5);
   NavigationSettings<double> settings = default_navigation_settings<double>(InputSource::kNone);
-  settings.yaw.process_noise = 0.02;
-  settings.yaw_noise_schedule = {true, 0.3, 50.0};
+  settings.yaw_noise_schedule = {true, 0.02, 0.3, 50.0};
   SensorCounts counts;
-  expect_matches_dense(s, settings, counts, [](double t) { return 75.0 * std::sin(0.05 * t); });
+  expect_matches_dense(s, settings, counts, [](double t) {
+    return t < 30.0 ? std::numeric_limits<double>::quiet_NaN() : 75.0 * std::sin(0.05 * t);
+  });
   EXPECT_GT(counts[kSensorGps].fused, 250);
 }
 

@@ -60,9 +60,12 @@ class DenseNavigationFilter {
   }
 
   /// The rudder command of the yaw-rate noise schedule, written out from its definition
-  /// (navigation_settings.hpp, YawNoiseSchedule): full noise at |c| >= full_command, q at 0,
-  /// quadratic between.
-  void set_yaw_command(double c) { yaw_command_ = c; }
+  /// (navigation_settings.hpp, YawNoiseSchedule): full noise at |c| >= full_command, the quiet
+  /// noise at 0, quadratic between; yaw.process_noise before the first command.
+  void set_yaw_command(double c) {
+    yaw_command_ = c;
+    have_yaw_command_ = true;
+  }
 
   /// Returns false for a time before the current one (nothing changes).
   bool predict_to(double t) {
@@ -253,10 +256,11 @@ class DenseNavigationFilter {
     Q(kNavHeading, kNavHeading) = s_.heading_noise * h;
     Q(kNavSpeed, kNavSpeed) = s_.speed.process_noise * h;
     double q_yaw = s_.yaw.process_noise;
-    if (s_.yaw_noise_schedule.enabled) {
+    if (s_.yaw_noise_schedule.enabled && have_yaw_command_) {
       const double c = std::abs(yaw_command_), full = s_.yaw_noise_schedule.full_command;
       const double fraction = c >= full ? 1.0 : (c * c) / (full * full);
-      q_yaw = (1.0 - fraction) * s_.yaw.process_noise + fraction * s_.yaw_noise_schedule.full_noise;
+      q_yaw = (1.0 - fraction) * s_.yaw_noise_schedule.quiet_noise +
+              fraction * s_.yaw_noise_schedule.full_noise;
     }
     Q(kNavYawRate, kNavYawRate) = q_yaw * h;
     Q(kNavCurrentNorth, kNavCurrentNorth) = s_.current_noise * h;
@@ -318,6 +322,7 @@ class DenseNavigationFilter {
   bool started_ = false;
   double u_speed_ = 0.0, u_yaw_ = 0.0;
   double yaw_command_ = 0.0;
+  bool have_yaw_command_ = false;
   bool initialised_[4] = {false, false, false, false};
   int run_[4] = {0, 0, 0, 0};
   double run_start_[4] = {0, 0, 0, 0};
