@@ -3,12 +3,14 @@
 // defaults for an input source, with overrides from a dict whose keys are the C++ field names; the
 // event-driven methods as in C++, and run() over a table of events in C++ without the GIL.
 #include <nanobind/eigen/dense.h>
+#include <nanobind/stl/optional.h>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
 #include <cmath>
 #include <functional>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -105,6 +107,10 @@ Settings make_settings(const std::string& input_source, nb::handle overrides) {
       {"gps_bias_sd", number(s.gps_bias_sd)},
       {"gps_bias_time_constant", number(s.gps_bias_time_constant)},
       {"compass_bias", boolean(s.compass_bias)},
+      {"yaw_noise_schedule", group({{"enabled", boolean(s.yaw_noise_schedule.enabled)},
+                                    {"quiet_noise", number(s.yaw_noise_schedule.quiet_noise)},
+                                    {"full_noise", number(s.yaw_noise_schedule.full_noise)},
+                                    {"full_command", number(s.yaw_noise_schedule.full_command)}})},
       {"x0", state_vector(s.x0)},
       {"P0_diagonal", state_vector(s.P0_diagonal)},
       {"gps", gate(s.gps)},
@@ -130,18 +136,19 @@ NavigationSensor sensor(const std::string& name) {
                               "'");
 }
 
-/// The events of run(): one row per time, NaN where a sensor has no sample.
+/// The events of run(): one row per time, NaN where a sensor has no sample (or no command).
 struct Events {
   InputArray time, north, east, gps_variance, heading, heading_variance, sog, sog_variance, cog,
       cog_variance, speed_input, yaw_input;
+  std::optional<InputArray> yaw_command;
 };
 
 template <class Filter>
 nb::dict run_events(Filter& f, const Events& e) {
   const std::size_t n = e.time.shape(0);
-  for (const InputArray* a :
-       {&e.north, &e.east, &e.gps_variance, &e.heading, &e.heading_variance, &e.sog,
-        &e.sog_variance, &e.cog, &e.cog_variance, &e.speed_input, &e.yaw_input})
+  for (const InputArray* a : {&e.north, &e.east, &e.gps_variance, &e.heading, &e.heading_variance,
+                              &e.sog, &e.sog_variance, &e.cog, &e.cog_variance, &e.speed_input,
+                              &e.yaw_input, e.yaw_command ? &*e.yaw_command : &e.time})
     if (a->shape(0) != n && a->shape(0) != 1)
       throw std::invalid_argument("run: every column needs one value per time (or one value)");
   auto at = [](const InputArray& a, std::size_t k) { return a.data()[a.shape(0) == 1 ? 0 : k]; };
@@ -154,6 +161,8 @@ nb::dict run_events(Filter& f, const Events& e) {
       std::uint32_t bits = 0;
       if (std::isfinite(at(e.speed_input, k)) && std::isfinite(at(e.yaw_input, k)))
         bits |= f.set_inputs(at(e.speed_input, k), at(e.yaw_input, k)).bits;
+      if (e.yaw_command && std::isfinite(at(*e.yaw_command, k)))
+        bits |= f.set_yaw_command(at(*e.yaw_command, k)).bits;
       bits |= f.predict_to(at(e.time, k)).bits;
       const double var = at(e.gps_variance, k);
       if (std::isfinite(at(e.north, k)))
@@ -244,6 +253,12 @@ void bind_navigation_filter(nb::module_& m) {
           [](Filter& f, double u_s, double u_h) { return f.set_inputs(u_s, u_h).bits; },
           nb::arg("speed_input"), nb::arg("yaw_input"))
       .def(
+          "set_yaw_command",
+          [](Filter& f, double command) { return f.set_yaw_command(command).bits; },
+          nb::arg("command"),
+          "The rudder command held over the following predictions, for the yaw-rate noise "
+          "schedule ('yaw_noise_schedule' in the settings).")
+      .def(
           "predict_to", [](Filter& f, double t) { return f.predict_to(t).bits; }, nb::arg("t"))
       .def(
           "fuse_gps",
@@ -267,15 +282,17 @@ void bind_navigation_filter(nb::module_& m) {
           [](Filter& f, InputArray time, InputArray north, InputArray east, InputArray gps_variance,
              InputArray heading, InputArray heading_variance, InputArray sog,
              InputArray sog_variance, InputArray cog, InputArray cog_variance,
-             InputArray speed_input, InputArray yaw_input) {
+             InputArray speed_input, InputArray yaw_input, std::optional<InputArray> yaw_command) {
             return run_events(
                 f, Events{time, north, east, gps_variance, heading, heading_variance, sog,
-                          sog_variance, cog, cog_variance, speed_input, yaw_input});
+                          sog_variance, cog, cog_variance, speed_input, yaw_input, yaw_command});
           },
           nb::arg("time"), nb::arg("north"), nb::arg("east"), nb::arg("gps_variance"),
           nb::arg("heading"), nb::arg("heading_variance"), nb::arg("sog"), nb::arg("sog_variance"),
           nb::arg("cog"), nb::arg("cog_variance"), nb::arg("speed_input"), nb::arg("yaw_input"),
-          "Per row: set_inputs (if both finite), predict_to(time), then fuse each sensor whose "
+          nb::arg("yaw_command").none() = nb::none(),
+          "Per row: set_inputs (if both finite), set_yaw_command (if given and finite), "
+          "predict_to(time), then fuse each sensor whose "
           "value is finite (GPS with gps_variance on both axes). Returns {'state', 'variance' "
           "(the covariance's diagonal), 'status'} after each row.");
   bind_accessors(cls);

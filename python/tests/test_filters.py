@@ -130,6 +130,47 @@ def test_navigation_run_equals_event_loop():
     assert jaia_aie.NavigationFilterWithCompassBias().STATES == 10  # one size, biases switched
 
 
+def test_navigation_yaw_noise_schedule():
+    # q_r(c) = q0 + (q1 - q0) min(1, (c / c1)^2), and yaw.process_noise before the first command;
+    # over one sub-step of a random-walk yaw rate its variance grows by exactly q_r h.
+    settings = {"yaw": {"process_noise": 0.1},
+                "yaw_noise_schedule": {"enabled": True, "quiet_noise": 0.02, "full_noise": 0.3,
+                                       "full_command": 50.0}}
+    h = 0.1
+
+    def growth(command):
+        nav = jaia_aie.NavigationFilter("none", settings)
+        nav.predict_to(0.0)
+        if command is not None:
+            assert nav.set_yaw_command(command) == 0
+        before = nav.covariance[4, 4]
+        nav.predict_to(h)
+        return nav.covariance[4, 4] - before
+
+    assert abs(growth(None) - 0.1 * h) < 1e-15
+    assert abs(growth(25.0) - (0.02 + 0.28 * 0.25) * h) < 1e-15
+    assert abs(growth(-80.0) - 0.3 * h) < 1e-15
+    assert jaia_aie.NavigationFilter("none", settings).set_yaw_command(math.inf) != 0
+    # run() with a command column equals the event loop that gives the same commands.
+    n = 50
+    t = np.arange(n) * 0.2
+    command = np.where(t < 2.0, np.nan, 60.0 * np.sin(0.5 * t))
+    one = np.array([1.0])
+    batch = jaia_aie.NavigationFilter("none", settings).run(
+        time=t, north=np.zeros(n), east=np.zeros(n), gps_variance=one, heading=np.zeros(n),
+        heading_variance=np.array([3e-4]), sog=np.full(n, np.nan), sog_variance=one,
+        cog=np.full(n, np.nan), cog_variance=one, speed_input=np.array([0.0]),
+        yaw_input=np.array([0.0]), yaw_command=command)
+    nav = jaia_aie.NavigationFilter("none", settings)
+    for k in range(n):
+        if not math.isnan(command[k]):
+            nav.set_yaw_command(command[k])
+        nav.predict_to(t[k])
+        nav.fuse_gps(0.0, 0.0, 1.0, 1.0)
+        nav.fuse_heading(0.0, 3e-4)
+        assert (bits(nav.covariance.diagonal()) == bits(batch["variance"][k])).all()
+
+
 def test_navigation_settings_overrides_and_errors():
     nav = jaia_aie.NavigationFilter("none", {"gps": {"threshold": 9.0}, "max_substep_s": 0.1})
     assert nav.state.shape == (10,)

@@ -91,6 +91,12 @@ struct NavigationConfig {
   /// heading_noise, current_noise of NavigationSettings); unset (null) = the library's default
   /// for the input source. `jaia-aie tune --channels nav` sets them (docs/tuning.md).
   std::optional<double> speed_noise, yaw_noise, heading_noise, current_noise;
+  /// The yaw-rate noise scheduled by the rudder command (YawNoiseSchedule; "yaw_noise_schedule":
+  /// enabled, quiet_noise, full_noise, full_command_pct). Unset (null) = the library's values,
+  /// and enabled for the kinematic yaw rate (input_source.heading "none") only, the source they
+  /// were measured with (docs/navigation.md). A log without rudder_pct runs unscheduled.
+  std::optional<bool> yaw_schedule;
+  std::optional<double> yaw_quiet_noise, yaw_full_noise, yaw_full_command_pct;
 };
 
 const char* input_source_name(InputSource source);

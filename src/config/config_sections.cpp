@@ -95,6 +95,21 @@ void parse_navigation(const JsonObject& node, NavigationConfig& n) {
            {"time_constant_s", bind_number(n.gps_bias_time_constant_s, rule::positive())},
        })},
       {"compass_bias", [&n](const JsonValue& v) { n.compass_bias = boolean(v); }},
+      {"yaw_noise_schedule",
+       bind_object({
+           {"enabled",
+            [&n](const JsonValue& v) {
+              if (v.json().is_null()) {
+                n.yaw_schedule.reset();
+                return;
+              }
+              if (!v.json().is_boolean()) v.fail_expected("true, false or null");
+              n.yaw_schedule = v.json().get<bool>();
+            }},
+           {"quiet_noise", bind_optional_number(n.yaw_quiet_noise, rule::non_negative())},
+           {"full_noise", bind_optional_number(n.yaw_full_noise, rule::non_negative())},
+           {"full_command_pct", bind_optional_number(n.yaw_full_command_pct, rule::positive())},
+       })},
   });
 }
 
@@ -114,7 +129,12 @@ json navigation_json(const NavigationConfig& n) {
            {{"enabled", n.gps_bias},
             {"sd_m", n.gps_bias_sd_m},
             {"time_constant_s", n.gps_bias_time_constant_s}}},
-          {"compass_bias", n.compass_bias}};
+          {"compass_bias", n.compass_bias},
+          {"yaw_noise_schedule",
+           {{"enabled", n.yaw_schedule ? json(*n.yaw_schedule) : json(nullptr)},
+            {"quiet_noise", optional_json(n.yaw_quiet_noise)},
+            {"full_noise", optional_json(n.yaw_full_noise)},
+            {"full_command_pct", optional_json(n.yaw_full_command_pct)}}}};
 }
 
 // ---- The HDF5 reader's block ("hdf5": {"paths": {...}, "heading": ..., ...}) ----

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -94,8 +95,12 @@ class GridReader {
     std::string first;  // "FILE:LINE:COL: "
   };
   std::array<WrapCount, kFieldCount> wrapped_{};
-  std::array<LogSample, 4> pre_grid_samples_{};  ///< newest of each kind before the grid starts
-  std::array<bool, 4> have_pre_grid_sample_{};
+  /// The newest of each kind before the grid starts.
+  std::array<LogSample, LogSample::kKinds> pre_grid_samples_{};
+  std::array<bool, LogSample::kKinds> have_pre_grid_sample_{};
+  /// The rudder command last forwarded: a command is held until it changes, so a repeated one is
+  /// not forwarded again (NaN: none yet).
+  double forwarded_yaw_command_ = std::numeric_limits<double>::quiet_NaN();
   std::optional<HeldCopies> held_copies_;  // JDV exports only
 };
 

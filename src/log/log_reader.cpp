@@ -129,7 +129,7 @@ void GridReader::accept_row(Row& row) {
 // The row's raw samples on the grid's clock (on_sample); held until the grid starts.
 void GridReader::forward_samples(const Row& row, double t) {
   const auto& value = row.value;
-  LogSample samples[4];
+  LogSample samples[LogSample::kKinds];
   int count = 0;
   if (std::isfinite(value[kLat]) && std::isfinite(value[kLon]) &&
       !(std::isfinite(value[kGpsMode]) && value[kGpsMode] < 2.0))
@@ -139,6 +139,10 @@ void GridReader::forward_samples(const Row& row, double t) {
   if (std::isfinite(value[kSog])) samples[count++] = {LogSample::kSog, t, value[kSog], 0.0};
   if (std::isfinite(value[kCog]))
     samples[count++] = {LogSample::kCog, t, wrap_360(value[kCog]), 0.0};
+  if (std::isfinite(value[kRudder]) && !(value[kRudder] == forwarded_yaw_command_)) {
+    samples[count++] = {LogSample::kYawCommand, t, value[kRudder], 0.0};
+    forwarded_yaw_command_ = value[kRudder];
+  }
   if (!resampler_.started()) {
     for (int i = 0; i < count; ++i) {
       pre_grid_samples_[samples[i].kind] = samples[i];
@@ -149,7 +153,7 @@ void GridReader::forward_samples(const Row& row, double t) {
   const double t0 = resampler_.grid_t0();
   for (;;) {  // the held samples first, oldest first
     int oldest = -1;
-    for (int kind = 0; kind < 4; ++kind)
+    for (int kind = 0; kind < LogSample::kKinds; ++kind)
       if (have_pre_grid_sample_[kind] &&
           (oldest < 0 || pre_grid_samples_[kind].t_s < pre_grid_samples_[oldest].t_s))
         oldest = kind;

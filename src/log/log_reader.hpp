@@ -54,9 +54,10 @@ struct LogReadOptions {
   /// Called once after the header has been understood (columns_used etc. filled), before any
   /// step; may throw to stop early.
   std::function<void(const LogSummary&)> on_header;
-  /// Called for each usable raw sample (fix with gps_mode >= 2, heading, sog, cog) in time
-  /// order, each before the grid step at or after its time. Before the grid starts only the
-  /// newest sample of each kind is kept; they are handed on (oldest first) when it starts.
+  /// Called for each usable raw sample (fix with gps_mode >= 2, heading, sog, cog) and each
+  /// change of the rudder command, in time order, each before the grid step at or after its
+  /// time. Before the grid starts only the newest sample of each kind is kept; they are handed
+  /// on (oldest first) when it starts.
   std::function<void(const LogSample&)> on_sample;
 };
 

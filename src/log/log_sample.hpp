@@ -1,15 +1,18 @@
 #pragma once
-// One raw sensor sample of a log, at its own time (not resampled): what the event-driven
-// navigation filter fuses (LogReadOptions::on_sample).
+// One raw sample of a log, at its own time (not resampled): what the event-driven navigation
+// filter fuses, or the command it holds (LogReadOptions::on_sample).
 namespace jaia_aie {
 
 struct LogSample {
-  enum Kind : int { kFix, kHeading, kSog, kCog };
+  /// The sensors first (their order is NavigationSensor's), then the rudder command, which is
+  /// no measurement: it schedules the yaw rate's process noise (docs/navigation.md).
+  enum Kind : int { kFix, kHeading, kSog, kCog, kYawCommand };
+  static constexpr int kKinds = 5;
   Kind kind = kFix;
   /// Seconds since the first grid time (GridStep::t_s's clock; negative before the grid starts).
   double t_s = 0.0;
   /// kFix: latitude and longitude [deg, WGS-84]; kHeading, kCog: degrees clockwise from north in
-  /// [0, 360) (b unused); kSog: m/s (b unused).
+  /// [0, 360) (b unused); kSog: m/s (b unused); kYawCommand: rudder_pct [%] (b unused).
   double a = 0.0, b = 0.0;
 };
 

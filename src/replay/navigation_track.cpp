@@ -57,6 +57,11 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   s.gps_bias_time_constant = n.gps_bias_time_constant_s;
   s.P0_diagonal(kNavGpsBiasNorth) = s.P0_diagonal(kNavGpsBiasEast) = s.gps_bias_sd * s.gps_bias_sd;
   s.compass_bias = n.compass_bias;
+  YawNoiseSchedule<double>& schedule = s.yaw_noise_schedule;
+  schedule.enabled = n.yaw_schedule.value_or(n.heading_source == InputSource::kNone);
+  if (n.yaw_quiet_noise) schedule.quiet_noise = *n.yaw_quiet_noise;
+  if (n.yaw_full_noise) schedule.full_noise = *n.yaw_full_noise;
+  if (n.yaw_full_command_pct) schedule.full_command = *n.yaw_full_command_pct;
   return s;
 }
 
@@ -69,7 +74,12 @@ nlohmann::json navigation_noise_json(const NavigationConfig& config,
            {{"speed", s.speed.process_noise},
             {"yaw", s.yaw.process_noise},
             {"heading", s.heading_noise},
-            {"current", s.current_noise}}}};
+            {"current", s.current_noise}}},
+          {"yaw_noise_schedule",
+           {{"enabled", s.yaw_noise_schedule.enabled},
+            {"quiet_noise", s.yaw_noise_schedule.quiet_noise},
+            {"full_noise", s.yaw_noise_schedule.full_noise},
+            {"full_command_pct", s.yaw_noise_schedule.full_command}}}};
 }
 
 double navigation_input(InputSource source, const StepEstimates::Channel& channel) {
@@ -113,6 +123,9 @@ Status fuse_sample(NavigationFilter<double>& filter, const NavigationConfig& con
       status = filter.fuse_course_over_ground(wrap_pi(sample.a * kRadiansPerDegree), sd * sd);
       break;
     }
+    case LogSample::kYawCommand:
+      status = filter.set_yaw_command(sample.a);
+      break;
   }
   status.bits &= ~static_cast<std::uint32_t>(
       kNoMeasurement);  // a course or speed too slow to fuse is not a fault
@@ -129,7 +142,13 @@ NavigationTrack::NavigationTrack(const Config& config, bool geodetic, std::size_
       smoothed_(chunk),
       chunk_(chunk) {}
 
-void NavigationTrack::add_sample(const LogSample& sample) { samples_.push_back(sample); }
+void NavigationTrack::add_sample(const LogSample& sample) {
+  // Without the schedule a command changes nothing; advancing the filter to its time would
+  // still split a prediction's sub-steps.
+  if (sample.kind == LogSample::kYawCommand && !filter_.settings().yaw_noise_schedule.enabled)
+    return;
+  samples_.push_back(sample);
+}
 
 // To time t; the record of the time left behind (with its grid step, if any) is kept.
 void NavigationTrack::advance(double t) {
@@ -164,9 +183,14 @@ void NavigationTrack::note(NavigationSensor sensor, long long before, double sca
 }
 
 void NavigationTrack::fuse(const LogSample& sample) {
-  static constexpr NavigationSensor kSensor[] = {kSensorGps, kSensorHeading, kSensorSog,
-                                                 kSensorCog};
-  const NavigationSensor sensor = kSensor[sample.kind];
+  if (sample.kind == LogSample::kYawCommand) {  // no measurement: nothing to count or note
+    const Status status = fuse_sample(filter_, config_, *plane_, sample);
+    since_grid_.bits |= status.bits;
+    since_time_.bits |= status.bits;
+    ++yaw_commands_;
+    return;
+  }
+  const NavigationSensor sensor = sensor_of(sample.kind);
   const long long before = filter_.counts(sensor).fused + filter_.counts(sensor).rejected;
   const Status status = fuse_sample(filter_, config_, *plane_, sample);
   since_grid_.bits |= status.bits;
@@ -332,6 +356,7 @@ nlohmann::json NavigationTrack::summary_json() const {
            {{"surge", input_source_name(config_.surge_source)},
             {"heading", input_source_name(config_.heading_source)}}},
           {"noise", navigation_noise_json(config_, filter_.settings())},
+          {"yaw_commands", yaw_commands_},
           {"sensors", sensors},
           {"innovation_units",
            {{"gps", "m (per axis)"}, {"heading", "deg"}, {"sog", "m/s"}, {"cog", "deg"}}},

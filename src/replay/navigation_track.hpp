@@ -43,9 +43,19 @@ nlohmann::json navigation_noise_json(const NavigationConfig& config,
 double navigation_input(InputSource source, const StepEstimates::Channel& channel);
 
 /// Fuses one raw sample into `filter` with `config`'s sensor variances (a fix projected onto
-/// `plane`), as replay does; kNoMeasurement (a course or speed too slow to fuse) is cleared.
+/// `plane`), or holds its rudder command, as replay does; kNoMeasurement (a course or speed too
+/// slow to fuse) is cleared.
 Status fuse_sample(NavigationFilter<double>& filter, const NavigationConfig& config,
                    const LocalPlane& plane, const LogSample& sample);
+
+/// The sensor a measurement sample is for (a kind before LogSample::kYawCommand).
+inline NavigationSensor sensor_of(LogSample::Kind kind) {
+  static_assert(int{LogSample::kFix} == kSensorGps && int{LogSample::kHeading} == kSensorHeading &&
+                    int{LogSample::kSog} == kSensorSog && int{LogSample::kCog} == kSensorCog &&
+                    int{LogSample::kYawCommand} == kNavigationSensors,
+                "LogSample's sensors come first, in NavigationSensor's order");
+  return static_cast<NavigationSensor>(kind);
+}
 
 /// The inputs the increment filters leave at a grid step, held by the navigation filter until
 /// the next one (NaN: none yet; the previous inputs stay).
@@ -167,6 +177,7 @@ class NavigationTrack {
   NavigationPoint current_;
   std::array<SensorStatistics, kNavigationSensors> statistics_{};
   std::int64_t next_k_ = 0;
+  std::int64_t yaw_commands_ = 0;  ///< rudder commands held (changes of rudder_pct)
   NavigationPoint previous_smoothed_;
   GridEntry previous_grid_{}, previous_forward_{};
   bool started_ = false;

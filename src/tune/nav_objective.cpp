@@ -40,9 +40,11 @@ class NavigationPass {
 
   /// Fuses `sample` as replay does and scores the innovation it formed, if any.
   void fuse(const LogSample& sample) {
-    static constexpr NavigationSensor kSensor[] = {kSensorGps, kSensorHeading, kSensorSog,
-                                                   kSensorCog};
-    const NavigationSensor sensor = kSensor[sample.kind];
+    if (sample.kind == LogSample::kYawCommand) {  // held, as replay holds it: nothing to score
+      check(fuse_sample(filter_, config_, plane_, sample));
+      return;
+    }
+    const NavigationSensor sensor = sensor_of(sample.kind);
     const NavigationSensorCounts& counts = filter_.counts(sensor);
     const long long formed = counts.fused + counts.rejected;
     const long long fused = counts.fused;
@@ -84,6 +86,7 @@ class NavigationPass {
         gated_log_density(2, log_det, nu.dot(llt.solve(nu)), filter_.settings().gps.threshold));
   }
 
+  bool schedules_yaw_noise() const { return filter_.settings().yaw_noise_schedule.enabled; }
   const NavigationScore& score() const { return score_; }
   bool diverged() const { return score_.diverged; }
 
@@ -132,6 +135,8 @@ NavigationScore score_navigation(const Config& config, const NavigationSeries& s
     const double t = series.grid_t_s[k];
     for (; next < series.samples.size() && series.samples[next].t_s <= t; ++next) {
       const LogSample& sample = series.samples[next];
+      if (sample.kind == LogSample::kYawCommand && !pass.schedules_yaw_noise())
+        continue;  // as replay (NavigationTrack::add_sample): the command changes nothing
       pass.advance(sample.t_s);
       if (sample.kind == LogSample::kFix && holdout.withheld(fix_index++))
         pass.withhold(sample);

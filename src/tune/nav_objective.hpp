@@ -27,8 +27,8 @@ struct FixHoldout {
   }
 };
 
-/// What the filter sees of a log: its raw samples in time order, the grid times (the
-/// prediction is split there, as in replay) and the tangent plane's origin.
+/// What the filter sees of a log: its raw samples and rudder commands in time order, the grid times
+/// (the prediction is split there, as in replay) and the tangent plane's origin.
 struct NavigationSeries {
   std::vector<LogSample> samples;
   std::vector<double> grid_t_s;

@@ -89,6 +89,7 @@ void documented_loop() {
       bits |= vehicle::on_sog(*e, t, kSpeed);
     }
     bits |= vehicle::on_heading(*e, t, jaia_aie::wrap_360(heading_at(t)));
+    bits |= vehicle::on_rudder(*e, t, 20.0 * std::sin(0.1 * t));
   }
   // Exact measurements: nothing is rejected or faulty (no_measurement at k = 0 is informational).
   check((bits & ~static_cast<std::uint32_t>(jaia_aie::kNoMeasurement)) == 0, "no fault");

@@ -275,15 +275,27 @@ TEST(Replay, EverySampleFileIsOfTheSetOnlyWithTheFlag) {
     }
   }
 
-  // The rows at the grid times carry estimates.csv's cells exactly.
+  // The rows at the grid times carry estimates.csv's cells exactly, but for status_nav: a
+  // grid row's has every bit raised since the previous grid time, a sample row's those raised
+  // at its own time, so the grid's is the union over the rows after the previous grid time.
   std::size_t row = 1, matched = 0;
   const int t_column = column_index(estimates[0], "t_s");
+  std::size_t status_nav = 0;
+  while (expected[status_nav] != "status_nav") ++status_nav;
   for (std::size_t k = 1; k < estimates.size(); ++k) {
-    while (row < samples.size() && samples[row][0] != estimates[k][t_column]) ++row;
+    unsigned long since_grid = 0;
+    while (row < samples.size() && samples[row][0] != estimates[k][t_column])
+      since_grid |= std::stoul(samples[row++][status_nav]);
     ASSERT_LT(row, samples.size()) << "no row at grid time " << estimates[k][t_column];
-    for (std::size_t c = 1; c < expected.size(); ++c)
-      EXPECT_EQ(samples[row][c], estimates[k][column_index(estimates[0], expected[c])])
-          << k << " " << expected[c];
+    since_grid |= std::stoul(samples[row][status_nav]);
+    for (std::size_t c = 1; c < expected.size(); ++c) {
+      const std::string& cell = estimates[k][column_index(estimates[0], expected[c])];
+      if (c == status_nav)
+        EXPECT_EQ(std::to_string(since_grid), cell) << k;
+      else
+        EXPECT_EQ(samples[row][c], cell) << k << " " << expected[c];
+    }
+    ++row;
     ++matched;
   }
   EXPECT_EQ(matched, estimates.size() - 1);

@@ -1,0 +1,174 @@
+// The rudder command in replay's navigation filter (docs/navigation.md, "The yaw-rate noise
+// schedule"): each command is held from its own time, as a firmware loop holds it; a log
+// without commands runs the unscheduled filter; the configuration keys and their defaults.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "common/geodesy.hpp"
+#include "config/config.hpp"
+#include "jaia_aie/angles.hpp"
+#include "jaia_aie/navigation_filter.hpp"
+#include "replay/navigation_track.hpp"
+
+namespace jaia_aie::test {
+namespace {
+
+constexpr double kOriginLat = 42.0, kOriginLon = -71.0;
+
+/// A turning vehicle's samples (compass 10 Hz, fixes 5 Hz) and, with `commands`, a rudder
+/// command every second at times between the sensors' (t = 0.05 + j), in time order.
+std::vector<LogSample> turning_samples(bool commands) {
+  const LocalPlane plane(kOriginLat, kOriginLon);
+  std::vector<LogSample> samples;
+  for (int i = 0; i <= 600; ++i) {
+    const double t = 0.1 * i;
+    const double psi = 0.3 * std::sin(0.1 * t);  // weaving about north
+    const double north = 1.5 * t, east = 15.0 * (1.0 - std::cos(0.1 * t));
+    samples.push_back({LogSample::kHeading, t, wrap_360(psi * kDegreesPerRadian), 0.0});
+    if (i % 2 == 0) {
+      double lat = 0.0, lon = 0.0;
+      plane.reverse(north, east, lat, lon);
+      samples.push_back({LogSample::kFix, t, lat, lon});
+    }
+    if (commands && i % 10 == 0)
+      samples.push_back({LogSample::kYawCommand, t + 0.05, 70.0 * std::cos(0.1 * t), 0.0});
+  }
+  std::stable_sort(samples.begin(), samples.end(),
+                   [](const LogSample& a, const LogSample& b) { return a.t_s < b.t_s; });
+  return samples;
+}
+
+GridStep grid_step(int k) {
+  GridStep g;
+  g.k = k;
+  g.t_s = 0.5 * k;
+  g.origin_lat_deg = kOriginLat;
+  g.origin_lon_deg = kOriginLon;
+  return g;
+}
+
+/// The track's forward estimate at each grid step (every 0.5 s over 60 s).
+std::vector<NavigationPoint> track_points(const Config& config,
+                                          const std::vector<LogSample>& samples) {
+  NavigationTrack track(config, false);
+  std::vector<NavigationPoint> out;
+  std::size_t next = 0;
+  for (int k = 0; k <= 120; ++k) {
+    const GridStep g = grid_step(k);
+    for (; next < samples.size() && samples[next].t_s <= g.t_s; ++next)
+      track.add_sample(samples[next]);
+    out.push_back(track.step(g));
+  }
+  return out;
+}
+
+Config config_with_schedule(const char* enabled) {
+  return parse_config(nlohmann::json::parse(std::string(R"({"navigation": {"yaw_noise_schedule":
+                                                           {"enabled": )") +
+                                            enabled + "}}}"),
+                      "test.json");
+}
+
+// The reference is the library filter driven by hand as a firmware loop would: predict to each
+// sample's time, then hold the command or fuse the measurement; predict to each grid time.
+TEST(YawCommand, IsHeldFromItsOwnTimeAsAFirmwareLoopHoldsIt) {
+  const Config config = default_config();
+  const std::vector<LogSample> samples = turning_samples(true);
+  const std::vector<NavigationPoint> points = track_points(config, samples);
+  NavigationFilter<double> reference(navigation_settings(config));
+  ASSERT_TRUE(reference.settings().yaw_noise_schedule.enabled);  // on for source "none"
+  const LocalPlane plane(kOriginLat, kOriginLon);
+  std::size_t next = 0;
+  int commands = 0;
+  for (int k = 0; k <= 120; ++k) {
+    const double t = grid_step(k).t_s;
+    for (; next < samples.size() && samples[next].t_s <= t; ++next) {
+      const LogSample& s = samples[next];
+      reference.predict_to(s.t_s);
+      if (s.kind == LogSample::kYawCommand) {
+        ASSERT_TRUE(reference.set_yaw_command(s.a).ok());
+        ++commands;
+      } else {
+        fuse_sample(reference, config.navigation, plane, s);
+      }
+    }
+    reference.predict_to(t);
+    // The same operations on the same numbers: equal to the last bit.
+    EXPECT_EQ(points[k].north_m, reference.state()(kNavNorth)) << k;
+    EXPECT_EQ(points[k].heading_rad, wrap_pi(reference.state()(kNavHeading))) << k;
+    EXPECT_EQ(points[k].sd_heading_deg,
+              std::sqrt(reference.covariance()(kNavHeading, kNavHeading)) * kDegreesPerRadian)
+        << k;
+  }
+  EXPECT_EQ(commands, 60);
+}
+
+// Without commands (a log without rudder_pct) the schedule has nothing to follow and the filter
+// is the unscheduled one, bit for bit; with them the commands change the estimate.
+TEST(YawCommand, ALogWithoutCommandsRunsTheUnscheduledFilter) {
+  const Config on = default_config(), off = config_with_schedule("false");
+  ASSERT_FALSE(off.navigation.yaw_schedule.value_or(true));
+  const auto without = track_points(on, turning_samples(false));
+  const auto unscheduled = track_points(off, turning_samples(false));
+  const auto with = track_points(on, turning_samples(true));
+  const auto off_with = track_points(off, turning_samples(true));
+  int differ = 0;
+  for (std::size_t k = 0; k < without.size(); ++k) {
+    EXPECT_EQ(without[k].heading_rad, unscheduled[k].heading_rad) << k;
+    EXPECT_EQ(without[k].sd_heading_deg, unscheduled[k].sd_heading_deg) << k;
+    // The schedule off, commands are ignored.
+    EXPECT_EQ(off_with[k].sd_heading_deg, unscheduled[k].sd_heading_deg) << k;
+    if (with[k].sd_heading_deg != without[k].sd_heading_deg) ++differ;
+  }
+  EXPECT_GT(differ, 100);  // all but the steps before the first command
+}
+
+TEST(Config, YawNoiseScheduleKeys) {
+  // null: the library's values, on for a kinematic yaw rate only.
+  const Config defaults = default_config();
+  EXPECT_FALSE(defaults.navigation.yaw_schedule.has_value());
+  const NavigationSettings<double> library = default_navigation_settings<double>();
+  const NavigationSettings<double> resolved = navigation_settings(defaults);
+  EXPECT_TRUE(resolved.yaw_noise_schedule.enabled);
+  EXPECT_EQ(resolved.yaw_noise_schedule.quiet_noise, library.yaw_noise_schedule.quiet_noise);
+  EXPECT_EQ(resolved.yaw_noise_schedule.full_noise, library.yaw_noise_schedule.full_noise);
+  EXPECT_EQ(resolved.yaw_noise_schedule.full_command, library.yaw_noise_schedule.full_command);
+  Config driven = defaults;
+  driven.navigation.heading_source = InputSource::kAie;
+  EXPECT_FALSE(navigation_settings(driven).yaw_noise_schedule.enabled);
+
+  const Config set = parse_config(nlohmann::json::parse(R"({"navigation": {"input_source":
+      {"heading": "aie"}, "yaw_noise_schedule": {"enabled": true, "quiet_noise": 0.01,
+      "full_noise": 0.5, "full_command_pct": 25}}})"),
+                                  "test.json");
+  const NavigationSettings<double> s = navigation_settings(set);
+  EXPECT_TRUE(s.yaw_noise_schedule.enabled);
+  EXPECT_EQ(s.yaw_noise_schedule.quiet_noise, 0.01);
+  EXPECT_EQ(s.yaw_noise_schedule.full_noise, 0.5);
+  EXPECT_EQ(s.yaw_noise_schedule.full_command, 25.0);
+  const Config again = parse_config(to_json(set), "round trip");
+  EXPECT_EQ(again.navigation.yaw_schedule, set.navigation.yaw_schedule);
+  EXPECT_EQ(again.navigation.yaw_full_command_pct, 25.0);
+  EXPECT_FALSE(parse_config(to_json(defaults), "round trip").navigation.yaw_schedule);
+
+  for (const char* bad : {R"({"enabled": "yes"})", R"({"full_command_pct": 0})",
+                          R"({"quiet_noise": -1})", R"({"full": 1})"}) {
+    try {
+      parse_config(nlohmann::json::parse(std::string(R"({"navigation": {"yaw_noise_schedule": )") +
+                                         bad + "}}"),
+                   "bad.json");
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const std::exception& error) {
+      EXPECT_NE(std::string(error.what()).find("navigation.yaw_noise_schedule."), std::string::npos)
+          << error.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace jaia_aie::test
