@@ -143,11 +143,7 @@ NavigationTrack::NavigationTrack(const Config& config, bool geodetic, std::size_
       chunk_(chunk) {}
 
 void NavigationTrack::add_sample(const LogSample& sample) {
-  // Without the schedule a command changes nothing; advancing the filter to its time would
-  // still split a prediction's sub-steps.
-  if (sample.kind == LogSample::kYawCommand && !filter_.settings().yaw_noise_schedule.enabled)
-    return;
-  samples_.push_back(sample);
+  if (navigation_needs(filter_.settings(), sample)) samples_.push_back(sample);
 }
 
 // To time t; the record of the time left behind (with its grid step, if any) is kept.

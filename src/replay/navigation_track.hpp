@@ -57,6 +57,13 @@ inline NavigationSensor sensor_of(LogSample::Kind kind) {
   return static_cast<NavigationSensor>(kind);
 }
 
+/// Whether a filter of `settings` needs `sample`: every measurement; a rudder command only with
+/// the yaw-noise schedule (otherwise it changes nothing, and advancing the filter to its time
+/// would still split a prediction's sub-steps). Replay and `tune` drop the others alike.
+inline bool navigation_needs(const NavigationSettings<double>& settings, const LogSample& sample) {
+  return sample.kind != LogSample::kYawCommand || settings.yaw_noise_schedule.enabled;
+}
+
 /// The inputs the increment filters leave at a grid step, held by the navigation filter until
 /// the next one (NaN: none yet; the previous inputs stay).
 struct NavigationInputs {

@@ -86,7 +86,7 @@ class NavigationPass {
         gated_log_density(2, log_det, nu.dot(llt.solve(nu)), filter_.settings().gps.threshold));
   }
 
-  bool schedules_yaw_noise() const { return filter_.settings().yaw_noise_schedule.enabled; }
+  const NavigationSettings<double>& settings() const { return filter_.settings(); }
   const NavigationScore& score() const { return score_; }
   bool diverged() const { return score_.diverged; }
 
@@ -135,8 +135,7 @@ NavigationScore score_navigation(const Config& config, const NavigationSeries& s
     const double t = series.grid_t_s[k];
     for (; next < series.samples.size() && series.samples[next].t_s <= t; ++next) {
       const LogSample& sample = series.samples[next];
-      if (sample.kind == LogSample::kYawCommand && !pass.schedules_yaw_noise())
-        continue;  // as replay (NavigationTrack::add_sample): the command changes nothing
+      if (!navigation_needs(pass.settings(), sample)) continue;  // as replay drops it
       pass.advance(sample.t_s);
       if (sample.kind == LogSample::kFix && holdout.withheld(fix_index++))
         pass.withhold(sample);
