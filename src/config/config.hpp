@@ -64,6 +64,12 @@ struct ChannelConfig {
   }
 };
 
+/// The compass bias's prior σ: the BNO080 data sheet's static heading error, 3.0° (Hillcrest
+/// Labs 1000-3927). Without turns the bias is held near this prior (it cannot be told from a
+/// cross-track current), so the library's generic 5° let a straight run's heading wander
+/// further than the raw compass (docs/navigation.md, "The compass bias's prior").
+inline constexpr double kCompassBiasSdDeg = 3.0;
+
 /// The navigation filter of replay (docs/configuration.md, "navigation"): where each channel's
 /// input comes from and the sensors' standard deviations. The filter's own defaults are
 /// default_navigation_settings (jaia_aie/navigation_settings.hpp).
@@ -83,6 +89,8 @@ struct NavigationConfig {
   /// unseen seeds 21-22, docs/evaluation.md); the library's default is off (without COG the
   /// bias is unobservable).
   bool compass_bias = true;
+  /// The compass bias's prior σ (its P0), kCompassBiasSdDeg by default.
+  double compass_bias_sd_deg = kCompassBiasSdDeg;
   /// The σ of a compass heading's error the filter assumes; unset (null): compass_sd_deg().
   std::optional<double> heading_sd_deg;
   /// Doppler speed over ground (u-blox M8: 0.05 m/s); the course's σ is this over the speed.

@@ -95,6 +95,7 @@ void parse_navigation(const JsonObject& node, NavigationConfig& n) {
            {"time_constant_s", bind_number(n.gps_bias_time_constant_s, rule::positive())},
        })},
       {"compass_bias", [&n](const JsonValue& v) { n.compass_bias = boolean(v); }},
+      {"compass_bias_sd_deg", bind_number(n.compass_bias_sd_deg, rule::positive())},
       {"yaw_noise_schedule",
        bind_object({
            {"enabled",
@@ -130,6 +131,7 @@ json navigation_json(const NavigationConfig& n) {
             {"sd_m", n.gps_bias_sd_m},
             {"time_constant_s", n.gps_bias_time_constant_s}}},
           {"compass_bias", n.compass_bias},
+          {"compass_bias_sd_deg", n.compass_bias_sd_deg},
           {"yaw_noise_schedule",
            {{"enabled", n.yaw_schedule ? json(*n.yaw_schedule) : json(nullptr)},
             {"quiet_noise", optional_json(n.yaw_quiet_noise)},

@@ -57,6 +57,8 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   s.gps_bias_time_constant = n.gps_bias_time_constant_s;
   s.P0_diagonal(kNavGpsBiasNorth) = s.P0_diagonal(kNavGpsBiasEast) = s.gps_bias_sd * s.gps_bias_sd;
   s.compass_bias = n.compass_bias;
+  const double bias_sd = n.compass_bias_sd_deg * kRadiansPerDegree;
+  s.P0_diagonal(kNavCompassBias) = bias_sd * bias_sd;
   YawNoiseSchedule<double>& schedule = s.yaw_noise_schedule;
   schedule.enabled = n.yaw_schedule.value_or(n.heading_source == InputSource::kNone);
   if (n.yaw_quiet_noise) schedule.quiet_noise = *n.yaw_quiet_noise;

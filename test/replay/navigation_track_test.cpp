@@ -235,6 +235,33 @@ TEST(Config, SensorSigmasFollowTheBiasStates) {
   EXPECT_TRUE(to_json(config)["navigation"]["heading_sd_deg"].is_null());
 }
 
+// The compass bias's prior reaches the filter's P0 in radians² (default: the data sheet's 3°),
+// a bad one is refused by its key, and the value round-trips.
+TEST(Config, CompassBiasPriorSetsTheFiltersInitialVariance) {
+  const auto bias_variance = [](const Config& config) {
+    return navigation_settings(config).P0_diagonal(kNavCompassBias);
+  };
+  const double deg2 = kRadiansPerDegree * kRadiansPerDegree;
+  const Config defaults = parse_config(nlohmann::json::object(), "defaults");
+  EXPECT_EQ(defaults.navigation.compass_bias_sd_deg, kCompassBiasSdDeg);
+  EXPECT_NEAR(bias_variance(defaults), 9.0 * deg2, 1e-15);
+  const Config set = parse_config(
+      nlohmann::json::parse(R"({"navigation": {"compass_bias_sd_deg": 1.5}})"), "test.json");
+  EXPECT_NEAR(bias_variance(set), 2.25 * deg2, 1e-15);
+  EXPECT_EQ(parse_config(to_json(set), "round trip").navigation.compass_bias_sd_deg, 1.5);
+  for (const char* bad : {"0", "-2", "\"3\"", "null"}) {
+    try {
+      parse_config(nlohmann::json::parse(std::string(R"({"navigation": {"compass_bias_sd_deg": )") +
+                                         bad + "}}"),
+                   "bad.json");
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const std::exception& error) {
+      EXPECT_NE(std::string(error.what()).find("navigation.compass_bias_sd_deg"), std::string::npos)
+          << error.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace jaia_aie::test
 
