@@ -91,15 +91,16 @@ def main():
           "error over the seeds. nav/smooth: forward filter and RTS smoother driven by the AIE's "
           "inputs (input source \"aie\"); kin.: the generic kinematic filter (input source \"none\").\n")
     print("| mission | error | raw | KF | AIE | augKF | nav | smooth | nav kin. | smooth kin. | "
-          "smooth / raw | nav / raw | smooth kin. / raw |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "smooth / raw | nav / raw | smooth kin. / raw | nav kin. / raw |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for mission, label, key, c in rows:
         raw = c["meas"]
         if key in ("dS_m", "dtheta_rad"):  # the goal compares with the best increment filter
             raw = min(v for v in (c["kf"], c["aie"], c["augkf"]) if v is not None)
         values = [c[e] for e in ["meas", "kf", "aie", "augkf", "nav", "smooth", "nav_kin",
                                  "smooth_kin"]]
-        ratios = [ratio(c["smooth"], raw), ratio(c["nav"], raw), ratio(c["smooth_kin"], raw)]
+        ratios = [ratio(c["smooth"], raw), ratio(c["nav"], raw), ratio(c["smooth_kin"], raw),
+                  ratio(c["nav_kin"], raw)]
         print(f"| {mission} | {label} | " + " | ".join(cell(v) for v in values) + " | " +
               " | ".join(cell(v) for v in ratios) + " |")
     print("\n(ΔS and Δθ rows: the ratios are to the best increment filter, as the goal says; "
