@@ -249,17 +249,8 @@ TEST(Config, CompassBiasPriorSetsTheFiltersInitialVariance) {
       nlohmann::json::parse(R"({"navigation": {"compass_bias_sd_deg": 1.5}})"), "test.json");
   EXPECT_NEAR(bias_variance(set), 2.25 * deg2, 1e-15);
   EXPECT_EQ(parse_config(to_json(set), "round trip").navigation.compass_bias_sd_deg, 1.5);
-  for (const char* bad : {"0", "-2", "\"3\"", "null"}) {
-    try {
-      parse_config(nlohmann::json::parse(std::string(R"({"navigation": {"compass_bias_sd_deg": )") +
-                                         bad + "}}"),
-                   "bad.json");
-      ADD_FAILURE() << bad << " was accepted";
-    } catch (const std::exception& error) {
-      EXPECT_NE(std::string(error.what()).find("navigation.compass_bias_sd_deg"), std::string::npos)
-          << error.what();
-    }
-  }
+  for (const char* bad : {"0", "-2", "\"3\"", "null"})
+    expect_navigation_value_refused("compass_bias_sd_deg", bad, "navigation.compass_bias_sd_deg");
 }
 
 }  // namespace

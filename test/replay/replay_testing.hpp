@@ -1,7 +1,13 @@
 #pragma once
 // Set-up shared by the replay tests that run the whole replay on a synthetic log.
-#include <cstdint>
+#include <gtest/gtest.h>
 
+#include <cstdint>
+#include <exception>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "config/config.hpp"
 #include "log_testing.hpp"
 #include "replay/replay.hpp"
 #include "synthetic_log.hpp"
@@ -18,6 +24,18 @@ inline ReplayOptions synthetic_replay_options(const ScratchDir& dir, std::int64_
   options.output_dir = dir.file("out");
   options.warnings = false;
   return options;
+}
+
+/// {"navigation": {KEY: VALUE}} (VALUE as JSON text) is refused by an error that names `named`.
+inline void expect_navigation_value_refused(const std::string& key, const std::string& value,
+                                            const std::string& named) {
+  try {
+    parse_config(nlohmann::json::parse(R"({"navigation": {")" + key + "\": " + value + "}}"),
+                 "bad.json");
+    ADD_FAILURE() << key << ": " << value << " was accepted";
+  } catch (const std::exception& error) {
+    EXPECT_NE(std::string(error.what()).find(named), std::string::npos) << error.what();
+  }
 }
 
 }  // namespace jaia_aie::test

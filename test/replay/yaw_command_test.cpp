@@ -14,6 +14,7 @@
 #include "jaia_aie/angles.hpp"
 #include "jaia_aie/navigation_filter.hpp"
 #include "replay/navigation_track.hpp"
+#include "replay_testing.hpp"
 
 namespace jaia_aie::test {
 namespace {
@@ -157,17 +158,8 @@ TEST(Config, YawNoiseScheduleKeys) {
   EXPECT_FALSE(parse_config(to_json(defaults), "round trip").navigation.yaw_schedule);
 
   for (const char* bad : {R"({"enabled": "yes"})", R"({"full_command_pct": 0})",
-                          R"({"quiet_noise": -1})", R"({"full": 1})"}) {
-    try {
-      parse_config(nlohmann::json::parse(std::string(R"({"navigation": {"yaw_noise_schedule": )") +
-                                         bad + "}}"),
-                   "bad.json");
-      ADD_FAILURE() << bad << " was accepted";
-    } catch (const std::exception& error) {
-      EXPECT_NE(std::string(error.what()).find("navigation.yaw_noise_schedule."), std::string::npos)
-          << error.what();
-    }
-  }
+                          R"({"quiet_noise": -1})", R"({"full": 1})"})
+    expect_navigation_value_refused("yaw_noise_schedule", bad, "navigation.yaw_noise_schedule.");
 }
 
 }  // namespace
