@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <system_error>
+#include <utility>
 
 #include "common/errors.hpp"
 
@@ -42,6 +43,8 @@ std::string field_count_message(std::size_t expected, const std::string& found) 
 
 LineReader::LineReader(std::FILE* file) : file_(file), buffer_(kBufferBytes) {}
 LineReader::LineReader(std::istream& stream) : stream_(&stream), buffer_(kBufferBytes) {}
+LineReader::LineReader(std::function<std::size_t(char*, std::size_t)> read)
+    : read_(std::move(read)), buffer_(kBufferBytes) {}
 
 bool LineReader::next(std::string_view& line) {
   while (next_raw(line)) {
@@ -57,6 +60,7 @@ bool LineReader::next(std::string_view& line) {
 }
 
 std::size_t LineReader::refill(char* into, std::size_t capacity) {
+  if (read_) return read_(into, capacity);
   if (file_ != nullptr) {
     const std::size_t got = std::fread(into, 1, capacity, file_);
     if (got == 0 && std::ferror(file_))

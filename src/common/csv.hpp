@@ -13,6 +13,7 @@
 //    (the character after its comma; BOM not counted), or absent when the error concerns the line.
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <istream>
 #include <string>
 #include <string_view>
@@ -71,6 +72,9 @@ class LineReader {
  public:
   explicit LineReader(std::FILE* file);
   explicit LineReader(std::istream& stream);
+  /// Reads through `read(into, capacity)`, which returns the bytes it gave (0 at the end) and
+  /// throws InputError on a read error (log/log_format.hpp's LogInput).
+  explicit LineReader(std::function<std::size_t(char*, std::size_t)> read);
 
   /// The next line that is neither blank nor a comment; false at the end.
   bool next(std::string_view& line);
@@ -85,6 +89,7 @@ class LineReader {
 
   std::FILE* file_ = nullptr;
   std::istream* stream_ = nullptr;
+  std::function<std::size_t(char*, std::size_t)> read_;
   std::vector<char> buffer_;
   std::size_t pos_ = 0, size_ = 0;
   bool eof_ = false;

@@ -15,6 +15,7 @@
 #include "common/errors.hpp"
 #include "log/columns.hpp"
 #include "log/held_copies.hpp"
+#include "log/log_format.hpp"
 #include "log/log_reader.hpp"
 #include "log/measurements.hpp"
 #include "log/resampler.hpp"
@@ -53,6 +54,7 @@ class GridReader {
   LogSummary run();
 
  private:
+  LogSummary run_csv(LogInput& input);
   LogSummary run_source(RowSource& source);
   void parse_header(std::string_view line);
   void use_header(std::vector<std::string> names,

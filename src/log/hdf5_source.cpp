@@ -59,10 +59,6 @@ bool has_signature(const std::string& path) {
   return found;
 }
 
-bool ends_with(const std::string& s, const std::string& tail) {
-  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
-
 /// One message's table: its times and the columns it fills.
 struct Table {
   std::string group;                 // the resolved group path
@@ -299,11 +295,6 @@ bool Hdf5Source::next(std::vector<double>& cells) {
 }
 
 }  // namespace
-
-bool is_hdf5_path(const std::string& path) {
-  if (path == "-") return false;
-  return ends_with(path, ".h5") || ends_with(path, ".hdf5") || has_signature(path);
-}
 
 std::unique_ptr<RowSource> open_hdf5_source(const std::string& path, const Config& config) {
   return std::make_unique<Hdf5Source>(path, config);

@@ -9,10 +9,6 @@
 
 namespace jaia_aie::log {
 
-/// True when `path` is read as HDF5: a name ending in .h5 / .hdf5, or a regular file that begins
-/// with the HDF5 signature. "-" (stdin) is always CSV.
-bool is_hdf5_path(const std::string& path);
-
 /// The rows of the HDF5 log at `path`: the canonical columns at config.hdf5's dataset paths,
 /// merged in time order. Throws InputError "FILE: DATASET: what" on a bad file.
 std::unique_ptr<RowSource> open_hdf5_source(const std::string& path, const Config& config);

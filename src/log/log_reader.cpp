@@ -2,9 +2,6 @@
 // the grid steps built from it (row parsing: grid_reader_rows.cpp).
 #include "log/log_reader.hpp"
 
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +14,7 @@
 #include "jaia_aie/angles.hpp"
 #include "log/grid_reader.hpp"
 #include "log/hdf5_source.hpp"
+#include "log/log_format.hpp"
 #include "log/progress.hpp"
 
 namespace jaia_aie {
@@ -25,28 +23,43 @@ namespace log {
 
 namespace {
 
-struct FileCloser {
-  void operator()(std::FILE* f) const {
-    if (f != nullptr && f != stdin) std::fclose(f);
-  }
-};
+constexpr const char* kReadableFormats =
+    "(jaia-aie reads CSV logs, Jaia Data Vision exports and goby_log_tool HDF5 logs; "
+    "docs/formats.md)";
 
 }  // namespace
 
 LogSummary GridReader::run() {
-  if (is_hdf5_path(path_)) return run_source(*open_hdf5_source(path_, config_));
-  std::unique_ptr<std::FILE, FileCloser> file;
-  std::int64_t total_bytes = -1;
-  if (path_ == "-") {
-    file.reset(stdin);
-  } else {
-    file.reset(std::fopen(path_.c_str(), "rb"));
-    if (!file) throw InputError(path_ + ": cannot open the log: " + std::strerror(errno));
-    struct stat info {};
-    if (::fstat(::fileno(file.get()), &info) == 0 && S_ISREG(info.st_mode))
-      total_bytes = static_cast<std::int64_t>(info.st_size);
+  LogInput input(path_);
+  switch (input.format().format) {
+    case LogFormat::kCsv:
+      return run_csv(input);
+    case LogFormat::kHdf5:
+      if (input.is_stdin())
+        throw InputError(input.name() +
+                         ": an HDF5 file cannot be read from standard input (HDF5 needs to seek "
+                         "in the file): give the file's path instead of '-'");
+      return run_source(*open_hdf5_source(path_, config_));
+    case LogFormat::kNmea:
+    case LogFormat::kDataFlash:
+    case LogFormat::kULog:
+      throw InputError(input.name() + ": a " + format_name(input.format().format) +
+                       " log: this version of jaia-aie does not read it yet " + kReadableFormats);
+    case LogFormat::kMavlinkTlog:
+      throw InputError(input.name() + ": " + input.format().what +
+                       ", not read by jaia-aie: read the vehicle's own DataFlash log, or extract "
+                       "the GPS, attitude and outputs with pymavlink " +
+                       kReadableFormats);
+    case LogFormat::kUnreadable:
+      break;
   }
-  csv::LineReader reader(file.get());
+  throw InputError(input.name() + ": " + input.format().what + ", not a log: " + kReadableFormats);
+}
+
+LogSummary GridReader::run_csv(LogInput& input) {
+  csv::LineReader reader(
+      [&input](char* into, std::size_t capacity) { return input.read(into, capacity); });
+  const std::int64_t total_bytes = input.size_bytes();
   Progress progress(options_.progress, total_bytes);
   std::string_view line;
   bool have_header = false;
