@@ -16,17 +16,11 @@ Command add_model_command(CLI::App& parent) {
                   "override earlier ones key by key)")
       ->allow_extra_args(false);
   app->add_flag("--effective-config", *print_config,
-                "Also print the effective configuration, every key with defaults filled in");
+                "Print the effective configuration instead, every key with defaults filled in "
+                "(a file that -c accepts)");
   return {app, [config_paths, print_config]() {
             const Config config = load_configs(*config_paths);
-            if (*print_config) {
-              std::cout << nlohmann::json{{"config", to_json(config)},
-                                          {"models", models_json(config)}}
-                               .dump(2)
-                        << '\n';
-            } else {
-              std::cout << models_json(config).dump(2) << '\n';
-            }
+            std::cout << (*print_config ? to_json(config) : models_json(config)).dump(2) << '\n';
             return 0;
           }};
 }

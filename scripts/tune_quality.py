@@ -87,7 +87,7 @@ def oracle(log, defaults):
     return best
 
 
-defaults = json.loads(run("model", "--effective-config"))["config"]
+defaults = json.loads(run("model", "--effective-config"))
 rows, nav_rows = [], []
 for case in cases:
     mission, seed = case.split(":")

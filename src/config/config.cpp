@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iostream>
+#include <map>
 #include <sstream>
 
 #include "common/errors.hpp"
@@ -290,8 +292,35 @@ Config parse_config(const json& document, const std::string& source, Config conf
 
 Config load_config(const std::string& path) { return load_configs({path}); }
 
+namespace {
+
+/// Every leaf of a configuration document by its dotted key ("surge.model.a"); an array is a
+/// leaf (a matrix is one value).
+void collect_leaves(const json& node, const std::string& key, std::map<std::string, json>& out) {
+  if (!node.is_object() || node.empty()) {
+    out[key] = node;
+    return;
+  }
+  for (const auto& item : node.items())
+    collect_leaves(item.value(), key.empty() ? item.key() : key + "." + item.key(), out);
+}
+
+}  // namespace
+
 Config load_configs(const std::vector<std::string>& paths) {
+  std::vector<std::string> overrides;
+  Config config = load_configs(paths, overrides);
+  for (const std::string& message : overrides)
+    std::cerr << "jaia-aie: warning: " << message << '\n';
+  return config;
+}
+
+Config load_configs(const std::vector<std::string>& paths, std::vector<std::string>& overrides) {
   Config config = default_config();
+  // key -> (the value, the file that set it): a later file that sets a key an earlier file set
+  // to another value is told about, since a complete file (a tuned or effective configuration)
+  // silently undoing an earlier file's choice is the usual mistake in a chain of -c files.
+  std::map<std::string, std::pair<json, std::string>> explicit_values;
   for (const std::string& path : paths) {
     std::ifstream file(path, std::ios::binary);
     if (!file) throw InputError(path + ": cannot open the configuration file");
@@ -300,6 +329,16 @@ Config load_configs(const std::vector<std::string>& paths) {
     const std::string text = buffer.str();
     const json document = parse_json_text(text, path);
     config = parse_config(document, path, config);
+    std::map<std::string, json> leaves;
+    collect_leaves(document, "", leaves);
+    for (auto& [key, value] : leaves) {
+      const auto earlier = explicit_values.find(key);
+      if (earlier != explicit_values.end() && earlier->second.first != value)
+        overrides.push_back(path + ": key '" + key + "' = " + value.dump() + " overrides " +
+                            earlier->second.first.dump() + " from " + earlier->second.second +
+                            " (later -c files win)");
+      explicit_values[key] = {std::move(value), path};
+    }
   }
   return config;
 }

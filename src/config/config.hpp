@@ -178,8 +178,13 @@ Config parse_config(const nlohmann::json& document, const std::string& source, C
 Config load_config(const std::string& path);
 
 /// Reads several files, each applied on top of the ones before it (later files override earlier
-/// ones key by key; none: the defaults). Errors name the file they are in.
+/// ones key by key; none: the defaults). Errors name the file they are in. A key that a later
+/// file sets to another value than an earlier file did is a warning on stderr
+/// ("jaia-aie: warning: LATER: key 'K' = V overrides W from EARLIER ...").
 Config load_configs(const std::vector<std::string>& paths);
+
+/// As above, with those warnings appended to `overrides` instead of printed.
+Config load_configs(const std::vector<std::string>& paths, std::vector<std::string>& overrides);
 
 /// The effective configuration, every key, in the same shape as the config file.
 nlohmann::json to_json(const Config& config);

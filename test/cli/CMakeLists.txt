@@ -31,3 +31,11 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(navigation_floor_self_test navigation_floor_one_log
     PROPERTIES LABELS cli TIMEOUT 120)
 endif()
+
+# Configuration chains (issue 27): `model --effective-config` is a file that -c accepts and that
+# gives the same effective configuration again; a later -c file that changes an earlier file's
+# explicit value is a warning naming both files and the key.
+add_test(NAME config_chain
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/config_chain_test.sh $<TARGET_FILE:jaia-aie>
+          ${CMAKE_CURRENT_BINARY_DIR}/config_chain)
+set_tests_properties(config_chain PROPERTIES LABELS cli TIMEOUT 60)
