@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import enum
 import json
+import numbers
 import os
 import tempfile
 from typing import Any, Dict, Iterable, Optional, Tuple, Union
@@ -34,8 +35,88 @@ __all__ = [
 #: project(VERSION) in the repository's CMakeLists.txt, compiled into the extension module.
 __version__ = _core.__version__
 
-#: The status bits every step returns (jaia_aie/status.hpp): ``Status(aie.step(y))``.
-Status = enum.IntFlag("Status", {name.upper(): bit for name, bit in _core.STATUS_BITS.items()})
+class _StatusBits(enum.IntFlag):
+    """IntFlag whose str and repr name the bits (Python 3.11's IntFlag prints a bare number)."""
+
+    def _names(self) -> str:
+        names = [bit.name for bit in type(self) if bit.value and bit in self]
+        rest = int(self) & ~sum(bit.value for bit in type(self) if bit in self)
+        if rest:
+            names.append(hex(rest))
+        return "|".join(names) if names else "OK"
+
+    def __str__(self) -> str:
+        return self._names()
+
+    def __repr__(self) -> str:
+        return f"<Status.{self._names()}: {int(self)}>"
+
+
+#: The status bits every step returns (jaia_aie/status.hpp): ``Status(aie.step(y))``;
+#: ``str(Status(129))`` names the bits, ``"OK"`` for none.
+Status = _StatusBits("Status", {name.upper(): bit for name, bit in _core.STATUS_BITS.items()},
+                     module=__name__)
+
+
+def __getattr__(name: str) -> Any:
+    # jaia_aie.batch after a plain `import jaia_aie`, without importing Dask until it is used.
+    if name == "batch":
+        import importlib
+
+        return importlib.import_module(".batch", __name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def _float_array(values: Any, argument: str) -> Any:
+    """ArrayLike as the stubs say: a list, a pandas Series, an integer or non-contiguous array
+    becomes a contiguous float64 array (a number: one element); anything else is a TypeError
+    naming the argument."""
+    import numpy as np
+
+    try:
+        array = np.ascontiguousarray(values, dtype=np.float64)
+    except (TypeError, ValueError) as error:
+        raise TypeError(f"{argument}: expected a 1-D array of numbers ({error})") from None
+    if array.ndim == 0:
+        array = array.reshape(1)
+    if array.ndim != 1:
+        raise TypeError(f"{argument}: expected a 1-D array of numbers, got shape {array.shape}")
+    return array
+
+
+def _accept_array_likes(cls: type, arrays: Tuple[str, ...], passed_as_is: Tuple[str, ...]) -> None:
+    """Wraps cls.run: each argument named in `arrays` goes through _float_array; those in
+    `passed_as_is` (flags, a scalar overload's number, None) are handed on unchanged."""
+    import functools
+
+    original = cls.run
+    names = arrays + passed_as_is
+
+    def convert(name: str, value: Any) -> Any:
+        if name in passed_as_is and (value is None or isinstance(value, bool)):
+            return value
+        if name in passed_as_is and isinstance(value, numbers.Real):
+            return float(value)  # numpy scalars included
+        if name in arrays and value is not None:
+            return _float_array(value, name)
+        return value
+
+    @functools.wraps(original)
+    def run(self, *args, **kwargs):
+        args = [convert(names[i], a) if i < len(names) else a for i, a in enumerate(args)]
+        kwargs = {k: convert(k, v) for k, v in kwargs.items()}
+        return original(self, *args, **kwargs)
+
+    cls.run = run
+
+
+_accept_array_likes(AdaptiveInputEstimator, ("measurements",), ("coefficients",))
+# KalmanFilter.run(measurements, inputs): inputs is an array, or one number (or None) for all.
+_accept_array_likes(KalmanFilter, ("measurements", "inputs"), ("inputs",))
+_accept_array_likes(AugmentedKalmanFilter, ("measurements",), ())
+_accept_array_likes(NavigationFilter, (
+    "time", "north", "east", "gps_variance", "heading", "heading_variance", "sog", "sog_variance",
+    "cog", "cog_variance", "speed_input", "yaw_input", "yaw_command"), ())
 
 ConfigLike = Union[None, dict, str, "os.PathLike[str]", Config]
 _DATAFRAME_SOURCE = "<DataFrame>"
