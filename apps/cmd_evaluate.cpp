@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "common/json_text.hpp"
 #include "config/config.hpp"
 #include "replay/replay.hpp"
 
@@ -39,7 +40,7 @@ Command add_evaluate_command(CLI::App& parent) {
             options.progress = !flags->quiet && ::isatty(STDERR_FILENO) == 1;
             const EvaluateResult result = run_evaluate(config, options);
             if (flags->json)
-              std::cout << result.json.dump(2) << '\n';
+              std::cout << dump_json(result.json, 2) << '\n';
             else
               std::cout << result.table;
             return 0;

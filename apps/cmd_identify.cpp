@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
+#include "common/json_text.hpp"
 #include "common/number_format.hpp"
 #include "config/config.hpp"
 #include "identify/experiment.hpp"
@@ -140,10 +141,10 @@ void emit(identify::FitReport report, const CommonFlags& flags) {
   const std::string refusal = flags.output.empty() ? "" : model_refusal(report);
   const bool write_model = !flags.output.empty() && refusal.empty();
   if (write_model) {
-    write_file_atomically(flags.output, identify::model_fragment(report).dump(2) + "\n");
+    write_file_atomically(flags.output, dump_json(identify::model_fragment(report), 2) + "\n");
   }
   if (flags.json) {
-    std::cout << identify::to_json(report).dump(2) << '\n';
+    std::cout << dump_json(identify::to_json(report), 2) << '\n';
   } else {
     identify::print_table(std::cout, report);
     if (write_model) std::cout << "  wrote " << flags.output << "\n";

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "common/json_text.hpp"
 #include "config/config.hpp"
 
 namespace jaia_aie::cli {
@@ -20,7 +21,8 @@ Command add_model_command(CLI::App& parent) {
                 "(a file that -c accepts)");
   return {app, [config_paths, print_config]() {
             const Config config = load_configs(*config_paths);
-            std::cout << (*print_config ? to_json(config) : models_json(config)).dump(2) << '\n';
+            std::cout << dump_json(*print_config ? to_json(config) : models_json(config), 2)
+                      << '\n';
             return 0;
           }};
 }

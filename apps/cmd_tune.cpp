@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "common/atomic_file.hpp"
+#include "common/json_text.hpp"
 #include "config/config.hpp"
 #include "tune/tuner.hpp"
 
@@ -58,9 +59,9 @@ int run_tune(const TuneFlags& flags) {
   const nlohmann::json tuned = to_json(result.config);
   // The written file must be one that replay -c accepts: parse it before writing.
   (void)parse_config(tuned, flags.output);
-  write_file_atomically(flags.output, tuned.dump(2) + "\n");
+  write_file_atomically(flags.output, dump_json(tuned, 2) + "\n");
   if (flags.json) {
-    std::cout << result.to_json().dump(2) << '\n';
+    std::cout << dump_json(result.to_json(), 2) << '\n';
   } else {
     print_tune_summary(result, flags.output);
   }

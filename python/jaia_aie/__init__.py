@@ -134,10 +134,23 @@ class _LogFile:
 
     def __init__(self, log: Any):
         self.log, self.path, self._temporary = log, None, None
+        self._directory, self._shown = None, _DATAFRAME_SOURCE
 
     def __enter__(self) -> str:
-        if isinstance(self.log, (str, os.PathLike)):
-            self.path = os.fspath(self.log)
+        if isinstance(self.log, (str, bytes, os.PathLike)):
+            self.path = os.fsdecode(self.log)
+            try:
+                self.path.encode("utf-8")
+            except UnicodeEncodeError:
+                # A name that is not UTF-8 (bytes such as 0xFF, surrogate-escaped by Python): the
+                # C++ side takes UTF-8 text, so it reads the log through a link with a plain name,
+                # and messages name the log as Python would print it.
+                self._directory = tempfile.mkdtemp(prefix="jaia-aie-")
+                self._temporary = os.path.join(self._directory, "log" + os.path.splitext(
+                    self.path)[1].encode("utf-8", "replace").decode("utf-8"))
+                os.symlink(os.path.abspath(self.path), self._temporary)
+                self._shown = repr(self.path)[1:-1]
+                self.path = self._temporary
         else:  # a pandas DataFrame (float repr round-trips every double exactly)
             handle, self._temporary = tempfile.mkstemp(prefix="jaia-aie-", suffix=".csv")
             with os.fdopen(handle, "w", newline="") as out:
@@ -145,12 +158,18 @@ class _LogFile:
             self.path = self._temporary
         return self.path
 
+    @property
+    def renamed(self) -> bool:
+        return self._temporary is not None
+
     def rename(self, text: str) -> str:
-        return text.replace(self._temporary, _DATAFRAME_SOURCE) if self._temporary else text
+        return text.replace(self._temporary, self._shown) if self._temporary else text
 
     def __exit__(self, kind, error, traceback) -> bool:
         if self._temporary:
             os.unlink(self._temporary)
+            if self._directory:
+                os.rmdir(self._directory)
             if isinstance(error, InputError):
                 raise InputError(self.rename(str(error))) from None
         return False
@@ -175,11 +194,13 @@ def replay(log: Any, config: ConfigLike = None, *, trace: bool = False,
     import pandas as pd
 
     cfg = _config(config)
-    with _LogFile(log) as path:
+    log_file = _LogFile(log)
+    with log_file as path:
         result = _core.replay(path, cfg, trace, warnings)
     summary = json.loads(result["summary"])
-    if not isinstance(log, (str, os.PathLike)):
-        summary["input"]["file"] = _DATAFRAME_SOURCE
+    if log_file.renamed:  # a DataFrame's temporary file, or a link to a name that is not UTF-8
+        summary["input"]["file"] = log_file.rename(summary["input"]["file"])
+        summary["input"]["warnings"] = [log_file.rename(w) for w in summary["input"]["warnings"]]
     summary["fault_warnings"] = list(result["fault_warnings"])
     return pd.DataFrame(result["columns"], copy=False), summary
 

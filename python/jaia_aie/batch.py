@@ -52,13 +52,21 @@ def _flatten(document: Dict[str, Any]) -> Dict[str, Any]:
 SUMMARY_PARTS = ("grid", "steps_without_measurement", "innovation_rms", "status_counts", "truth")
 
 
+def _error_text(error: Exception) -> str:
+    """An InputError's message as it is; any other error with its type, so it is not taken for
+    a bad log's message."""
+    if isinstance(error, jaia_aie.InputError):
+        return str(error)
+    return f"{type(error).__name__}: {error}"
+
+
 def _replay_task(key: str, log: Any, config: Any, estimates: bool, errors: str) -> Any:
     try:
         frame, summary = jaia_aie.replay(log, config, warnings=False)
-    except jaia_aie.InputError as error:
+    except Exception as error:  # recorded per log: one bad log never loses the batch
         if errors == "raise":
             raise
-        return {"error": str(error)}, None
+        return {"error": _error_text(error)}, None
     row = _flatten({part: summary[part] for part in SUMMARY_PARTS if part in summary})
     row["input.rows"] = summary["input"]["rows"]
     row["input.fixes"] = summary["input"]["fixes"]
@@ -69,10 +77,10 @@ def _replay_task(key: str, log: Any, config: Any, estimates: bool, errors: str) 
 def _evaluate_task(key: str, log: Any, config: Any, compare: bool, errors: str) -> Any:
     try:
         result = jaia_aie.evaluate(log, config, compare_measurements=compare, warnings=False)
-    except jaia_aie.InputError as error:
+    except Exception as error:  # recorded per log: one bad log never loses the batch
         if errors == "raise":
             raise
-        return {"error": str(error)}, None
+        return {"error": _error_text(error)}, None
     result.pop("table")
     return _flatten(result), None
 
@@ -82,10 +90,10 @@ def _tune_task(key: str, log: Any, config: Any, channels: Any, keep_measurement:
     try:
         result = jaia_aie.tune(log, config, channels, keep_measurement=keep_measurement,
                                lead=lead, warnings=False)
-    except jaia_aie.InputError as error:
+    except Exception as error:  # recorded per log: one bad log never loses the batch
         if errors == "raise":
             raise
-        return {"error": str(error)}, None
+        return {"error": _error_text(error)}, None
     tuned = result.pop("config")
     return _flatten(result), tuned
 
@@ -132,8 +140,9 @@ def replay(logs: Logs, config: Any = None, *, estimates: bool = False, client: A
     ``logs``: paths, or a mapping {key: path or DataFrame}. ``config`` as for
     ``jaia_aie.replay`` (one for all logs). ``client``: a ``distributed.Client`` to use;
     ``address``: a scheduler to connect to; neither: a ``LocalCluster(**cluster_options)``
-    (threads; dashboard on a free loopback port) for this call. ``errors="record"`` puts a log's InputError in an
-    ``error`` column instead of raising. ``estimates=True`` returns ``(table, estimates)`` with
+    (threads; dashboard on a free loopback port) for this call. ``errors="record"`` puts a log's error (its InputError's
+    message, or any other exception as ``Type: message``) in an ``error`` column instead of
+    raising. ``estimates=True`` returns ``(table, estimates)`` with
     every log's estimates concatenated, indexed by (log, row)."""
     results = _run(_replay_task, logs, (_portable_config(config), estimates, errors), client,
                    address, cluster_options)

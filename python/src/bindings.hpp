@@ -5,8 +5,12 @@
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 
+#include <algorithm>
 #include <cstddef>
+#include <map>
 #include <memory>
+#include <mutex>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -63,6 +67,61 @@ inline nb::object to_numpy_2d(std::vector<double>&& values, std::size_t rows, st
   nb::capsule owner(owned, [](void* p) noexcept { delete static_cast<std::vector<double>*>(p); });
   return nb::cast(
       nb::ndarray<nb::numpy, double, nb::ndim<2>>(owned->data(), {rows, columns}, owner));
+}
+
+/// One filter object's runs (run_in_blocks): the mutex that serialises them and whether one is
+/// stepping the filter now. Only touched with the GIL held, except the mutex itself.
+struct RunState {
+  std::mutex mutex;
+  bool running = false;
+};
+
+inline std::map<const void*, std::shared_ptr<RunState>>& run_states() {
+  static std::map<const void*, std::shared_ptr<RunState>> states;
+  return states;
+}
+
+/// run()'s loop: body(begin, end) over [0, n) in blocks with the GIL released. Runs of one
+/// object from several threads are serialised (run() releases the GIL, so two could otherwise
+/// step one filter at once); between blocks Python's signals are checked, so Ctrl-C raises
+/// KeyboardInterrupt within a block's time (the filter stays at the step it reached).
+template <class Body>
+void run_in_blocks(const void* object, std::size_t n, Body&& body) {
+  std::shared_ptr<RunState>& slot = run_states()[object];
+  if (!slot) slot = std::make_shared<RunState>();
+  const std::shared_ptr<RunState> state = slot;
+  {
+    nb::gil_scoped_release release;
+    state->mutex.lock();
+  }
+  state->running = true;
+  struct Finish {
+    const void* object;
+    const std::shared_ptr<RunState>& state;
+    ~Finish() {
+      state->running = false;
+      state->mutex.unlock();
+      if (state.use_count() == 2) run_states().erase(object);  // no other thread waits
+    }
+  } finish{object, state};
+  constexpr std::size_t kBlock = std::size_t{1} << 16;  // ~1 ms of the slowest filter's steps
+  for (std::size_t begin = 0; begin < n; begin += kBlock) {
+    const std::size_t end = std::min(n, begin + kBlock);
+    {
+      nb::gil_scoped_release release;
+      body(begin, end);
+    }
+    if (PyErr_CheckSignals() != 0) throw nb::python_error();
+  }
+}
+
+/// Called by every method that changes a filter: refuses while another thread's run() steps it.
+inline void refuse_while_running(const void* object) {
+  const auto found = run_states().find(object);
+  if (found != run_states().end() && found->second->running)
+    throw std::runtime_error(
+        "this filter is being stepped by run() in another thread: use one filter per thread, or "
+        "wait for run() to return");
 }
 
 void bind_config(nb::module_& m);

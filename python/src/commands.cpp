@@ -13,6 +13,7 @@
 
 #include "bindings.hpp"
 #include "common/errors.hpp"
+#include "common/json_text.hpp"
 #include "identify/csv_table.hpp"
 #include "identify/experiment.hpp"
 #include "identify/report.hpp"
@@ -91,7 +92,7 @@ nb::dict replay(const std::string& log_path, nb::handle config_object, bool trac
   }
   nb::dict d;
   d["columns"] = arrays.to_dict();
-  d["summary"] = result.summary.dump(2);
+  d["summary"] = dump_json(result.summary, 2);
   d["fault_warnings"] = result.fault_warnings;
   return d;
 }
@@ -109,7 +110,7 @@ nb::dict evaluate(const std::string& log_path, nb::handle config_object, bool co
     result = run_evaluate(config, options);
   }
   nb::dict d;
-  d["json"] = result.json.dump(2);
+  d["json"] = dump_json(result.json, 2);
   d["table"] = result.table;
   return d;
 }
@@ -146,7 +147,7 @@ std::string identify(bool step, const std::string& path, const std::string& text
   if (a.nominal_input) report.nominal_input = *a.nominal_input;
   nlohmann::json out = identify::to_json(report);
   out["model_fragment"] = identify::model_fragment(report);
-  return out.dump(2);
+  return dump_json(out, 2);
 }
 
 std::string simulate(nb::handle scenario, std::optional<std::uint64_t> seed,
@@ -203,8 +204,8 @@ nb::dict tune(const std::string& log_path, nb::handle config_object, const std::
     const tune::TuneResult result = tune::tune(log, base, options);
     const nlohmann::json tuned = to_json(result.config);
     (void)parse_config(tuned, "<tuned>");  // as the command checks before writing its file
-    config_text = tuned.dump(2);
-    report_text = result.to_json().dump(2);
+    config_text = dump_json(tuned, 2);
+    report_text = dump_json(result.to_json(), 2);
   }
   nb::dict d;
   d["config"] = config_text;

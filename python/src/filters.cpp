@@ -81,15 +81,17 @@ AieRun run_aie(RuntimeAie& aie, const double* y, std::size_t n, bool coefficient
   AieRun r(n);
   const auto theta = static_cast<std::size_t>(aie.theta_size());
   if (coefficients) r.coefficients.resize(n * theta);
-  for (std::size_t k = 0; k < n; ++k) {
-    r.status[k] = aie.step(y[k]).bits;
-    r.output[k] = aie.output();
-    r.input[k] = aie.input();
-    r.innovation[k] = aie.innovation();
-    if (coefficients)
-      for (std::size_t i = 0; i < theta; ++i)
-        r.coefficients[k * theta + i] = aie.coefficients()(static_cast<Eigen::Index>(i));
-  }
+  run_in_blocks(&aie, n, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      r.status[k] = aie.step(y[k]).bits;
+      r.output[k] = aie.output();
+      r.input[k] = aie.input();
+      r.innovation[k] = aie.innovation();
+      if (coefficients)
+        for (std::size_t i = 0; i < theta; ++i)
+          r.coefficients[k * theta + i] = aie.coefficients()(static_cast<Eigen::Index>(i));
+    }
+  });
   return r;
 }
 
@@ -110,17 +112,19 @@ void bind_aie(nb::module_& m) {
           nb::arg("channel") = "surge", nb::arg("step_s") = 0.546,
           "The paper's configuration of the channel (jaia_aie/presets.hpp).")
       .def(
-          "step", [](RuntimeAie& a, double y) { return a.step(y).bits; }, nb::arg("y"),
+          "step",
+          [](RuntimeAie& a, double y) {
+            refuse_while_running(&a);
+            return a.step(y).bits;
+          },
+          nb::arg("y"),
           "One step with the measured increment y (NaN: no measurement); returns the status "
           "bits (jaia_aie.Status).")
       .def(
           "run",
           [](RuntimeAie& a, InputArray y, bool coefficients) {
             const std::size_t n = y.shape(0);
-            AieRun r = [&] {
-              nb::gil_scoped_release release;
-              return run_aie(a, y.data(), n, coefficients);
-            }();
+            AieRun r = run_aie(a, y.data(), n, coefficients);
             nb::dict d;
             d["output"] = to_numpy(std::move(r.output));
             d["input"] = to_numpy(std::move(r.input));
@@ -135,7 +139,13 @@ void bind_aie(nb::module_& m) {
           "step() over every measurement, continuing from the current state, in C++ without "
           "the GIL. Returns {'output', 'input', 'innovation', 'status'} arrays (and "
           "'coefficients', steps x theta_size, when asked).")
-      .def("reset", &RuntimeAie::reset, "Back to the state right after construction.")
+      .def(
+          "reset",
+          [](RuntimeAie& a) {
+            refuse_while_running(&a);
+            a.reset();
+          },
+          "Back to the state right after construction.")
       .def_prop_ro("output", &RuntimeAie::output, "ŷ_k, the filtered increment")
       .def_prop_ro("input", &RuntimeAie::input, "û_k, the estimated input")
       .def_prop_ro("innovation", &RuntimeAie::innovation, "z_k = C x_k - y_k")
@@ -178,26 +188,25 @@ template <class Input>
 void run_kf_loop(PyKalmanFilter& f, const double* y, Input input, std::size_t n,
                  Buffer<double>& output, Buffer<double>& innovation,
                  Buffer<std::uint32_t>& status) {
-  for (std::size_t k = 0; k < n; ++k) {
-    status[k] = f.filter.step(y[k], input(k)).bits;
-    output[k] = f.filter.output();
-    innovation[k] = f.filter.innovation();
-  }
+  run_in_blocks(&f, n, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      status[k] = f.filter.step(y[k], input(k)).bits;
+      output[k] = f.filter.output();
+      innovation[k] = f.filter.innovation();
+    }
+  });
 }
 
 nb::dict run_kf(PyKalmanFilter& f, const double* y, const double* u, double u_constant,
                 std::size_t n) {
   Buffer<double> output(n), innovation(n);
   Buffer<std::uint32_t> status(n);
-  {
-    nb::gil_scoped_release release;
-    if (u != nullptr)
-      run_kf_loop(
-          f, y, [u](std::size_t k) { return u[k]; }, n, output, innovation, status);
-    else
-      run_kf_loop(
-          f, y, [u_constant](std::size_t) { return u_constant; }, n, output, innovation, status);
-  }
+  if (u != nullptr)
+    run_kf_loop(
+        f, y, [u](std::size_t k) { return u[k]; }, n, output, innovation, status);
+  else
+    run_kf_loop(
+        f, y, [u_constant](std::size_t) { return u_constant; }, n, output, innovation, status);
   nb::dict d;
   d["output"] = to_numpy(std::move(output));
   d["innovation"] = to_numpy(std::move(innovation));
@@ -223,7 +232,11 @@ void bind_kf(nb::module_& m) {
           },
           nb::arg("channel") = "surge", nb::arg("step_s") = 0.546)
       .def(
-          "step", [](PyKalmanFilter& f, double y, double u) { return f.filter.step(y, u).bits; },
+          "step",
+          [](PyKalmanFilter& f, double y, double u) {
+            refuse_while_running(&f);
+            return f.filter.step(y, u).bits;
+          },
           nb::arg("y"), nb::arg("u"),
           "Assimilate y_k (NaN: no measurement), forecast with input u_k; returns status bits.")
       .def(
@@ -242,7 +255,11 @@ void bind_kf(nb::module_& m) {
           nb::arg("measurements"), nb::arg("inputs").none() = nb::none(),
           "step() over every measurement with one input per step, or a constant input (default: "
           "nominal_input), without the GIL. Returns {'output', 'innovation', 'status'}.")
-      .def("reset", [](PyKalmanFilter& f) { f.filter.reset(); })
+      .def("reset",
+           [](PyKalmanFilter& f) {
+             refuse_while_running(&f);
+             f.filter.reset();
+           })
       .def_prop_ro(
           "nominal_input", [](const PyKalmanFilter& f) { return f.nominal_input; },
           "kf.nominal_input of the configuration (the paper's u = 1)")
@@ -280,23 +297,27 @@ void bind_augkf(nb::module_& m) {
           },
           nb::arg("channel") = "surge", nb::arg("step_s") = 0.546)
       .def(
-          "step", [](AugKf& f, double y) { return f.step(y).bits; }, nb::arg("y"))
+          "step",
+          [](AugKf& f, double y) {
+            refuse_while_running(&f);
+            return f.step(y).bits;
+          },
+          nb::arg("y"))
       .def(
           "run",
           [](AugKf& f, InputArray y) {
             const std::size_t n = y.shape(0);
             Buffer<double> output(n), input(n), innovation(n);
             Buffer<std::uint32_t> status(n);
-            {
-              nb::gil_scoped_release release;
-              const double* data = y.data();
-              for (std::size_t k = 0; k < n; ++k) {
+            const double* data = y.data();
+            run_in_blocks(&f, n, [&](std::size_t begin, std::size_t end) {
+              for (std::size_t k = begin; k < end; ++k) {
                 status[k] = f.step(data[k]).bits;
                 output[k] = f.output();
                 input[k] = f.input();
                 innovation[k] = f.innovation();
               }
-            }
+            });
             nb::dict d;
             d["output"] = to_numpy(std::move(output));
             d["input"] = to_numpy(std::move(input));
@@ -307,7 +328,11 @@ void bind_augkf(nb::module_& m) {
           nb::arg("measurements"),
           "step() over every measurement without the GIL. Returns {'output', 'input', "
           "'innovation', 'status'}.")
-      .def("reset", &AugKf::reset)
+      .def("reset",
+           [](AugKf& f) {
+             refuse_while_running(&f);
+             f.reset();
+           })
       .def_prop_ro("output", &AugKf::output)
       .def_prop_ro("input", &AugKf::input)
       .def_prop_ro("input_variance", &AugKf::input_variance)

@@ -49,10 +49,10 @@ void bind_config(nb::module_& m) {
           nb::arg("text"), nb::arg("source") = "<config>",
           "Parses a JSON text; errors name source:line:column or the key.")
       .def(
-          "to_json", [](const Config& c) { return to_json(c).dump(2); },
+          "to_json", [](const Config& c) { return dump_json(to_json(c), 2); },
           "The effective configuration, every key, as a JSON text (as summary.json's 'config').")
       .def(
-          "models_json", [](const Config& c) { return models_json(c).dump(2); },
+          "models_json", [](const Config& c) { return dump_json(models_json(c), 2); },
           "The discrete models {surge: {A, B, C}, heading: ...} at step_s, as a JSON text.")
       .def_prop_ro("step_s", [](const Config& c) { return c.step_s; })
       .def_prop_ro("max_gap_s", [](const Config& c) { return c.max_gap_s; })
@@ -68,7 +68,23 @@ NB_MODULE(_core, m) {
   using namespace jaia_aie;
   m.doc() = "C++ core of jaia_aie (use the package jaia_aie, not this module).";
   m.attr("__version__") = JAIA_AIE_VERSION;  // project(VERSION) in CMakeLists.txt
-  nb::exception<InputError>(m, "InputError", PyExc_ValueError);
+  nb::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  // Registered after nb::exception's own translator, so tried first: a message naming a file or
+  // a column that is not UTF-8 keeps its text (U+FFFD for each bad byte) instead of failing to
+  // convert and surfacing as another error.
+  nb::register_exception_translator(
+      [](const std::exception_ptr& error, void* type) {
+        try {
+          std::rethrow_exception(error);
+        } catch (const InputError& e) {
+          const std::string what = e.what();
+          PyObject* message =
+              PyUnicode_DecodeUTF8(what.data(), static_cast<Py_ssize_t>(what.size()), "replace");
+          PyErr_SetObject(static_cast<PyObject*>(type), message);
+          Py_XDECREF(message);
+        }
+      },
+      input_error.ptr());
   nb::dict bits;
   for (const auto& [bit, name] : kStatusBitNames) bits[name] = static_cast<std::uint32_t>(bit);
   m.attr("STATUS_BITS") = bits;

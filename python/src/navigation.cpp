@@ -155,9 +155,8 @@ nb::dict run_events(Filter& f, const Events& e) {
   constexpr int kStates = Filter::kStates;
   std::vector<double> states(n * kStates), variances(n * kStates);
   std::vector<std::uint32_t> status(n);
-  {
-    nb::gil_scoped_release release;
-    for (std::size_t k = 0; k < n; ++k) {
+  run_in_blocks(&f, n, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
       std::uint32_t bits = 0;
       if (std::isfinite(at(e.speed_input, k)) && std::isfinite(at(e.yaw_input, k)))
         bits |= f.set_inputs(at(e.speed_input, k), at(e.yaw_input, k)).bits;
@@ -179,7 +178,7 @@ nb::dict run_events(Filter& f, const Events& e) {
         variances[k * kStates + i] = f.covariance()(i, i);
       }
     }
-  }
+  });
   nb::dict d;
   d["state"] = to_numpy_2d(std::move(states), n, kStates);
   d["variance"] = to_numpy_2d(std::move(variances), n, kStates);
@@ -247,35 +246,61 @@ void bind_navigation_filter(nb::module_& m) {
           "The documented defaults for the input source ('aie', 'augkf', 'nominal', 'none'), "
           "with overrides from a dict keyed by the C++ field names (e.g. {'gps': "
           "{'threshold': 9.0}, 'max_substep_s': 0.1, 'gps_bias': False}).")
-      .def("reset", &Filter::reset)
+      .def("reset",
+           [](Filter& f) {
+             refuse_while_running(&f);
+             f.reset();
+           })
       .def(
           "set_inputs",
-          [](Filter& f, double u_s, double u_h) { return f.set_inputs(u_s, u_h).bits; },
+          [](Filter& f, double u_s, double u_h) {
+            refuse_while_running(&f);
+            return f.set_inputs(u_s, u_h).bits;
+          },
           nb::arg("speed_input"), nb::arg("yaw_input"))
       .def(
           "set_yaw_command",
-          [](Filter& f, double command) { return f.set_yaw_command(command).bits; },
+          [](Filter& f, double command) {
+            refuse_while_running(&f);
+            return f.set_yaw_command(command).bits;
+          },
           nb::arg("command"),
           "The rudder command held over the following predictions, for the yaw-rate noise "
           "schedule ('yaw_noise_schedule' in the settings).")
       .def(
-          "predict_to", [](Filter& f, double t) { return f.predict_to(t).bits; }, nb::arg("t"))
+          "predict_to",
+          [](Filter& f, double t) {
+            refuse_while_running(&f);
+            return f.predict_to(t).bits;
+          },
+          nb::arg("t"))
       .def(
           "fuse_gps",
           [](Filter& f, double n, double e, double vn, double ve) {
+            refuse_while_running(&f);
             return f.fuse_gps(n, e, vn, ve).bits;
           },
           nb::arg("north"), nb::arg("east"), nb::arg("variance_north"), nb::arg("variance_east"))
       .def(
-          "fuse_heading", [](Filter& f, double h, double v) { return f.fuse_heading(h, v).bits; },
+          "fuse_heading",
+          [](Filter& f, double h, double v) {
+            refuse_while_running(&f);
+            return f.fuse_heading(h, v).bits;
+          },
           nb::arg("heading"), nb::arg("variance"))
       .def(
           "fuse_speed_over_ground",
-          [](Filter& f, double s, double v) { return f.fuse_speed_over_ground(s, v).bits; },
+          [](Filter& f, double s, double v) {
+            refuse_while_running(&f);
+            return f.fuse_speed_over_ground(s, v).bits;
+          },
           nb::arg("sog"), nb::arg("variance"))
       .def(
           "fuse_course_over_ground",
-          [](Filter& f, double c, double v) { return f.fuse_course_over_ground(c, v).bits; },
+          [](Filter& f, double c, double v) {
+            refuse_while_running(&f);
+            return f.fuse_course_over_ground(c, v).bits;
+          },
           nb::arg("cog"), nb::arg("variance"))
       .def(
           "run",

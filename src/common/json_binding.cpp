@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/errors.hpp"
+#include "common/json_text.hpp"
 #include "common/number_format.hpp"
 
 namespace jaia_aie {
@@ -57,7 +58,7 @@ NumberRule zero_or_range(double low, double high) {
 }  // namespace number_rule
 
 std::string describe_json(const nlohmann::json& value) {
-  std::string text = value.dump();
+  std::string text = dump_json(value);
   if (text.size() > 60) text = text.substr(0, 57) + "...";
   return text;
 }

@@ -16,6 +16,10 @@ inline constexpr int kMaxJsonDepth = 64;
 /// for a double (e.g. 1e999).
 nlohmann::json parse_json_text(const std::string& text, const std::string& file);
 
+/// The text of an output document. Strings that are not UTF-8 (a file name or a log's column
+/// header in Latin-1, say) are written with U+FFFD for each bad byte, never an exception.
+std::string dump_json(const nlohmann::json& document, int indent = -1);
+
 /// A number for an output document: null when it is not finite (JSON has no NaN or infinity;
 /// the outputs write null for "not available").
 nlohmann::json number_or_null(double value);

@@ -334,8 +334,8 @@ Config load_configs(const std::vector<std::string>& paths, std::vector<std::stri
     for (auto& [key, value] : leaves) {
       const auto earlier = explicit_values.find(key);
       if (earlier != explicit_values.end() && earlier->second.first != value)
-        overrides.push_back(path + ": key '" + key + "' = " + value.dump() + " overrides " +
-                            earlier->second.first.dump() + " from " + earlier->second.second +
+        overrides.push_back(path + ": key '" + key + "' = " + dump_json(value) + " overrides " +
+                            dump_json(earlier->second.first) + " from " + earlier->second.second +
                             " (later -c files win)");
       explicit_values[key] = {std::move(value), path};
     }

@@ -302,7 +302,7 @@ void commit_file_set(const std::filesystem::path& dir, AtomicOutputFile* estimat
     std::remove((dir / "navigation_samples.csv").string().c_str());
   }
   summary["files"] = files;
-  write_file_atomically((dir / "summary.json").string(), summary.dump(2) + "\n");
+  write_file_atomically((dir / "summary.json").string(), dump_json(summary, 2) + "\n");
 }
 
 }  // namespace

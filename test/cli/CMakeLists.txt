@@ -39,3 +39,9 @@ add_test(NAME config_chain
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/config_chain_test.sh $<TARGET_FILE:jaia-aie>
           ${CMAKE_CURRENT_BINARY_DIR}/config_chain)
 set_tests_properties(config_chain PROPERTIES LABELS cli TIMEOUT 60)
+
+# Names and headers that are not UTF-8 (issue 28): a run, not an internal error.
+add_test(NAME not_utf8_text
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/not_utf8_test.sh $<TARGET_FILE:jaia-aie>
+          ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/not_utf8)
+set_tests_properties(not_utf8_text PROPERTIES LABELS cli TIMEOUT 60)
