@@ -16,6 +16,7 @@
 #include <memory>
 
 #include "common/errors.hpp"
+#include "common/number_format.hpp"
 #include "jaia_aie/step_grid.hpp"  // grid::kNaN
 #include "log/hdf5_layout.hpp"
 
@@ -86,6 +87,7 @@ class Hdf5Source final : public RowSource {
   std::string resolve_group(const std::string& message);
   void read_table(Table& table, const std::vector<std::pair<std::size_t, std::string>>& fields,
                   const std::vector<bool>& required);
+  std::size_t dataset_rows(const std::string& dataset) const;
   std::vector<double> read_numbers(const std::string& dataset, bool time) const;
   void skip_other_schemes(Table& table) const;
 
@@ -185,21 +187,71 @@ std::string Hdf5Source::resolve_group(const std::string& message) {
   return candidates.empty() ? "" : candidates.front();
 }
 
-// A 1-D numeric dataset as doubles; missing values (goby's empty values: NaN, or the integer
-// type's maximum) become NaN. `time`: the _utime_ (read through int64 to stay exact).
-std::vector<double> Hdf5Source::read_numbers(const std::string& dataset, bool time) const {
+const char* type_class_name(H5T_class_t type_class) {
+  switch (type_class) {
+    case H5T_STRING:
+      return "strings";
+    case H5T_COMPOUND:
+      return "compound values";
+    case H5T_ENUM:
+      return "enum values";
+    case H5T_ARRAY:
+      return "arrays";
+    case H5T_VLEN:
+      return "variable-length values";
+    case H5T_OPAQUE:
+      return "opaque bytes";
+    case H5T_BITFIELD:
+      return "bit fields";
+    case H5T_REFERENCE:
+      return "references";
+    default:
+      return "values of another type";
+  }
+}
+
+// The number of rows `dataset` declares, checked before anything is allocated: a 1-D numeric
+// dataset whose declared size its stored bytes can hold. Deflate, the strongest filter HDF5
+// ships, compresses at most 1032:1, so a dataset declaring more than kMaxCompression times its
+// stored bytes is damaged or truncated (or its storage was never written), and reading it would
+// cost memory and time set by the declaration, not by the file.
+std::size_t Hdf5Source::dataset_rows(const std::string& dataset) const {
+  constexpr double kMaxCompression = 1100.0;
+  constexpr double kSlackBytes = 4096.0;  // a few rows, whatever the storage (compact layout)
   Handle set(H5Dopen2(h5_->get(), dataset.c_str(), H5P_DEFAULT), H5Dclose);
   if (!set.ok()) fail(dataset, "cannot open the dataset");
   Handle space(H5Dget_space(set.get()), H5Sclose);
   Handle type(H5Dget_type(set.get()), H5Tclose);
   const H5T_class_t type_class = H5Tget_class(type.get());
   const int rank = H5Sget_simple_extent_ndims(space.get());
-  if (rank != 1 || (type_class != H5T_INTEGER && type_class != H5T_FLOAT))
+  if (type_class != H5T_INTEGER && type_class != H5T_FLOAT)
+    fail(dataset, std::string("expected a 1-D numeric dataset (one number per message), got ") +
+                      type_class_name(type_class) + " (rank " + std::to_string(rank) + ")");
+  if (rank != 1)
     fail(dataset, "expected a 1-D numeric dataset (one number per message), got rank " +
-                      std::to_string(rank) + (type_class == H5T_STRING ? " of strings" : ""));
+                      std::to_string(rank));
   hsize_t n = 0;
   H5Sget_simple_extent_dims(space.get(), &n, nullptr);
-  std::vector<double> out(static_cast<std::size_t>(n));
+  const double declared_bytes =
+      static_cast<double>(n) * static_cast<double>(H5Tget_size(type.get()));
+  const double stored_bytes = static_cast<double>(H5Dget_storage_size(set.get()));
+  if (declared_bytes > kMaxCompression * stored_bytes + kSlackBytes)
+    fail(dataset, "declares " + std::to_string(n) + " rows (" + shortest(declared_bytes) +
+                      " bytes) but the file stores only " + shortest(stored_bytes) +
+                      " bytes of it: a damaged or truncated dataset");
+  return static_cast<std::size_t>(n);
+}
+
+// A 1-D numeric dataset as doubles; missing values (goby's empty values: NaN, or the integer
+// type's maximum) become NaN. `time`: the _utime_ (read through int64 to stay exact).
+std::vector<double> Hdf5Source::read_numbers(const std::string& dataset, bool time) const {
+  const std::size_t rows = dataset_rows(dataset);
+  Handle set(H5Dopen2(h5_->get(), dataset.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!set.ok()) fail(dataset, "cannot open the dataset");
+  Handle type(H5Dget_type(set.get()), H5Tclose);
+  const H5T_class_t type_class = H5Tget_class(type.get());
+  const hsize_t n = rows;
+  std::vector<double> out(rows);
   if (type_class == H5T_INTEGER) {
     std::vector<std::int64_t> raw(static_cast<std::size_t>(n));
     if (n > 0 &&
@@ -227,9 +279,28 @@ void Hdf5Source::read_table(Table& table,
   const std::string time_path = table.group + "/" + hdf5::kTimeDataset;
   if (H5Lexists(h5_->get(), time_path.c_str(), H5P_DEFAULT) <= 0)
     fail(time_path, "missing dataset: every message table needs its _utime_");
+  // Every dataset's length is checked against the times' before any is read (dataset_rows).
+  const std::size_t rows = dataset_rows(time_path);
+  auto check_length = [&](const std::string& dataset, std::size_t length) {
+    if (length != rows)
+      fail(dataset, "mismatched lengths: " + std::to_string(length) + " rows, but " + time_path +
+                        " has " + std::to_string(rows));
+  };
+  const std::string scheme_path = table.group + "/" + hdf5::kSchemeDataset;
+  const bool has_scheme = H5Lexists(h5_->get(), scheme_path.c_str(), H5P_DEFAULT) > 0;
+  if (has_scheme) check_length(scheme_path, dataset_rows(scheme_path));
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const std::string dataset = table.group + "/" + fields[i].second;
+    if (H5Lexists(h5_->get(), dataset.c_str(), H5P_DEFAULT) > 0)
+      check_length(dataset, dataset_rows(dataset));
+  }
   const std::vector<double> utime = read_numbers(time_path, true);
   table.utime.reserve(utime.size());
   for (std::size_t i = 0; i < utime.size(); ++i) {
+    // A float _utime_ must be a time before it is cast (NaN, inf or 1e30 have no int64 value).
+    if (!(std::fabs(utime[i]) <= 9.2e18))
+      fail(time_path, "row " + std::to_string(i) + ": " + shortest(utime[i]) +
+                          " is not a time in microseconds since the epoch");
     table.utime.push_back(static_cast<std::int64_t>(utime[i]));
     if (i > 0 && table.utime[i] < table.utime[i - 1])
       fail(time_path, "times not sorted: row " + std::to_string(i) + " (" +
@@ -237,16 +308,15 @@ void Hdf5Source::read_table(Table& table,
                           std::to_string(i - 1) + " (" + std::to_string(table.utime[i - 1]) +
                           " us)");
   }
-  auto check_length = [&](const std::string& dataset, std::size_t length) {
-    if (length != table.utime.size())
-      fail(dataset, "mismatched lengths: " + std::to_string(length) + " rows, but " + time_path +
-                        " has " + std::to_string(table.utime.size()));
-  };
-  const std::string scheme_path = table.group + "/" + hdf5::kSchemeDataset;
-  if (H5Lexists(h5_->get(), scheme_path.c_str(), H5P_DEFAULT) > 0) {
+  if (has_scheme) {
     const std::vector<double> scheme = read_numbers(scheme_path, true);
     check_length(scheme_path, scheme.size());
-    for (const double s : scheme) table.scheme.push_back(static_cast<std::int32_t>(s));
+    for (std::size_t i = 0; i < scheme.size(); ++i) {
+      if (!(std::fabs(scheme[i]) < 2147483648.0))
+        fail(scheme_path,
+             "row " + std::to_string(i) + ": " + shortest(scheme[i]) + " is not a scheme number");
+      table.scheme.push_back(static_cast<std::int32_t>(scheme[i]));
+    }
   }
   for (std::size_t i = 0; i < fields.size(); ++i) {
     const auto& [field, relative] = fields[i];

@@ -51,9 +51,9 @@ void Writer::ensure_groups(const std::string& dataset) {
 }
 
 void Writer::write_raw(const std::string& dataset, std::int64_t memory_type, std::int64_t file_type,
-                       const void* data, std::size_t count) {
+                       const void* data, std::size_t count, std::uint64_t declared_rows) {
   ensure_groups(dataset);
-  const hsize_t dims[1] = {count};
+  const hsize_t dims[1] = {declared_rows > 0 ? declared_rows : count};
   const hid_t space = H5Screate_simple(1, dims, nullptr);
   const hid_t dcpl = untimed(H5P_DATASET_CREATE);
   const hid_t set =
@@ -64,6 +64,10 @@ void Writer::write_raw(const std::string& dataset, std::int64_t memory_type, std
   if (set >= 0) H5Dclose(set);
   H5Sclose(space);
   if (!ok) throw InputError(path_ + ": " + dataset + ": cannot write the dataset");
+}
+
+void Writer::declare_unwritten(const std::string& dataset, std::uint64_t rows) {
+  write_raw(dataset, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, nullptr, 0, rows);
 }
 
 void Writer::write(const std::string& dataset, const std::vector<double>& values) {

@@ -22,13 +22,16 @@ class Writer {
   void write(const std::string& dataset, const std::vector<std::uint64_t>& values);
   /// A 2-D dataset of fixed-width strings, as goby writes a string field.
   void write_strings(const std::string& dataset, const std::vector<std::string>& values);
+  /// A float64 dataset that declares `rows` rows but has none written (its storage never
+  /// allocated): the tests' file that declares far more than it holds.
+  void declare_unwritten(const std::string& dataset, std::uint64_t rows);
   /// Flushes and closes (also done by the destructor, which cannot report errors).
   void close();
 
  private:
   void ensure_groups(const std::string& dataset);
   void write_raw(const std::string& dataset, std::int64_t memory_type, std::int64_t file_type,
-                 const void* data, std::size_t count);
+                 const void* data, std::size_t count, std::uint64_t declared_rows = 0);
   std::string path_;
   std::int64_t file_ = -1;  // hid_t
 };

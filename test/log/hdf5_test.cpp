@@ -267,7 +267,52 @@ TEST(Hdf5Errors, NameTheFileAndTheDataset) {
                           log.write_tables(out);
                           out.write_strings(kTpv + "/track", std::vector<std::string>(50, "n/a"));
                         }),
-               kTpv + "/track: expected a 1-D numeric dataset");
+               kTpv +
+                   "/track: expected a 1-D numeric dataset (one number per message), got "
+                   "rank 2");
+  // A float _utime_ that is not a time is named, not cast (it has no int64 value).
+  for (const double bad : {std::nan(""), HUGE_VAL, 1e30}) {
+    expect_error(write_h5(dir, "bad_utime.h5",
+                          [&](Writer& out) {
+                            std::vector<double> t(50);
+                            for (std::size_t i = 0; i < t.size(); ++i)
+                              t[i] = 1.7e15 + 2e5 * static_cast<double>(i);
+                            t[3] = bad;
+                            out.write(kTpv + "/_utime_", t);
+                            out.write(kTpv + "/location/lat", log.lat);
+                            out.write(kTpv + "/location/lon", log.lon);
+                            out.write(kNode + "/_utime_", times(100, 100000, 50000));
+                            out.write(kNode + "/pose/heading", log.heading);
+                          }),
+                 kTpv + "/_utime_: row 3: ");
+  }
+}
+
+// Memory is set by the data a file holds, never by the length a dataset declares: a dataset
+// declaring 2^27 rows with no stored bytes is refused before anything that size is allocated
+// (the test runs under the sanitizers' and ctest's limits: reading it would take 1 GiB per
+// column), and so is a length that disagrees with the table's times, before any is read.
+TEST(Hdf5Errors, ADatasetDeclaringMoreThanTheFileHoldsIsRefusedBeforeItIsRead) {
+  ScratchDir dir;
+  const SmallLog log;
+  const std::uint64_t declared = std::uint64_t{1} << 27;
+  expect_error(write_h5(dir, "declares_more.h5",
+                        [&](Writer& out) {
+                          log.write_tables(out);
+                          out.declare_unwritten(kTpv + "/speed", declared);
+                        }),
+               kTpv +
+                   "/speed: declares 134217728 rows (1073741824 bytes) but the file stores "
+                   "only 0 bytes of it: a damaged or truncated dataset");
+  expect_error(write_h5(dir, "time_declares_more.h5",
+                        [&](Writer& out) {
+                          out.declare_unwritten(kTpv + "/_utime_", declared);
+                          out.write(kTpv + "/location/lat", log.lat);
+                          out.write(kTpv + "/location/lon", log.lon);
+                          out.write(kNode + "/_utime_", times(100, 100000, 50000));
+                          out.write(kNode + "/pose/heading", log.heading);
+                        }),
+               kTpv + "/_utime_: declares 134217728 rows");
 }
 
 }  // namespace
