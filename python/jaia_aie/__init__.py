@@ -122,9 +122,59 @@ ConfigLike = Union[None, dict, str, "os.PathLike[str]", Config]
 _DATAFRAME_SOURCE = "<DataFrame>"
 
 
+def _config_json(config: dict) -> str:
+    """A configuration dict as JSON text for the C++ parser: numpy scalars and arrays become
+    numbers and lists; a value JSON cannot hold (NaN, infinity, another type) is an InputError
+    naming its key, as a file's would be."""
+    import math
+
+    def plain(value: Any, key: str) -> Any:
+        if isinstance(value, dict):
+            return {str(k): plain(v, f"{key}.{k}" if key else str(k)) for k, v in value.items()}
+        if isinstance(value, (list, tuple)):
+            return [plain(v, f"{key}[{i}]") for i, v in enumerate(value)]
+        if hasattr(value, "tolist") and not isinstance(value, (str, bytes)):  # numpy
+            return plain(value.tolist(), key)
+        if isinstance(value, bool) or value is None or isinstance(value, str):
+            return value
+        if isinstance(value, numbers.Integral):
+            return int(value)
+        if isinstance(value, numbers.Real):
+            if not math.isfinite(value):
+                raise InputError(f"<config>: key '{key}': expected a finite number, got {value}")
+            return float(value)
+        raise InputError(f"<config>: key '{key}': expected a number, string, bool, list or "
+                         f"object, got {type(value).__name__}")
+
+    return json.dumps(plain(config, ""), allow_nan=False)
+
+
 def _config(config: ConfigLike) -> Any:
     """Validates once (a Config passes through), so errors surface before any work."""
     return config if isinstance(config, Config) else Config(config)
+
+
+def _check_csv_text(frame: Any) -> None:
+    """The log dialect has no quoting (docs/outputs.md): a column name or a text cell holding a
+    comma, a quote or a line break cannot be written as one cell, so it is named here rather
+    than found later as a wrong count of fields."""
+    bad = (",", '"', "\n", "\r")
+    for name in frame.columns:
+        if any(c in str(name) for c in bad):
+            raise InputError(f"{_DATAFRAME_SOURCE}: column name {str(name)!r} holds a comma, quote "
+                             "or line break, which a log's CSV cannot carry: rename the column")
+    for name in frame.columns:
+        column = frame[name]
+        if column.dtype.kind not in "OSU":
+            continue
+        text = column.astype(str)
+        holds = text.str.contains('[,"\r\n]', regex=True)
+        if holds.any():
+            row = int(holds.to_numpy().nonzero()[0][0])
+            raise InputError(f"{_DATAFRAME_SOURCE}: column {str(name)!r}, row {row}: text "
+                             f"{text.iloc[row]!r} holds a comma, quote or line break, which a "
+                             "log's CSV cannot carry: drop the column (the reader ignores text "
+                             "columns it does not know) or replace those characters")
 
 
 class _LogFile:
@@ -152,6 +202,10 @@ class _LogFile:
                 self._shown = repr(self.path)[1:-1]
                 self.path = self._temporary
         else:  # a pandas DataFrame (float repr round-trips every double exactly)
+            if not hasattr(self.log, "to_csv") or not hasattr(self.log, "columns"):
+                raise TypeError("log: expected a path (str, bytes or os.PathLike) or a pandas "
+                                f"DataFrame, got {type(self.log).__name__}")
+            _check_csv_text(self.log)
             handle, self._temporary = tempfile.mkstemp(prefix="jaia-aie-", suffix=".csv")
             with os.fdopen(handle, "w", newline="") as out:
                 self.log.to_csv(out, index=False, lineterminator="\n")

@@ -26,8 +26,10 @@ Config to_config(nb::handle config) {
   if (config.is_none()) return default_config();
   if (nb::isinstance<Config>(config)) return nb::cast<const Config&>(config);
   if (nb::isinstance<nb::dict>(config)) {
+    // jaia_aie._config_json: numpy values become numbers, and a value JSON cannot hold is an
+    // InputError naming its key.
     const std::string text =
-        nb::cast<std::string>(nb::module_::import_("json").attr("dumps")(config));
+        nb::cast<std::string>(nb::module_::import_("jaia_aie").attr("_config_json")(config));
     return parse_config(parse_json_text(text, "<config>"), "<config>");
   }
   const nb::object os = nb::module_::import_("os");

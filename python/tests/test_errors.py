@@ -76,3 +76,30 @@ def test_bad_filter_settings_and_arguments():
         jaia_aie.simulate(mission="loop")
     with pytest.raises(jaia_aie.InputError, match="loss"):
         jaia_aie.identify_step(DATA / "tank_step.csv", loss="square")
+
+
+def test_config_dict_values_json_cannot_hold_name_their_key():
+    import numpy as np
+    # numpy numbers are numbers: the same filter as with Python's.
+    as_numpy = jaia_aie.AdaptiveInputEstimator({"surge": {"aie": {"ne": np.int64(2)}}})
+    assert as_numpy.ne == 2
+    with pytest.raises(jaia_aie.InputError, match=r"key 'surge\.model\.a': expected a finite number"):
+        jaia_aie.Config({"surge": {"model": {"a": float("nan")}}})
+    with pytest.raises(jaia_aie.InputError, match=r"key 'heading\.noise\.x0\[1\]': expected a finite"):
+        jaia_aie.Config({"heading": {"noise": {"x0": [0.0, np.inf, 0.0]}}})
+    with pytest.raises(jaia_aie.InputError, match=r"key 'step_s': expected a number, string"):
+        jaia_aie.replay(DATA / "straight_run.csv", {"step_s": object()})
+
+
+def test_a_log_of_the_wrong_type_and_text_cells_with_commas_are_named():
+    with pytest.raises(TypeError, match="log: expected a path .* or a pandas DataFrame, got int"):
+        jaia_aie.replay(42)
+    frame = read_csv_exact(DATA / "straight_run.csv")
+    frame["note"] = "calm"
+    frame.loc[3, "note"] = "wind, 3 kn"
+    with pytest.raises(jaia_aie.InputError,
+                       match=r"<DataFrame>: column 'note', row 3: text 'wind, 3 kn' holds a comma"):
+        jaia_aie.replay(frame, warnings=False)
+    estimates, _ = jaia_aie.replay(frame.drop(columns="note"), warnings=False)
+    reference, _ = jaia_aie.replay(DATA / "straight_run.csv", warnings=False)
+    assert estimates.equals(reference)

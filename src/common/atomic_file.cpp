@@ -1,13 +1,16 @@
 #include "common/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <streambuf>
+#include <string>
 #include <vector>
 
 #include "common/checksum.hpp"
@@ -133,11 +136,39 @@ void require_regular_file_or_absent(const std::string& path) {
                    "path)");
 }
 
+namespace {
+
+/// Removes "<path>.tmp-<pid>" files whose process is gone: what a run killed by SIGKILL (which
+/// no handler sees) left behind. A live process's temporary file, another run writing the same
+/// output now, is kept.
+void sweep_stale_temporaries(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const std::string prefix = target.filename().string() + ".tmp-";
+  std::error_code error;
+  const fs::path directory = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  for (fs::directory_iterator it(directory, error), end; !error && it != end; it.increment(error)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long pid = std::stol(digits);
+    if (pid <= 0 || pid == static_cast<long>(::getpid())) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive, or not ours
+    std::error_code ignored;
+    if (fs::is_regular_file(fs::symlink_status(it->path(), ignored)))
+      fs::remove(it->path(), ignored);
+  }
+}
+
+}  // namespace
+
 AtomicOutputFile::AtomicOutputFile(std::string path)
     : path_(std::move(path)),
       temporary_path_(path_ + ".tmp-" + std::to_string(static_cast<long>(::getpid()))),
       stream_(nullptr) {
   require_regular_file_or_absent(path_);
+  sweep_stale_temporaries(path_);
   ::unlink(temporary_path_.c_str());  // a stale one (or a link planted there) is not followed
   signal_slot_ = register_temporary_path(temporary_path_);
   const int fd =

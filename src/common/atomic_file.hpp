@@ -19,7 +19,8 @@ void require_regular_file_or_absent(const std::string& path);
 class AtomicOutputFile {
  public:
   /// Opens "<path>.tmp-<pid>" for writing; throws InputError if it cannot or if `path` exists
-  /// and is not a regular file.
+  /// and is not a regular file. Removes first any "<path>.tmp-<pid>" whose process is gone
+  /// (left by a run killed with SIGKILL).
   explicit AtomicOutputFile(std::string path);
   AtomicOutputFile(const AtomicOutputFile&) = delete;
   AtomicOutputFile& operator=(const AtomicOutputFile&) = delete;

@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -322,6 +323,9 @@ Config load_configs(const std::vector<std::string>& paths, std::vector<std::stri
   // silently undoing an earlier file's choice is the usual mistake in a chain of -c files.
   std::map<std::string, std::pair<json, std::string>> explicit_values;
   for (const std::string& path : paths) {
+    std::error_code ignored;
+    if (std::filesystem::is_directory(path, ignored))
+      throw InputError(path + ": cannot open the configuration file: it is a directory");
     std::ifstream file(path, std::ios::binary);
     if (!file) throw InputError(path + ": cannot open the configuration file");
     std::stringstream buffer;

@@ -148,6 +148,9 @@ void parse_hdf5(const JsonObject& node, Hdf5Config& hdf5) {
     paths.allow_only(canonical_columns());
     for (const auto& item : paths.json().items()) {
       const JsonValue value = paths.member(item.key());
+      if (item.key() == "time_us" || item.key() == "time_s")
+        value.fail_expected(
+            "no time mapping: each table's time is its own _utime_ dataset (docs/hdf5.md)");
       if (!item.value().is_string() ||
           item.value().get<std::string>().find('/') == std::string::npos)
         value.fail_expected("a dataset path \"/<group>/<type>/<field>\" (a string)");
@@ -162,7 +165,8 @@ void parse_hdf5(const JsonObject& node, Hdf5Config& hdf5) {
   }
   if (node.has("magnetic_declination_deg") && !node.json()["magnetic_declination_deg"].is_null())
     hdf5.magnetic_declination_deg =
-        node.member("magnetic_declination_deg").number(rule::finite().described(" (degrees)"));
+        node.member("magnetic_declination_deg")
+            .number(rule::range(-180.0, 180.0).described(" (degrees, east positive)"));
   if (hdf5.heading == Hdf5Heading::kImu && !hdf5.magnetic_declination_deg)
     node.fail("magnetic_declination_deg",
               "the IMU heading is magnetic: give the declination (degrees, east positive) to "

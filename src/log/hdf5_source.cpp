@@ -119,6 +119,11 @@ Hdf5Source::Hdf5Source(const std::string& path, const Config& config) : file_(pa
   origins_.push_back(std::string("each table's ") + hdf5::kTimeDataset);
   if (config.hdf5.heading == Hdf5Heading::kImu)
     declination_deg_ = config.hdf5.magnetic_declination_deg.value_or(0.0);
+  else if (config.hdf5.magnetic_declination_deg)  // a key that would otherwise do nothing
+    notes_.push_back(
+        "hdf5.magnetic_declination_deg is not used: the NodeStatus heading is "
+        "already true (the declination applies with \"hdf5\": {\"heading\": "
+        "\"imu\"})");
   std::map<std::string, std::vector<std::pair<std::size_t, std::string>>> fields_of;
   std::map<std::string, std::vector<bool>> required_of;
   std::vector<std::string> message_order;

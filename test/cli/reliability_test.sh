@@ -200,6 +200,24 @@ case "$case_name" in
       [ "$code" -eq "$expected" ] || fail "expected death by SIG$signal_name ($expected), got $code"
       [ -z "$(ls out)" ] || fail "SIG$signal_name left behind: $(ls out)"
     done
+    # SIGKILL reaches no handler, so its temporary files stay; the next run into the same
+    # directory sweeps them (their process is gone) and leaves only complete outputs.
+    rm -rf out
+    "$jaia" replay - -o out -q <in.csv 2>stderr &
+    pid=$!
+    exec 3>in.csv
+    head -n 100 "$data/lake_turns.csv" >&3
+    i=0
+    while [ -z "$(ls out 2>/dev/null | grep 'tmp-')" ] && [ $i -lt 100 ]; do
+      sleep 0.1
+      i=$((i + 1))
+    done
+    kill -KILL "$pid"
+    wait "$pid"
+    exec 3>&-
+    [ -n "$(ls out | grep 'tmp-')" ] || fail "SIGKILL left no temporary file (nothing to sweep)"
+    run 0 "$jaia" replay "$data/straight_run.csv" -o out -q
+    [ -z "$(ls out | grep 'tmp-')" ] || fail "the next run did not sweep: $(ls out)"
     ;;
   file_set)
     # summary.json, written last, names each sibling with its size and checksum.

@@ -114,6 +114,24 @@ TEST(Config, BadValueNamesThePathAndWhatWasExpected) {
   EXPECT_EQ(error_of(R"({"heading": {"noise": {"x0": [1, 2]}}})"),
             "config.json: key 'heading.noise.x0': expected a list of 3 numbers [p, v, p_prev], "
             "got [1,2]");
+  // Keys that were accepted and then did nothing, or blamed the log (issue 28).
+  EXPECT_EQ(error_of(R"({"hdf5": {"paths": {"time_us": "/a/b/_utime_"}}})"),
+            "config.json: key 'hdf5.paths.time_us': expected no time mapping: each table's time "
+            "is its own _utime_ dataset (docs/hdf5.md), got \"/a/b/_utime_\"");
+  EXPECT_EQ(error_of(R"({"hdf5": {"heading": "imu", "magnetic_declination_deg": 1e300}})"),
+            "config.json: key 'hdf5.magnetic_declination_deg': expected a number from -180 to "
+            "180 (degrees, east positive), got 1e+300");
+}
+
+TEST(Config, AConfigurationPathThatIsADirectoryIsNamedAsOne) {
+  const std::string directory = ::testing::TempDir();
+  try {
+    load_configs({directory});
+    FAIL() << "a directory was read as a configuration";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              directory + ": cannot open the configuration file: it is a directory");
+  }
 }
 
 TEST(Config, LongValuesAreShortenedInMessages) {

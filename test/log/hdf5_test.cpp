@@ -148,6 +148,16 @@ TEST(Hdf5, ImuHeadingIsMagneticAndTakesTheDeclination) {
   // (h - d) + d differs from h by rounding only: 1e-12 rad is far below any heading noise.
   for (std::size_t k = 0; k < node.size(); ++k)
     EXPECT_NEAR(node[k].heading_meas_rad, imu[k].heading_meas_rad, 1e-12) << k;
+  // A declination with the (true) NodeStatus heading does nothing: a warning says so.
+  config.hdf5.heading = Hdf5Heading::kNodeStatus;
+  const auto unused = read_grid(h5, config, &summary);
+  ASSERT_EQ(unused.size(), node.size());
+  EXPECT_EQ(unused.back().heading_meas_rad, node.back().heading_meas_rad);
+  bool warned = false;
+  for (const std::string& warning : summary.warnings)
+    warned =
+        warned || warning.find("hdf5.magnetic_declination_deg is not used") != std::string::npos;
+  EXPECT_TRUE(warned);
 }
 
 TEST(Hdf5, ConfiguredPathsOverrideTheLayout) {
