@@ -257,22 +257,15 @@ Config parse_config(const json& document, const std::string& source) {
 
 Config parse_config(const json& document, const std::string& source, Config config) {
   const JsonObject root(document, source);
-  root.allow_only({"step_s", "max_gap_s", "columns", "hdf5", "surge", "heading", "navigation"});
+  root.allow_only({"step_s", "max_gap_s", "columns", "units", "commands", "drop_repeated_fixes",
+                   "hdf5", "surge", "heading", "navigation"});
   // Bounded so that the work per log row (at most max_gap_s / step_s grid steps) and the number of
   // grid steps are bounded by the log's size, never by these values (docs/cli.md).
   config.step_s =
       root.number("step_s", config.step_s, rule::range(1e-3, 60.0).described(" (seconds)"));
   config.max_gap_s =
       root.number("max_gap_s", config.max_gap_s, rule::range(1e-3, 3600.0).described(" (seconds)"));
-  if (root.has("columns")) {
-    const JsonObject columns = root.object("columns");
-    columns.allow_only(canonical_columns());
-    for (const auto& item : columns.json().items()) {
-      if (!item.value().is_string() || item.value().get<std::string>().empty())
-        columns.member(item.key()).fail_expected("the log's column name (a non-empty string)");
-      config.columns[item.key()] = item.value().get<std::string>();
-    }
-  }
+  parse_csv_layout(root, config);
   if (root.has("hdf5")) parse_hdf5(root.object("hdf5"), config.hdf5);
   if (root.has("surge")) parse_channel(root.object("surge"), config.surge, config.step_s);
   if (root.has("heading")) parse_channel(root.object("heading"), config.heading, config.step_s);

@@ -146,11 +146,40 @@ struct Hdf5Config {
   std::optional<double> magnetic_declination_deg;
 };
 
+/// A command logged as a servo pulse width: percent = ±(pwm − neutral_us) / span_us × 100.
+struct PwmCommand {
+  std::string column;  ///< the log's column of pulse widths [µs]
+  double neutral_us = 1500.0, span_us = 400.0;
+  bool reversed = false;  ///< a pulse above neutral means a negative command
+};
+
+/// Two thrusters (skid steer): throttle = the mean of the two commands, rudder = half their
+/// difference (left − right: more thrust on the left turns the heading up), each as PwmCommand.
+struct SkidSteer {
+  std::string left, right;
+  double neutral_us = 1500.0, span_us = 400.0;
+  bool left_reversed = false, right_reversed = false;
+  bool rudder_reversed = false;  ///< rudder = (right − left) / 2 instead
+};
+
+/// The commands of a CSV log whose commands are not throttle_pct / rudder_pct (`commands`).
+struct CommandMapping {
+  std::optional<PwmCommand> throttle, rudder;
+  std::optional<SkidSteer> skid_steer;
+  bool any() const { return throttle || rudder || skid_steer; }
+};
+
 struct Config {
   double step_s = 0.546;   ///< grid step T [s]
   double max_gap_s = 2.0;  ///< longest gap between bracketing samples that is interpolated
   /// Column name mapping: canonical column (e.g. "lat_deg") -> the log's column name.
   std::map<std::string, std::string> columns;
+  /// A CSV column's unit when it is not the canonical one: canonical column -> unit
+  /// (log/units.hpp).
+  std::map<std::string, std::string> units;
+  CommandMapping commands;  ///< commands from PWM or skid-steer columns (CSV logs)
+  /// A fix whose latitude and longitude equal the previous fix's is a held copy: drop it.
+  bool drop_repeated_fixes = false;
   Hdf5Config hdf5;  ///< the HDF5 reader's dataset paths and heading source
   ChannelConfig surge;
   ChannelConfig heading;

@@ -86,9 +86,7 @@ json to_json(const Config& config) {
   json out;
   out["step_s"] = config.step_s;
   out["max_gap_s"] = config.max_gap_s;
-  json columns = json::object();
-  for (const auto& [canonical, name] : config.columns) columns[canonical] = name;
-  out["columns"] = columns;
+  csv_layout_json(config, out);
   out["hdf5"] = hdf5_json(config.hdf5);
   out["surge"] = channel_json(config.surge);
   out["heading"] = channel_json(config.heading);

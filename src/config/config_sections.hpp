@@ -19,4 +19,8 @@ nlohmann::json navigation_json(const NavigationConfig& n);
 void parse_hdf5(const JsonObject& node, Hdf5Config& hdf5);
 nlohmann::json hdf5_json(const Hdf5Config& hdf5);
 
+/// A CSV log's own layout: "columns", "units", "commands", "drop_repeated_fixes" (config_csv.cpp).
+void parse_csv_layout(const JsonObject& root, Config& config);
+void csv_layout_json(const Config& config, nlohmann::json& out);
+
 }  // namespace jaia_aie::config_sections

@@ -18,6 +18,7 @@
 #include "log/log_format.hpp"
 #include "log/log_reader.hpp"
 #include "log/measurements.hpp"
+#include "log/plausibility.hpp"
 #include "log/resampler.hpp"
 #include "log/row_source.hpp"
 
@@ -31,6 +32,7 @@ struct Row {
   std::array<std::int64_t, kFieldCount> cell_column{};
   std::int64_t time_us = 0;
   bool have_time = false;
+  std::array<double, kCommandSourceCount> pwm;  ///< the `commands` columns' pulse widths (CSV)
 };
 
 class GridReader {
@@ -57,8 +59,10 @@ class GridReader {
   LogSummary run_csv(LogInput& input);
   LogSummary run_source(RowSource& source);
   void parse_header(std::string_view line);
-  void use_header(std::vector<std::string> names,
-                  const std::map<std::string, std::string>& mapping);
+  void refuse_other_delimiter(std::string_view line, std::size_t cells) const;
+  void use_header(std::vector<std::string> names, const std::map<std::string, std::string>& mapping,
+                  const ForeignLayout& layout = {});
+  void drop_repeated_fix(Row& row);
   void accept_row(Row& row);
   void require_columns();
   void parse_row(std::string_view line);
@@ -103,7 +107,10 @@ class GridReader {
   /// The rudder command last forwarded: a command is held until it changes, so a repeated one is
   /// not forwarded again (NaN: none yet).
   double forwarded_yaw_command_ = std::numeric_limits<double>::quiet_NaN();
-  std::optional<HeldCopies> held_copies_;  // JDV exports only
+  std::optional<HeldCopies> held_copies_;             // JDV exports only
+  std::optional<PlausibilityChecks> plausibility_;    // CSV logs only
+  double last_fix_lat_ = kNaN, last_fix_lon_ = kNaN;  // drop_repeated_fixes
+  std::int64_t repeated_fixes_dropped_ = 0;
 };
 
 }  // namespace jaia_aie::log

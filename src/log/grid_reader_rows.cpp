@@ -1,9 +1,11 @@
 // The GridReader's header and row parsing: column mapping and required columns, splitting a row
 // into fields, the row's time, and the plausible-range checks (the driver is log_reader.cpp).
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <tuple>
 
 #include "common/csv.hpp"
 #include "common/errors.hpp"
@@ -12,23 +14,60 @@
 
 namespace jaia_aie::log {
 
+namespace {
+
+// summary.json's columns_recognised for a command computed from pulse widths.
+std::string command_origin(const ColumnMap& columns, int field) {
+  std::string out;
+  for (int source = 0; source < kCommandSourceCount; ++source) {
+    const int c = columns.column_of_source[static_cast<std::size_t>(source)];
+    const bool feeds = source >= kLeftPwm || (source == kRudderPwm) == (field == kRudder);
+    if (c >= 0 && feeds)
+      out += (out.empty() ? "" : ", ") + columns.names[static_cast<std::size_t>(c)];
+  }
+  return out + " (config.commands)";
+}
+
+}  // namespace
+
 void GridReader::parse_header(std::string_view line) {
   std::vector<std::string> names;
   csv::for_each_cell(line, [&](std::string_view cell, std::int64_t) {
     names.emplace_back(csv::trim(cell));
     return true;
   });
-  use_header(std::move(names), config_.columns);
+  refuse_other_delimiter(line, names.size());
+  use_header(std::move(names), config_.columns, foreign_layout(config_));
   if (columns_.jdv) held_copies_.emplace(columns_);
+  plausibility_.emplace(summary_.file, config_, time_in_us_);
+}
+
+// A header split by ';' or tabs (a spreadsheet's export in many locales) reads as one column:
+// say so rather than "missing required column".
+void GridReader::refuse_other_delimiter(std::string_view line, std::size_t cells) const {
+  const auto commas = static_cast<std::size_t>(std::count(line.begin(), line.end(), ','));
+  for (const auto& [delimiter, name, tr] :
+       {std::tuple{';', "';'", "';'"}, std::tuple{'\t', "tab", "'\\t'"}}) {
+    const auto count = static_cast<std::size_t>(std::count(line.begin(), line.end(), delimiter));
+    if (count == 0 || count <= commas) continue;
+    fail(0, "the header is separated by " + std::string(name) + " (" + std::to_string(count) +
+                " of them, " + std::to_string(cells) +
+                " comma-separated column(s)): jaia-aie "
+                "reads comma-separated CSV (docs/outputs.md); convert it first, e.g. "
+                "tr " +
+                tr + " ',' < LOG > LOG.csv (after changing any decimal commas to points)");
+  }
 }
 
 void GridReader::use_header(std::vector<std::string> names,
-                            const std::map<std::string, std::string>& mapping) {
-  columns_ = map_columns(std::move(names), mapping, summary_.file, line_number_);
+                            const std::map<std::string, std::string>& mapping,
+                            const ForeignLayout& layout) {
+  columns_ = map_columns(std::move(names), mapping, layout, summary_.file, line_number_);
   for (int field = 0; field < kFieldCount; ++field)
     if (has(field))
       summary_.columns_used[kColumns[static_cast<std::size_t>(field)].name] =
-          columns_.names[static_cast<std::size_t>(columns_.column_of_field[field])];
+          columns_.derived[static_cast<std::size_t>(field)] ? command_origin(columns_, field)
+                                                            : columns_.name_of(field);
   for (std::size_t c = 0; c < columns_.names.size(); ++c)
     if (columns_.field_of_column[c] < 0) summary_.columns_ignored.push_back(columns_.names[c]);
   summary_.format = columns_.jdv ? "jdv" : "native";
@@ -74,39 +113,64 @@ std::string expected_column(int field) {
 }  // namespace
 
 void GridReader::require_columns() {
-  auto require = [&](bool ok, const std::string& what) {
-    if (!ok) throw_input_error(summary_.file, line_number_, 0, what);
+  // What the header has, and the key that maps it: the message leads to the fix.
+  auto header_hint = [&](int field) {
+    constexpr std::size_t kNamesShown = 12;
+    std::string names;
+    for (std::size_t c = 0; c < columns_.names.size() && c < kNamesShown; ++c)
+      names += (c == 0 ? "'" : ", '") + columns_.names[c] + "'";
+    if (columns_.names.size() > kNamesShown)
+      names += ", … (" + std::to_string(columns_.names.size()) + " columns)";
+    return "; the header has " + names + ": if one of them is it, map it with \"columns\": {\"" +
+           kColumns[static_cast<std::size_t>(field)].name +
+           "\": \"<its name>\"} (and its unit with \"units\"; docs/configuration.md, \"Foreign "
+           "CSV logs\")";
+  };
+  auto require = [&](bool ok, const std::string& what, int field) {
+    if (!ok) throw_input_error(summary_.file, line_number_, 0, what + header_hint(field));
   };
   require(has(kTimeS) || has(kTimeUs),
           "missing required column: expected 'time_s' (seconds) or 'time_us' (microseconds "
-          "since the epoch, JDV '_utime_')");
+          "since the epoch, JDV '_utime_')",
+          kTimeS);
   for (const int field : {kLat, kLon, kHeading})
-    require(has(field), "missing required column: " + expected_column(field));
+    require(has(field), "missing required column: " + expected_column(field), field);
   if (config_.surge.measurement == SurgeMeasurement::kSog)
     require(has(kSog),
             "surge.measurement is \"sog\" but the log has no speed over ground column: " +
-                expected_column(kSog));
+                expected_column(kSog),
+            kSog);
 }
 
 // Splits the row into the fields it maps; checks the field count and every number.
 void GridReader::tokenise(std::string_view line, Row& row) const {
   const std::size_t expected = columns_.names.size();
   std::size_t column = 0;
+  row.pwm.fill(kNaN);
   const std::size_t found = csv::for_each_cell(line, [&](std::string_view raw, std::int64_t at) {
     if (column >= expected) fail(at, csv::field_count_message(expected, "more"));
     const int field = columns_.field_of_column[column];
-    if (field >= 0) {
+    if (field >= kFieldCount) {  // a command source: a pulse width
       const std::string_view text = csv::trim(raw);
+      double& pwm = row.pwm[static_cast<std::size_t>(field - kFieldCount)];
+      if (!csv::is_missing(text) && !csv::parse_number(text, pwm))
+        fail(at, csv::expected_number_message(columns_.names[column], text));
+      row.cell_column[field == kFieldCount + kRudderPwm ? kRudder : kThrottle] = at;
+      if (field >= kFieldCount + kLeftPwm) row.cell_column[kRudder] = at;
+    } else if (field >= 0) {
+      const std::string_view text = csv::trim(raw);
+      const double factor = columns_.unit_factor[static_cast<std::size_t>(field)];
       row.cell_column[static_cast<std::size_t>(field)] = at;
       if (!csv::is_missing(text)) {
         double value = 0.0;
         bool integer_us = false;  // time_us is read exactly as an integer when it is one
-        if (field == kTimeUs) {
+        if (field == kTimeUs && factor == 1.0) {
           const auto parsed = std::from_chars(text.data(), text.data() + text.size(), row.time_us);
           integer_us = parsed.ec == std::errc() && parsed.ptr == text.data() + text.size();
         }
         if (!integer_us && !csv::parse_number(text, value))
           fail(at, csv::expected_number_message(columns_.names[column], text));
+        value *= factor;  // `units`: 1 for a canonical unit
         if (field == kTimeUs && !integer_us) {
           if (std::fabs(value) > 9.0e18) fail(at, "time_us out of range");
           row.time_us = std::llround(value);
@@ -121,6 +185,22 @@ void GridReader::tokenise(std::string_view line, Row& row) const {
   if (found != expected)
     fail(static_cast<std::int64_t>(line.size()) + 1,
          csv::field_count_message(expected, std::to_string(found)));
+  if (config_.commands.any()) derive_commands(config_.commands, row.pwm, row.value);
+}
+
+// drop_repeated_fixes: a fix equal to the last one kept is a copy held by a logger faster than
+// the GPS (e.g. a 10 Hz table of a 5 Hz receiver), not a new fix; it would stair-step the track.
+void GridReader::drop_repeated_fix(Row& row) {
+  if (!config_.drop_repeated_fixes || !std::isfinite(row.value[kLat]) ||
+      !std::isfinite(row.value[kLon]))
+    return;
+  if (row.value[kLat] == last_fix_lat_ && row.value[kLon] == last_fix_lon_) {
+    row.value[kLat] = row.value[kLon] = kNaN;
+    ++repeated_fixes_dropped_;
+    return;
+  }
+  last_fix_lat_ = row.value[kLat];
+  last_fix_lon_ = row.value[kLon];
 }
 
 // The row's time relative to the first row; it must not go backwards.
@@ -179,8 +259,7 @@ void GridReader::check_ranges(const Row& row) {
       if (count.values++ == 0) count.first = located_message(summary_.file, line_number_, at, "");
       continue;
     }
-    const int column = columns_.column_of_field[static_cast<std::size_t>(field)];
-    fail(at, "column '" + columns_.names[static_cast<std::size_t>(column)] + "': " + shortest(v) +
+    fail(at, "column '" + columns_.name_of(field) + "': " + shortest(v) +
                  " is outside the plausible range " + shortest(spec.low) + ".." +
                  shortest(spec.high) + " " + spec.unit);
   }

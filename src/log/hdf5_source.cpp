@@ -140,11 +140,17 @@ Hdf5Source::Hdf5Source(const std::string& path, const Config& config) : file_(pa
     table.group = resolve_group(message);
     const auto& required = required_of[message];
     if (table.group.empty()) {
+      // No NodeStatus but an IMU table: its heading is the way out.
+      const std::string hint =
+          message == hdf5::kNodeStatus && !resolve_group(hdf5::kImu).empty()
+              ? "; the file has an IMU table: read its magnetic heading with \"hdf5\": "
+                "{\"heading\": \"imu\", \"magnetic_declination_deg\": D} (docs/hdf5.md)"
+              : "";
       for (std::size_t i = 0; i < required.size(); ++i)
         if (required[i])
           fail(message + "/" + fields_of[message][i].second,
                std::string("missing table: no group '") + message + "' for " +
-                   kColumns[fields_of[message][i].first].name);
+                   kColumns[fields_of[message][i].first].name + hint);
       // A vehicle's log has no truth table (only fixture files do): no note for its absence.
       if (message != hdf5::kTruth) notes_.push_back("no table " + message);
       continue;

@@ -128,7 +128,9 @@ void GridReader::parse_row(std::string_view line) {
 
 void GridReader::accept_row(Row& row) {
   check_ranges(row);
+  drop_repeated_fix(row);
   const double t = row_time(row);
+  if (plausibility_) plausibility_->add_row(t, row.value, line_number_);
   resampler_.begin_row(t);
   add_samples(row, t);
   if (!resampler_.started()) {  // the grid may start at this row (and emit step 0 at once)
@@ -221,6 +223,12 @@ void GridReader::finish() {
     summary_.held_copies = held_copies_->counts();
     warn(summary_.file + ": " + held_copies_->describe());
   }
+  if (repeated_fixes_dropped_ > 0)
+    warn(summary_.file + ": " + std::to_string(repeated_fixes_dropped_) +
+         " repeated fix(es) dropped as held copies (drop_repeated_fixes)");
+  if (plausibility_)
+    for (const std::string& warning : plausibility_->finish(line_number_))
+      warn(summary_.file + ": " + warning);
   if (!resampler_.started()) {
     throw_input_error(
         summary_.file, line_number_, 0,

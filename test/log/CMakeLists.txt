@@ -5,7 +5,8 @@
 jaia_aie_add_gtest(jaia_aie_log_tests
   SOURCES csv_dialect_test.cpp log_reader_test.cpp log_reader_columns_test.cpp log_format_test.cpp
           tangent_plane_test.cpp increment_builder_test.cpp spill_tmpdir_test.cpp
-  LIBS jaia_aie_log GeographicLib::GeographicLib
+          csv_foreign_test.cpp plausibility_shipped_test.cpp
+  LIBS jaia_aie_log jaia_aie_sim GeographicLib::GeographicLib
   LABELS log SANITIZE_AT_O0)
 target_compile_definitions(jaia_aie_log_tests PRIVATE
   JAIA_AIE_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")

@@ -270,5 +270,31 @@ TEST(Hdf5Errors, NameTheFileAndTheDataset) {
                kTpv + "/track: expected a 1-D numeric dataset");
 }
 
+// A vehicle log without NodeStatus but with an IMU table: the message names the way out.
+TEST(Hdf5, MissingNodeStatusSuggestsTheImuHeading) {
+  ScratchDir dir;
+  const SmallLog log;
+  const std::string h5 = write_h5(dir, "no_node.h5", [&](Writer& out) {
+    out.write(kTpv + "/_utime_", times(50, 200000));
+    out.write(kTpv + "/location/lat", log.lat);
+    out.write(kTpv + "/location/lon", log.lon);
+    out.write(kImu + "/_utime_", times(100, 100000, 50000));
+    out.write(kImu + "/euler_angles/heading", log.heading);
+  });
+  try {
+    read_grid(h5, default_config());
+    FAIL() << "expected an InputError";
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("missing table: no group '" + kNode + "' for heading_deg"),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find("the file has an IMU table: read its magnetic heading with "
+                           "\"hdf5\": {\"heading\": \"imu\", \"magnetic_declination_deg\": D}"),
+              std::string::npos)
+        << message;
+  }
+}
+
 }  // namespace
 }  // namespace jaia_aie::test
