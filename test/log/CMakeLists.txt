@@ -30,7 +30,9 @@ foreach(case IN ITEMS
     "lat_range|:3:3: column 'lat_deg': -91 is outside the plausible range -90..90 deg"
     "lon_range|:2:6: column 'lon_deg': 180.5 is outside the plausible range -180..180 deg"
     "no_fix|:4: no usable fix in the log"
-    "ragged|:3:9: expected 4 fields as in the header, found 3")
+    "ragged|:3:9: expected 4 fields as in the header, found 3"
+    "semicolon|:1: the header is separated by ';' (3 of them"
+    "time_ms|:13: time_s looks like milliseconds: its fixes are a median 200 s apart (as ms, 0.2 s); set \"units\": {\"time_s\": \"ms\"}")
   string(FIND "${case}" "|" bar)
   string(SUBSTRING "${case}" 0 ${bar} file)
   math(EXPR start "${bar} + 1")
