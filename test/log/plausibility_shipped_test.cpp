@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -82,6 +84,20 @@ TEST(PlausibilityShipped, NoneFiresOnTheRealBlueBoatLogs) {
     ++logs;
   }
   EXPECT_GE(logs, 2);
+}
+
+// docs/configuration.md shows the shipped configuration: the same JSON.
+TEST(BlueBoatCsv, DocsShowTheShippedConfiguration) {
+  std::ifstream docs(project_dir() + "/docs/configuration.md");
+  const std::string text((std::istreambuf_iterator<char>(docs)), std::istreambuf_iterator<char>());
+  const std::size_t link = text.find("(../data/configs/blueboat_csv.json)");
+  ASSERT_NE(link, std::string::npos);
+  const std::size_t start = text.find("```json\n", link);
+  ASSERT_NE(start, std::string::npos);
+  const std::size_t end = text.find("```", start + 8);
+  std::ifstream shipped(project_dir() + "/data/configs/blueboat_csv.json");
+  EXPECT_EQ(nlohmann::json::parse(text.substr(start + 8, end - start - 8)),
+            nlohmann::json::parse(shipped));
 }
 
 TEST(BlueBoatCsv, PublishedTableReplaysAsItsNativeConversion) {
