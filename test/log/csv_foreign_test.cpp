@@ -376,6 +376,22 @@ TEST(Plausibility, GpsThatStopsWhileTheCompassGoesOnWarns) {
       << warnings;
 }
 
+// A heading in degrees that stays within [0, 6.3] (a run due north) is read as degrees: the
+// track agrees with it as degrees, so the radians check does not fire.
+TEST(Plausibility, HeadingNearNorthInDegreesIsNotRadians) {
+  std::string log = "time_s,lat_deg,lon_deg,heading_deg\n";
+  for (int i = 0; i < 600; ++i) {
+    const double t = 0.1 * i, heading = 3.0 + 2.5 * std::sin(0.1 * t);
+    const auto [lat, lon] = geodetic(kLat0, kLon0, kSpeed * t, 0.0);
+    log += fixed(t, 3) + "," + (i % 2 == 0 ? fixed(lat) + "," + fixed(lon) : std::string(",")) +
+           "," + fixed(heading, 6) + "\n";
+  }
+  ScratchDir dir;
+  LogSummary summary;
+  read_grid(dir.write("north.csv", log), default_config(), &summary);
+  EXPECT_FALSE(has_plausibility_warning(summary)) << warnings_of(summary);
+}
+
 TEST(Plausibility, NoneFiresOnTheCanonicalFixtures) {
   ScratchDir dir;
   LogSummary summary;
