@@ -32,7 +32,7 @@ struct Row {
   std::array<std::int64_t, kFieldCount> cell_column{};
   std::int64_t time_us = 0;
   bool have_time = false;
-  std::array<double, kCommandSourceCount> pwm;  ///< the `commands` columns' pulse widths (CSV)
+  std::array<double, kCommandSourceCount> pwm{};  ///< the `commands` columns' pulse widths (CSV)
 };
 
 class GridReader {
@@ -63,6 +63,7 @@ class GridReader {
   void use_header(std::vector<std::string> names, const std::map<std::string, std::string>& mapping,
                   const ForeignLayout& layout = {});
   void drop_repeated_fix(Row& row);
+  void warn_csv_only_keys(const char* format);
   void accept_row(Row& row);
   void require_columns();
   void parse_row(std::string_view line);

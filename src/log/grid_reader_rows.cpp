@@ -188,6 +188,18 @@ void GridReader::tokenise(std::string_view line, Row& row) const {
   if (config_.commands.any()) derive_commands(config_.commands, row.pwm, row.value);
 }
 
+// The keys that say how a CSV is laid out mean nothing to another format: say they are unused.
+void GridReader::warn_csv_only_keys(const char* format) {
+  std::string keys;
+  if (!config_.columns.empty()) keys += "'columns'";
+  if (!config_.units.empty()) keys += std::string(keys.empty() ? "" : ", ") + "'units'";
+  if (config_.commands.any()) keys += std::string(keys.empty() ? "" : ", ") + "'commands'";
+  if (!keys.empty())
+    warn(summary_.file + ": config " + keys + " appl" +
+         (keys.find(',') == std::string::npos ? "ies" : "y") +
+         " to CSV logs only: not used for this " + format + " log");
+}
+
 // drop_repeated_fixes: a fix equal to the last one kept is a copy held by a logger faster than
 // the GPS (e.g. a 10 Hz table of a 5 Hz receiver), not a new fix; it would stair-step the track.
 void GridReader::drop_repeated_fix(Row& row) {

@@ -91,6 +91,7 @@ LogSummary GridReader::run_source(RowSource& source) {
   line_number_ = 1;
   use_header(source.column_names(), {});
   summary_.format = source.format();
+  warn_csv_only_keys(source.format());
   for (std::size_t c = 0; c < source.column_names().size(); ++c)
     if (summary_.columns_used.count(source.column_names()[c]) > 0)
       summary_.columns_used[source.column_names()[c]] = source.column_origins()[c];

@@ -296,5 +296,23 @@ TEST(Hdf5, MissingNodeStatusSuggestsTheImuHeading) {
   }
 }
 
+// The CSV layout keys are not silently ignored for an .h5.
+TEST(Hdf5, CsvLayoutKeysAreSaidToBeUnused) {
+  ScratchDir dir;
+  const SmallLog log;
+  const std::string h5 = write_h5(dir, "bot.h5", [&](Writer& out) { log.write_tables(out); });
+  Config config = default_config();
+  config.units["heading_deg"] = "rad";
+  config.commands.throttle = PwmCommand{"ch3"};
+  LogSummary summary;
+  read_grid(h5, config, &summary);
+  std::string warnings;
+  for (const std::string& w : summary.warnings) warnings += w + "\n";
+  EXPECT_NE(warnings.find("bot.h5: config 'units', 'commands' apply to CSV logs only: not used "
+                          "for this hdf5 log"),
+            std::string::npos)
+      << warnings;
+}
+
 }  // namespace
 }  // namespace jaia_aie::test
