@@ -82,7 +82,8 @@ void GridReader::use_header(std::vector<std::string> names,
                        has(kTrueSpeed) || has(kTrueThrust) || has(kTrueYawTorque);
   if (!summary_.columns_ignored.empty()) {
     std::string list;
-    for (const auto& name : summary_.columns_ignored) list += (list.empty() ? "" : ", ") + name;
+    for (const auto& name : summary_.columns_ignored)
+      list += (list.empty() ? "" : ", ") + (name.empty() ? std::string("(unnamed)") : name);
     warn(summary_.file + ": ignoring " + std::to_string(summary_.columns_ignored.size()) +
          " unrecognised column(s): " + list);
   }
