@@ -59,7 +59,7 @@ class GridReader {
   LogSummary run_csv(LogInput& input);
   LogSummary run_source(RowSource& source);
   void parse_header(std::string_view line);
-  void refuse_other_delimiter(std::string_view line, std::size_t cells) const;
+  void refuse_other_delimiter(std::string_view line) const;
   void use_header(std::vector<std::string> names, const std::map<std::string, std::string>& mapping,
                   const ForeignLayout& layout = {});
   void drop_repeated_fix(Row& row);

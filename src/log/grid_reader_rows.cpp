@@ -36,25 +36,24 @@ void GridReader::parse_header(std::string_view line) {
     names.emplace_back(csv::trim(cell));
     return true;
   });
-  refuse_other_delimiter(line, names.size());
+  refuse_other_delimiter(line);
   use_header(std::move(names), config_.columns, foreign_layout(config_));
   if (columns_.jdv) held_copies_.emplace(columns_);
   plausibility_.emplace(summary_.file, config_, time_in_us_);
 }
 
 // A header split by ';' or tabs (a spreadsheet's export in many locales) reads as one column:
-// say so rather than "missing required column".
-void GridReader::refuse_other_delimiter(std::string_view line, std::size_t cells) const {
-  const auto commas = static_cast<std::size_t>(std::count(line.begin(), line.end(), ','));
+// say so rather than "missing required column". Only a header without any comma: a JDV name
+// may carry a ';' (a publisher index).
+void GridReader::refuse_other_delimiter(std::string_view line) const {
+  if (line.find(',') != std::string_view::npos) return;
   for (const auto& [delimiter, name, tr] :
        {std::tuple{';', "';'", "';'"}, std::tuple{'\t', "tab", "'\\t'"}}) {
-    const auto count = static_cast<std::size_t>(std::count(line.begin(), line.end(), delimiter));
-    if (count == 0 || count <= commas) continue;
+    const auto count = std::count(line.begin(), line.end(), delimiter);
+    if (count == 0) continue;
     fail(0, "the header is separated by " + std::string(name) + " (" + std::to_string(count) +
-                " of them, " + std::to_string(cells) +
-                " comma-separated column(s)): jaia-aie "
-                "reads comma-separated CSV (docs/outputs.md); convert it first, e.g. "
-                "tr " +
+                " of them, and no comma): jaia-aie reads comma-separated CSV (docs/outputs.md); "
+                "convert it first, e.g. tr " +
                 tr + " ',' < LOG > LOG.csv (after changing any decimal commas to points)");
   }
 }
