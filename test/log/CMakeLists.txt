@@ -25,7 +25,7 @@ set(cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
 # COLUMN: the character where the cell begins (common/csv.hpp).
 foreach(case IN ITEMS
     "bad_number|:3:5: column 'lat_deg': expected a finite number (or an empty/nan/null/na cell), got 'x'"
-    "missing_column|:1: missing required column: expected 'lon_deg'"
+    "missing_column|:1: missing required column: expected 'lon_deg' (GPS longitude, WGS-84; JDV '.../TimePositionVelocity/location/lon', '.../global_fix/lon' or '.../location/lon'); the header has 'time_s', 'lat_deg', 'heading_deg': if one of them is it, map it with \"columns\": {\"lon_deg\": \"<its name>\"}"
     "time_backwards|:203:1: time goes backwards: 150.5 after 200"
     "lat_range|:3:3: column 'lat_deg': -91 is outside the plausible range -90..90 deg"
     "lon_range|:2:6: column 'lon_deg': 180.5 is outside the plausible range -180..180 deg"
