@@ -5,7 +5,8 @@
 jaia_aie_add_gtest(jaia_aie_log_tests
   SOURCES csv_dialect_test.cpp log_reader_test.cpp log_reader_columns_test.cpp log_format_test.cpp
           tangent_plane_test.cpp increment_builder_test.cpp spill_tmpdir_test.cpp
-  LIBS jaia_aie_log GeographicLib::GeographicLib
+          csv_foreign_test.cpp plausibility_shipped_test.cpp
+  LIBS jaia_aie_log jaia_aie_sim GeographicLib::GeographicLib
   LABELS log SANITIZE_AT_O0)
 target_compile_definitions(jaia_aie_log_tests PRIVATE
   JAIA_AIE_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
@@ -24,12 +25,14 @@ set(cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
 # COLUMN: the character where the cell begins (common/csv.hpp).
 foreach(case IN ITEMS
     "bad_number|:3:5: column 'lat_deg': expected a finite number (or an empty/nan/null/na cell), got 'x'"
-    "missing_column|:1: missing required column: expected 'lon_deg'"
+    "missing_column|:1: missing required column: expected 'lon_deg' (GPS longitude, WGS-84; JDV '.../TimePositionVelocity/location/lon', '.../global_fix/lon' or '.../location/lon'); the header has 'time_s', 'lat_deg', 'heading_deg': if one of them is it, map it with \"columns\": {\"lon_deg\": \"<its name>\"}"
     "time_backwards|:203:1: time goes backwards: 150.5 after 200"
     "lat_range|:3:3: column 'lat_deg': -91 is outside the plausible range -90..90 deg"
     "lon_range|:2:6: column 'lon_deg': 180.5 is outside the plausible range -180..180 deg"
     "no_fix|:4: no usable fix in the log"
-    "ragged|:3:9: expected 4 fields as in the header, found 3")
+    "ragged|:3:9: expected 4 fields as in the header, found 3"
+    "semicolon|:1: the header is separated by ';' (3 of them"
+    "time_ms|:13: time_s looks like milliseconds: its fixes are a median 200 s apart (as ms, 0.2 s); set \"units\": {\"time_s\": \"ms\"}")
   string(FIND "${case}" "|" bar)
   string(SUBSTRING "${case}" 0 ${bar} file)
   math(EXPR start "${bar} + 1")

@@ -325,5 +325,49 @@ TEST(Hdf5Errors, ADatasetDeclaringMoreThanTheFileHoldsIsRefusedBeforeItIsRead) {
                kTpv + "/_utime_: declares 134217728 rows");
 }
 
+// A vehicle log without NodeStatus but with an IMU table: the message names the way out.
+TEST(Hdf5, MissingNodeStatusSuggestsTheImuHeading) {
+  ScratchDir dir;
+  const SmallLog log;
+  const std::string h5 = write_h5(dir, "no_node.h5", [&](Writer& out) {
+    out.write(kTpv + "/_utime_", times(50, 200000));
+    out.write(kTpv + "/location/lat", log.lat);
+    out.write(kTpv + "/location/lon", log.lon);
+    out.write(kImu + "/_utime_", times(100, 100000, 50000));
+    out.write(kImu + "/euler_angles/heading", log.heading);
+  });
+  try {
+    read_grid(h5, default_config());
+    FAIL() << "expected an InputError";
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("missing table: no group '" + kNode + "' for heading_deg"),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find("the file has an IMU table: read its magnetic heading with "
+                           "\"hdf5\": {\"heading\": \"imu\", \"magnetic_declination_deg\": D}"),
+              std::string::npos)
+        << message;
+  }
+}
+
+// The CSV layout keys are not silently ignored for an .h5.
+TEST(Hdf5, CsvLayoutKeysAreSaidToBeUnused) {
+  ScratchDir dir;
+  const SmallLog log;
+  const std::string h5 = write_h5(dir, "bot.h5", [&](Writer& out) { log.write_tables(out); });
+  Config config = default_config();
+  config.units["heading_deg"] = "rad";
+  config.commands.throttle = PwmCommand{"ch3"};
+  LogSummary summary;
+  read_grid(h5, config, &summary);
+  std::string warnings;
+  for (const std::string& w : summary.warnings) warnings += w + "\n";
+  EXPECT_NE(warnings.find("bot.h5: config 'units', 'commands' apply to CSV logs only: not used "
+                          "for this hdf5 log"),
+            std::string::npos)
+      << warnings;
+}
+
 }  // namespace
 }  // namespace jaia_aie::test
