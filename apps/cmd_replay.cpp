@@ -1,4 +1,5 @@
-// `jaia-aie replay LOG.csv [-c CONFIG] [-o DIR] [--trace] [--stdout] [--every-sample] [--quiet]`:
+// `jaia-aie replay LOG.csv [-c CONFIG] [-o DIR] [--trace] [--stdout] [--every-sample] [--quiet]
+// [--report]`:
 // filtered increments, estimated inputs and reconstructed tracks from a log
 // (src/replay/replay.hpp).
 #include <unistd.h>
@@ -19,7 +20,7 @@ Command add_replay_command(CLI::App& parent) {
   struct Flags {
     std::string log, output_dir;
     std::vector<std::string> configs;
-    bool trace = false, to_stdout = false, quiet = false, every_sample = false;
+    bool trace = false, to_stdout = false, quiet = false, every_sample = false, report = false;
   };
   auto flags = std::make_shared<Flags>();
   app->add_option("LOG", flags->log, "CSV log (native or Jaia Data Vision export); '-' = stdin")
@@ -39,6 +40,10 @@ Command add_replay_command(CLI::App& parent) {
                 "Also write navigation_samples.csv: the navigation filter's forward and exact "
                 "RTS-smoothed estimates at every sample time (costs a spill of the forward pass)");
   app->add_flag("-q,--quiet", flags->quiet, "No progress, warnings or closing line");
+  app->add_flag("--report", flags->report,
+                "Also write report.html, the interactive page of `jaia-aie report` (needs Python "
+                "with bokeh and pandas, docs/report.md)")
+      ->excludes("--stdout");
   return {app, [flags]() {
             const Config config = load_configs(flags->configs);
             ReplayOptions options;
@@ -59,7 +64,7 @@ Command add_replay_command(CLI::App& parent) {
                   << "jaia-aie: replay outputs in " << result.output_dir
                   << " (estimates.csv, summary.json, track.geojson"
                   << (flags->every_sample ? ", navigation_samples.csv" : "") << ")\n";
-            return 0;
+            return flags->report ? run_report({result.output_dir}, "", flags->quiet) : 0;
           }};
 }
 

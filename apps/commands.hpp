@@ -2,6 +2,8 @@
 // Each subcommand of `jaia-aie` lives in its own cmd_*.cpp and registers itself here.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace jaia_aie::cli {
 
@@ -18,5 +20,10 @@ Command add_simulate_command(CLI::App& parent);
 Command add_evaluate_command(CLI::App& parent);
 Command add_identify_command(CLI::App& parent);
 Command add_tune_command(CLI::App& parent);
+Command add_report_command(CLI::App& parent);
+
+/// Writes report.html into each directory (and, with several or a `fleet` path, the fleet page)
+/// by running the Python package jaia_aie_report (apps/cmd_report.cpp); its exit status.
+int run_report(const std::vector<std::string>& directories, const std::string& fleet, bool quiet);
 
 }  // namespace jaia_aie::cli

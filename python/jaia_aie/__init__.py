@@ -3,7 +3,8 @@
 The filters of the C++ header library (``AdaptiveInputEstimator``, ``KalmanFilter``,
 ``AugmentedKalmanFilter``, ``NavigationFilter``) and the commands of ``jaia-aie`` as functions:
 ``replay`` (a pandas DataFrame with the columns of estimates.csv, and summary.json as a dict),
-``evaluate``, ``identify_step``, ``identify_ramp``, ``simulate`` and ``tune``. Bad input raises
+``evaluate``, ``identify_step``, ``identify_ramp``, ``simulate`` and ``tune``; ``report``
+writes the HTML page of a replay's output directory (``jaia-aie report``, docs/report.md). Bad input raises
 ``InputError`` (a ``ValueError``) with the command's message (``file:line:column: ...``).
 Fleet batches on Dask: ``jaia_aie.batch``. See docs/python.md.
 """
@@ -29,7 +30,7 @@ from ._core import (
 __all__ = [
     "AdaptiveInputEstimator", "AugmentedKalmanFilter", "Config", "InputError", "KalmanFilter",
     "NavigationFilter", "NavigationFilterWithCompassBias", "Status", "estimates_columns",
-    "evaluate", "identify_ramp", "identify_step", "replay", "simulate", "tune",
+    "evaluate", "identify_ramp", "identify_step", "replay", "report", "simulate", "tune",
 ]
 #: project(VERSION) in the repository's CMakeLists.txt, compiled into the extension module.
 __version__ = _core.__version__
@@ -206,3 +207,17 @@ def tune(log: Any, config: ConfigLike = None, channels: Union[None, str, Iterabl
     report = json.loads(result["report"])
     report["config"] = json.loads(result["config"])
     return report
+
+
+def report(out_dir: Union[str, "os.PathLike[str]"],
+           path: Union[None, str, "os.PathLike[str]"] = None) -> str:
+    """``jaia-aie report OUT_DIR``: writes OUT_DIR/report.html (or ``path``), the interactive
+    page of a replay's output directory (``jaia-aie replay -o OUT_DIR``; docs/report.md), and
+    returns its path. Needs bokeh (the ``report`` extra). A directory that is not a finished
+    replay raises ``InputError``."""
+    import jaia_aie_report
+
+    try:
+        return str(jaia_aie_report.write_report(out_dir, path))
+    except jaia_aie_report.ReportError as error:
+        raise InputError(str(error)) from None

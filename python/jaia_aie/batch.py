@@ -4,10 +4,11 @@
     table = batch.replay(sorted(glob.glob("fleet/*.csv")))             # a local cluster
     table = batch.evaluate(logs, address="tcp://scheduler:8786")       # a real cluster
     table, configs = batch.tune(logs, configs=True)                    # one tuned config per log
+    page = batch.report(sorted(glob.glob("out/*/")))   # each report.html and out/fleet.html
 
 Each log is one task; the C++ work releases the GIL, so threads of one worker run in parallel.
 With no ``client`` or ``address`` a ``distributed.LocalCluster`` is started for the call and
-closed after it.
+closed after it. ``report`` runs in this process (it reads files and writes pages).
 """
 from __future__ import annotations
 
@@ -174,3 +175,17 @@ def tune(logs: Logs, config: Any = None, channels: Any = None, *, keep_measureme
     if not configs:
         return table
     return table, {key: tuned for key, (_, tuned) in results if tuned is not None}
+
+
+def report(out_dirs: Iterable[Any], path: Any = None) -> str:
+    """The fleet page (``jaia-aie report DIR...``, docs/report.md): writes each replay output
+    directory's report.html and one sortable page with a row per log (key figures, warnings)
+    linking to them; by default fleet.html in the directories' common parent. Returns its path.
+    Directories that cannot be read get a row with their error, and then ``InputError`` is
+    raised naming them (after the page is written)."""
+    import jaia_aie_report
+
+    try:
+        return str(jaia_aie_report.write_fleet([os.fspath(d) for d in out_dirs], path))
+    except jaia_aie_report.ReportError as error:
+        raise jaia_aie.InputError(str(error)) from None

@@ -1,0 +1,508 @@
+"""The Bokeh figures of one replay's page: the navigation first, the paper's reconstructions last.
+
+Every time plot shares one x range (pan or zoom one, all follow). Series are thinned for display
+only (_data.minmax_indices keeps each bucket's extremes); the files keep every number."""
+from __future__ import annotations
+
+import math
+from typing import Dict, List, Optional
+
+import numpy as np
+from bokeh.layouts import column
+from bokeh.models import (BoxAnnotation, ColumnDataSource, FactorRange, HoverTool, LinearAxis,
+                          Range1d, Span)
+from bokeh.plotting import figure
+
+from ._data import (Replay, bit_name, break_seam, chi_square_quantile, minmax_indices,
+                    status_runs, stride_indices)
+
+#: Points per drawn series: a bucket keeps up to 3, so a line has at most ~3 × this many.
+BUCKETS = 1500
+TRACK_POINTS = 4000
+SCATTER_POINTS = 3000
+ELLIPSES = 40
+#: √χ²₂(0.95): the semi-axis of a 2-D 95 % ellipse in σ (axis-aligned: the files hold no
+#: north-east correlation).
+ELLIPSE_95 = math.sqrt(chi_square_quantile(0.95, 2))
+Z95 = 2.0  # the bands: ±2σ
+
+COLOURS = {"meas": "#9a9a9a", "nav": "#e6820e", "smooth": "#6a3d9a", "truth": "#000000",
+           "aie": "#1f1f1f", "kf": "#1f77b4", "augkf": "#2ca02c", "command": "#d62728"}
+LABELS = {"meas": "measured", "nav": "forward filter", "smooth": "smoother", "truth": "truth",
+          "aie": "AIE", "kf": "KF (nominal input)", "augkf": "augmented KF"}
+TIME_TOOLS = "xpan,xwheel_zoom,xbox_zoom,box_zoom,reset,save"
+
+
+class Builder:
+    """Figures for one replay, all time plots on one shared x range."""
+
+    def __init__(self, replay: Replay):
+        self.r = replay
+        t = replay.column("t_s")
+        self.t = t
+        self.step = float(replay.summary.get("grid", {}).get("step_s") or
+                          (np.nanmedian(np.diff(t)) if len(t) > 1 else 1.0))
+        start, end = (float(np.nanmin(t)), float(np.nanmax(t))) if len(t) else (0.0, 1.0)
+        self.x_range = Range1d(start, end if end > start else start + 1.0, name="time")
+        self.dropouts = self._gps_dropouts()
+        self.time_figures: List = []
+
+    # ---- helpers
+
+    def time_figure(self, name: str, title: str, y_label: str, height: int = 230):
+        fig = figure(name=name, title=title, x_range=self.x_range, height=height,
+                     sizing_mode="stretch_width", tools=TIME_TOOLS, active_scroll="xwheel_zoom",
+                     x_axis_label="t (s since the first grid step)", y_axis_label=y_label,
+                     output_backend="canvas", min_border_left=80, min_border_right=80)
+        for start, end in self.dropouts:
+            fig.add_layout(BoxAnnotation(left=start, right=end, fill_color="#ff0000",
+                                         fill_alpha=0.08, line_alpha=0))
+        self.time_figures.append(fig)
+        return fig
+
+    @staticmethod
+    def finish(fig, focus=None, outside=True):
+        """Legend above the plot (time plots keep aligned frames) or inside (maps); with
+        `focus` (arrays of the estimates), a y range that fits them, so that a few wild raw
+        measurements do not flatten the plot (they stay drawn: zoom out to see them)."""
+        if fig.legend:
+            legend = fig.legend[0]
+            legend.click_policy = "hide"
+            legend.label_text_font_size = "9pt"
+            legend.background_fill_alpha = 0.6
+            if outside:
+                fig.center.remove(legend)
+                legend.orientation = "horizontal"
+                legend.spacing = 8
+                legend.padding = 2
+                legend.margin = 0
+                fig.add_layout(legend, "above")
+            else:
+                legend.location = "top_left"
+                legend.spacing = 0
+        if focus:
+            values = np.concatenate([np.asarray(f, float) for f in focus])
+            values = values[np.isfinite(values)]
+            if len(values):
+                low, high = np.percentile(values, [0.1, 99.9])
+                margin = 0.15 * (high - low) if high > low else 1.0
+                fig.y_range = Range1d(low - margin, high + margin)
+        return fig
+
+    def line(self, fig, t, y, key: str, label: Optional[str] = None, seam=False, dash="solid",
+             width=1.5, **extra):
+        keep = minmax_indices(y, BUCKETS)
+        x, v = t[keep], y[keep]
+        if seam:
+            x, v = break_seam(x, v % 360.0)
+        fig.line(x, v, color=extra.pop("color", COLOURS.get(key, "#444")), line_width=width,
+                 line_dash=dash, legend_label=label or LABELS.get(key, key), **extra)
+
+    def dots(self, fig, t, y, key: str, label: Optional[str] = None, size=3, **extra):
+        finite = np.isfinite(y)
+        x, v = t[finite], y[finite]
+        keep = stride_indices(len(x), SCATTER_POINTS)
+        fig.scatter(x[keep], v[keep], size=size, color=extra.pop("color", COLOURS.get(key, "#444")),
+                    alpha=0.6, legend_label=label or LABELS.get(key, key), **extra)
+
+    def band(self, fig, t, centre, sd, key: str, seam=False):
+        """±2σ around `centre`, as a bucket-wise envelope (the band never looks narrower than
+        the data say)."""
+        lo, hi = centre - Z95 * sd, centre + Z95 * sd
+        n = len(t)
+        buckets = min(n, BUCKETS)
+        if n == 0:
+            return
+        edges = np.linspace(0, n, buckets + 1).astype(np.int64)
+        edges = np.unique(edges)
+        with np.errstate(all="ignore"):
+            low = np.fmin.reduceat(lo, edges[:-1])
+            high = np.fmax.reduceat(hi, edges[:-1])
+        x = t[edges[:-1]]
+        if seam:  # a band about a wrapping heading: break it where the centre wraps
+            c = centre[edges[:-1]] % 360.0
+            shift = c - centre[edges[:-1]]
+            low, high = low + shift, high + shift
+            wraps = np.flatnonzero(np.abs(np.diff(c)) > 180.0) + 1
+            x, low, high = (np.insert(a, wraps, np.nan) for a in (x, low, high))
+        fig.varea(x=x, y1=low, y2=high, fill_color=COLOURS[key], fill_alpha=0.18,
+                  legend_label=f"{LABELS[key]} ±2σ")
+
+    def extras(self, name: str):
+        frame = self.r.log_extras
+        if frame is None or name not in frame.columns or not frame[name].notna().any():
+            return None
+        return frame["t_s"].to_numpy(float), frame[name].to_numpy(float)
+
+    def _gps_dropouts(self):
+        """Runs of grid steps without a fix (the interpolated fix is empty) of 2 s or more."""
+        if not self.r.has("north_meas_m"):
+            return []
+        missing = ~np.isfinite(self.r.column("north_meas_m"))
+        if not missing.any():
+            return []
+        edges = np.diff(np.r_[0, missing.astype(np.int8), 0])
+        starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+        runs = [(self.t[a], self.t[b - 1] + self.step) for a, b in zip(starts, ends)
+                if self.t[b - 1] + self.step - self.t[a] >= max(2.0, 3 * self.step)]
+        return runs[:200]
+
+    def _status(self, name: str):
+        if name not in self.r.estimates.columns:
+            return None
+        return self.r.estimates[name].to_numpy()
+
+    def _bit_times(self, column: str, bit: int) -> np.ndarray:
+        words = self._status(column)
+        if words is None:
+            return np.zeros(0, dtype=bool)
+        values = np.nan_to_num(np.asarray(words, dtype=float)).astype(np.uint64)
+        return (values >> np.uint64(bit)) & np.uint64(1) == 1
+
+    # ---- the navigation
+
+    def track(self):
+        r = self.r
+        fig = figure(name="track", title="Track (local metres, tangent plane at the first fix)",
+                     height=560, sizing_mode="stretch_width", match_aspect=True,
+                     x_axis_label="east (m)", y_axis_label="north (m)",
+                     tools="pan,wheel_zoom,box_zoom,reset,save", active_scroll="wheel_zoom",
+                     output_backend="canvas")
+        if r.has("north_meas_m", "east_meas_m"):
+            north, east = r.column("north_meas_m"), r.column("east_meas_m")
+            finite = np.isfinite(north) & np.isfinite(east)
+            keep = stride_indices(int(finite.sum()), SCATTER_POINTS)
+            fig.scatter(east[finite][keep], north[finite][keep], size=3, color=COLOURS["meas"],
+                        alpha=0.6, legend_label="GPS fixes (interpolated to the grid)")
+        truth = self._true_track()
+        if truth is not None:
+            fig.line(truth[1], truth[0], color=COLOURS["truth"], line_dash="dashed",
+                     legend_label="truth")
+        for key in ("nav", "smooth"):
+            if r.has(f"north_{key}_m", f"east_{key}_m"):
+                north, east = r.column(f"north_{key}_m"), r.column(f"east_{key}_m")
+                keep = stride_indices(len(north), TRACK_POINTS)
+                fig.line(east[keep], north[keep], color=COLOURS[key], line_width=2,
+                         legend_label=LABELS[key])
+        if r.has("north_smooth_m", "east_smooth_m", "sd_north_smooth_m", "sd_east_smooth_m"):
+            every = stride_indices(len(self.t), ELLIPSES)
+            fig.ellipse(r.column("east_smooth_m")[every], r.column("north_smooth_m")[every],
+                        width=2 * ELLIPSE_95 * r.column("sd_east_smooth_m")[every],
+                        height=2 * ELLIPSE_95 * r.column("sd_north_smooth_m")[every],
+                        fill_alpha=0, line_color=COLOURS["smooth"], line_alpha=0.7,
+                        legend_label="smoother 95 % (axis-aligned)")
+        self._track_events(fig)
+        return self.finish(fig, outside=False)
+
+    def _true_track(self):
+        """The log's true_lat/lon in the tangent plane, by a quadratic map fitted to the
+        smoother's own (lat, lon) -> (north, east) pairs: the replay's projection, not a second
+        one (over a few km the fit's residual is far below a line's width)."""
+        r = self.r
+        lat, lon = self.extras("true_lat_deg"), self.extras("true_lon_deg")
+        needed = ("lat_smooth_deg", "lon_smooth_deg", "north_smooth_m", "east_smooth_m")
+        if lat is None or lon is None or not r.has(*needed):
+            return None
+        origin = r.summary.get("input", {}).get("origin", {})
+        lat0 = origin.get("lat_deg", float(np.nanmean(r.column("lat_smooth_deg"))))
+        lon0 = origin.get("lon_deg", float(np.nanmean(r.column("lon_smooth_deg"))))
+
+        def design(la, lo):
+            a, b = la - lat0, lo - lon0
+            return np.column_stack([np.ones_like(a), a, b, a * a, a * b, b * b])
+
+        fit_lat, fit_lon = r.column("lat_smooth_deg"), r.column("lon_smooth_deg")
+        ok = np.isfinite(fit_lat) & np.isfinite(fit_lon)
+        if ok.sum() < 12:
+            return None
+        basis = design(fit_lat[ok], fit_lon[ok])
+        north_coefficients = np.linalg.lstsq(basis, r.column("north_smooth_m")[ok], rcond=None)[0]
+        east_coefficients = np.linalg.lstsq(basis, r.column("east_smooth_m")[ok], rcond=None)[0]
+        true = np.isfinite(lat[1]) & np.isfinite(lon[1])
+        keep = stride_indices(int(true.sum()), TRACK_POINTS)
+        truth = design(lat[1][true][keep], lon[1][true][keep])
+        return truth @ north_coefficients, truth @ east_coefficients
+
+    def _track_events(self, fig):
+        """Rejected fixes where they were, resets and drop-outs on the smoothed track."""
+        r = self.r
+        if not r.has("north_smooth_m", "east_smooth_m"):
+            return
+        north, east = r.column("north_smooth_m"), r.column("east_smooth_m")
+        meas_n = r.column("north_meas_m") if r.has("north_meas_m") else north
+        meas_e = r.column("east_meas_m") if r.has("east_meas_m") else east
+        for bit, marker, colour, label, at_fix in (
+                (11, "x", "#d62728", "GPS fix rejected (at the fix)", True),
+                (15, "triangle", "#d62728", "GPS reset", False),
+                (12, "circle_x", "#ff7f0e", "compass rejected", False),
+                (16, "inverted_triangle", "#ff7f0e", "heading reset", False)):
+            hit = self._bit_times("status_nav", bit)
+            if not hit.any():
+                continue
+            x = np.where(at_fix & np.isfinite(meas_e), meas_e, east)[hit]
+            y = np.where(at_fix & np.isfinite(meas_n), meas_n, north)[hit]
+            keep = stride_indices(len(x), SCATTER_POINTS)
+            fig.scatter(x[keep], y[keep], marker=marker, size=9, line_width=2, color=colour,
+                        fill_alpha=0.3, legend_label=label)
+        for index, (start, end) in enumerate(self.dropouts):
+            inside = (self.t >= start) & (self.t <= end)
+            fig.line(east[inside], north[inside], color="#d62728", line_width=5, alpha=0.5,
+                     legend_label="GPS drop-out (smoothed across)")
+
+    def heading(self):
+        r = self.r
+        fig = self.time_figure("heading", "Heading", "heading (deg)")
+        for key in ("smooth", "nav"):
+            if r.has(f"heading_{key}_deg", f"sd_heading_{key}_deg") and key == "smooth":
+                self.band(fig, self.t, r.column(f"heading_{key}_deg"),
+                          r.column(f"sd_heading_{key}_deg"), key, seam=True)
+        if r.has("heading_meas_deg"):
+            self.dots(fig, self.t, r.column("heading_meas_deg"), "meas", "compass (interpolated)")
+        truth = self.extras("true_heading_deg")
+        if truth is not None:
+            self.line(fig, *truth, "truth", seam=True, dash="dashed", width=1)
+        for key in ("nav", "smooth"):
+            if r.has(f"heading_{key}_deg"):
+                self.line(fig, self.t, r.column(f"heading_{key}_deg"), key, seam=True)
+        return self.finish(fig)
+
+    def speed(self):
+        r = self.r
+        fig = self.time_figure("speed", "Speed through the water", "speed (m/s)")
+        if r.has("speed_smooth_mps", "sd_speed_smooth_mps"):
+            self.band(fig, self.t, r.column("speed_smooth_mps"), r.column("sd_speed_smooth_mps"),
+                      "smooth")
+        if r.has("dS_meas_m"):
+            self.dots(fig, self.t, r.column("dS_meas_m") / self.step, "meas",
+                      "measured ΔS / T (over ground)")
+        truth = self.extras("true_speed_mps")
+        if truth is not None:
+            self.line(fig, *truth, "truth", dash="dashed", width=1)
+        focus = []
+        for key in ("nav", "smooth"):
+            if r.has(f"speed_{key}_mps"):
+                self.line(fig, self.t, r.column(f"speed_{key}_mps"), key)
+                focus.append(r.column(f"speed_{key}_mps"))
+        return self.finish(fig, focus)
+
+    def course(self):
+        r = self.r
+        if not any(r.has(f"course_{key}_deg") for key in ("nav", "smooth")):
+            return None
+        fig = self.time_figure("course", "Course over ground", "course (deg)")
+        for key in ("nav", "smooth"):
+            if r.has(f"course_{key}_deg"):
+                self.line(fig, self.t, r.column(f"course_{key}_deg"), key, seam=True)
+        # Other course-like estimates a later version writes (a crab angle, say) are drawn too.
+        for name in r.estimates.columns:
+            if name.startswith("crab_") and name.endswith("_deg"):
+                self.line(fig, self.t, r.column(name), name, label=name, color="#8c564b")
+        return self.finish(fig)
+
+    # ---- increments and inputs
+
+    def increments(self, channel: str):
+        r = self.r
+        name, unit, title = {"surge": ("dS", "m", "Surge increment ΔS"),
+                             "heading": ("dtheta", "rad", "Heading increment Δθ")}[channel]
+        fig = self.time_figure(f"increments_{channel}", title, f"{name} ({unit})")
+        if r.has(f"{name}_meas_{unit}"):
+            self.dots(fig, self.t, r.column(f"{name}_meas_{unit}"), "meas")
+        focus = []
+        for key in ("aie", "kf", "augkf", "smooth"):
+            if r.has(f"{name}_{key}_{unit}"):
+                self.line(fig, self.t, r.column(f"{name}_{key}_{unit}"), key, width=1)
+                focus.append(r.column(f"{name}_{key}_{unit}"))
+        return self.finish(fig, focus)
+
+    def inputs(self, channel: str):
+        r = self.r
+        columns = [(key, f"u_{channel}_{key}") for key in ("aie", "augkf")
+                   if r.has(f"u_{channel}_{key}")]
+        command_name = {"surge": "throttle_pct", "heading": "rudder_pct"}[channel]
+        command = self.extras(command_name)
+        if not columns and command is None:
+            return None
+        fig = self.time_figure(f"inputs_{channel}", f"Estimated {channel} input û",
+                               "û (model input units)")
+        for key, name in columns:
+            self.line(fig, self.t, r.column(name), key, width=1)
+        if command is not None:
+            fig.extra_y_ranges = {"command": Range1d(-105, 105)}
+            fig.add_layout(LinearAxis(y_range_name="command",
+                                      axis_label=f"{command_name} (%)"), "right")
+            keep = minmax_indices(command[1], BUCKETS)
+            fig.step(command[0][keep], command[1][keep], mode="after", y_range_name="command",
+                     color=COLOURS["command"], alpha=0.6,
+                     legend_label=f"logged {command_name} (right axis)")
+        return self.finish(fig)
+
+    # ---- innovations, residuals and status
+
+    def innovations(self) -> List:
+        """Per sensor: the residual of each measurement against the forward filter (the files
+        hold no per-update innovation), the AIE's innovations with --trace, and any per-sample
+        innovation or NIS column a later version writes (nis_<sensor> with its χ² gate)."""
+        r = self.r
+        noise = r.summary.get("navigation", {}).get("noise", {})
+        out = []
+        if r.has("north_meas_m", "north_nav_m", "east_meas_m", "east_nav_m"):
+            fig = self.time_figure("residual_gps", "GPS: fix − forward estimate (per axis)",
+                                   "residual (m)")
+            sd = noise.get("gps_sd_m")
+            self._limits(fig, sd, "±2 × gps_sd_m")
+            for axis, colour in (("north", "#1f77b4"), ("east", "#2ca02c")):
+                self.dots(fig, self.t, r.column(f"{axis}_meas_m") - r.column(f"{axis}_nav_m"),
+                          "meas", axis, size=2, color=colour)
+            out.append(self.finish(fig))
+        if r.has("heading_meas_deg", "heading_nav_deg"):
+            fig = self.time_figure("residual_heading", "Compass − forward heading",
+                                   "residual (deg)")
+            self._limits(fig, noise.get("heading_sd_deg"), "±2 × heading_sd_deg")
+            difference = r.column("heading_meas_deg") - r.column("heading_nav_deg")
+            self.dots(fig, self.t, (difference + 180.0) % 360.0 - 180.0, "meas",
+                      "compass − forward", size=2, color="#ff7f0e")
+            out.append(self.finish(fig))
+        for channel, unit in (("surge", "m"), ("heading", "rad")):
+            if r.has(f"z_{channel}"):
+                fig = self.time_figure(f"innovation_aie_{channel}",
+                                       f"AIE {channel} innovation z (--trace)", f"z ({unit})")
+                self.dots(fig, self.t, r.column(f"z_{channel}"), "aie", size=2)
+                out.append(self.finish(fig))
+        out.extend(self._per_sample_statistics())
+        return out
+
+    def _limits(self, fig, sd, label):
+        if isinstance(sd, (int, float)) and math.isfinite(sd):
+            for sign in (-1, 1):
+                fig.add_layout(Span(location=sign * Z95 * sd, dimension="width",
+                                    line_dash="dashed", line_color="#555"))
+            fig.title.text += f"  (dashed: {label} = ±{Z95 * sd:.3g})"
+
+    def _per_sample_statistics(self) -> List:
+        """Columns named innovation_<sensor>... or nis_<sensor>, in estimates.csv or
+        navigation_samples.csv (the latter at every update)."""
+        frames = [(self.r.estimates, "grid")]
+        if self.r.samples is not None:
+            frames.append((self.r.samples, "every sample"))
+        gates = self.r.summary.get("navigation", {}).get("gates", {})
+        out = []
+        for frame, where in frames:
+            t = frame["t_s"].to_numpy(float)
+            for name in frame.columns:
+                if not name.startswith(("nis_", "innovation_")):
+                    continue
+                values = frame[name].to_numpy(float)
+                fig = self.time_figure(f"{name}_{where.replace(' ', '_')}",
+                                       f"{name} ({where})", name)
+                self.dots(fig, t, values, "nav", name, size=2)
+                if name.startswith("nis_"):
+                    sensor = name[4:].split("_")[0]
+                    gate = gates.get(sensor, {}).get("threshold") if isinstance(
+                        gates.get(sensor), dict) else gates.get(sensor)
+                    if gate is None:  # the library's default: the χ² 99.9 % quantile
+                        gate = chi_square_quantile(0.999, 2 if sensor == "gps" else 1)
+                    fig.add_layout(Span(location=gate, dimension="width", line_color="#d62728",
+                                        line_dash="dashed"))
+                    fig.title.text += f"  (dashed: gate {gate:.3g})"
+                out.append(self.finish(fig))
+        return out
+
+    def status_timeline(self):
+        """Each status bit that fired, per filter, as bars over the times it was set."""
+        r = self.r
+        rows: Dict[str, List] = {}
+        kinds: Dict[str, str] = {}
+        resolution = (self.x_range.end - self.x_range.start) / 2000.0
+        for name in r.estimates.columns:
+            if not name.startswith("status_"):
+                continue
+            owner = name[len("status_"):].replace("_", " ")
+            runs = status_runs(self.t, r.estimates[name].to_numpy(), self.step, resolution)
+            for bit, intervals in runs.items():
+                if bit == 0:  # no_measurement: informational, and on most steps of a channel
+                    continue
+                label = f"{owner}: {bit_name(bit)}"
+                rows[label] = intervals
+                text = bit_name(bit)
+                kinds[label] = ("reset" if "reset" in text else
+                                "rejection" if "rejected" in text else "fault")
+        held = r.summary.get("input", {}).get("held_copies") or {}
+        if not rows:
+            return None
+        colours = {"fault": "#d62728", "rejection": "#ff7f0e", "reset": "#6a3d9a"}
+        factors = sorted(rows)
+        fig = figure(name="status", title="Status bits (faults red, rejections orange, resets "
+                     "purple; no_measurement left out)" +
+                     (f"; held copies: {held}" if held else ""),
+                     x_range=self.x_range, y_range=FactorRange(*factors),
+                     height=max(160, 40 + 22 * len(factors)), sizing_mode="stretch_width",
+                     tools=TIME_TOOLS, active_scroll="xwheel_zoom", output_backend="canvas",
+                     x_axis_label="t (s since the first grid step)")
+        data = {"y": [], "left": [], "right": [], "colour": [], "steps": []}
+        for label in factors:
+            for start, end in rows[label]:
+                data["y"].append(label)
+                data["left"].append(start)
+                data["right"].append(end)
+                data["colour"].append(colours[kinds[label]])
+                data["steps"].append(int(round((end - start) / self.step)))
+        source = ColumnDataSource(data)
+        fig.hbar(y="y", left="left", right="right", height=0.7, color="colour", source=source)
+        fig.add_tools(HoverTool(tooltips=[("bit", "@y"), ("from", "@left{0.0} s"),
+                                          ("to", "@right{0.0} s")]))
+        self.time_figures.append(fig)
+        return fig
+
+    # ---- the paper's reconstructions
+
+    def reconstructions(self) -> List:
+        r = self.r
+        out = []
+        keys = [k for k in ("aie", "kf", "augkf") if r.has(f"north_{k}_m", f"east_{k}_m")]
+        if keys:
+            fig = figure(name="paper_track", title="Tracks reconstructed from the increment "
+                         "filters (dead reckoning: θ(t0) + ΣΔθ̂, ΣΔŜ)", height=480,
+                         sizing_mode="stretch_width", match_aspect=True,
+                         x_axis_label="east (m)", y_axis_label="north (m)",
+                         tools="pan,wheel_zoom,box_zoom,reset,save", active_scroll="wheel_zoom",
+                         output_backend="canvas")
+            if r.has("north_meas_m", "east_meas_m"):
+                north, east = r.column("north_meas_m"), r.column("east_meas_m")
+                finite = np.isfinite(north) & np.isfinite(east)
+                keep = stride_indices(int(finite.sum()), SCATTER_POINTS)
+                fig.scatter(east[finite][keep], north[finite][keep], size=3,
+                            color=COLOURS["meas"], alpha=0.6, legend_label="GPS fixes")
+            for key in keys:
+                north, east = r.column(f"north_{key}_m"), r.column(f"east_{key}_m")
+                keep = stride_indices(len(north), TRACK_POINTS)
+                fig.line(east[keep], north[keep], color=COLOURS[key], line_width=1.5,
+                         legend_label=LABELS[key])
+            out.append(self.finish(fig, outside=False))
+        if any(r.has(f"heading_{k}_deg") for k in ("aie", "kf", "augkf")):
+            fig = self.time_figure("paper_heading", "Heading from the increment filters",
+                                   "heading (deg)")
+            if r.has("heading_meas_deg"):
+                self.dots(fig, self.t, r.column("heading_meas_deg"), "meas", "compass")
+            for key in ("aie", "kf", "augkf"):
+                if r.has(f"heading_{key}_deg"):
+                    self.line(fig, self.t, r.column(f"heading_{key}_deg"), key, seam=True,
+                              width=1)
+            out.append(self.finish(fig))
+        return out
+
+
+def build(replay: Replay) -> Dict[str, object]:
+    """The page's Bokeh roots, by section (empty sections left out)."""
+    b = Builder(replay)
+    navigation = [f for f in (b.heading(), b.speed(), b.course()) if f is not None]
+    inputs = [f for f in (b.increments("surge"), b.inputs("surge"), b.increments("heading"),
+                          b.inputs("heading")) if f is not None]
+    diagnostics = [f for f in b.innovations() + [b.status_timeline()] if f is not None]
+    sections = {"track": b.track(), "navigation": column(navigation, sizing_mode="stretch_width"),
+                "inputs": column(inputs, sizing_mode="stretch_width") if inputs else None,
+                "diagnostics": column(diagnostics, sizing_mode="stretch_width")
+                if diagnostics else None}
+    paper = b.reconstructions()
+    sections["paper"] = column(paper, sizing_mode="stretch_width") if paper else None
+    return {k: v for k, v in sections.items() if v is not None}

@@ -1,0 +1,257 @@
+"""One replay's report.html: a header of tables from summary.json, then the figures, in one file
+with Bokeh's JavaScript inlined (it opens offline and fetches nothing)."""
+from __future__ import annotations
+
+import html
+import json
+import math
+import os
+import pathlib
+import tempfile
+from typing import Dict, Iterable, List, Optional
+
+from ._data import Replay, chi_square_quantile, read_replay
+
+STYLE = """
+body { font-family: system-ui, sans-serif; margin: 1.2em 2em; color: #222; }
+h1 { font-size: 1.4em; margin-bottom: 0.2em; }
+h2 { font-size: 1.15em; margin-top: 1.6em; border-bottom: 1px solid #ccc; }
+.meta { display: flex; flex-wrap: wrap; gap: 1.5em; align-items: flex-start; }
+table.kv, table.grid { border-collapse: collapse; font-size: 0.85em; }
+table.kv td, table.kv th, table.grid td, table.grid th { border: 1px solid #ddd;
+  padding: 2px 6px; text-align: left; }
+table.grid td.n, table.grid th.n { text-align: right; }
+table caption { font-weight: bold; text-align: left; padding-bottom: 2px; }
+.warn { color: #a40000; }
+.note { color: #555; font-size: 0.85em; max-width: 70em; }
+details { font-size: 0.85em; }
+th.sortable { cursor: pointer; user-select: none; }
+th.sortable:after { content: " \\2195"; color: #aaa; }
+"""
+
+#: Mean NIS of a consistent filter: a fix's two axes, the other sensors' one.
+EXPECTED_NIS = {"gps": 2, "heading": 1, "sog": 1, "cog": 1}
+
+
+def esc(value) -> str:
+    return html.escape(str(value))
+
+
+def number(value, digits: int = 4) -> str:
+    if value is None:
+        return "—"
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        return "—" if not math.isfinite(value) else f"{value:.{digits}g}"
+    return esc(value)
+
+
+def key_values(caption: str, rows: Iterable) -> str:
+    body = "".join(f"<tr><th>{esc(k)}</th><td>{v}</td></tr>" for k, v in rows)
+    return f'<table class="kv"><caption>{esc(caption)}</caption>{body}</table>'
+
+
+def grid_table(caption: str, header: List[str], rows: List[List], numeric_from: int = 1,
+               attributes: str = "") -> str:
+    def cell(tag, i, text):
+        return f'<{tag}{" class=n" if i >= numeric_from else ""}>{text}</{tag}>'
+    head = "".join(cell("th", i, esc(h)) for i, h in enumerate(header))
+    body = "".join("<tr>" + "".join(cell("td", i, v) for i, v in enumerate(row)) + "</tr>"
+                   for row in rows)
+    return (f'<table class="grid"{attributes}><caption>{esc(caption)}</caption>'
+            f"<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>")
+
+
+def warnings_of(summary: Dict) -> List[str]:
+    """Every warning summary.json records: the reader's, and any other *warnings list."""
+    found = list(summary.get("input", {}).get("warnings") or [])
+    for key, value in summary.items():
+        if key.endswith("warnings") and isinstance(value, list):
+            found.extend(value)
+    return [str(w) for w in found]
+
+
+def _provenance(summary: Dict) -> List:
+    rows = []
+    for key in ("config_provenance", "provenance", "config_sources", "config_files"):
+        if key in summary:
+            rows.append((key, esc(json.dumps(summary[key]))))
+    if not rows:
+        rows.append(("provenance", "not recorded in summary.json (the full configuration used "
+                     "is below)"))
+    navigation = summary.get("navigation", {})
+    rows.append(("surge measurement", esc(summary.get("surge_measurement", "—"))))
+    for channel, source in (navigation.get("input_source") or {}).items():
+        rows.append((f"navigation input ({channel})", esc(source)))
+    noise = navigation.get("noise") or {}
+    for key in ("gps_sd_m", "heading_sd_deg", "sog_sd_mps"):
+        if key in noise:
+            rows.append((f"navigation {key}", number(noise[key])))
+    return rows
+
+
+def header(replay: Replay) -> str:
+    s = replay.summary
+    source, grid = s.get("input", {}), s.get("grid", {})
+    duration = grid.get("duration_s")
+
+    def rate(count):
+        if isinstance(count, (int, float)) and duration:
+            return f"{count} ({count / duration:.3g} Hz)"
+        return number(count)
+
+    log_rows = [("file", esc(source.get("file", "—"))), ("format", esc(source.get("format", "—"))),
+                ("rows / bytes", f"{number(source.get('rows'))} / {number(source.get('bytes'))}"),
+                ("duration", f"{number(duration)} s ({number(grid.get('steps'))} steps of "
+                             f"{number(grid.get('step_s'))} s)"),
+                ("GPS fixes", rate(source.get("fixes"))), ("headings", rate(source.get("headings"))),
+                ("fixes rejected (gps_mode)", number(source.get("fixes_rejected_gps_mode"))),
+                ("gaps / grid steps skipped", f"{number(source.get('gaps'))} / "
+                                              f"{number(source.get('grid_steps_skipped'))}"),
+                ("held copies", esc(json.dumps(source.get("held_copies", {})))),
+                ("origin", esc(json.dumps(source.get("origin", {}))))]
+    parts = [key_values("Log", log_rows), key_values("Configuration", _provenance(s))]
+    sensors = (s.get("navigation") or {}).get("sensors") or {}
+    units = (s.get("navigation") or {}).get("innovation_units") or {}
+    gates = (s.get("navigation") or {}).get("gates") or {}
+    if sensors:
+        rows = []
+        for name, v in sensors.items():
+            gate = gates.get(name)
+            gate = gate.get("threshold") if isinstance(gate, dict) else gate
+            if gate is None:
+                gate = chi_square_quantile(0.999, 2 if name == "gps" else 1)
+            nis, expected = v.get("mean_nis"), EXPECTED_NIS.get(name)
+            far = (isinstance(nis, (int, float)) and expected and
+                   not 0.5 * expected <= nis <= 2 * expected)
+            rows.append([esc(name), number(v.get("fused")), number(v.get("rejected")),
+                         number(v.get("reset")), number(v.get("skipped")),
+                         f"{number(v.get('innovation_rms'))} {esc(units.get(name, ''))}",
+                         (f'<span class="warn">{number(nis)}</span>' if far else number(nis)) +
+                         (f" (expect {expected})" if expected else ""), number(gate)])
+        parts.append(grid_table("Navigation sensors", ["sensor", "fused", "rejected", "reset",
+                                "skipped", "innovation RMS", "mean NIS", "gate"], rows))
+    counts = []
+    for filt, channels in (s.get("status_counts") or {}).items():
+        for channel, bits in channels.items():
+            for bit, steps in bits.items():
+                if steps and bit != "no_measurement":
+                    counts.append([esc(f"{filt} {channel}"), esc(bit), number(steps)])
+    smoother = (s.get("navigation") or {}).get("smoother_status") or {}
+    for bit, steps in smoother.items():
+        counts.append(["smoother", esc(bit), number(steps)])
+    parts.append(grid_table("Status bits that fired (steps)", ["filter", "bit", "steps"], counts,
+                            numeric_from=2) if counts else
+                 key_values("Status bits", [("faults", "none fired")]))
+    truth = s.get("truth") or {}
+    if truth.get("rmse"):
+        estimators = ["meas", "nav", "smooth", "aie", "kf", "augkf"]
+        rows = [[esc(q)] + [number(v.get(e), 3) for e in estimators]
+                for q, v in truth["rmse"].items()]
+        parts.append(grid_table("RMS error against truth", ["quantity"] + estimators, rows))
+        consistency = truth.get("consistency") or {}
+        if consistency:
+            keys = sorted({k for v in consistency.values() for k in v})
+            rows = [[esc(k)] + [number(consistency[f].get(k), 3) for f in consistency]
+                    for k in keys]
+            parts.append(grid_table("Truth inside the 95 % region (ideal 0.95)",
+                                    ["fraction"] + list(consistency), rows))
+        correlation = truth.get("input_correlation") or {}
+        if correlation:
+            rows = [[esc(c)] + [number(v.get(e), 3) for e in ("aie", "augkf")]
+                    for c, v in correlation.items()]
+            parts.append(grid_table("Input estimate vs true input (Pearson)",
+                                    ["channel", "aie", "augkf"], rows))
+    warnings = warnings_of(s)
+    notes = "".join(f"<li>{esc(n)}</li>" for n in replay.notes)
+    warning_html = ("<ul class=warn>" + "".join(f"<li>{esc(w)}</li>" for w in warnings) + "</ul>"
+                    if warnings else "<p>No warnings in summary.json.</p>")
+    config = esc(json.dumps(s.get("config", {}), indent=1))
+    return (f'<div class="meta">{"".join(parts)}</div><h2>Warnings</h2>{warning_html}'
+            + (f"<ul class=note>{notes}</ul>" if notes else "")
+            + f"<details><summary>Full configuration (summary.json config)</summary>"
+              f"<pre>{config}</pre></details>")
+
+
+SECTIONS = [
+    ("track", "Navigation filter and smoother: track",
+     "GPS fixes (grey), the forward filter, the RTS smoother with its 95 % ellipses at intervals, "
+     "truth when the log has it; rejected fixes, resets and drop-outs marked. Scroll to zoom."),
+    ("navigation", "Heading, speed and course",
+     "All time plots share one time axis: pan or zoom one and every other follows. Red shading: "
+     "GPS drop-outs. Click a legend entry to hide its series."),
+    ("inputs", "Increments and input estimates",
+     "ΔS and Δθ of every filter, and the input estimates û with the logged commands on the right "
+     "axis where the log has them."),
+    ("diagnostics", "Innovations, residuals and status",
+     "Measurement minus forward estimate per sensor (dashed: ±2σ of the sensor as the filter "
+     "assumes it), the AIE's innovations (with replay --trace), per-update NIS with its gate "
+     "where the outputs hold it, and each status bit as a timeline."),
+    ("paper", "The paper's reconstructions (increment filters)",
+     "Dead-reckoned tracks from the AIE, the KF with the nominal input and the augmented KF, as "
+     "in the paper: they drift far from the fixes (compare the RMS table above); the navigation "
+     "filter and smoother are the estimates to use."),
+]
+
+
+def render(replay: Replay) -> str:
+    from bokeh.embed import components
+    from bokeh.resources import INLINE
+
+    from ._figures import build
+
+    roots = build(replay)
+    script, divs = components(roots)
+    resources = _resources(list(roots.values()), INLINE)
+    name = pathlib.Path(str(replay.summary.get("input", {}).get("file", replay.directory))).name
+    body = []
+    for key, title, note in SECTIONS:
+        if key in divs:
+            body.append(f"<h2>{esc(title)}</h2><p class=note>{esc(note)}</p>{divs[key]}")
+    return (f"<!DOCTYPE html><html lang=en><head><meta charset=utf-8>"
+            f"<title>jaia-aie report: {esc(name)}</title>{resources}<style>{STYLE}</style>"
+            f"</head><body><h1>jaia-aie report: {esc(name)}</h1>"
+            f"<p class=note>Replay outputs in {esc(replay.directory.resolve())}; "
+            f"docs/outputs.md explains every column. Plots are thinned for display (each "
+            f"bucket keeps its extremes); the files hold every number.</p>"
+            f"{header(replay)}{''.join(body)}{script}</body></html>")
+
+
+def _resources(roots, inline) -> str:
+    """Only the Bokeh bundles these figures use, inlined (about 1 MB; all of them are 4 MB)."""
+    try:
+        from bokeh.embed.bundle import bundle_for_objs_and_resources
+
+        bundle = bundle_for_objs_and_resources(roots, inline)
+        if bundle.js_files or bundle.js_urls:  # not inline: fall back to everything inline
+            raise TypeError("bundle not inline")
+        return ("".join(f"<style>{css}</style>" for css in bundle.css_raw) +
+                "".join(f'<script type="text/javascript">{js}</script>' for js in bundle.js_raw))
+    except (ImportError, AttributeError, TypeError):  # another Bokeh's layout: all bundles
+        return inline.render()
+
+
+def write_atomic(path: pathlib.Path, text: str) -> None:
+    """Written under a temporary name in the same directory, then renamed: a reader never sees
+    half a page."""
+    handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8") as out:
+            out.write(text)
+        os.chmod(temporary, 0o644)
+        os.replace(temporary, path)
+    except BaseException:
+        if os.path.exists(temporary):
+            os.unlink(temporary)
+        raise
+
+
+def write_report(out_dir, path: Optional[os.PathLike] = None) -> pathlib.Path:
+    """Reads a replay's output directory and writes its report.html (or `path`); returns it."""
+    replay = read_replay(out_dir)
+    target = pathlib.Path(path) if path is not None else replay.directory / "report.html"
+    write_atomic(target, render(replay))
+    return target
