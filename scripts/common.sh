@@ -9,11 +9,13 @@ JAIA_JOBS="${JAIA_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 # package's shared-library dependencies, scripts/package.sh; python3-dev and python3-venv: the
 # Python package, scripts/python_test.sh; clang, libFuzzer and compiler-rt's sanitizer runtimes:
 # the fuzz targets, scripts/fuzz.sh; xxhash: `xxhsum`, the reliability test's independent check
-# of summary.json's checksums).
+# of summary.json's checksums; chromium and chromium-driver: the report's browser test,
+# python/tests/test_report_browser.py, docs/report.md).
 JAIA_PACKAGES=(build-essential cmake ninja-build pkg-config libeigen3-dev libceres-dev
   nlohmann-json3-dev libgtest-dev libcli11-dev libgeographiclib-dev libhdf5-dev
   libbenchmark-dev libnlopt-cxx-dev libxxhash-dev clang-format python3 python3-matplotlib
-  dpkg-dev file python3-dev python3-venv clang libfuzzer-14-dev libclang-rt-14-dev xxhash)
+  dpkg-dev file python3-dev python3-venv clang libfuzzer-14-dev libclang-rt-14-dev xxhash
+  chromium chromium-driver)
 
 jaia_install_packages() {
   local missing=()

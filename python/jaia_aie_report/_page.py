@@ -143,9 +143,9 @@ def header(replay: Replay) -> str:
     smoother = (s.get("navigation") or {}).get("smoother_status") or {}
     for bit, steps in smoother.items():
         counts.append(["smoother", esc(bit), number(steps)])
-    parts.append(grid_table("Status bits that fired (steps)", ["filter", "bit", "steps"], counts,
+    parts.append(grid_table("Status bits of the increment filters (steps)", ["filter", "bit", "steps"], counts,
                             numeric_from=2) if counts else
-                 key_values("Status bits", [("faults", "none fired")]))
+                 key_values("Status bits of the increment filters", [("faults", "none fired")]))
     truth = s.get("truth") or {}
     if truth.get("rmse"):
         estimators = ["meas", "nav", "smooth", "aie", "kf", "augkf"]

@@ -1,0 +1,219 @@
+"""The HTML report (docs/report.md): `jaia-aie report`, `replay --report`, jaia_aie.report and
+batch.report, without a browser (test_report_browser.py opens the pages in Chromium)."""
+import json
+import os
+import pathlib
+import re
+import shutil
+import stat
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import jaia_aie
+from jaia_aie import batch
+
+pytest.importorskip("bokeh")
+
+from conftest import DATA  # noqa: E402
+from jaia_aie_report import ReportError, write_report  # noqa: E402
+from jaia_aie_report._data import (STATUS_BITS, chi_square_quantile,  # noqa: E402
+                                   minmax_indices, read_replay, status_runs)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def report_python():
+    """The command runs the report with this interpreter (it has bokeh)."""
+    previous = os.environ.get("JAIA_AIE_PYTHON")
+    os.environ["JAIA_AIE_PYTHON"] = sys.executable
+    yield
+    if previous is None:
+        del os.environ["JAIA_AIE_PYTHON"]
+    else:
+        os.environ["JAIA_AIE_PYTHON"] = previous
+
+
+@pytest.fixture(scope="module")
+def lake(cli, tmp_path_factory):
+    directory = tmp_path_factory.mktemp("report") / "lake_turns"
+    done = cli("replay", DATA / "lake_turns.csv", "-o", directory, "--trace", "--every-sample",
+               "--report")
+    assert f"jaia-aie: report in {directory / 'report.html'}" in done.stdout
+    return directory
+
+
+def figure_names(page: str):
+    """The names of the Bokeh figures in a page (its document's JSON)."""
+    return set(re.findall(r'"type":"object","name":"Figure","id":"[^"]+","attributes":\{'
+                          r'"name":"([^"]+)"', page))
+
+
+def test_status_bits_are_the_extensions():
+    # The report cannot import the extension, so it has its own copy of the table: the same.
+    assert STATUS_BITS == {bit.bit_length() - 1: name
+                           for name, bit in jaia_aie._core.STATUS_BITS.items()}
+
+
+def test_replay_report_is_one_offline_page(lake):
+    page = (lake / "report.html").read_text(encoding="utf-8")
+    # Nothing fetched: no script, style sheet or image from anywhere (data URIs are inline).
+    assert not re.search(r'<(script|link|img)[^>]+(src|href)\s*=', page, re.IGNORECASE)
+    assert "Bokeh" in page and len(page) < 10e6
+    names = figure_names(page)
+    expected = {"track", "heading", "speed", "course", "increments_surge", "inputs_surge",
+                "increments_heading", "inputs_heading", "residual_gps", "residual_heading",
+                "innovation_aie_surge", "innovation_aie_heading", "status", "paper_track",
+                "paper_heading"}
+    assert expected <= names, expected - names
+    # The navigation leads, the paper's reconstructions come last.
+    assert page.index("Navigation filter and smoother") < page.index("reconstructions (")
+    # The header: the log, the sensors with their gates, the errors against truth.
+    summary = json.loads((lake / "summary.json").read_text())
+    assert str(summary["input"]["fixes"]) in page and "RMS error against truth" in page
+    assert f"{chi_square_quantile(0.999, 2):.4g}" in page  # the GPS gate, 13.82
+    assert "truth" in page and "logged throttle_pct" in page  # read from the log
+
+
+def test_chi_square_quantiles():
+    # Tabulated values (any χ² table): 95 %, 2 dof 5.991; 99.9 %, 1 dof 10.828, 2 dof 13.816.
+    assert chi_square_quantile(0.95, 2) == pytest.approx(5.9915, abs=1e-4)
+    assert chi_square_quantile(0.999, 1) == pytest.approx(10.828, abs=1e-3)
+    assert chi_square_quantile(0.999, 2) == pytest.approx(13.816, abs=1e-3)
+
+
+def test_decimation_keeps_extremes_and_gaps():
+    rng = np.random.default_rng(7)
+    values = rng.normal(size=100_000)
+    values[12_345] = 50.0  # a spike
+    values[40_000:41_000] = np.nan  # a gap longer than a bucket (100_000 / 1000 = 100)
+    keep = minmax_indices(values, 1000)
+    assert len(keep) <= 3000
+    assert 12_345 in keep and np.nanmax(values[keep]) == 50.0
+    assert np.nanmin(values[keep]) == np.nanmin(values)
+    assert np.isnan(values[keep]).any()  # the line breaks across the gap
+
+
+def test_status_runs_merge_consecutive_steps():
+    t = np.arange(10) * 0.5
+    words = [0, 2048, 2048, 0, 0, 2048 | 1, 0, 0, 0, 1 << 15]
+    runs = status_runs(t, words, 0.5, 0.0)
+    assert runs[11] == [(0.5, 1.5), (2.5, 3.0)]
+    assert runs[15] == [(4.5, 5.0)] and runs[0] == [(2.5, 3.0)]
+
+
+def test_robust_to_absent_and_extra_columns(lake, tmp_path):
+    """A replay without the navigation columns, with a column nobody knows and with per-update
+    NIS columns (as a later version may write) still gives a page, drawing what is there."""
+    target = tmp_path / "reduced"
+    target.mkdir()
+    shutil.copy(lake / "summary.json", target)
+    frame = pd.read_csv(lake / "estimates.csv")
+    frame = frame.drop(columns=[c for c in frame.columns if "_smooth" in c or "_augkf" in c])
+    frame["crab_nav_deg"] = 2.0
+    frame["nis_gps"] = np.linspace(0, 20, len(frame))
+    frame["something_new"] = 1.0
+    frame.to_csv(target / "estimates.csv", index=False)
+    page = write_report(target).read_text(encoding="utf-8")
+    names = figure_names(page)
+    assert {"track", "heading", "nis_gps_grid"} <= names
+    assert "crab_nav_deg" in page and "gate 13.8" in page
+
+
+def test_python_functions(lake, tmp_path):
+    path = jaia_aie.report(lake, tmp_path / "page.html")
+    assert path == str(tmp_path / "page.html") and os.path.getsize(path) > 100_000
+    with pytest.raises(jaia_aie.InputError, match="summary.json: not found"):
+        jaia_aie.report(tmp_path)
+    fleet = batch.report([lake], tmp_path / "fleet.html")
+    text = pathlib.Path(fleet).read_text()
+    assert os.path.relpath(lake / "report.html", tmp_path) in text and "lake_turns.csv" in text
+
+
+def test_fleet_page_records_a_bad_directory(cli, lake, tmp_path):
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    fleet = tmp_path / "fleet.html"
+    done = cli("report", lake, empty, "--fleet", fleet, check=False)
+    assert done.returncode == 1
+    assert f"{empty / 'summary.json'}: not found" in done.stderr
+    text = fleet.read_text()
+    assert "lake_turns.csv" in text and "summary.json: not found" in text
+
+
+def test_clear_errors(cli, lake, tmp_path, monkeypatch):
+    # Not a replay's directory.
+    done = cli("report", tmp_path, check=False)
+    assert done.returncode == 1 and "summary.json: not found" in done.stderr
+    # A summary that is not JSON: file, line and column.
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    (bad / "summary.json").write_text('{"grid":\n  x}')
+    done = cli("report", bad, check=False)
+    assert done.returncode == 1 and f"{bad / 'summary.json'}:2:3: expected JSON" in done.stderr
+    # No interpreter.
+    monkeypatch.setenv("JAIA_AIE_PYTHON", str(tmp_path / "no-python"))
+    done = cli("report", lake, check=False)
+    assert done.returncode == 1 and "cannot run the Python interpreter" in done.stderr
+    # An interpreter without bokeh and pandas (-S: no site-packages).
+    wrapper = tmp_path / "bare-python"
+    wrapper.write_text(f'#!/bin/sh\nexec "{sys.executable}" -S "$@"\n')
+    wrapper.chmod(wrapper.stat().st_mode | stat.S_IXUSR)
+    monkeypatch.setenv("JAIA_AIE_PYTHON", str(wrapper))
+    done = cli("report", lake, check=False)
+    assert done.returncode == 1 and "lacks bokeh, pandas" in done.stderr
+    # Usage.
+    done = cli("replay", DATA / "lake_turns.csv", "--stdout", "--report", check=False)
+    assert done.returncode == 2
+
+
+def tiled(lake: pathlib.Path, target: pathlib.Path, copies: int) -> pathlib.Path:
+    """`copies` laps of the sample's outputs end to end: a long log's outputs, cheaply."""
+    target.mkdir()
+    summary = json.loads((lake / "summary.json").read_text())
+    frame = pd.read_csv(lake / "estimates.csv")
+    step = summary["grid"]["step_s"]
+    laps = []
+    for lap in range(copies):
+        part = frame.copy()
+        part["t_s"] += lap * len(frame) * step
+        part["k"] += lap * len(frame)
+        laps.append(part)
+    pd.concat(laps).to_csv(target / "estimates.csv", index=False)
+    summary["grid"]["steps"] = copies * len(frame)
+    summary["grid"]["duration_s"] = (copies * len(frame) - 1) * step
+    (target / "summary.json").write_text(json.dumps(summary))
+    return target
+
+
+def test_an_hour_stays_small(lake, tmp_path):
+    """6 laps of the 10-minute sample: 1 h of outputs. Decimation keeps the page < 10 MB
+    (the goal of issue 29) and about the size of the 10-minute one."""
+    hour = tiled(lake, tmp_path / "hour", 6)
+    start = time.perf_counter()
+    path = write_report(hour)
+    elapsed = time.perf_counter() - start
+    size, ten_minutes = path.stat().st_size, (lake / "report.html").stat().st_size
+    print(f"1 h page: {size / 1e6:.2f} MB in {elapsed:.1f} s (10 min: {ten_minutes / 1e6:.2f} MB)")
+    assert size < 10e6
+    assert size < 2.5 * ten_minutes
+    replay = read_replay(hour)
+    assert len(replay.estimates) == 6 * len(read_replay(lake).estimates)
+
+
+def test_bad_estimates_file(lake, tmp_path):
+    target = tmp_path / "x"
+    target.mkdir()
+    shutil.copy(lake / "summary.json", target)
+    (target / "estimates.csv").write_text("k,dS_meas_m\n0,1\n")
+    with pytest.raises(ReportError, match="no column 't_s'"):
+        write_report(target)
+
+
+def test_module_usage_error():
+    done = subprocess.run([sys.executable, "-m", "jaia_aie_report"], capture_output=True,
+                          text=True)
+    assert done.returncode == 2 and "OUT_DIR" in done.stderr
