@@ -17,9 +17,9 @@ from ._data import (Replay, bit_name, break_seam, chi_square_quantile, minmax_in
                     status_runs, stride_indices)
 
 #: Points per drawn series: a bucket keeps up to 3, so a line has at most ~3 × this many.
-BUCKETS = 1500
-TRACK_POINTS = 4000
-SCATTER_POINTS = 3000
+BUCKETS = 1000
+TRACK_POINTS = 3000
+SCATTER_POINTS = 2000
 ELLIPSES = 40
 #: √χ²₂(0.95): the semi-axis of a 2-D 95 % ellipse in σ (axis-aligned: the files hold no
 #: north-east correlation).
@@ -31,6 +31,10 @@ COLOURS = {"meas": "#9a9a9a", "nav": "#e6820e", "smooth": "#6a3d9a", "truth": "#
 LABELS = {"meas": "measured", "nav": "forward filter", "smooth": "smoother", "truth": "truth",
           "aie": "AIE", "kf": "KF (nominal input)", "augkf": "augmented KF"}
 TIME_TOOLS = "xpan,xwheel_zoom,xbox_zoom,box_zoom,reset,save"
+#: Pixels left of every time plot's frame: room for the status timeline's labels
+#: ("nav: heading_rejected"), so that all time axes line up down the page (a column aligns its
+#: plots' frames to its widest border; sections are separate columns).
+LEFT_BORDER = 150
 
 
 class Builder:
@@ -52,8 +56,9 @@ class Builder:
     def time_figure(self, name: str, title: str, y_label: str, height: int = 230):
         fig = figure(name=name, title=title, x_range=self.x_range, height=height,
                      sizing_mode="stretch_width", tools=TIME_TOOLS, active_scroll="xwheel_zoom",
+                     active_drag="xpan", toolbar_location="above",
                      x_axis_label="t (s since the first grid step)", y_axis_label=y_label,
-                     output_backend="canvas", min_border_left=80, min_border_right=80)
+                     output_backend="canvas", min_border_left=LEFT_BORDER, min_border_right=80)
         for start, end in self.dropouts:
             fig.add_layout(BoxAnnotation(left=start, right=end, fill_color="#ff0000",
                                          fill_alpha=0.08, line_alpha=0))
@@ -437,8 +442,10 @@ class Builder:
                      (f"; held copies: {held}" if held else ""),
                      x_range=self.x_range, y_range=FactorRange(*factors),
                      height=max(160, 40 + 22 * len(factors)), sizing_mode="stretch_width",
-                     tools=TIME_TOOLS, active_scroll="xwheel_zoom", output_backend="canvas",
-                     x_axis_label="t (s since the first grid step)")
+                     tools=TIME_TOOLS, active_scroll="xwheel_zoom", active_drag="xpan",
+                     toolbar_location="above", output_backend="canvas",
+                     x_axis_label="t (s since the first grid step)", min_border_left=LEFT_BORDER,
+                     min_border_right=80)
         data = {"y": [], "left": [], "right": [], "colour": [], "steps": []}
         for label in factors:
             for start, end in rows[label]:
@@ -492,17 +499,28 @@ class Builder:
         return out
 
 
+def one_toolbar(figures: List) -> List:
+    """The toolbar on a section's first plot only: a toolbar is half of a plot's drawing time in
+    Chromium (the sample's page: 7.6 s with one each, 3.9 s like this, on a loaded machine).
+    The others keep their active tools (pan, wheel zoom on time), and the time axis is shared."""
+    for fig in figures[1:]:
+        fig.toolbar_location = None
+    return figures
+
+
 def build(replay: Replay) -> Dict[str, object]:
     """The page's Bokeh roots, by section (empty sections left out)."""
     b = Builder(replay)
-    navigation = [f for f in (b.heading(), b.speed(), b.course()) if f is not None]
-    inputs = [f for f in (b.increments("surge"), b.inputs("surge"), b.increments("heading"),
-                          b.inputs("heading")) if f is not None]
-    diagnostics = [f for f in b.innovations() + [b.status_timeline()] if f is not None]
+    navigation = one_toolbar([f for f in (b.heading(), b.speed(), b.course()) if f is not None])
+    inputs = one_toolbar([f for f in (b.increments("surge"), b.inputs("surge"),
+                                      b.increments("heading"), b.inputs("heading"))
+                          if f is not None])
+    diagnostics = one_toolbar([f for f in b.innovations() + [b.status_timeline()]
+                               if f is not None])
     sections = {"track": b.track(), "navigation": column(navigation, sizing_mode="stretch_width"),
                 "inputs": column(inputs, sizing_mode="stretch_width") if inputs else None,
                 "diagnostics": column(diagnostics, sizing_mode="stretch_width")
                 if diagnostics else None}
-    paper = b.reconstructions()
+    paper = one_toolbar(b.reconstructions())
     sections["paper"] = column(paper, sizing_mode="stretch_width") if paper else None
     return {k: v for k, v in sections.items() if v is not None}
