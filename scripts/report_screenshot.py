@@ -16,8 +16,8 @@ def main(source: str, target: str) -> None:
     with Image.open(source) as image:
         top = image.crop((0, 0, min(WIDTH, image.width), min(HEIGHT, image.height)))
         small = top.resize((top.width // 2, top.height // 2), Image.LANCZOS).convert("RGB")
-        # 64 colours keep the plots' lines and text legible at a fraction of the bytes.
-        small.quantize(colors=64).save(target, optimize=True)
+        # 256 colours keep the plots' lines and text legible at a fraction of the bytes.
+        small.quantize(colors=256).save(target, optimize=True)
 
 
 if __name__ == "__main__":

@@ -169,7 +169,7 @@ class Builder:
     def track(self):
         r = self.r
         fig = figure(name="track", title="Track (local metres, tangent plane at the first fix)",
-                     height=560, sizing_mode="stretch_width", match_aspect=True,
+                     width=1000, height=640, match_aspect=True,
                      x_axis_label="east (m)", y_axis_label="north (m)",
                      tools="pan,wheel_zoom,box_zoom,reset,save", active_scroll="wheel_zoom",
                      output_backend="canvas")
