@@ -121,6 +121,23 @@ def test_robust_to_absent_and_extra_columns(lake, tmp_path):
     names = figure_names(page)
     assert {"track", "heading", "nis_gps_grid"} <= names
     assert "crab_nav_deg" in page and "gate 13.8" in page
+    assert "GPS drop-out (smoothed across)" not in page and "GPS reset" not in page
+
+
+def test_marks_dropouts_and_resets(lake, tmp_path):
+    """A 30 s stretch without fixes is shaded and drawn on the track; a reset bit is marked."""
+    target = tmp_path / "dropout"
+    target.mkdir()
+    shutil.copy(lake / "summary.json", target)
+    frame = pd.read_csv(lake / "estimates.csv")
+    inside = (frame["t_s"] > 100) & (frame["t_s"] < 130)
+    frame.loc[inside, ["north_meas_m", "east_meas_m"]] = np.nan
+    frame.loc[frame.index[200], "status_nav"] = 1 << 15  # gps_reset
+    frame.to_csv(target / "estimates.csv", index=False)
+    page = write_report(target).read_text(encoding="utf-8")
+    assert "GPS drop-out (smoothed across)" in page and "GPS reset" in page
+    assert "nav: gps_reset" in page  # its row of the status timeline
+    assert page.count('"name":"BoxAnnotation"') >= 13  # shaded on every time plot
 
 
 def test_python_functions(lake, tmp_path):
