@@ -5,12 +5,13 @@ target_include_directories(jaia-aie PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # the whole target, so that main.cpp stays in the unity translation unit below.
 target_compile_definitions(jaia-aie PRIVATE JAIA_AIE_VERSION="${PROJECT_VERSION}")
 # `jaia-aie report` runs the Python package jaia_aie_report (docs/report.md): from the source
-# tree, or from the copy installed below; with the interpreter of build/report-venv
-# (scripts/demo.sh makes it) unless JAIA_AIE_PYTHON names one.
+# tree, or from the copy installed below (found from the program's own directory, whatever the
+# prefix); with the interpreter of build/report-venv (scripts/demo.sh makes it) unless
+# JAIA_AIE_PYTHON names one.
 set(JAIA_AIE_REPORT_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/jaia-aie/python)
 target_compile_definitions(
   jaia-aie PRIVATE JAIA_AIE_REPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}/python"
-                   JAIA_AIE_REPORT_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/jaia-aie/python"
+                   JAIA_AIE_REPORT_INSTALL_DIR="${JAIA_AIE_REPORT_INSTALL_DIR}"
                    JAIA_AIE_REPORT_VENV="${PROJECT_SOURCE_DIR}/build/report-venv")
 target_link_libraries(jaia-aie PRIVATE jaia_aie_common jaia_aie_config jaia_aie_replay jaia_aie_sim
                                        jaia_aie_identify jaia_aie_tune CLI11::CLI11)

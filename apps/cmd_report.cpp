@@ -32,13 +32,27 @@ std::string report_interpreter() {
   return is_executable(venv) ? venv : "python3";
 }
 
+/// The installed copy, beside the program whatever the prefix (a package's /usr, a
+/// `cmake --install --prefix`): <bin>/../share/jaia-aie/python.
+std::string installed_report_dir() {
+  std::string exe(4096, '\0');
+  const ssize_t n = ::readlink("/proc/self/exe", exe.data(), exe.size() - 1);
+  if (n <= 0) return "";
+  exe.resize(static_cast<std::size_t>(n));
+  const std::size_t slash = exe.find_last_of('/');
+  return slash == std::string::npos ? ""
+                                    : exe.substr(0, slash) + "/../" JAIA_AIE_REPORT_INSTALL_DIR;
+}
+
 /// The directories that may hold jaia_aie_report (the source tree's, then the installed copy),
 /// prepended to PYTHONPATH; a package installed in the interpreter (pip) is found either way.
 std::vector<std::string> report_environment() {
   std::string path;
-  for (const char* directory : {JAIA_AIE_REPORT_SOURCE_DIR, JAIA_AIE_REPORT_INSTALL_DIR})
-    if (::access((std::string(directory) + "/jaia_aie_report/__init__.py").c_str(), R_OK) == 0)
-      path += (path.empty() ? "" : ":") + std::string(directory);
+  for (const std::string& directory :
+       {std::string(JAIA_AIE_REPORT_SOURCE_DIR), installed_report_dir()})
+    if (!directory.empty() &&
+        ::access((directory + "/jaia_aie_report/__init__.py").c_str(), R_OK) == 0)
+      path += (path.empty() ? "" : ":") + directory;
   std::vector<std::string> out;
   const char* previous = std::getenv("PYTHONPATH");
   if (!path.empty())
