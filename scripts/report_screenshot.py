@@ -9,7 +9,7 @@ import sys
 
 from PIL import Image
 
-WIDTH, HEIGHT = 1400, 1600  # the header, the track and the first time plots
+WIDTH, HEIGHT = 1400, 2200  # the header, the track and the first time plots
 
 
 def main(source: str, target: str) -> None:
