@@ -90,6 +90,10 @@ def _drawn_estimate_column(name: str) -> bool:
     return not name.startswith(("lat_", "lon_", "theta_"))
 
 
+def _per_update_column(name: str) -> bool:
+    return name == "t_s" or name.startswith(("nis_", "innovation_"))
+
+
 def _log_extras(summary: Dict, directory: pathlib.Path, notes: List[str]) -> Optional[pd.DataFrame]:
     """Truth and commands from the log the replay read, when it is a CSV file still there."""
     source = summary.get("input", {})
@@ -139,7 +143,11 @@ def read_replay(directory) -> Replay:
     replay = Replay(directory, summary, estimates)
     samples_path = directory / "navigation_samples.csv"
     if samples_path.is_file():
-        replay.samples = _read_csv(samples_path, _drawn_estimate_column)
+        # Only its per-update statistics are drawn (the grid has the rest): a 24 h log's file
+        # has millions of rows, so the other columns are not even parsed.
+        samples = _read_csv(samples_path, _per_update_column)
+        if any(_per_update_column(c) and c != "t_s" for c in samples.columns):
+            replay.samples = samples
     replay.log_extras = _log_extras(summary, directory, replay.notes)
     return replay
 

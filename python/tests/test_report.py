@@ -117,10 +117,13 @@ def test_robust_to_absent_and_extra_columns(lake, tmp_path):
     frame["nis_gps"] = np.linspace(0, 20, len(frame))
     frame["something_new"] = 1.0
     frame.to_csv(target / "estimates.csv", index=False)
+    samples = pd.read_csv(lake / "navigation_samples.csv")
+    samples["nis_heading"] = 1.0
+    samples.to_csv(target / "navigation_samples.csv", index=False)
     page = write_report(target).read_text(encoding="utf-8")
     names = figure_names(page)
-    assert {"track", "heading", "nis_gps_grid"} <= names
-    assert "crab_nav_deg" in page and "gate 13.8" in page
+    assert {"track", "heading", "nis_gps_grid", "nis_heading_every_sample"} <= names
+    assert "crab_nav_deg" in page and "gate 13.8" in page and "gate 10.8" in page
     assert "GPS drop-out (smoothed across)" not in page and "GPS reset" not in page
 
 
