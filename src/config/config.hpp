@@ -146,12 +146,25 @@ struct Hdf5Config {
   std::optional<double> magnetic_declination_deg;
 };
 
+/// The PX4 ULog reader's choices (docs/formats.md, "PX4 ULog").
+struct ULogConfig {
+  int instance = 0;  ///< the multi_id of every topic read (multi-instance topics)
+  /// actuator_motors.control[] or actuator_outputs.output[] index of the throttle.
+  int throttle_channel = 0;
+  /// actuator_servos.control[] or actuator_outputs.output[] index of the rudder; unset: 0 for
+  /// actuator_servos, 1 for actuator_outputs.
+  std::optional<int> rudder_channel;
+  /// actuator_outputs (PWM): percent = 100 (value - neutral) / span.
+  double pwm_neutral_us = 1500.0, pwm_span_us = 500.0;
+};
+
 struct Config {
   double step_s = 0.546;   ///< grid step T [s]
   double max_gap_s = 2.0;  ///< longest gap between bracketing samples that is interpolated
   /// Column name mapping: canonical column (e.g. "lat_deg") -> the log's column name.
   std::map<std::string, std::string> columns;
   Hdf5Config hdf5;  ///< the HDF5 reader's dataset paths and heading source
+  ULogConfig ulog;  ///< the PX4 ULog reader's instance and output channels
   ChannelConfig surge;
   ChannelConfig heading;
   NavigationConfig navigation;

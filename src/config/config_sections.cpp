@@ -179,4 +179,31 @@ json hdf5_json(const Hdf5Config& hdf5) {
   return out;
 }
 
+// ---- The ULog reader's block ("ulog": {"instance": 0, ...}) ----
+
+void parse_ulog(const JsonObject& node, ULogConfig& ulog) {
+  node.allow_only(
+      {"instance", "throttle_channel", "rudder_channel", "pwm_neutral_us", "pwm_span_us"});
+  ulog.instance = node.integer("instance", ulog.instance, 0, 255);  // multi_id is a uint8
+  ulog.throttle_channel = node.integer("throttle_channel", ulog.throttle_channel, 0, 255);
+  if (node.has("rudder_channel")) {
+    if (node.json()["rudder_channel"].is_null())
+      ulog.rudder_channel.reset();
+    else
+      ulog.rudder_channel = node.integer("rudder_channel", 0, 0, 255);
+  }
+  ulog.pwm_neutral_us = node.number("pwm_neutral_us", ulog.pwm_neutral_us,
+                                    rule::range(0.0, 65535.0).described(" (microseconds)"));
+  ulog.pwm_span_us = node.number("pwm_span_us", ulog.pwm_span_us,
+                                 rule::range(1.0, 65535.0).described(" (microseconds)"));
+}
+
+json ulog_json(const ULogConfig& ulog) {
+  return {{"instance", ulog.instance},
+          {"throttle_channel", ulog.throttle_channel},
+          {"rudder_channel", ulog.rudder_channel ? json(*ulog.rudder_channel) : json(nullptr)},
+          {"pwm_neutral_us", ulog.pwm_neutral_us},
+          {"pwm_span_us", ulog.pwm_span_us}};
+}
+
 }  // namespace jaia_aie::config_sections

@@ -18,5 +18,7 @@ nlohmann::json navigation_json(const NavigationConfig& n);
 
 void parse_hdf5(const JsonObject& node, Hdf5Config& hdf5);
 nlohmann::json hdf5_json(const Hdf5Config& hdf5);
+void parse_ulog(const JsonObject& node, ULogConfig& ulog);
+nlohmann::json ulog_json(const ULogConfig& ulog);
 
 }  // namespace jaia_aie::config_sections

@@ -16,6 +16,7 @@
 #include "log/hdf5_source.hpp"
 #include "log/log_format.hpp"
 #include "log/progress.hpp"
+#include "log/ulog_source.hpp"
 
 namespace jaia_aie {
 
@@ -24,8 +25,8 @@ namespace log {
 namespace {
 
 constexpr const char* kReadableFormats =
-    "(jaia-aie reads CSV logs, Jaia Data Vision exports and goby_log_tool HDF5 logs; "
-    "docs/formats.md)";
+    "(jaia-aie reads CSV logs, Jaia Data Vision exports, goby_log_tool HDF5 logs and PX4 "
+    "ULog; docs/formats.md)";
 
 }  // namespace
 
@@ -40,9 +41,10 @@ LogSummary GridReader::run() {
                          ": an HDF5 file cannot be read from standard input (HDF5 needs to seek "
                          "in the file): give the file's path instead of '-'");
       return run_source(*open_hdf5_source(path_, config_));
+    case LogFormat::kULog:
+      return run_source(*open_ulog_source(input, config_));
     case LogFormat::kNmea:
     case LogFormat::kDataFlash:
-    case LogFormat::kULog:
       throw InputError(input.name() + ": a " + format_name(input.format().format) +
                        " log: this version of jaia-aie does not read it yet " + kReadableFormats);
     case LogFormat::kMavlinkTlog:

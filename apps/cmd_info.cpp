@@ -1,0 +1,271 @@
+// `jaia-aie info LOG [-c CONFIG] [--json]`: what a log holds and what the tool will make of it:
+// the format, the streams found (their origin in the file, count, rate, gaps, first and last
+// values), what each feeds, what is missing, and what a replay would read (grid steps, gaps,
+// warnings). For a ULog, every topic instance too, as pyulog's ulog_info lists them.
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "commands.hpp"
+#include "common/errors.hpp"
+#include "config/config.hpp"
+#include "log/hdf5_source.hpp"
+#include "log/log_format.hpp"
+#include "log/log_reader.hpp"
+#include "log/schema.hpp"
+#include "log/ulog_source.hpp"
+
+namespace jaia_aie::cli {
+
+namespace {
+
+using json = nlohmann::json;
+
+/// One column of a row source: how often it has a value, and when.
+struct StreamStats {
+  std::string name, origin;
+  std::int64_t count = 0;
+  double first_us = 0, last_us = 0, longest_gap_us = 0, first = 0, last = 0;
+  double rate_hz() const {
+    return count > 1 && last_us > first_us ? (count - 1) / ((last_us - first_us) * 1e-6) : 0.0;
+  }
+};
+
+std::vector<StreamStats> stream_stats(log::RowSource& source) {
+  std::vector<StreamStats> out(source.column_names().size());
+  for (std::size_t c = 0; c < out.size(); ++c) {
+    out[c].name = source.column_names()[c];
+    out[c].origin = source.column_origins()[c];
+  }
+  std::vector<double> cells;
+  while (source.next(cells)) {
+    const double t = cells[0];
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      if (!std::isfinite(cells[c]) || !std::isfinite(t)) continue;
+      StreamStats& s = out[c];
+      if (s.count == 0) {
+        s.first_us = t;
+        s.first = cells[c];
+      } else {
+        s.longest_gap_us = std::max(s.longest_gap_us, t - s.last_us);
+      }
+      s.last_us = t;
+      s.last = cells[c];
+      ++s.count;
+    }
+  }
+  return out;
+}
+
+json topics_json(const log::ULogSource& source) {
+  const log::ulog::Stats& st = source.stats();
+  json topics = json::array();
+  for (const log::ulog::Subscription& s : source.topics()) {
+    const double span_s = static_cast<double>(s.last_us - s.first_us) * 1e-6;
+    topics.push_back({{"topic", s.topic},
+                      {"multi_id", s.multi_id},
+                      {"messages", s.messages},
+                      {"first_us", s.first_us},
+                      {"last_us", s.last_us},
+                      {"rate_hz", s.messages > 1 && span_s > 0 ? (s.messages - 1) / span_s : 0.0},
+                      {"longest_gap_s", static_cast<double>(s.longest_gap_us) * 1e-6}});
+  }
+  json warnings = json::array();
+  for (const log::ulog::LoggedText& text : st.warnings)
+    warnings.push_back(
+        {{"level", text.level}, {"timestamp_us", text.timestamp_us}, {"text", text.text}});
+  return {{"version", st.version},
+          {"start_us", st.start_us},
+          {"utc_offset_us", source.utc_offset_us()},
+          {"info", st.info},
+          {"formats", st.formats},
+          {"parameters", st.parameters},
+          {"logged_messages", st.logged_texts},
+          {"logged_warnings", warnings},
+          {"dropouts", st.dropouts},
+          {"dropout_ms", st.dropout_ms},
+          {"syncs", st.syncs},
+          {"appended_data", st.appended},
+          {"truncated", st.truncated},
+          {"corrupt_bytes", st.corrupt_bytes},
+          {"bad_data_messages", st.bad_data_messages},
+          {"unknown_messages", st.unknown_messages},
+          {"topics", topics}};
+}
+
+/// The format, the per-stream statistics (sources only) and the format's own listing.
+json describe_source(const std::string& path, const Config& config) {
+  log::LogInput input(path);
+  json out = {{"file", input.name()}, {"format", log::format_name(input.format().format)}};
+  std::unique_ptr<log::RowSource> source;
+  const log::ULogSource* ulog_source = nullptr;
+  if (input.format().format == log::LogFormat::kULog) {
+    auto opened = log::open_ulog_source(input, config);
+    ulog_source = opened.get();
+    source = std::move(opened);
+  } else if (input.format().format == log::LogFormat::kHdf5 && !input.is_stdin()) {
+    source = log::open_hdf5_source(path, config);
+  }
+  if (!source) return out;
+  json streams = json::array();
+  for (const StreamStats& s : stream_stats(*source)) {
+    if (s.name == log::kColumns[log::kTimeUs].name) {
+      out["first_time_us"] = s.first_us;
+      out["last_time_us"] = s.last_us;
+      out["duration_s"] = (s.last_us - s.first_us) * 1e-6;
+      out["time_origin"] = s.origin;
+      continue;
+    }
+    const int field = log::field_of(s.name);
+    streams.push_back({{"column", s.name},
+                       {"origin", s.origin},
+                       {"feeds", field >= 0 ? log::kColumns[field].meaning : ""},
+                       {"count", s.count},
+                       {"rate_hz", s.rate_hz()},
+                       {"longest_gap_s", s.longest_gap_us * 1e-6},
+                       {"first_time_us", s.first_us},
+                       {"last_time_us", s.last_us},
+                       {"first", s.first},
+                       {"last", s.last}});
+  }
+  out["streams"] = streams;
+  out["notes"] = source->notes();
+  if (ulog_source) out["ulog"] = topics_json(*ulog_source);
+  return out;
+}
+
+// Standard input can be read once: then only what a replay reads (no streams, no topics).
+json describe(const std::string& path, const Config& config) {
+  json out = path == "-" ? json{{"file", "<stdin>"}} : describe_source(path, config);
+  std::set<std::string> present;
+  if (out.contains("streams"))
+    for (const json& s : out["streams"]) present.insert(s["column"].get<std::string>());
+  {
+    LogReadOptions options;
+    options.warnings = false;
+    std::int64_t steps = 0;
+    try {
+      const LogSummary s = read_log_grid(
+          path, config, [&steps](const GridStep&) { ++steps; }, options);
+      if (!out.contains("format")) out["format"] = s.format;
+      out["replay"] = {{"format", s.format},
+                       {"rows", s.rows},
+                       {"fixes", s.fixes},
+                       {"fixes_rejected_gps_mode", s.fixes_rejected_gps_mode},
+                       {"headings", s.headings},
+                       {"grid_steps", s.grid_steps},
+                       {"step_s", s.step_s},
+                       {"gaps", s.gaps},
+                       {"grid_steps_skipped", s.grid_steps_skipped},
+                       {"surge_measurement", surge_measurement_name(s.surge_measurement)},
+                       {"columns_used", s.columns_used},
+                       {"columns_ignored", s.columns_ignored},
+                       {"warnings", s.warnings}};
+      for (const auto& [canonical, origin] : s.columns_used) present.insert(canonical);
+    } catch (const InputError& error) {
+      out["replay_error"] = error.what();
+    }
+  }
+  json missing = json::array();
+  for (const log::Field f : {log::kLat, log::kLon, log::kHeading, log::kSog, log::kCog,
+                             log::kThrottle, log::kRudder, log::kGpsMode})
+    if (present.count(log::kColumns[f].name) == 0) missing.push_back(log::kColumns[f].name);
+  out["missing"] = missing;
+  return out;
+}
+
+std::string number(double value, int precision = 6) {
+  std::ostringstream text;
+  text << std::setprecision(precision) << value;
+  return text.str();
+}
+
+void print_text(const json& d, std::ostream& out) {
+  out << d["file"].get<std::string>() << ": " << d.value("format", std::string("?")) << '\n';
+  if (d.contains("duration_s"))
+    out << "  duration " << number(d["duration_s"].get<double>()) << " s, time_us from "
+        << d["time_origin"].get<std::string>() << "\n";
+  if (d.contains("streams")) {
+    out << "\nStreams (column <- origin: count, rate, longest gap, first .. last; feeds)\n";
+    for (const json& s : d["streams"])
+      out << "  " << std::left << std::setw(13) << s["column"].get<std::string>() << " <- "
+          << s["origin"].get<std::string>() << ": " << s["count"].get<std::int64_t>() << ", "
+          << number(s["rate_hz"].get<double>(), 3) << " Hz, gap "
+          << number(s["longest_gap_s"].get<double>(), 3) << " s, "
+          << number(s["first"].get<double>(), 9) << " .. " << number(s["last"].get<double>(), 9)
+          << "\n      feeds: " << s["feeds"].get<std::string>() << '\n';
+    for (const json& note : d["notes"]) out << "  note: " << note.get<std::string>() << '\n';
+  }
+  if (d.contains("ulog")) {
+    const json& u = d["ulog"];
+    out << "\nULog version " << u["version"] << ": " << u["formats"] << " formats, "
+        << u["parameters"] << " parameters, " << u["logged_messages"] << " logged messages, "
+        << u["dropouts"] << " dropouts (" << u["dropout_ms"] << " ms)"
+        << (u["truncated"].get<bool>() ? ", truncated" : "") << '\n';
+    for (const auto& [key, value] : u["info"].items())
+      out << "  " << key << ": " << value.get<std::string>() << '\n';
+    out << "  topics (name [multi_id]: messages, rate, longest gap):\n";
+    for (const json& t : u["topics"])
+      out << "    " << t["topic"].get<std::string>() << " [" << t["multi_id"]
+          << "]: " << t["messages"] << ", " << number(t["rate_hz"].get<double>(), 3) << " Hz, gap "
+          << number(t["longest_gap_s"].get<double>(), 3) << " s\n";
+    for (const json& w : u["logged_warnings"])
+      out << "  logged (level " << w["level"] << ") at " << w["timestamp_us"]
+          << " us: " << w["text"].get<std::string>() << '\n';
+  }
+  if (d.contains("replay")) {
+    const json& r = d["replay"];
+    out << "\nA replay reads " << r["rows"] << " rows: " << r["fixes"] << " fixes ("
+        << r["fixes_rejected_gps_mode"] << " rejected by gps_mode), " << r["headings"]
+        << " headings; " << r["grid_steps"] << " grid steps of " << r["step_s"] << " s, "
+        << r["gaps"] << " gap(s) (" << r["grid_steps_skipped"]
+        << " steps skipped); surge measurement " << r["surge_measurement"].get<std::string>()
+        << '\n';
+    for (const json& w : r["warnings"]) out << "  warning: " << w.get<std::string>() << '\n';
+  } else if (d.contains("replay_error")) {
+    out << "\nA replay cannot read it: " << d["replay_error"].get<std::string>() << '\n';
+  }
+  out << "\nMissing: ";
+  if (d["missing"].empty()) out << "nothing";
+  for (std::size_t i = 0; i < d["missing"].size(); ++i)
+    out << (i ? ", " : "") << d["missing"][i].get<std::string>();
+  out << '\n';
+}
+
+}  // namespace
+
+Command add_info_command(CLI::App& parent) {
+  CLI::App* app = parent.add_subcommand(
+      "info",
+      "Describe a log: its format, the streams found (rates, gaps, first and last values),\n"
+      "what each feeds, what is missing, and what a replay would read");
+  struct Flags {
+    std::string log;
+    std::vector<std::string> configs;
+    bool json = false;
+  };
+  auto flags = std::make_shared<Flags>();
+  app->add_option("LOG", flags->log, "the log (any format jaia-aie reads); '-' = stdin")
+      ->required();
+  app->add_option("-c,--config", flags->configs,
+                  "JSON configuration (column mapping, ulog instance, ...); repeat to combine")
+      ->allow_extra_args(false);
+  app->add_flag("--json", flags->json, "Print JSON instead of text");
+  return {app, [flags]() {
+            const Config config = load_configs(flags->configs);
+            const json description = describe(flags->log, config);
+            if (flags->json)
+              std::cout << description.dump(2) << '\n';
+            else
+              print_text(description, std::cout);
+            return description.contains("replay") ? 0 : 1;
+          }};
+}
+
+}  // namespace jaia_aie::cli
