@@ -44,6 +44,7 @@ struct ULogSeries {
   std::vector<std::uint64_t> t;
   std::vector<double> values;  // t.size() x columns.size()
   std::size_t cursor = 0;
+  std::int64_t clamped = 0;  // command values beyond -100..100 %
   void add(std::uint64_t time, std::initializer_list<double> row) {
     t.push_back(time);
     values.insert(values.end(), row.begin(), row.end());
@@ -83,7 +84,7 @@ class ULogSourceImpl final : public ULogSource {
   void prepare(const ulog::Subscription& s, ULogDecoder& decoder);
   void choose(const Config& config);
   void use(ULogSeries& series);
-  double command_pct(double value, double neutral, double span);
+  static double command_pct(double value, double neutral, double span, ULogSeries& series);
 
   std::string file_;
   ULogConfig settings_;
@@ -95,7 +96,6 @@ class ULogSourceImpl final : public ULogSource {
   std::array<int, kUlColumns> cell_of_{};  // column in the row, -1 if absent
   std::vector<std::string> names_, origins_, notes_;
   std::int64_t utc_offset_us_ = 0;
-  std::int64_t commands_clamped_ = 0;
   std::vector<std::int64_t> offsets_;  // UTC - boot time of each GPS message with a time
 };
 
@@ -175,11 +175,11 @@ void ULogSourceImpl::prepare(const ulog::Subscription& s, ULogDecoder& d) {
   if (d.kind == ULogDecoder::kNone) d.series = nullptr;
 }
 
-double ULogSourceImpl::command_pct(double value, double neutral, double span) {
+double ULogSourceImpl::command_pct(double value, double neutral, double span, ULogSeries& series) {
   if (!std::isfinite(value)) return kULogNaN;
   const double pct = 100.0 * (value - neutral) / span;
   if (std::fabs(pct) <= 100.0) return pct;
-  ++commands_clamped_;  // a saturated (or disarmed, e.g. PWM 900) output: its end of the span
+  ++series.clamped;  // a saturated (or disarmed, e.g. PWM 900) output: its end of the span
   return pct > 0.0 ? 100.0 : -100.0;
 }
 
@@ -225,18 +225,18 @@ void ULogSourceImpl::decode(const ulog::Subscription& s, std::string_view p) {
     case ULogDecoder::kMotors:
       d.series->add(
           t, {command_pct(value(d.a, static_cast<std::size_t>(settings_.throttle_channel)), 0.0,
-                          1.0)});
+                          1.0, *d.series)});
       return;
     case ULogDecoder::kServos:
       d.series->add(
           t,
           {command_pct(value(d.a, static_cast<std::size_t>(settings_.rudder_channel.value_or(0))),
-                       0.0, 1.0)});
+                       0.0, 1.0, *d.series)});
       return;
     case ULogDecoder::kOutputs: {
       const auto channel = [&](int c) {
         return command_pct(value(d.a, static_cast<std::size_t>(c)), settings_.pwm_neutral_us,
-                           settings_.pwm_span_us);
+                           settings_.pwm_span_us, *d.series);
       };
       d.series->add(
           t, {channel(settings_.throttle_channel), channel(settings_.rudder_channel.value_or(1))});
@@ -301,8 +301,10 @@ void ULogSourceImpl::choose(const Config& config) {
   } else if (ULogSeries* outputs = has("actuator_outputs")) {
     use(*outputs);
   }
-  if (commands_clamped_ > 0)
-    notes_.push_back(std::to_string(commands_clamped_) +
+  std::int64_t clamped = 0;
+  for (const ULogSeries* used : used_) clamped += used->clamped;
+  if (clamped > 0)
+    notes_.push_back(std::to_string(clamped) +
                      " command value(s) beyond -100..100 % (saturated or disarmed outputs) read as "
                      "the end of the span");
   // The boot clock to the Unix epoch: the median of the GPS messages' (UTC - timestamp), robust

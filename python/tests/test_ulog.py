@@ -1,0 +1,107 @@
+"""The ULog reader against pyulog (PX4's own reader, from PyPI) on files the tests write
+(ulog_writer.py): the fixes, times, headings and commands the tool reads equal those pyulog
+decodes, converted as docs/formats.md ("PX4 ULog") says."""
+import json
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+from pyulog import ULog
+
+import ulog_writer
+
+LAYOUTS = {  # layout -> (GPS topic, latitude field, its scale to degrees)
+    "new": ("sensor_gps", "latitude_deg", "longitude_deg", 1.0),
+    "old": ("vehicle_gps_position", "lat", "lon", 1e-7),
+}
+
+
+@pytest.fixture(scope="module", params=sorted(LAYOUTS))
+def fixture(request, tmp_path_factory):
+    path = tmp_path_factory.mktemp("ulog") / f"{request.param}.ulg"
+    ulog_writer.write_fixture(path, request.param)
+    return request.param, path
+
+
+def pyulog_expected(layout, path):
+    """What the tool should read, from pyulog's decoding: time_us -> value per column."""
+    log = ULog(str(path))
+    gps_topic, lat_field, lon_field, scale = LAYOUTS[layout]
+    gps = log.get_dataset(gps_topic, 0).data
+    offset = int(np.median(gps["time_utc_usec"].astype(np.int64) - gps["timestamp"].astype(np.int64)))
+    out = {"lat_deg": (gps["timestamp"], gps[lat_field] * scale),
+           "lon_deg": (gps["timestamp"], gps[lon_field] * scale),
+           "sog_mps": (gps["timestamp"], gps["vel_m_s"].astype(float))}
+    att = log.get_dataset("vehicle_attitude", 0).data
+    w, x, y, z = (att[f"q[{i}]"].astype(float) for i in range(4))
+    yaw = np.degrees(np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))) % 360.0
+    out["heading_deg"] = (att["timestamp"], yaw)
+    if layout == "new":
+        motors = log.get_dataset("actuator_motors", 0).data
+        servos = log.get_dataset("actuator_servos", 0).data
+        out["throttle_pct"] = (motors["timestamp"], 100.0 * motors["control[0]"].astype(float))
+        out["rudder_pct"] = (servos["timestamp"], 100.0 * servos["control[0]"].astype(float))
+    else:
+        outputs = log.get_dataset("actuator_outputs", 0).data
+        for name, channel in (("throttle_pct", 0), ("rudder_pct", 1)):
+            pwm = outputs[f"output[{channel}]"].astype(float)
+            out[name] = (outputs["timestamp"], 100.0 * (pwm - 1500.0) / 500.0)
+    expected = {name: (t.astype(np.int64) + offset, v) for name, (t, v) in out.items()}
+    return log, expected
+
+
+# float32 fields (q, controls, PWM, speed) carry 2^-24 relative error and both readers widen
+# them the same way, so the values agree to the double arithmetic's round-off (1e-9); int32
+# positions are scaled by 1e-7 in both (1e-12 deg).
+TOLERANCE = {"lat_deg": 1e-12, "lon_deg": 1e-12, "heading_deg": 1e-9, "sog_mps": 1e-9,
+             "throttle_pct": 1e-9, "rudder_pct": 1e-9}
+
+
+def test_the_writers_files_are_what_pyulog_reads(fixture):
+    layout, path = fixture
+    log = ULog(str(path))
+    assert not log.file_corruption
+    gps_topic = LAYOUTS[layout][0]
+    assert [len(log.get_dataset(gps_topic, i).data["timestamp"]) for i in (0, 1)] == [148, 148]
+    assert [d.duration for d in log.dropouts] == [400]
+    assert [m.message for m in log.logged_messages] == ["a test warning"]
+    lat = log.get_dataset(gps_topic, 0).data[LAYOUTS[layout][1]][-1] * LAYOUTS[layout][3]
+    assert lat == pytest.approx(ulog_writer.truth(29.8)[0], abs=1e-7)
+
+
+def test_info_agrees_with_pyulog(cli, fixture):
+    layout, path = fixture
+    log, expected = pyulog_expected(layout, path)
+    info = json.loads(cli("info", path, "--json").stdout)
+    assert info["format"] == "PX4 ULog"
+    streams = {s["column"]: s for s in info["streams"]}
+    for name, (times, values) in expected.items():
+        s = streams[name]
+        assert s["count"] == len(times), name
+        assert (s["first_time_us"], s["last_time_us"]) == (times[0], times[-1]), name
+        assert s["first"] == pytest.approx(values[0], abs=TOLERANCE[name]), name
+        assert s["last"] == pytest.approx(values[-1], abs=TOLERANCE[name]), name
+    topics = {(t["topic"], t["multi_id"]): t["messages"] for t in info["ulog"]["topics"]}
+    assert topics == {(d.name, d.multi_id): len(d.data["timestamp"]) for d in log.data_list}
+    assert info["ulog"]["dropouts"] == len(log.dropouts)
+    assert info["ulog"]["dropout_ms"] == sum(d.duration for d in log.dropouts)
+    assert info["ulog"]["info"]["sys_name"] == log.msg_info_dict["sys_name"]
+    assert info["replay"]["fixes"] == len(expected["lat_deg"][0])
+    assert info["missing"] == []
+
+
+def test_every_sample_agrees_with_pyulog(cli, fixture, tmp_path):
+    """Row by row through `jaia-aie convert` (the native CSV of what the tool read)."""
+    if cli("convert", "--help", check=False).returncode != 0:
+        pytest.skip("this jaia-aie has no `convert` command (it comes with the DataFlash "
+                    "branch); test_info_agrees_with_pyulog compares counts, ends and times")
+    layout, path = fixture
+    _, expected = pyulog_expected(layout, path)
+    cli("convert", path, "-o", tmp_path / "native.csv")
+    native = pd.read_csv(tmp_path / "native.csv")
+    for name, (times, values) in expected.items():
+        got = native[["time_us", name]].dropna()
+        assert got["time_us"].astype(np.int64).tolist() == times.tolist(), name
+        np.testing.assert_allclose(got[name].to_numpy(), values, rtol=0, atol=TOLERANCE[name],
+                                   err_msg=name)
