@@ -93,7 +93,8 @@ def test_info_agrees_with_pyulog(cli, fixture):
 
 def test_every_sample_agrees_with_pyulog(cli, fixture, tmp_path):
     """Row by row through `jaia-aie convert` (the native CSV of what the tool read)."""
-    if cli("convert", "--help", check=False).returncode != 0:
+    subcommands = cli("--help").stdout.split("Subcommands:")[-1].split()
+    if "convert" not in subcommands:
         pytest.skip("this jaia-aie has no `convert` command (it comes with the DataFlash "
                     "branch); test_info_agrees_with_pyulog compares counts, ends and times")
     layout, path = fixture
@@ -105,3 +106,17 @@ def test_every_sample_agrees_with_pyulog(cli, fixture, tmp_path):
         assert got["time_us"].astype(np.int64).tolist() == times.tolist(), name
         np.testing.assert_allclose(got[name].to_numpy(), values, rtol=0, atol=TOLERANCE[name],
                                    err_msg=name)
+
+
+def test_python_replay_reads_it(fixture):
+    import jaia_aie
+
+    layout, path = fixture
+    _, expected = pyulog_expected(layout, path)
+    estimates, summary = jaia_aie.replay(str(path))
+    assert summary["input"]["format"] == "ulog"
+    assert summary["input"]["fixes"] == len(expected["lat_deg"][0])
+    assert summary["input"]["headings"] == len(expected["heading_deg"][0])
+    assert summary["input"]["origin"]["lat_deg"] == pytest.approx(expected["lat_deg"][1][0],
+                                                                  abs=1e-12)
+    assert len(estimates) > 50  # 29.8 s at T = 0.546 s
