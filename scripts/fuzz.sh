@@ -5,7 +5,7 @@
 # finding (crash, sanitizer report, uncaught exception, > 1 s for one input, > 512 MB); each
 # finding's input is copied into test/fuzz/corpus/<target>/ to become a regression input.
 # docs/testing.md, "Fuzzing".
-#   JAIA_FUZZ_TARGETS="config scenario"  only these targets (log_reader config scenario csv_table)
+#   JAIA_FUZZ_TARGETS="config scenario"  only these targets (log_reader config scenario csv_table ulog)
 #   JAIA_FUZZ_KEEP_GOING=1               fork mode: record every finding and go on (long runs)
 #   JAIA_FUZZ_BUILD=DIR                  an existing clang build configured with
 #                                        -DJAIA_AIE_FUZZ=ON (scripts/test.sh passes its sanitizer
@@ -17,7 +17,7 @@ jaia_install_packages
 seconds="${1:-60}"
 fuzz_dir="${JAIA_FUZZ_BUILD:-$JAIA_ROOT/build/fuzz}"
 work="${JAIA_FUZZ_WORK:-$JAIA_ROOT/build/fuzz/work}"
-read -r -a targets <<<"${JAIA_FUZZ_TARGETS:-log_reader config scenario csv_table}"
+read -r -a targets <<<"${JAIA_FUZZ_TARGETS:-log_reader config scenario csv_table ulog}"
 
 if [ -z "${JAIA_FUZZ_BUILD:-}" ]; then
   CC=clang CXX=clang++ jaia_configure "$fuzz_dir" -DCMAKE_BUILD_TYPE=Debug \
@@ -38,6 +38,7 @@ seed_sources() {
   config) ls "$root"/test/replay/data/*.json ;;
   scenario) ls "$root"/data/scenarios/*.json ;;
   csv_table) ls "$root"/data/tank_step.csv "$root"/data/yaw_ramp.csv "$root"/test/identify/data/*.csv ;;
+  ulog) ;;  # test/log/data's ULog fixtures exceed -max_len: the seeds are 2 s copies of them
   esac
   ls -d "$root/test/fuzz/seeds/$1"/* "$root/test/fuzz/corpus/$1"/* 2>/dev/null || true
 }
@@ -63,11 +64,16 @@ fuzz_target() {
     echo "$target (a regression input)" >>"$work/$target/failed"
   fi
 
-  # Seeds: the first lines of each source file (the large logs would slow every execution).
+  # Seeds: the first lines of each source file (the large logs would slow every execution);
+  # binary seeds (ULog) whole.
   rm -rf "$work/$target/seeds" "$work/$target/artifacts"
   mkdir -p "$work/$target/seeds" "$work/$target/corpus" "$work/$target/artifacts"
   while read -r source; do
-    head -n 48 "$source" >"$work/$target/seeds/$(basename "$source")"
+    if [ "$target" = ulog ]; then
+      cp "$source" "$work/$target/seeds/"
+    else
+      head -n 48 "$source" >"$work/$target/seeds/$(basename "$source")"
+    fi
   done < <(seed_sources "$target")
   mode=()
   [ "${JAIA_FUZZ_KEEP_GOING:-0}" = 1 ] && mode=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)

@@ -115,16 +115,16 @@ def quaternion(heading_deg):
     return [math.cos(half), 0.0, 0.0, math.sin(half)]
 
 
-def times(hz):
+def times(hz, duration_s):
     out = []
-    for k in range(int(DURATION_S * hz)):
+    for k in range(int(round(duration_s * hz))):
         t = k / hz
         if not DROPOUT[0] <= t < DROPOUT[1]:
             out.append(t)
     return out
 
 
-def write_fixture(path, layout):
+def write_fixture(path, layout, duration_s=DURATION_S):
     new = layout == "new"
     w = ULogWriter(start_us=BOOT0_US - 500_000)
     w.info("sys_name", "PX4")
@@ -153,11 +153,11 @@ def write_fixture(path, layout):
         w.subscribe(topic, 0)
 
     events = []  # (t, order, callback) in time order, as the logger writes them
-    for t in times(GPS_HZ):
+    for t in times(GPS_HZ, duration_s):
         events.append((t, 0, ("gps", t)))
-    for t in times(ATTITUDE_HZ):
+    for t in times(ATTITUDE_HZ, duration_s):
         events.append((t, 1, ("attitude", t)))
-    for t in times(COMMAND_HZ):
+    for t in times(COMMAND_HZ, duration_s):
         events.append((t, 2, ("command", t)))
     events.sort()
     dropped = False
@@ -194,6 +194,9 @@ def write_fixture(path, layout):
 
 
 if __name__ == "__main__":
-    directory = sys.argv[1] if len(sys.argv) > 1 else "."
+    # python3 python/tests/ulog_writer.py test/log/data [test/fuzz/seeds/ulog]
     for name in ("new", "old"):
-        write_fixture(f"{directory}/ulog_{name}.ulg", name)
+        write_fixture(f"{sys.argv[1]}/ulog_{name}.ulg", name)
+    if len(sys.argv) > 2:  # the fuzz seeds: 2 s of each layout, under libFuzzer's 16 KiB
+        for name in ("new", "old"):
+            write_fixture(f"{sys.argv[2]}/{name}_2s.ulg", name, duration_s=2.0)

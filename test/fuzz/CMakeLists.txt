@@ -13,6 +13,7 @@ function(jaia_aie_add_fuzzer name source)
 endfunction()
 
 jaia_aie_add_fuzzer(fuzz_log_reader fuzz_log_reader.cpp jaia_aie_log)
+jaia_aie_add_fuzzer(fuzz_ulog fuzz_ulog.cpp jaia_aie_log)
 jaia_aie_add_fuzzer(fuzz_config fuzz_config.cpp jaia_aie_config)
 jaia_aie_add_fuzzer(fuzz_scenario fuzz_scenario.cpp jaia_aie_sim)
 jaia_aie_add_fuzzer(fuzz_csv_table fuzz_csv_table.cpp jaia_aie_csv_table)
