@@ -219,6 +219,15 @@ void print_text(const json& d, std::ostream& out) {
       out << "  logged (level " << w["level"] << ") at " << w["timestamp_us"]
           << " us: " << w["text"].get<std::string>() << '\n';
   }
+  if (d.contains("replay") && !d.contains("streams")) {  // a CSV: its columns, no statistics
+    out << "\nColumns used (canonical <- the log's; feeds)\n";
+    for (const auto& [canonical, origin] : d["replay"]["columns_used"].items()) {
+      const int field = log::field_of(canonical);
+      out << "  " << std::left << std::setw(13) << canonical << " <- " << origin.get<std::string>()
+          << ": " << (field >= 0 ? log::kColumns[static_cast<std::size_t>(field)].meaning : "")
+          << '\n';
+    }
+  }
   if (d.contains("replay")) {
     const json& r = d["replay"];
     out << "\nA replay reads " << r["rows"] << " rows: " << r["fixes"] << " fixes ("

@@ -19,8 +19,10 @@ namespace {
 
 constexpr double kULogNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kULogDegreesPerRadian = 180.0 / 3.14159265358979323846;
-/// A time_utc_usec before 2000-01-01 is a receiver that has no time yet.
-constexpr double kULogEarliestUtcUs = 946684800e6;
+/// A time_utc_usec outside 2000..2100 is a receiver that has no time yet (or a corrupt one);
+/// a boot time beyond ~3000 years is corrupt too (and would overflow the offset's arithmetic).
+constexpr double kULogEarliestUtcUs = 946684800e6, kULogLatestUtcUs = 4102444800e6;
+constexpr std::uint64_t kULogLatestBootUs = 100000000000000000ULL;
 
 enum ULogColumn {
   kUlLat,
@@ -82,7 +84,7 @@ class ULogSourceImpl final : public ULogSource {
  private:
   void decode(const ulog::Subscription& s, std::string_view payload);
   void prepare(const ulog::Subscription& s, ULogDecoder& decoder);
-  void choose(const Config& config);
+  void choose();
   void use(ULogSeries& series);
   static double command_pct(double value, double neutral, double span, ULogSeries& series);
 
@@ -108,7 +110,7 @@ ULogSourceImpl::ULogSourceImpl(LogInput& input, const Config& config)
     topics_.push_back(*s);
     topics_.back().fields.clear();  // the layouts are not needed any more
   }
-  choose(config);
+  choose();
 }
 
 void ULogSourceImpl::prepare(const ulog::Subscription& s, ULogDecoder& d) {
@@ -204,7 +206,8 @@ void ULogSourceImpl::decode(const ulog::Subscription& s, std::string_view p) {
                         std::isfinite(cog) ? ulog_wrap_deg(cog) : kULogNaN,
                         hdop >= 0.0 && hdop <= 1000.0 ? hdop : kULogNaN});
       const double utc = value(d.g);
-      if (utc >= kULogEarliestUtcUs && mode >= 2.0 && t > 0)
+      if (utc >= kULogEarliestUtcUs && utc <= kULogLatestUtcUs && mode >= 2.0 && t > 0 &&
+          t < kULogLatestBootUs)
         offsets_.push_back(static_cast<std::int64_t>(utc) - static_cast<std::int64_t>(t));
       return;
     }
@@ -278,8 +281,7 @@ void ULogSourceImpl::use(ULogSeries& series) {
   used_.push_back(&series);
 }
 
-void ULogSourceImpl::choose(const Config& config) {
-  (void)config;
+void ULogSourceImpl::choose() {
   cell_of_.fill(-1);
   names_.push_back(kColumns[kTimeUs].name);
   const auto has = [this](const char* topic) {
@@ -343,7 +345,9 @@ bool ULogSourceImpl::next(std::vector<double>& cells) {
     if (s->cursor < s->t.size()) t = std::min(t, s->t[s->cursor]);
   if (t == std::numeric_limits<std::uint64_t>::max()) return false;
   cells.assign(names_.size(), kULogNaN);
-  cells[0] = static_cast<double>(static_cast<std::int64_t>(t) + utc_offset_us_);
+  // In double: exact to 2^53 µs (285 years), and a corrupt time cannot overflow (the reader
+  // refuses it by its range).
+  cells[0] = static_cast<double>(t) + static_cast<double>(utc_offset_us_);
   for (ULogSeries* s : used_) {
     if (s->cursor >= s->t.size() || s->t[s->cursor] != t) continue;
     const std::size_t width = s->columns.size();
