@@ -12,6 +12,7 @@
 #include <string>
 
 #include "common/errors.hpp"
+#include "config/config.hpp"
 #include "log_testing.hpp"
 
 namespace jaia_aie::test {
@@ -162,6 +163,43 @@ TEST(ULog, TheLogReaderReplaysIt) {
   // 29.8 s of samples at T = 0.546 s.
   EXPECT_GE(steps, 53);
   EXPECT_NEAR(summary.first_grid_time_s, 1.7e9, 1.0);
+}
+
+TEST(ULog, PwmNeutralSpanAndChannelsComeFromTheConfig) {
+  // ulog_old's actuator_outputs: output[0] = 1500 + 500 throttle, output[1] = 1500 + 500 rudder.
+  Config config =
+      parse_config(nlohmann::json::parse(R"({"ulog": {"throttle_channel": 1, "rudder_channel": 0,
+                                         "pwm_neutral_us": 1400, "pwm_span_us": 1000}})"),
+                   "config.json");
+  const ULogRows log = read_ulog(ulog_fixture("ulog_old.ulg"), config);
+  const int throttle = log.column("throttle_pct"), rudder = log.column("rudder_pct");
+  ASSERT_TRUE(throttle > 0 && rudder > 0);
+  int commands = 0;
+  for (const auto& row : log.rows) {
+    if (!std::isfinite(row[static_cast<std::size_t>(throttle)])) continue;
+    ++commands;
+    const Truth truth = ulog_truth((row[0] - kUtcOfFirstSampleUs) * 1e-6);
+    // Float PWM near 2000 us: 1.2e-4 us of round-off, 1.2e-5 % over a 1000 us span.
+    EXPECT_NEAR(row[static_cast<std::size_t>(throttle)], 10.0 + 50.0 * truth.rudder, 1e-4);
+    EXPECT_NEAR(row[static_cast<std::size_t>(rudder)], 10.0 + 50.0 * truth.throttle, 1e-4);
+  }
+  EXPECT_EQ(commands, kFixes);
+  const auto error_of = [](const char* text) {
+    try {
+      parse_config(nlohmann::json::parse(text), "config.json");
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error_of(R"({"ulog": {"instance": 256}})").find("key 'ulog.instance'"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"ulog": {"pwm_span_us": 0}})").find("key 'ulog.pwm_span_us'"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"ulog": {"channel": 1}})").find("key 'ulog.channel': unknown key"),
+            std::string::npos);
+  // The effective configuration reads back.
+  EXPECT_EQ(parse_config(to_json(config), "effective.json").ulog.pwm_span_us, 1000.0);
 }
 
 // ---- Bad files ----
