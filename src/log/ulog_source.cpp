@@ -252,23 +252,25 @@ void ULogSourceImpl::decode(const ulog::Subscription& s, std::string_view p) {
 
 void ULogSourceImpl::use(ULogSeries& series) {
   const std::size_t width = series.columns.size();
-  // Rows in time order (a topic's messages nearly always are; sorted to be sure), stable so
-  // that equal times keep the file's order.
-  std::vector<std::size_t> order(series.t.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(),
-                   [&series](std::size_t x, std::size_t y) { return series.t[x] < series.t[y]; });
-  ULogSeries sorted;
-  sorted.columns = series.columns;
-  sorted.origins = series.origins;
-  sorted.t.reserve(order.size());
-  sorted.values.reserve(series.values.size());
-  for (const std::size_t i : order) {
-    sorted.t.push_back(series.t[i]);
-    sorted.values.insert(sorted.values.end(), series.values.begin() + static_cast<long>(i * width),
-                         series.values.begin() + static_cast<long>((i + 1) * width));
+  // Rows in time order: a topic's messages nearly always are; if not, sorted (stable, so that
+  // equal times keep the file's order) into a copy.
+  if (!std::is_sorted(series.t.begin(), series.t.end())) {
+    std::vector<std::size_t> order(series.t.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&series](std::size_t x, std::size_t y) { return series.t[x] < series.t[y]; });
+    std::vector<std::uint64_t> t;
+    std::vector<double> values;
+    t.reserve(order.size());
+    values.reserve(series.values.size());
+    for (const std::size_t i : order) {
+      t.push_back(series.t[i]);
+      values.insert(values.end(), series.values.begin() + static_cast<long>(i * width),
+                    series.values.begin() + static_cast<long>((i + 1) * width));
+    }
+    series.t = std::move(t);
+    series.values = std::move(values);
   }
-  series = std::move(sorted);
   for (std::size_t c = 0; c < width; ++c) {
     bool any = false;  // a column with no value is no column (an empty SOG is not "has SOG")
     for (std::size_t r = c; r < series.values.size() && !any; r += width)

@@ -272,3 +272,36 @@ TEST(ULog, ACorruptMessageHeaderIsSkippedToTheNextSync) {
 
 }  // namespace
 }  // namespace jaia_aie::test
+
+namespace jaia_aie::test {
+namespace {
+
+std::string ulog_attitude(std::uint64_t t_us, double yaw_deg) {
+  const float half = static_cast<float>(yaw_deg * kDeg / 2.0);
+  const float q[4] = {std::cos(half), 0.0f, 0.0f, std::sin(half)};
+  std::string payload(2, '\0');  // msg_id 0
+  payload.append(reinterpret_cast<const char*>(&t_us), 8);
+  payload.append(reinterpret_cast<const char*>(q), sizeof q);
+  return ulog_message('D', payload);
+}
+
+TEST(ULog, ATopicsMessagesOutOfOrderAreSortedByTime) {
+  // Written by hand: a layout with trailing padding that the data leaves out, and two messages
+  // in reverse time order.
+  const std::string bytes =
+      kULogHeader +
+      ulog_message('F', "vehicle_attitude:uint64_t timestamp;float[4] q;uint8_t[4] _padding0;") +
+      ulog_message('A', std::string("\0\0\0vehicle_attitude", 19)) + ulog_attitude(2000000, 90.0) +
+      ulog_attitude(1000000, 10.0);
+  ScratchDir dir;
+  const ULogRows log = read_ulog(dir.write("unsorted.ulg", bytes));
+  ASSERT_EQ(log.rows.size(), 2u);
+  EXPECT_EQ(log.rows[0][0], 1e6);  // no GPS time: µs since boot
+  EXPECT_NEAR(log.rows[0][1], 10.0, 1e-5);
+  EXPECT_EQ(log.rows[1][0], 2e6);
+  EXPECT_NEAR(log.rows[1][1], 90.0, 1e-5);
+  EXPECT_EQ(log.stats.bad_data_messages, 0);
+}
+
+}  // namespace
+}  // namespace jaia_aie::test
