@@ -129,10 +129,10 @@ json describe_source(const std::string& path, const Config& config) {
                        {"count", s.count},
                        {"rate_hz", s.rate_hz()},
                        {"longest_gap_s", s.longest_gap_us * 1e-6},
-                       {"first_time_us", s.first_us},
-                       {"last_time_us", s.last_us},
-                       {"first", s.first},
-                       {"last", s.last}});
+                       {"first_time_us", s.count > 0 ? json(s.first_us) : json(nullptr)},
+                       {"last_time_us", s.count > 0 ? json(s.last_us) : json(nullptr)},
+                       {"first", s.count > 0 ? json(s.first) : json(nullptr)},
+                       {"last", s.count > 0 ? json(s.last) : json(nullptr)}});
   }
   out["streams"] = streams;
   out["notes"] = source->notes();
@@ -145,7 +145,8 @@ json describe(const std::string& path, const Config& config) {
   json out = path == "-" ? json{{"file", "<stdin>"}} : describe_source(path, config);
   std::set<std::string> present;
   if (out.contains("streams"))
-    for (const json& s : out["streams"]) present.insert(s["column"].get<std::string>());
+    for (const json& s : out["streams"])
+      if (s["count"].get<std::int64_t>() > 0) present.insert(s["column"].get<std::string>());
   {
     LogReadOptions options;
     options.warnings = false;
@@ -167,7 +168,8 @@ json describe(const std::string& path, const Config& config) {
                        {"columns_used", s.columns_used},
                        {"columns_ignored", s.columns_ignored},
                        {"warnings", s.warnings}};
-      for (const auto& [canonical, origin] : s.columns_used) present.insert(canonical);
+      if (!out.contains("streams"))  // a CSV: a column used is a column present
+        for (const auto& [canonical, origin] : s.columns_used) present.insert(canonical);
     } catch (const InputError& error) {
       out["replay_error"] = error.what();
     }
@@ -198,7 +200,9 @@ void print_text(const json& d, std::ostream& out) {
           << s["origin"].get<std::string>() << ": " << s["count"].get<std::int64_t>() << ", "
           << number(s["rate_hz"].get<double>(), 3) << " Hz, gap "
           << number(s["longest_gap_s"].get<double>(), 3) << " s, "
-          << number(s["first"].get<double>(), 9) << " .. " << number(s["last"].get<double>(), 9)
+          << (s["first"].is_null() ? std::string("no value")
+                                   : number(s["first"].get<double>(), 9) + " .. " +
+                                         number(s["last"].get<double>(), 9))
           << "\n      feeds: " << s["feeds"].get<std::string>() << '\n';
     for (const json& note : d["notes"]) out << "  note: " << note.get<std::string>() << '\n';
   }

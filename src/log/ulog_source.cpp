@@ -292,10 +292,17 @@ void ULogSourceImpl::choose() {
   };
   const std::string instance = " of instance (multi_id) " + std::to_string(settings_.instance);
   ULogSeries* gps = has("vehicle_gps_position") ? has("vehicle_gps_position") : has("sensor_gps");
-  if (gps)
+  if (gps) {
     use(*gps);
-  else
+  } else {
+    // Empty position columns, so that the reader's error is "no usable fix" after this note
+    // rather than a missing column under other formats' names.
     notes_.push_back("no vehicle_gps_position or sensor_gps" + instance + ": no fixes");
+    for (const Field f : {kLat, kLon}) {
+      names_.push_back(kColumns[f].name);
+      origins_.push_back("(absent: no GPS topic" + instance + ")");
+    }
+  }
   ULogSeries* heading =
       has("vehicle_attitude") ? has("vehicle_attitude") : has("vehicle_local_position");
   if (heading) use(*heading);

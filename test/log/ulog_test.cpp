@@ -296,10 +296,12 @@ TEST(ULog, ATopicsMessagesOutOfOrderAreSortedByTime) {
   ScratchDir dir;
   const ULogRows log = read_ulog(dir.write("unsorted.ulg", bytes));
   ASSERT_EQ(log.rows.size(), 2u);
-  EXPECT_EQ(log.rows[0][0], 1e6);  // no GPS time: µs since boot
-  EXPECT_NEAR(log.rows[0][1], 10.0, 1e-5);
+  const auto heading = static_cast<std::size_t>(log.column("heading_deg"));
+  EXPECT_EQ(log.column("lat_deg"), 1);  // no GPS topic: empty position columns
+  EXPECT_EQ(log.rows[0][0], 1e6);       // no GPS time: µs since boot
+  EXPECT_NEAR(log.rows[0][heading], 10.0, 1e-5);
   EXPECT_EQ(log.rows[1][0], 2e6);
-  EXPECT_NEAR(log.rows[1][1], 90.0, 1e-5);
+  EXPECT_NEAR(log.rows[1][heading], 90.0, 1e-5);
   EXPECT_EQ(log.stats.bad_data_messages, 0);
 }
 
