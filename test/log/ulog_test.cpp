@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -303,6 +304,29 @@ TEST(ULog, ATopicsMessagesOutOfOrderAreSortedByTime) {
   EXPECT_EQ(log.rows[1][0], 2e6);
   EXPECT_NEAR(log.rows[1][heading], 90.0, 1e-5);
   EXPECT_EQ(log.stats.bad_data_messages, 0);
+}
+
+TEST(ULog, AppendedDataIsReadFromItsOffsetAsTheFlagBitsSay) {
+  // The logger was cut off inside a message (it declares 100 bytes, 10 follow), then data was
+  // appended at the offset the flag bits give: the cut message is dropped, the appended read.
+  const std::string definitions =
+      ulog_message('F', "vehicle_attitude:uint64_t timestamp;float[4] q;") +
+      ulog_message('A', std::string("\0\0\0vehicle_attitude", 19)) + ulog_attitude(1000000, 10.0);
+  const std::string cut = std::string("\x64\x00", 2) + "D" + std::string(10, '\x55');
+  std::string flags(40, '\0');
+  flags[8] = 1;  // incompat_flags[0] bit 0: data appended
+  const std::uint64_t appended = kULogHeader.size() + 43 + definitions.size() + cut.size();
+  std::memcpy(&flags[16], &appended, sizeof appended);
+  const std::string bytes =
+      kULogHeader + ulog_message('B', flags) + definitions + cut + ulog_attitude(2000000, 90.0);
+  ScratchDir dir;
+  const ULogRows log = read_ulog(dir.write("appended.ulg", bytes));
+  EXPECT_TRUE(log.stats.appended);
+  ASSERT_EQ(log.rows.size(), 2u);
+  EXPECT_EQ(log.rows[1][0], 2e6);
+  EXPECT_NEAR(log.rows[1][static_cast<std::size_t>(log.column("heading_deg"))], 90.0, 1e-5);
+  EXPECT_EQ(log.stats.corrupt_bytes + log.stats.bad_data_messages + log.stats.unknown_messages, 0);
+  EXPECT_FALSE(log.stats.truncated);
 }
 
 }  // namespace
