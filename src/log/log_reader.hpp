@@ -17,7 +17,7 @@ namespace jaia_aie {
 
 struct LogSummary {
   std::string file;                          ///< as named in messages ("<stdin>" for "-")
-  std::string format;                        ///< "native", "jdv" or "hdf5"
+  std::string format;                        ///< "native", "jdv", "hdf5" or "ulog"
   std::string time_column;                   ///< canonical: "time_s" or "time_us"
   std::int64_t rows = 0;                     ///< data rows read (header and skipped lines excluded)
   std::int64_t bytes = 0;                    ///< bytes read
