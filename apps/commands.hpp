@@ -25,5 +25,6 @@ Command add_report_command(CLI::App& parent);
 /// Writes report.html into each directory (and, with several or a `fleet` path, the fleet page)
 /// by running the Python package jaia_aie_report (apps/cmd_report.cpp); its exit status.
 int run_report(const std::vector<std::string>& directories, const std::string& fleet, bool quiet);
+Command add_info_command(CLI::App& parent);
 
 }  // namespace jaia_aie::cli

@@ -88,6 +88,7 @@ json to_json(const Config& config) {
   out["max_gap_s"] = config.max_gap_s;
   csv_layout_json(config, out);
   out["hdf5"] = hdf5_json(config.hdf5);
+  out["ulog"] = ulog_json(config.ulog);
   out["surge"] = channel_json(config.surge);
   out["heading"] = channel_json(config.heading);
   out["navigation"] = navigation_json(config.navigation);
