@@ -1,5 +1,5 @@
 add_executable(jaia-aie main.cpp cmd_replay.cpp cmd_model.cpp cmd_simulate.cpp cmd_evaluate.cpp
-                        cmd_identify.cpp cmd_tune.cpp)
+                        cmd_identify.cpp cmd_tune.cpp cmd_convert.cpp)
 target_include_directories(jaia-aie PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # `jaia-aie --version`: the project's version, whose one home is project(VERSION). Defined for
 # the whole target, so that main.cpp stays in the unity translation unit below.

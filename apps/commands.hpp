@@ -18,5 +18,6 @@ Command add_simulate_command(CLI::App& parent);
 Command add_evaluate_command(CLI::App& parent);
 Command add_identify_command(CLI::App& parent);
 Command add_tune_command(CLI::App& parent);
+Command add_convert_command(CLI::App& parent);
 
 }  // namespace jaia_aie::cli

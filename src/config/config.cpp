@@ -257,7 +257,8 @@ Config parse_config(const json& document, const std::string& source) {
 
 Config parse_config(const json& document, const std::string& source, Config config) {
   const JsonObject root(document, source);
-  root.allow_only({"step_s", "max_gap_s", "columns", "hdf5", "surge", "heading", "navigation"});
+  root.allow_only(
+      {"step_s", "max_gap_s", "columns", "hdf5", "dataflash", "surge", "heading", "navigation"});
   // Bounded so that the work per log row (at most max_gap_s / step_s grid steps) and the number of
   // grid steps are bounded by the log's size, never by these values (docs/cli.md).
   config.step_s =
@@ -274,6 +275,7 @@ Config parse_config(const json& document, const std::string& source, Config conf
     }
   }
   if (root.has("hdf5")) parse_hdf5(root.object("hdf5"), config.hdf5);
+  if (root.has("dataflash")) parse_dataflash(root.object("dataflash"), config.dataflash);
   if (root.has("surge")) parse_channel(root.object("surge"), config.surge, config.step_s);
   if (root.has("heading")) parse_channel(root.object("heading"), config.heading, config.step_s);
   if (root.has("navigation")) parse_navigation(root.object("navigation"), config.navigation);

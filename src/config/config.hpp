@@ -146,12 +146,27 @@ struct Hdf5Config {
   std::optional<double> magnetic_declination_deg;
 };
 
+/// The DataFlash reader's heading source (docs/formats.md, "ArduPilot DataFlash").
+enum class DataFlashHeading { kAtt, kAhr2, kMag };
+
+/// How an ArduPilot DataFlash log (.bin) is read: the heading's source and, overriding the log's
+/// own SERVOn_FUNCTION parameters, which RCOU output channel (1-14; 0: from the log) has which
+/// role.
+struct DataFlashConfig {
+  DataFlashHeading heading = DataFlashHeading::kAtt;
+  /// true = magnetic + declination (east positive); required with heading "mag".
+  std::optional<double> magnetic_declination_deg;
+  int throttle_channel = 0, steering_channel = 0;
+  int throttle_left_channel = 0, throttle_right_channel = 0;  ///< skid steer
+};
+
 struct Config {
   double step_s = 0.546;   ///< grid step T [s]
   double max_gap_s = 2.0;  ///< longest gap between bracketing samples that is interpolated
   /// Column name mapping: canonical column (e.g. "lat_deg") -> the log's column name.
   std::map<std::string, std::string> columns;
-  Hdf5Config hdf5;  ///< the HDF5 reader's dataset paths and heading source
+  Hdf5Config hdf5;            ///< the HDF5 reader's dataset paths and heading source
+  DataFlashConfig dataflash;  ///< the DataFlash reader's heading source and channel roles
   ChannelConfig surge;
   ChannelConfig heading;
   NavigationConfig navigation;

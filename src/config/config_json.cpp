@@ -90,6 +90,7 @@ json to_json(const Config& config) {
   for (const auto& [canonical, name] : config.columns) columns[canonical] = name;
   out["columns"] = columns;
   out["hdf5"] = hdf5_json(config.hdf5);
+  out["dataflash"] = dataflash_json(config.dataflash);
   out["surge"] = channel_json(config.surge);
   out["heading"] = channel_json(config.heading);
   out["navigation"] = navigation_json(config.navigation);

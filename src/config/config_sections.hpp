@@ -19,4 +19,7 @@ nlohmann::json navigation_json(const NavigationConfig& n);
 void parse_hdf5(const JsonObject& node, Hdf5Config& hdf5);
 nlohmann::json hdf5_json(const Hdf5Config& hdf5);
 
+void parse_dataflash(const JsonObject& node, DataFlashConfig& dataflash);
+nlohmann::json dataflash_json(const DataFlashConfig& dataflash);
+
 }  // namespace jaia_aie::config_sections

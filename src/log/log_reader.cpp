@@ -12,6 +12,7 @@
 #include "common/errors.hpp"
 #include "common/number_format.hpp"
 #include "jaia_aie/angles.hpp"
+#include "log/dataflash_source.hpp"
 #include "log/grid_reader.hpp"
 #include "log/hdf5_source.hpp"
 #include "log/log_format.hpp"
@@ -24,7 +25,8 @@ namespace log {
 namespace {
 
 constexpr const char* kReadableFormats =
-    "(jaia-aie reads CSV logs, Jaia Data Vision exports and goby_log_tool HDF5 logs; "
+    "(jaia-aie reads CSV logs, Jaia Data Vision exports, goby_log_tool HDF5 logs and ArduPilot "
+    "DataFlash logs; "
     "docs/formats.md)";
 
 }  // namespace
@@ -40,8 +42,9 @@ LogSummary GridReader::run() {
                          ": an HDF5 file cannot be read from standard input (HDF5 needs to seek "
                          "in the file): give the file's path instead of '-'");
       return run_source(*open_hdf5_source(path_, config_));
-    case LogFormat::kNmea:
     case LogFormat::kDataFlash:
+      return run_source(*open_dataflash_source(input, config_));
+    case LogFormat::kNmea:
     case LogFormat::kULog:
       throw InputError(input.name() + ": a " + format_name(input.format().format) +
                        " log: this version of jaia-aie does not read it yet " + kReadableFormats);
@@ -113,6 +116,8 @@ LogSummary GridReader::run_source(RowSource& source) {
     accept_row(row);
     ++summary_.rows;
   }
+  summary_.skipped = source.skipped();
+  if (!summary_.skipped.empty()) warn(summary_.file + ": " + source.skipped_note());
   finish();
   summary_.bytes = source.bytes();
   return summary_;
@@ -137,6 +142,10 @@ void GridReader::accept_row(Row& row) {
   }
   if (!resampler_.end_row(t) && !resampler_.started()) summary_.first_grid_time_s = kNaN;
   if (options_.on_sample) forward_samples(row, t);
+  if (options_.on_row) {
+    if (time_in_us_) row.value[kTimeUs] = static_cast<double>(row.time_us);
+    options_.on_row(row.value);
+  }
 }
 
 // The row's raw samples on the grid's clock (on_sample); held until the grid starts.
@@ -220,6 +229,12 @@ void GridReader::finish() {
   if (held_copies_ && held_copies_->total() > 0) {
     summary_.held_copies = held_copies_->counts();
     warn(summary_.file + ": " + held_copies_->describe());
+  }
+  if (!resampler_.started() && options_.allow_no_grid) {
+    warn(summary_.file + ": " +
+         (summary_.fixes == 0 ? "no usable fix" : "no heading at or after the first fix") +
+         ": no grid steps");
+    return;
   }
   if (!resampler_.started()) {
     throw_input_error(

@@ -3,6 +3,7 @@
 // user's `columns` mapping; log/schema.hpp) resampled onto the uniform grid of config.step_s
 // (docs/algorithm.md §2). Memory does not grow with the log's length: only the few grid steps
 // still waiting for a bracketing sample are held (log/resampler.hpp).
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -12,12 +13,13 @@
 #include "config/config.hpp"
 #include "log/grid_step.hpp"
 #include "log/log_sample.hpp"
+#include "log/schema.hpp"
 
 namespace jaia_aie {
 
 struct LogSummary {
   std::string file;                          ///< as named in messages ("<stdin>" for "-")
-  std::string format;                        ///< "native", "jdv" or "hdf5"
+  std::string format;                        ///< "native", "jdv", "hdf5" or "dataflash"
   std::string time_column;                   ///< canonical: "time_s" or "time_us"
   std::int64_t rows = 0;                     ///< data rows read (header and skipped lines excluded)
   std::int64_t bytes = 0;                    ///< bytes read
@@ -37,6 +39,9 @@ struct LogSummary {
   /// JDV exports: message -> rows whose every cell of that message repeated the previous row's
   /// (sample-and-hold copies, read as no new sample; log/held_copies.hpp).
   std::map<std::string, std::int64_t> held_copies;
+  /// Binary logs (DataFlash): what was skipped, by reason (lost_sync, bytes_skipped,
+  /// unknown_type, bad_format, truncated_bytes, out_of_order; docs/formats.md).
+  std::map<std::string, std::int64_t> skipped;
   double origin_lat_deg = 0.0, origin_lon_deg = 0.0;  ///< NaN until a fix was read
   /// The first grid time in the log's own clock, seconds (time_s) or seconds since the epoch
   /// (time_us / 1e6); NaN if the grid never started.
@@ -59,6 +64,12 @@ struct LogReadOptions {
   /// time. Before the grid starts only the newest sample of each kind is kept; they are handed
   /// on (oldest first) when it starts.
   std::function<void(const LogSample&)> on_sample;
+  /// Called for each row as read, after its range checks: its canonical values by field
+  /// (log/schema.hpp; NaN where missing; the time in value[kTimeS] or value[kTimeUs] as
+  /// LogSummary::time_column says). `jaia-aie convert` writes them.
+  std::function<void(const std::array<double, log::kFieldCount>&)> on_row;
+  /// A log without a fix or a heading is not an error (a warning; no grid steps): convert.
+  bool allow_no_grid = false;
 };
 
 /// Streams the log at `path` ("-" = stdin) onto the grid of config.step_s, calling on_step for

@@ -3,6 +3,7 @@
 // numbers. The one reader (log_reader.cpp) resamples its rows exactly as it does a CSV's, so
 // the grid, the measurements and the summary follow the same rules for every format.
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,10 @@ class RowSource {
   virtual std::int64_t bytes() const = 0;
   /// Notes on what was left out (absent optional datasets, rows of another scheme).
   virtual const std::vector<std::string>& notes() const = 0;
+  /// After the last row: what was skipped, by reason (summary.json "skipped"), and one
+  /// sentence saying so (a warning); empty when nothing was.
+  virtual std::map<std::string, std::int64_t> skipped() const { return {}; }
+  virtual std::string skipped_note() const { return {}; }
 };
 
 }  // namespace jaia_aie::log

@@ -41,6 +41,7 @@ nlohmann::json input_json(const LogSummary& log) {
           {"fixes_rejected_gps_mode", log.fixes_rejected_gps_mode},
           {"headings", log.headings},
           {"held_copies", held_copies_json(log)},
+          {"skipped", log.skipped},
           {"columns_recognised", recognised},
           {"columns_ignored", log.columns_ignored},
           {"warnings", log.warnings},
