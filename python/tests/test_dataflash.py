@@ -1,7 +1,7 @@
 """The DataFlash reader against pymavlink's DFReader, the field's own reader: the fixes, times,
 headings and commands `jaia-aie convert` reads from a .bin equal what pymavlink decodes from it
 (docs/formats.md, "ArduPilot DataFlash")."""
-import math
+import json
 import pathlib
 
 import numpy as np
@@ -105,12 +105,18 @@ def test_replay_of_the_boat_log_tracks_its_fixes(cli, tmp_path):
     path.write_bytes(boat_log())
     out = tmp_path / "replay"
     cli("replay", path, "-o", out, "-q")
-    import json
     summary = json.loads((out / "summary.json").read_text())
     assert summary["input"]["format"] == "dataflash"
     assert summary["input"]["fixes"] == 295  # the first second's 5 fixes have status 1
     assert summary["input"]["fixes_rejected_gps_mode"] == 5
     assert summary["input"]["skipped"] == {}
+    # The fixes are exact (noise-free) and the boat turns steadily at 1.5 m/s: the smoothed track
+    # stays on them to a fraction of the metre-level fix error the filter assumes (0.2 m seen).
+    estimates = pd.read_csv(out / "estimates.csv")
+    at_fix = estimates.north_meas_m.notna()
+    off = np.hypot(estimates.north_smooth_m[at_fix] - estimates.north_meas_m[at_fix],
+                   estimates.east_smooth_m[at_fix] - estimates.east_meas_m[at_fix])
+    assert len(off) > 100 and off.max() < 0.5
 
 
 def test_a_damaged_copy_reads_the_rest(cli, tmp_path):

@@ -17,6 +17,13 @@ jaia_aie_add_gtest(jaia_aie_hdf5_tests
   LIBS jaia_aie_log jaia_aie_sim
   LABELS log SANITIZE_AT_O0)
 
+# The DataFlash reader on logs written by test/support/dataflash_writer.hpp: decoding, the GPS
+# clock, channel roles, damaged files (docs/formats.md).
+jaia_aie_add_gtest(jaia_aie_dataflash_tests
+  SOURCES dataflash_test.cpp
+  LIBS jaia_aie_log GeographicLib::GeographicLib
+  LABELS log SANITIZE_AT_O0)
+
 include(${PROJECT_SOURCE_DIR}/test/support/cli_test.cmake)
 set(log_data ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
