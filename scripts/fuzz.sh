@@ -5,7 +5,8 @@
 # finding (crash, sanitizer report, uncaught exception, > 1 s for one input, > 512 MB); each
 # finding's input is copied into test/fuzz/corpus/<target>/ to become a regression input.
 # docs/testing.md, "Fuzzing".
-#   JAIA_FUZZ_TARGETS="config scenario"  only these targets (log_reader config scenario csv_table)
+#   JAIA_FUZZ_TARGETS="config scenario"  only these targets (log_reader config scenario csv_table
+#                                        dataflash)
 #   JAIA_FUZZ_KEEP_GOING=1               fork mode: record every finding and go on (long runs)
 #   JAIA_FUZZ_BUILD=DIR                  an existing clang build configured with
 #                                        -DJAIA_AIE_FUZZ=ON (scripts/test.sh passes its sanitizer
@@ -17,7 +18,7 @@ jaia_install_packages
 seconds="${1:-60}"
 fuzz_dir="${JAIA_FUZZ_BUILD:-$JAIA_ROOT/build/fuzz}"
 work="${JAIA_FUZZ_WORK:-$JAIA_ROOT/build/fuzz/work}"
-read -r -a targets <<<"${JAIA_FUZZ_TARGETS:-log_reader config scenario csv_table}"
+read -r -a targets <<<"${JAIA_FUZZ_TARGETS:-log_reader config scenario csv_table dataflash}"
 
 if [ -z "${JAIA_FUZZ_BUILD:-}" ]; then
   CC=clang CXX=clang++ jaia_configure "$fuzz_dir" -DCMAKE_BUILD_TYPE=Debug \
@@ -38,6 +39,8 @@ seed_sources() {
   config) ls "$root"/test/replay/data/*.json ;;
   scenario) ls "$root"/data/scenarios/*.json ;;
   csv_table) ls "$root"/data/tank_step.csv "$root"/data/yaw_ramp.csv "$root"/test/identify/data/*.csv ;;
+  # Binary logs written by the tests' own writer (none committed).
+  dataflash) python3 "$root/python/tests/dataflash_writer.py" "$work/dataflash/generated" ;;
   esac
   ls -d "$root/test/fuzz/seeds/$1"/* "$root/test/fuzz/corpus/$1"/* 2>/dev/null || true
 }
@@ -67,7 +70,11 @@ fuzz_target() {
   rm -rf "$work/$target/seeds" "$work/$target/artifacts"
   mkdir -p "$work/$target/seeds" "$work/$target/corpus" "$work/$target/artifacts"
   while read -r source; do
-    head -n 48 "$source" >"$work/$target/seeds/$(basename "$source")"
+    if [ "$target" = dataflash ]; then  # binary: whole (a few kB each)
+      cp "$source" "$work/$target/seeds/"
+    else
+      head -n 48 "$source" >"$work/$target/seeds/$(basename "$source")"
+    fi
   done < <(seed_sources "$target")
   mode=()
   [ "${JAIA_FUZZ_KEEP_GOING:-0}" = 1 ] && mode=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)

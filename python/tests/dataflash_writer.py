@@ -88,3 +88,23 @@ def boat_log(att_format="QccccCCCCB", seconds=60.0):
             w.write("GPS", gps_us + 1000, 1, 3, gms, GPS_WEEK, 9, 2.5, lat + 1e-4, lon, 12.0,
                     speed, yaw, 0.0, 0.0, 1)
     return bytes(w.data)
+
+
+def write_seeds(directory):
+    """The fuzz target's seeds (scripts/fuzz.sh): short boat logs, one damaged. Prints their paths."""
+    import pathlib
+    out = pathlib.Path(directory)
+    out.mkdir(parents=True, exist_ok=True)
+    damaged = bytearray(boat_log(seconds=2.0))
+    damaged[len(damaged) // 2:len(damaged) // 2 + 40] = bytes(40)
+    seeds = {"boat_centidegrees.bin": boat_log(seconds=2.0),
+             "boat_float_att.bin": boat_log("QffffffffB", seconds=1.0),
+             "boat_damaged_cut.bin": bytes(damaged[:-7])}
+    for name, data in seeds.items():
+        (out / name).write_bytes(data)
+        print(out / name)
+
+
+if __name__ == "__main__":
+    import sys
+    write_seeds(sys.argv[1])

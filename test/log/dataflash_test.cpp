@@ -6,6 +6,8 @@
 #include <cmath>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "common/errors.hpp"
 #include "dataflash_writer.hpp"
 #include "log_testing.hpp"
@@ -182,6 +184,34 @@ TEST(DataFlash, WithoutAGpsTimeTheBootClockIsKeptAndSaid) {
   EXPECT_THROW(read_log_grid(
                    dir.file("log.bin"), default_config(), [](const GridStep&) {}, strict),
                InputError);
+}
+
+TEST(DataFlash, ConfigurationBlockIsCheckedAndReadsBack) {
+  auto error_of = [](const char* text) {
+    try {
+      parse_config(nlohmann::json::parse(text), "config.json");
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error_of(R"({"dataflash": {"heading": "mag"}})")
+                .find("key 'dataflash.magnetic_declination_deg': the MAG heading is magnetic"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"dataflash": {"heading": "compass"}})").find("key 'dataflash.heading'"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"dataflash": {"channels": {"throttle": 15}}})")
+                .find("key 'dataflash.channels.throttle'"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"dataflash": {"channels": {"throttle_left": 1}}})")
+                .find("skid steer needs both"),
+            std::string::npos);
+  const Config config = parse_config(
+      nlohmann::json::parse(R"({"dataflash": {"heading": "ahr2", "channels": {"steering": 2}}})"),
+      "config.json");
+  EXPECT_EQ(config.dataflash.heading, DataFlashHeading::kAhr2);
+  EXPECT_EQ(config.dataflash.steering_channel, 2);
+  EXPECT_EQ(to_json(parse_config(to_json(config), "effective.json")), to_json(config));
 }
 
 }  // namespace
