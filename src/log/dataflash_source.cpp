@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <queue>
 #include <string>
 #include <vector>
@@ -252,7 +253,8 @@ class DataFlashSource final : public RowSource {
       if (name < 0 || value < 0 || !servo_parameter(d.text(name), channel, what)) return;
       const double v = d.number(value);
       Servo& servo = servos_[channel];
-      if (what == "FUNCTION") servo.function = static_cast<int>(v);
+      // A value no parameter holds (NaN, 1e30) gives no role rather than an undefined cast.
+      if (what == "FUNCTION") servo.function = v >= 0 && v <= 1000 ? static_cast<int>(v) : 0;
       if (what == "MIN") servo.min = v;
       if (what == "MAX") servo.max = v;
       if (what == "TRIM") servo.trim = v;
@@ -260,7 +262,10 @@ class DataFlashSource final : public RowSource {
     } else if (clock && type == "GPS") {  // as pymavlink: the first GPS message with a week
       const int week = d.format().field("GWk"), ms = d.format().field("GMS");
       std::int64_t boot_us = 0;
-      if (week < 0 || ms < 0 || !d.boot_time_us(boot_us) || !(d.number(week) > 0)) return;
+      // A week after 1980 and a time of week within a week (of any field type the FMT chose).
+      if (week < 0 || ms < 0 || !d.boot_time_us(boot_us) || !(d.number(week) > 0) ||
+          !(d.number(week) < 1e5) || !(d.number(ms) >= 0) || !(d.number(ms) < 1e9))
+        return;
       const std::int64_t gps_us = static_cast<std::int64_t>(d.number(week)) * kWeekUs +
                                   static_cast<std::int64_t>(d.number(ms)) * 1000;
       clock_offset_us_ = kGpsEpochUnixUs + gps_us - gps_minus_utc_s(gps_us) * 1000000LL - boot_us;
@@ -285,7 +290,10 @@ class DataFlashSource final : public RowSource {
       cells.fill(kNaN);
       if (!fill_row(format, cells)) continue;
       std::int64_t time_us = 0;
-      if (!decoder_.boot_time_us(time_us)) continue;
+      if (!decoder_.boot_time_us(time_us) ||
+          (clock_offset_us_ > 0 &&
+           time_us > std::numeric_limits<std::int64_t>::max() - clock_offset_us_))
+        continue;
       time_us += clock_offset_us_;
       if (have_emitted_ && time_us < emitted_time_us_) {
         ++out_of_order_;
