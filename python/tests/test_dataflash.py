@@ -153,3 +153,19 @@ def test_real_ardusub_log_headings_equal_pymavlink(cli, tmp_path):
     assert headings.heading_deg.tolist() == [a[1] for a in ref["att"]]
     done = cli("replay", ARDUSUB, "-o", tmp_path / "replay", "-q", check=False)
     assert done.returncode == 1 and "no usable fix" in done.stderr
+
+    # Its outputs, read as commands by naming two motor channels in the configuration: the
+    # percentages follow pymavlink's PWMs and the log's own SERVOn_MIN/MAX/TRIM.
+    config = tmp_path / "channels.json"
+    config.write_text(json.dumps({"dataflash": {"channels": {"throttle": 1, "steering": 2}}}))
+    out = tmp_path / "ardusub_commands.csv"
+    cli("convert", ARDUSUB, "-c", config, "-o", out, "-q")
+    commands = pd.read_csv(out, dtype={"time_us": "int64"})
+    commands = commands[commands.throttle_pct.notna() | commands.rudder_pct.notna()]
+    live = [r for r in ref["rcou"] if r[1][0] > 0 or r[1][1] > 0]
+    assert len(commands) == len(live) > 100
+    assert_times(commands.time_us, [r[0] for r in live])
+    np.testing.assert_allclose(commands.throttle_pct,
+                               [percent(ref["params"], 1, r[1][0]) for r in live], atol=1e-9)
+    np.testing.assert_allclose(commands.rudder_pct,
+                               [percent(ref["params"], 2, r[1][1]) for r in live], atol=1e-9)
