@@ -169,3 +169,16 @@ def test_real_ardusub_log_headings_equal_pymavlink(cli, tmp_path):
                                [percent(ref["params"], 1, r[1][0]) for r in live], atol=1e-9)
     np.testing.assert_allclose(commands.rudder_pct,
                                [percent(ref["params"], 2, r[1][1]) for r in live], atol=1e-9)
+
+
+@pytest.mark.parametrize("log", ["boat.bin", "bot_turns.h5"])
+def test_a_converted_log_replays_as_the_log_itself(cli, tmp_path, log):
+    """convert writes what the reader read: replaying its native CSV gives the same estimates,
+    byte for byte, as replaying the log (a DataFlash log, and the shipped HDF5 log)."""
+    path = _write(tmp_path / log, boat_log()) if log.endswith(".bin") else ROOT / "data" / log
+    native = tmp_path / "native.csv"
+    cli("convert", path, "-o", native, "-q")
+    cli("replay", path, "-o", tmp_path / "from_log", "-q")
+    cli("replay", native, "-o", tmp_path / "from_native", "-q")
+    assert ((tmp_path / "from_log" / "estimates.csv").read_bytes() ==
+            (tmp_path / "from_native" / "estimates.csv").read_bytes())
