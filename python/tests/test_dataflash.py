@@ -117,6 +117,10 @@ def test_replay_of_the_boat_log_tracks_its_fixes(cli, tmp_path):
     off = np.hypot(estimates.north_smooth_m[at_fix] - estimates.north_meas_m[at_fix],
                    estimates.east_smooth_m[at_fix] - estimates.east_meas_m[at_fix])
     assert len(off) > 100 and off.max() < 0.5
+    # Python reads it through the same reader.
+    import jaia_aie
+    from_python, python_summary = jaia_aie.replay(str(path))
+    assert python_summary["input"]["format"] == "dataflash" and len(from_python) == len(estimates)
 
 
 def test_a_damaged_copy_reads_the_rest(cli, tmp_path):

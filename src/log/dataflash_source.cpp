@@ -102,20 +102,21 @@ struct Pending {
 class DataFlashSource final : public RowSource {
  public:
   DataFlashSource(LogInput& input, const Config& config)
-      : name_(input.name()),
-        config_(config.dataflash),
+      : config_(config.dataflash),
         decoder_([&input](char* into, std::size_t n) { return input.read(into, n); }) {
-    if (!input.is_stdin())
+    // Only a regular file can be read twice (a pipe's bytes are read once, by the pass).
+    const bool regular_file = input.size_bytes() >= 0;
+    if (regular_file)
       look_ahead(input.path());
     else
       notes_.push_back(
-          "read from standard input: times stay on the autopilot's boot clock "
-          "(TimeUS; the GPS time is looked for ahead in a file only)");
-    if (!have_clock_ && !input.is_stdin())
+          "read from a pipe or standard input: times stay on the autopilot's boot clock "
+          "(TimeUS; the GPS time is looked for ahead in a regular file only)");
+    if (!have_clock_ && regular_file)
       notes_.push_back(
           "no GPS week and time of week in the log: times are the autopilot's "
           "boot clock (TimeUS), not UTC");
-    const bool commands = input.is_stdin() || roles_known();
+    const bool commands = !regular_file || roles_known();
     for (int c = 0; c < kDfColumns; ++c) {
       if (!commands && (c == kDfThrottle || c == kDfRudder)) continue;
       columns_.push_back(c);
@@ -364,7 +365,6 @@ class DataFlashSource final : public RowSource {
     return std::isfinite(cells[kDfThrottle]) || std::isfinite(cells[kDfRudder]);
   }
 
-  std::string name_;
   const DataFlashConfig& config_;
   dataflash::Decoder decoder_;
   std::array<Servo, kRcouChannels + 1> servos_{};  // by channel number, [0] unused

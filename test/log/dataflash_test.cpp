@@ -106,6 +106,27 @@ TEST(DataFlash, TakesTheFieldTypesFromTheFileNotAFixedLayout) {
   EXPECT_EQ(with(r.rows, log::kHeading).at(0)[log::kHeading], 123.25);
 }
 
+TEST(DataFlash, HeadingFromAhr2OrTheCompassWhenConfigured) {
+  ScratchDir dir;
+  DataFlashWriter w = boat(2);
+  w.define(141, "AHR2", "QccCfLLffff", "TimeUS,Roll,Pitch,Yaw,Alt,Lat,Lng,Q1,Q2,Q3,Q4");
+  w.define(142, "MAG", "QBhhhhhhhhhBI",
+           "TimeUS,I,MagX,MagY,MagZ,OfsX,OfsY,OfsZ,MOX,MOY,MOZ,Health,S");
+  w.write(141, {kBootUs0 + 2.0e6, 0, 0, 200.5});
+  w.write(142, {kBootUs0 + 2.0e6, 0, 100, -100});  // atan2(100, 100): 45° magnetic
+  w.write(142, {kBootUs0 + 2.0e6, 1, 100, 100});   // the second compass: ignored
+  Config config = default_config();
+  config.dataflash.heading = DataFlashHeading::kAhr2;
+  std::vector<Row> headings = with(read(dir, w.data(), config).rows, log::kHeading);
+  ASSERT_EQ(headings.size(), 1u);  // ATT is not read then
+  EXPECT_EQ(headings[0][log::kHeading], 200.5);
+  config.dataflash.heading = DataFlashHeading::kMag;
+  config.dataflash.magnetic_declination_deg = 5.0;
+  headings = with(read(dir, w.data(), config).rows, log::kHeading);
+  ASSERT_EQ(headings.size(), 1u);
+  EXPECT_NEAR(headings[0][log::kHeading], 50.0, 1e-12);  // a few ulps of atan2 in degrees
+}
+
 TEST(DataFlash, ChannelRolesFromTheConfigurationWhenTheLogHasNone) {
   ScratchDir dir;
   EXPECT_TRUE(with(read(dir, boat(2, false).data()).rows, log::kThrottle).empty());
