@@ -90,11 +90,11 @@ bool servo_parameter(std::string_view name, int& channel, std::string_view& what
   return channel >= 1 && channel <= kRcouChannels;
 }
 
-struct Pending {
+struct PendingDataFlashRow {
   std::int64_t time_us;
   std::int64_t sequence;  // file order among rows of equal time
   std::array<double, kDfColumns> cells;
-  bool operator>(const Pending& other) const {
+  bool operator>(const PendingDataFlashRow& other) const {
     return time_us != other.time_us ? time_us > other.time_us : sequence > other.sequence;
   }
 };
@@ -140,7 +140,7 @@ class DataFlashSource final : public RowSource {
     while (!ready() && read_message()) {
     }
     if (pending_.empty()) return false;
-    const Pending row = pending_.top();
+    const PendingDataFlashRow row = pending_.top();
     pending_.pop();
     emitted_time_us_ = row.time_us;
     have_emitted_ = true;
@@ -372,7 +372,9 @@ class DataFlashSource final : public RowSource {
   std::int64_t clock_offset_us_ = 0;
   std::vector<int> columns_;  // DfColumn of each output column
   std::vector<std::string> names_, origins_, notes_;
-  std::priority_queue<Pending, std::vector<Pending>, std::greater<Pending>> pending_;
+  std::priority_queue<PendingDataFlashRow, std::vector<PendingDataFlashRow>,
+                      std::greater<PendingDataFlashRow>>
+      pending_;
   std::int64_t sequence_ = 0, newest_time_us_ = 0, emitted_time_us_ = 0, out_of_order_ = 0;
   bool have_emitted_ = false;
 };
