@@ -47,6 +47,9 @@ constexpr std::int64_t kWeekUs = 604800LL * 1000000;
 /// message stamped up to this much earlier than one before it still takes its place in order.
 constexpr std::int64_t kReorderWindowUs = 1000000;
 constexpr std::size_t kMaxPendingRows = 4096;
+/// From a pipe (read once) rows wait for the GPS clock up to this many (6 MB), else the log keeps
+/// the boot clock.
+constexpr std::size_t kMaxRowsBeforeClock = 1 << 16;
 constexpr int kRcouChannels = 14;  // RCOU's C1..C14
 
 /// GPS − UTC in seconds at a GPS time (µs since the GPS epoch): the leap seconds since 1980.
@@ -106,12 +109,8 @@ class DataFlashSource final : public RowSource {
         decoder_([&input](char* into, std::size_t n) { return input.read(into, n); }) {
     // Only a regular file can be read twice (a pipe's bytes are read once, by the pass).
     const bool regular_file = input.size_bytes() >= 0;
-    if (regular_file)
-      look_ahead(input.path());
-    else
-      notes_.push_back(
-          "read from a pipe or standard input: times stay on the autopilot's boot clock "
-          "(TimeUS; the GPS time is looked for ahead in a regular file only)");
+    if (regular_file) look_ahead(input.path());
+    clock_settled_ = regular_file;
     if (!have_clock_ && regular_file)
       notes_.push_back(
           "no GPS week and time of week in the log: times are the autopilot's "
@@ -144,9 +143,14 @@ class DataFlashSource final : public RowSource {
     pending_.pop();
     emitted_time_us_ = row.time_us;
     have_emitted_ = true;
+    clock_settled_ = true;  // the clock cannot change once a row is out
     cells.resize(columns_.size());
     for (std::size_t i = 0; i < columns_.size(); ++i) cells[i] = row.cells[columns_[i]];
-    cells[0] = static_cast<double>(row.time_us);
+    // Beyond int64 saturates: the reader's range check then names the time (log/schema.hpp).
+    const std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
+    cells[0] = static_cast<double>(clock_offset_us_ > 0 && row.time_us > kMax - clock_offset_us_
+                                       ? kMax
+                                       : row.time_us + clock_offset_us_);
     return true;
   }
 
@@ -208,7 +212,8 @@ class DataFlashSource final : public RowSource {
     const std::string skid = "RCOU.C" + std::to_string(left) + ", C" + std::to_string(right);
     switch (column) {
       case kDfTime:
-        return have_clock_ ? "TimeUS + GPS time (GWk, GMS) - leap seconds" : "TimeUS";
+        return have_clock_ || !clock_settled_ ? "TimeUS + GPS time (GWk, GMS) - leap seconds"
+                                              : "TimeUS";
       case kDfLat:
         return "GPS[0].Lat";
       case kDfLon:
@@ -275,8 +280,10 @@ class DataFlashSource final : public RowSource {
   }
 
   bool ready() const {
-    return !pending_.empty() && (pending_.size() >= kMaxPendingRows ||
-                                 newest_time_us_ - pending_.top().time_us > kReorderWindowUs);
+    if (pending_.empty() || (!clock_settled_ && pending_.size() < kMaxRowsBeforeClock))
+      return false;
+    return pending_.size() >= kMaxPendingRows ||
+           newest_time_us_ - pending_.top().time_us > kReorderWindowUs;
   }
 
   /// Decodes messages until one gives a row (queued) or the input ends (false).
@@ -287,15 +294,15 @@ class DataFlashSource final : public RowSource {
         take_parameter_or_clock(decoder_, false);
         continue;
       }
+      if (!clock_settled_ && format.name == "GPS") {  // a pipe: the clock found on the way
+        take_parameter_or_clock(decoder_, true);
+        clock_settled_ = have_clock_;
+      }
       std::array<double, kDfColumns> cells;
       cells.fill(kNaN);
       if (!fill_row(format, cells)) continue;
-      std::int64_t time_us = 0;
-      if (!decoder_.boot_time_us(time_us) ||
-          (clock_offset_us_ > 0 &&
-           time_us > std::numeric_limits<std::int64_t>::max() - clock_offset_us_))
-        continue;
-      time_us += clock_offset_us_;
+      std::int64_t time_us = 0;  // queued on the boot clock; the offset is added when handed out
+      if (!decoder_.boot_time_us(time_us)) continue;
       if (have_emitted_ && time_us < emitted_time_us_) {
         ++out_of_order_;
         continue;
@@ -369,6 +376,7 @@ class DataFlashSource final : public RowSource {
   dataflash::Decoder decoder_;
   std::array<Servo, kRcouChannels + 1> servos_{};  // by channel number, [0] unused
   bool have_clock_ = false;
+  bool clock_settled_ = false;  ///< the clock is known, or will stay the boot clock
   std::int64_t clock_offset_us_ = 0;
   std::vector<int> columns_;  // DfColumn of each output column
   std::vector<std::string> names_, origins_, notes_;

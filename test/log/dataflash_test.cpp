@@ -4,6 +4,7 @@
 // kind of file is compared in python/tests/test_dataflash.py.
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -205,6 +206,25 @@ TEST(DataFlash, WithoutAGpsTimeTheBootClockIsKeptAndSaid) {
   EXPECT_THROW(read_log_grid(
                    dir.file("log.bin"), default_config(), [](const GridStep&) {}, strict),
                InputError);
+}
+
+TEST(DataFlash, FromStandardInputTheGpsClockIsFoundOnTheWay) {
+  ScratchDir dir;
+  const Read from_file = read(dir, boat(4).data());
+  ASSERT_NE(std::freopen(dir.file("log.bin").c_str(), "rb", stdin), nullptr);
+  std::vector<Row> rows;  // standard input is read once: no look-ahead, rows wait for the clock
+  LogReadOptions options;
+  options.warnings = false;
+  options.on_row = [&rows](const Row& row) { rows.push_back(row); };
+  read_log_grid(
+      "-", default_config(), [](const GridStep&) {}, options);
+  ASSERT_EQ(rows.size(), from_file.rows.size());
+  auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (const int field : {log::kTimeUs, log::kLat, log::kHeading, log::kThrottle})
+      ASSERT_TRUE(same(rows[i][static_cast<std::size_t>(field)],
+                       from_file.rows[i][static_cast<std::size_t>(field)]))
+          << i << " " << field;
 }
 
 TEST(DataFlash, ConfigurationBlockIsCheckedAndReadsBack) {
