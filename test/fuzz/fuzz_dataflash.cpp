@@ -37,14 +37,11 @@ struct DataFlashMemoryFile {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const DataFlashMemoryFile file;
   static const jaia_aie::Config config = jaia_aie::default_config();
-  static double checksum = 0.0;  // the rows are used, so that nothing is optimised away
   static const jaia_aie::LogReadOptions options = [] {
     jaia_aie::LogReadOptions o;
     o.warnings = false;
     o.allow_no_grid = true;
-    o.on_row = [](const std::array<double, jaia_aie::log::kFieldCount>& row) {
-      checksum += row[jaia_aie::log::kTimeUs];
-    };
+    o.on_row = [](const std::array<double, jaia_aie::log::kFieldCount>&) {};  // as convert
     return o;
   }();
   static const std::string kPrefix("\xA3\x95\x80", 3);
