@@ -26,5 +26,6 @@ Command add_report_command(CLI::App& parent);
 /// by running the Python package jaia_aie_report (apps/cmd_report.cpp); its exit status.
 int run_report(const std::vector<std::string>& directories, const std::string& fleet, bool quiet);
 Command add_info_command(CLI::App& parent);
+Command add_convert_command(CLI::App& parent);
 
 }  // namespace jaia_aie::cli

@@ -89,6 +89,7 @@ json to_json(const Config& config) {
   csv_layout_json(config, out);
   out["hdf5"] = hdf5_json(config.hdf5);
   out["ulog"] = ulog_json(config.ulog);
+  out["dataflash"] = dataflash_json(config.dataflash);
   out["surge"] = channel_json(config.surge);
   out["heading"] = channel_json(config.heading);
   out["navigation"] = navigation_json(config.navigation);

@@ -25,4 +25,7 @@ nlohmann::json ulog_json(const ULogConfig& ulog);
 void parse_csv_layout(const JsonObject& root, Config& config);
 void csv_layout_json(const Config& config, nlohmann::json& out);
 
+void parse_dataflash(const JsonObject& node, DataFlashConfig& dataflash);
+nlohmann::json dataflash_json(const DataFlashConfig& dataflash);
+
 }  // namespace jaia_aie::config_sections
