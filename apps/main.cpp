@@ -36,8 +36,7 @@ int run_command_line(int argc, char** argv, std::string& running) {
       jaia_aie::cli::add_replay_command(app),   jaia_aie::cli::add_model_command(app),
       jaia_aie::cli::add_simulate_command(app), jaia_aie::cli::add_evaluate_command(app),
       jaia_aie::cli::add_identify_command(app), jaia_aie::cli::add_tune_command(app),
-      jaia_aie::cli::add_report_command(app),
-      jaia_aie::cli::add_info_command(app),
+      jaia_aie::cli::add_report_command(app),   jaia_aie::cli::add_info_command(app),
       jaia_aie::cli::add_convert_command(app),
   };
 

@@ -206,8 +206,8 @@ struct Config {
   CommandMapping commands;  ///< commands from PWM or skid-steer columns (CSV logs)
   /// A fix whose latitude and longitude equal the previous fix's is a held copy: drop it.
   bool drop_repeated_fixes = false;
-  Hdf5Config hdf5;  ///< the HDF5 reader's dataset paths and heading source
-  ULogConfig ulog;  ///< the PX4 ULog reader's instance and output channels
+  Hdf5Config hdf5;            ///< the HDF5 reader's dataset paths and heading source
+  ULogConfig ulog;            ///< the PX4 ULog reader's instance and output channels
   Hdf5Config hdf5;            ///< the HDF5 reader's dataset paths and heading source
   DataFlashConfig dataflash;  ///< the DataFlash reader's heading source and channel roles
   ChannelConfig surge;
