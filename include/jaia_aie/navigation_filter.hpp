@@ -135,9 +135,10 @@ class NavigationFilter {
   }
 
   /// GPS fix in the local plane [m] with the per-axis variances of its white part [m²]; with
-  /// gps_bias the fix is predicted as position + b_gps.
+  /// gps_bias (and `with_gps_bias`: false for a fix whose error is white at its variance, an RTK
+  /// fix) the fix is predicted as position + b_gps.
   Status fuse_gps(const Scalar& north, const Scalar& east, const Scalar& variance_north,
-                  const Scalar& variance_east) noexcept {
+                  const Scalar& variance_east, bool with_gps_bias = true) noexcept {
     using std::isfinite;
     Status status;
     if (!precheck(kSensorGps, isfinite(north) && isfinite(east),
@@ -146,7 +147,7 @@ class NavigationFilter {
       return status;
     Eigen::Matrix<Scalar, 2, kStates> H;
     Vector2 predicted;
-    gps_model(H, predicted);
+    gps_model(H, predicted, with_gps_bias);
     const Vector2 innovation(north - predicted(0), east - predicted(1));
     const Matrix2 R = Vector2(variance_north, variance_east).asDiagonal();
     return update<2>(kSensorGps, innovation, H, R, kGpsRejected, kGpsReset);
@@ -154,9 +155,9 @@ class NavigationFilter {
 
   /// The fix predicted now (position, + b_gps with gps_bias) and its covariance H P Hᵀ without
   /// the fix's own noise: what a fix withheld from the filter is scored against (tune).
-  void predicted_fix(Vector2& mean, Matrix2& covariance) const noexcept {
+  void predicted_fix(Vector2& mean, Matrix2& covariance, bool with_gps_bias = true) const noexcept {
     Eigen::Matrix<Scalar, 2, kStates> H;
-    gps_model(H, mean);
+    gps_model(H, mean, with_gps_bias);
     covariance.noalias() = H * P_ * H.transpose();
   }
 
@@ -262,8 +263,9 @@ class NavigationFilter {
 
  private:
   /// The GPS fix's measurement model: its Jacobian and the predicted fix.
-  void gps_model(Eigen::Matrix<Scalar, 2, kStates>& H, Vector2& predicted) const noexcept {
-    detail::gps_measurement_model(x_, settings_.gps_bias, H, predicted);
+  void gps_model(Eigen::Matrix<Scalar, 2, kStates>& H, Vector2& predicted,
+                 bool with_gps_bias) const noexcept {
+    detail::gps_measurement_model(x_, settings_.gps_bias && with_gps_bias, H, predicted);
   }
   struct Unchecked {};
   using SensorState = detail::NavigationSensorState<Scalar>;

@@ -3,6 +3,7 @@
 // and, per channel (surge, heading), the model, the noise, the adaptive input estimator, the
 // nominal-input Kalman filter and the random-walk augmented Kalman filter. Every key has a
 // default (the paper's values where it gives them), so no file is needed.
+#include <array>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -73,6 +74,39 @@ inline constexpr double kCompassBiasSdDeg = 3.0;
 /// The navigation filter of replay (docs/configuration.md, "navigation"): where each channel's
 /// input comes from and the sensors' standard deviations. The filter's own defaults are
 /// default_navigation_settings (jaia_aie/navigation_settings.hpp).
+/// How the navigation filter takes a fix of one GGA quality (navigation.fix_quality): used or
+/// rejected, its σ per axis (unset: gps_sd_m's), and whether the GPS-bias state applies to it.
+struct FixQualityRule {
+  bool use = true;
+  std::optional<double> sd_m;
+  bool gps_bias = true;
+};
+
+/// GGA's fix qualities 0-8 and their names in the configuration.
+inline constexpr int kFixQualities = 9;
+inline constexpr const char* kFixQualityNames[kFixQualities] = {
+    "invalid",   "autonomous",     "dgps",   "pps",       "rtk_fixed",
+    "rtk_float", "dead_reckoning", "manual", "simulation"};
+
+/// RTK fixed: a survey receiver's 0.01 m + 1 ppm CEP (u-blox ZED-F9P data sheet) is 0.0085 m σ
+/// per axis at the base and 0.017 m at 10 km; 0.02 m covers baselines to ~12 km. Its error is
+/// white at that level (no multi-minute drift to carry), so the GPS-bias state is off for it.
+inline constexpr double kRtkFixedSdM = 0.02;
+/// RTK float: decimetres while the ambiguities converge; 0.5 m σ is the upper part of what
+/// receivers report for it (not measured here), again without the metre-level bias state.
+inline constexpr double kRtkFloatSdM = 0.5;
+
+/// The default rules: invalid, dead reckoning, manual and simulated positions rejected;
+/// autonomous, DGPS and PPS fixes as the u-blox M8 budget (gps_sd_m, GPS-bias state on); RTK
+/// fixed and float at their own σ, white.
+inline std::array<FixQualityRule, kFixQualities> default_fix_quality() {
+  std::array<FixQualityRule, kFixQualities> rules{};
+  for (const int q : {0, 6, 7, 8}) rules[static_cast<std::size_t>(q)].use = false;
+  rules[4] = {true, kRtkFixedSdM, false};
+  rules[5] = {true, kRtkFloatSdM, false};
+  return rules;
+}
+
 struct NavigationConfig {
   // "none" (the generic kinematic filter) by default: with the paper's hyperparameters the AIE's
   // surge input is shrunk to ~0, and an AIE-driven filter was 1.5-3x worse than the raw GPS on
@@ -81,6 +115,12 @@ struct NavigationConfig {
   InputSource heading_source = InputSource::kNone;
   /// Per axis, the σ of a fix's error the filter assumes; unset (null): fix_sd_m() below.
   std::optional<double> gps_sd_m;
+  /// Per GGA quality (gps_quality column): used or not, its σ, the GPS-bias state or not.
+  std::array<FixQualityRule, kFixQualities> fix_quality = default_fix_quality();
+  /// A fix's own σ (fix_sd_m column, NMEA GST) replaces its quality's σ.
+  bool fix_sd_from_log = true;
+  /// With a value h0: a fix's σ (not its own) is scaled by max(1, HDOP / h0); unset: HDOP unused.
+  std::optional<double> hdop_reference;
   /// The GPS-bias states (first-order Gauss–Markov per axis): on, σ 1.5 m, τ 120 s.
   bool gps_bias = true;
   double gps_bias_sd_m = 1.5;
@@ -126,6 +166,32 @@ inline constexpr double kCompassWhiteSdDeg = 1.0, kCompassWholeSdDeg = 2.1;
 inline double fix_sd_m(const NavigationConfig& n) {
   return n.gps_sd_m ? *n.gps_sd_m : n.gps_bias ? kFixWhiteSdM : kFixWholeSdM;
 }
+/// How the filter takes one fix: rejected (use false), or its σ per axis [m] and whether the
+/// GPS-bias state applies. quality, own_sd_m, hdop: the log's gps_quality, fix_sd_m and hdop
+/// columns (NaN: not in the log; a fix without a quality is autonomous).
+struct FixUse {
+  bool use = true;
+  double sd_m = 0.0;
+  bool gps_bias = true;
+};
+inline FixUse fix_use(const NavigationConfig& n, double quality, double own_sd_m, double hdop) {
+  const int q = quality >= 0.0 && quality < kFixQualities ? static_cast<int>(quality) : 1;
+  const FixQualityRule& rule = n.fix_quality[static_cast<std::size_t>(q)];
+  FixUse out;
+  out.use = rule.use;
+  out.gps_bias = n.gps_bias && rule.gps_bias;
+  if (n.fix_sd_from_log && own_sd_m > 0.0) {  // NaN fails the test
+    out.sd_m = own_sd_m;
+    return out;
+  }
+  out.sd_m = rule.sd_m      ? *rule.sd_m
+             : n.gps_sd_m   ? *n.gps_sd_m
+             : out.gps_bias ? kFixWhiteSdM
+                            : kFixWholeSdM;
+  if (n.hdop_reference && hdop > *n.hdop_reference) out.sd_m *= hdop / *n.hdop_reference;
+  return out;
+}
+
 /// The compass heading's σ the filter uses: heading_sd_deg if set, else the white or the whole
 /// error as compass_bias is on or off.
 inline double compass_sd_deg(const NavigationConfig& n) {

@@ -69,6 +69,33 @@ json optional_json(const std::optional<double>& value) {
   return value ? json(*value) : json(nullptr);
 }
 
+/// navigation.fix_quality: {"rtk_fixed": {"use": .., "sd_m": .., "gps_bias": ..}, ...}; an invalid
+/// fix (quality 0) is never used, so it has no key.
+JsonBinder bind_fix_quality(std::array<FixQualityRule, kFixQualities>& rules) {
+  JsonFields qualities;
+  for (int q = 1; q < kFixQualities; ++q) {
+    FixQualityRule& entry = rules[static_cast<std::size_t>(q)];
+    qualities.emplace_back(
+        kFixQualityNames[q],
+        bind_object({
+            {"use", [&entry](const JsonValue& v) { entry.use = boolean(v); }},
+            {"sd_m", bind_optional_number(entry.sd_m, rule::positive())},
+            {"gps_bias", [&entry](const JsonValue& v) { entry.gps_bias = boolean(v); }},
+        }));
+  }
+  return bind_object(std::move(qualities));
+}
+
+json fix_quality_json(const std::array<FixQualityRule, kFixQualities>& rules) {
+  json out = json::object();
+  for (int q = 1; q < kFixQualities; ++q) {
+    const FixQualityRule& entry = rules[static_cast<std::size_t>(q)];
+    out[kFixQualityNames[q]] = {
+        {"use", entry.use}, {"sd_m", optional_json(entry.sd_m)}, {"gps_bias", entry.gps_bias}};
+  }
+  return out;
+}
+
 }  // namespace
 
 void parse_navigation(const JsonObject& node, NavigationConfig& n) {
@@ -79,6 +106,9 @@ void parse_navigation(const JsonObject& node, NavigationConfig& n) {
            {"heading", [&n](const JsonValue& v) { n.heading_source = parse_input_source(v); }},
        })},
       {"gps_sd_m", bind_optional_number(n.gps_sd_m, rule::positive())},
+      {"fix_quality", bind_fix_quality(n.fix_quality)},
+      {"fix_sd_from_log", [&n](const JsonValue& v) { n.fix_sd_from_log = boolean(v); }},
+      {"hdop_reference", bind_optional_number(n.hdop_reference, rule::positive())},
       {"heading_sd_deg", bind_optional_number(n.heading_sd_deg, rule::positive())},
       {"sog_sd_mps", bind_number(n.sog_sd_mps, rule::positive())},
       {"process_noise",
@@ -119,6 +149,9 @@ json navigation_json(const NavigationConfig& n) {
            {{"surge", input_source_name(n.surge_source)},
             {"heading", input_source_name(n.heading_source)}}},
           {"gps_sd_m", optional_json(n.gps_sd_m)},
+          {"fix_quality", fix_quality_json(n.fix_quality)},
+          {"fix_sd_from_log", n.fix_sd_from_log},
+          {"hdop_reference", optional_json(n.hdop_reference)},
           {"heading_sd_deg", optional_json(n.heading_sd_deg)},
           {"sog_sd_mps", n.sog_sd_mps},
           {"process_noise",

@@ -65,6 +65,9 @@ class GridReader {
   void check_ranges(const Row& row);
   void tokenise(std::string_view line, Row& row) const;
   double row_time(const Row& row);
+  /// A fix the navigation uses: latitude and longitude, gps_mode >= 2 if given, and a
+  /// gps_quality that navigation.fix_quality uses.
+  bool usable_fix(const std::array<double, kFieldCount>& value) const;
   void add_samples(const Row& row, double t);
   void forward_samples(const Row& row, double t);
   void finish();

@@ -15,6 +15,7 @@
 #include "log/grid_reader.hpp"
 #include "log/hdf5_source.hpp"
 #include "log/log_format.hpp"
+#include "log/nmea_source.hpp"
 #include "log/progress.hpp"
 
 namespace jaia_aie {
@@ -24,7 +25,7 @@ namespace log {
 namespace {
 
 constexpr const char* kReadableFormats =
-    "(jaia-aie reads CSV logs, Jaia Data Vision exports and goby_log_tool HDF5 logs; "
+    "(jaia-aie reads CSV logs, Jaia Data Vision exports, goby_log_tool HDF5 logs and NMEA 0183; "
     "docs/formats.md)";
 
 }  // namespace
@@ -41,6 +42,7 @@ LogSummary GridReader::run() {
                          "in the file): give the file's path instead of '-'");
       return run_source(*open_hdf5_source(path_, config_));
     case LogFormat::kNmea:
+      return run_source(*open_nmea_source(input, config_));
     case LogFormat::kDataFlash:
     case LogFormat::kULog:
       throw InputError(input.name() + ": a " + format_name(input.format().format) +
@@ -113,6 +115,8 @@ LogSummary GridReader::run_source(RowSource& source) {
     accept_row(row);
     ++summary_.rows;
   }
+  summary_.format_counts = source.counts();
+  for (const std::string& note : source.closing_notes()) warn(summary_.file + ": " + note);
   finish();
   summary_.bytes = source.bytes();
   return summary_;
@@ -144,9 +148,12 @@ void GridReader::forward_samples(const Row& row, double t) {
   const auto& value = row.value;
   LogSample samples[LogSample::kKinds];
   int count = 0;
-  if (std::isfinite(value[kLat]) && std::isfinite(value[kLon]) &&
-      !(std::isfinite(value[kGpsMode]) && value[kGpsMode] < 2.0))
-    samples[count++] = {LogSample::kFix, t, value[kLat], value[kLon]};
+  if (usable_fix(value)) {
+    LogSample& fix = samples[count++] = {LogSample::kFix, t, value[kLat], value[kLon]};
+    fix.gps_quality = static_cast<float>(value[kGpsQuality]);
+    fix.fix_sd_m = static_cast<float>(value[kFixSd]);
+    fix.hdop = static_cast<float>(value[kHdop]);
+  }
   if (std::isfinite(value[kHeading]))
     samples[count++] = {LogSample::kHeading, t, wrap_360(value[kHeading]), 0.0};
   if (std::isfinite(value[kSog])) samples[count++] = {LogSample::kSog, t, value[kSog], 0.0};
@@ -182,11 +189,19 @@ void GridReader::forward_samples(const Row& row, double t) {
   }
 }
 
+bool GridReader::usable_fix(const std::array<double, kFieldCount>& value) const {
+  return std::isfinite(value[kLat]) && std::isfinite(value[kLon]) &&
+         !(std::isfinite(value[kGpsMode]) && value[kGpsMode] < 2.0) &&
+         fix_use(config_.navigation, value[kGpsQuality], value[kFixSd], value[kHdop]).use;
+}
+
 void GridReader::add_samples(const Row& row, double t) {
   const auto& value = row.value;
   if (std::isfinite(value[kLat]) && std::isfinite(value[kLon])) {
     if (std::isfinite(value[kGpsMode]) && value[kGpsMode] < 2.0) {
       ++summary_.fixes_rejected_gps_mode;
+    } else if (!usable_fix(value)) {
+      ++summary_.fixes_rejected_quality;
     } else {
       ++summary_.fixes;
       if (!resampler_.has_origin()) {
@@ -226,7 +241,11 @@ void GridReader::finish() {
         summary_.file, line_number_, 0,
         summary_.fixes == 0
             ? "no usable fix in the log (expected rows with both latitude and longitude" +
-                  std::string(summary_.fixes_rejected_gps_mode > 0 ? " and gps_mode >= 2)" : ")")
+                  std::string(summary_.fixes_rejected_gps_mode > 0 ? " and gps_mode >= 2" : "") +
+                  std::string(summary_.fixes_rejected_quality > 0
+                                  ? "; " + std::to_string(summary_.fixes_rejected_quality) +
+                                        " fixes of a gps_quality navigation.fix_quality rejects)"
+                                  : ")")
             : "no heading in the log at or after the first fix: the grid needs both a fix and a "
               "heading");
   }

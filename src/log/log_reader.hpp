@@ -37,6 +37,11 @@ struct LogSummary {
   /// JDV exports: message -> rows whose every cell of that message repeated the previous row's
   /// (sample-and-hold copies, read as no new sample; log/held_copies.hpp).
   std::map<std::string, std::int64_t> held_copies;
+  /// What a non-CSV reader counted (RowSource::counts; NMEA: sentences read, bad ones, ...).
+  std::map<std::string, std::int64_t> format_counts;
+  /// Fixes dropped because their gps_quality is one the configuration does not use
+  /// (navigation.fix_quality; 0, invalid, always).
+  std::int64_t fixes_rejected_quality = 0;
   double origin_lat_deg = 0.0, origin_lon_deg = 0.0;  ///< NaN until a fix was read
   /// The first grid time in the log's own clock, seconds (time_s) or seconds since the epoch
   /// (time_us / 1e6); NaN if the grid never started.

@@ -3,6 +3,7 @@
 // numbers. The one reader (log_reader.cpp) resamples its rows exactly as it does a CSV's, so
 // the grid, the measurements and the summary follow the same rules for every format.
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,10 @@ class RowSource {
   virtual std::int64_t bytes() const = 0;
   /// Notes on what was left out (absent optional datasets, rows of another scheme).
   virtual const std::vector<std::string>& notes() const = 0;
+  /// After the last row: what the format counted (summary.json's input.format_counts: NMEA's
+  /// bad sentences, ...) and the warnings that go with them.
+  virtual std::map<std::string, std::int64_t> counts() const { return {}; }
+  virtual std::vector<std::string> closing_notes() const { return {}; }
 };
 
 }  // namespace jaia_aie::log

@@ -104,9 +104,9 @@ Status fuse_sample(NavigationFilter<double>& filter, const NavigationConfig& con
     case LogSample::kFix: {
       double north = 0.0, east = 0.0;
       plane.forward(sample.a, sample.b, north, east);
-      const double sd = fix_sd_m(config);
-      const double variance = sd * sd;
-      status = filter.fuse_gps(north, east, variance, variance);
+      const FixUse use = fix_use_of(config, sample);
+      const double variance = use.sd_m * use.sd_m;
+      status = filter.fuse_gps(north, east, variance, variance, use.gps_bias);
       break;
     }
     case LogSample::kHeading: {

@@ -48,6 +48,12 @@ double navigation_input(InputSource source, const StepEstimates::Channel& channe
 Status fuse_sample(NavigationFilter<double>& filter, const NavigationConfig& config,
                    const LocalPlane& plane, const LogSample& sample);
 
+/// How the filter takes the fix `sample` under `config` (fix_use of its quality, σ and HDOP).
+inline FixUse fix_use_of(const NavigationConfig& config, const LogSample& sample) {
+  return fix_use(config, static_cast<double>(sample.gps_quality),
+                 static_cast<double>(sample.fix_sd_m), static_cast<double>(sample.hdop));
+}
+
 /// The sensor a measurement sample is for (a kind before LogSample::kYawCommand).
 inline NavigationSensor sensor_of(LogSample::Kind kind) {
   static_assert(int{LogSample::kFix} == kSensorGps && int{LogSample::kHeading} == kSensorHeading &&

@@ -71,9 +71,10 @@ class NavigationPass {
     plane_.forward(fix.a, fix.b, north, east);
     Filter::Vector2 predicted;
     Filter::Matrix2 S;
-    filter_.predicted_fix(predicted, S);  // position + GPS bias, with its covariance
+    const FixUse use = fix_use_of(config_, fix);
+    filter_.predicted_fix(predicted, S, use.gps_bias);  // position (+ GPS bias), its covariance
     const Eigen::Vector2d nu(north - predicted(0), east - predicted(1));
-    const double r = std::pow(fix_sd_m(config_), 2);
+    const double r = use.sd_m * use.sd_m;
     S += Eigen::Matrix2d::Identity() * r;
     const Eigen::LLT<Eigen::Matrix2d> llt(S);
     if (llt.info() != Eigen::Success) {
