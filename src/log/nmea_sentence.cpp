@@ -105,7 +105,12 @@ double coordinate(std::string_view value, std::string_view hemisphere, int degre
       (hemisphere[0] != positive && hemisphere[0] != negative))
     throw BadField{"'" + std::string(value) + "," + std::string(hemisphere) + "': expected " +
                    expected};
-  const double minutes = number(value.substr(static_cast<std::size_t>(degree_digits)), "minutes");
+  double minutes = kNaN;
+  try {
+    minutes = number(value.substr(static_cast<std::size_t>(degree_digits)), "minutes");
+  } catch (const BadField&) {
+    minutes = kNaN;  // worded below with the whole field
+  }
   const double out = degrees + minutes / 60.0;
   if (!(minutes >= 0.0 && minutes < 60.0) || out > (degree_digits == 2 ? 90.0 : 180.0))
     throw BadField{"'" + std::string(value) + "': expected " + expected};
