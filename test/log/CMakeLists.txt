@@ -47,3 +47,10 @@ add_test(NAME hdf5_cli
           $<TARGET_FILE:jaia-aie-h5-fixture> ${CMAKE_CURRENT_BINARY_DIR}/hdf5_cli_work
           ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(hdf5_cli PROPERTIES LABELS log)
+
+# The NMEA 0183 reader through the built CLI: a simulated log written as sentences from standard
+# input and from a file, bad lines counted, a log without a fix refused (docs/formats.md).
+add_test(NAME nmea_cli
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/nmea_cli_test.sh $<TARGET_FILE:jaia-aie>
+          ${CMAKE_CURRENT_BINARY_DIR}/nmea_cli_work ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(nmea_cli PROPERTIES LABELS log)
