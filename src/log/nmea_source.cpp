@@ -3,6 +3,7 @@
 // length.
 #include "log/nmea_source.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -31,16 +32,19 @@ constexpr const char* kDeclinationKey = "hdf5.magnetic_declination_deg";
 // The row's columns, in this order.
 enum NmeaColumn { kNTime, kNLat, kNLon, kNHeading, kNSog, kNCog, kNHdop, kNQuality, kNFixSd };
 
+/// The untimed headings one epoch holds at most (10 Hz through a GPS drop-out of 1.8 h; 512 kB);
+/// more are counted and dropped.
+constexpr std::size_t kMaxEpochHeadings = 65536;
+
 /// The sentences of one time. Each quantity comes from the best sentence of the epoch that has
-/// it (a rank: GGA over GNS over RMC for the fix, VTG over RMC for the velocity); headings are
-/// averaged on the circle (a 10 Hz compass gives two per 5 Hz epoch).
+/// it (a rank: GGA over GNS over RMC for the fix, VTG over RMC for the velocity). Its untimed
+/// headings (true, degrees) are spread over the time to the next epoch (NmeaSource::close).
 struct Epoch {
   std::int64_t time_us = 0;
   int fix_rank = 0, velocity_rank = 0;
   double lat = kNmeaNaN, lon = kNmeaNaN, quality = kNmeaNaN, hdop = kNmeaNaN;
   double fix_sd = kNmeaNaN, sog = kNmeaNaN, cog = kNmeaNaN;
-  double heading_sin = 0.0, heading_cos = 0.0;
-  int headings = 0;
+  std::vector<double> headings;
 };
 
 int fix_rank(Id id) { return id == Id::kGga ? 3 : id == Id::kGns ? 2 : id == Id::kRmc ? 1 : 0; }
@@ -79,8 +83,16 @@ class NmeaSource final : public RowSource {
   /// The absolute time of a time of day, a day added at each midnight; nullopt if it runs back.
   std::optional<std::int64_t> absolute_time(std::int64_t time_of_day_us);
   void merge(const Sentence& s, Epoch& epoch);
-  void fill(const Epoch& epoch, std::vector<double>& cells);
+  /// Reads until the open epoch closes (a new time begins) or the log ends.
+  void read_to_next_epoch();
+  /// The open epoch is done; the next one begins at `next_time_us`.
+  void close(std::int64_t next_time_us);
+  /// The closed epoch's next row: the epoch with its first heading, then one row per further
+  /// heading, the k-th of n at t + k (t_next - t) / n. False when none is left.
+  bool emit(std::vector<double>& cells);
   void count_bad(const Sentence& s);
+  /// A bad last line is a capture cut short, not a bad sentence: its count moves.
+  void forgive_last_line();
   [[noreturn]] void fail(const std::string& what) const {
     throw_input_error(name_, reader_.line_number(), 0, what);
   }
@@ -93,13 +105,21 @@ class NmeaSource final : public RowSource {
   std::int64_t day_ = 0;  ///< days since 1970-01-01 of the current epoch
   bool have_date_ = false;
   std::optional<Epoch> open_;
+  Epoch closed_;
+  bool have_closed_ = false;
+  std::size_t emit_index_ = 0;
+  double closed_step_us_ = 0.0;
+  /// The receiver's period: the shortest time between two epochs so far (0: none yet).
+  std::int64_t period_us_ = 0;
   std::int64_t last_time_of_day_us_ = -1;
   bool done_ = false;
   // Counts (summary.json's input.format_counts).
-  std::int64_t lines_ = 0, decoded_ = 0, epochs_ = 0, fixes_ = 0, heading_epochs_ = 0;
+  std::int64_t lines_ = 0, decoded_ = 0, epochs_ = 0, fixes_ = 0, headings_ = 0;
   std::int64_t bad_checksum_ = 0, malformed_ = 0, not_sentence_ = 0, unknown_id_ = 0;
-  std::int64_t partial_first_line_ = 0, out_of_order_ = 0, without_epoch_ = 0;
-  std::int64_t magnetic_skipped_ = 0, headings_averaged_ = 0;
+  std::int64_t partial_first_line_ = 0, partial_last_line_ = 0, out_of_order_ = 0;
+  std::int64_t without_epoch_ = 0;
+  std::int64_t* last_line_bad_ = nullptr;  ///< the count the last line went to, if it was bad
+  std::int64_t magnetic_skipped_ = 0, headings_spread_ = 0, headings_dropped_ = 0;
   std::string first_bad_;  ///< "line N: reason" of the first bad line
 };
 
@@ -164,28 +184,55 @@ void NmeaSource::merge(const Sentence& s, Epoch& epoch) {
     }
     heading += variation;
   }
-  const double rad = heading * kRadiansPerDegree;
-  epoch.heading_sin += std::sin(rad);
-  epoch.heading_cos += std::cos(rad);
-  if (++epoch.headings == 2) ++headings_averaged_;
+  if (epoch.headings.size() >= kMaxEpochHeadings) {
+    ++headings_dropped_;
+    return;
+  }
+  epoch.headings.push_back(wrap_360(heading));
+  ++headings_;
 }
 
-void NmeaSource::fill(const Epoch& epoch, std::vector<double>& cells) {
-  cells.assign(names_.size(), kNmeaNaN);
-  cells[kNTime] = static_cast<double>(epoch.time_us);
-  cells[kNLat] = epoch.lat;
-  cells[kNLon] = epoch.lon;
-  if (epoch.headings > 0)
-    cells[kNHeading] =
-        wrap_360(std::atan2(epoch.heading_sin, epoch.heading_cos) / kRadiansPerDegree);
-  cells[kNSog] = epoch.sog;
-  cells[kNCog] = epoch.cog;
-  cells[kNHdop] = epoch.hdop;
-  cells[kNQuality] = epoch.quality;
-  cells[kNFixSd] = epoch.fix_sd;
+void NmeaSource::close(std::int64_t next_time_us) {
+  closed_ = std::move(*open_);
+  open_.reset();
+  have_closed_ = true;
+  emit_index_ = 0;
+  const std::size_t n = closed_.headings.size();
+  closed_step_us_ = n > 1 ? static_cast<double>(next_time_us - closed_.time_us) / n : 0.0;
+  headings_spread_ += n > 1 ? static_cast<std::int64_t>(n - 1) : 0;
   ++epochs_;
-  if (std::isfinite(epoch.lat) && std::isfinite(epoch.lon) && epoch.quality > 0) ++fixes_;
-  if (epoch.headings > 0) ++heading_epochs_;
+  if (std::isfinite(closed_.lat) && std::isfinite(closed_.lon) && closed_.quality > 0) ++fixes_;
+}
+
+bool NmeaSource::emit(std::vector<double>& cells) {
+  if (!have_closed_) return false;
+  const std::size_t k = emit_index_++;
+  const std::size_t n = closed_.headings.size();
+  if (emit_index_ >= std::max<std::size_t>(n, 1)) have_closed_ = false;
+  cells.assign(names_.size(), kNmeaNaN);
+  if (n > 0) cells[kNHeading] = closed_.headings[k];
+  if (k > 0) {
+    cells[kNTime] =
+        static_cast<double>(closed_.time_us) + std::round(static_cast<double>(k) * closed_step_us_);
+    return true;
+  }
+  cells[kNTime] = static_cast<double>(closed_.time_us);
+  cells[kNLat] = closed_.lat;
+  cells[kNLon] = closed_.lon;
+  cells[kNSog] = closed_.sog;
+  cells[kNCog] = closed_.cog;
+  cells[kNHdop] = closed_.hdop;
+  cells[kNQuality] = closed_.quality;
+  cells[kNFixSd] = closed_.fix_sd;
+  return true;
+}
+
+void NmeaSource::forgive_last_line() {
+  if (last_line_bad_ == nullptr) return;
+  --*last_line_bad_;
+  ++partial_last_line_;
+  if (bad_checksum_ + malformed_ + not_sentence_ == 0) first_bad_.clear();
+  last_line_bad_ = nullptr;
 }
 
 void NmeaSource::count_bad(const Sentence& s) {
@@ -196,12 +243,15 @@ void NmeaSource::count_bad(const Sentence& s) {
         return;
       }
       ++not_sentence_;
+      last_line_bad_ = &not_sentence_;
       break;
     case Verdict::kBadChecksum:
       ++bad_checksum_;
+      last_line_bad_ = &bad_checksum_;
       break;
     case Verdict::kMalformed:
       ++malformed_;
+      last_line_bad_ = &malformed_;
       break;
     case Verdict::kUnknownId:
       ++unknown_id_;  // well-formed, of no use here: counted, no warning
@@ -214,12 +264,20 @@ void NmeaSource::count_bad(const Sentence& s) {
 }
 
 bool NmeaSource::next(std::vector<double>& cells) {
-  if (done_) return false;
+  for (;;) {
+    if (emit(cells)) return true;
+    if (done_) return false;
+    read_to_next_epoch();
+  }
+}
+
+void NmeaSource::read_to_next_epoch() {
   std::string_view line;
   while (reader_.next(line)) {
     ++lines_;
     if (line.size() > kMaxLineBytes) fail("line longer than any NMEA sentence (82 characters)");
     const Sentence s = nmea::decode(line);
+    last_line_bad_ = nullptr;
     if (s.verdict != Verdict::kDecoded) {
       count_bad(s);
       continue;
@@ -241,24 +299,23 @@ bool NmeaSource::next(std::vector<double>& cells) {
       merge(s, *open_);
       continue;
     }
-    const bool emit = open_.has_value();
-    if (emit) fill(*open_, cells);
+    const bool closing = open_.has_value();
+    if (closing) {
+      const std::int64_t interval = *t - open_->time_us;
+      if (period_us_ == 0 || interval < period_us_) period_us_ = interval;
+      close(*t);
+    }
     if (last_time_of_day_us_ >= 0 && s.time_of_day_us < last_time_of_day_us_ - kHalfDayUs) ++day_;
     last_time_of_day_us_ = s.time_of_day_us;
     open_ = Epoch{};
     open_->time_us = *t;
     merge(s, *open_);
-    if (emit) return true;
+    if (closing) return;
   }
   done_ = true;
-  if (open_) {
-    fill(*open_, cells);
-    open_.reset();
-    check_usable();
-    return true;
-  }
+  forgive_last_line();
+  if (open_) close(open_->time_us + period_us_);  // the last: one receiver period
   check_usable();
-  return false;
 }
 
 void NmeaSource::check_usable() const {
@@ -268,7 +325,7 @@ void NmeaSource::check_usable() const {
     fail("no usable fix in the NMEA log (" + tally +
          "): expected GGA, GNS or RMC sentences with a position and a valid fix quality" +
          (first_bad_.empty() ? "" : "; the first bad line: " + first_bad_));
-  if (heading_epochs_ == 0) {
+  if (headings_ == 0) {
     if (magnetic_skipped_ > 0)
       fail(std::to_string(magnetic_skipped_) +
            " magnetic headings (HDM, or HDG without variation) but no declination to make them "
@@ -288,10 +345,13 @@ std::map<std::string, std::int64_t> NmeaSource::counts() const {
           {"not_sentence", not_sentence_},
           {"unknown_id", unknown_id_},
           {"partial_first_line", partial_first_line_},
+          {"partial_last_line", partial_last_line_},
           {"out_of_order", out_of_order_},
           {"untimed_before_first_epoch", without_epoch_},
           {"magnetic_without_declination", magnetic_skipped_},
-          {"epochs_headings_averaged", headings_averaged_}};
+          {"headings", headings_},
+          {"headings_spread", headings_spread_},
+          {"headings_dropped", headings_dropped_}};
 }
 
 std::vector<std::string> NmeaSource::closing_notes() const {

@@ -198,24 +198,38 @@ TEST(NmeaReader, WithoutADateTheClockIsTheTimeOfDay) {
   EXPECT_NE(read.summary.warnings[0].find("no RMC or ZDA date"), std::string::npos);
 }
 
-TEST(NmeaReader, HeadingsFromHdgAreTrueAndTwoInAnEpochAreAveragedOnTheCircle) {
+TEST(NmeaReader, HdgIsMadeTrueAndUntimedHeadingsAreSpreadToTheNextEpoch) {
   ScratchDir dir;
   std::string log;
   const nf::StraightTrack track;
   for (int i = 0; i < 10; ++i) {
     const auto [lat, lon] = track.at(0.2 * i);
-    log += nf::gga(50.0 + 0.2 * i, lat, lon, 1);
-    // 100 read, 2° W deviation, 5° E variation: 103° true; with HDT 359.0 → 1.0 when averaged.
-    log += i < 5 ? nf::hdg(100.0, -2.0, 5.0) : nf::hdt(359.0) + nf::hdt(3.0);
+    if (i != 7 && i != 8) log += nf::gga(50.0 + 0.2 * i, lat, lon, 1);  // a 0.6 s drop-out
+    // 100 read, 2° W deviation, 5° E variation: 103° true; then a 10 Hz HDT (two per epoch).
+    log += i < 5 ? nf::hdg(100.0, -2.0, 5.0) : nf::hdt(300.0 + i) + nf::hdt(300.5 + i);
   }
   const auto read = read_nmea(dir.write("hdg.nmea", log));
-  std::vector<double> headings;
+  std::vector<LogSample> headings, fixes;
   for (const LogSample& s : read.samples)
-    if (s.kind == LogSample::kHeading) headings.push_back(s.a);
-  ASSERT_EQ(headings.size(), 10u);
-  for (int i = 0; i < 5; ++i) EXPECT_NEAR(headings[static_cast<std::size_t>(i)], 103.0, 1e-9);
-  for (int i = 5; i < 10; ++i) EXPECT_NEAR(headings[static_cast<std::size_t>(i)], 1.0, 1e-9);
-  EXPECT_EQ(read.summary.format_counts.at("epochs_headings_averaged"), 5);
+    (s.kind == LogSample::kHeading ? headings : fixes).push_back(s);
+  ASSERT_EQ(headings.size(), 15u);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_NEAR(headings[static_cast<std::size_t>(i)].a, 103.0, 1e-9);
+    EXPECT_EQ(headings[static_cast<std::size_t>(i)].t_s, fixes[static_cast<std::size_t>(i)].t_s);
+  }
+  // Epochs 5 and 6: their two HDT at t and t + 0.1 s. Epoch 6 holds the drop-out's four more
+  // (epochs 7 and 8 have no GGA): six over the 0.6 s to epoch 9, 0.1 s apart.
+  const double t5 = fixes[5].t_s;
+  const double expected_t[10] = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
+  const double expected_a[10] = {305, 305.5, 306, 306.5, 307, 307.5, 308, 308.5, 309, 309.5};
+  for (int k = 0; k < 10; ++k) {
+    const LogSample& h = headings[static_cast<std::size_t>(5 + k)];
+    EXPECT_NEAR(h.t_s - t5, expected_t[k], 1e-6) << k;  // µs time stamps
+    EXPECT_NEAR(h.a, expected_a[k], 1e-9) << k;
+  }
+  // After its epoch's time: one HDT of epochs 5 and 9 (the last: spread over one 0.2 s receiver
+  // period), five of epoch 6.
+  EXPECT_EQ(read.summary.format_counts.at("headings_spread"), 1 + 5 + 1);
 }
 
 TEST(NmeaReader, MagneticHeadingsNeedTheDeclinationKey) {
