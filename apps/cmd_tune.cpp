@@ -76,7 +76,9 @@ Command add_tune_command(CLI::App& parent) {
       "noise from a log's own measurements (maximum predictive likelihood of the innovations and\n"
       "of withheld GPS fixes; no ground truth) and write a complete configuration");
   auto flags = std::make_shared<TuneFlags>();
-  app->add_option("LOG", flags->log, "CSV log (native or Jaia Data Vision export); '-' = stdin")
+  app->add_option("LOG", flags->log,
+                  "Log: CSV (native or Jaia Data Vision export), HDF5 or NMEA 0183, told by its "
+                  "content (docs/formats.md); '-' = stdin")
       ->required();
   app->add_option("-c,--config", flags->configs,
                   "Base JSON configuration; repeat to combine (later files override earlier ones "

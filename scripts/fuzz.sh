@@ -5,7 +5,8 @@
 # finding (crash, sanitizer report, uncaught exception, > 1 s for one input, > 512 MB); each
 # finding's input is copied into test/fuzz/corpus/<target>/ to become a regression input.
 # docs/testing.md, "Fuzzing".
-#   JAIA_FUZZ_TARGETS="config scenario"  only these targets (log_reader config scenario csv_table)
+#   JAIA_FUZZ_TARGETS="config scenario"  only these targets (log_reader nmea config scenario
+#                                        csv_table)
 #   JAIA_FUZZ_KEEP_GOING=1               fork mode: record every finding and go on (long runs)
 #   JAIA_FUZZ_BUILD=DIR                  an existing clang build configured with
 #                                        -DJAIA_AIE_FUZZ=ON (scripts/test.sh passes its sanitizer
@@ -17,7 +18,7 @@ jaia_install_packages
 seconds="${1:-60}"
 fuzz_dir="${JAIA_FUZZ_BUILD:-$JAIA_ROOT/build/fuzz}"
 work="${JAIA_FUZZ_WORK:-$JAIA_ROOT/build/fuzz/work}"
-read -r -a targets <<<"${JAIA_FUZZ_TARGETS:-log_reader config scenario csv_table}"
+read -r -a targets <<<"${JAIA_FUZZ_TARGETS:-log_reader nmea config scenario csv_table}"
 
 if [ -z "${JAIA_FUZZ_BUILD:-}" ]; then
   CC=clang CXX=clang++ jaia_configure "$fuzz_dir" -DCMAKE_BUILD_TYPE=Debug \
@@ -35,6 +36,7 @@ seed_sources() {
   case "$1" in
   log_reader) ls "$root"/data/*.csv "$root"/test/log/data/*.csv "$root"/test/replay/data/*log*.csv \
     "$root"/test/replay/data/bad_truth.csv ;;
+  nmea) ;; # its seeds only (test/fuzz/seeds/nmea): the repository holds no other NMEA log
   config) ls "$root"/test/replay/data/*.json ;;
   scenario) ls "$root"/data/scenarios/*.json ;;
   csv_table) ls "$root"/data/tank_step.csv "$root"/data/yaw_ramp.csv "$root"/test/identify/data/*.csv ;;
