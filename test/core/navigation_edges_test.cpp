@@ -15,6 +15,7 @@
 #include "jaia_aie/navigation_filter.hpp"
 #include "jaia_aie/rts_smoother.hpp"
 #include "matrix_testing.hpp"
+#include "navigation_simulation.hpp"
 
 namespace {
 
@@ -364,5 +365,55 @@ TEST(NavigationStatus, BitNamesAreUniqueAndSnakeCase) {
     EXPECT_TRUE(names.insert(name).second) << name;
     for (const char* c = name; *c != '\0'; ++c) EXPECT_TRUE(*c == '_' || std::islower(*c)) << name;
   }
+}
+
+// ---- The per-fix GPS-bias switch (fuse_gps's with_gps_bias: an RTK fix's error is white) ----
+
+// The GPS-bias states evolve on their own (their transition and noise touch no other state) and
+// start uncorrelated, so when no fix carries them they stay uncorrelated: a filter with the
+// states whose every fix is fused without them must match a filter without them on every other
+// state and covariance, to round-off (the same products; 1e-12 relative), and its bias means
+// stay exactly 0.
+TEST(NavigationFixBias, FixesWithoutTheBiasMatchAFilterWithoutTheBiasStates) {
+  const nav_testing::Scenario run =
+      nav_testing::simulate(7, 200.0, nav_testing::Faults{}, 0.01, 0.0025, 2.5e-5);
+  NavigationSettings<double> with = default_navigation_settings<double>();
+  with.gps_bias = true;
+  NavigationSettings<double> without = with;
+  without.gps_bias = false;
+  NavigationFilter<double> a(with), b(without);
+  long long fixes = 0;
+  for (const nav_testing::Event& e : run.events) {
+    ASSERT_TRUE(a.predict_to(e.time).ok());
+    ASSERT_TRUE(b.predict_to(e.time).ok());
+    if (e.kind == nav_testing::kGpsEvent) {
+      const Status sa = a.fuse_gps(e.a, e.b, e.variance_a, e.variance_b, false);
+      const Status sb = b.fuse_gps(e.a, e.b, e.variance_a, e.variance_b);
+      EXPECT_EQ(sa.bits, sb.bits);
+      ++fixes;
+    } else {
+      nav_testing::feed(a, e);
+      nav_testing::feed(b, e);
+    }
+  }
+  ASSERT_GT(a.counts(kSensorGps).fused, 100);
+  std::vector<int> others;
+  for (int i = 0; i < NavigationFilter<double>::kStates; ++i)
+    if (i != kNavGpsBiasNorth && i != kNavGpsBiasEast) others.push_back(i);
+  const Eigen::VectorXd xa = a.state()(others), xb = b.state()(others);
+  EXPECT_LE((xa - xb).norm(), 1e-12 * (1.0 + xb.norm())) << xa.transpose() << "\n"
+                                                         << xb.transpose();
+  const Eigen::MatrixXd Pa = a.covariance()(others, others), Pb = b.covariance()(others, others);
+  EXPECT_LE((Pa - Pb).norm(), 1e-12 * Pb.norm());
+  EXPECT_EQ(a.state()(kNavGpsBiasNorth), 0.0);
+  EXPECT_EQ(a.state()(kNavGpsBiasEast), 0.0);
+  // And with the bias on a fix it is another filter: the switch is not a no-op.
+  NavigationFilter<double> c(with);
+  for (const nav_testing::Event& e : run.events) {
+    c.predict_to(e.time);
+    nav_testing::feed(c, e);
+  }
+  EXPECT_GT((Eigen::VectorXd(c.state()(others)) - xb).norm(), 1e-6);
+  EXPECT_GT(fixes, 0);
 }
 }  // namespace
