@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -11,11 +12,13 @@
 #include "log_testing.hpp"
 #include "nmea_testing.hpp"
 #include "replay/replay.hpp"
+#include "replay_testing.hpp"
 
 namespace jaia_aie::test {
 namespace {
 
 namespace nf = nmea_fixture;
+constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
 
 constexpr double kRadius = 25.0, kSpeed = 2.0, kFixSd = 0.01;  // m, m/s, m per axis
 constexpr double kStart = 10 * 3600.0, kSeconds = 120.0;
@@ -127,6 +130,31 @@ TEST(FixVariance, GstSigmaOverridesTheQualitysUnlessSwitchedOff) {
   const double nis = gps_mean_nis(dir, "nogst", log, quality_only);
   EXPECT_GT(nis, 0.1);
   EXPECT_LT(nis, 10.0);
+}
+
+TEST(FixVariance, TheQualityTableIsConfiguredByNameAndChecked) {
+  const Config c = parse_config(nlohmann::json::parse(R"({"navigation": {"fix_quality": {
+      "rtk_fixed": {"sd_m": 0.05, "gps_bias": true}, "dead_reckoning": {"use": true}},
+      "hdop_reference": 1.0}})"),
+                                "quality.json");
+  const NavigationConfig& n = c.navigation;
+  EXPECT_EQ(n.fix_quality[4].sd_m, 0.05);
+  EXPECT_TRUE(n.fix_quality[4].gps_bias);
+  EXPECT_TRUE(n.fix_quality[6].use);
+  EXPECT_FALSE(n.fix_quality[7].use);  // untouched: the default
+  // fix_use: the quality's σ, its own (GST) σ first, HDOP scaling only of the quality's σ.
+  EXPECT_EQ(fix_use(n, 4.0, kNoValue, 0.8).sd_m, 0.05);
+  EXPECT_EQ(fix_use(n, 4.0, 0.01, 3.0).sd_m, 0.01);
+  EXPECT_DOUBLE_EQ(fix_use(n, 1.0, kNoValue, 2.0).sd_m, 2.0 * kFixWhiteSdM);
+  EXPECT_EQ(fix_use(n, kNoValue, kNoValue, kNoValue).sd_m, kFixWhiteSdM);  // no quality: autonomous
+  EXPECT_FALSE(fix_use(n, 0.0, 0.01, 1.0).use);
+  EXPECT_FALSE(fix_use(default_config().navigation, 6.0, kNoValue, 1.0).use);
+  EXPECT_FALSE(fix_use(default_config().navigation, 4.0, kNoValue, 1.0).gps_bias);
+  expect_navigation_value_refused("fix_quality", R"({"invalid": {"use": true}})",
+                                  "fix_quality.invalid");
+  expect_navigation_value_refused("fix_quality", R"({"rtk_float": {"sd_m": -1}})",
+                                  "fix_quality.rtk_float.sd_m");
+  expect_navigation_value_refused("hdop_reference", "0", "hdop_reference");
 }
 
 }  // namespace
