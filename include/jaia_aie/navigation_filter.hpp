@@ -135,8 +135,7 @@ class NavigationFilter {
   }
 
   /// GPS fix in the local plane [m] with the per-axis variances of its white part [m²]; with
-  /// gps_bias (and `with_gps_bias`: false for a fix whose error is white at its variance, an RTK
-  /// fix) the fix is predicted as position + b_gps.
+  /// gps_bias and with_gps_bias (false: an RTK fix, white) the fix is position + b_gps.
   Status fuse_gps(const Scalar& north, const Scalar& east, const Scalar& variance_north,
                   const Scalar& variance_east, bool with_gps_bias = true) noexcept {
     using std::isfinite;
@@ -264,8 +263,8 @@ class NavigationFilter {
  private:
   /// The GPS fix's measurement model: its Jacobian and the predicted fix.
   void gps_model(Eigen::Matrix<Scalar, 2, kStates>& H, Vector2& predicted,
-                 bool with_gps_bias) const noexcept {
-    detail::gps_measurement_model(x_, settings_.gps_bias && with_gps_bias, H, predicted);
+                 bool bias) const noexcept {
+    detail::gps_measurement_model(x_, settings_.gps_bias && bias, H, predicted);
   }
   struct Unchecked {};
   using SensorState = detail::NavigationSensorState<Scalar>;
