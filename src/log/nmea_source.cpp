@@ -231,7 +231,7 @@ void NmeaSource::forgive_last_line() {
   if (last_line_bad_ == nullptr) return;
   --*last_line_bad_;
   ++partial_last_line_;
-  if (bad_checksum_ + malformed_ + not_sentence_ == 0) first_bad_.clear();
+  // first_bad_ stays: a log with nothing usable names it in its error.
   last_line_bad_ = nullptr;
 }
 
