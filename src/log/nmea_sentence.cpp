@@ -268,6 +268,11 @@ Sentence decode(std::string_view line) {
       s.variation_deg = kNaN;
   while (!line.empty() && (line.back() == '\r' || line.back() == '\n' || line.back() == ' '))
     line.remove_suffix(1);
+  if (!line.empty() && line[0] == '!') {  // encapsulated (AIS VDM, ...): well-formed, not read
+    s.verdict = Verdict::kUnknownId;
+    s.reason = "an encapsulated sentence ('!'), which jaia-aie does not read";
+    return s;
+  }
   if (line.empty() || line[0] != '$') {
     s.reason = "expected a sentence beginning with '$'";
     return s;

@@ -84,6 +84,8 @@ TEST(NmeaSentence, ChecksumsAreVerifiedAndFieldsDecoded) {
   EXPECT_EQ(log::nmea::decode(nf::sentence("GPGGA,256000.00,2234.1,N,11430.0,E,1,9,1,,")).verdict,
             Verdict::kMalformed);  // hour 25
   EXPECT_EQ(log::nmea::decode("21235.20,A,2234.14,N*17").verdict, Verdict::kNotSentence);
+  EXPECT_EQ(log::nmea::decode("!AIVDM,1,1,,A,13aG?P0P00PD;88MD5MTDww@2<0L,0*23").verdict,
+            Verdict::kUnknownId);
 }
 
 TEST(NmeaSentence, SpeedIsConvertedFromKnotsAndHeadingsFromMagnetic) {
