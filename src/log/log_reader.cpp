@@ -16,6 +16,7 @@
 #include "log/grid_reader.hpp"
 #include "log/hdf5_source.hpp"
 #include "log/log_format.hpp"
+#include "log/nmea_source.hpp"
 #include "log/progress.hpp"
 #include "log/ulog_source.hpp"
 
@@ -26,8 +27,8 @@ namespace log {
 namespace {
 
 constexpr const char* kReadableFormats =
-    "(jaia-aie reads CSV logs, Jaia Data Vision exports, goby_log_tool HDF5 logs, PX4 ULog and "
-    "ArduPilot DataFlash logs; docs/formats.md)";
+    "(jaia-aie reads CSV logs, Jaia Data Vision exports, goby_log_tool HDF5 logs, NMEA 0183, "
+    "PX4 ULog and ArduPilot DataFlash logs; docs/formats.md)";
 
 }  // namespace
 
@@ -42,13 +43,12 @@ LogSummary GridReader::run() {
                          ": an HDF5 file cannot be read from standard input (HDF5 needs to seek "
                          "in the file): give the file's path instead of '-'");
       return run_source(*open_hdf5_source(path_, config_));
+    case LogFormat::kNmea:
+      return run_source(*open_nmea_source(input, config_));
     case LogFormat::kULog:
       return run_source(*open_ulog_source(input, config_));
     case LogFormat::kDataFlash:
       return run_source(*open_dataflash_source(input, config_));
-    case LogFormat::kNmea:
-      throw InputError(input.name() + ": a " + format_name(input.format().format) +
-                       " log: this version of jaia-aie does not read it yet " + kReadableFormats);
     case LogFormat::kMavlinkTlog:
       throw InputError(input.name() + ": " + input.format().what +
                        ", not read by jaia-aie: read the vehicle's own DataFlash log, or extract "
@@ -120,6 +120,8 @@ LogSummary GridReader::run_source(RowSource& source) {
   }
   summary_.skipped = source.skipped();
   if (!summary_.skipped.empty()) warn(summary_.file + ": " + source.skipped_note());
+  summary_.format_counts = source.counts();
+  for (const std::string& note : source.closing_notes()) warn(summary_.file + ": " + note);
   finish();
   summary_.bytes = source.bytes();
   return summary_;
@@ -157,9 +159,12 @@ void GridReader::forward_samples(const Row& row, double t) {
   const auto& value = row.value;
   LogSample samples[LogSample::kKinds];
   int count = 0;
-  if (std::isfinite(value[kLat]) && std::isfinite(value[kLon]) &&
-      !(std::isfinite(value[kGpsMode]) && value[kGpsMode] < 2.0))
-    samples[count++] = {LogSample::kFix, t, value[kLat], value[kLon]};
+  if (usable_fix(value)) {
+    LogSample& fix = samples[count++] = {LogSample::kFix, t, value[kLat], value[kLon]};
+    fix.gps_quality = static_cast<float>(value[kGpsQuality]);
+    fix.fix_sd_m = static_cast<float>(value[kFixSd]);
+    fix.hdop = static_cast<float>(value[kHdop]);
+  }
   if (std::isfinite(value[kHeading]))
     samples[count++] = {LogSample::kHeading, t, wrap_360(value[kHeading]), 0.0};
   if (std::isfinite(value[kSog])) samples[count++] = {LogSample::kSog, t, value[kSog], 0.0};
@@ -195,11 +200,19 @@ void GridReader::forward_samples(const Row& row, double t) {
   }
 }
 
+bool GridReader::usable_fix(const std::array<double, kFieldCount>& value) const {
+  return std::isfinite(value[kLat]) && std::isfinite(value[kLon]) &&
+         !(std::isfinite(value[kGpsMode]) && value[kGpsMode] < 2.0) &&
+         fix_use(config_.navigation, value[kGpsQuality], value[kFixSd], value[kHdop]).use;
+}
+
 void GridReader::add_samples(const Row& row, double t) {
   const auto& value = row.value;
   if (std::isfinite(value[kLat]) && std::isfinite(value[kLon])) {
     if (std::isfinite(value[kGpsMode]) && value[kGpsMode] < 2.0) {
       ++summary_.fixes_rejected_gps_mode;
+    } else if (!usable_fix(value)) {
+      ++summary_.fixes_rejected_quality;
     } else {
       ++summary_.fixes;
       if (!resampler_.has_origin()) {
@@ -251,7 +264,11 @@ void GridReader::finish() {
         summary_.file, line_number_, 0,
         summary_.fixes == 0
             ? "no usable fix in the log (expected rows with both latitude and longitude" +
-                  std::string(summary_.fixes_rejected_gps_mode > 0 ? " and gps_mode >= 2)" : ")")
+                  std::string(summary_.fixes_rejected_gps_mode > 0 ? " and gps_mode >= 2" : "") +
+                  std::string(summary_.fixes_rejected_quality > 0
+                                  ? "; " + std::to_string(summary_.fixes_rejected_quality) +
+                                        " fixes of a gps_quality navigation.fix_quality rejects)"
+                                  : ")")
             : "no heading in the log at or after the first fix: the grid needs both a fix and a "
               "heading");
   }

@@ -42,6 +42,11 @@ struct LogSummary {
   /// Binary logs (DataFlash): what was skipped, by reason (lost_sync, bytes_skipped,
   /// unknown_type, bad_format, truncated_bytes, out_of_order; docs/formats.md).
   std::map<std::string, std::int64_t> skipped;
+  /// What a non-CSV reader counted (RowSource::counts; NMEA: sentences read, bad ones, ...).
+  std::map<std::string, std::int64_t> format_counts;
+  /// Fixes dropped because their gps_quality is one the configuration does not use
+  /// (navigation.fix_quality; 0, invalid, always).
+  std::int64_t fixes_rejected_quality = 0;
   double origin_lat_deg = 0.0, origin_lon_deg = 0.0;  ///< NaN until a fix was read
   /// The first grid time in the log's own clock, seconds (time_s) or seconds since the epoch
   /// (time_us / 1e6); NaN if the grid never started.

@@ -27,6 +27,10 @@ class RowSource {
   /// sentence saying so (a warning); empty when nothing was.
   virtual std::map<std::string, std::int64_t> skipped() const { return {}; }
   virtual std::string skipped_note() const { return {}; }
+  /// After the last row: what the format counted (summary.json's input.format_counts: NMEA's
+  /// bad sentences, ...) and the warnings that go with them.
+  virtual std::map<std::string, std::int64_t> counts() const { return {}; }
+  virtual std::vector<std::string> closing_notes() const { return {}; }
 };
 
 }  // namespace jaia_aie::log

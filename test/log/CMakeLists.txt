@@ -5,7 +5,8 @@
 jaia_aie_add_gtest(jaia_aie_log_tests
   SOURCES csv_dialect_test.cpp log_reader_test.cpp log_reader_columns_test.cpp log_format_test.cpp
           tangent_plane_test.cpp increment_builder_test.cpp spill_tmpdir_test.cpp
-          csv_foreign_test.cpp plausibility_shipped_test.cpp ulog_test.cpp
+          csv_foreign_test.cpp plausibility_shipped_test.cpp ulog_test.cpp nmea_test.cpp
+          nmea_realdata_test.cpp
   LIBS jaia_aie_log jaia_aie_sim GeographicLib::GeographicLib
   LABELS log SANITIZE_AT_O0)
 target_compile_definitions(jaia_aie_log_tests PRIVATE
@@ -57,3 +58,10 @@ add_test(NAME hdf5_cli
           $<TARGET_FILE:jaia-aie-h5-fixture> ${CMAKE_CURRENT_BINARY_DIR}/hdf5_cli_work
           ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(hdf5_cli PROPERTIES LABELS log)
+
+# The NMEA 0183 reader through the built CLI: a simulated log written as sentences from standard
+# input and from a file, bad lines counted, a log without a fix refused (docs/formats.md).
+add_test(NAME nmea_cli
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/nmea_cli_test.sh $<TARGET_FILE:jaia-aie>
+          ${CMAKE_CURRENT_BINARY_DIR}/nmea_cli_work ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(nmea_cli PROPERTIES LABELS log)
