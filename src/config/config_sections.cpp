@@ -241,56 +241,58 @@ json ulog_json(const ULogConfig& ulog) {
           {"rudder_channel", ulog.rudder_channel ? json(*ulog.rudder_channel) : json(nullptr)},
           {"pwm_neutral_us", ulog.pwm_neutral_us},
           {"pwm_span_us", ulog.pwm_span_us}};
-  // ---- The DataFlash reader's block ("dataflash": {"heading": ..., "channels": {...}}) ----
+}
 
-  void parse_dataflash(const JsonObject& node, DataFlashConfig& dataflash) {
-    node.allow_only({"heading", "magnetic_declination_deg", "channels"});
-    if (node.has("heading")) {
-      const char* const expected = "\"att\", \"ahr2\" or \"mag\"";
-      const std::string source = node.member("heading").text(expected);
-      if (source != "att" && source != "ahr2" && source != "mag")
-        node.member("heading").fail_expected(expected);
-      dataflash.heading = source == "mag"    ? DataFlashHeading::kMag
-                          : source == "ahr2" ? DataFlashHeading::kAhr2
-                                             : DataFlashHeading::kAtt;
-    }
-    if (node.has("magnetic_declination_deg") && !node.json()["magnetic_declination_deg"].is_null())
-      dataflash.magnetic_declination_deg =
-          node.member("magnetic_declination_deg")
-              .number(rule::range(-180.0, 180.0).described(" (degrees, east positive)"));
-    if (dataflash.heading == DataFlashHeading::kMag && !dataflash.magnetic_declination_deg)
-      node.fail("magnetic_declination_deg",
-                "the MAG heading is magnetic: give the declination (degrees, east positive) to "
-                "turn it into the true heading the filters need");
-    if (node.has("channels")) {
-      const JsonObject channels = node.object("channels");
-      channels.allow_only({"throttle", "steering", "throttle_left", "throttle_right"});
-      // RCOU carries C1..C14; 0 leaves the role to the log's SERVOn_FUNCTION.
-      dataflash.throttle_channel = channels.integer("throttle", dataflash.throttle_channel, 0, 14);
-      dataflash.steering_channel = channels.integer("steering", dataflash.steering_channel, 0, 14);
-      dataflash.throttle_left_channel =
-          channels.integer("throttle_left", dataflash.throttle_left_channel, 0, 14);
-      dataflash.throttle_right_channel =
-          channels.integer("throttle_right", dataflash.throttle_right_channel, 0, 14);
-      if ((dataflash.throttle_left_channel == 0) != (dataflash.throttle_right_channel == 0))
-        node.fail("channels", "skid steer needs both throttle_left and throttle_right");
-    }
-  }
+// ---- The DataFlash reader's block ("dataflash": {"heading": ..., "channels": {...}}) ----
 
-  json dataflash_json(const DataFlashConfig& dataflash) {
-    const char* heading = dataflash.heading == DataFlashHeading::kMag    ? "mag"
-                          : dataflash.heading == DataFlashHeading::kAhr2 ? "ahr2"
-                                                                         : "att";
-    json out = {{"heading", heading},
-                {"channels",
-                 {{"throttle", dataflash.throttle_channel},
-                  {"steering", dataflash.steering_channel},
-                  {"throttle_left", dataflash.throttle_left_channel},
-                  {"throttle_right", dataflash.throttle_right_channel}}}};
-    out["magnetic_declination_deg"] = dataflash.magnetic_declination_deg
-                                          ? json(*dataflash.magnetic_declination_deg)
-                                          : json(nullptr);
-    return out;
+void parse_dataflash(const JsonObject& node, DataFlashConfig& dataflash) {
+  node.allow_only({"heading", "magnetic_declination_deg", "channels"});
+  if (node.has("heading")) {
+    const char* const expected = "\"att\", \"ahr2\" or \"mag\"";
+    const std::string source = node.member("heading").text(expected);
+    if (source != "att" && source != "ahr2" && source != "mag")
+      node.member("heading").fail_expected(expected);
+    dataflash.heading = source == "mag"    ? DataFlashHeading::kMag
+                        : source == "ahr2" ? DataFlashHeading::kAhr2
+                                           : DataFlashHeading::kAtt;
   }
+  if (node.has("magnetic_declination_deg") && !node.json()["magnetic_declination_deg"].is_null())
+    dataflash.magnetic_declination_deg =
+        node.member("magnetic_declination_deg")
+            .number(rule::range(-180.0, 180.0).described(" (degrees, east positive)"));
+  if (dataflash.heading == DataFlashHeading::kMag && !dataflash.magnetic_declination_deg)
+    node.fail("magnetic_declination_deg",
+              "the MAG heading is magnetic: give the declination (degrees, east positive) to "
+              "turn it into the true heading the filters need");
+  if (node.has("channels")) {
+    const JsonObject channels = node.object("channels");
+    channels.allow_only({"throttle", "steering", "throttle_left", "throttle_right"});
+    // RCOU carries C1..C14; 0 leaves the role to the log's SERVOn_FUNCTION.
+    dataflash.throttle_channel = channels.integer("throttle", dataflash.throttle_channel, 0, 14);
+    dataflash.steering_channel = channels.integer("steering", dataflash.steering_channel, 0, 14);
+    dataflash.throttle_left_channel =
+        channels.integer("throttle_left", dataflash.throttle_left_channel, 0, 14);
+    dataflash.throttle_right_channel =
+        channels.integer("throttle_right", dataflash.throttle_right_channel, 0, 14);
+    if ((dataflash.throttle_left_channel == 0) != (dataflash.throttle_right_channel == 0))
+      node.fail("channels", "skid steer needs both throttle_left and throttle_right");
+  }
+}
+
+json dataflash_json(const DataFlashConfig& dataflash) {
+  const char* heading = dataflash.heading == DataFlashHeading::kMag    ? "mag"
+                        : dataflash.heading == DataFlashHeading::kAhr2 ? "ahr2"
+                                                                       : "att";
+  json out = {{"heading", heading},
+              {"channels",
+               {{"throttle", dataflash.throttle_channel},
+                {"steering", dataflash.steering_channel},
+                {"throttle_left", dataflash.throttle_left_channel},
+                {"throttle_right", dataflash.throttle_right_channel}}}};
+  out["magnetic_declination_deg"] = dataflash.magnetic_declination_deg
+                                        ? json(*dataflash.magnetic_declination_deg)
+                                        : json(nullptr);
+  return out;
+}
 
 }  // namespace jaia_aie::config_sections
