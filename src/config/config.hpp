@@ -274,7 +274,6 @@ struct Config {
   bool drop_repeated_fixes = false;
   Hdf5Config hdf5;            ///< the HDF5 reader's dataset paths and heading source
   ULogConfig ulog;            ///< the PX4 ULog reader's instance and output channels
-  Hdf5Config hdf5;            ///< the HDF5 reader's dataset paths and heading source
   DataFlashConfig dataflash;  ///< the DataFlash reader's heading source and channel roles
   ChannelConfig surge;
   ChannelConfig heading;
