@@ -277,10 +277,95 @@ class StepGrid {
   std::int64_t gaps_ = 0, skipped_steps_ = 0;
 };
 
+/// The direction of travel along the heading, which signs ΔS (docs/algorithm.md §2, "Signed
+/// increments"): a boat going astern has negative increments, so its input estimate is negative
+/// too. The evidence is the path of the last kWindow steps (consecutive, every position and
+/// heading known): its length L = Σ |Δr_j| and its along-heading part A = Σ Δr_j · h_j, with h_j
+/// the unit heading halfway through step j (so a boat spinning on the spot is judged step by
+/// step, not by the heading at the window's ends), with hysteresis:
+///   * it counts only when the boat moved at least kMinPath_m over the window, by the fixes and
+///     by the speed over ground where the log has it (a boat drifting at 0.05 m/s moves 0.2 m);
+///   * astern needs A / L < cos 105°, ahead A / L > cos 75°: a boat crabbing 70° stays ahead,
+///     and between the two the last direction holds. Fix noise adds to L, not to A, so it pulls
+///     A / L towards 0, into the band;
+///   * the new direction must be seen kConfirmations steps in a row.
+/// It starts ahead and keeps its direction across gaps and steps without evidence.
+class TravelDirection {
+ public:
+  static constexpr int kWindow = 5;                  ///< steps (2.7 s at T = 0.546 s)
+  static constexpr double kMinPath_m = 0.6;          ///< over the window: 0.22 m/s at T = 0.546 s
+  static constexpr double kAsternCosine = -0.25882;  ///< cos 105°
+  static constexpr double kAheadCosine = 0.25882;    ///< cos 75°
+  static constexpr int kConfirmations = 2;
+
+  /// Step k's position, heading and ∫ sog dt (NaN where unknown); returns +1 (ahead) or −1.
+  double update(std::int64_t k, double north_m, double east_m, double heading_rad,
+                double sog_integral_m) noexcept {
+    Step& step = steps_[slot(k)];
+    step = Step{};
+    step.k = k;
+    if (k == previous_.k + 1) {
+      const double dn = north_m - previous_.north, de = east_m - previous_.east;
+      const double half_turn = 0.5 * wrap_pi(heading_rad - previous_.heading);
+      const double mid_heading = previous_.heading + half_turn;
+      step.length = std::sqrt(dn * dn + de * de);
+      step.along = dn * std::cos(mid_heading) + de * std::sin(mid_heading);
+      step.sog_path = sog_integral_m - previous_.sog_integral;
+    }
+    previous_ = {k, north_m, east_m, heading_rad, sog_integral_m};
+    const int seen = evidence(k);
+    if (seen == 0 || seen == sign_) {
+      candidate_count_ = 0;
+    } else if (++candidate_count_ >= kConfirmations) {
+      sign_ = seen;
+      candidate_count_ = 0;
+    }
+    return static_cast<double>(sign_);
+  }
+  double sign() const noexcept { return static_cast<double>(sign_); }
+
+ private:
+  struct Step {
+    std::int64_t k = -1;
+    double length = kNaN, along = kNaN, sog_path = kNaN;
+  };
+  struct Sample {
+    std::int64_t k = -2;
+    double north = kNaN, east = kNaN, heading = kNaN, sog_integral = kNaN;
+  };
+  static std::size_t slot(std::int64_t k) noexcept {
+    return static_cast<std::size_t>(k % kWindow);  // k >= 0
+  }
+
+  // +1 ahead, −1 astern, 0 no evidence, from the window of steps ending at k.
+  int evidence(std::int64_t k) const noexcept {
+    double length = 0.0, along = 0.0, sog_path = 0.0;
+    for (std::int64_t j = k - kWindow + 1; j <= k; ++j) {
+      if (j < 0) return 0;
+      const Step& step = steps_[slot(j)];
+      if (step.k != j) return 0;
+      length += step.length;
+      along += step.along;
+      sog_path += step.sog_path;
+    }
+    if (!(length >= kMinPath_m) || !std::isfinite(along)) return 0;  // NaN too
+    if (std::isfinite(sog_path) && sog_path < kMinPath_m) return 0;
+    const double cosine = along / length;
+    if (cosine < kAsternCosine) return -1;
+    if (cosine > kAheadCosine) return 1;
+    return 0;
+  }
+
+  std::array<Step, kWindow> steps_{};
+  Sample previous_;
+  int sign_ = 1;
+  int candidate_count_ = 0;
+};
+
 /// The measured increments of a grid step.
 struct StepIncrements {
-  double dS_gps_difference_m = kNaN;  ///< |r_k − r_{k−1}| in the plane
-  double dS_sog_m = kNaN;             ///< T × the mean interpolated speed over the step
+  double dS_gps_difference_m = kNaN;  ///< ±|r_k − r_{k−1}| in the plane (sign: TravelDirection)
+  double dS_sog_m = kNaN;             ///< ±T × the mean interpolated speed over the step
   double dtheta_rad = kNaN;           ///< wrap(θ_k − θ_{k−1})
 };
 
@@ -290,12 +375,13 @@ class IncrementRule {
   StepIncrements next(std::int64_t k, double north_m, double east_m, double heading_rad,
                       double sog_integral_m) noexcept {
     StepIncrements out;
+    const double sign = direction_.update(k, north_m, east_m, heading_rad, sog_integral_m);
     if (!(k == 0 || k != previous_k_ + 1)) {  // not the first step nor the first after a gap
       out.dS_gps_difference_m =
-          plane_distance(north_m - previous_north_m_, east_m - previous_east_m_);
+          sign * plane_distance(north_m - previous_north_m_, east_m - previous_east_m_);
       // Every sample inside the step counts, not only the two ends (a 5 Hz log has two or three
       // inside a 0.546 s step).
-      out.dS_sog_m = sog_integral_m - previous_sog_integral_m_;
+      out.dS_sog_m = sign * (sog_integral_m - previous_sog_integral_m_);
       out.dtheta_rad = wrap_pi(heading_rad - previous_heading_rad_);
     }
     previous_k_ = k;
@@ -307,6 +393,7 @@ class IncrementRule {
   }
 
  private:
+  TravelDirection direction_;
   std::int64_t previous_k_ = 0;
   double previous_north_m_ = 0.0, previous_east_m_ = 0.0, previous_heading_rad_ = 0.0;
   double previous_sog_integral_m_ = 0.0;

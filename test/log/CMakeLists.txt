@@ -5,6 +5,7 @@
 jaia_aie_add_gtest(jaia_aie_log_tests
   SOURCES csv_dialect_test.cpp log_reader_test.cpp log_reader_columns_test.cpp
           tangent_plane_test.cpp increment_builder_test.cpp spill_tmpdir_test.cpp
+          travel_direction_test.cpp
   LIBS jaia_aie_log GeographicLib::GeographicLib
   LABELS log SANITIZE_AT_O0)
 target_compile_definitions(jaia_aie_log_tests PRIVATE

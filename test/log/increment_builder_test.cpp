@@ -167,6 +167,32 @@ TEST(IncrementBuilder, EveryGridRuleGivesReplaysGrid) {
   EXPECT_EQ(summary.gaps, 1);  // the rule is exercised, not only agreed on
 }
 
+TEST(IncrementBuilder, ReversingBoatGivesReplaysSignedGrid) {
+  // 60 s at 5 Hz, heading 40° throughout: 20 s ahead at 1.2 m/s, 20 s astern at 0.8 m/s, 20 s
+  // ahead again; SOG is unsigned, as a GPS gives it.
+  std::ostringstream log;
+  log.precision(17);
+  log << "time_s,lat_deg,lon_deg,sog_mps,heading_deg\n";
+  const double heading = 40.0 * kRadiansPerDegree;
+  double along = 0.0;
+  for (int i = 0; i <= 300; ++i) {
+    const double t = 0.2 * i;
+    const double speed = t < 20.0 ? 1.2 : t < 40.0 ? -0.8 : 1.2;
+    if (i > 0) along += 0.2 * speed;
+    log << t << ',' << 42.0 + along * std::cos(heading) / 111000.0 << ','
+        << -71.0 + along * std::sin(heading) / 82000.0 << ',' << std::fabs(speed) << ",40\n";
+  }
+  ScratchDir dir;
+  const std::string path = dir.write("reversing.csv", log.str());
+  expect_replay_grid(path, SurgeMeasurement::kGpsDifference);
+  expect_replay_grid(path, SurgeMeasurement::kSog);
+  // The sign rule is exercised, not only agreed on: astern steps are negative.
+  int negative = 0;
+  for (const GridStep& g : read_grid(path, default_config()))
+    if (g.dS_sog_m < 0.0 && g.dS_gps_difference_m < 0.0) ++negative;
+  EXPECT_GT(negative, 20);  // of ~37 astern steps, less the detection's lag
+}
+
 TEST(IncrementBuilder, RefusesWhatReplayWouldReject) {
   auto builder = IncrementBuilder<64>::create(IncrementBuilderSettings{});
   ASSERT_TRUE(builder.has_value());
