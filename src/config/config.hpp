@@ -91,6 +91,10 @@ struct NavigationConfig {
   bool compass_bias = true;
   /// The compass bias's prior σ (its P0), kCompassBiasSdDeg by default.
   double compass_bias_sd_deg = kCompassBiasSdDeg;
+  /// The compass's mounting offset [deg]: added to every logged heading as it is read, before
+  /// the grid, the increments and the navigation filter (a compass or dual-antenna baseline not
+  /// along the keel). The constant part of heading − course; the crab is the varying part.
+  double heading_offset_deg = 0.0;
   /// The σ of a compass heading's error the filter assumes; unset (null): compass_sd_deg().
   std::optional<double> heading_sd_deg;
   /// Doppler speed over ground (u-blox M8: 0.05 m/s); the course's σ is this over the speed.

@@ -96,6 +96,9 @@ void parse_navigation(const JsonObject& node, NavigationConfig& n) {
        })},
       {"compass_bias", [&n](const JsonValue& v) { n.compass_bias = boolean(v); }},
       {"compass_bias_sd_deg", bind_number(n.compass_bias_sd_deg, rule::positive())},
+      {"heading_offset_deg",
+       bind_number(n.heading_offset_deg,
+                   rule::finite().described(" (degrees, added to every compass heading)"))},
       {"yaw_noise_schedule",
        bind_object({
            {"enabled",
@@ -132,6 +135,7 @@ json navigation_json(const NavigationConfig& n) {
             {"time_constant_s", n.gps_bias_time_constant_s}}},
           {"compass_bias", n.compass_bias},
           {"compass_bias_sd_deg", n.compass_bias_sd_deg},
+          {"heading_offset_deg", n.heading_offset_deg},
           {"yaw_noise_schedule",
            {{"enabled", n.yaw_schedule ? json(*n.yaw_schedule) : json(nullptr)},
             {"quiet_noise", optional_json(n.yaw_quiet_noise)},

@@ -115,6 +115,8 @@ void GridReader::parse_row(std::string_view line) {
 
 void GridReader::accept_row(Row& row) {
   check_ranges(row);
+  // The compass's mounting offset (navigation.heading_offset_deg), before any use of the heading.
+  row.value[kHeading] += config_.navigation.heading_offset_deg;
   const double t = row_time(row);
   resampler_.begin_row(t);
   add_samples(row, t);

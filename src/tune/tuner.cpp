@@ -8,6 +8,7 @@
 
 #include "common/errors.hpp"
 #include "common/number_format.hpp"
+#include "jaia_aie/angles.hpp"
 #include "tune/objective.hpp"
 #include "tune/parameters.hpp"
 #include "tune/search.hpp"
@@ -134,6 +135,32 @@ ChannelConfig tune_aie(ChannelSearch& search, const ChannelConfig& start, const 
   return best.config;
 }
 
+/// The noise scales follow the increments' spread: increments that hardly vary (a boat that never
+/// moves or turns) would scale the noise to nothing (10⁻²⁹⁸), so tune refuses them. The floors are
+/// below any sensor's noise per step: 5 mm of path (an RTK fix), 0.01° of heading.
+void refuse_without_motion(const std::string& file, Channel channel, const ChannelSeries& series) {
+  double sum = 0.0, sum_squares = 0.0;
+  std::int64_t n = 0;
+  for (double y : series.measured) {
+    if (!std::isfinite(y)) continue;
+    sum += y;
+    sum_squares += y * y;
+    ++n;
+  }
+  const double mean = n > 0 ? sum / static_cast<double>(n) : 0.0;
+  const double sd =
+      n > 1 ? std::sqrt(std::max(sum_squares / static_cast<double>(n) - mean * mean, 0.0)) : 0.0;
+  const bool surge = channel == Channel::kSurge;
+  const double floor = surge ? 0.005 : 0.01 * kRadiansPerDegree;
+  if (sd >= floor) return;
+  throw InputError(file + ": the " + channel_name(channel) + " increments hardly vary (sd " +
+                   shortest(surge ? sd : sd / kRadiansPerDegree) + (surge ? " m" : "°") +
+                   " per step, below " + (surge ? "0.005 m" : "0.01°") + "): the vehicle " +
+                   (surge ? "never moves" : "never turns") +
+                   " in this log, and noise cannot be tuned without motion; choose other channels "
+                   "with --channels");
+}
+
 }  // namespace
 
 void parse_channels(const std::string& list, const std::string& option, TuneOptions& options) {
@@ -161,7 +188,13 @@ TuneResult tune(const TuneLog& log, const Config& base, const TuneOptions& optio
   SearchProgress progress(options.progress);
   TuneResult result;
   result.config = base;
-  if (options.prefer_sog && log.summary.has_sog &&
+  // SOG when the log has it as data: a sog_mps column left empty (a converted log) is none, and
+  // so is one that covers fewer steps than the GPS differences do.
+  const std::int64_t sog_steps =
+      channel_series(log, Channel::kSurge, SurgeMeasurement::kSog).measurements;
+  const std::int64_t gps_steps =
+      channel_series(log, Channel::kSurge, SurgeMeasurement::kGpsDifference).measurements;
+  if (options.prefer_sog && sog_steps >= kMinimumMeasurements && sog_steps >= gps_steps / 2 &&
       std::find(options.channels.begin(), options.channels.end(), Channel::kSurge) !=
           options.channels.end())
     result.config = with_surge_measurement(base, SurgeMeasurement::kSog);
@@ -174,6 +207,7 @@ TuneResult tune(const TuneLog& log, const Config& base, const TuneOptions& optio
                        " (" + shortest(static_cast<double>(kMinimumMeasurements) * base.step_s) +
                        " s of log at step_s " + shortest(base.step_s) + ")");
     }
+    refuse_without_motion(log.summary.file, channel, series);
     const std::int64_t evaluations_before = progress.evaluations();
     const ChannelConfig start = result.config.channel(channel);
     const DataScales scales = data_scales(start, base.step_s, series.measured);
@@ -250,6 +284,17 @@ nlohmann::json TuneResult::to_json() const {
                         {"surge_measurement", surge_measurement_name(config.surge.measurement)},
                         {"evaluations", evaluations},
                         {"wall_time_s", wall_time_s}};
+  if (heading_offset) {
+    out["heading_offset"] = {{"estimate_deg", heading_offset->offset_deg},
+                             {"samples", heading_offset->samples},
+                             {"source", heading_offset->from_cog ? "cog" : "fixes"},
+                             {"spread_deg", heading_offset->spread_deg},
+                             {"applied", heading_offset_applied},
+                             {"written_deg", config.navigation.heading_offset_deg}};
+    if (!heading_offset_note.empty()) out["heading_offset"]["note"] = heading_offset_note;
+  } else {
+    out["heading_offset"] = {{"note", heading_offset_note}};
+  }
   if (navigation) out["navigation"] = navigation->to_json(config);
   if (!navigation_skipped.empty()) out["navigation"] = {{"skipped", navigation_skipped}};
   return out;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "tune/heading_offset.hpp"
 #include "tune/nav_tuner.hpp"
 #include "tune/tune_log.hpp"
 
@@ -59,6 +60,10 @@ struct TuneResult {
   std::vector<ChannelTuning> channels;
   std::optional<NavigationTuning> navigation;
   std::string navigation_skipped;  ///< why the navigation filter was not tuned, if it was not
+  /// The heading offset found in the log (heading_offset.hpp), and whether `config` has it.
+  std::optional<HeadingOffsetEstimate> heading_offset;
+  bool heading_offset_applied = false;
+  std::string heading_offset_note;  ///< why it was not applied, if it was not
   std::int64_t evaluations = 0;
   double wall_time_s = 0.0;
 

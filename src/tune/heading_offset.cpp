@@ -1,0 +1,97 @@
+#include "tune/heading_offset.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/geodesy.hpp"
+#include "jaia_aie/angles.hpp"
+
+namespace jaia_aie::tune {
+
+namespace {
+
+double wrap_180(double deg) { return std::remainder(deg, 360.0); }
+
+/// Circular median: the circular mean is the centre, and the median of the differences from it
+/// (unwrapped around it) the answer; robust to a minority of runs astern (differences near 180°).
+HeadingOffsetEstimate circular_median(std::vector<double> d, bool from_cog) {
+  double s = 0.0, c = 0.0;
+  for (double x : d) {
+    s += std::sin(x * kRadiansPerDegree);
+    c += std::cos(x * kRadiansPerDegree);
+  }
+  const double centre = std::atan2(s, c) / kRadiansPerDegree;
+  for (double& x : d) x = wrap_180(x - centre);
+  auto middle = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
+  std::nth_element(d.begin(), middle, d.end());
+  HeadingOffsetEstimate out;
+  out.offset_deg = wrap_180(centre + *middle);
+  out.samples = static_cast<std::int64_t>(d.size());
+  out.from_cog = from_cog;
+  const double median = *middle;
+  for (double& x : d) x = std::fabs(x - median);
+  std::nth_element(d.begin(), middle, d.end());
+  out.spread_deg = *middle;
+  return out;
+}
+
+}  // namespace
+
+std::optional<HeadingOffsetEstimate> estimate_heading_offset(
+    const std::vector<LogSample>& samples) {
+  // The newest heading and SOG at each sample; a comparison needs both within 0.5 s.
+  constexpr double kStale = 0.5;
+  double heading = 0.0, heading_t = -1e300, sog = 0.0, sog_t = -1e300;
+  std::vector<double> from_cog;
+  struct Fix {
+    double t, lat, lon, heading;
+  };
+  std::vector<Fix> fixes;
+  for (const LogSample& s : samples) {
+    switch (s.kind) {
+      case LogSample::kHeading:
+        heading = s.a;
+        heading_t = s.t_s;
+        break;
+      case LogSample::kSog:
+        sog = s.a;
+        sog_t = s.t_s;
+        break;
+      case LogSample::kCog:
+        if (s.t_s - heading_t <= kStale && s.t_s - sog_t <= kStale && sog >= kUnderWaySpeedMps)
+          from_cog.push_back(wrap_180(s.a - heading));
+        break;
+      case LogSample::kFix:
+        if (s.t_s - heading_t <= kStale) fixes.push_back({s.t_s, s.a, s.b, heading});
+        break;
+      default:
+        break;
+    }
+  }
+  if (static_cast<std::int64_t>(from_cog.size()) >= kMinimumOffsetSamples)
+    return circular_median(std::move(from_cog), true);
+  // The course of the fixes over 2 s (a fix's noise is small against 1.6 m or more), against
+  // the circular mean of the headings at its ends.
+  constexpr double kBaseline = 2.0;
+  std::vector<double> from_fixes;
+  if (fixes.empty()) return std::nullopt;
+  const LocalPlane plane(fixes.front().lat, fixes.front().lon);
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < fixes.size(); ++i) {
+    while (j < i && fixes[i].t - fixes[j + 1].t >= kBaseline) ++j;
+    const double dt = fixes[i].t - fixes[j].t;
+    if (dt < kBaseline || dt > 2.0 * kBaseline) continue;
+    double n0 = 0.0, e0 = 0.0, n1 = 0.0, e1 = 0.0;
+    plane.forward(fixes[j].lat, fixes[j].lon, n0, e0);
+    plane.forward(fixes[i].lat, fixes[i].lon, n1, e1);
+    if (std::hypot(n1 - n0, e1 - e0) < kUnderWaySpeedMps * dt) continue;
+    const double course = std::atan2(e1 - e0, n1 - n0) / kRadiansPerDegree;
+    const double mean_heading =
+        fixes[j].heading + 0.5 * wrap_180(fixes[i].heading - fixes[j].heading);
+    from_fixes.push_back(wrap_180(course - mean_heading));
+  }
+  if (static_cast<std::int64_t>(from_fixes.size()) < kMinimumOffsetSamples) return std::nullopt;
+  return circular_median(std::move(from_fixes), false);
+}
+
+}  // namespace jaia_aie::tune

@@ -1,0 +1,34 @@
+#pragma once
+// The compass's mounting offset from a log (docs/tuning.md, "The heading offset"): the circular
+// median of course over ground minus heading while the vehicle is under way. It is the constant
+// part of that difference (a compass or dual-antenna baseline not along the keel, and the mean
+// crab of the log); the navigation filter's crab state is for the part that varies.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "log/log_sample.hpp"
+
+namespace jaia_aie::tune {
+
+/// Under way: speed over ground at least this [m/s] (COG from a drifting boat is noise).
+inline constexpr double kUnderWaySpeedMps = 0.8;
+/// The smallest estimate tune writes: a boat's mean crab is a few degrees, and a mounting error
+/// of that size cannot be told from it; larger is a compass or antenna baseline off the keel.
+inline constexpr double kMinimumAppliedOffsetDeg = 10.0;
+/// Fewest under-way comparisons an estimate needs (20 s at 5 Hz).
+inline constexpr std::int64_t kMinimumOffsetSamples = 100;
+
+struct HeadingOffsetEstimate {
+  double offset_deg = 0.0;   ///< to add to the headings the samples carry, in (−180, 180]
+  std::int64_t samples = 0;  ///< under-way comparisons it is the median of
+  bool from_cog = false;     ///< COG samples (else the course of the fixes over 2 s)
+  double spread_deg = 0.0;   ///< the comparisons' median absolute deviation from it
+};
+
+/// The offset, from COG where the log has it (and SOG says under way), else from the course
+/// between fixes 2 s apart (under way by their distance); nullopt with fewer than
+/// kMinimumOffsetSamples comparisons. `samples` in time order (TuneLog::samples).
+std::optional<HeadingOffsetEstimate> estimate_heading_offset(const std::vector<LogSample>& samples);
+
+}  // namespace jaia_aie::tune
