@@ -43,8 +43,22 @@ void print_tune_summary(const tune::TuneResult& result, const std::string& outpu
               << result.navigation->after << " (withheld fixes "
               << result.navigation->withheld_before << " -> " << result.navigation->withheld_after
               << ")\n";
+
   std::cout << "jaia-aie: tuned configuration in " << output << " (" << result.evaluations
             << " evaluations, " << result.wall_time_s << " s)\n";
+}
+
+/// The navigation filter's calibration on the withheld fixes, on stderr (also with --json).
+void report_coverage(const tune::TuneResult& result, bool quiet) {
+  if (!result.navigation || quiet) return;
+  std::cerr << "jaia-aie: nav: withheld fixes inside their 95 % regions "
+            << one_decimal(100.0 * result.navigation->coverage_before) << " % -> "
+            << one_decimal(100.0 * result.navigation->coverage_after) << " % (required "
+            << one_decimal(100.0 * tune::kRequiredWithheldCoverage) << " %)"
+            << (result.navigation->kept_base    ? "; the base kept: no calibrated choice"
+                : result.navigation->backed_off ? "; moved back towards the base to stay calibrated"
+                                                : "")
+            << '\n';
 }
 
 int run_tune(const TuneFlags& flags) {
@@ -96,6 +110,7 @@ int run_tune(const TuneFlags& flags) {
   // The written file must be one that replay -c accepts: parse it before writing.
   (void)parse_config(tuned, flags.output);
   write_file_atomically(flags.output, tuned.dump(2) + "\n");
+  report_coverage(result, flags.quiet);
   if (flags.json) {
     std::cout << result.to_json().dump(2) << '\n';
   } else {

@@ -60,6 +60,7 @@ class NavigationPass {
     const Filter::Matrix2& S = filter_.innovation_covariance(sensor);
     const double log_det =
         m == 2 ? std::log(S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0)) : std::log(S(0, 0));
+    add_inside(sensor, m, counts.fused > fused ? filter_.nis(sensor) : kRejected);
     add(sensor,
         gated_log_density(m, log_det, filter_.nis(sensor), gate_of(filter_, sensor).threshold));
   }
@@ -82,8 +83,10 @@ class NavigationPass {
     }
     const Eigen::Matrix2d L = llt.matrixL();
     const double log_det = 2.0 * std::log(L(0, 0) * L(1, 1));
+    const double nis = nu.dot(llt.solve(nu));
+    add_inside(NavigationScore::kWithheld, 2, nis);
     add(NavigationScore::kWithheld,
-        gated_log_density(2, log_det, nu.dot(llt.solve(nu)), filter_.settings().gps.threshold));
+        gated_log_density(2, log_det, nis, filter_.settings().gps.threshold));
   }
 
   const NavigationSettings<double>& settings() const { return filter_.settings(); }
@@ -93,6 +96,11 @@ class NavigationPass {
  private:
   void check(const Status& status) {
     if (navigation_diverged(status)) score_.diverged = true;
+  }
+  static constexpr double kRejected = 1e300;
+  void add_inside(int slot, int dimension, double nis) {
+    const double quantile_95 = dimension == 2 ? 5.991 : 3.841;  // χ²₂, χ²₁ at 0.95
+    if (nis <= quantile_95) ++score_.inside[static_cast<std::size_t>(slot)];
   }
   void add(int slot, double value) {
     score_.log_likelihood[static_cast<std::size_t>(slot)] += value;
@@ -112,6 +120,13 @@ double NavigationScore::total() const {
   double sum = 0.0;
   for (double v : log_likelihood) sum += v;
   return sum;
+}
+
+double NavigationScore::coverage(int slot) const {
+  const std::int64_t n = terms[static_cast<std::size_t>(slot)];
+  return n > 0
+             ? static_cast<double>(inside[static_cast<std::size_t>(slot)]) / static_cast<double>(n)
+             : 1.0;
 }
 
 std::int64_t NavigationScore::total_terms() const {

@@ -43,7 +43,13 @@ struct NavigationScore {
   static constexpr int kWithheld = 4;
   std::array<double, 5> log_likelihood{};
   std::array<std::int64_t, 5> terms{};
+  /// Per slot, the terms inside their predicted 95 % region (NIS <= the χ² quantile of its
+  /// dimension: 3.841, or 5.991 for a fix); a rejected innovation is outside.
+  std::array<std::int64_t, 5> inside{};
   bool diverged = false;
+  /// inside over terms for `slot` (1 when it has none).
+  double coverage(int slot) const;
+  double withheld_coverage() const { return coverage(kWithheld); }
   double total() const;
   std::int64_t total_terms() const;
 };

@@ -88,6 +88,29 @@ void set_coordinates(const std::vector<double>& x, Config& c) {
   for (std::size_t i = 0; i < parameters.size(); ++i) parameters[i].set(c, std::pow(10.0, x[i]));
 }
 
+/// The likelihood alone can buy sharpness with overconfidence (a process noise two decades low
+/// that leaves withheld fixes outside their 95 % regions). Each point short of the required
+/// coverage pays kCoveragePenalty per unit of coverage missing (10 % short: 5 per scored term,
+/// more than any gain in log-likelihood the search has found on a log).
+constexpr double kCoveragePenalty = 50.0;
+
+/// A choice must keep this share of the withheld fixes inside their 95 % regions (or the base's
+/// share, when the base itself is below it) and score them no worse than the base does.
+/// The same for every sensor's innovations: an overconfident state (speed, heading) shows as
+/// innovations outside their predicted intervals even where the withheld fixes do not see it.
+double shortfall(const NavigationScore& score, const NavigationScore& base) {
+  double missing = 0.0;
+  for (int slot = 0; slot <= NavigationScore::kWithheld; ++slot)
+    missing += std::max(
+        0.0, std::min(kRequiredWithheldCoverage, base.coverage(slot)) - score.coverage(slot));
+  return missing;
+}
+
+bool calibrated(const NavigationScore& tuned, const NavigationScore& base) {
+  return !tuned.diverged && shortfall(tuned, base) == 0.0 &&
+         withheld_mean(tuned) >= withheld_mean(base);
+}
+
 }  // namespace
 
 NavigationTuning tune_navigation(const TuneLog& log, Config& config, const FixHoldout& holdout,
@@ -115,7 +138,9 @@ NavigationTuning tune_navigation(const TuneLog& log, Config& config, const FixHo
     set_coordinates(x, c);
     double value = kDivergedCost;
     try {
-      value = cost_of(score_navigation(c, series, holdout), divisor);
+      const NavigationScore score = score_navigation(c, series, holdout);
+      value = cost_of(score, divisor);
+      if (value < kDivergedCost) value += kCoveragePenalty * shortfall(score, base);
     } catch (const std::invalid_argument&) {
       // Settings the filter rejects.
     }
@@ -129,17 +154,38 @@ NavigationTuning tune_navigation(const TuneLog& log, Config& config, const FixHo
   if (again.cost < m.cost) m = again;
   Config tuned = config;
   set_coordinates(m.x, tuned);
-  const NavigationScore after = score_navigation(tuned, series, holdout);
+  NavigationScore after = score_navigation(tuned, series, holdout);
   // The search keeps the best point it saw, the start included, so the result is never worse
   // than the start: the base clamped into the box. A base below the hard-turn floor can score
   // higher than any admissible point; the floor wins then (the JSON's "after" < "before").
-  if (!after.diverged) {
+  // A choice that is not calibrated (calibrated()) moves back towards the base, in log space,
+  // until it is; the base itself when nothing between is.
+  const std::vector<double> from = coordinates(config, space);
+  for (double share = 0.5; !calibrated(after, base) && share > 0.01; share *= 0.5) {
+    std::vector<double> x = from;
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] += share * (m.x[i] - from[i]);
+    tuned = config;
+    set_coordinates(x, tuned);
+    after = score_navigation(tuned, series, holdout);
+    report.backed_off = true;
+  }
+  report.coverage_before = base.withheld_coverage();
+  const bool accepted = calibrated(after, base);
+  if (!accepted) after = base;
+  for (int sensor = 0; sensor < kNavigationSensors; ++sensor) {
+    report.innovations_before[static_cast<std::size_t>(sensor)] = base.coverage(sensor);
+    report.innovations_after[static_cast<std::size_t>(sensor)] = after.coverage(sensor);
+  }
+  if (accepted) {
     config = tuned;
     report.after = after.total() / divisor;
     report.withheld_after = withheld_mean(after);
+    report.coverage_after = after.withheld_coverage();
   } else {
+    report.kept_base = true;
     report.after = report.before;
     report.withheld_after = report.withheld_before;
+    report.coverage_after = report.coverage_before;
   }
   report.evaluations = progress.evaluations() - evaluations_before;
   return report;
@@ -153,6 +199,17 @@ nlohmann::json NavigationTuning::to_json(const Config& tuned) const {
            {{"unit", "log-likelihood per scored innovation or withheld fix"},
             {"navigation", {{"before", before}, {"after", after}}},
             {"withheld_fixes", {{"before", withheld_before}, {"after", withheld_after}}}}},
+          {"withheld_coverage_95",
+           {{"before", coverage_before},
+            {"after", coverage_after},
+            {"required", kRequiredWithheldCoverage},
+            {"backed_off", backed_off},
+            {"kept_base", kept_base},
+            {"innovations",
+             {{"gps", {{"before", innovations_before[0]}, {"after", innovations_after[0]}}},
+              {"heading", {{"before", innovations_before[1]}, {"after", innovations_after[1]}}},
+              {"sog", {{"before", innovations_before[2]}, {"after", innovations_after[2]}}},
+              {"cog", {{"before", innovations_before[3]}, {"after", innovations_after[3]}}}}}}},
           {"fixes", fixes},
           {"withheld_fixes", withheld_fixes},
           {"scored", scored},

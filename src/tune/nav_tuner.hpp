@@ -2,6 +2,7 @@
 // Tuning the navigation filter (docs/tuning.md, "The navigation filter"): its process noise and
 // its sensors' variances, by BOBYQA over log10 of each, maximising the navigation objective
 // (tune/nav_objective.hpp: the innovations' log-likelihood plus the withheld fixes').
+#include <array>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -15,6 +16,10 @@ namespace jaia_aie::tune {
 
 /// Fewest GPS fixes the navigation tuning accepts (with the default holdout, 50 withheld).
 inline constexpr std::int64_t kMinimumFixes = 300;
+
+/// The share of withheld fixes a choice keeps inside their 95 % regions (docs/tuning.md,
+/// "Calibration"); a base below it must not get worse.
+inline constexpr double kRequiredWithheldCoverage = 0.9;
 
 /// One tuned setting of the navigation filter: its configuration key, the value the search
 /// moves (a variance or a noise intensity: sd² for the sensors' standard deviations), read and
@@ -44,6 +49,12 @@ struct NavigationTuning {
   /// Σ log-density per scored term (innovations and withheld fixes), base and tuned; and the
   /// withheld fixes' own mean.
   double before = 0.0, after = 0.0, withheld_before = 0.0, withheld_after = 0.0;
+  /// The withheld fixes' share inside their predicted 95 % regions, base and chosen; whether the
+  /// search's optimum was moved back towards the base to stay calibrated, or the base kept.
+  double coverage_before = 1.0, coverage_after = 1.0;
+  /// Each sensor's innovations inside their 95 % intervals (gps, heading, sog, cog), the same.
+  std::array<double, 4> innovations_before{}, innovations_after{};
+  bool backed_off = false, kept_base = false;
   std::int64_t evaluations = 0;
   nlohmann::json to_json(const Config& tuned) const;
 };
