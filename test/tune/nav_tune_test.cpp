@@ -188,6 +188,31 @@ TEST(NavigationTuner, ALogWithoutTurnsDoesNotTakeTheYawNoiseBelowTheFloor) {
   EXPECT_GT(report.evaluations, 10);  // it searched (the sensor variances moved)
 }
 
+// The choice stays calibrated (issue 27.4): the withheld fixes and every sensor's innovations
+// inside their 95 % regions at >= 90 % (or the base's share), the withheld fixes scored no worse
+// than by the base; from a base that is right and from one far off.
+TEST(NavigationTuner, TheChoiceStaysCalibrated) {
+  const TuneLog log = test::synthetic_track(default_config(), test::TrackNoise{}, 300.0, 17);
+  for (const double base_speed_noise : {0.01, 1e-5}) {
+    Config config = default_config();
+    config.navigation.speed_noise = base_speed_noise;
+    SearchProgress progress(false);
+    const NavigationTuning report = tune_navigation(log, config, FixHoldout{}, 150, progress);
+    EXPECT_GE(report.coverage_after, std::min(kRequiredWithheldCoverage, report.coverage_before));
+    EXPECT_GE(report.withheld_after, report.withheld_before);
+    for (std::size_t sensor = 0; sensor < 4; ++sensor)
+      EXPECT_GE(report.innovations_after[sensor],
+                std::min(kRequiredWithheldCoverage, report.innovations_before[sensor]))
+          << sensor;
+    // The report is the chosen configuration's: scoring it again gives the same coverage.
+    const NavigationScore again =
+        score_navigation(config, navigation_series(log, config), FixHoldout{});
+    EXPECT_EQ(again.withheld_coverage(), report.coverage_after);
+    const nlohmann::json json = report.to_json(config);
+    EXPECT_EQ(json.at("withheld_coverage_95").at("after").get<double>(), report.coverage_after);
+  }
+}
+
 TEST(NavigationTuner, TooFewFixesIsAClearError) {
   Config config = default_config();
   const TuneLog log = test::synthetic_track(config, test::TrackNoise{}, 50.0, 1);

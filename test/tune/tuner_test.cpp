@@ -75,6 +75,42 @@ TEST(Tuner, TooShortALogIsAClearError) {
   }
 }
 
+// A converted log's sog_mps column left empty (summary.has_sog, no value in it) is no SOG: tune
+// keeps the GPS differences instead of failing with "only 0 grid steps" (issue 25.5).
+TEST(Tuner, AnEmptySogColumnIsNoSog) {
+  Config base = default_config();
+  const test::SyntheticChannel data = test::synthetic_channel(base.surge.make_model(base.step_s),
+                                                              base.surge.noise, 2e-3, 1.0, 400, 3);
+  TuneLog log = surge_only_log(data.y);
+  log.summary.has_sog = true;  // the column exists; every cell is empty (dS_sog_m NaN)
+  TuneOptions options;
+  options.channels = {Channel::kSurge};
+  options.tune_aie = false;
+  options.navigation = false;
+  options.max_evaluations = 20;
+  const TuneResult result = tune(log, base, options);
+  EXPECT_EQ(result.config.surge.measurement, SurgeMeasurement::kGpsDifference);
+  EXPECT_EQ(result.channels.at(0).measurements, 400);  // every GPS difference
+}
+
+// Increments that never vary (a boat that never moves) are refused with the reason, not tuned
+// into a noise of 1e-298 (issue 28).
+TEST(Tuner, IncrementsWithoutMotionAreRefused) {
+  TuneOptions options;
+  options.channels = {Channel::kSurge};
+  options.navigation = false;
+  try {
+    (void)tune(surge_only_log(std::vector<double>(400, 0.0)), default_config(), options);
+    FAIL() << "expected InputError";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what())
+                  .find("synthetic: the surge increments hardly vary (sd 0 m "
+                        "per step, below 0.005 m): the vehicle never moves"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
 std::string write_log(const std::string& name, bool truth) {
   const std::string path = ::testing::TempDir() + name;
   std::ofstream out(path);
