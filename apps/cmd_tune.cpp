@@ -110,6 +110,9 @@ int run_tune(const TuneFlags& flags) {
   // The written file must be one that replay -c accepts: parse it before writing.
   (void)parse_config(tuned, flags.output);
   write_file_atomically(flags.output, tuned.dump(2) + "\n");
+  if (!flags.quiet)
+    for (const std::string& warning : result.warnings)
+      std::cerr << "jaia-aie: warning: " << warning << '\n';
   report_coverage(result, flags.quiet);
   if (flags.json) {
     std::cout << result.to_json().dump(2) << '\n';

@@ -69,7 +69,7 @@ def test_tune_errors_carry_the_commands_messages(cli, tmp_path):
     with pytest.raises(jaia_aie.InputError) as error:
         jaia_aie.tune(short)
     assert str(error.value) == done.stderr.strip().removeprefix("jaia-aie: error: ")
-    assert "tune needs at least 200" in str(error.value)
+    assert "tune needs at least 60" in str(error.value)
     frame = read_csv_exact(short)
     with pytest.raises(jaia_aie.InputError, match=r"^<DataFrame>: only 27 grid steps"):
         jaia_aie.tune(frame)

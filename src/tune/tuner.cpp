@@ -208,6 +208,12 @@ TuneResult tune(const TuneLog& log, const Config& base, const TuneOptions& optio
                        " s of log at step_s " + shortest(base.step_s) + ")");
     }
     refuse_without_motion(log.summary.file, channel, series);
+    if (series.measurements < kWellDeterminedMeasurements)
+      result.warnings.push_back(
+          log.summary.file + ": only " + std::to_string(series.measurements) +
+          " grid steps with a " + channel_name(channel) + " measurement (fewer than " +
+          std::to_string(kWellDeterminedMeasurements) +
+          "): the tuned settings are poorly determined; tune a longer log or several");
     const std::int64_t evaluations_before = progress.evaluations();
     const ChannelConfig start = result.config.channel(channel);
     const DataScales scales = data_scales(start, base.step_s, series.measured);
@@ -295,6 +301,7 @@ nlohmann::json TuneResult::to_json() const {
   } else {
     out["heading_offset"] = {{"note", heading_offset_note}};
   }
+  out["warnings"] = warnings;
   if (navigation) out["navigation"] = navigation->to_json(config);
   if (!navigation_skipped.empty()) out["navigation"] = {{"skipped", navigation_skipped}};
   return out;

@@ -17,9 +17,11 @@
 namespace jaia_aie::tune {
 
 /// Fewest measurements of a channel the tuner accepts: below this the AIE's start-up transient
-/// (nf steps of zero Markov parameters, the RLS converging from θ = 0) dominates the objective
-/// and six continuous settings are poorly determined. 200 steps are 109 s at the default T.
-inline constexpr std::int64_t kMinimumMeasurements = 200;
+/// (nf steps of zero Markov parameters, the RLS converging from θ = 0) dominates the objective.
+/// 60 steps are 33 s at the default T: the BlueBoat's shortest published runs (45 s) tune.
+inline constexpr std::int64_t kMinimumMeasurements = 60;
+/// Below this tune warns that six continuous settings are poorly determined (109 s at T).
+inline constexpr std::int64_t kWellDeterminedMeasurements = 200;
 
 struct TuneOptions {
   std::vector<Channel> channels = {Channel::kSurge, Channel::kHeading};
@@ -63,7 +65,8 @@ struct TuneResult {
   /// The heading offset found in the log (heading_offset.hpp), and whether `config` has it.
   std::optional<HeadingOffsetEstimate> heading_offset;
   bool heading_offset_applied = false;
-  std::string heading_offset_note;  ///< why it was not applied, if it was not
+  std::vector<std::string> warnings;  ///< e.g. a channel with few measurements
+  std::string heading_offset_note;    ///< why it was not applied, if it was not
   std::int64_t evaluations = 0;
   double wall_time_s = 0.0;
 

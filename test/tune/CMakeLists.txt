@@ -8,8 +8,8 @@ jaia_aie_add_gtest(jaia_aie_tune_tests
 
 include(${PROJECT_SOURCE_DIR}/test/support/cli_test.cmake)
 jaia_aie_cli_test(tune_cli_too_short tune
-  "-DCOMMAND=$<TARGET_FILE:jaia-aie>|tune|${PROJECT_SOURCE_DIR}/test/replay/data/golden_log.csv|-o|${CMAKE_CURRENT_BINARY_DIR}/short.json|-q"
-  -DEXPECT_CODE=1 "-DEXPECT_STDERR=golden_log\\.csv: only [0-9]+ grid steps with a surge measurement; tune needs at least 200")
+  "-DCOMMAND=$<TARGET_FILE:jaia-aie>|tune|${PROJECT_SOURCE_DIR}/data/straight_run.csv|-o|${CMAKE_CURRENT_BINARY_DIR}/short.json|-q"
+  -DEXPECT_CODE=1 "-DEXPECT_STDERR=straight_run\\.csv: only [0-9]+ grid steps with a surge measurement; tune needs at least 60")
 jaia_aie_cli_test(tune_cli_nav_too_few_fixes tune
   "-DCOMMAND=$<TARGET_FILE:jaia-aie>|tune|${PROJECT_SOURCE_DIR}/test/replay/data/golden_log.csv|--channels|nav|-o|${CMAKE_CURRENT_BINARY_DIR}/nav.json|-q"
   -DEXPECT_CODE=1 "-DEXPECT_STDERR=golden_log\\.csv: only [0-9]+ GPS fixes; tuning the navigation filter needs at least 300")

@@ -68,8 +68,8 @@ TEST(Tuner, TooShortALogIsAClearError) {
     FAIL() << "expected InputError";
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what())
-                  .find("synthetic: only 199 grid steps with a surge "
-                        "measurement; tune needs at least 200"),
+                  .find("synthetic: only 59 grid steps with a surge "
+                        "measurement; tune needs at least 60"),
               std::string::npos)
         << error.what();
   }
