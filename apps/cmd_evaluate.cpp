@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "config/config.hpp"
 #include "replay/replay.hpp"
+#include "replay/withhold.hpp"
 
 namespace jaia_aie::cli {
 
@@ -19,6 +20,8 @@ Command add_evaluate_command(CLI::App& parent) {
     std::string log;
     std::vector<std::string> configs;
     bool json = false, compare = false, quiet = false;
+    bool withhold = false;
+    std::vector<double> blocks;
   };
   auto flags = std::make_shared<Flags>();
   app->add_option("LOG", flags->log, "CSV log with true_* columns; '-' = stdin")->required();
@@ -29,9 +32,32 @@ Command add_evaluate_command(CLI::App& parent) {
   app->add_flag("--json", flags->json, "Print JSON instead of a table");
   app->add_flag("--compare-measurements", flags->compare,
                 "Evaluate both surge measurements (gps_difference and sog) in one pass");
+  app->add_flag("--withhold", flags->withhold,
+                "Evaluate without truth: hide GPS fixes in blocks and score the forward filter, "
+                "the smoother and the straight-line interpolation against them; also each "
+                "sensor's mean NIS and each input estimate's correlation with its command");
+  app->add_option("--withhold-blocks", flags->blocks,
+                  "With --withhold: BLOCK_S,PERIOD_S = hide BLOCK_S seconds of fixes in every "
+                  "PERIOD_S (default 10,60)")
+      ->delimiter(',')
+      ->expected(2);
   app->add_flag("-q,--quiet", flags->quiet, "No progress and no warnings on stderr");
   return {app, [flags]() {
             const Config config = load_configs(flags->configs);
+            if (flags->withhold) {
+              WithholdOptions withhold;
+              withhold.log_path = flags->log;
+              if (flags->blocks.size() == 2) {
+                withhold.block_s = flags->blocks[0];
+                withhold.period_s = flags->blocks[1];
+              }
+              withhold.warnings = !flags->quiet;
+              withhold.progress = !flags->quiet && ::isatty(STDERR_FILENO) == 1;
+              const WithholdResult result = run_withheld_evaluation(config, withhold);
+              std::cout << (flags->json ? result.json.dump(2) + "\n" : result.table);
+              return 0;
+            }
+            if (!flags->blocks.empty()) throw InputError("--withhold-blocks: needs --withhold");
             EvaluateOptions options;
             options.log_path = flags->log;
             options.compare_measurements = flags->compare;

@@ -103,7 +103,7 @@ int run_tune(const TuneFlags& flags) {
   if (!flags.quiet && offset)
     std::cerr << "jaia-aie: heading offset (course - heading under way) "
               << one_decimal(offset->offset_deg) << " deg from " << offset->samples << " samples"
-              << (result.heading_offset_applied ? ": written as navigation.heading_offset_deg "
+              << (result.heading_offset_applied ? ": written as navigation.heading_offset_deg"
                                                 : ": not written, ")
               << offset_note << '\n';
   const nlohmann::json tuned = to_json(result.config);

@@ -1,0 +1,72 @@
+// `evaluate --withhold` (replay/withhold.hpp) on a synthetic log without truth: the hidden fixes
+// are exactly those of the documented blocks, are hidden from the filter (hiding more changes
+// the forward filter's error against them), the straight line between fixes is scored, and the
+// commands' correlations are there; an impossible pattern is refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "common/errors.hpp"
+#include "replay/withhold.hpp"
+#include "synthetic_log.hpp"
+
+namespace jaia_aie {
+namespace {
+
+std::string synthetic_path() {
+  SyntheticLogOptions options;
+  options.rows = 3000;  // 300 s at 10 Hz, a fix every 0.2 s
+  options.seed = 9;
+  options.truth = false;
+  return write_synthetic_log_file(::testing::TempDir() + "withhold.csv", options);
+}
+
+TEST(WithheldEvaluation, ScoresTheHiddenBlocks) {
+  WithholdOptions options;
+  options.log_path = synthetic_path();
+  options.warnings = false;
+  const WithholdResult result = run_withheld_evaluation(default_config(), options);
+  const nlohmann::json& w = result.json.at("withheld");
+  // Blocks [50, 60), [110, 120), ... [290, 300) s of the grid clock at 5 Hz: 5 blocks of 50
+  // fixes, less the last block's fixes after the log's end (the grid starts at the first row).
+  EXPECT_GE(w.at("fixes").get<int>(), 4 * 50);
+  EXPECT_LE(w.at("fixes").get<int>(), 5 * 50);
+  EXPECT_GT(w.at("scored").get<int>(), 150);
+  // 0.5 m of fix noise per axis: each error is at least the hidden fix's own noise (RMS 0.71 m
+  // in 2-D), and a filter that kept fusing would not drift beyond a few metres in 10 s.
+  for (const char* estimate : {"nav", "smooth", "raw_interpolation"}) {
+    const double rmse = w.at("position_rmse_m").at(estimate).get<double>();
+    EXPECT_GT(rmse, 0.4) << estimate;
+    EXPECT_LT(rmse, 20.0) << estimate;
+  }
+  const double inside = w.at("inside_95_ellipse").at("smooth").get<double>();
+  EXPECT_GE(inside, 0.0);
+  EXPECT_LE(inside, 1.0);
+  EXPECT_TRUE(result.json.at("mean_nis").contains("heading"));
+  EXPECT_TRUE(result.json.at("command_correlation").contains("surge_vs_throttle"));
+  EXPECT_TRUE(result.json.at("command_correlation").contains("heading_vs_rudder"));
+  EXPECT_NE(result.table.find("raw interpolation"), std::string::npos);
+
+  // Longer blocks hide more and the forward filter's error over them grows (it only predicts).
+  WithholdOptions longer = options;
+  longer.block_s = 30.0;
+  const nlohmann::json l = run_withheld_evaluation(default_config(), longer).json.at("withheld");
+  EXPECT_GT(l.at("fixes").get<int>(), 2 * w.at("fixes").get<int>());
+  EXPECT_GT(l.at("position_rmse_m").at("nav").get<double>(),
+            w.at("position_rmse_m").at("nav").get<double>());
+}
+
+TEST(WithheldEvaluation, RefusesAPatternThatHidesNothingOrEverything) {
+  WithholdOptions options;
+  options.log_path = synthetic_path();
+  options.warnings = false;
+  options.block_s = 60.0;  // block = period: every fix hidden
+  EXPECT_THROW(run_withheld_evaluation(default_config(), options), InputError);
+  options.block_s = 10.0;
+  options.period_s = 1000.0;  // the first block ends after the log
+  EXPECT_THROW(run_withheld_evaluation(default_config(), options), InputError);
+}
+
+}  // namespace
+}  // namespace jaia_aie
