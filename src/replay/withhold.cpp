@@ -7,6 +7,7 @@
 
 #include "common/errors.hpp"
 #include "common/geodesy.hpp"
+#include "common/number_format.hpp"
 #include "jaia_aie/step_grid.hpp"  // grid::kNaN
 #include "replay/evaluation.hpp"
 #include "replay/navigation_track.hpp"
@@ -131,8 +132,9 @@ WithholdResult run_withheld_evaluation(const Config& config, const WithholdOptio
     smoothed.push_back(position_of(grid_t[k], track.next_smoothed().smooth));
   if (withheld.empty() || forward.empty())
     throw InputError(summary.file + ": no GPS fix falls in a withheld block (" +
-                     std::to_string(options.block_s) + " s of every " +
-                     std::to_string(options.period_s) + " s): the log is too short to withhold");
+                     shortest(options.block_s) + " s of every " + shortest(options.period_s) +
+                     " s): the log is too short for them; try --withhold-blocks with a shorter "
+                     "period");
 
   const LocalPlane plane(summary.origin_lat_deg, summary.origin_lon_deg);
   RmsAccumulator raw, nav, smooth;
