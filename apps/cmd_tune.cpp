@@ -75,37 +75,14 @@ int run_tune(const TuneFlags& flags) {
   LogReadOptions read_options;
   read_options.warnings = !flags.quiet;
   read_options.progress = !flags.quiet && ::isatty(STDERR_FILENO) == 1;
-  tune::TuneLog log = tune::load_tune_log(flags.log, base, read_options);
-  // The heading offset first: it changes the headings every other stage reads.
-  Config start = base;
-  const auto offset = tune::estimate_heading_offset(log.samples);
-  std::string offset_note;
-  if (!offset) {
-    offset_note = "fewer than " + std::to_string(tune::kMinimumOffsetSamples) +
-                  " comparisons of course and heading under way (speed >= " +
-                  shortest(tune::kUnderWaySpeedMps) + " m/s)";
-  } else if (std::fabs(offset->offset_deg) < tune::kMinimumAppliedOffsetDeg) {
-    offset_note = "below " + shortest(tune::kMinimumAppliedOffsetDeg) +
-                  " deg: a crab of this size is not told from a mounting offset; set "
-                  "navigation.heading_offset_deg by hand if the compass is known to be off";
-  } else if (flags.log == "-") {
-    offset_note = "the log came from standard input and cannot be read again with the offset";
-  } else {
-    start.navigation.heading_offset_deg =
-        std::remainder(base.navigation.heading_offset_deg + offset->offset_deg, 360.0);
-    read_options.warnings = false;  // said on the first reading
-    log = tune::load_tune_log(flags.log, start, read_options);
-  }
-  tune::TuneResult result = tune::tune(log, start, options);
-  result.heading_offset = offset;
-  result.heading_offset_applied = offset && offset_note.empty();
-  result.heading_offset_note = offset_note;
-  if (!flags.quiet && offset)
+  const tune::TuneResult result = tune::tune_file(flags.log, base, options, read_options);
+  if (!flags.quiet && result.heading_offset)
     std::cerr << "jaia-aie: heading offset (course - heading under way) "
-              << one_decimal(offset->offset_deg) << " deg from " << offset->samples << " samples"
+              << one_decimal(result.heading_offset->offset_deg) << " deg from "
+              << result.heading_offset->samples << " samples"
               << (result.heading_offset_applied ? ": written as navigation.heading_offset_deg"
                                                 : ": not written, ")
-              << offset_note << '\n';
+              << result.heading_offset_note << '\n';
   const nlohmann::json tuned = to_json(result.config);
   // The written file must be one that replay -c accepts: parse it before writing.
   (void)parse_config(tuned, flags.output);

@@ -199,8 +199,7 @@ nb::dict tune(const std::string& log_path, nb::handle config_object, const std::
     nb::gil_scoped_release release;
     LogReadOptions read_options;
     read_options.warnings = warnings;
-    const tune::TuneLog log = tune::load_tune_log(log_path, base, read_options);
-    const tune::TuneResult result = tune::tune(log, base, options);
+    const tune::TuneResult result = tune::tune_file(log_path, base, options, read_options);
     const nlohmann::json tuned = to_json(result.config);
     (void)parse_config(tuned, "<tuned>");  // as the command checks before writing its file
     config_text = tuned.dump(2);

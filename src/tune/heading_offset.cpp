@@ -4,7 +4,9 @@
 #include <cmath>
 
 #include "common/geodesy.hpp"
+#include "common/number_format.hpp"
 #include "jaia_aie/angles.hpp"
+#include "tune/tuner.hpp"
 
 namespace jaia_aie::tune {
 
@@ -92,6 +94,37 @@ std::optional<HeadingOffsetEstimate> estimate_heading_offset(
   }
   if (static_cast<std::int64_t>(from_fixes.size()) < kMinimumOffsetSamples) return std::nullopt;
   return circular_median(std::move(from_fixes), false);
+}
+
+TuneResult tune_file(const std::string& path, const Config& base, const TuneOptions& options,
+                     LogReadOptions read_options) {
+  TuneLog log = load_tune_log(path, base, read_options);
+  // The offset first: it changes the headings every other stage reads.
+  Config start = base;
+  const std::optional<HeadingOffsetEstimate> offset = estimate_heading_offset(log.samples);
+  std::string note;
+  if (!offset) {
+    note = "fewer than " + std::to_string(kMinimumOffsetSamples) +
+           " comparisons of course and heading under way (speed >= " + shortest(kUnderWaySpeedMps) +
+           " m/s)";
+  } else if (std::fabs(offset->offset_deg) < kMinimumAppliedOffsetDeg) {
+    note = "below " + shortest(kMinimumAppliedOffsetDeg) +
+           " deg: a crab of this size is not told from a mounting offset; set "
+           "navigation.heading_offset_deg by hand if the compass is known to be off";
+  } else if (path == "-") {
+    note = "the log came from standard input and cannot be read again with the offset";
+  } else {
+    start.navigation.heading_offset_deg =
+        std::remainder(base.navigation.heading_offset_deg + offset->offset_deg, 360.0);
+    read_options.warnings = false;  // said on the first reading
+    read_options.progress = false;
+    log = load_tune_log(path, start, read_options);
+  }
+  TuneResult result = tune(log, start, options);
+  result.heading_offset = offset;
+  result.heading_offset_applied = offset && note.empty();
+  result.heading_offset_note = note;
+  return result;
 }
 
 }  // namespace jaia_aie::tune

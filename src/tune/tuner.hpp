@@ -75,6 +75,12 @@ struct TuneResult {
   nlohmann::json to_json() const;
 };
 
+/// What `jaia-aie tune` and Python's `tune` do with a log file: read it, estimate the heading
+/// offset (heading_offset.hpp) and, when it is at least kMinimumAppliedOffsetDeg and the log can
+/// be read again (not "-"), read it again with the offset added to the base's; then tune().
+TuneResult tune_file(const std::string& path, const Config& base, const TuneOptions& options,
+                     LogReadOptions read_options);
+
 /// Sets the channels and the navigation flag of `options` from a comma-separated list of
 /// "surge", "heading" and "nav" (naming "nav" makes it required: too few fixes is then an
 /// error). An empty list keeps the defaults: both channels, and the navigation filter when the

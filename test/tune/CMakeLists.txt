@@ -2,7 +2,7 @@
 # likelihoods, recovery of known noise on synthetic data, the too-short log, and independence
 # from the truth columns.
 jaia_aie_add_gtest(jaia_aie_tune_tests
-  SOURCES objective_test.cpp tuner_test.cpp nav_tune_test.cpp
+  SOURCES objective_test.cpp tuner_test.cpp nav_tune_test.cpp heading_offset_test.cpp
   LIBS jaia_aie_tune jaia_aie_synthetic_log
   LABELS tune LONG)
 

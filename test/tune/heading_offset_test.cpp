@@ -1,0 +1,96 @@
+// The heading offset (tune/heading_offset.hpp, navigation.heading_offset_deg): recovered from
+// COG and from the fixes' course where the truth is known, robust to runs astern, absent for a
+// drifting boat; and the configured offset reaches every heading the reader gives.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "common/geodesy.hpp"
+#include "common/random.hpp"
+#include "jaia_aie/angles.hpp"
+#include "log/log_reader.hpp"
+#include "tune/heading_offset.hpp"
+
+namespace jaia_aie::tune {
+namespace {
+
+/// 200 s at 5 Hz: a boat on course 30° + 0.2°/s at `speed`, its compass reading the course minus
+/// `offset_deg` plus white noise of 2°, COG with 1° of noise; `astern` of the samples (every
+/// fifth, from the start) go backwards (course = heading − offset + 180°).
+std::vector<LogSample> samples(double offset_deg, double speed, double astern, bool cog) {
+  RandomStream noise(5, 1);
+  const LocalPlane plane(60.0, 10.0);
+  std::vector<LogSample> out;
+  double north = 0.0, east = 0.0;
+  for (int i = 0; i < 1000; ++i) {
+    const double t = 0.2 * i;
+    const double heading = 30.0 + 0.2 * t;
+    const bool backwards = i < static_cast<int>(astern * 1000.0);
+    const double course = heading + offset_deg + (backwards ? 180.0 : 0.0);
+    north += 0.2 * speed * std::cos(course * kRadiansPerDegree);
+    east += 0.2 * speed * std::sin(course * kRadiansPerDegree);
+    double lat = 0.0, lon = 0.0;
+    plane.reverse(north, east, lat, lon);
+    out.push_back({LogSample::kHeading, t, wrap_360(heading + 2.0 * noise.normal()), 0.0});
+    out.push_back({LogSample::kFix, t, lat, lon});
+    if (cog) {
+      out.push_back({LogSample::kSog, t, speed, 0.0});
+      out.push_back({LogSample::kCog, t, wrap_360(course + noise.normal()), 0.0});
+    }
+  }
+  return out;
+}
+
+TEST(HeadingOffset, RecoveredFromCogAndFromFixes) {
+  for (const bool cog : {true, false}) {
+    for (const double offset : {68.4, -5.0, 179.0}) {
+      const auto estimate = estimate_heading_offset(samples(offset, 1.5, 0.0, cog));
+      ASSERT_TRUE(estimate.has_value()) << cog << " " << offset;
+      EXPECT_EQ(estimate->from_cog, cog);
+      // The median of ~1000 comparisons with 2.2° of noise (2° compass, 1° COG; the fixes'
+      // course over 3 m is exact here): its standard error is ~0.1°, so 0.5° is 5σ.
+      EXPECT_NEAR(std::remainder(estimate->offset_deg - offset, 360.0), 0.0, 0.5)
+          << cog << " " << offset;
+      EXPECT_GT(estimate->samples, 900);
+    }
+  }
+}
+
+TEST(HeadingOffset, RunsAsternDoNotMoveItAndDriftGivesNone) {
+  // 20 % of the run astern: the median stays with the 80 %.
+  const auto estimate = estimate_heading_offset(samples(68.4, 1.5, 0.2, true));
+  ASSERT_TRUE(estimate.has_value());
+  EXPECT_NEAR(estimate->offset_deg, 68.4, 1.0);  // the astern minority shifts the median ~0.5°
+  // Drifting at 0.3 m/s (below kUnderWaySpeedMps): no comparison.
+  EXPECT_FALSE(estimate_heading_offset(samples(68.4, 0.3, 0.0, true)).has_value());
+  EXPECT_FALSE(estimate_heading_offset(samples(68.4, 0.3, 0.0, false)).has_value());
+}
+
+TEST(HeadingOffset, TheConfiguredOffsetReachesEveryHeading) {
+  const std::string path = ::testing::TempDir() + "offset.csv";
+  {
+    std::ofstream out(path);
+    out << "time_s,lat_deg,lon_deg,heading_deg\n";
+    for (int i = 0; i < 50; ++i) out << 0.2 * i << ",60.0," << 10.0 + 1e-6 * i << ",350\n";
+  }
+  Config config = default_config();
+  config.navigation.heading_offset_deg = 20.0;
+  std::vector<double> grid, raw;
+  LogReadOptions options;
+  options.warnings = false;
+  options.on_sample = [&raw](const LogSample& s) {
+    if (s.kind == LogSample::kHeading) raw.push_back(s.a);
+  };
+  read_log_grid(
+      path, config, [&grid](const GridStep& g) { grid.push_back(g.heading_meas_rad); }, options);
+  ASSERT_GT(grid.size(), 10u);
+  ASSERT_GT(raw.size(), 10u);
+  for (double h : grid) EXPECT_NEAR(h, 10.0 * kRadiansPerDegree, 1e-12);  // 350° + 20°, wrapped
+  for (double h : raw) EXPECT_NEAR(h, 10.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace jaia_aie::tune
