@@ -41,6 +41,13 @@ def nav_rmse(result):
     return r["position_m"]["smooth"], r["heading_deg"]["smooth"]
 
 
+def inside(result):
+    """The truth inside the 95 % regions: smoothed position, forward and smoothed speed."""
+    c = result["consistency"]
+    return (c["smooth"]["position_inside_95_ellipse"], c["nav"]["speed_inside_95_interval"],
+            c["smooth"]["speed_inside_95_interval"])
+
+
 def nav_oracle(log):
     """Grid over the GPS standard deviation x the speed process noise x the compass standard
     deviation (the other navigation settings at their defaults; the grid holds the defaults
@@ -88,7 +95,7 @@ def oracle(log, defaults):
 
 
 defaults = json.loads(run("model", "--effective-config"))["config"]
-rows, nav_rows = [], []
+rows, nav_rows, calibration = [], [], []
 for case in cases:
     mission, seed = case.split(":")
     log = out / f"{mission}_{seed}.csv"
@@ -96,6 +103,7 @@ for case in cases:
     tuned = out / f"{mission}_{seed}_tuned.json"
     run("tune", str(log), "-o", str(tuned), "-q")
     default_result, tuned_result = evaluate(log), evaluate(log, tuned)
+    calibration.append((case, inside(default_result), inside(tuned_result)))
     nav_rows.append((case, nav_rmse(default_result), nav_rmse(tuned_result), nav_oracle(log)))
     print(case, nav_rows[-1], flush=True)
     if nav_only:
@@ -118,3 +126,12 @@ print("|---|---|---|---|---|---|---|---|---|---|---|")
 for case, d, t, o in nav_rows:
     print(f"| {case} | {d[0]:.3f} | {t[0]:.3f} | {o[0]:.3f} | {t[0] / o[0]:.2f} | {t[0] / d[0]:.2f} |"
           f" {d[1]:.3f} | {t[1]:.3f} | {o[1]:.3f} | {t[1] / o[1]:.2f} | {t[1] / d[1]:.2f} |")
+print()
+print("Calibration (docs/tuning.md): the truth inside the 95 % regions, default / tuned; the"
+      " tuned position must stay >= 0.90")
+print("| log | smoothed position | forward speed | smoothed speed |")
+print("|---|---|---|---|")
+for case, d, t in calibration:
+    flag = "" if t[0] >= 0.9 else " **below 0.90**"
+    print(f"| {case} | {d[0]:.2f} / {t[0]:.2f}{flag} | {d[1]:.2f} / {t[1]:.2f} |"
+          f" {d[2]:.2f} / {t[2]:.2f} |")

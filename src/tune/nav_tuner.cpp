@@ -20,9 +20,12 @@ NavigationSettings<double> settings_of(const Config& c) { return navigation_sett
 // upper bound is a decade above its default 0.1 (the default was 0.01 when the bounds were set).
 const std::vector<NavigationParameter>& navigation_parameters() {
   static const std::vector<NavigationParameter> parameters = {
-      {"navigation.process_noise.speed",  // q_U [m²/s³]
+      // q_U [m²/s³] from 0.01: a 1σ speed change of 0.5 m/s in 25 s, slower than any small
+      // boat's response to its throttle. Below it the likelihood traded the speed's calibration
+      // for the current's (0.0003 chosen: truth inside the smoothed speed's 95 % 0.84 -> 0.08).
+      {"navigation.process_noise.speed",
        [](const Config& c) { return settings_of(c).speed.process_noise; },
-       [](Config& c, double v) { c.navigation.speed_noise = v; }, -6.0, 0.0, false},
+       [](Config& c, double v) { c.navigation.speed_noise = v; }, -2.0, 0.0, false},
       {"navigation.process_noise.yaw",  // q_r [rad²/s³]
        [](const Config& c) { return settings_of(c).yaw.process_noise; },
        [](Config& c, double v) { c.navigation.yaw_noise = v; }, -7.0, 0.0, true},

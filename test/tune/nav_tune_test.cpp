@@ -163,7 +163,7 @@ TEST(NavigationTuner, HardTurnFloorIsTheDerivedDefault) {
   ParameterSpace space = navigation_space(config);
   ASSERT_EQ(space.lower.size(), navigation_parameters().size());
   EXPECT_NEAR(space.lower[1], std::log10(0.1), 1e-12);  // log10 of the documented number
-  EXPECT_EQ(space.lower[0], -6.0);                      // q_U: the table's bound
+  EXPECT_EQ(space.lower[0], -2.0);                      // q_U: the physical floor
   EXPECT_EQ(space.lower[2], -10.0);                     // q_ψ: the table's bound
   config.navigation.heading_source = InputSource::kAugkf;
   space = navigation_space(config);
