@@ -17,6 +17,17 @@ set(cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
 jaia_aie_cli_test(replay_cli_evaluate_without_truth replay
   "-DCOMMAND=$<TARGET_FILE:jaia-aie>|evaluate|${log_data}/time_backwards.csv"
   -DEXPECT_CODE=1 "-DEXPECT_STDERR=time_backwards\\.csv: no ground-truth columns")
+# evaluate --withhold needs no truth: the shipped log's hidden fixes are scored (the table's
+# lines), a bad pattern and --withhold-blocks alone are usage errors with their reason.
+jaia_aie_cli_test(replay_cli_evaluate_withhold replay
+  "-DCOMMAND=$<TARGET_FILE:jaia-aie>|evaluate|${PROJECT_SOURCE_DIR}/data/lake_turns.csv|--withhold|-q"
+  -DEXPECT_CODE=0 "-DEXPECT_STDOUT=withheld GPS fixes: [0-9]+ \\(10 s of every 60 s\\).*raw interpolation [0-9.]+.*mean NIS: cog")
+jaia_aie_cli_test(replay_cli_evaluate_withhold_bad_blocks replay
+  "-DCOMMAND=$<TARGET_FILE:jaia-aie>|evaluate|${PROJECT_SOURCE_DIR}/data/lake_turns.csv|--withhold|--withhold-blocks|60,30|-q"
+  -DEXPECT_CODE=1 "-DEXPECT_STDERR=--withhold: expected 0 < BLOCK_S < PERIOD_S")
+jaia_aie_cli_test(replay_cli_evaluate_blocks_without_withhold replay
+  "-DCOMMAND=$<TARGET_FILE:jaia-aie>|evaluate|${PROJECT_SOURCE_DIR}/data/lake_turns.csv|--withhold-blocks|5,30|-q"
+  -DEXPECT_CODE=1 "-DEXPECT_STDERR=--withhold-blocks: needs --withhold")
 jaia_aie_cli_test(replay_cli_evaluate_bad_log replay
   "-DCOMMAND=$<TARGET_FILE:jaia-aie>|evaluate|${replay_data}/bad_truth.csv"
   -DEXPECT_CODE=1 "-DEXPECT_STDERR=bad_truth\\.csv:3:16: column .true_lon_deg.: expected a finite number")

@@ -1,0 +1,42 @@
+// `tune` on every BlueBoat run of ../shared/realdata (issue 25.5): each tunes, keeps the GPS
+// differences (their sog_mps column is empty), and leaves the navigation filter calibrated.
+// Skipped where the folder is absent (a fresh clone; the logs carry no licence).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tune/tuner.hpp"
+
+namespace jaia_aie::tune {
+namespace {
+
+TEST(RealLogs, TuneWorksOnEveryBlueBoatRun) {
+  const std::filesystem::path dir = std::filesystem::path(JAIA_AIE_REALDATA_DIR) / "blueboat";
+  if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir << " is absent";
+  std::vector<std::filesystem::path> runs;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.path().filename().string().rfind("blueboat_", 0) == 0) runs.push_back(entry.path());
+  ASSERT_FALSE(runs.empty());
+  for (const auto& run : runs) {
+    TuneOptions options;
+    options.max_evaluations = 100;  // the CI budget: each run in well under a second
+    LogReadOptions read;
+    read.warnings = false;
+    const TuneResult result = tune_file(run.string(), default_config(), options, read);
+    EXPECT_EQ(result.config.surge.measurement, SurgeMeasurement::kGpsDifference) << run;
+    EXPECT_EQ(result.channels.size(), 2u) << run;
+    if (result.navigation) {
+      EXPECT_GE(result.navigation->coverage_after,
+                std::min(kRequiredWithheldCoverage, result.navigation->coverage_before))
+          << run;
+      EXPECT_GE(result.navigation->withheld_after, result.navigation->withheld_before) << run;
+    }
+    // The autopilot's yaw is along the keel: a few degrees of crab, not written.
+    EXPECT_EQ(result.config.navigation.heading_offset_deg, 0.0) << run;
+  }
+}
+
+}  // namespace
+}  // namespace jaia_aie::tune
