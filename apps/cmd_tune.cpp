@@ -3,11 +3,13 @@
 // noise from the log's own measurements (src/tune/tuner.hpp, docs/tuning.md).
 #include <unistd.h>
 
+#include <cmath>
 #include <iostream>
 
 #include "commands.hpp"
 #include "common/atomic_file.hpp"
 #include "common/json_text.hpp"
+#include "common/number_format.hpp"
 #include "config/config.hpp"
 #include "tune/tuner.hpp"
 
@@ -23,6 +25,12 @@ struct TuneFlags {
   std::vector<int> holdout = {tune::FixHoldout{}.block, tune::FixHoldout{}.period};
 };
 
+std::string one_decimal(double value) {
+  std::string out;
+  append_fixed(out, value, 1);
+  return out;
+}
+
 /// The one-line-per-channel summary on stdout (without --json).
 void print_tune_summary(const tune::TuneResult& result, const std::string& output) {
   for (const tune::ChannelTuning& t : result.channels)
@@ -36,8 +44,22 @@ void print_tune_summary(const tune::TuneResult& result, const std::string& outpu
               << result.navigation->after << " (withheld fixes "
               << result.navigation->withheld_before << " -> " << result.navigation->withheld_after
               << ")\n";
+
   std::cout << "jaia-aie: tuned configuration in " << output << " (" << result.evaluations
             << " evaluations, " << result.wall_time_s << " s)\n";
+}
+
+/// The navigation filter's calibration on the withheld fixes, on stderr (also with --json).
+void report_coverage(const tune::TuneResult& result, bool quiet) {
+  if (!result.navigation || quiet) return;
+  std::cerr << "jaia-aie: nav: withheld fixes inside their 95 % regions "
+            << one_decimal(100.0 * result.navigation->coverage_before) << " % -> "
+            << one_decimal(100.0 * result.navigation->coverage_after) << " % (required "
+            << one_decimal(100.0 * tune::kRequiredWithheldCoverage) << " %)"
+            << (result.navigation->kept_base    ? "; the base kept: no calibrated choice"
+                : result.navigation->backed_off ? "; moved back towards the base to stay calibrated"
+                                                : "")
+            << '\n';
 }
 
 int run_tune(const TuneFlags& flags) {
@@ -54,12 +76,22 @@ int run_tune(const TuneFlags& flags) {
   LogReadOptions read_options;
   read_options.warnings = !flags.quiet;
   read_options.progress = !flags.quiet && ::isatty(STDERR_FILENO) == 1;
-  const tune::TuneLog log = tune::load_tune_log(flags.log, base, read_options);
-  const tune::TuneResult result = tune::tune(log, base, options);
+  const tune::TuneResult result = tune::tune_file(flags.log, base, options, read_options);
+  if (!flags.quiet && result.heading_offset)
+    std::cerr << "jaia-aie: heading offset (course - heading under way) "
+              << one_decimal(result.heading_offset->offset_deg) << " deg from "
+              << result.heading_offset->samples << " samples"
+              << (result.heading_offset_applied ? ": written as navigation.heading_offset_deg"
+                                                : ": not written, ")
+              << result.heading_offset_note << '\n';
   const nlohmann::json tuned = to_json(result.config);
   // The written file must be one that replay -c accepts: parse it before writing.
   (void)parse_config(tuned, flags.output);
   write_file_atomically(flags.output, dump_json(tuned, 2) + "\n");
+  if (!flags.quiet)
+    for (const std::string& warning : result.warnings)
+      std::cerr << "jaia-aie: warning: " << warning << '\n';
+  report_coverage(result, flags.quiet);
   if (flags.json) {
     std::cout << dump_json(result.to_json(), 2) << '\n';
   } else {

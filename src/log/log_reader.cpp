@@ -138,6 +138,8 @@ void GridReader::parse_row(std::string_view line) {
 void GridReader::accept_row(Row& row) {
   check_ranges(row);
   drop_repeated_fix(row);
+  // The compass's mounting offset (navigation.heading_offset_deg), before any use of the heading.
+  row.value[kHeading] += config_.navigation.heading_offset_deg;
   const double t = row_time(row);
   if (plausibility_) plausibility_->add_row(t, row.value, line_number_);
   resampler_.begin_row(t);

@@ -10,15 +10,18 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "tune/heading_offset.hpp"
 #include "tune/nav_tuner.hpp"
 #include "tune/tune_log.hpp"
 
 namespace jaia_aie::tune {
 
 /// Fewest measurements of a channel the tuner accepts: below this the AIE's start-up transient
-/// (nf steps of zero Markov parameters, the RLS converging from θ = 0) dominates the objective
-/// and six continuous settings are poorly determined. 200 steps are 109 s at the default T.
-inline constexpr std::int64_t kMinimumMeasurements = 200;
+/// (nf steps of zero Markov parameters, the RLS converging from θ = 0) dominates the objective.
+/// 60 steps are 33 s at the default T: the BlueBoat's shortest published runs (45 s) tune.
+inline constexpr std::int64_t kMinimumMeasurements = 60;
+/// Below this tune warns that six continuous settings are poorly determined (109 s at T).
+inline constexpr std::int64_t kWellDeterminedMeasurements = 200;
 
 struct TuneOptions {
   std::vector<Channel> channels = {Channel::kSurge, Channel::kHeading};
@@ -59,6 +62,11 @@ struct TuneResult {
   std::vector<ChannelTuning> channels;
   std::optional<NavigationTuning> navigation;
   std::string navigation_skipped;  ///< why the navigation filter was not tuned, if it was not
+  /// The heading offset found in the log (heading_offset.hpp), and whether `config` has it.
+  std::optional<HeadingOffsetEstimate> heading_offset;
+  bool heading_offset_applied = false;
+  std::vector<std::string> warnings;  ///< e.g. a channel with few measurements
+  std::string heading_offset_note;    ///< why it was not applied, if it was not
   std::int64_t evaluations = 0;
   double wall_time_s = 0.0;
 
@@ -66,6 +74,12 @@ struct TuneResult {
   ///  "navigation": {...} (when tuned), "evaluations", "wall_time_s"}
   nlohmann::json to_json() const;
 };
+
+/// What `jaia-aie tune` and Python's `tune` do with a log file: read it, estimate the heading
+/// offset (heading_offset.hpp) and, when it is at least kMinimumAppliedOffsetDeg and the log can
+/// be read again (not "-"), read it again with the offset added to the base's; then tune().
+TuneResult tune_file(const std::string& path, const Config& base, const TuneOptions& options,
+                     LogReadOptions read_options);
 
 /// Sets the channels and the navigation flag of `options` from a comma-separated list of
 /// "surge", "heading" and "nav" (naming "nav" makes it required: too few fixes is then an
