@@ -91,7 +91,23 @@ void BM_NavFuseHeading(benchmark::State& state) {
 }
 BENCHMARK(BM_NavFuseHeading);
 
-// One backward RTS step (a 10×10 L D Lᵀ factorisation and solve, the gain products).
+// One ground-velocity vector (SOG and COG together: a 2-D update like the fix's).
+void BM_NavFuseVelocity(benchmark::State& state) {
+  const NavigationFilter<double> under_way = filter_under_way();
+  NavigationFilter<double> f = under_way;
+  const std::vector<double> noise = wobble(0.05);
+  const Eigen::Vector2d v = f.ground_velocity();
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f.fuse_ground_velocity(v(0) + noise[k], v(1) - noise[k], 0.0025));
+    k = (k + 1) & (noise.size() - 1);
+    if (k == 0) restore(state, f, under_way);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_NavFuseVelocity);
+
+// One backward RTS step (an 11×11 L D Lᵀ factorisation and solve, the gain products).
 void BM_NavRtsStep(benchmark::State& state) {
   NavigationFilter<double> f = filter_under_way();
   const NavigationFilter<double>::Record current = f.record();

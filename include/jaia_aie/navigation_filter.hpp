@@ -1,16 +1,11 @@
 #pragma once
-// The navigation filter: an event-driven extended Kalman filter on position, heading, speed
-// through the water, yaw rate and water current (docs/navigation.md), whose speed and yaw-rate
-// dynamics are the identified channel models driven by the inputs the AIE estimates:
-//
-//     N' = U cos ψ + cN,  E' = U sin ψ + cE,  ψ' = r,
-//     U' = −a_s U + γ_s b_s u_s + w_U,  r' = −a_h r + γ_h b_h u_h + w_r,  c' = w_c,
-//     b_gps' = −b_gps / τ + w_g (fix = position + b_gps + white),  bψ' = w_b (optional)
-//
-// Each sensor sample is fused at its own time: predict_to(t), then fuse_*(). Innovations are
-// ν = y − h(x) (angles wrapped to (−π, π]), K = P Hᵀ S⁻¹ by an L D Lᵀ solve, the Joseph form
-// (I − K H) P (I − K H)ᵀ + K R Kᵀ, a χ² gate per sensor and a reset after a persistent run of
-// rejections. Real-time: fixed sizes; no allocation, exception or I/O after construction.
+// The navigation filter: an event-driven extended Kalman filter on position, heading, speed and
+// sway through the water, yaw rate, water current and the sensors' biases (docs/navigation.md,
+// whose "Dynamics" and "Measurements" give the model), the speed and yaw-rate dynamics the
+// identified channel models driven by the AIE's inputs. Each sensor sample is fused at its own
+// time: predict_to(t), then fuse_*(): K by an L D Lᵀ solve, the Joseph form, a χ² gate per
+// sensor and a reset after a persistent run of rejections. Real-time: fixed sizes; no
+// allocation, exception or I/O after construction.
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
@@ -59,21 +54,19 @@ class NavigationFilter {
     x_ = settings_.x0;
     if (!settings_.gps_bias) x_(kNavGpsBiasNorth) = x_(kNavGpsBiasEast) = Scalar(0);
     if (!settings_.compass_bias) x_(kNavCompassBias) = Scalar(0);
+    if (!settings_.sway) x_(kNavSway) = Scalar(0);
     P_ = settings_.P0_diagonal.asDiagonal();
     x_predicted_ = x_;
     P_predicted_ = P_;
     transition_.setIdentity();
-    change_factor_.setZero();
-    change_direction_.setZero();
-    change_innovation_.setZero();
-    change_update_start_ = {};
-    change_rank_ = 0;
+    change_ = {};
     time_ = 0.0;
     started_ = false;
     input_speed_ = input_yaw_ = Scalar(0);
     yaw_noise_ = settings_.yaw.process_noise;  // no command yet: the unscheduled noise
     sensors_ = {};
     compass_stuck_ = {};
+    divergences_ = 0;
   }
 
   /// Inputs u_s, u_h held over the following predictions (ignored by a channel of source
@@ -127,8 +120,9 @@ class NavigationFilter {
     detail::symmetrise(P_);
     x_predicted_ = x_;
     P_predicted_ = P_;
-    change_rank_ = 0;
+    change_.rank = 0;
     time_ = t;
+    recover_if_diverged(status);
     if (!x_.allFinite()) status.set(kNonFiniteState);
     if (!(P_.diagonal().array() > Scalar(0)).all()) status.set(kCovarianceNotPositiveDefinite);
     return status;
@@ -186,14 +180,13 @@ class NavigationFilter {
   Status fuse_speed_over_ground(const Scalar& sog, const Scalar& variance) noexcept {
     using std::isfinite;
     Status status;
-    const Vector2 v = ground_velocity();
-    const Scalar speed = v.norm();
+    const detail::GroundVelocity<Scalar> g = ground_velocity_model();
+    const Scalar speed = g.v.norm();
     if (!precheck(kSensorSog, isfinite(sog) && velocity_significant(settings_.min_sog_speed),
                   detail::finite_positive(variance), status))
       return status;
-    const Scalar c = cos_heading(), s = sin_heading();
     Eigen::Matrix<Scalar, 1, kStates> H;
-    detail::sog_jacobian(v, speed, x_(kNavSpeed), c, s, H);
+    detail::sog_jacobian(g, speed, H);
     return update_scalar(kSensorSog, sog - speed, H, variance, kSogRejected, kSogReset);
   }
 
@@ -203,16 +196,35 @@ class NavigationFilter {
     using std::atan2;
     using std::isfinite;
     Status status;
-    const Vector2 v = ground_velocity();
-    const Scalar speed2 = v.squaredNorm();
+    const detail::GroundVelocity<Scalar> g = ground_velocity_model();
+    const Scalar speed2 = g.v.squaredNorm();
     if (!precheck(kSensorCog, isfinite(cog) && velocity_significant(settings_.min_course_speed),
                   detail::finite_positive(variance), status))
       return status;
-    const Scalar c = cos_heading(), s = sin_heading();
     Eigen::Matrix<Scalar, 1, kStates> H;
-    detail::cog_jacobian(v, speed2, x_(kNavSpeed), c, s, H);
-    return update_scalar(kSensorCog, wrap_pi(cog - atan2(v(1), v(0))), H, variance, kCogRejected,
-                         kCogReset);
+    detail::cog_jacobian(g, speed2, H);
+    return update_scalar(kSensorCog, wrap_pi(cog - atan2(g.v(1), g.v(0))), H, variance,
+                         kCogRejected, kCogReset);
+  }
+
+  /// The ground velocity [m/s, north and east] of one epoch's SOG and COG, SOG (cos COG,
+  /// sin COG), with each axis's variance: a Doppler receiver's velocity error is about the same
+  /// per axis at any speed, so unlike COG alone it informs at a drift too, and the heading only
+  /// through U (its weight goes to 0 with U). Fused at any speed; a persistent disagreement
+  /// re-initialises U, the current and the sway, never the heading.
+  Status fuse_ground_velocity(const Scalar& north, const Scalar& east,
+                              const Scalar& variance) noexcept {
+    using std::isfinite;
+    Status status;
+    if (!precheck(kSensorVelocity, isfinite(north) && isfinite(east),
+                  detail::finite_positive(variance), status))
+      return status;
+    const detail::GroundVelocity<Scalar> g = ground_velocity_model();
+    Eigen::Matrix<Scalar, 2, kStates> H;
+    detail::velocity_jacobian(g, H);
+    const Vector2 innovation(north - g.v(0), east - g.v(1));
+    const Matrix2 R = Vector2(variance, variance).asDiagonal();
+    return update<2>(kSensorVelocity, innovation, H, R, kVelocityRejected, kVelocityReset);
   }
 
   /// The forward pass's record at the current time: take one after the updates at each time
@@ -227,11 +239,11 @@ class NavigationFilter {
             x_,
             P_,
             transition_,
-            change_factor_,
-            change_direction_,
-            change_innovation_.data(),
-            change_update_start_.data(),
-            change_rank_};
+            change_.factor,
+            change_.direction,
+            change_.innovation.data(),
+            change_.update_start.data(),
+            change_.rank};
   }
 
   double time() const noexcept { return time_; }
@@ -241,11 +253,8 @@ class NavigationFilter {
   const Vector& predicted_state() const noexcept { return x_predicted_; }
   const Matrix& predicted_covariance() const noexcept { return P_predicted_; }
   const Matrix& transition() const noexcept { return transition_; }
-  /// U (cos ψ, sin ψ) + c [m/s], north and east.
-  Vector2 ground_velocity() const noexcept {
-    return Vector2(x_(kNavSpeed) * cos_heading() + x_(kNavCurrentNorth),
-                   x_(kNavSpeed) * sin_heading() + x_(kNavCurrentEast));
-  }
+  /// U (cos ψ, sin ψ) + v (−sin ψ, cos ψ) + c [m/s], north and east (v the sway).
+  Vector2 ground_velocity() const noexcept { return ground_velocity_model().v; }
   /// The last innovation of a sensor (the second entry is 0 except for GPS), its covariance
   /// S = H P Hᵀ + R, and its NIS νᵀ S⁻¹ ν (also for a rejected measurement).
   const Vector2& innovation(NavigationSensor sensor) const noexcept {
@@ -259,6 +268,8 @@ class NavigationFilter {
     return sensors_[sensor].counts;
   }
   const Settings& settings() const noexcept { return settings_; }
+  /// How many times the yaw rate went beyond settings().max_yaw_rate (kNavigationDiverged).
+  long long divergences() const noexcept { return divergences_; }
 
  private:
   /// The GPS fix's measurement model: its Jacobian and the predicted fix.
@@ -273,6 +284,9 @@ class NavigationFilter {
   }
   NavigationFilter(const Settings& s, Unchecked) : settings_(s) { reset(); }
 
+  detail::GroundVelocity<Scalar> ground_velocity_model() const noexcept {
+    return detail::ground_velocity(x_, settings_.sway, cos_heading(), sin_heading());
+  }
   Scalar cos_heading() const noexcept {
     using std::cos;
     return cos(x_(kNavHeading));
@@ -287,10 +301,9 @@ class NavigationFilter {
   /// velocity (√trace G P Gᵀ), so that it cannot point the wrong way (a linearisation about
   /// −U would push U further from the truth).
   bool velocity_significant(const Scalar& minimum) const noexcept {
-    const Vector2 v = ground_velocity();
-    const Scalar variance =
-        detail::ground_velocity_variance(P_, x_(kNavSpeed), cos_heading(), sin_heading());
-    const Scalar speed2 = v.squaredNorm();
+    const detail::GroundVelocity<Scalar> g = ground_velocity_model();
+    const Scalar variance = detail::ground_velocity_variance(P_, g);
+    const Scalar speed2 = g.v.squaredNorm();
     const Scalar k = settings_.velocity_significance;
     return !(speed2 < minimum * minimum) && !(speed2 < k * k * variance);
   }
@@ -381,42 +394,28 @@ class NavigationFilter {
     x_.noalias() += K * innovation;
     x_(kNavHeading) = wrap_pi(x_(kNavHeading));
     detail::joseph_update(K, PHt, S, P_);
-    append_change(K, H, innovation, factor);
+    change_.append(K, H, innovation, factor);
     check_and_symmetrise(status);
     return status;
   }
 
-  void reinitialise(std::uint32_t mask) noexcept {
-    detail::reinitialise_states(mask, settings_.P0_diagonal, P_);
-    change_rank_ = -1;  // not a low-rank change of the prediction any more
+  /// A yaw rate the vehicle cannot reach is a diverged filter: r and ψ start again (r = 0,
+  /// P0, no correlation) like a reset after the prediction, and the next compass reading sets
+  /// the heading ungated.
+  void recover_if_diverged(Status& status) noexcept {
+    using std::abs;
+    if (!(settings_.max_yaw_rate > Scalar(0)) || abs(x_(kNavYawRate)) <= settings_.max_yaw_rate)
+      return;
+    status.set(kNavigationDiverged);
+    ++divergences_;
+    x_(kNavYawRate) = Scalar(0);
+    reinitialise((1u << kNavHeading) | (1u << kNavYawRate));
+    sensors_[kSensorHeading].initialised = false;
   }
 
-  /// The update's P change −K S Kᵀ as −W Wᵀ: with S = L D Lᵀ (L unit lower), W = K L √D; and
-  /// its whitened directions V = Hᵀ L⁻ᵀ D^−½ and innovations e = D^−½ L⁻¹ ν (Record).
-  template <int M>
-  void append_change(const Eigen::Matrix<Scalar, kStates, M>& K,
-                     const Eigen::Matrix<Scalar, M, kStates>& H,
-                     const Eigen::Matrix<Scalar, M, 1>& innovation,
-                     const detail::FixedLdlt<Scalar, M>& factor) noexcept {
-    using std::sqrt;
-    if (change_rank_ < 0) return;
-    if (change_rank_ + M > kNavMaxChangeRank) {
-      change_rank_ = -1;
-      return;
-    }
-    Eigen::Matrix<Scalar, M, kStates> V = H;  // transposed below
-    Eigen::Matrix<Scalar, M, 1> e = innovation;
-    detail::ldlt_whiten(factor, V);
-    detail::ldlt_whiten(factor, e);
-    for (int c = 0; c < M; ++c) {
-      Vector w = K.col(c);
-      for (int i = c + 1; i < M; ++i) w += factor.factor(i, c) * K.col(i);
-      change_factor_.col(change_rank_) = w * sqrt(factor.factor(c, c));
-      change_direction_.col(change_rank_) = V.row(c).transpose();
-      change_innovation_(change_rank_) = e(c);
-      change_update_start_[change_rank_] = c == 0;
-      ++change_rank_;
-    }
+  void reinitialise(std::uint32_t mask) noexcept {
+    detail::reinitialise_states(mask, settings_.P0_diagonal, P_);
+    change_.rank = -1;  // not a low-rank change of the prediction any more
   }
 
   void check_and_symmetrise(Status& status) noexcept {
@@ -429,20 +428,15 @@ class NavigationFilter {
 
   Settings settings_;
   Vector x_, x_predicted_;
-  using ChangeFactor = Eigen::Matrix<Scalar, kStates, kNavMaxChangeRank>;
-  using ChangeVector = Eigen::Matrix<Scalar, kNavMaxChangeRank, 1>;
   Matrix P_, P_predicted_, transition_;
-  /// W, V, e and the updates' first columns since the last prediction (Record).
-  ChangeFactor change_factor_, change_direction_;
-  ChangeVector change_innovation_;
-  std::array<bool, kNavMaxChangeRank> change_update_start_{};
-  int change_rank_ = 0;
+  detail::NavigationChange<Scalar, kStates> change_{};
   double time_ = 0.0;
   bool started_ = false;
   Scalar input_speed_{}, input_yaw_{};
   Scalar yaw_noise_{};  ///< q_r under the held command (set_yaw_command)
   std::array<SensorState, kNavigationSensors> sensors_{};
   detail::FrozenSensorCheck<Scalar> compass_stuck_{};
+  long long divergences_ = 0;
 };
 
 }  // namespace jaia_aie

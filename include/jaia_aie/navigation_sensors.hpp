@@ -4,15 +4,27 @@
 // velocity), which states a persistent run of rejections resets, and the Joseph-form
 // covariance update every measurement shares.
 #include <Eigen/Core>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
+
+#include "jaia_aie/fixed_symmetric.hpp"
+#include "jaia_aie/rts_smoother.hpp"  // kNavMaxChangeRank
 
 #include "jaia_aie/navigation_settings.hpp"
 
 namespace jaia_aie {
 
-enum NavigationSensor : int { kSensorGps = 0, kSensorHeading, kSensorSog, kSensorCog };
-inline constexpr int kNavigationSensors = 4;
+/// kSensorVelocity: SOG and COG of one epoch fused together as the ground velocity vector.
+enum NavigationSensor : int {
+  kSensorGps = 0,
+  kSensorHeading,
+  kSensorSog,
+  kSensorCog,
+  kSensorVelocity
+};
+inline constexpr int kNavigationSensors = 5;
 
 /// Per-sensor counts: fused (including resets), rejected by the gate, resets, and samples not
 /// fused because they were missing or below the minimum speed.
@@ -57,7 +69,7 @@ template <class Scalar>
 const MeasurementGate<Scalar>& navigation_gate(const NavigationSettings<Scalar>& settings,
                                                NavigationSensor sensor) noexcept {
   const MeasurementGate<Scalar>* gates[] = {&settings.gps, &settings.heading, &settings.sog,
-                                            &settings.cog};
+                                            &settings.cog, &settings.velocity};
   return *gates[sensor];
 }
 
@@ -76,44 +88,120 @@ void gps_measurement_model(const Eigen::Matrix<Scalar, N, 1>& x, bool gps_bias,
   }
 }
 
-/// H of speed over ground |v| about the ground velocity v = U (c, s) + (cN, cE), c = cos ψ,
-/// s = sin ψ, speed = |v|.
+/// The ground velocity v = U (c, s) + v_s (−s, c) + (cN, cE), c = cos ψ, s = sin ψ, v_s the sway
+/// (0 and inert with the sway off), and its derivatives by ψ, U and v_s per axis (by the
+/// currents: the identity).
+template <class Scalar>
+struct GroundVelocity {
+  Eigen::Matrix<Scalar, 2, 1> v;
+  Scalar heading[2], speed[2], sway[2];
+};
+
 template <class Scalar, int N>
-void sog_jacobian(const Eigen::Matrix<Scalar, 2, 1>& v, const Scalar& speed, const Scalar& U,
-                  const Scalar& c, const Scalar& s, Eigen::Matrix<Scalar, 1, N>& H) noexcept {
+GroundVelocity<Scalar> ground_velocity(const Eigen::Matrix<Scalar, N, 1>& x, bool sway_on,
+                                       const Scalar& c, const Scalar& s) noexcept {
+  const Scalar U = x(kNavSpeed), w = x(kNavSway);
+  GroundVelocity<Scalar> g;
+  g.v << U * c - w * s + x(kNavCurrentNorth), U * s + w * c + x(kNavCurrentEast);
+  g.heading[0] = -U * s - w * c;
+  g.heading[1] = U * c - w * s;
+  g.speed[0] = c;
+  g.speed[1] = s;
+  g.sway[0] = sway_on ? -s : Scalar(0);
+  g.sway[1] = sway_on ? c : Scalar(0);
+  return g;
+}
+
+/// Row `axis` of the ground velocity's Jacobian, weighted: H += weight ∂v_axis/∂x.
+template <class Scalar, int N>
+void add_ground_velocity_row(const GroundVelocity<Scalar>& g, int axis, const Scalar& weight,
+                             Eigen::Matrix<Scalar, 1, N>& H) noexcept {
+  H(0, kNavHeading) += weight * g.heading[axis];
+  H(0, kNavSpeed) += weight * g.speed[axis];
+  H(0, kNavSway) += weight * g.sway[axis];
+  H(0, axis == 0 ? kNavCurrentNorth : kNavCurrentEast) += weight;
+}
+
+/// H of speed over ground |v| about the ground velocity, speed = |v|.
+template <class Scalar, int N>
+void sog_jacobian(const GroundVelocity<Scalar>& g, const Scalar& speed,
+                  Eigen::Matrix<Scalar, 1, N>& H) noexcept {
   H.setZero();
-  H(0, kNavSpeed) = (v(0) * c + v(1) * s) / speed;
-  H(0, kNavHeading) = U * (v(1) * c - v(0) * s) / speed;
-  H(0, kNavCurrentNorth) = v(0) / speed;
-  H(0, kNavCurrentEast) = v(1) / speed;
+  add_ground_velocity_row(g, 0, g.v(0) / speed, H);
+  add_ground_velocity_row(g, 1, g.v(1) / speed, H);
 }
 
 /// H of course over ground atan2(vE, vN) about the same ground velocity, speed2 = |v|².
 template <class Scalar, int N>
-void cog_jacobian(const Eigen::Matrix<Scalar, 2, 1>& v, const Scalar& speed2, const Scalar& U,
-                  const Scalar& c, const Scalar& s, Eigen::Matrix<Scalar, 1, N>& H) noexcept {
+void cog_jacobian(const GroundVelocity<Scalar>& g, const Scalar& speed2,
+                  Eigen::Matrix<Scalar, 1, N>& H) noexcept {
   H.setZero();
-  H(0, kNavSpeed) = (v(0) * s - v(1) * c) / speed2;
-  H(0, kNavHeading) = U * (v(0) * c + v(1) * s) / speed2;
-  H(0, kNavCurrentNorth) = -v(1) / speed2;
-  H(0, kNavCurrentEast) = v(0) / speed2;
+  add_ground_velocity_row(g, 0, -g.v(1) / speed2, H);
+  add_ground_velocity_row(g, 1, g.v(0) / speed2, H);
 }
 
-/// trace G P Gᵀ, the variance of the ground velocity, G its Jacobian in (ψ, U, cN, cE).
+/// H of the ground velocity vector (north, east) itself.
 template <class Scalar, int N>
-Scalar ground_velocity_variance(const Eigen::Matrix<Scalar, N, N>& P, const Scalar& U,
-                                const Scalar& c, const Scalar& s) noexcept {
-  const int index[3] = {kNavHeading, kNavSpeed, kNavCurrentNorth};
-  const Scalar north[3] = {-U * s, c, Scalar(1)};
-  const int east_index[3] = {kNavHeading, kNavSpeed, kNavCurrentEast};
-  const Scalar east[3] = {U * c, s, Scalar(1)};
+void velocity_jacobian(const GroundVelocity<Scalar>& g, Eigen::Matrix<Scalar, 2, N>& H) noexcept {
+  for (int axis = 0; axis < 2; ++axis) {
+    Eigen::Matrix<Scalar, 1, N> row = Eigen::Matrix<Scalar, 1, N>::Zero();
+    add_ground_velocity_row(g, axis, Scalar(1), row);
+    H.row(axis) = row;
+  }
+}
+
+/// trace G P Gᵀ, the variance of the ground velocity, G its Jacobian in (ψ, U, v_s, c).
+template <class Scalar, int N>
+Scalar ground_velocity_variance(const Eigen::Matrix<Scalar, N, N>& P,
+                                const GroundVelocity<Scalar>& g) noexcept {
   Scalar variance(0);
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      variance += north[i] * north[j] * P(index[i], index[j]) +
-                  east[i] * east[j] * P(east_index[i], east_index[j]);
+  for (int axis = 0; axis < 2; ++axis) {
+    const int index[4] = {kNavHeading, kNavSpeed, kNavSway,
+                          axis == 0 ? kNavCurrentNorth : kNavCurrentEast};
+    const Scalar d[4] = {g.heading[axis], g.speed[axis], g.sway[axis], Scalar(1)};
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) variance += d[i] * d[j] * P(index[i], index[j]);
+  }
   return variance;
 }
+
+/// The updates' change of the covariance since the last prediction, in factored form, with
+/// their whitened directions and innovations and each update's first column (NavigationRecord);
+/// rank −1: a state was re-initialised or more than kNavMaxChangeRank columns were needed.
+template <class Scalar, int N>
+struct NavigationChange {
+  Eigen::Matrix<Scalar, N, kNavMaxChangeRank> factor = decltype(factor)::Zero();
+  Eigen::Matrix<Scalar, N, kNavMaxChangeRank> direction = decltype(direction)::Zero();
+  Eigen::Matrix<Scalar, kNavMaxChangeRank, 1> innovation = decltype(innovation)::Zero();
+  std::array<bool, kNavMaxChangeRank> update_start{};
+  int rank = 0;
+
+  /// The update's P change −K S Kᵀ as −W Wᵀ: with S = L D Lᵀ (L unit lower), W = K L √D; and
+  /// its whitened directions V = Hᵀ L⁻ᵀ D^−½ and innovations e = D^−½ L⁻¹ ν.
+  template <int M>
+  void append(const Eigen::Matrix<Scalar, N, M>& K, const Eigen::Matrix<Scalar, M, N>& H,
+              const Eigen::Matrix<Scalar, M, 1>& nu, const FixedLdlt<Scalar, M>& ldlt) noexcept {
+    using std::sqrt;
+    if (rank < 0) return;
+    if (rank + M > kNavMaxChangeRank) {
+      rank = -1;
+      return;
+    }
+    Eigen::Matrix<Scalar, M, N> V = H;  // transposed below
+    Eigen::Matrix<Scalar, M, 1> e = nu;
+    ldlt_whiten(ldlt, V);
+    ldlt_whiten(ldlt, e);
+    for (int c = 0; c < M; ++c) {
+      Eigen::Matrix<Scalar, N, 1> w = K.col(c);
+      for (int i = c + 1; i < M; ++i) w += ldlt.factor(i, c) * K.col(i);
+      factor.col(rank) = w * sqrt(ldlt.factor(c, c));
+      direction.col(rank) = V.row(c).transpose();
+      innovation(rank) = e(c);
+      update_start[static_cast<std::size_t>(rank)] = c == 0;
+      ++rank;
+    }
+  }
+};
 
 /// The states a persistent run of rejections re-initialises (to P0's variance, no correlation)
 /// before the measurement is fused ungated. A GPS jump resets the position and, when it is on,
@@ -124,10 +212,14 @@ inline std::uint32_t navigation_reset_mask(NavigationSensor sensor, bool gps_bia
     case kSensorGps:
       return (1u << kNavNorth) | (1u << kNavEast) |
              (gps_bias ? (1u << kNavGpsBiasNorth) | (1u << kNavGpsBiasEast) : 0u);
-    case kSensorHeading:
-      return 1u << kNavHeading;
+    case kSensorHeading:  // with the yaw rate: a heading far off may come from a runaway r
+      return (1u << kNavHeading) | (1u << kNavYawRate);
     case kSensorSog:
       return 1u << kNavSpeed;
+    case kSensorVelocity:  // the velocity through the water and the current, never the heading:
+                           // at low speed the ground velocity says nothing of it
+      return (1u << kNavSpeed) | (1u << kNavCurrentNorth) | (1u << kNavCurrentEast) |
+             (1u << kNavSway);
     default:  // The course disagrees persistently: the heading or the current is wrong (the
               // course cannot tell which), so both start again and it re-apportions them.
       return (1u << kNavHeading) | (1u << kNavCurrentNorth) | (1u << kNavCurrentEast);

@@ -11,11 +11,12 @@
 
 namespace jaia_aie {
 
-/// Indices of the navigation state x = [N, E, ψ, U, r, cN, cE, bN, bE, bψ]: position north and
-/// east [m], heading [rad, clockwise from north], speed through the water [m/s], yaw rate
+/// Indices of the navigation state x = [N, E, ψ, U, r, cN, cE, bN, bE, bψ, v]: position north
+/// and east [m], heading [rad, clockwise from north], speed through the water [m/s], yaw rate
 /// [rad/s], water current north and east [m/s], the GPS fixes' correlated error north and east
-/// [m] and the compass bias [rad]. The state always has all ten; a bias that is switched off
-/// (NavigationSettings::gps_bias, compass_bias) stays 0 with its P0 variance and no
+/// [m], the compass bias [rad] and the sway (sideways) velocity through the water [m/s, to
+/// starboard]. The state always has all eleven; one that is switched off
+/// (NavigationSettings::gps_bias, compass_bias, sway) stays 0 with its P0 variance and no
 /// correlation, so it changes nothing else (one instantiation per scalar).
 enum NavigationIndex : int {
   kNavNorth = 0,
@@ -28,8 +29,9 @@ enum NavigationIndex : int {
   kNavGpsBiasNorth = 7,
   kNavGpsBiasEast = 8,
   kNavCompassBias = 9,
+  kNavSway = 10,
 };
-inline constexpr int kNavMaxStates = 10;
+inline constexpr int kNavMaxStates = 11;
 
 /// Where a channel's input u comes from. The filter only distinguishes "none" (a random walk:
 /// a = 0 and no input term, the generic kinematic filter) from the others (the caller passes u
@@ -92,16 +94,25 @@ struct NavigationSettings {
   Scalar gps_bias_sd{};             ///< σ of b_gps per axis [m]
   Scalar gps_bias_time_constant{};  ///< τ of b_gps [s]
   bool compass_bias = false;        ///< the compass reads ψ + bψ (bψ a random walk)
+  /// The boat moves through the water at U ahead and v to starboard (crab, leeway): course is
+  /// heading + atan(v / U); v first-order Gauss–Markov, v' = −v / τ_v + w, stationary std σ_v.
+  bool sway = false;
+  Scalar sway_sd{};             ///< σ_v [m/s]
+  Scalar sway_time_constant{};  ///< τ_v [s]
   StateVector x0 = StateVector::Zero();
   StateVector P0_diagonal = StateVector::Ones();  ///< initial variances (diagonal P0)
   MeasurementGate<Scalar> gps, heading, sog, cog;
-  Scalar min_sog_speed{};     ///< predicted ground speed below which SOG is not fused [m/s]
-  Scalar min_course_speed{};  ///< predicted ground speed below which COG is not fused [m/s]
+  MeasurementGate<Scalar> velocity;  ///< the ground velocity vector (fuse_ground_velocity), 2 dof
+  Scalar min_sog_speed{};            ///< predicted ground speed below which SOG is not fused [m/s]
+  Scalar min_course_speed{};         ///< predicted ground speed below which COG is not fused [m/s]
   /// SOG and COG need a predicted ground speed of at least this many standard deviations of the
   /// predicted ground velocity (the linearisation must not be about a reversed velocity).
   Scalar velocity_significance{};
   /// A compass reading repeated bit for bit over this long is a frozen sensor [s] (0: no check).
   Scalar compass_stuck_seconds{};
+  /// A yaw rate beyond this is divergence, not motion [rad/s] (0: no check): the heading and the
+  /// yaw rate start again, the heading from the next compass reading (kNavigationDiverged).
+  Scalar max_yaw_rate{};
   Scalar max_substep_s{};  ///< longest integration sub-step [s]
   int max_substeps = 40;   ///< most sub-steps per prediction (a longer gap uses this many)
 };
@@ -141,20 +152,31 @@ NavigationSettings<Scalar> default_navigation_settings(InputSource source = Inpu
   s.gps_bias_sd = Scalar(1.5);
   s.gps_bias_time_constant = Scalar(120.0);
   s.compass_bias = false;
+  // Sway: a crab of a few degrees at cruising speed (4° at 1.5 m/s is 0.1 m/s; the simulator's
+  // hull sways 0.14 m/s in a full-rudder turn), changing with wind, sea and speed over minutes
+  // (docs/navigation.md, "Real boats").
+  s.sway = false;
+  s.sway_sd = Scalar(0.1);
+  s.sway_time_constant = Scalar(120.0);
   s.P0_diagonal << Scalar(100.0), Scalar(100.0), kPi<Scalar> * kPi<Scalar>,  //
       Scalar(1.0), Scalar(0.01), Scalar(0.25), Scalar(0.25),                 //
       s.gps_bias_sd * s.gps_bias_sd, s.gps_bias_sd * s.gps_bias_sd,          // stationary
-      Scalar(kRadiansPerDegree * kRadiansPerDegree * 25.0);                  // bias σ 5°
+      Scalar(kRadiansPerDegree * kRadiansPerDegree * 25.0),                  // bias σ 5°
+      s.sway_sd * s.sway_sd;                                                 // stationary
   s.gps = {Scalar(kChiSquare999TwoDof), 5, Scalar(3.0)};
   s.heading = {Scalar(kChiSquare999OneDof), 5, Scalar(3.0)};
   s.sog = {Scalar(kChiSquare999OneDof), 5, Scalar(3.0)};
   s.cog = {Scalar(kChiSquare999OneDof), 5, Scalar(3.0)};
+  s.velocity = {Scalar(kChiSquare999TwoDof), 5, Scalar(3.0)};
   s.min_sog_speed = Scalar(0.1);     // twice a Doppler speed error of 0.05 m/s
   s.min_course_speed = Scalar(0.5);  // course error σ_v / V ≈ 0.1 / 0.5 rad = 11° at the limit
   s.velocity_significance = Scalar(3.0);  // a reversed prediction is then a 3σ event
   s.compass_stuck_seconds = Scalar(2.0);  // 20 identical readings at 10 Hz
   s.max_substep_s = Scalar(0.25);
   s.max_substeps = 40;
+  // 3× the default vehicle's full-rudder yaw rate (0.96 rad/s): ~165°/s, far above a small
+  // boat's turn or a spin on the spot and far below a runaway (~300°/s and more).
+  s.max_yaw_rate = Scalar(3.0 * 0.96);
   return s;
 }
 
@@ -211,11 +233,14 @@ Validation validate_navigation_settings(const NavigationSettings<Scalar>& s) noe
   if (s.gps_bias && (!detail::finite_positive(s.gps_bias_sd) ||
                      !detail::finite_positive(s.gps_bias_time_constant)))
     return {"navigation: 'gps_bias.sd_m' and 'gps_bias.time_constant_s' must be finite and > 0"};
+  if (s.sway &&
+      (!detail::finite_positive(s.sway_sd) || !detail::finite_positive(s.sway_time_constant)))
+    return {"navigation: 'sway.sd_mps' and 'sway.time_constant_s' must be finite and > 0"};
   if (!s.x0.allFinite()) return {"navigation: 'x0' must be finite"};
   for (int i = 0; i < kNavMaxStates; ++i)
     if (!detail::finite_positive(s.P0_diagonal(i)))
       return {"navigation: 'P0_diagonal' must be finite and > 0"};
-  for (const MeasurementGate<Scalar>* g : {&s.gps, &s.heading, &s.sog, &s.cog})
+  for (const MeasurementGate<Scalar>* g : {&s.gps, &s.heading, &s.sog, &s.cog, &s.velocity})
     if (!detail::finite_positive(g->threshold) || g->reset_rejections < 0 ||
         !non_negative(g->reset_seconds))
       return {
@@ -227,6 +252,7 @@ Validation validate_navigation_settings(const NavigationSettings<Scalar>& s) noe
     return {"navigation: 'velocity_significance' must be finite and >= 0"};
   if (!non_negative(s.compass_stuck_seconds))
     return {"navigation: 'compass_stuck_seconds' must be finite and >= 0"};
+  if (!non_negative(s.max_yaw_rate)) return {"navigation: 'max_yaw_rate' must be finite and >= 0"};
   if (!detail::finite_positive(s.max_substep_s))
     return {"navigation: 'max_substep_s' must be finite and > 0"};
   if (s.max_substeps < 1 || s.max_substeps > 10000)

@@ -44,9 +44,15 @@ enum StatusBit : std::uint32_t {
   kCogReset = 1u << 18,
   /// The AIE's divergence monitor fired at this step: θ and P^θ were reset to their initial values.
   kInputReset = 1u << 19,
+  /// The navigation filter's ground-velocity vector (SOG and COG together) was rejected / reset.
+  kVelocityRejected = 1u << 20,
+  kVelocityReset = 1u << 21,
+  /// The navigation filter's yaw rate went beyond what the vehicle can do (max_yaw_rate): the
+  /// heading and the yaw rate were re-initialised; the next compass reading sets the heading.
+  kNavigationDiverged = 1u << 22,
 };
 
-inline constexpr std::array<std::pair<StatusBit, const char*>, 20> kStatusBitNames = {{
+inline constexpr std::array<std::pair<StatusBit, const char*>, 23> kStatusBitNames = {{
     {kNoMeasurement, "no_measurement"},
     {kNonFiniteState, "non_finite_state"},
     {kCovarianceAsymmetric, "covariance_asymmetric"},
@@ -67,6 +73,9 @@ inline constexpr std::array<std::pair<StatusBit, const char*>, 20> kStatusBitNam
     {kSogReset, "sog_reset"},
     {kCogReset, "cog_reset"},
     {kInputReset, "input_reset"},
+    {kVelocityRejected, "velocity_rejected"},
+    {kVelocityReset, "velocity_reset"},
+    {kNavigationDiverged, "navigation_diverged"},
 }};
 
 struct Status {

@@ -85,12 +85,20 @@ struct NavigationConfig {
   bool gps_bias = true;
   double gps_bias_sd_m = 1.5;
   double gps_bias_time_constant_s = 120.0;
-  /// The compass-bias state (a random walk): on in replay, whose logs have COG (measured on
-  /// unseen seeds 21-22, docs/evaluation.md); the library's default is off (without COG the
-  /// bias is unobservable).
-  bool compass_bias = true;
+  /// The compass-bias state (a random walk): off, as in the library. A real boat crabs, so the
+  /// course cannot tell the compass's bias from the crab and the state takes up course minus
+  /// heading (docs/navigation.md, "Real boats"); on suits a boat known not to crab.
+  bool compass_bias = false;
   /// The compass bias's prior σ (its P0), kCompassBiasSdDeg by default.
   double compass_bias_sd_deg = kCompassBiasSdDeg;
+  /// The sway (crab) state: the boat moves through the water at U ahead and v to starboard, v
+  /// first-order Gauss–Markov (docs/navigation.md, "Real boats"): off, σ 0.1 m/s, τ 120 s.
+  bool sway = false;
+  double sway_sd_mps = 0.1;
+  double sway_time_constant_s = 120.0;
+  /// SOG and COG of one epoch fused as one ground-velocity vector (σ sog_sd_mps per axis);
+  /// false: as two scalars, COG only above the filter's minimum course speed.
+  bool velocity_vector = true;
   /// The σ of a compass heading's error the filter assumes; unset (null): compass_sd_deg().
   std::optional<double> heading_sd_deg;
   /// Doppler speed over ground (u-blox M8: 0.05 m/s); the course's σ is this over the speed.

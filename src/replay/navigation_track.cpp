@@ -22,17 +22,12 @@ using grid::kNaN;
 /// 95 % quantiles of χ² with 2 degrees of freedom and of the standard normal (two-sided).
 constexpr double kChiSquare95TwoDof = 5.991;
 constexpr double kNormal95 = 1.959964;
-const char* const kSensorNames[kNavigationSensors] = {"gps", "heading", "sog", "cog"};
 
 NavigationFilter<double> make_filter(const Config& config) {
   Validation validation;
   auto filter = NavigationFilter<double>::create(navigation_settings(config), &validation);
   if (!filter) throw InputError("configuration: " + std::string(validation.error));
   return *filter;
-}
-
-double fraction(std::int64_t inside, std::int64_t checked) {
-  return checked == 0 ? kNaN : static_cast<double>(inside) / static_cast<double>(checked);
 }
 
 }  // namespace
@@ -59,6 +54,10 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   s.compass_bias = n.compass_bias;
   const double bias_sd = n.compass_bias_sd_deg * kRadiansPerDegree;
   s.P0_diagonal(kNavCompassBias) = bias_sd * bias_sd;
+  s.sway = n.sway;
+  s.sway_sd = n.sway_sd_mps;
+  s.sway_time_constant = n.sway_time_constant_s;
+  s.P0_diagonal(kNavSway) = s.sway_sd * s.sway_sd;
   YawNoiseSchedule<double>& schedule = s.yaw_noise_schedule;
   schedule.enabled = n.yaw_schedule.value_or(n.heading_source == InputSource::kNone);
   if (n.yaw_quiet_noise) schedule.quiet_noise = *n.yaw_quiet_noise;
@@ -155,6 +154,8 @@ void NavigationTrack::advance(double t) {
   const Status status = filter_.predict_to(t);
   since_grid_.bits |= status.bits;
   since_time_.bits |= status.bits;
+  if (status.has(kNavigationDiverged) && divergence_times_.size() < kDivergenceTimesKept)
+    divergence_times_.push_back(t);
 }
 
 void NavigationTrack::add_record() {
@@ -175,7 +176,8 @@ void NavigationTrack::note(NavigationSensor sensor, long long before, double sca
   SensorStatistics& statistics = statistics_[sensor];
   const auto& innovation = filter_.innovation(sensor);
   statistics.innovation.add(innovation(0) * scale);
-  if (sensor == kSensorGps) statistics.innovation.add(innovation(1) * scale);
+  if (sensor == kSensorGps || sensor == kSensorVelocity)
+    statistics.innovation.add(innovation(1) * scale);
   statistics.nis_sum += filter_.nis(sensor);
   ++statistics.nis_count;
 }
@@ -197,6 +199,18 @@ void NavigationTrack::fuse(const LogSample& sample) {
   note(sensor, before, angle ? kDegreesPerRadian : 1.0);
 }
 
+void NavigationTrack::fuse_velocity(const LogSample& sog, const LogSample& cog) {
+  const long long before =
+      filter_.counts(kSensorVelocity).fused + filter_.counts(kSensorVelocity).rejected;
+  const double course = cog.a * kRadiansPerDegree;
+  Status status = filter_.fuse_ground_velocity(sog.a * std::cos(course), sog.a * std::sin(course),
+                                               config_.sog_sd_mps * config_.sog_sd_mps);
+  status.bits &= ~static_cast<std::uint32_t>(kNoMeasurement);
+  since_grid_.bits |= status.bits;
+  since_time_.bits |= status.bits;
+  note(kSensorVelocity, before, 1.0);
+}
+
 NavigationPoint NavigationTrack::point(const Filter::Vector& x, const Filter::Matrix& P) const {
   NavigationPoint p;
   p.north_m = x(kNavNorth);
@@ -204,8 +218,9 @@ NavigationPoint NavigationTrack::point(const Filter::Vector& x, const Filter::Ma
   p.heading_rad = wrap_pi(x(kNavHeading));
   p.heading_deg = wrap_360(x(kNavHeading) * kDegreesPerRadian);
   p.speed_mps = x(kNavSpeed);
-  const double vn = x(kNavSpeed) * std::cos(x(kNavHeading)) + x(kNavCurrentNorth);
-  const double ve = x(kNavSpeed) * std::sin(x(kNavHeading)) + x(kNavCurrentEast);
+  const double c = std::cos(x(kNavHeading)), s = std::sin(x(kNavHeading));
+  const double vn = x(kNavSpeed) * c - x(kNavSway) * s + x(kNavCurrentNorth);
+  const double ve = x(kNavSpeed) * s + x(kNavSway) * c + x(kNavCurrentEast);
   p.course_deg = wrap_360(std::atan2(ve, vn) * kDegreesPerRadian);
   p.sd_north_m = std::sqrt(P(kNavNorth, kNavNorth));
   p.sd_east_m = std::sqrt(P(kNavEast, kNavEast));
@@ -224,6 +239,15 @@ const NavigationPoint& NavigationTrack::step(const GridStep& g) {
     const LogSample sample = samples_[next_sample_];
     if (sample.t_s > g.t_s) break;
     advance(sample.t_s);
+    const bool pair = config_.velocity_vector && sample.kind == LogSample::kSog &&
+                      next_sample_ + 1 < samples_.size() &&
+                      samples_[next_sample_ + 1].kind == LogSample::kCog &&
+                      samples_[next_sample_ + 1].t_s == sample.t_s;
+    if (pair) {
+      fuse_velocity(sample, samples_[next_sample_ + 1]);
+      next_sample_ += 2;
+      continue;
+    }
     fuse(sample);
     ++next_sample_;
   }
@@ -328,107 +352,6 @@ void NavigationTrack::evaluate(NavigationEvaluation::Errors& errors, const Navig
     if (std::fabs(p.speed_mps - g.true_speed_mps) <= kNormal95 * p.sd_speed_mps)
       ++errors.inside_speed;
   }
-}
-
-nlohmann::json NavigationTrack::summary_json() const {
-  nlohmann::json sensors = nlohmann::json::object();
-  for (int i = 0; i < kNavigationSensors; ++i) {
-    const auto sensor = static_cast<NavigationSensor>(i);
-    const NavigationSensorCounts& counts = filter_.counts(sensor);
-    const SensorStatistics& statistics = statistics_[static_cast<std::size_t>(i)];
-    sensors[kSensorNames[i]] = {
-        {"fused", counts.fused},
-        {"rejected", counts.rejected},
-        {"reset", counts.resets},
-        {"skipped", counts.skipped},
-        {"innovation_rms", number_or_null(statistics.innovation.rms())},
-        {"mean_nis",
-         statistics.nis_count == 0
-             ? nlohmann::json(nullptr)
-             : nlohmann::json(statistics.nis_sum / static_cast<double>(statistics.nis_count))}};
-  }
-  nlohmann::json smoother = nlohmann::json::object();
-  for (const auto& [bit, name] : kStatusBitNames)
-    if (smoother_.status().has(bit)) smoother[name] = true;
-  return {{"input_source",
-           {{"surge", input_source_name(config_.surge_source)},
-            {"heading", input_source_name(config_.heading_source)}}},
-          {"noise", navigation_noise_json(config_, filter_.settings())},
-          {"yaw_commands", yaw_commands_},
-          {"sensors", sensors},
-          {"innovation_units",
-           {{"gps", "m (per axis)"}, {"heading", "deg"}, {"sog", "m/s"}, {"cog", "deg"}}},
-          {"forward_records", smoother_.records()},
-          {"smoother_status", smoother}};
-}
-
-namespace {
-
-struct NavMetric {
-  const char* key;
-  RmsAccumulator NavigationEvaluation::Errors::*member;
-};
-const NavMetric kNavMetrics[] = {{"dS_m", &NavigationEvaluation::Errors::dS_m},
-                                 {"dtheta_rad", &NavigationEvaluation::Errors::dtheta_rad},
-                                 {"heading_deg", &NavigationEvaluation::Errors::heading_deg},
-                                 {"position_m", &NavigationEvaluation::Errors::position_m},
-                                 {"speed_mps", &NavigationEvaluation::Errors::speed_mps}};
-
-}  // namespace
-
-void NavigationEvaluation::add_to(nlohmann::json& truth) const {
-  for (const NavMetric& metric : kNavMetrics) {
-    for (const auto& [name, errors] : {std::pair<const char*, const Errors*>{"nav", &nav},
-                                       std::pair<const char*, const Errors*>{"smooth", &smooth}}) {
-      const RmsAccumulator& a = errors->*metric.member;
-      truth["rmse"][metric.key][name] = number_or_null(a.rms());
-      truth["used"][metric.key][name] = a.count();
-      truth["skipped"][metric.key][name] = a.skipped();
-    }
-  }
-  nlohmann::json consistency = nlohmann::json::object();
-  for (const auto& [name, e] : {std::pair<const char*, const Errors*>{"nav", &nav},
-                                std::pair<const char*, const Errors*>{"smooth", &smooth}}) {
-    consistency[name] = {
-        {"position_inside_95_ellipse",
-         number_or_null(fraction(e->inside_position, e->position_checked))},
-        {"heading_inside_95_interval",
-         number_or_null(fraction(e->inside_heading, e->heading_checked))},
-        {"speed_inside_95_interval", number_or_null(fraction(e->inside_speed, e->speed_checked))}};
-  }
-  truth["consistency"] = consistency;
-}
-
-std::string NavigationEvaluation::table() const {
-  std::string out;
-  char line[256];
-  std::snprintf(line, sizeof line, "%-16s%12s%12s   %s\n", "navigation RMS", "nav", "smooth",
-                "(truth inside the 95 % region: nav, smooth)");
-  out += line;
-  const char* labels[] = {"dS [m]", "dtheta [rad]", "heading [deg]", "position [m]", "speed [m/s]"};
-  int i = 0;
-  for (const NavMetric& metric : kNavMetrics) {
-    std::snprintf(line, sizeof line, "%-16s%12.6g%12.6g", labels[i++], (nav.*metric.member).rms(),
-                  (smooth.*metric.member).rms());
-    out += line;
-    if (metric.member == &Errors::position_m)
-      std::snprintf(line, sizeof line, "   %.3f, %.3f",
-                    fraction(nav.inside_position, nav.position_checked),
-                    fraction(smooth.inside_position, smooth.position_checked));
-    else if (metric.member == &Errors::heading_deg)
-      std::snprintf(line, sizeof line, "   %.3f, %.3f",
-                    fraction(nav.inside_heading, nav.heading_checked),
-                    fraction(smooth.inside_heading, smooth.heading_checked));
-    else if (metric.member == &Errors::speed_mps)
-      std::snprintf(line, sizeof line, "   %.3f, %.3f",
-                    fraction(nav.inside_speed, nav.speed_checked),
-                    fraction(smooth.inside_speed, smooth.speed_checked));
-    else
-      line[0] = '\0';
-    out += line;
-    out += "\n";
-  }
-  return out;
 }
 
 }  // namespace jaia_aie

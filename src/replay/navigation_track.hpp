@@ -48,11 +48,15 @@ double navigation_input(InputSource source, const StepEstimates::Channel& channe
 Status fuse_sample(NavigationFilter<double>& filter, const NavigationConfig& config,
                    const LocalPlane& plane, const LogSample& sample);
 
+/// The sensors' names in summary.json and the warnings, in NavigationSensor's order.
+inline constexpr const char* kNavigationSensorNames[kNavigationSensors] = {"gps", "heading", "sog",
+                                                                           "cog", "velocity"};
+
 /// The sensor a measurement sample is for (a kind before LogSample::kYawCommand).
 inline NavigationSensor sensor_of(LogSample::Kind kind) {
   static_assert(int{LogSample::kFix} == kSensorGps && int{LogSample::kHeading} == kSensorHeading &&
                     int{LogSample::kSog} == kSensorSog && int{LogSample::kCog} == kSensorCog &&
-                    int{LogSample::kYawCommand} == kNavigationSensors,
+                    int{LogSample::kYawCommand} == kSensorVelocity,
                 "LogSample's sensors come first, in NavigationSensor's order");
   return static_cast<NavigationSensor>(kind);
 }
@@ -146,6 +150,9 @@ class NavigationTrack {
   const NavigationEvaluation& evaluation() const { return evaluation_; }
   /// summary.json's "navigation": input sources, per-sensor counts, innovation RMS, mean NIS.
   nlohmann::json summary_json() const;
+  /// For stderr: each divergence's recovery, and each sensor whose mean NIS per degree of
+  /// freedom is outside the 0.1–99.9 % quantiles of χ²(10)/10 (docs/navigation.md, "Divergence").
+  std::vector<std::string> warnings() const;
 
  private:
   using Filter = NavigationFilter<double>;
@@ -163,6 +170,8 @@ class NavigationTrack {
   void advance(double t);
   void add_record();
   void fuse(const LogSample& sample);
+  /// SOG and COG of one epoch as the ground-velocity vector (NavigationConfig::velocity_vector).
+  void fuse_velocity(const LogSample& sog, const LogSample& cog);
   void note(NavigationSensor sensor, long long before, double scale);
   NavigationPoint point(const Filter::Vector& x, const Filter::Matrix& P) const;
   void evaluate(NavigationEvaluation::Errors& errors, const NavigationPoint& p, const GridEntry& g,
@@ -183,6 +192,9 @@ class NavigationTrack {
   std::unique_ptr<NavigationSamples> every_sample_;  ///< null without keep_every_sample()
   NavigationPoint current_;
   std::array<SensorStatistics, kNavigationSensors> statistics_{};
+  /// The filter's times of divergence (kNavigationDiverged), the first kDivergenceTimesKept.
+  static constexpr std::size_t kDivergenceTimesKept = 100;
+  std::vector<double> divergence_times_;
   std::int64_t next_k_ = 0;
   std::int64_t yaw_commands_ = 0;  ///< rudder commands held (changes of rudder_pct)
   NavigationPoint previous_smoothed_;

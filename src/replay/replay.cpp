@@ -379,6 +379,8 @@ ReplayResult run_replay(const Config& config, const ReplayOptions& options) {
     result.summary["outputs"]["navigation_samples"] = (dir / "navigation_samples.csv").string();
   result.summary["non_finite_cells"] = non_finite_json(columns, writer.non_finite_counts());
   result.fault_warnings = fault_warnings(pass.pipeline);
+  for (std::string& warning : pass.navigation.warnings())
+    result.fault_warnings.push_back(std::move(warning));
   for (std::string& warning : infinite_warnings(columns, writer.non_finite_counts()))
     result.fault_warnings.push_back(std::move(warning));
   print_fault_warnings(result, options.warnings);

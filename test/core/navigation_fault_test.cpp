@@ -43,6 +43,9 @@ NavigationFilter<double> replay(const Scenario& s, Check check,
       case kCogEvent:
         status.bits |= f.fuse_course_over_ground(e.a, e.variance_a).bits;
         break;
+      case kVelocityEvent:
+        status.bits |= f.fuse_ground_velocity(e.a, e.b, e.variance_a).bits;
+        break;
     }
     check(i, status, f);
   }
@@ -279,6 +282,34 @@ TEST(NavigationFaults, StartWhileStillIsQuietAndRecovers) {
     EXPECT_GE(f.counts(kSensorCog).skipped, 50);
     EXPECT_GT(f.counts(kSensorCog).fused, 60);
   }
+}
+
+// A runaway yaw rate (the filter told it turns at 5 rad/s with a confident P0; no vehicle
+// does): divergence is reported once, the heading comes back from the compass at its next
+// reading (within the compass's σ: fused ungated from P0 = π²), the yaw rate from ~0, and the
+// rest of the run is healthy (no further divergence, the heading within 3° of the truth).
+TEST(NavigationFaults, RunawayYawRateIsDetectedAndRecovered) {
+  const Scenario s = nav_testing::simulate(31, 200.0, Faults{}, 0.04, 0.01, 2.5e-5);
+  NavigationSettings<double> settings = default_navigation_settings<double>(InputSource::kNone);
+  settings.x0(kNavYawRate) = 5.0;
+  settings.P0_diagonal(kNavYawRate) = 1e-4;
+  NavigationFilter<double> f(settings);
+  std::size_t diverged_at = s.events.size();
+  double worst_after = 0.0;
+  for (std::size_t i = 0; i < s.events.size(); ++i) {
+    const nav_testing::Event& e = s.events[i];
+    if (f.predict_to(e.time).has(kNavigationDiverged) && diverged_at == s.events.size())
+      diverged_at = i;
+    nav_testing::feed(f, e);
+    if (e.time > 30.0)
+      worst_after = std::max(worst_after,
+                             std::fabs(wrap_pi(f.state()(kNavHeading) - s.truth[i].heading)));
+  }
+  ASSERT_LT(diverged_at, s.events.size());
+  EXPECT_EQ(f.divergences(), 1);
+  EXPECT_LT(s.events[diverged_at].time, 2.0);  // at once: 5 rad/s is beyond 2.88
+  EXPECT_LT(worst_after * kDegreesPerRadian, 3.0);
+  EXPECT_LT(std::fabs(f.state()(kNavYawRate)), 0.5);
 }
 
 }  // namespace

@@ -65,7 +65,9 @@ void expect_matches_dense(const Scenario& scenario, const NavigationSettings<dou
       ASSERT_TRUE(filter.set_yaw_command(command(e.time)).ok());
       dense.set_yaw_command(command(e.time));
     }
-    ASSERT_TRUE(filter.predict_to(e.time).ok());
+    Status predicted = filter.predict_to(e.time);
+    predicted.bits &= ~static_cast<std::uint32_t>(kNavigationDiverged);  // a modelled recovery
+    ASSERT_TRUE(predicted.ok());
     ASSERT_TRUE(dense.predict_to(e.time));
     nav_testing::feed(filter, e);
     nav_testing::feed(dense, e);
@@ -100,6 +102,7 @@ void expect_matches_dense(const Scenario& scenario, const NavigationSettings<dou
   }
   EXPECT_TRUE(nis.check(kAgreement));
   EXPECT_LE(worst_covariance, kAgreement);
+  EXPECT_EQ(filter.divergences(), dense.divergences);
   std::printf(
       "relative differences (%d states): position %.2e heading %.2e speed %.2e current %.2e "
       "biases %.2e nis %.2e covariance %.2e\n",
@@ -113,7 +116,7 @@ void expect_matches_dense(const Scenario& scenario, const NavigationSettings<dou
       filter.counts(kSensorHeading).rejected, filter.counts(kSensorHeading).resets,
       filter.counts(kSensorSog).skipped, filter.counts(kSensorCog).skipped);
   counts = {filter.counts(kSensorGps), filter.counts(kSensorHeading), filter.counts(kSensorSog),
-            filter.counts(kSensorCog)};
+            filter.counts(kSensorCog), filter.counts(kSensorVelocity)};
 
   std::vector<SmoothedEstimate<double, NavigationFilter<double>::kStates>> smoothed(records.size());
   const Status status = rts_smooth(records.data(), records.size(), smoothed.data());
@@ -193,19 +196,64 @@ TEST(NavigationFilter, MatchesDenseReferenceKinematicWithBiasAndFaults) {
   EXPECT_GE(counts[kSensorCog].skipped, 20);  // the still start
 }
 
+// Every optional state (both biases and the sway: all eleven) with the ground velocity fused as
+// one vector, a true crab (sway 0.15 m/s) and compass bias, and a GPS jump and outage for the
+// gates and the velocity's skipped samples.
+TEST(NavigationFilter, MatchesDenseReferenceWithSwayAndVelocityVector) {
+  Faults faults;
+  faults.velocity_vector = true;
+  faults.sway_mps = 0.15;
+  faults.compass_bias_rad = 1.5 * kRadiansPerDegree;
+  faults.gps_jump_start = 100.0;
+  faults.gps_jump_end = 120.0;
+  faults.gps_outage_start = 200.0;
+  faults.gps_outage_end = 230.0;
+  faults.still_until = 20.0;
+  const Scenario s = nav_testing::simulate(16, 300.0, faults, 0.04, 0.01, 2.5e-5);
+  NavigationSettings<double> settings = default_navigation_settings<double>(InputSource::kNone);
+  settings.compass_bias = true;
+  settings.sway = true;
+  SensorCounts counts;
+  expect_matches_dense(s, settings, counts);
+  EXPECT_GT(counts[kSensorVelocity].fused, 200);
+  EXPECT_GE(counts[kSensorVelocity].skipped, 25);  // the outage
+  EXPECT_GE(counts[kSensorGps].resets, 1);
+}
+
+// A filter started spinning at 4 rad/s (beyond max_yaw_rate, 2.88 rad/s) diverges at its
+// first prediction; both implementations restart ψ and r the same way, fuse the next compass
+// reading ungated and then agree on the rest of the run (the recovery is part of the model).
+TEST(NavigationFilter, MatchesDenseReferenceThroughADivergence) {
+  const Scenario s = nav_testing::simulate(17, 120.0, Faults{}, 0.04, 0.01, 2.5e-5);
+  NavigationSettings<double> settings = default_navigation_settings<double>(InputSource::kNone);
+  settings.x0(kNavYawRate) = 4.0;
+  settings.P0_diagonal(kNavYawRate) = 1e-6;
+  SensorCounts counts;
+  expect_matches_dense(s, settings, counts);
+  NavigationFilter<double> filter(settings);
+  Status status;
+  for (const nav_testing::Event& e : s.events) {
+    status.bits |= filter.predict_to(e.time).bits;
+    nav_testing::feed(filter, e);
+  }
+  EXPECT_TRUE(status.has(kNavigationDiverged));
+  EXPECT_EQ(filter.divergences(), 1);
+}
+
 // F of one sub-step against central differences of the dense propagation, at a state near ±π
-// with a driven yaw channel (so the input term of the mid-step heading is exercised).
+// with a driven yaw channel (so the input term of the mid-step heading is exercised) and a sway.
 TEST(NavigationJacobians, TransitionMatchesCentralDifferences) {
   NavigationSettings<double> settings = default_navigation_settings<double>();
   settings.compass_bias = true;
+  settings.sway = true;
   DenseNavigationFilter dense(settings);
   dense.set_inputs(0.8, -0.3);
-  Eigen::VectorXd x(10);
-  x << 10.0, -5.0, kPi<double> - 0.02, 1.4, 0.07, 0.2, -0.1, 0.8, -1.1, 0.01;
+  Eigen::VectorXd x(11);
+  x << 10.0, -5.0, kPi<double> - 0.02, 1.4, 0.07, 0.2, -0.1, 0.8, -1.1, 0.01, 0.12;
   const double h = 0.25, step = 1e-6;
   const Eigen::MatrixXd F = dense.jacobian(x, h);
-  Eigen::MatrixXd numeric(10, 10);
-  for (int j = 0; j < 10; ++j) {
+  Eigen::MatrixXd numeric(11, 11);
+  for (int j = 0; j < 11; ++j) {
     Eigen::VectorXd plus = x, minus = x;
     plus(j) += step;
     minus(j) -= step;
@@ -218,18 +266,22 @@ TEST(NavigationJacobians, TransitionMatchesCentralDifferences) {
 }
 
 TEST(NavigationJacobians, GroundVelocityMeasurementsMatchCentralDifferences) {
-  DenseNavigationFilter dense(default_navigation_settings<double>());
-  Eigen::VectorXd x(9);
-  x << 0.0, 0.0, -0.3, 1.2, 0.0, 0.3, -0.2, 0.5, -0.4;
+  NavigationSettings<double> settings = default_navigation_settings<double>();
+  settings.sway = true;  // the dense filter's index 9 (no compass bias)
+  DenseNavigationFilter dense(settings);
+  ASSERT_EQ(dense.sway_index(), 9);
+  Eigen::VectorXd x(10);
+  x << 0.0, 0.0, -0.3, 1.2, 0.0, 0.3, -0.2, 0.5, -0.4, 0.15;
   dense.x = x;
   const Eigen::MatrixXd G = dense.ground_velocity_jacobian();
   const double step = 1e-6;
-  for (int j = 0; j < 9; ++j) {
-    auto velocity = [&](double delta) {
+  for (int j = 0; j < 10; ++j) {
+    auto velocity = [&](double delta) {  // U (cos ψ, sin ψ) + v (−sin ψ, cos ψ) + c
       Eigen::VectorXd y = x;
       y(j) += delta;
-      return Eigen::Vector2d(y(kNavSpeed) * std::cos(y(kNavHeading)) + y(kNavCurrentNorth),
-                             y(kNavSpeed) * std::sin(y(kNavHeading)) + y(kNavCurrentEast));
+      const double c = std::cos(y(kNavHeading)), s = std::sin(y(kNavHeading));
+      return Eigen::Vector2d(y(kNavSpeed) * c - y(9) * s + y(kNavCurrentNorth),
+                             y(kNavSpeed) * s + y(9) * c + y(kNavCurrentEast));
     };
     const Eigen::Vector2d numeric = (velocity(step) - velocity(-step)) / (2.0 * step);
     EXPECT_TRUE(MatricesNear(G.col(j), numeric, 1e-7, 1e-9)) << "column " << j;
@@ -265,6 +317,9 @@ TEST(NavigationFilter, FloatTracksDouble) {
         break;
       case nav_testing::kCogEvent:
         f.fuse_course_over_ground(a, va);
+        break;
+      case nav_testing::kVelocityEvent:
+        f.fuse_ground_velocity(a, b, va);
         break;
     }
     const Eigen::VectorXd x = f.state().cast<double>();

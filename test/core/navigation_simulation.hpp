@@ -20,12 +20,12 @@
 
 namespace jaia_aie::nav_testing {
 
-enum EventKind { kInputEvent, kGpsEvent, kHeadingEvent, kSogEvent, kCogEvent };
+enum EventKind { kInputEvent, kGpsEvent, kHeadingEvent, kSogEvent, kCogEvent, kVelocityEvent };
 
 struct Event {
   double time;
   EventKind kind;
-  double a = 0.0, b = 0.0;  ///< the value(s): (u_s, u_h), (N, E), ψ, SOG or COG
+  double a = 0.0, b = 0.0;  ///< the value(s): (u_s, u_h), (N, E), ψ, SOG, COG or (vN, vE)
   double variance_a = 0.0, variance_b = 0.0;
 };
 
@@ -51,8 +51,12 @@ struct Faults {
   double gps_jump_start = -1.0, gps_jump_end = -1.0, gps_jump_north_m = 30.0;
   double compass_stuck_start = -1.0, compass_stuck_end = -1.0;
   bool sog_cog = true;
-  double still_until = 0.0;  ///< no thrust and no turn before this time
-  GpsError gps;              ///< not a fault: the sensor's error model
+  bool velocity_vector = false;  ///< SOG and COG as one ground-velocity event (kVelocityEvent)
+  double still_until = 0.0;      ///< no thrust and no turn before this time
+  /// Not faults: a real boat's crab (a constant sway through the water, m/s to starboard, while
+  /// under way) and a constant compass bias [rad].
+  double sway_mps = 0.0, compass_bias_rad = 0.0;
+  GpsError gps;  ///< not a fault: the sensor's error model
 };
 
 struct Scenario {
@@ -83,7 +87,9 @@ inline Scenario simulate(std::uint64_t seed, double duration_s, const Faults& fa
     out.events.push_back({k + 0.5, kInputEvent});
     const double fix_time = k + 1.0 + jitter();
     out.events.push_back({fix_time, kGpsEvent});
-    if (faults.sog_cog) {
+    if (faults.sog_cog && faults.velocity_vector) {
+      out.events.push_back({fix_time, kVelocityEvent});
+    } else if (faults.sog_cog) {
       out.events.push_back({fix_time, kSogEvent});
       out.events.push_back({fix_time, kCogEvent});
     }
@@ -96,11 +102,12 @@ inline Scenario simulate(std::uint64_t seed, double duration_s, const Faults& fa
   Truth x{0.0, 0.0, kPi<double> - 0.05, 0.0, 0.0, 0.2, -0.1};
   double u_speed = 0.0, u_yaw = 0.0, t = 0.0, stuck_heading = 0.0;
   for (Event& e : out.events) {
+    const double sway = e.time < faults.still_until ? 0.0 : faults.sway_mps;
     while (t < e.time) {
       const double h = std::min(0.01, e.time - t);
       const double mid = x.heading + 0.5 * h * x.yaw_rate;
-      x.north += h * (x.speed * std::cos(mid) + x.current_north);
-      x.east += h * (x.speed * std::sin(mid) + x.current_east);
+      x.north += h * (x.speed * std::cos(mid) - sway * std::sin(mid) + x.current_north);
+      x.east += h * (x.speed * std::sin(mid) + sway * std::cos(mid) + x.current_east);
       x.heading = wrap_pi(x.heading + h * x.yaw_rate);
       const double as = model.speed.a, ah = model.yaw.a;
       x.speed += h * (-as * x.speed + model.speed.gain * model.speed.b * u_speed) +
@@ -111,8 +118,8 @@ inline Scenario simulate(std::uint64_t seed, double duration_s, const Faults& fa
       x.current_east += std::sqrt(q_current * h) * process.normal();
       t += h;
     }
-    const double vn = x.speed * std::cos(x.heading) + x.current_north;
-    const double ve = x.speed * std::sin(x.heading) + x.current_east;
+    const double vn = x.speed * std::cos(x.heading) - sway * std::sin(x.heading) + x.current_north;
+    const double ve = x.speed * std::sin(x.heading) + sway * std::cos(x.heading) + x.current_east;
     switch (e.kind) {
       case kInputEvent: {
         const bool still = e.time < faults.still_until;
@@ -143,7 +150,9 @@ inline Scenario simulate(std::uint64_t seed, double duration_s, const Faults& fa
       case kHeadingEvent: {
         const bool stuck =
             e.time >= faults.compass_stuck_start && e.time < faults.compass_stuck_end;
-        if (!stuck) stuck_heading = wrap_pi(x.heading + kCompassSigma * noise.normal());
+        if (!stuck)
+          stuck_heading =
+              wrap_pi(x.heading + faults.compass_bias_rad + kCompassSigma * noise.normal());
         e.a = stuck_heading;
         e.variance_a = kCompassSigma * kCompassSigma;
         break;
@@ -163,6 +172,14 @@ inline Scenario simulate(std::uint64_t seed, double duration_s, const Faults& fa
         const double speed = std::max(std::hypot(vn, ve), 0.05);
         e.a = out_of_service ? kMissing : std::atan2(ve_m, vn_m);
         e.variance_a = (kSogSigma / speed) * (kSogSigma / speed);
+        break;
+      }
+      case kVelocityEvent: {
+        const bool out_of_service =
+            e.time >= faults.gps_outage_start && e.time < faults.gps_outage_end;
+        e.a = out_of_service ? kMissing : vn + kSogSigma * noise.normal();
+        e.b = out_of_service ? kMissing : ve + kSogSigma * noise.normal();
+        e.variance_a = kSogSigma * kSogSigma;
         break;
       }
     }
@@ -189,6 +206,9 @@ void feed(Filter& f, const Event& e) {
       break;
     case kCogEvent:
       f.fuse_course_over_ground(e.a, e.variance_a);
+      break;
+    case kVelocityEvent:
+      f.fuse_ground_velocity(e.a, e.b, e.variance_a);
       break;
   }
 }
@@ -233,6 +253,9 @@ inline Run run_filter(const Scenario& s, const NavigationSettings<double>& setti
         break;
       case kCogEvent:
         run.forward_bits |= filter.fuse_course_over_ground(e.a, e.variance_a).bits;
+        break;
+      case kVelocityEvent:
+        run.forward_bits |= filter.fuse_ground_velocity(e.a, e.b, e.variance_a).bits;
         break;
     }
     if (last_at_its_time(s, i)) {

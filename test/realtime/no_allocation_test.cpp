@@ -92,7 +92,7 @@ TEST(NoAllocation, EveryStepFunction) {
 void navigation_steps(InputSource source, bool biases, std::uint32_t& all_bits, double& sink) {
   using Filter = NavigationFilter<double>;
   NavigationSettings<double> settings = default_navigation_settings<double>(source);
-  settings.gps_bias = settings.compass_bias = biases;
+  settings.gps_bias = settings.compass_bias = settings.sway = biases;
   settings.yaw_noise_schedule = {biases, 0.02, 0.3, 50.0};  // scheduled with the biases
   std::optional<Filter> created = Filter::create(settings);
   ASSERT_TRUE(created.has_value());
@@ -115,6 +115,7 @@ void navigation_steps(InputSource source, bool biases, std::uint32_t& all_bits, 
       all_bits |= f.fuse_gps(k % 370 == 0 ? nan : north, -75.0 * std::cos(psi), 2.25, 2.25).bits;
       all_bits |= f.fuse_speed_over_ground(1.5 + 0.02 * std::sin(2.3 * k), 0.0025).bits;
       all_bits |= f.fuse_course_over_ground(psi + 0.01 * std::sin(3.1 * k), 1e-3).bits;
+      all_bits |= f.fuse_ground_velocity(1.5 * std::cos(psi), 1.5 * std::sin(psi), 0.0025).bits;
     } else {
       all_bits |= f.fuse_heading(frozen ? 0.3 : psi + 0.01 * std::sin(1.3 * k), 3e-4).bits;
     }

@@ -46,7 +46,8 @@ TEST(SpillArray, ReadsBackWhatWasWrittenInEitherDirection) {
 /// SOG and COG with the fixes, grid steps every 0.5 s; every estimate of the run, in order.
 /// `threaded`: fed through a NavigationThread, as replay does.
 std::vector<NavigationEstimates> run_circle(std::size_t chunk, int grid_steps,
-                                            bool threaded = false) {
+                                            bool threaded = false,
+                                            std::vector<std::string>* warnings = nullptr) {
   const Config config = default_config();
   NavigationTrack track(config, true, chunk);
   std::optional<NavigationThread> thread;
@@ -97,6 +98,7 @@ std::vector<NavigationEstimates> run_circle(std::size_t chunk, int grid_steps,
   }
   if (thread) thread->finish();
   track.smooth();
+  if (warnings) *warnings = track.warnings();
   std::vector<NavigationEstimates> out;
   for (std::int64_t k = 0; k < track.grid_steps(); ++k) out.push_back(track.next_smoothed());
   return out;
@@ -175,13 +177,15 @@ TEST(Replay, NavigationColumnsSummaryAndTracks) {
   EXPECT_FALSE(rows[2][dS].empty());
   const auto& navigation = result.summary["navigation"];
   EXPECT_EQ(navigation["input_source"]["surge"], "none");  // the default (config.hpp)
-  for (const char* sensor : {"gps", "heading", "sog", "cog"})
+  EXPECT_EQ(navigation["divergence"]["count"].get<int>(), 0);
+  EXPECT_TRUE(navigation["divergence"]["times_s"].is_array());
+  for (const char* sensor : {"gps", "heading", "sog", "cog", "velocity"})
     for (const char* key : {"fused", "rejected", "reset", "innovation_rms", "mean_nis"})
       EXPECT_TRUE(navigation["sensors"][sensor].contains(key)) << sensor << " " << key;
   EXPECT_GT(navigation["sensors"]["gps"]["fused"].get<int>(), 0);
-  // The noise in use, nulls resolved: the defaults carry both bias states.
+  // The noise in use, nulls resolved: the defaults carry the GPS bias, not the compass's.
   EXPECT_EQ(navigation["noise"]["gps_sd_m"].get<double>(), kFixWhiteSdM);
-  EXPECT_EQ(navigation["noise"]["heading_sd_deg"].get<double>(), kCompassWhiteSdDeg);
+  EXPECT_EQ(navigation["noise"]["heading_sd_deg"].get<double>(), kCompassWholeSdDeg);
   EXPECT_GT(navigation["noise"]["process_noise"]["yaw"].get<double>(), 0.0);
   const auto& truth = result.summary["truth"];
   for (const char* metric : {"position_m", "heading_deg", "speed_mps", "dS_m", "dtheta_rad"})
@@ -219,7 +223,9 @@ TEST(Config, SensorSigmasFollowTheBiasStates) {
   };
   const NavigationConfig defaults = parse("{}");
   EXPECT_EQ(fix_sd_m(defaults), kFixWhiteSdM);
-  EXPECT_EQ(compass_sd_deg(defaults), kCompassWhiteSdDeg);
+  EXPECT_EQ(compass_sd_deg(defaults), kCompassWholeSdDeg);  // compass_bias is off by default
+  EXPECT_EQ(compass_sd_deg(parse(R"({"navigation": {"compass_bias": true}})")),
+            kCompassWhiteSdDeg);
   const NavigationConfig without =
       parse(R"({"navigation": {"gps_bias": {"enabled": false}, "compass_bias": false}})");
   EXPECT_EQ(fix_sd_m(without), kFixWholeSdM);
@@ -251,6 +257,52 @@ TEST(Config, CompassBiasPriorSetsTheFiltersInitialVariance) {
   EXPECT_EQ(parse_config(to_json(set), "round trip").navigation.compass_bias_sd_deg, 1.5);
   for (const char* bad : {"0", "-2", "\"3\"", "null"})
     expect_navigation_value_refused("compass_bias_sd_deg", bad, "navigation.compass_bias_sd_deg");
+}
+
+// The sway state's keys reach the filter (P0 its stationary variance), the velocity vector's
+// switch round-trips, and bad values are refused by their keys.
+TEST(Config, SwayAndVelocityVectorKeys) {
+  const Config defaults = parse_config(nlohmann::json::object(), "defaults");
+  EXPECT_FALSE(navigation_settings(defaults).sway);
+  EXPECT_FALSE(navigation_settings(defaults).compass_bias);
+  EXPECT_TRUE(defaults.navigation.velocity_vector);
+  const Config set = parse_config(nlohmann::json::parse(R"({"navigation": {"sway": {"enabled":
+      true, "sd_mps": 0.2, "time_constant_s": 60}, "velocity_vector": false}})"),
+                                  "test.json");
+  const NavigationSettings<double> s = navigation_settings(set);
+  EXPECT_TRUE(s.sway);
+  EXPECT_EQ(s.sway_sd, 0.2);
+  EXPECT_EQ(s.sway_time_constant, 60.0);
+  EXPECT_NEAR(s.P0_diagonal(kNavSway), 0.04, 1e-15);
+  const Config round_trip = parse_config(to_json(set), "round trip");
+  EXPECT_TRUE(round_trip.navigation.sway);
+  EXPECT_EQ(round_trip.navigation.sway_time_constant_s, 60.0);
+  EXPECT_FALSE(round_trip.navigation.velocity_vector);
+  for (const char* bad : {"0", "-1", "\"1\""}) {
+    try {
+      parse_config(nlohmann::json::parse(std::string(R"({"navigation": {"sway": {"sd_mps": )") +
+                                         bad + "}}}"),
+                   "bad.json");
+      ADD_FAILURE() << "sway.sd_mps " << bad << " was accepted";
+    } catch (const std::exception& error) {
+      EXPECT_NE(std::string(error.what()).find("navigation.sway.sd_mps"), std::string::npos)
+          << error.what();
+    }
+  }
+}
+
+// A noise-free circle: every sensor's innovations are far smaller than the noise the filter
+// assumes, so the GPS's mean NIS per degree of freedom falls below χ²(10)/10's 0.1 % quantile
+// (0.148) and a warning says so; nothing diverges on it.
+TEST(NavigationTrack, WarnsWhenASensorsMeanNisIsFarFromOne) {
+  std::vector<std::string> warnings;
+  run_circle(1024, 200, false, &warnings);
+  bool gps = false;
+  for (const std::string& w : warnings) {
+    EXPECT_EQ(w.find("diverged"), std::string::npos) << w;
+    gps = gps || w.find("navigation gps: mean NIS") != std::string::npos;
+  }
+  EXPECT_TRUE(gps) << warnings.size() << " warnings";
 }
 
 }  // namespace

@@ -1,0 +1,171 @@
+// NavigationTrack's reports: summary.json's navigation section, the warnings for stderr and the
+// truth's error table (navigation_track.cpp runs the filter).
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/json_text.hpp"
+#include "jaia_aie/angles.hpp"
+#include "jaia_aie/step_grid.hpp"  // grid::kNaN
+#include "replay/navigation_track.hpp"
+
+namespace jaia_aie {
+
+namespace {
+
+using grid::kNaN;
+
+double fraction_inside(std::int64_t inside, std::int64_t checked) {
+  return checked == 0 ? kNaN : static_cast<double>(inside) / static_cast<double>(checked);
+}
+
+}  // namespace
+
+nlohmann::json NavigationTrack::summary_json() const {
+  nlohmann::json sensors = nlohmann::json::object();
+  for (int i = 0; i < kNavigationSensors; ++i) {
+    const auto sensor = static_cast<NavigationSensor>(i);
+    const NavigationSensorCounts& counts = filter_.counts(sensor);
+    const SensorStatistics& statistics = statistics_[static_cast<std::size_t>(i)];
+    sensors[kNavigationSensorNames[i]] = {
+        {"fused", counts.fused},
+        {"rejected", counts.rejected},
+        {"reset", counts.resets},
+        {"skipped", counts.skipped},
+        {"innovation_rms", number_or_null(statistics.innovation.rms())},
+        {"mean_nis",
+         statistics.nis_count == 0
+             ? nlohmann::json(nullptr)
+             : nlohmann::json(statistics.nis_sum / static_cast<double>(statistics.nis_count))}};
+  }
+  nlohmann::json smoother = nlohmann::json::object();
+  for (const auto& [bit, name] : kStatusBitNames)
+    if (smoother_.status().has(bit)) smoother[name] = true;
+  return {{"input_source",
+           {{"surge", input_source_name(config_.surge_source)},
+            {"heading", input_source_name(config_.heading_source)}}},
+          {"noise", navigation_noise_json(config_, filter_.settings())},
+          {"yaw_commands", yaw_commands_},
+          {"sensors", sensors},
+          {"innovation_units",
+           {{"gps", "m (per axis)"},
+            {"heading", "deg"},
+            {"sog", "m/s"},
+            {"cog", "deg"},
+            {"velocity", "m/s (per axis)"}}},
+          {"divergence",
+           {{"count", filter_.divergences()},
+            {"times_s", divergence_times_},
+            {"max_yaw_rate_deg_s", filter_.settings().max_yaw_rate * kDegreesPerRadian}}},
+          {"forward_records", smoother_.records()},
+          {"smoother_status", smoother}};
+}
+
+namespace {
+
+/// A consistent filter's NIS has mean = its degrees of freedom. Innovations of real logs are
+/// correlated (the fixes' error over τ = 120 s, a compass's drift), so a log holds far fewer
+/// independent values than samples: the bounds are the 0.1 % and 99.9 % quantiles of
+/// χ²(10)/10, the mean of 10 independent values per degree of freedom.
+constexpr double kMeanNisLow = 0.148, kMeanNisHigh = 2.96;
+constexpr int kSensorDegreesOfFreedom[kNavigationSensors] = {2, 1, 1, 1, 2};
+
+}  // namespace
+
+std::vector<std::string> NavigationTrack::warnings() const {
+  std::vector<std::string> out;
+  char line[256];
+  if (filter_.divergences() > 0) {
+    std::snprintf(line, sizeof line,
+                  "navigation filter diverged %lld times (yaw rate beyond %.0f deg/s; first at "
+                  "t = %.1f s): heading and yaw rate re-initialised, the heading from the compass",
+                  filter_.divergences(), filter_.settings().max_yaw_rate * kDegreesPerRadian,
+                  divergence_times_.empty() ? kNaN : divergence_times_.front());
+    out.emplace_back(line);
+  }
+  for (int i = 0; i < kNavigationSensors; ++i) {
+    const SensorStatistics& s = statistics_[static_cast<std::size_t>(i)];
+    if (s.nis_count == 0) continue;
+    const double mean = s.nis_sum / static_cast<double>(s.nis_count) / kSensorDegreesOfFreedom[i];
+    if (mean >= kMeanNisLow && mean <= kMeanNisHigh) continue;
+    std::snprintf(line, sizeof line,
+                  "navigation %s: mean NIS per degree of freedom %.3g, outside [%.3g, %.3g]: its "
+                  "noise (or the model) does not fit this log",
+                  kNavigationSensorNames[i], mean, kMeanNisLow, kMeanNisHigh);
+    out.emplace_back(line);
+  }
+  return out;
+}
+
+namespace {
+
+struct NavMetric {
+  const char* key;
+  RmsAccumulator NavigationEvaluation::Errors::*member;
+};
+const NavMetric kNavMetrics[] = {{"dS_m", &NavigationEvaluation::Errors::dS_m},
+                                 {"dtheta_rad", &NavigationEvaluation::Errors::dtheta_rad},
+                                 {"heading_deg", &NavigationEvaluation::Errors::heading_deg},
+                                 {"position_m", &NavigationEvaluation::Errors::position_m},
+                                 {"speed_mps", &NavigationEvaluation::Errors::speed_mps}};
+
+}  // namespace
+
+void NavigationEvaluation::add_to(nlohmann::json& truth) const {
+  for (const NavMetric& metric : kNavMetrics) {
+    for (const auto& [name, errors] : {std::pair<const char*, const Errors*>{"nav", &nav},
+                                       std::pair<const char*, const Errors*>{"smooth", &smooth}}) {
+      const RmsAccumulator& a = errors->*metric.member;
+      truth["rmse"][metric.key][name] = number_or_null(a.rms());
+      truth["used"][metric.key][name] = a.count();
+      truth["skipped"][metric.key][name] = a.skipped();
+    }
+  }
+  nlohmann::json consistency = nlohmann::json::object();
+  for (const auto& [name, e] : {std::pair<const char*, const Errors*>{"nav", &nav},
+                                std::pair<const char*, const Errors*>{"smooth", &smooth}}) {
+    consistency[name] = {{"position_inside_95_ellipse",
+                          number_or_null(fraction_inside(e->inside_position, e->position_checked))},
+                         {"heading_inside_95_interval",
+                          number_or_null(fraction_inside(e->inside_heading, e->heading_checked))},
+                         {"speed_inside_95_interval",
+                          number_or_null(fraction_inside(e->inside_speed, e->speed_checked))}};
+  }
+  truth["consistency"] = consistency;
+}
+
+std::string NavigationEvaluation::table() const {
+  std::string out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-16s%12s%12s   %s\n", "navigation RMS", "nav", "smooth",
+                "(truth inside the 95 % region: nav, smooth)");
+  out += line;
+  const char* labels[] = {"dS [m]", "dtheta [rad]", "heading [deg]", "position [m]", "speed [m/s]"};
+  int i = 0;
+  for (const NavMetric& metric : kNavMetrics) {
+    std::snprintf(line, sizeof line, "%-16s%12.6g%12.6g", labels[i++], (nav.*metric.member).rms(),
+                  (smooth.*metric.member).rms());
+    out += line;
+    if (metric.member == &Errors::position_m)
+      std::snprintf(line, sizeof line, "   %.3f, %.3f",
+                    fraction_inside(nav.inside_position, nav.position_checked),
+                    fraction_inside(smooth.inside_position, smooth.position_checked));
+    else if (metric.member == &Errors::heading_deg)
+      std::snprintf(line, sizeof line, "   %.3f, %.3f",
+                    fraction_inside(nav.inside_heading, nav.heading_checked),
+                    fraction_inside(smooth.inside_heading, smooth.heading_checked));
+    else if (metric.member == &Errors::speed_mps)
+      std::snprintf(line, sizeof line, "   %.3f, %.3f",
+                    fraction_inside(nav.inside_speed, nav.speed_checked),
+                    fraction_inside(smooth.inside_speed, smooth.speed_checked));
+    else
+      line[0] = '\0';
+    out += line;
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace jaia_aie
