@@ -113,8 +113,21 @@ std::vector<Filter::Record> forward_records(const Config& config, const CircleLo
   std::size_t next = 0;
   for (std::size_t k = 0; k < log.grid.size(); ++k) {
     for (; next < log.samples.size() && log.samples[next].t_s <= log.grid[k].t_s; ++next) {
-      advance(log.samples[next].t_s);
-      fuse_sample(filter, config.navigation, plane, log.samples[next]);
+      const LogSample& sample = log.samples[next];
+      advance(sample.t_s);
+      // SOG and COG of one time as one ground-velocity vector (navigation.velocity_vector).
+      const bool pair = config.navigation.velocity_vector && sample.kind == LogSample::kSog &&
+                        next + 1 < log.samples.size() &&
+                        log.samples[next + 1].kind == LogSample::kCog &&
+                        log.samples[next + 1].t_s == sample.t_s;
+      if (pair) {
+        const double course = log.samples[++next].a * kRadiansPerDegree;
+        const double sd = config.navigation.sog_sd_mps;
+        filter.fuse_ground_velocity(sample.a * std::cos(course), sample.a * std::sin(course),
+                                    sd * sd);
+        continue;
+      }
+      fuse_sample(filter, config.navigation, plane, sample);
     }
     advance(log.grid[k].t_s);
     filter.set_inputs(log.surge_input[k], log.yaw_input[k]);
