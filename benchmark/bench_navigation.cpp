@@ -107,7 +107,7 @@ void BM_NavFuseVelocity(benchmark::State& state) {
 }
 BENCHMARK(BM_NavFuseVelocity);
 
-// One backward RTS step (an 11×11 L D Lᵀ factorisation and solve, the gain products).
+// One backward RTS step (a 10×10 L D Lᵀ factorisation and solve, the gain products).
 void BM_NavRtsStep(benchmark::State& state) {
   NavigationFilter<double> f = filter_under_way();
   const NavigationFilter<double>::Record current = f.record();

@@ -1,6 +1,6 @@
 #pragma once
-// The navigation filter: an event-driven extended Kalman filter on position, heading, speed and
-// sway through the water, yaw rate, water current and the sensors' biases (docs/navigation.md,
+// The navigation filter: an event-driven extended Kalman filter on position, heading, speed
+// through the water, yaw rate, water current and the sensors' biases (docs/navigation.md,
 // whose "Dynamics" and "Measurements" give the model), the speed and yaw-rate dynamics the
 // identified channel models driven by the AIE's inputs. Each sensor sample is fused at its own
 // time: predict_to(t), then fuse_*(): K by an L D Lᵀ solve, the Joseph form, a χ² gate per
@@ -54,7 +54,6 @@ class NavigationFilter {
     x_ = settings_.x0;
     if (!settings_.gps_bias) x_(kNavGpsBiasNorth) = x_(kNavGpsBiasEast) = Scalar(0);
     if (!settings_.compass_bias) x_(kNavCompassBias) = Scalar(0);
-    if (!settings_.sway) x_(kNavSway) = Scalar(0);
     P_ = settings_.P0_diagonal.asDiagonal();
     x_predicted_ = x_;
     P_predicted_ = P_;
@@ -211,7 +210,7 @@ class NavigationFilter {
   /// sin COG), with each axis's variance: a Doppler receiver's velocity error is about the same
   /// per axis at any speed, so unlike COG alone it informs at a drift too, and the heading only
   /// through U (its weight goes to 0 with U). Fused at any speed; a persistent disagreement
-  /// re-initialises U, the current and the sway, never the heading.
+  /// re-initialises U and the current, never the heading.
   Status fuse_ground_velocity(const Scalar& north, const Scalar& east,
                               const Scalar& variance) noexcept {
     using std::isfinite;
@@ -253,7 +252,7 @@ class NavigationFilter {
   const Vector& predicted_state() const noexcept { return x_predicted_; }
   const Matrix& predicted_covariance() const noexcept { return P_predicted_; }
   const Matrix& transition() const noexcept { return transition_; }
-  /// U (cos ψ, sin ψ) + v (−sin ψ, cos ψ) + c [m/s], north and east (v the sway).
+  /// U (cos ψ, sin ψ) + c [m/s], north and east.
   Vector2 ground_velocity() const noexcept { return ground_velocity_model().v; }
   /// The last innovation of a sensor (the second entry is 0 except for GPS), its covariance
   /// S = H P Hᵀ + R, and its NIS νᵀ S⁻¹ ν (also for a rejected measurement).
@@ -285,7 +284,7 @@ class NavigationFilter {
   NavigationFilter(const Settings& s, Unchecked) : settings_(s) { reset(); }
 
   detail::GroundVelocity<Scalar> ground_velocity_model() const noexcept {
-    return detail::ground_velocity(x_, settings_.sway, cos_heading(), sin_heading());
+    return detail::ground_velocity(x_, cos_heading(), sin_heading());
   }
   Scalar cos_heading() const noexcept {
     using std::cos;

@@ -30,12 +30,11 @@ NavigationChannelStep<Scalar> navigation_channel_step(const NavigationChannel<Sc
 
 /// The non-identity entries of a sub-step's Jacobian F. The yaw-rate column of the position
 /// rows is the heading column times lag/2 (r moves the mid-step heading); gps_bias_decay is
-/// e^(−h/τ) of the GPS-bias rows (1 with the bias off); north_sway, east_sway (0 with the sway
-/// off) move the position by the sway v (−sin ψ, cos ψ), sway_decay is e^(−h/τ_v).
+/// e^(−h/τ) of the GPS-bias rows (1 with the bias off).
 template <class Scalar>
 struct NavigationJacobian {
   Scalar north_speed, north_heading, east_speed, east_heading, heading_yaw, speed_decay, yaw_decay,
-      h, gps_bias_decay, north_sway, east_sway, sway_decay;
+      h, gps_bias_decay;
 };
 
 /// M ← F M in place (rows that others read are overwritten last).
@@ -44,16 +43,15 @@ void apply_navigation_jacobian(const NavigationJacobian<Scalar>& F,
                                Eigen::Matrix<Scalar, N, N>& M) noexcept {
   const Scalar half_lag = Scalar(0.5) * F.heading_yaw;
   const auto turn = (M.row(kNavHeading) + half_lag * M.row(kNavYawRate)).eval();
-  M.row(kNavNorth) += F.north_speed * M.row(kNavSpeed) + F.north_heading * turn +
-                      F.h * M.row(kNavCurrentNorth) + F.north_sway * M.row(kNavSway);
-  M.row(kNavEast) += F.east_speed * M.row(kNavSpeed) + F.east_heading * turn +
-                     F.h * M.row(kNavCurrentEast) + F.east_sway * M.row(kNavSway);
+  M.row(kNavNorth) +=
+      F.north_speed * M.row(kNavSpeed) + F.north_heading * turn + F.h * M.row(kNavCurrentNorth);
+  M.row(kNavEast) +=
+      F.east_speed * M.row(kNavSpeed) + F.east_heading * turn + F.h * M.row(kNavCurrentEast);
   M.row(kNavHeading) += F.heading_yaw * M.row(kNavYawRate);
   M.row(kNavSpeed) *= F.speed_decay;
   M.row(kNavYawRate) *= F.yaw_decay;
   M.row(kNavGpsBiasNorth) *= F.gps_bias_decay;
   M.row(kNavGpsBiasEast) *= F.gps_bias_decay;
-  M.row(kNavSway) *= F.sway_decay;
 }
 
 /// The entries of a transition Φ (a product of sub-step Jacobians from apply_navigation_jacobian)
@@ -69,20 +67,17 @@ inline constexpr NavigationTransitionEntry kNavTransitionPattern[] = {
     {kNavNorth, kNavSpeed},
     {kNavNorth, kNavYawRate},
     {kNavNorth, kNavCurrentNorth},
-    {kNavNorth, kNavSway},
     {kNavEast, kNavEast},
     {kNavEast, kNavHeading},
     {kNavEast, kNavSpeed},
     {kNavEast, kNavYawRate},
     {kNavEast, kNavCurrentEast},
-    {kNavEast, kNavSway},
     {kNavHeading, kNavHeading},
     {kNavHeading, kNavYawRate},
     {kNavSpeed, kNavSpeed},
     {kNavYawRate, kNavYawRate},
     {kNavGpsBiasNorth, kNavGpsBiasNorth},
-    {kNavGpsBiasEast, kNavGpsBiasEast},
-    {kNavSway, kNavSway}};
+    {kNavGpsBiasEast, kNavGpsBiasEast}};
 inline constexpr int kNavTransitionPatternSize =
     static_cast<int>(sizeof kNavTransitionPattern / sizeof kNavTransitionPattern[0]);
 
@@ -100,7 +95,7 @@ static_assert(transition_pattern_rows_start_on_the_diagonal());
 
 /// P Φᵀ for a transition Φ of kNavTransitionPattern (any P; (Φ P)ᵀ for a symmetric one):
 /// column i is Σ_j Φ_ij P.col(j) over the row's pattern entries, and P.col(i) for an identity
-/// row. So P Φᵀ takes 19 columns of P (~210 products) instead of a dense product (1,331); the
+/// row. So P Φᵀ takes 16 columns of P (~160 products) instead of a dense product (1,000); the
 /// smoothers need it at every filter time (rts_step's gain, the grid smoother's Σ Φᵀ).
 template <class Scalar, int N, class Transition, class Covariance>
 Eigen::Matrix<Scalar, N, N> covariance_times_transition_transposed(const Transition& transition,
@@ -118,8 +113,8 @@ Eigen::Matrix<Scalar, N, N> covariance_times_transition_transposed(const Transit
 
 /// One sub-step of length h with the inputs held: x by the discretised dynamics,
 /// P ← F P Fᵀ + Q h (first-order white-noise discretisation, Q diagonal) and Φ ← F Φ. The GPS
-/// bias and the sway are discretised exactly: b ← e b, Q_b = σ² (1 − e²), e = e^(−h/τ). yaw_noise
-/// is the yaw rate's intensity q_r for this sub-step (scheduled_yaw_noise).
+/// bias is discretised exactly: b ← e b, Q_b = σ² (1 − e²), e = e^(−h/τ). yaw_noise is the yaw
+/// rate's intensity q_r for this sub-step (scheduled_yaw_noise).
 template <class Scalar, int N>
 void navigation_substep(const NavigationSettings<Scalar>& settings, const Scalar& speed_input,
                         const Scalar& yaw_input, const Scalar& yaw_noise, const Scalar& h,
@@ -130,29 +125,21 @@ void navigation_substep(const NavigationSettings<Scalar>& settings, const Scalar
   using std::sin;
   const NavigationChannelStep<Scalar> sp = navigation_channel_step(settings.speed, speed_input, h);
   const NavigationChannelStep<Scalar> yw = navigation_channel_step(settings.yaw, yaw_input, h);
-  const Scalar U = x(kNavSpeed), r = x(kNavYawRate), psi = x(kNavHeading), v = x(kNavSway);
+  const Scalar U = x(kNavSpeed), r = x(kNavYawRate), psi = x(kNavHeading);
   const Scalar turn = yw.lag * r + yw.input_lag * yw.drive;
   const Scalar mid = psi + Scalar(0.5) * turn;  // the heading half-way through the sub-step
   const Scalar c = cos(mid), s = sin(mid);
   const Scalar bias_decay =
       settings.gps_bias ? Scalar(exp(-h / settings.gps_bias_time_constant)) : Scalar(1);
-  const Scalar sway_decay =
-      settings.sway ? Scalar(exp(-h / settings.sway_time_constant)) : Scalar(1);
-  const Scalar sway_on = settings.sway ? Scalar(1) : Scalar(0);  // off: v inert (v = 0)
-  const NavigationJacobian<Scalar> F{h * c,           -h * (U * s + v * c),
-                                     h * s,           h * (U * c - v * s),
-                                     yw.lag,          sp.decay,
-                                     yw.decay,        h,
-                                     bias_decay,      -sway_on * h * s,
-                                     sway_on * h * c, sway_decay};
-  x(kNavNorth) += h * (U * c - v * s + x(kNavCurrentNorth));
-  x(kNavEast) += h * (U * s + v * c + x(kNavCurrentEast));
+  const NavigationJacobian<Scalar> F{h * c,    -h * U * s, h * s, h * U * c, yw.lag,
+                                     sp.decay, yw.decay,   h,     bias_decay};
+  x(kNavNorth) += h * (U * c + x(kNavCurrentNorth));
+  x(kNavEast) += h * (U * s + x(kNavCurrentEast));
   x(kNavHeading) = wrap_pi(psi + turn);
   x(kNavSpeed) = sp.decay * U + sp.lag * sp.drive;
   x(kNavYawRate) = yw.decay * r + yw.lag * yw.drive;
   x(kNavGpsBiasNorth) *= bias_decay;
   x(kNavGpsBiasEast) *= bias_decay;
-  x(kNavSway) *= sway_decay;
   apply_navigation_jacobian(F, P);
   P.transposeInPlace();
   apply_navigation_jacobian(F, P);
@@ -168,9 +155,6 @@ void navigation_substep(const NavigationSettings<Scalar>& settings, const Scalar
     P(kNavGpsBiasEast, kNavGpsBiasEast) += bias_noise;
   }
   if (settings.compass_bias) P(kNavCompassBias, kNavCompassBias) += settings.compass_bias_noise * h;
-  if (settings.sway)
-    P(kNavSway, kNavSway) +=
-        settings.sway_sd * settings.sway_sd * (Scalar(1) - sway_decay * sway_decay);
   apply_navigation_jacobian(F, transition);
 }
 

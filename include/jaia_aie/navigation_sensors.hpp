@@ -88,27 +88,24 @@ void gps_measurement_model(const Eigen::Matrix<Scalar, N, 1>& x, bool gps_bias,
   }
 }
 
-/// The ground velocity v = U (c, s) + v_s (−s, c) + (cN, cE), c = cos ψ, s = sin ψ, v_s the sway
-/// (0 and inert with the sway off), and its derivatives by ψ, U and v_s per axis (by the
-/// currents: the identity).
+/// The ground velocity v = U (c, s) + (cN, cE), c = cos ψ, s = sin ψ, and its derivatives by ψ
+/// and U per axis (by the currents: the identity).
 template <class Scalar>
 struct GroundVelocity {
   Eigen::Matrix<Scalar, 2, 1> v;
-  Scalar heading[2], speed[2], sway[2];
+  Scalar heading[2], speed[2];
 };
 
 template <class Scalar, int N>
-GroundVelocity<Scalar> ground_velocity(const Eigen::Matrix<Scalar, N, 1>& x, bool sway_on,
-                                       const Scalar& c, const Scalar& s) noexcept {
-  const Scalar U = x(kNavSpeed), w = x(kNavSway);
+GroundVelocity<Scalar> ground_velocity(const Eigen::Matrix<Scalar, N, 1>& x, const Scalar& c,
+                                       const Scalar& s) noexcept {
+  const Scalar U = x(kNavSpeed);
   GroundVelocity<Scalar> g;
-  g.v << U * c - w * s + x(kNavCurrentNorth), U * s + w * c + x(kNavCurrentEast);
-  g.heading[0] = -U * s - w * c;
-  g.heading[1] = U * c - w * s;
+  g.v << U * c + x(kNavCurrentNorth), U * s + x(kNavCurrentEast);
+  g.heading[0] = -U * s;
+  g.heading[1] = U * c;
   g.speed[0] = c;
   g.speed[1] = s;
-  g.sway[0] = sway_on ? -s : Scalar(0);
-  g.sway[1] = sway_on ? c : Scalar(0);
   return g;
 }
 
@@ -118,7 +115,6 @@ void add_ground_velocity_row(const GroundVelocity<Scalar>& g, int axis, const Sc
                              Eigen::Matrix<Scalar, 1, N>& H) noexcept {
   H(0, kNavHeading) += weight * g.heading[axis];
   H(0, kNavSpeed) += weight * g.speed[axis];
-  H(0, kNavSway) += weight * g.sway[axis];
   H(0, axis == 0 ? kNavCurrentNorth : kNavCurrentEast) += weight;
 }
 
@@ -150,17 +146,16 @@ void velocity_jacobian(const GroundVelocity<Scalar>& g, Eigen::Matrix<Scalar, 2,
   }
 }
 
-/// trace G P Gᵀ, the variance of the ground velocity, G its Jacobian in (ψ, U, v_s, c).
+/// trace G P Gᵀ, the variance of the ground velocity, G its Jacobian in (ψ, U, c).
 template <class Scalar, int N>
 Scalar ground_velocity_variance(const Eigen::Matrix<Scalar, N, N>& P,
                                 const GroundVelocity<Scalar>& g) noexcept {
   Scalar variance(0);
   for (int axis = 0; axis < 2; ++axis) {
-    const int index[4] = {kNavHeading, kNavSpeed, kNavSway,
-                          axis == 0 ? kNavCurrentNorth : kNavCurrentEast};
-    const Scalar d[4] = {g.heading[axis], g.speed[axis], g.sway[axis], Scalar(1)};
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) variance += d[i] * d[j] * P(index[i], index[j]);
+    const int index[3] = {kNavHeading, kNavSpeed, axis == 0 ? kNavCurrentNorth : kNavCurrentEast};
+    const Scalar d[3] = {g.heading[axis], g.speed[axis], Scalar(1)};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) variance += d[i] * d[j] * P(index[i], index[j]);
   }
   return variance;
 }
@@ -218,8 +213,7 @@ inline std::uint32_t navigation_reset_mask(NavigationSensor sensor, bool gps_bia
       return 1u << kNavSpeed;
     case kSensorVelocity:  // the velocity through the water and the current, never the heading:
                            // at low speed the ground velocity says nothing of it
-      return (1u << kNavSpeed) | (1u << kNavCurrentNorth) | (1u << kNavCurrentEast) |
-             (1u << kNavSway);
+      return (1u << kNavSpeed) | (1u << kNavCurrentNorth) | (1u << kNavCurrentEast);
     default:  // The course disagrees persistently: the heading or the current is wrong (the
               // course cannot tell which), so both start again and it re-apportions them.
       return (1u << kNavHeading) | (1u << kNavCurrentNorth) | (1u << kNavCurrentEast);

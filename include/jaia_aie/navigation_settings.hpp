@@ -11,12 +11,11 @@
 
 namespace jaia_aie {
 
-/// Indices of the navigation state x = [N, E, ψ, U, r, cN, cE, bN, bE, bψ, v]: position north
-/// and east [m], heading [rad, clockwise from north], speed through the water [m/s], yaw rate
+/// Indices of the navigation state x = [N, E, ψ, U, r, cN, cE, bN, bE, bψ]: position north and
+/// east [m], heading [rad, clockwise from north], speed through the water [m/s], yaw rate
 /// [rad/s], water current north and east [m/s], the GPS fixes' correlated error north and east
-/// [m], the compass bias [rad] and the sway (sideways) velocity through the water [m/s, to
-/// starboard]. The state always has all eleven; one that is switched off
-/// (NavigationSettings::gps_bias, compass_bias, sway) stays 0 with its P0 variance and no
+/// [m] and the compass bias [rad]. The state always has all ten; a bias that is switched off
+/// (NavigationSettings::gps_bias, compass_bias) stays 0 with its P0 variance and no
 /// correlation, so it changes nothing else (one instantiation per scalar).
 enum NavigationIndex : int {
   kNavNorth = 0,
@@ -29,9 +28,8 @@ enum NavigationIndex : int {
   kNavGpsBiasNorth = 7,
   kNavGpsBiasEast = 8,
   kNavCompassBias = 9,
-  kNavSway = 10,
 };
-inline constexpr int kNavMaxStates = 11;
+inline constexpr int kNavMaxStates = 10;
 
 /// Where a channel's input u comes from. The filter only distinguishes "none" (a random walk:
 /// a = 0 and no input term, the generic kinematic filter) from the others (the caller passes u
@@ -94,11 +92,6 @@ struct NavigationSettings {
   Scalar gps_bias_sd{};             ///< σ of b_gps per axis [m]
   Scalar gps_bias_time_constant{};  ///< τ of b_gps [s]
   bool compass_bias = false;        ///< the compass reads ψ + bψ (bψ a random walk)
-  /// The boat moves through the water at U ahead and v to starboard (crab, leeway): course is
-  /// heading + atan(v / U); v first-order Gauss–Markov, v' = −v / τ_v + w, stationary std σ_v.
-  bool sway = false;
-  Scalar sway_sd{};             ///< σ_v [m/s]
-  Scalar sway_time_constant{};  ///< τ_v [s]
   StateVector x0 = StateVector::Zero();
   StateVector P0_diagonal = StateVector::Ones();  ///< initial variances (diagonal P0)
   MeasurementGate<Scalar> gps, heading, sog, cog;
@@ -152,17 +145,10 @@ NavigationSettings<Scalar> default_navigation_settings(InputSource source = Inpu
   s.gps_bias_sd = Scalar(1.5);
   s.gps_bias_time_constant = Scalar(120.0);
   s.compass_bias = false;
-  // Sway: a crab of a few degrees at cruising speed (4° at 1.5 m/s is 0.1 m/s; the simulator's
-  // hull sways 0.14 m/s in a full-rudder turn), changing with wind, sea and speed over minutes
-  // (docs/navigation.md, "Real boats").
-  s.sway = false;
-  s.sway_sd = Scalar(0.1);
-  s.sway_time_constant = Scalar(120.0);
   s.P0_diagonal << Scalar(100.0), Scalar(100.0), kPi<Scalar> * kPi<Scalar>,  //
       Scalar(1.0), Scalar(0.01), Scalar(0.25), Scalar(0.25),                 //
       s.gps_bias_sd * s.gps_bias_sd, s.gps_bias_sd * s.gps_bias_sd,          // stationary
-      Scalar(kRadiansPerDegree * kRadiansPerDegree * 25.0),                  // bias σ 5°
-      s.sway_sd * s.sway_sd;                                                 // stationary
+      Scalar(kRadiansPerDegree * kRadiansPerDegree * 25.0);                  // bias σ 5°
   s.gps = {Scalar(kChiSquare999TwoDof), 5, Scalar(3.0)};
   s.heading = {Scalar(kChiSquare999OneDof), 5, Scalar(3.0)};
   s.sog = {Scalar(kChiSquare999OneDof), 5, Scalar(3.0)};
@@ -233,9 +219,6 @@ Validation validate_navigation_settings(const NavigationSettings<Scalar>& s) noe
   if (s.gps_bias && (!detail::finite_positive(s.gps_bias_sd) ||
                      !detail::finite_positive(s.gps_bias_time_constant)))
     return {"navigation: 'gps_bias.sd_m' and 'gps_bias.time_constant_s' must be finite and > 0"};
-  if (s.sway &&
-      (!detail::finite_positive(s.sway_sd) || !detail::finite_positive(s.sway_time_constant)))
-    return {"navigation: 'sway.sd_mps' and 'sway.time_constant_s' must be finite and > 0"};
   if (!s.x0.allFinite()) return {"navigation: 'x0' must be finite"};
   for (int i = 0; i < kNavMaxStates; ++i)
     if (!detail::finite_positive(s.P0_diagonal(i)))

@@ -127,7 +127,7 @@ def test_navigation_run_equals_event_loop():
     # The simulated ground speed is |(1.5, 0.2)| = 1.51 m/s; 0.3 m/s allows for the 1 m GPS
     # noise over 40 s and the current states sharing the velocity.
     assert abs(np.hypot(*nav.ground_velocity) - 1.51) < 0.3
-    assert jaia_aie.NavigationFilterWithCompassBias().STATES == 11  # one size, biases switched
+    assert jaia_aie.NavigationFilterWithCompassBias().STATES == 10  # one size, biases switched
 
 
 def test_navigation_yaw_noise_schedule():

@@ -91,11 +91,6 @@ struct NavigationConfig {
   bool compass_bias = false;
   /// The compass bias's prior σ (its P0), kCompassBiasSdDeg by default.
   double compass_bias_sd_deg = kCompassBiasSdDeg;
-  /// The sway (crab) state: the boat moves through the water at U ahead and v to starboard, v
-  /// first-order Gauss–Markov (docs/navigation.md, "Real boats"): off, σ 0.1 m/s, τ 120 s.
-  bool sway = false;
-  double sway_sd_mps = 0.1;
-  double sway_time_constant_s = 120.0;
   /// SOG and COG of one epoch fused as one ground-velocity vector (σ sog_sd_mps per axis);
   /// false: as two scalars, COG only above the filter's minimum course speed.
   bool velocity_vector = true;

@@ -96,11 +96,6 @@ void parse_navigation(const JsonObject& node, NavigationConfig& n) {
        })},
       {"compass_bias", [&n](const JsonValue& v) { n.compass_bias = boolean(v); }},
       {"compass_bias_sd_deg", bind_number(n.compass_bias_sd_deg, rule::positive())},
-      {"sway", bind_object({
-                   {"enabled", [&n](const JsonValue& v) { n.sway = boolean(v); }},
-                   {"sd_mps", bind_number(n.sway_sd_mps, rule::positive())},
-                   {"time_constant_s", bind_number(n.sway_time_constant_s, rule::positive())},
-               })},
       {"velocity_vector", [&n](const JsonValue& v) { n.velocity_vector = boolean(v); }},
       {"yaw_noise_schedule",
        bind_object({
@@ -138,10 +133,6 @@ json navigation_json(const NavigationConfig& n) {
             {"time_constant_s", n.gps_bias_time_constant_s}}},
           {"compass_bias", n.compass_bias},
           {"compass_bias_sd_deg", n.compass_bias_sd_deg},
-          {"sway",
-           {{"enabled", n.sway},
-            {"sd_mps", n.sway_sd_mps},
-            {"time_constant_s", n.sway_time_constant_s}}},
           {"velocity_vector", n.velocity_vector},
           {"yaw_noise_schedule",
            {{"enabled", n.yaw_schedule ? json(*n.yaw_schedule) : json(nullptr)},

@@ -54,10 +54,6 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   s.compass_bias = n.compass_bias;
   const double bias_sd = n.compass_bias_sd_deg * kRadiansPerDegree;
   s.P0_diagonal(kNavCompassBias) = bias_sd * bias_sd;
-  s.sway = n.sway;
-  s.sway_sd = n.sway_sd_mps;
-  s.sway_time_constant = n.sway_time_constant_s;
-  s.P0_diagonal(kNavSway) = s.sway_sd * s.sway_sd;
   YawNoiseSchedule<double>& schedule = s.yaw_noise_schedule;
   schedule.enabled = n.yaw_schedule.value_or(n.heading_source == InputSource::kNone);
   if (n.yaw_quiet_noise) schedule.quiet_noise = *n.yaw_quiet_noise;
@@ -219,8 +215,8 @@ NavigationPoint NavigationTrack::point(const Filter::Vector& x, const Filter::Ma
   p.heading_deg = wrap_360(x(kNavHeading) * kDegreesPerRadian);
   p.speed_mps = x(kNavSpeed);
   const double c = std::cos(x(kNavHeading)), s = std::sin(x(kNavHeading));
-  const double vn = x(kNavSpeed) * c - x(kNavSway) * s + x(kNavCurrentNorth);
-  const double ve = x(kNavSpeed) * s + x(kNavSway) * c + x(kNavCurrentEast);
+  const double vn = x(kNavSpeed) * c + x(kNavCurrentNorth);
+  const double ve = x(kNavSpeed) * s + x(kNavCurrentEast);
   p.course_deg = wrap_360(std::atan2(ve, vn) * kDegreesPerRadian);
   p.sd_north_m = std::sqrt(P(kNavNorth, kNavNorth));
   p.sd_east_m = std::sqrt(P(kNavEast, kNavEast));

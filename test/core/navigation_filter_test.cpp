@@ -196,10 +196,10 @@ TEST(NavigationFilter, MatchesDenseReferenceKinematicWithBiasAndFaults) {
   EXPECT_GE(counts[kSensorCog].skipped, 20);  // the still start
 }
 
-// Every optional state (both biases and the sway: all eleven) with the ground velocity fused as
-// one vector, a true crab (sway 0.15 m/s) and compass bias, and a GPS jump and outage for the
-// gates and the velocity's skipped samples.
-TEST(NavigationFilter, MatchesDenseReferenceWithSwayAndVelocityVector) {
+// Both biases (all ten states) with the ground velocity fused as one vector, a true crab (sway
+// 0.15 m/s, which the filter does not model) and compass bias, and a GPS jump and outage for
+// the gates and the velocity's skipped samples.
+TEST(NavigationFilter, MatchesDenseReferenceWithVelocityVector) {
   Faults faults;
   faults.velocity_vector = true;
   faults.sway_mps = 0.15;
@@ -212,7 +212,6 @@ TEST(NavigationFilter, MatchesDenseReferenceWithSwayAndVelocityVector) {
   const Scenario s = nav_testing::simulate(16, 300.0, faults, 0.04, 0.01, 2.5e-5);
   NavigationSettings<double> settings = default_navigation_settings<double>(InputSource::kNone);
   settings.compass_bias = true;
-  settings.sway = true;
   SensorCounts counts;
   expect_matches_dense(s, settings, counts);
   EXPECT_GT(counts[kSensorVelocity].fused, 200);
@@ -241,19 +240,18 @@ TEST(NavigationFilter, MatchesDenseReferenceThroughADivergence) {
 }
 
 // F of one sub-step against central differences of the dense propagation, at a state near ±π
-// with a driven yaw channel (so the input term of the mid-step heading is exercised) and a sway.
+// with a driven yaw channel (so the input term of the mid-step heading is exercised).
 TEST(NavigationJacobians, TransitionMatchesCentralDifferences) {
   NavigationSettings<double> settings = default_navigation_settings<double>();
   settings.compass_bias = true;
-  settings.sway = true;
   DenseNavigationFilter dense(settings);
   dense.set_inputs(0.8, -0.3);
-  Eigen::VectorXd x(11);
-  x << 10.0, -5.0, kPi<double> - 0.02, 1.4, 0.07, 0.2, -0.1, 0.8, -1.1, 0.01, 0.12;
+  Eigen::VectorXd x(10);
+  x << 10.0, -5.0, kPi<double> - 0.02, 1.4, 0.07, 0.2, -0.1, 0.8, -1.1, 0.01;
   const double h = 0.25, step = 1e-6;
   const Eigen::MatrixXd F = dense.jacobian(x, h);
-  Eigen::MatrixXd numeric(11, 11);
-  for (int j = 0; j < 11; ++j) {
+  Eigen::MatrixXd numeric(10, 10);
+  for (int j = 0; j < 10; ++j) {
     Eigen::VectorXd plus = x, minus = x;
     plus(j) += step;
     minus(j) -= step;
@@ -266,22 +264,18 @@ TEST(NavigationJacobians, TransitionMatchesCentralDifferences) {
 }
 
 TEST(NavigationJacobians, GroundVelocityMeasurementsMatchCentralDifferences) {
-  NavigationSettings<double> settings = default_navigation_settings<double>();
-  settings.sway = true;  // the dense filter's index 9 (no compass bias)
-  DenseNavigationFilter dense(settings);
-  ASSERT_EQ(dense.sway_index(), 9);
-  Eigen::VectorXd x(10);
-  x << 0.0, 0.0, -0.3, 1.2, 0.0, 0.3, -0.2, 0.5, -0.4, 0.15;
+  DenseNavigationFilter dense(default_navigation_settings<double>());
+  Eigen::VectorXd x(9);
+  x << 0.0, 0.0, -0.3, 1.2, 0.0, 0.3, -0.2, 0.5, -0.4;
   dense.x = x;
   const Eigen::MatrixXd G = dense.ground_velocity_jacobian();
   const double step = 1e-6;
-  for (int j = 0; j < 10; ++j) {
-    auto velocity = [&](double delta) {  // U (cos ψ, sin ψ) + v (−sin ψ, cos ψ) + c
+  for (int j = 0; j < 9; ++j) {
+    auto velocity = [&](double delta) {
       Eigen::VectorXd y = x;
       y(j) += delta;
-      const double c = std::cos(y(kNavHeading)), s = std::sin(y(kNavHeading));
-      return Eigen::Vector2d(y(kNavSpeed) * c - y(9) * s + y(kNavCurrentNorth),
-                             y(kNavSpeed) * s + y(9) * c + y(kNavCurrentEast));
+      return Eigen::Vector2d(y(kNavSpeed) * std::cos(y(kNavHeading)) + y(kNavCurrentNorth),
+                             y(kNavSpeed) * std::sin(y(kNavHeading)) + y(kNavCurrentEast));
     };
     const Eigen::Vector2d numeric = (velocity(step) - velocity(-step)) / (2.0 * step);
     EXPECT_TRUE(MatricesNear(G.col(j), numeric, 1e-7, 1e-9)) << "column " << j;

@@ -92,7 +92,7 @@ TEST(NoAllocation, EveryStepFunction) {
 void navigation_steps(InputSource source, bool biases, std::uint32_t& all_bits, double& sink) {
   using Filter = NavigationFilter<double>;
   NavigationSettings<double> settings = default_navigation_settings<double>(source);
-  settings.gps_bias = settings.compass_bias = settings.sway = biases;
+  settings.gps_bias = settings.compass_bias = biases;
   settings.yaw_noise_schedule = {biases, 0.02, 0.3, 50.0};  // scheduled with the biases
   std::optional<Filter> created = Filter::create(settings);
   ASSERT_TRUE(created.has_value());

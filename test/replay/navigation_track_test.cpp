@@ -224,8 +224,7 @@ TEST(Config, SensorSigmasFollowTheBiasStates) {
   const NavigationConfig defaults = parse("{}");
   EXPECT_EQ(fix_sd_m(defaults), kFixWhiteSdM);
   EXPECT_EQ(compass_sd_deg(defaults), kCompassWholeSdDeg);  // compass_bias is off by default
-  EXPECT_EQ(compass_sd_deg(parse(R"({"navigation": {"compass_bias": true}})")),
-            kCompassWhiteSdDeg);
+  EXPECT_EQ(compass_sd_deg(parse(R"({"navigation": {"compass_bias": true}})")), kCompassWhiteSdDeg);
   const NavigationConfig without =
       parse(R"({"navigation": {"gps_bias": {"enabled": false}, "compass_bias": false}})");
   EXPECT_EQ(fix_sd_m(without), kFixWholeSdM);
@@ -259,35 +258,21 @@ TEST(Config, CompassBiasPriorSetsTheFiltersInitialVariance) {
     expect_navigation_value_refused("compass_bias_sd_deg", bad, "navigation.compass_bias_sd_deg");
 }
 
-// The sway state's keys reach the filter (P0 its stationary variance), the velocity vector's
-// switch round-trips, and bad values are refused by their keys.
-TEST(Config, SwayAndVelocityVectorKeys) {
+// The velocity vector's switch (on by default, with the compass-bias state off) round-trips.
+TEST(Config, VelocityVectorKey) {
   const Config defaults = parse_config(nlohmann::json::object(), "defaults");
-  EXPECT_FALSE(navigation_settings(defaults).sway);
   EXPECT_FALSE(navigation_settings(defaults).compass_bias);
   EXPECT_TRUE(defaults.navigation.velocity_vector);
-  const Config set = parse_config(nlohmann::json::parse(R"({"navigation": {"sway": {"enabled":
-      true, "sd_mps": 0.2, "time_constant_s": 60}, "velocity_vector": false}})"),
-                                  "test.json");
-  const NavigationSettings<double> s = navigation_settings(set);
-  EXPECT_TRUE(s.sway);
-  EXPECT_EQ(s.sway_sd, 0.2);
-  EXPECT_EQ(s.sway_time_constant, 60.0);
-  EXPECT_NEAR(s.P0_diagonal(kNavSway), 0.04, 1e-15);
-  const Config round_trip = parse_config(to_json(set), "round trip");
-  EXPECT_TRUE(round_trip.navigation.sway);
-  EXPECT_EQ(round_trip.navigation.sway_time_constant_s, 60.0);
-  EXPECT_FALSE(round_trip.navigation.velocity_vector);
-  for (const char* bad : {"0", "-1", "\"1\""}) {
-    try {
-      parse_config(nlohmann::json::parse(std::string(R"({"navigation": {"sway": {"sd_mps": )") +
-                                         bad + "}}}"),
-                   "bad.json");
-      ADD_FAILURE() << "sway.sd_mps " << bad << " was accepted";
-    } catch (const std::exception& error) {
-      EXPECT_NE(std::string(error.what()).find("navigation.sway.sd_mps"), std::string::npos)
-          << error.what();
-    }
+  const Config set = parse_config(
+      nlohmann::json::parse(R"({"navigation": {"velocity_vector": false}})"), "test.json");
+  EXPECT_FALSE(set.navigation.velocity_vector);
+  EXPECT_FALSE(parse_config(to_json(set), "round trip").navigation.velocity_vector);
+  try {
+    parse_config(nlohmann::json::parse(R"({"navigation": {"velocity_vector": 1}})"), "bad.json");
+    ADD_FAILURE() << "a number was accepted for navigation.velocity_vector";
+  } catch (const std::exception& error) {
+    EXPECT_NE(std::string(error.what()).find("navigation.velocity_vector"), std::string::npos)
+        << error.what();
   }
 }
 

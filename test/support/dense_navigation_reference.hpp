@@ -5,8 +5,8 @@
 // solve, the Joseph form (I − K H) P (I − K H)ᵀ + K R Kᵀ literally. Same conventions as the
 // header filter: ν = y − h(x), angle innovations wrapped to (−π, π], heading kept wrapped,
 // gates and resets by the documented rules. The independent reference of the navigation tests.
-// It carries only the states the settings switch on (7 to 11: the GPS bias, the compass bias and
-// the sway are optional), in the header filter's order; states() lists their indices there.
+// It carries only the states the settings switch on (7 to 10: the GPS bias and the compass bias
+// are optional), in the header filter's order; states() lists their indices there.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
@@ -34,10 +34,6 @@ class DenseNavigationFilter {
       compass_bias_ = static_cast<int>(states_.size());
       states_.push_back(kNavCompassBias);
     }
-    if (s.sway) {
-      sway_ = static_cast<int>(states_.size());
-      states_.push_back(kNavSway);
-    }
     n_ = static_cast<int>(states_.size());
     x = Vec(n_);
     P = Mat::Zero(n_, n_);
@@ -57,7 +53,6 @@ class DenseNavigationFilter {
   /// -1 when they are off.
   int gps_bias_index() const { return gps_bias_north_; }
   int compass_bias_index() const { return compass_bias_; }
-  int sway_index() const { return sway_; }
 
   void set_inputs(double us, double uh) {
     u_speed_ = us;
@@ -178,16 +173,14 @@ class DenseNavigationFilter {
                   {kNavHeading, kNavCurrentNorth, kNavCurrentEast});
   }
 
-  /// The ground velocity vector, h(x) = (vN, vE), at any speed; its reset re-initialises U, the
-  /// current and the sway.
+  /// The ground velocity vector, h(x) = (vN, vE), at any speed; its reset re-initialises U and
+  /// the current.
   int fuse_ground_velocity(double north, double east, double var) {
     if (!std::isfinite(north) || !std::isfinite(east)) return 3;
     Vec nu(2);
     nu << north - ground_north(), east - ground_east();
-    std::vector<int> reset = {kNavSpeed, kNavCurrentNorth, kNavCurrentEast};
-    if (sway_ >= 0) reset.push_back(sway_);
     return update(kVelocity, nu, ground_velocity_jacobian(), Mat::Identity(2, 2) * var, s_.velocity,
-                  reset);
+                  {kNavSpeed, kNavCurrentNorth, kNavCurrentEast});
   }
 
   Vec x, predicted_x;
@@ -201,15 +194,11 @@ class DenseNavigationFilter {
   // Public for the tests' finite-difference checks of the Jacobians.
   static Vec scalar(double v) { return Vec::Constant(1, v); }
   static Mat scalar_matrix(double v) { return Mat::Constant(1, 1, v); }
-  double sway() const { return sway_ >= 0 ? x(sway_) : 0.0; }
-  /// U (cos ψ, sin ψ) + v (−sin ψ, cos ψ) + c.
   double ground_north() const {
-    return x(kNavSpeed) * std::cos(x(kNavHeading)) - sway() * std::sin(x(kNavHeading)) +
-           x(kNavCurrentNorth);
+    return x(kNavSpeed) * std::cos(x(kNavHeading)) + x(kNavCurrentNorth);
   }
   double ground_east() const {
-    return x(kNavSpeed) * std::sin(x(kNavHeading)) + sway() * std::cos(x(kNavHeading)) +
-           x(kNavCurrentEast);
+    return x(kNavSpeed) * std::sin(x(kNavHeading)) + x(kNavCurrentEast);
   }
   /// |v̂| >= k √trace(G P Gᵀ): the predicted ground velocity is significant.
   bool velocity_significant() const {
@@ -220,17 +209,13 @@ class DenseNavigationFilter {
   }
   Mat ground_velocity_jacobian() const {
     Mat G = Mat::Zero(2, n_);
-    const double U = x(kNavSpeed), psi = x(kNavHeading), v = sway();
+    const double U = x(kNavSpeed), psi = x(kNavHeading);
     G(0, kNavSpeed) = std::cos(psi);
-    G(0, kNavHeading) = -U * std::sin(psi) - v * std::cos(psi);
+    G(0, kNavHeading) = -U * std::sin(psi);
     G(0, kNavCurrentNorth) = 1.0;
     G(1, kNavSpeed) = std::sin(psi);
-    G(1, kNavHeading) = U * std::cos(psi) - v * std::sin(psi);
+    G(1, kNavHeading) = U * std::cos(psi);
     G(1, kNavCurrentEast) = 1.0;
-    if (sway_ >= 0) {
-      G(0, sway_) = -std::sin(psi);
-      G(1, sway_) = std::cos(psi);
-    }
     return G;
   }
 
@@ -254,11 +239,8 @@ class DenseNavigationFilter {
     Vec out = x0;
     const double dpsi = yw.g * x0(kNavYawRate) + yw.k * yw.d;
     const double mid = x0(kNavHeading) + dpsi / 2.0;
-    const double v = sway_ >= 0 ? x0(sway_) : 0.0;  // sway: −v sin ψ north, v cos ψ east
-    out(kNavNorth) = x0(kNavNorth) +
-                     h * (x0(kNavSpeed) * std::cos(mid) - v * std::sin(mid) + x0(kNavCurrentNorth));
-    out(kNavEast) = x0(kNavEast) +
-                    h * (x0(kNavSpeed) * std::sin(mid) + v * std::cos(mid) + x0(kNavCurrentEast));
+    out(kNavNorth) = x0(kNavNorth) + h * (x0(kNavSpeed) * std::cos(mid) + x0(kNavCurrentNorth));
+    out(kNavEast) = x0(kNavEast) + h * (x0(kNavSpeed) * std::sin(mid) + x0(kNavCurrentEast));
     out(kNavHeading) = wrap_pi(x0(kNavHeading) + dpsi);
     out(kNavSpeed) = sp.e * x0(kNavSpeed) + sp.g * sp.d;
     out(kNavYawRate) = yw.e * x0(kNavYawRate) + yw.g * yw.d;
@@ -266,7 +248,6 @@ class DenseNavigationFilter {
       out(gps_bias_north_) = gps_bias_decay(h) * x0(gps_bias_north_);
       out(gps_bias_north_ + 1) = gps_bias_decay(h) * x0(gps_bias_north_ + 1);
     }
-    if (sway_ >= 0) out(sway_) = sway_decay(h) * x0(sway_);
     return out;
   }
 
@@ -274,10 +255,9 @@ class DenseNavigationFilter {
     const Channel sp = channel(s_.speed, u_speed_, h), yw = channel(s_.yaw, u_yaw_, h);
     const double U = x0(kNavSpeed);
     const double mid = x0(kNavHeading) + (yw.g * x0(kNavYawRate) + yw.k * yw.d) / 2.0;
-    const double v = sway_ >= 0 ? x0(sway_) : 0.0;
     // ∂N/∂ψ and ∂E/∂ψ at the mid-step heading (which r moves by g/2 per unit).
-    const double dn = -h * (U * std::sin(mid) + v * std::cos(mid));
-    const double de = h * (U * std::cos(mid) - v * std::sin(mid));
+    const double dn = -h * U * std::sin(mid);
+    const double de = h * U * std::cos(mid);
     Mat F = Mat::Identity(n_, n_);
     F(kNavNorth, kNavHeading) = dn;
     F(kNavNorth, kNavYawRate) = dn * yw.g / 2.0;
@@ -293,11 +273,6 @@ class DenseNavigationFilter {
     if (gps_bias_north_ >= 0) {
       F(gps_bias_north_, gps_bias_north_) = gps_bias_decay(h);
       F(gps_bias_north_ + 1, gps_bias_north_ + 1) = gps_bias_decay(h);
-    }
-    if (sway_ >= 0) {
-      F(kNavNorth, sway_) = -h * std::sin(mid);
-      F(kNavEast, sway_) = h * std::cos(mid);
-      F(sway_, sway_) = sway_decay(h);
     }
     return F;
   }
@@ -323,14 +298,9 @@ class DenseNavigationFilter {
           s_.gps_bias_sd * s_.gps_bias_sd * (1.0 - e * e);
     }
     if (compass_bias_ >= 0) Q(compass_bias_, compass_bias_) = s_.compass_bias_noise * h;
-    if (sway_ >= 0) {  // exact, like the GPS bias: stationary variance σ_v²
-      const double e = sway_decay(h);
-      Q(sway_, sway_) = s_.sway_sd * s_.sway_sd * (1.0 - e * e);
-    }
     return Q;
   }
   double gps_bias_decay(double h) const { return std::exp(-h / s_.gps_bias_time_constant); }
-  double sway_decay(double h) const { return std::exp(-h / s_.sway_time_constant); }
 
   int update(Sensor sensor, const Vec& nu, const Mat& H, const Mat& R,
              const MeasurementGate<double>& gate, std::vector<int> reset_states) {
@@ -374,7 +344,7 @@ class DenseNavigationFilter {
  private:
   NavigationSettings<double> s_;
   std::vector<int> states_;
-  int n_ = 0, gps_bias_north_ = -1, compass_bias_ = -1, sway_ = -1;
+  int n_ = 0, gps_bias_north_ = -1, compass_bias_ = -1;
   bool started_ = false;
   double u_speed_ = 0.0, u_yaw_ = 0.0;
   double yaw_command_ = 0.0;
