@@ -302,8 +302,8 @@ TEST(NavigationFaults, RunawayYawRateIsDetectedAndRecovered) {
       diverged_at = i;
     nav_testing::feed(f, e);
     if (e.time > 30.0)
-      worst_after = std::max(worst_after,
-                             std::fabs(wrap_pi(f.state()(kNavHeading) - s.truth[i].heading)));
+      worst_after =
+          std::max(worst_after, std::fabs(wrap_pi(f.state()(kNavHeading) - s.truth[i].heading)));
   }
   ASSERT_LT(diverged_at, s.events.size());
   EXPECT_EQ(f.divergences(), 1);
