@@ -95,13 +95,17 @@ struct NavigationSettings {
   StateVector x0 = StateVector::Zero();
   StateVector P0_diagonal = StateVector::Ones();  ///< initial variances (diagonal P0)
   MeasurementGate<Scalar> gps, heading, sog, cog;
-  Scalar min_sog_speed{};     ///< predicted ground speed below which SOG is not fused [m/s]
-  Scalar min_course_speed{};  ///< predicted ground speed below which COG is not fused [m/s]
+  MeasurementGate<Scalar> velocity;  ///< the ground velocity vector (fuse_ground_velocity), 2 dof
+  Scalar min_sog_speed{};            ///< predicted ground speed below which SOG is not fused [m/s]
+  Scalar min_course_speed{};         ///< predicted ground speed below which COG is not fused [m/s]
   /// SOG and COG need a predicted ground speed of at least this many standard deviations of the
   /// predicted ground velocity (the linearisation must not be about a reversed velocity).
   Scalar velocity_significance{};
   /// A compass reading repeated bit for bit over this long is a frozen sensor [s] (0: no check).
   Scalar compass_stuck_seconds{};
+  /// A yaw rate beyond this is divergence, not motion [rad/s] (0: no check): the heading and the
+  /// yaw rate start again, the heading from the next compass reading (kNavigationDiverged).
+  Scalar max_yaw_rate{};
   Scalar max_substep_s{};  ///< longest integration sub-step [s]
   int max_substeps = 40;   ///< most sub-steps per prediction (a longer gap uses this many)
 };
@@ -149,12 +153,16 @@ NavigationSettings<Scalar> default_navigation_settings(InputSource source = Inpu
   s.heading = {Scalar(kChiSquare999OneDof), 5, Scalar(3.0)};
   s.sog = {Scalar(kChiSquare999OneDof), 5, Scalar(3.0)};
   s.cog = {Scalar(kChiSquare999OneDof), 5, Scalar(3.0)};
+  s.velocity = {Scalar(kChiSquare999TwoDof), 5, Scalar(3.0)};
   s.min_sog_speed = Scalar(0.1);     // twice a Doppler speed error of 0.05 m/s
   s.min_course_speed = Scalar(0.5);  // course error σ_v / V ≈ 0.1 / 0.5 rad = 11° at the limit
   s.velocity_significance = Scalar(3.0);  // a reversed prediction is then a 3σ event
   s.compass_stuck_seconds = Scalar(2.0);  // 20 identical readings at 10 Hz
   s.max_substep_s = Scalar(0.25);
   s.max_substeps = 40;
+  // 3× the default vehicle's full-rudder yaw rate (0.96 rad/s): ~165°/s, far above a small
+  // boat's turn or a spin on the spot and far below a runaway (~300°/s and more).
+  s.max_yaw_rate = Scalar(3.0 * 0.96);
   return s;
 }
 
@@ -215,7 +223,7 @@ Validation validate_navigation_settings(const NavigationSettings<Scalar>& s) noe
   for (int i = 0; i < kNavMaxStates; ++i)
     if (!detail::finite_positive(s.P0_diagonal(i)))
       return {"navigation: 'P0_diagonal' must be finite and > 0"};
-  for (const MeasurementGate<Scalar>* g : {&s.gps, &s.heading, &s.sog, &s.cog})
+  for (const MeasurementGate<Scalar>* g : {&s.gps, &s.heading, &s.sog, &s.cog, &s.velocity})
     if (!detail::finite_positive(g->threshold) || g->reset_rejections < 0 ||
         !non_negative(g->reset_seconds))
       return {
@@ -227,6 +235,7 @@ Validation validate_navigation_settings(const NavigationSettings<Scalar>& s) noe
     return {"navigation: 'velocity_significance' must be finite and >= 0"};
   if (!non_negative(s.compass_stuck_seconds))
     return {"navigation: 'compass_stuck_seconds' must be finite and >= 0"};
+  if (!non_negative(s.max_yaw_rate)) return {"navigation: 'max_yaw_rate' must be finite and >= 0"};
   if (!detail::finite_positive(s.max_substep_s))
     return {"navigation: 'max_substep_s' must be finite and > 0"};
   if (s.max_substeps < 1 || s.max_substeps > 10000)

@@ -129,6 +129,7 @@ void parse_navigation(const JsonObject& node, NavigationConfig& n) {
       {"heading_offset_deg",
        bind_number(n.heading_offset_deg,
                    rule::finite().described(" (degrees, added to every compass heading)"))},
+      {"velocity_vector", [&n](const JsonValue& v) { n.velocity_vector = boolean(v); }},
       {"yaw_noise_schedule",
        bind_object({
            {"enabled",
@@ -169,6 +170,7 @@ json navigation_json(const NavigationConfig& n) {
           {"compass_bias", n.compass_bias},
           {"compass_bias_sd_deg", n.compass_bias_sd_deg},
           {"heading_offset_deg", n.heading_offset_deg},
+          {"velocity_vector", n.velocity_vector},
           {"yaw_noise_schedule",
            {{"enabled", n.yaw_schedule ? json(*n.yaw_schedule) : json(nullptr)},
             {"quiet_noise", optional_json(n.yaw_quiet_noise)},

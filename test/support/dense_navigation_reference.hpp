@@ -21,7 +21,7 @@ class DenseNavigationFilter {
  public:
   using Mat = Eigen::MatrixXd;
   using Vec = Eigen::VectorXd;
-  enum Sensor { kGps, kHeading, kSog, kCog };
+  enum Sensor { kGps, kHeading, kSog, kCog, kVelocity };
 
   explicit DenseNavigationFilter(const NavigationSettings<double>& s) : s_(s) {
     for (int i = 0; i < kNavGpsBiasNorth; ++i) states_.push_back(i);
@@ -91,6 +91,18 @@ class DenseNavigationFilter {
     predicted_x = x;
     predicted_P = P;
     time = t;
+    // Divergence: |r| beyond max_yaw_rate restarts ψ and r (r = 0, P0, no correlation) after
+    // the prediction; the next compass reading is fused ungated.
+    if (s_.max_yaw_rate > 0.0 && std::abs(x(kNavYawRate)) > s_.max_yaw_rate) {
+      x(kNavYawRate) = 0.0;
+      for (int i : {int{kNavHeading}, int{kNavYawRate}}) {
+        P.row(i).setZero();
+        P.col(i).setZero();
+        P(i, i) = s_.P0_diagonal(i);
+      }
+      initialised_[kHeading] = false;
+      ++divergences;
+    }
     return true;
   }
 
@@ -136,7 +148,7 @@ class DenseNavigationFilter {
       predicted += x(compass_bias_);
     }
     return update(kHeading, scalar(wrap_pi(psi - predicted)), H, scalar_matrix(var), s_.heading,
-                  {kNavHeading});
+                  {kNavHeading, kNavYawRate});
   }
 
   int fuse_speed_over_ground(double sog, double var) {
@@ -161,12 +173,23 @@ class DenseNavigationFilter {
                   {kNavHeading, kNavCurrentNorth, kNavCurrentEast});
   }
 
+  /// The ground velocity vector, h(x) = (vN, vE), at any speed; its reset re-initialises U and
+  /// the current.
+  int fuse_ground_velocity(double north, double east, double var) {
+    if (!std::isfinite(north) || !std::isfinite(east)) return 3;
+    Vec nu(2);
+    nu << north - ground_north(), east - ground_east();
+    return update(kVelocity, nu, ground_velocity_jacobian(), Mat::Identity(2, 2) * var, s_.velocity,
+                  {kNavSpeed, kNavCurrentNorth, kNavCurrentEast});
+  }
+
   Vec x, predicted_x;
   Mat P, predicted_P, Phi;
   double time = 0.0;
-  Vec last_innovation[4];
-  Mat last_S[4];
-  double last_nis[4] = {0, 0, 0, 0};
+  long long divergences = 0;
+  Vec last_innovation[5];
+  Mat last_S[5];
+  double last_nis[5] = {0, 0, 0, 0, 0};
 
   // Public for the tests' finite-difference checks of the Jacobians.
   static Vec scalar(double v) { return Vec::Constant(1, v); }
@@ -232,13 +255,16 @@ class DenseNavigationFilter {
     const Channel sp = channel(s_.speed, u_speed_, h), yw = channel(s_.yaw, u_yaw_, h);
     const double U = x0(kNavSpeed);
     const double mid = x0(kNavHeading) + (yw.g * x0(kNavYawRate) + yw.k * yw.d) / 2.0;
+    // ∂N/∂ψ and ∂E/∂ψ at the mid-step heading (which r moves by g/2 per unit).
+    const double dn = -h * U * std::sin(mid);
+    const double de = h * U * std::cos(mid);
     Mat F = Mat::Identity(n_, n_);
-    F(kNavNorth, kNavHeading) = -h * U * std::sin(mid);
-    F(kNavNorth, kNavYawRate) = -h * U * std::sin(mid) * yw.g / 2.0;
+    F(kNavNorth, kNavHeading) = dn;
+    F(kNavNorth, kNavYawRate) = dn * yw.g / 2.0;
     F(kNavNorth, kNavSpeed) = h * std::cos(mid);
     F(kNavNorth, kNavCurrentNorth) = h;
-    F(kNavEast, kNavHeading) = h * U * std::cos(mid);
-    F(kNavEast, kNavYawRate) = h * U * std::cos(mid) * yw.g / 2.0;
+    F(kNavEast, kNavHeading) = de;
+    F(kNavEast, kNavYawRate) = de * yw.g / 2.0;
     F(kNavEast, kNavSpeed) = h * std::sin(mid);
     F(kNavEast, kNavCurrentEast) = h;
     F(kNavHeading, kNavYawRate) = yw.g;
@@ -323,9 +349,9 @@ class DenseNavigationFilter {
   double u_speed_ = 0.0, u_yaw_ = 0.0;
   double yaw_command_ = 0.0;
   bool have_yaw_command_ = false;
-  bool initialised_[4] = {false, false, false, false};
-  int run_[4] = {0, 0, 0, 0};
-  double run_start_[4] = {0, 0, 0, 0};
+  bool initialised_[5] = {false, false, false, false, false};
+  int run_[5] = {0, 0, 0, 0, 0};
+  double run_start_[5] = {0, 0, 0, 0, 0};
   double frozen_value_ = std::nan(""), frozen_since_ = 0.0;
 };
 
