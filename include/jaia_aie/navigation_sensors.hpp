@@ -25,6 +25,9 @@ enum NavigationSensor : int {
   kSensorVelocity
 };
 inline constexpr int kNavigationSensors = 5;
+/// The sensors' names (summary.json, tune's report, the warnings), in NavigationSensor's order.
+inline constexpr const char* kNavigationSensorNames[kNavigationSensors] = {"gps", "heading", "sog",
+                                                                           "cog", "velocity"};
 
 /// Per-sensor counts: fused (including resets), rejected by the gate, resets, and samples not
 /// fused because they were missing or below the minimum speed.

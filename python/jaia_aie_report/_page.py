@@ -76,12 +76,15 @@ def warnings_of(summary: Dict) -> List[str]:
 
 def _provenance(summary: Dict) -> List:
     rows = []
-    for key in ("config_provenance", "provenance", "config_sources", "config_files"):
-        if key in summary:
-            rows.append((key, esc(json.dumps(summary[key]))))
-    if not rows:
-        rows.append(("provenance", "not recorded in summary.json (the full configuration used "
-                     "is below)"))
+    files = summary.get("config_files")
+    if files is None:
+        rows.append(("configuration", "not recorded in summary.json (an older replay; the full "
+                     "configuration used is below)"))
+    elif not files:
+        rows.append(("configuration", "built-in defaults (no -c file)"))
+    else:
+        rows.append(("configuration files", esc(", ".join(files)) + " (later files override "
+                     "earlier ones; the full configuration used is below)"))
     navigation = summary.get("navigation", {})
     rows.append(("surge measurement", esc(summary.get("surge_measurement", "—"))))
     for channel, source in (navigation.get("input_source") or {}).items():

@@ -30,7 +30,9 @@ Config to_config(nb::handle config) {
     // InputError naming its key.
     const std::string text =
         nb::cast<std::string>(nb::module_::import_("jaia_aie").attr("_config_json")(config));
-    return parse_config(parse_json_text(text, "<config>"), "<config>");
+    Config parsed = parse_config(parse_json_text(text, "<config>"), "<config>");
+    parsed.files.push_back("<config>");
+    return parsed;
   }
   const nb::object os = nb::module_::import_("os");
   if (nb::isinstance<nb::str>(config) || nb::hasattr(config, "__fspath__"))

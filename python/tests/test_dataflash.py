@@ -109,7 +109,7 @@ def test_replay_of_the_boat_log_tracks_its_fixes(cli, tmp_path):
     assert summary["input"]["format"] == "dataflash"
     assert summary["input"]["fixes"] == 295  # the first second's 5 fixes have status 1
     assert summary["input"]["fixes_rejected_gps_mode"] == 5
-    assert summary["input"]["skipped"] == {}
+    assert summary["input"]["format_counts"] == {}
     # The fixes are exact (noise-free) and the boat turns steadily at 1.5 m/s: the smoothed track
     # stays on them to a fraction of the metre-level fix error the filter assumes (0.2 m seen).
     estimates = pd.read_csv(out / "estimates.csv")

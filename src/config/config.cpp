@@ -328,6 +328,7 @@ Config load_configs(const std::vector<std::string>& paths, std::vector<std::stri
     const std::string text = buffer.str();
     const json document = parse_json_text(text, path);
     config = parse_config(document, path, config);
+    config.files.push_back(path);
     std::map<std::string, json> leaves;
     collect_leaves(document, "", leaves);
     for (auto& [key, value] : leaves) {

@@ -285,6 +285,9 @@ struct Config {
   ChannelConfig surge;
   ChannelConfig heading;
   NavigationConfig navigation;
+  /// Provenance, not a setting: the configuration files applied, in order (load_configs; a
+  /// Python dict is "<config>"); empty: the built-in defaults. summary.json's config_files.
+  std::vector<std::string> files;
 
   const ChannelConfig& channel(Channel c) const { return c == Channel::kSurge ? surge : heading; }
 };

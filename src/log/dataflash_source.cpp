@@ -154,7 +154,7 @@ class DataFlashSource final : public RowSource {
     return true;
   }
 
-  std::map<std::string, std::int64_t> skipped() const override {
+  std::map<std::string, std::int64_t> counts() const override {
     const dataflash::SkipCounts& s = decoder_.skipped();
     std::map<std::string, std::int64_t> out;
     const std::pair<const char*, std::int64_t> counts[] = {{"lost_sync", s.lost_sync},
@@ -168,7 +168,13 @@ class DataFlashSource final : public RowSource {
     return out;
   }
 
-  std::string skipped_note() const override {
+  std::vector<std::string> closing_notes() const override {
+    std::string note = skipped_note();
+    if (note.empty()) return {};
+    return {note};
+  }
+
+  std::string skipped_note() const {
     const dataflash::SkipCounts& s = decoder_.skipped();
     std::string out;
     auto add = [&out](std::int64_t n, const std::string& what) {

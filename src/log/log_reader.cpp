@@ -118,8 +118,6 @@ LogSummary GridReader::run_source(RowSource& source) {
     accept_row(row);
     ++summary_.rows;
   }
-  summary_.skipped = source.skipped();
-  if (!summary_.skipped.empty()) warn(summary_.file + ": " + source.skipped_note());
   summary_.format_counts = source.counts();
   for (const std::string& note : source.closing_notes()) warn(summary_.file + ": " + note);
   finish();

@@ -39,9 +39,6 @@ struct LogSummary {
   /// JDV exports: message -> rows whose every cell of that message repeated the previous row's
   /// (sample-and-hold copies, read as no new sample; log/held_copies.hpp).
   std::map<std::string, std::int64_t> held_copies;
-  /// Binary logs (DataFlash): what was skipped, by reason (lost_sync, bytes_skipped,
-  /// unknown_type, bad_format, truncated_bytes, out_of_order; docs/formats.md).
-  std::map<std::string, std::int64_t> skipped;
   /// What a non-CSV reader counted (RowSource::counts; NMEA: sentences read, bad ones, ...).
   std::map<std::string, std::int64_t> format_counts;
   /// Fixes dropped because their gps_quality is one the configuration does not use

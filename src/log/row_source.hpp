@@ -23,12 +23,9 @@ class RowSource {
   virtual std::int64_t bytes() const = 0;
   /// Notes on what was left out (absent optional datasets, rows of another scheme).
   virtual const std::vector<std::string>& notes() const = 0;
-  /// After the last row: what was skipped, by reason (summary.json "skipped"), and one
-  /// sentence saying so (a warning); empty when nothing was.
-  virtual std::map<std::string, std::int64_t> skipped() const { return {}; }
-  virtual std::string skipped_note() const { return {}; }
   /// After the last row: what the format counted (summary.json's input.format_counts: NMEA's
-  /// bad sentences, ...) and the warnings that go with them.
+  /// sentences and bad ones, DataFlash's skipped bytes and messages, ...) and the warnings that
+  /// go with them.
   virtual std::map<std::string, std::int64_t> counts() const { return {}; }
   virtual std::vector<std::string> closing_notes() const { return {}; }
 };

@@ -195,13 +195,19 @@ void NavigationTrack::fuse(const LogSample& sample) {
   note(sensor, before, angle ? kDegreesPerRadian : 1.0);
 }
 
+Status fuse_velocity_pair(NavigationFilter<double>& filter, const NavigationConfig& config,
+                          const LogSample& sog, const LogSample& cog) {
+  const double course = cog.a * kRadiansPerDegree;
+  Status status = filter.fuse_ground_velocity(sog.a * std::cos(course), sog.a * std::sin(course),
+                                              config.sog_sd_mps * config.sog_sd_mps);
+  status.bits &= ~static_cast<std::uint32_t>(kNoMeasurement);
+  return status;
+}
+
 void NavigationTrack::fuse_velocity(const LogSample& sog, const LogSample& cog) {
   const long long before =
       filter_.counts(kSensorVelocity).fused + filter_.counts(kSensorVelocity).rejected;
-  const double course = cog.a * kRadiansPerDegree;
-  Status status = filter_.fuse_ground_velocity(sog.a * std::cos(course), sog.a * std::sin(course),
-                                               config_.sog_sd_mps * config_.sog_sd_mps);
-  status.bits &= ~static_cast<std::uint32_t>(kNoMeasurement);
+  const Status status = fuse_velocity_pair(filter_, config_, sog, cog);
   since_grid_.bits |= status.bits;
   since_time_.bits |= status.bits;
   note(kSensorVelocity, before, 1.0);
@@ -235,10 +241,8 @@ const NavigationPoint& NavigationTrack::step(const GridStep& g) {
     const LogSample sample = samples_[next_sample_];
     if (sample.t_s > g.t_s) break;
     advance(sample.t_s);
-    const bool pair = config_.velocity_vector && sample.kind == LogSample::kSog &&
-                      next_sample_ + 1 < samples_.size() &&
-                      samples_[next_sample_ + 1].kind == LogSample::kCog &&
-                      samples_[next_sample_ + 1].t_s == sample.t_s;
+    const bool pair = next_sample_ + 1 < samples_.size() &&
+                      is_velocity_pair(config_, sample, samples_[next_sample_ + 1]);
     if (pair) {
       fuse_velocity(sample, samples_[next_sample_ + 1]);
       next_sample_ += 2;

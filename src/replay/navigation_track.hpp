@@ -48,14 +48,24 @@ double navigation_input(InputSource source, const StepEstimates::Channel& channe
 Status fuse_sample(NavigationFilter<double>& filter, const NavigationConfig& config,
                    const LocalPlane& plane, const LogSample& sample);
 
+/// SOG `a` and COG `b` of one time: with config.velocity_vector they are fused as one
+/// ground-velocity vector (fuse_velocity_pair) instead of two scalars, by replay and tune alike.
+inline bool is_velocity_pair(const NavigationConfig& config, const LogSample& a,
+                             const LogSample& b) {
+  return config.velocity_vector && a.kind == LogSample::kSog && b.kind == LogSample::kCog &&
+         a.t_s == b.t_s;
+}
+
+/// Fuses SOG and COG of one time as the ground-velocity vector SOG (cos COG, sin COG), σ
+/// config.sog_sd_mps per axis; kNoMeasurement is cleared as in fuse_sample.
+Status fuse_velocity_pair(NavigationFilter<double>& filter, const NavigationConfig& config,
+                          const LogSample& sog, const LogSample& cog);
+
 /// How the filter takes the fix `sample` under `config` (fix_use of its quality, σ and HDOP).
 inline FixUse fix_use_of(const NavigationConfig& config, const LogSample& sample) {
   return fix_use(config, static_cast<double>(sample.gps_quality),
                  static_cast<double>(sample.fix_sd_m), static_cast<double>(sample.hdop));
 }
-/// The sensors' names in summary.json and the warnings, in NavigationSensor's order.
-inline constexpr const char* kNavigationSensorNames[kNavigationSensors] = {"gps", "heading", "sog",
-                                                                           "cog", "velocity"};
 
 /// The sensor a measurement sample is for (a kind before LogSample::kYawCommand).
 inline NavigationSensor sensor_of(LogSample::Kind kind) {

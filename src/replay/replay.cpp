@@ -42,7 +42,6 @@ nlohmann::json input_json(const LogSummary& log) {
           {"headings", log.headings},
           {"fixes_rejected_quality", log.fixes_rejected_quality},
           {"held_copies", held_copies_json(log)},
-          {"skipped", log.skipped},
           {"format_counts", log.format_counts},
           {"columns_recognised", recognised},
           {"columns_ignored", log.columns_ignored},
@@ -133,6 +132,7 @@ nlohmann::json summary_json(const Config& config, const LogSummary& log,
   nlohmann::json summary;
   summary["estimates_columns"] = columns_json(columns);
   summary["config"] = to_json(config);
+  summary["config_files"] = config.files;
   summary["models"] = models_json(config);
   summary["input"] = input_json(log);
   summary["surge_measurement"] = surge_measurement_name(config.surge.measurement);

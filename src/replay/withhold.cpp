@@ -7,6 +7,7 @@
 
 #include "common/errors.hpp"
 #include "common/geodesy.hpp"
+#include "common/json_text.hpp"
 #include "common/number_format.hpp"
 #include "jaia_aie/step_grid.hpp"  // grid::kNaN
 #include "replay/evaluation.hpp"
@@ -78,8 +79,6 @@ class Correlation {
   std::int64_t n_ = 0;
   double sx_ = 0.0, sy_ = 0.0, sxx_ = 0.0, syy_ = 0.0, sxy_ = 0.0;
 };
-
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
 
 }  // namespace
 

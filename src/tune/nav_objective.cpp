@@ -21,7 +21,8 @@ bool navigation_diverged(const Status& status) {
 
 const MeasurementGate<double>& gate_of(const Filter& filter, NavigationSensor sensor) {
   const NavigationSettings<double>& s = filter.settings();
-  const MeasurementGate<double>* gates[] = {&s.gps, &s.heading, &s.sog, &s.cog};
+  const MeasurementGate<double>* gates[kNavigationSensors] = {&s.gps, &s.heading, &s.sog, &s.cog,
+                                                              &s.velocity};
   return *gates[sensor];
 }
 
@@ -45,24 +46,16 @@ class NavigationPass {
       return;
     }
     const NavigationSensor sensor = sensor_of(sample.kind);
-    const NavigationSensorCounts& counts = filter_.counts(sensor);
-    const long long formed = counts.fused + counts.rejected;
-    const long long fused = counts.fused;
+    const Formed before = formed(sensor);
     check(fuse_sample(filter_, config_, plane_, sample));
-    if (counts.fused + counts.rejected == formed) return;  // skipped: no innovation
-    // The first fix (heading) re-initialises the position (heading) from a guess: not a
-    // prediction of the filter, so not scored.
-    const bool initialising = (sensor == kSensorGps || sensor == kSensorHeading) &&
-                              !initialised_[sensor] && counts.fused > fused;
-    if (counts.fused > fused) initialised_[sensor] = true;
-    if (initialising) return;
-    const int m = sensor == kSensorGps ? 2 : 1;
-    const Filter::Matrix2& S = filter_.innovation_covariance(sensor);
-    const double log_det =
-        m == 2 ? std::log(S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0)) : std::log(S(0, 0));
-    add_inside(sensor, m, counts.fused > fused ? filter_.nis(sensor) : kRejected);
-    add(sensor,
-        gated_log_density(m, log_det, filter_.nis(sensor), gate_of(filter_, sensor).threshold));
+    score_update(sensor, before);
+  }
+
+  /// SOG and COG of one time as the ground-velocity vector, as replay fuses them.
+  void fuse_velocity(const LogSample& sog, const LogSample& cog) {
+    const Formed before = formed(kSensorVelocity);
+    check(fuse_velocity_pair(filter_, config_, sog, cog));
+    score_update(kSensorVelocity, before);
   }
 
   /// A withheld fix: scored by the predicted position and covariance, not fused.
@@ -97,6 +90,34 @@ class NavigationPass {
  private:
   void check(const Status& status) {
     if (navigation_diverged(status)) score_.diverged = true;
+  }
+
+  struct Formed {
+    long long innovations, fused;
+  };
+  Formed formed(NavigationSensor sensor) const {
+    const NavigationSensorCounts& counts = filter_.counts(sensor);
+    return {counts.fused + counts.rejected, counts.fused};
+  }
+
+  /// Scores the innovation the last update of `sensor` formed, if it formed one.
+  void score_update(NavigationSensor sensor, const Formed& before) {
+    const NavigationSensorCounts& counts = filter_.counts(sensor);
+    if (counts.fused + counts.rejected == before.innovations) return;  // skipped: no innovation
+    const bool accepted = counts.fused > before.fused;
+    // The first fix (heading) re-initialises the position (heading) from a guess: not a
+    // prediction of the filter, so not scored.
+    const bool initialising =
+        (sensor == kSensorGps || sensor == kSensorHeading) && !initialised_[sensor] && accepted;
+    if (accepted) initialised_[sensor] = true;
+    if (initialising) return;
+    const int m = sensor == kSensorGps || sensor == kSensorVelocity ? 2 : 1;
+    const Filter::Matrix2& S = filter_.innovation_covariance(sensor);
+    const double log_det =
+        m == 2 ? std::log(S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0)) : std::log(S(0, 0));
+    add_inside(sensor, m, accepted ? filter_.nis(sensor) : kRejected);
+    add(sensor,
+        gated_log_density(m, log_det, filter_.nis(sensor), gate_of(filter_, sensor).threshold));
   }
   static constexpr double kRejected = 1e300;
   void add_inside(int slot, int dimension, double nis) {
@@ -153,10 +174,14 @@ NavigationScore score_navigation(const Config& config, const NavigationSeries& s
       const LogSample& sample = series.samples[next];
       if (!navigation_needs(pass.settings(), sample)) continue;  // as replay drops it
       pass.advance(sample.t_s);
-      if (sample.kind == LogSample::kFix && holdout.withheld(fix_index++))
+      if (next + 1 < series.samples.size() &&
+          is_velocity_pair(config.navigation, sample, series.samples[next + 1])) {
+        pass.fuse_velocity(sample, series.samples[++next]);
+      } else if (sample.kind == LogSample::kFix && holdout.withheld(fix_index++)) {
         pass.withhold(sample);
-      else
+      } else {
         pass.fuse(sample);
+      }
     }
     pass.advance(t);
     if (!series.inputs.empty()) pass.set_inputs(series.inputs[k]);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "jaia_aie/navigation_sensors.hpp"
 #include "log/log_sample.hpp"
 
 namespace jaia_aie::tune {
@@ -38,14 +39,16 @@ struct NavigationSeries {
   std::int64_t fixes = 0;  ///< kFix samples
 };
 
-/// Per sensor (kSensorGps ... kSensorCog) and for the withheld fixes: Σ log-density, terms.
+/// Per sensor (kSensorGps ... kSensorVelocity) and for the withheld fixes, the slot after them:
+/// Σ log-density, terms.
 struct NavigationScore {
-  static constexpr int kWithheld = 4;
-  std::array<double, 5> log_likelihood{};
-  std::array<std::int64_t, 5> terms{};
+  static constexpr int kWithheld = kNavigationSensors;
+  static constexpr std::size_t kSlots = kNavigationSensors + 1;
+  std::array<double, kSlots> log_likelihood{};
+  std::array<std::int64_t, kSlots> terms{};
   /// Per slot, the terms inside their predicted 95 % region (NIS <= the χ² quantile of its
   /// dimension: 3.841, or 5.991 for a fix); a rejected innovation is outside.
-  std::array<std::int64_t, 5> inside{};
+  std::array<std::int64_t, kSlots> inside{};
   bool diverged = false;
   /// inside over terms for `slot` (1 when it has none).
   double coverage(int slot) const;

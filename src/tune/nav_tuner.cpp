@@ -197,6 +197,12 @@ NavigationTuning tune_navigation(const TuneLog& log, Config& config, const FixHo
 nlohmann::json NavigationTuning::to_json(const Config& tuned) const {
   // The noise the filter runs with, the configuration's nulls resolved.
   const nlohmann::json chosen = navigation_noise_json(tuned.navigation, navigation_settings(tuned));
+  nlohmann::json innovations = nlohmann::json::object();
+  for (int sensor = 0; sensor < kNavigationSensors; ++sensor) {
+    const auto i = static_cast<std::size_t>(sensor);
+    innovations[kNavigationSensorNames[i]] = {{"before", innovations_before[i]},
+                                              {"after", innovations_after[i]}};
+  }
   return {{"chosen", chosen},
           {"objective",
            {{"unit", "log-likelihood per scored innovation or withheld fix"},
@@ -208,11 +214,7 @@ nlohmann::json NavigationTuning::to_json(const Config& tuned) const {
             {"required", kRequiredWithheldCoverage},
             {"backed_off", backed_off},
             {"kept_base", kept_base},
-            {"innovations",
-             {{"gps", {{"before", innovations_before[0]}, {"after", innovations_after[0]}}},
-              {"heading", {{"before", innovations_before[1]}, {"after", innovations_after[1]}}},
-              {"sog", {{"before", innovations_before[2]}, {"after", innovations_after[2]}}},
-              {"cog", {{"before", innovations_before[3]}, {"after", innovations_after[3]}}}}}}},
+            {"innovations", innovations}}},
           {"fixes", fixes},
           {"withheld_fixes", withheld_fixes},
           {"scored", scored},

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "jaia_aie/navigation_sensors.hpp"
 #include "tune/nav_objective.hpp"
 #include "tune/search.hpp"
 #include "tune/tune_log.hpp"
@@ -53,7 +54,7 @@ struct NavigationTuning {
   /// search's optimum was moved back towards the base to stay calibrated, or the base kept.
   double coverage_before = 1.0, coverage_after = 1.0;
   /// Each sensor's innovations inside their 95 % intervals (gps, heading, sog, cog), the same.
-  std::array<double, 4> innovations_before{}, innovations_after{};
+  std::array<double, kNavigationSensors> innovations_before{}, innovations_after{};
   bool backed_off = false, kept_base = false;
   std::int64_t evaluations = 0;
   nlohmann::json to_json(const Config& tuned) const;

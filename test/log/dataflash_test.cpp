@@ -80,7 +80,7 @@ TEST(DataFlash, DecodesTheDeclaredFieldsOnTheGpsClock) {
   EXPECT_EQ(r.summary.fixes, 50);
   EXPECT_EQ(r.summary.headings, 100);
   EXPECT_GT(r.steps, 10u);
-  EXPECT_TRUE(r.summary.skipped.empty());
+  EXPECT_TRUE(r.summary.format_counts.empty());
   const std::vector<Row> fixes = with(r.rows, log::kLat);
   ASSERT_EQ(fixes.size(), 50u);
   // First fix: boot time 20.06 s, GPS time of week kMs0 + 60 ms; exact integer microseconds.
@@ -149,8 +149,8 @@ TEST(DataFlash, DamagedBytesAreSkippedToTheNextMessage) {
   w.bytes(rest.data().substr(boat(2).data().size()));
   const Read r = read(dir, w.data());
   EXPECT_EQ(r.rows.size(), clean_rows);
-  EXPECT_EQ(r.summary.skipped.at("lost_sync"), 1);
-  EXPECT_EQ(r.summary.skipped.at("bytes_skipped"), 6);
+  EXPECT_EQ(r.summary.format_counts.at("lost_sync"), 1);
+  EXPECT_EQ(r.summary.format_counts.at("bytes_skipped"), 6);
   ASSERT_EQ(r.summary.warnings.size(), 1u);
   EXPECT_NE(r.summary.warnings[0].find("skipped to the next A3 95 (6 bytes)"), std::string::npos);
 }
@@ -169,8 +169,8 @@ TEST(DataFlash, UndeclaredTypesAndBadFormatsAreCounted) {
   data += std::string("\xA3\x95\x8C", 3) + std::string(10, '\0');  // a message of type 140
   const Read r = read(dir, data);
   EXPECT_EQ(r.rows.size(), clean_rows);
-  EXPECT_EQ(r.summary.skipped.at("bad_format"), 1);
-  EXPECT_EQ(r.summary.skipped.at("unknown_type"), 2);
+  EXPECT_EQ(r.summary.format_counts.at("bad_format"), 1);
+  EXPECT_EQ(r.summary.format_counts.at("unknown_type"), 2);
 }
 
 TEST(DataFlash, ATruncatedLastMessageIsCounted) {
@@ -179,7 +179,7 @@ TEST(DataFlash, ATruncatedLastMessageIsCounted) {
   const Read whole = read(dir, data);
   const Read cut = read(dir, data.substr(0, data.size() - 5));
   EXPECT_EQ(cut.rows.size() + 1, whole.rows.size());
-  EXPECT_EQ(cut.summary.skipped.at("truncated_bytes"), 51 - 5);  // a GPS message is 51 bytes
+  EXPECT_EQ(cut.summary.format_counts.at("truncated_bytes"), 51 - 5);  // a GPS message is 51 bytes
 }
 
 TEST(DataFlash, AMessageFarBehindTheOthersIsDropped) {
@@ -188,7 +188,7 @@ TEST(DataFlash, AMessageFarBehindTheOthersIsDropped) {
   w.write(Types::kAtt, {kBootUs0 + 0.5e6, 0, 0, 0, 0, 0, 10.0, 0, 0, 1});   // 2.4 s late
   w.write(Types::kAtt, {kBootUs0 + 2.95e6, 0, 0, 0, 0, 0, 11.0, 0, 0, 1});  // within the window
   const Read r = read(dir, w.data());
-  EXPECT_EQ(r.summary.skipped.at("out_of_order"), 1);
+  EXPECT_EQ(r.summary.format_counts.at("out_of_order"), 1);
   EXPECT_EQ(r.summary.headings, 31);
 }
 

@@ -32,9 +32,10 @@ double density(const Eigen::Vector2d& nu, const Eigen::Matrix2d& S, int m, doubl
   return -0.5 * (std::log(4.0 * kPi<double> * kPi<double> * det) + std::min(nis, gate));
 }
 
-/// The reference: the filter fed with its own fuse_* calls (not fuse_sample), every formed
-/// innovation scored except the first fix's and heading's, every withheld fix scored from the
-/// predicted position.
+/// The reference: the filter fed with its own fuse_* calls (not fuse_sample), SOG and COG of one
+/// time as the ground-velocity vector (replay's velocity_vector), every formed innovation
+/// scored except the first fix's and heading's, every withheld fix scored from the predicted
+/// position.
 double reference_log_likelihood(const Config& config, const NavigationSeries& series,
                                 const FixHoldout& holdout, std::int64_t& terms) {
   NavigationFilter<double> f(navigation_settings(config));
@@ -51,6 +52,20 @@ double reference_log_likelihood(const Config& config, const NavigationSeries& se
     for (; next < series.samples.size() && series.samples[next].t_s <= t; ++next) {
       const LogSample& s = series.samples[next];
       (void)f.predict_to(s.t_s);
+      if (n.velocity_vector && s.kind == LogSample::kSog && next + 1 < series.samples.size() &&
+          series.samples[next + 1].kind == LogSample::kCog &&
+          series.samples[next + 1].t_s == s.t_s) {
+        const double course = series.samples[++next].a * kRadiansPerDegree;
+        const auto& c = f.counts(kSensorVelocity);
+        const long long formed = c.fused + c.rejected;
+        (void)f.fuse_ground_velocity(s.a * std::cos(course), s.a * std::sin(course),
+                                     n.sog_sd_mps * n.sog_sd_mps);
+        if (c.fused + c.rejected == formed) continue;
+        sum += density(f.innovation(kSensorVelocity), f.innovation_covariance(kSensorVelocity), 2,
+                       f.settings().velocity.threshold);
+        ++terms;
+        continue;
+      }
       const NavigationSensor sensor = static_cast<NavigationSensor>(s.kind);
       const long long before = f.counts(sensor).fused + f.counts(sensor).rejected;
       if (s.kind == LogSample::kFix) {
