@@ -31,12 +31,13 @@ void circle(double t, double& north, double& east) {
 }
 
 /// An RTK receiver (quality 4, white noise kFixSd per axis) and a dual-antenna heading on the
-/// circle at 5 Hz; with `gst`, each epoch's GST gives σ = gst_sd.
+/// circle at 5 Hz; with `gst`, each epoch's GST gives σ = gst_sd. Its Doppler velocity carries
+/// the u-blox class's 0.05 m/s per axis (the filter's sog_sd_mps), so that the track is not
+/// given for free by a perfect velocity: the fixes' own σ decides how close it stays.
 std::string rtk_log(const nf::StraightTrack& origin, bool gst = false, double gst_sd = 0.0) {
-  std::mt19937_64 random(25);  // fixed seed
-  std::normal_distribution<double> noise(0.0, kFixSd);
+  std::mt19937_64 random(25), velocity_random(26);  // fixed seeds
+  std::normal_distribution<double> noise(0.0, kFixSd), velocity_noise(0.0, 0.05);
   std::string log;
-  const double knots = kSpeed * 3600.0 / 1852.0;
   for (int i = 0; i * 0.2 <= kSeconds + 1e-9; ++i) {
     const double t = 0.2 * i;
     double north = 0.0, east = 0.0;
@@ -45,9 +46,13 @@ std::string rtk_log(const nf::StraightTrack& origin, bool gst = false, double gs
     const double e = east + noise(random);
     const auto [lat, lon] = geodetic(origin.lat0, origin.lon0, n, e);
     const double course = std::fmod(kSpeed / kRadius * t / kDeg, 360.0);
+    const double vn = kSpeed * std::cos(course * kDeg) + velocity_noise(velocity_random);
+    const double ve = kSpeed * std::sin(course * kDeg) + velocity_noise(velocity_random);
+    const double knots = std::hypot(vn, ve) * 3600.0 / 1852.0;
+    const double measured_course = std::fmod(std::atan2(ve, vn) / kDeg + 360.0, 360.0);
     log += nf::gga(kStart + t, lat, lon, 4, 0.8);
     if (gst) log += nf::gst(kStart + t, gst_sd, gst_sd);
-    log += nf::rmc(kStart + t, lat, lon, knots, course, "071224");
+    log += nf::rmc(kStart + t, lat, lon, knots, measured_course, "071224");
     log += nf::hdt(course);
   }
   return log;
