@@ -26,6 +26,7 @@ STATUS_BITS = {
     8: "non_finite_input", 9: "time_went_backwards", 10: "invalid_measurement_variance",
     11: "gps_rejected", 12: "heading_rejected", 13: "sog_rejected", 14: "cog_rejected",
     15: "gps_reset", 16: "heading_reset", 17: "sog_reset", 18: "cog_reset", 19: "input_reset",
+    20: "velocity_rejected", 21: "velocity_reset", 22: "navigation_diverged",
 }
 
 

@@ -44,6 +44,9 @@ def test_replay_with_trace_and_config_equals_the_command(cli, tmp_path):
     for key in ("outputs", "files", "non_finite_cells"):
         del expected[key]
     summary.pop("fault_warnings")
+    # Where the configuration came from: the command's -c file, Python's dict.
+    assert expected.pop("config_files") == [str(path)]
+    assert summary.pop("config_files") == ["<config>"]
     assert summary == expected
 
 
