@@ -16,6 +16,11 @@ inline constexpr double kUnderWaySpeedMps = 0.8;
 /// The smallest estimate tune writes: a boat's mean crab is a few degrees, and a mounting error
 /// of that size cannot be told from it; larger is a compass or antenna baseline off the keel.
 inline constexpr double kMinimumAppliedOffsetDeg = 10.0;
+/// The largest spread (median absolute deviation of course − heading) of an estimate tune writes:
+/// a mounting offset is constant and a boat's crab varies by a few degrees (COG's own noise at
+/// kUnderWaySpeedMps is ~4°); a wider spread is no constant offset (a drifting boat whose fixes'
+/// noise makes its course: 90° on the RTK USV's station-keeping runs, 1.4–1.8° under way).
+inline constexpr double kMaximumOffsetSpreadDeg = 15.0;
 /// Fewest under-way comparisons an estimate needs (20 s at 5 Hz).
 inline constexpr std::int64_t kMinimumOffsetSamples = 100;
 

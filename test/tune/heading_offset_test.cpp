@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -90,6 +91,39 @@ TEST(HeadingOffset, TheConfiguredOffsetReachesEveryHeading) {
   ASSERT_GT(raw.size(), 10u);
   for (double h : grid) EXPECT_NEAR(h, 10.0 * kRadiansPerDegree, 1e-12);  // 350° + 20°, wrapped
   for (double h : raw) EXPECT_NEAR(h, 10.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace jaia_aie::tune
+
+namespace jaia_aie::tune {
+namespace {
+
+// A course that has nothing to do with the heading (a drifting boat whose course is its fixes'
+// noise) gives an estimate of wide spread, which tune does not write (kMaximumOffsetSpreadDeg).
+TEST(HeadingOffset, ACourseUnrelatedToTheHeadingHasAWideSpread) {
+  std::mt19937_64 random(41);  // fixed seed
+  std::uniform_real_distribution<double> any_course(0.0, 360.0);
+  std::vector<LogSample> log;
+  for (int i = 0; i < 400; ++i) {
+    const double t = 0.2 * i;
+    LogSample heading, sog, cog;
+    heading.kind = LogSample::kHeading;
+    sog.kind = LogSample::kSog;
+    cog.kind = LogSample::kCog;
+    heading.t_s = sog.t_s = cog.t_s = t;
+    heading.a = 90.0;
+    sog.a = 1.0;
+    cog.a = any_course(random);
+    log.push_back(heading);
+    log.push_back(sog);
+    log.push_back(cog);
+  }
+  const auto estimate = estimate_heading_offset(log);
+  ASSERT_TRUE(estimate.has_value());
+  // Uniform differences have a median absolute deviation of 90° (a crab's is a few degrees).
+  EXPECT_GT(estimate->spread_deg, 60.0);
+  EXPECT_GT(estimate->spread_deg, kMaximumOffsetSpreadDeg);
 }
 
 }  // namespace
