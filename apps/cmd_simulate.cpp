@@ -85,8 +85,9 @@ Command add_simulate_command(CLI::App& parent) {
                   "Scenario JSON overriding any parameter (keys and defaults: docs/simulator.md)");
   app->add_option("--seed", options->seed,
                   "Random seed (overrides the scenario's 'seed'; default 1)");
-  app->add_option("--mission", options->mission,
-                  "turns | straight | zigzag | survey | tank_step | yaw_ramp (default turns)");
+  app->add_option(
+      "--mission", options->mission,
+      "turns | straight | zigzag | survey | tank_step | yaw_ramp | legs (default turns)");
   app->add_option("--duration", options->duration,
                   "Simulated seconds (overrides 'duration_s'; default depends on the mission)");
   app->add_option("-o,--output", options->output_path, "Output CSV")->required();

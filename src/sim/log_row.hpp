@@ -18,6 +18,8 @@ struct LogRow {
   double cog_deg = kMissing;
   double hdop = kMissing;
   int gps_mode = 0;
+  int gps_quality = 0;            ///< GGA quality (written only with gps.fix_quality_changes)
+  double fix_sd_m = kMissing;     ///< the receiver's reported σ per axis (GST), if any
   bool gps_outlier = false;       ///< the fix carries an outlier offset (not written)
   double gps_north_m = kMissing;  ///< the measured fix in the local frame (not written)
   double gps_east_m = kMissing;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "common/number_format.hpp"
 #include "sim/sensors.hpp"
@@ -66,6 +67,10 @@ void gps_mode(std::string& out, const Scenario&, const LogRow& row) {
   if (row.kind == RowKind::kGps) out += std::to_string(row.gps_mode);
 }
 
+void gps_quality(std::string& out, const Scenario&, const LogRow& row) {
+  if (row.kind == RowKind::kGps) out += std::to_string(row.gps_quality);
+}
+
 void tank_distance(std::string& out, const Scenario&, const LogRow& row) {
   append_quantized(out, row.distance_m, kTankDistanceResolutionM);
 }
@@ -104,6 +109,21 @@ const std::vector<LogColumn>& native_columns() {
   return columns;
 }
 
+/// The native log with the GGA quality and the receiver's σ, for gps.fix_quality_changes
+/// (the names and meanings of the readers' columns: src/log/schema.hpp).
+const std::vector<LogColumn>& native_quality_columns() {
+  static const std::vector<LogColumn> columns = [] {
+    std::vector<LogColumn> with_quality = native_columns();
+    const auto after_mode = std::find_if(
+        with_quality.begin(), with_quality.end(),
+        [](const LogColumn& column) { return std::string(column.name) == "gps_mode"; });
+    with_quality.insert(after_mode + 1,
+                        {{"gps_quality", gps_quality}, {"fix_sd_m", shortest<&LogRow::fix_sd_m>}});
+    return with_quality;
+  }();
+  return columns;
+}
+
 /// The tank measures speed through the water: its truth is the surge speed.
 const std::vector<LogColumn>& tank_step_columns() {
   static const std::vector<LogColumn> columns = {
@@ -133,20 +153,20 @@ const std::vector<LogColumn>& yaw_ramp_columns() {
 
 }  // namespace
 
-const std::vector<LogColumn>& log_columns(Mission mission) {
-  switch (mission) {
+const std::vector<LogColumn>& log_columns(const Scenario& scenario) {
+  switch (scenario.mission) {
     case Mission::kTankStep:
       return tank_step_columns();
     case Mission::kYawRamp:
       return yaw_ramp_columns();
     default:
-      return native_columns();
+      return scenario.gps.fix_quality_changes.empty() ? native_columns() : native_quality_columns();
   }
 }
 
-std::string csv_header(Mission mission, TimeColumn time_column) {
+std::string csv_header(const Scenario& scenario, TimeColumn time_column) {
   std::string header = time_column == TimeColumn::kUnixMicroseconds ? "time_us" : "time_s";
-  for (const LogColumn& column : log_columns(mission)) {
+  for (const LogColumn& column : log_columns(scenario)) {
     header += ',';
     header += column.name;
   }
@@ -156,7 +176,7 @@ std::string csv_header(Mission mission, TimeColumn time_column) {
 void append_csv_row(std::string& line, const Scenario& scenario, TimeColumn time_column,
                     const LogRow& row) {
   append_time(line, scenario, time_column, row.time_s);
-  for (const LogColumn& column : log_columns(scenario.mission)) {
+  for (const LogColumn& column : log_columns(scenario)) {
     line += ',';
     column.write(line, scenario, row);
   }
@@ -164,7 +184,7 @@ void append_csv_row(std::string& line, const Scenario& scenario, TimeColumn time
 }
 
 void write_csv(const SimulationResult& result, TimeColumn time_column, std::ostream& out) {
-  std::string line = csv_header(result.scenario.mission, time_column) + '\n';
+  std::string line = csv_header(result.scenario, time_column) + '\n';
   out << line;
   for (const LogRow& row : result.rows) {
     line.clear();
@@ -174,7 +194,7 @@ void write_csv(const SimulationResult& result, TimeColumn time_column, std::ostr
 }
 
 void simulate_to_csv(const Scenario& scenario, TimeColumn time_column, std::ostream& out) {
-  std::string line = csv_header(scenario.mission, time_column) + '\n';
+  std::string line = csv_header(scenario, time_column) + '\n';
   out << line;
   simulate(scenario, [&](const LogRow& row) {
     line.clear();

@@ -21,11 +21,12 @@ struct LogColumn {
   CellWriter write;
 };
 
-/// The columns after the time column, in order, of the log written for `mission`.
-const std::vector<LogColumn>& log_columns(Mission mission);
+/// The columns after the time column, in order, of the log written for `scenario` (its mission;
+/// gps_quality and fix_sd_m only with gps.fix_quality_changes).
+const std::vector<LogColumn>& log_columns(const Scenario& scenario);
 
-/// Header of the CSV written for `mission` (no newline).
-std::string csv_header(Mission mission, TimeColumn time_column);
+/// Header of the CSV written for `scenario` (no newline).
+std::string csv_header(const Scenario& scenario, TimeColumn time_column);
 
 /// Appends one CSV line (with its newline) for `row`.
 void append_csv_row(std::string& line, const Scenario& scenario, TimeColumn time_column,

@@ -55,6 +55,23 @@ MissionPlan::MissionPlan(const Scenario& scenario)
       heading += random.uniform() < 0.5 ? -turn : turn;
     }
   }
+  double start = 0.0;
+  for (const MissionLeg& leg : settings_.legs) {
+    scripted_starts_s_.push_back(start);
+    start += leg.duration_s;
+  }
+}
+
+const MissionLeg& MissionPlan::scripted_leg(double time_s) const {
+  const auto after = std::upper_bound(scripted_starts_s_.begin(), scripted_starts_s_.end(), time_s);
+  const auto index =
+      after == scripted_starts_s_.begin() ? 0 : after - scripted_starts_s_.begin() - 1;
+  return settings_.legs[static_cast<std::size_t>(index)];
+}
+
+double MissionPlan::throttle_pct(double time_s) const {
+  if (scenario_.mission == Mission::kLegs) return scripted_leg(time_s).throttle_pct;
+  return table_throttle_pct(scenario_.controller, settings_.speed_mps);
 }
 
 double MissionPlan::desired_heading_deg(double time_s, double north_m, double east_m) {
@@ -78,6 +95,8 @@ double MissionPlan::desired_heading_deg(double time_s, double north_m, double ea
       }
       return wrap_360(std::atan2(east - east_m, north - north_m) * kDegreesPerRadian);
     }
+    case Mission::kLegs:
+      return wrap_360(scripted_leg(time_s).heading_deg);
     default:
       return wrap_360(settings_.initial_heading_deg);
   }

@@ -38,6 +38,9 @@ class MissionPlan {
   /// `north_m`, `east_m`: the vehicle's own idea of where it is (its latest GPS fix).
   double desired_heading_deg(double time_s, double north_m, double east_m);
 
+  /// The throttle at `time_s`: the leg's in the `legs` mission, else the throttle table's.
+  double throttle_pct(double time_s) const;
+
  private:
   struct Leg {
     double start_s;
@@ -47,9 +50,13 @@ class MissionPlan {
   /// Lawn-mower corners: line j runs at offset j·spacing to starboard, alternately out and back.
   std::pair<double, double> waypoint(long long index) const;
 
+  /// The `legs` mission's leg in force at `time_s` (the last one after the end).
+  const MissionLeg& scripted_leg(double time_s) const;
+
   const Scenario& scenario_;
   const MissionParameters& settings_;
   std::vector<Leg> legs_;
+  std::vector<double> scripted_starts_s_;  // legs mission: when each leg starts
   long long waypoint_index_ = 0;
 };
 

@@ -68,7 +68,25 @@ void Plant::integrate(double h) {
   forces.surge_n = thrust_n() + surge_disturbance_.value();
   forces.sway_n = sway_disturbance_.value();
   forces.yaw_n_m = yaw_torque_n_m() + yaw_disturbance_.value();
+  // The effects below are added only when set, so that a scenario without them keeps its bits.
+  if (s_.vehicle.crab_deg != 0.0) add_crab_forces(forces);
+  if (s_.environment.wind_force_n != 0.0) {
+    const double relative = s_.environment.wind_toward_deg / kDegreesPerRadian - state_.heading_rad;
+    forces.surge_n += s_.environment.wind_force_n * std::cos(relative);
+    forces.sway_n += s_.environment.wind_force_n * std::sin(relative);
+  }
   state_ = rk4_step(s_.vehicle, state_, forces, current_, h);
+}
+
+void Plant::add_crab_forces(BodyForces& forces) const {
+  // The sway force whose drag balance is the sway v* = u·tan(crab), and the yaw moment that
+  // cancels the Munk moment −(m22 − m11)·u·v* it would raise: a steady crab without rudder trim.
+  const VehicleParameters& p = s_.vehicle;
+  const double u = state_.surge_mps;
+  const double sway = u * std::tan(p.crab_deg / kDegreesPerRadian);
+  forces.sway_n +=
+      (p.sway_linear_drag_n_s_per_m + p.sway_quadratic_drag_n_s2_per_m2 * std::abs(sway)) * sway;
+  forces.yaw_n_m += (p.sway_mass_kg - p.surge_mass_kg) * u * sway;
 }
 
 }  // namespace jaia_aie::sim

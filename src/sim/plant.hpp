@@ -37,6 +37,8 @@ class Plant {
 
  private:
   void integrate(double h);
+  /// vehicle.crab_deg's hull asymmetry, added to `forces` at the current surge speed.
+  void add_crab_forces(BodyForces& forces) const;
 
   const Scenario& s_;
   VehicleState state_;

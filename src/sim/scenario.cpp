@@ -13,6 +13,7 @@ constexpr std::pair<Mission, const char*> kMissionNames[] = {
     {Mission::kTurns, "turns"},        {Mission::kStraight, "straight"},
     {Mission::kZigzag, "zigzag"},      {Mission::kSurvey, "survey"},
     {Mission::kTankStep, "tank_step"}, {Mission::kYawRamp, "yaw_ramp"},
+    {Mission::kLegs, "legs"},
 };
 
 std::string known_missions() {
@@ -46,6 +47,7 @@ Scenario default_scenario(Mission mission) {
   switch (mission) {
     case Mission::kTurns:
     case Mission::kSurvey:
+    case Mission::kLegs:
       scenario.duration_s = 600.0;
       break;
     case Mission::kZigzag:
@@ -94,6 +96,18 @@ void validate_scenario(const Scenario& s, const std::string& where) {
         s.mission_settings.ramp_rudder_pct}) {
     if (std::abs(pct) > 100.0)
       fail("mission_settings throttle and rudder levels must be in [-100, 100]");
+  }
+  if (s.mission == Mission::kLegs && s.mission_settings.legs.empty()) {
+    fail(
+        "mission 'legs' needs mission_settings.legs (a list of {duration_s, heading_deg, "
+        "throttle_pct})");
+  }
+  const auto& changes = s.gps.fix_quality_changes;
+  for (std::size_t i = 1; i < changes.size(); ++i) {
+    if (!(changes[i].from_s > changes[i - 1].from_s)) {
+      fail("gps.fix_quality_changes: from_s must increase from one change to the next (entry " +
+           std::to_string(i) + ")");
+    }
   }
 }
 

@@ -2,13 +2,15 @@
 // Every parameter of a simulation run, with its documented default, and the scenario JSON that
 // overrides them. Units are in the names (SI unless a suffix says otherwise).
 #include <cstdint>
+#include <limits>
 #include <string>
+#include <vector>
 
 namespace jaia_aie::sim {
 
-enum class Mission { kTurns, kStraight, kZigzag, kSurvey, kTankStep, kYawRamp };
+enum class Mission { kTurns, kStraight, kZigzag, kSurvey, kTankStep, kYawRamp, kLegs };
 
-/// "turns", "straight", "zigzag", "survey", "tank_step", "yaw_ramp".
+/// "turns", "straight", "zigzag", "survey", "tank_step", "yaw_ramp", "legs".
 std::string mission_name(Mission mission);
 /// Throws InputError naming `what` (e.g. "--mission") for an unknown name.
 Mission parse_mission(const std::string& name, const std::string& what);
@@ -25,6 +27,9 @@ struct VehicleParameters {
   double sway_quadratic_drag_n_s2_per_m2 = 10.0;   ///< Y_v|v|
   double yaw_linear_drag_n_m_s = 0.809;            ///< N_r [N·m·s/rad]
   double yaw_quadratic_drag_n_m_s2 = 0.05;         ///< N_r|r| [N·m·s²/rad²]
+  /// Hull or thrust-line asymmetry: on a straight course in still water the boat moves at this
+  /// angle to starboard of its heading (a sway velocity u·tan(crab)), without rudder trim.
+  double crab_deg = 0.0;
 };
 
 /// Motor and rudder: what the vehicle produces is not what is commanded.
@@ -49,6 +54,14 @@ struct ControllerParameters {
   double max_speed_mps = 3.0;          ///< target speeds are clamped to this
 };
 
+/// One leg of the `legs` mission: the heading PID holds `heading_deg` at a fixed throttle
+/// (negative: astern; inside the motor's dead band, e.g. 0: the boat drifts).
+struct MissionLeg {
+  double duration_s = 60.0;
+  double heading_deg = 0.0;
+  double throttle_pct = 40.0;
+};
+
 /// What each mission does. Only the fields of the selected mission are used.
 struct MissionParameters {
   double speed_mps = 2.0;            ///< target speed (turns, straight, zigzag, survey)
@@ -70,6 +83,7 @@ struct MissionParameters {
   double ramp_throttle_pct = 40.0;       ///< yaw_ramp: constant throttle (starts at steady speed)
   double ramp_rudder_pct = 15.0;         ///< yaw_ramp: fixed rudder after ramp_start_s
   double ramp_start_s = 10.0;            ///< yaw_ramp: rudder is 0 before this
+  std::vector<MissionLeg> legs;          ///< legs: in order; the last one holds to the end
 };
 
 struct EnvironmentParameters {
@@ -79,6 +93,22 @@ struct EnvironmentParameters {
   double disturbance_sway_std_n = 0.2;    ///< body y
   double disturbance_yaw_std_n_m = 0.01;  ///< torque
   double disturbance_time_constant_s = 30.0;
+  /// Steady wind force on the hull, fixed in the earth frame: it pushes the boat sideways (a
+  /// crab that changes with heading and speed) and makes a stopped boat drift downwind.
+  double wind_force_n = 0.0;
+  double wind_toward_deg = 0.0;  ///< direction the wind pushes toward, true
+};
+
+/// From `from_s` on, the receiver's fixes have this GGA quality and error (gps.fix_quality_changes:
+/// RTK fixed → float → autonomous → no fix and back). Unset values keep the gps section's.
+struct FixQualityChange {
+  static constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+  double from_s = 0.0;
+  int quality = 1;                ///< GGA quality written to gps_quality; 0: no fix (no GPS row)
+  double noise_sd_m = kUnset;     ///< white error per axis (unset: √noise_variance_m2)
+  double bias_scale = 1.0;        ///< fraction of the correlated error the fixes carry
+  double hdop_mean = kUnset;      ///< unset: hdop_mean of the gps section
+  double reported_sd_m = kUnset;  ///< written to fix_sd_m (NMEA GST's σ); unset: empty cell
 };
 
 /// A u-blox NEO-M8-class receiver (docs/simulator.md says where each default comes from).
@@ -98,6 +128,8 @@ struct GpsParameters {
   double hdop_mean = 0.9;
   double hdop_std = 0.05;
   double timestamp_jitter_s = 0.003;  ///< uniform in ±this
+  /// Empty: every fix autonomous (the M8 budget above) and no gps_quality, fix_sd_m columns.
+  std::vector<FixQualityChange> fix_quality_changes;
 };
 
 /// A magnetic AHRS heading (BNO055/BNO08x class; docs/simulator.md).

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "common/errors.hpp"
 #include "common/json_binding.hpp"
@@ -23,6 +25,44 @@ namespace rule = number_rule;
 // 1 kHz (and at most 1 / integration_step_s, checked in validate_scenario).
 const NumberRule kSampleRate = number_rule::range(0.01, 1000.0);
 
+/// A binder for a list of objects, each bound by the table `fields_of` makes for it; messages
+/// name the entry, e.g. "key 'mission_settings.legs[2].throttle_pct'".
+template <typename Item>
+JsonBinder bind_list(std::vector<Item>& target, JsonFields (*fields_of)(Item&),
+                     const char* expectation) {
+  return [&target, fields_of, expectation](const JsonValue& value) {
+    if (!value.json().is_array()) value.fail_expected(expectation);
+    target.clear();
+    for (std::size_t i = 0; i < value.json().size(); ++i) {
+      Item item;
+      const JsonObject entry(value.json()[i], value.source(),
+                             value.path() + "[" + std::to_string(i) + "]");
+      entry.bind(fields_of(item));
+      target.push_back(item);
+    }
+  };
+}
+
+JsonFields leg_fields(MissionLeg& leg) {
+  return {
+      {"duration_s", bind_number(leg.duration_s, rule::range(1e-3, 604800.0))},
+      {"heading_deg", bind_number(leg.heading_deg, rule::range(-3600.0, 3600.0))},
+      {"throttle_pct", bind_number(leg.throttle_pct, rule::range(-100.0, 100.0))},
+  };
+}
+
+JsonFields fix_quality_change_fields(FixQualityChange& c) {
+  return {
+      {"from_s", bind_number(c.from_s, rule::range(0.0, 604800.0))},
+      {"quality",
+       [&c](const JsonValue& value) { c.quality = static_cast<int>(value.integer(0, 8)); }},
+      {"noise_sd_m", bind_number(c.noise_sd_m, rule::range(0.0, 1e4))},
+      {"bias_scale", bind_number(c.bias_scale, rule::range(0.0, 10.0))},
+      {"hdop_mean", bind_number(c.hdop_mean, rule::range(1e-2, 100.0))},
+      {"reported_sd_m", bind_number(c.reported_sd_m, rule::range(0.0, 1e4))},
+  };
+}
+
 JsonFields vehicle_fields(VehicleParameters& v) {
   return {
       {"surge_mass_kg", bind_number(v.surge_mass_kg, rule::range(0.1, 1e5))},
@@ -39,6 +79,7 @@ JsonFields vehicle_fields(VehicleParameters& v) {
       {"yaw_linear_drag_n_m_s", bind_number(v.yaw_linear_drag_n_m_s, rule::range(0.0, 1e5))},
       {"yaw_quadratic_drag_n_m_s2",
        bind_number(v.yaw_quadratic_drag_n_m_s2, rule::range(0.0, 1e5))},
+      {"crab_deg", bind_number(v.crab_deg, rule::range(-45.0, 45.0))},
   };
 }
 
@@ -88,6 +129,8 @@ JsonFields mission_fields(MissionParameters& m) {
       {"ramp_throttle_pct", bind_number(m.ramp_throttle_pct, rule::range(-100.0, 100.0))},
       {"ramp_rudder_pct", bind_number(m.ramp_rudder_pct, rule::range(-100.0, 100.0))},
       {"ramp_start_s", bind_number(m.ramp_start_s, rule::range(0.0, 1e6))},
+      {"legs", bind_list(m.legs, leg_fields,
+                         "a list of legs {\"duration_s\", \"heading_deg\", \"throttle_pct\"}")},
   };
 }
 
@@ -100,6 +143,8 @@ JsonFields environment_fields(EnvironmentParameters& e) {
       {"disturbance_yaw_std_n_m", bind_number(e.disturbance_yaw_std_n_m, rule::range(0.0, 1e4))},
       {"disturbance_time_constant_s",
        bind_number(e.disturbance_time_constant_s, rule::range(1e-2, 1e7))},
+      {"wind_force_n", bind_number(e.wind_force_n, rule::range(0.0, 1e4))},
+      {"wind_toward_deg", bind_number(e.wind_toward_deg, rule::range(-3600.0, 3600.0))},
   };
 }
 
@@ -118,6 +163,9 @@ JsonFields gps_fields(GpsParameters& g) {
       {"hdop_mean", bind_number(g.hdop_mean, rule::range(1e-2, 100.0))},
       {"hdop_std", bind_number(g.hdop_std, rule::range(0.0, 100.0))},
       {"timestamp_jitter_s", bind_number(g.timestamp_jitter_s, rule::range(0.0, 10.0))},
+      {"fix_quality_changes",
+       bind_list(g.fix_quality_changes, fix_quality_change_fields,
+                 "a list of changes {\"from_s\", \"quality\", ...} (docs/simulator.md)")},
   };
 }
 

@@ -50,7 +50,10 @@ bool GpsModel::measure(LogRow& row, double ground_north_mps, double ground_east_
   has_previous_ = true;
   previous_s_ = row.time_s;
   // Every draw happens on every fix so that each stream stays aligned with the fix count.
-  const double noise_std = std::sqrt(p_.noise_variance_m2);
+  const FixQualityChange* change = quality_at(row.time_s);
+  const double noise_std = change && !std::isnan(change->noise_sd_m)
+                               ? change->noise_sd_m
+                               : std::sqrt(p_.noise_variance_m2);
   const double white_north = noise_std * noise_.normal();
   const double white_east = noise_std * noise_.normal();
   const bool outlier = outlier_.uniform() < p_.outlier_probability;
@@ -58,22 +61,39 @@ bool GpsModel::measure(LogRow& row, double ground_north_mps, double ground_east_
   const double outlier_east = p_.outlier_std_m * outlier_.normal();
   const double velocity_north = ground_north_mps + p_.sog_noise_std_mps * velocity_.normal();
   const double velocity_east = ground_east_mps + p_.sog_noise_std_mps * velocity_.normal();
+  const double hdop_mean =
+      change && !std::isnan(change->hdop_mean) ? change->hdop_mean : p_.hdop_mean;
   const double hdop =
-      std::max(0.5, quantize(p_.hdop_mean + p_.hdop_std * hdop_.normal(), kHdopResolution));
+      std::max(0.5, quantize(hdop_mean + p_.hdop_std * hdop_.normal(), kHdopResolution));
 
   while (row.time_s >= gap_end_s_) schedule_gap(gap_end_s_);
   if (row.time_s >= gap_start_s_) return false;
+  if (change && change->quality == 0) return false;  // no fix: the receiver reports none
 
+  // Without quality changes the correlated error enters unscaled (the bits of today's logs).
+  const double bias_north = change ? change->bias_scale * bias_north_.value() : bias_north_.value();
+  const double bias_east = change ? change->bias_scale * bias_east_.value() : bias_east_.value();
   row.gps_outlier = outlier;
-  row.gps_north_m =
-      row.true_north_m + bias_north_.value() + white_north + (outlier ? outlier_north : 0.0);
-  row.gps_east_m =
-      row.true_east_m + bias_east_.value() + white_east + (outlier ? outlier_east : 0.0);
+  row.gps_north_m = row.true_north_m + bias_north + white_north + (outlier ? outlier_north : 0.0);
+  row.gps_east_m = row.true_east_m + bias_east + white_east + (outlier ? outlier_east : 0.0);
+  if (!p_.fix_quality_changes.empty()) {
+    row.gps_quality = change ? change->quality : kAutonomousQuality;
+    row.fix_sd_m = change ? change->reported_sd_m : LogRow::kMissing;
+  }
   row.sog_mps = std::hypot(velocity_north, velocity_east);
   row.cog_deg = wrap_360(std::atan2(velocity_east, velocity_north) * kDegreesPerRadian);
   row.hdop = hdop;
   row.gps_mode = 3;
   return true;
+}
+
+const FixQualityChange* GpsModel::quality_at(double time_s) const {
+  const FixQualityChange* active = nullptr;
+  for (const FixQualityChange& change : p_.fix_quality_changes) {
+    if (change.from_s > time_s) break;
+    active = &change;
+  }
+  return active;
 }
 
 void GpsModel::schedule_gap(double from_s) {

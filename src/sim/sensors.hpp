@@ -14,6 +14,8 @@ namespace jaia_aie::sim {
 constexpr double kTankDistanceResolutionM = 0.001;
 constexpr double kTankSpeedResolutionMps = 0.001;
 constexpr double kHdopResolution = 0.01;
+/// GGA's quality of a fix before the first of gps.fix_quality_changes: autonomous.
+constexpr int kAutonomousQuality = 1;
 
 /// `value` rounded to a multiple of `quantum` (0: unchanged).
 inline double quantize(double value, double quantum) {
@@ -42,7 +44,8 @@ class SampleClock {
 
 /// GPS: white noise + a correlated Gauss–Markov error ("bias") + outliers, drop-outs as
 /// alternating exponential up/down periods; speed and course over ground from the ground
-/// velocity (current included) plus white noise per axis; hdop.
+/// velocity (current included) plus white noise per axis; hdop; the GGA quality along the run
+/// (gps.fix_quality_changes) scales the white and correlated errors.
 class GpsModel {
  public:
   explicit GpsModel(const Scenario& scenario);
@@ -52,6 +55,9 @@ class GpsModel {
   bool measure(LogRow& row, double ground_north_mps, double ground_east_mps);
 
  private:
+  /// The last of gps.fix_quality_changes with from_s <= time_s (null: none yet).
+  const FixQualityChange* quality_at(double time_s) const;
+
   /// The next gap starts an exponential up-time after `from_s` and lasts an exponential time.
   void schedule_gap(double from_s);
 

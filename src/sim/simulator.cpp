@@ -111,7 +111,7 @@ class Simulation {
   void start_commands() {
     const MissionParameters& m = s_.mission_settings;
     if (closed_loop_) {
-      plant_.set_commands(table_throttle_pct(s_.controller, m.speed_mps), 0.0);
+      plant_.set_commands(plan_.throttle_pct(0.0), 0.0);
     } else if (s_.mission == Mission::kTankStep) {
       plant_.set_commands(0.0, 0.0);
       switch_s_ = m.step_time_s;
@@ -171,7 +171,7 @@ class Simulation {
     compass_.measure(row);
     if (closed_loop_) {
       const double desired = plan_.desired_heading_deg(time_s, believed_north_m_, believed_east_m_);
-      plant_.set_commands(table_throttle_pct(s_.controller, s_.mission_settings.speed_mps),
+      plant_.set_commands(plan_.throttle_pct(time_s),
                           pid_.update(desired, row.heading_deg, time_s));
     }
     recorder_.finish(row);
