@@ -36,7 +36,7 @@ struct LogRow {
   double true_north_m = 0.0;
   double true_east_m = 0.0;
   double true_heading_deg = 0.0;  ///< [0, 360), clockwise from north
-  double true_speed_mps = 0.0;    ///< speed over ground
+  double true_speed_mps = 0.0;    ///< speed over ground, negative when moving astern
   double true_surge_mps = 0.0;    ///< speed through water along the hull
   double true_yaw_rate_rad_s = 0.0;
   double true_distance_m = 0.0;     ///< straight-line distance from the start point

@@ -35,7 +35,11 @@ class Recorder {
     row.true_east_m = state.east_m;
     to_lat_lon(state.north_m, state.east_m, row.true_lat_deg, row.true_lon_deg);
     row.true_heading_deg = wrap_360(state.heading_rad * kDegreesPerRadian);
-    row.true_speed_mps = std::hypot(plant_.ground_north_mps(), plant_.ground_east_mps());
+    // Signed: negative when the boat moves astern (its ground velocity against the heading).
+    const double north = plant_.ground_north_mps();
+    const double east = plant_.ground_east_mps();
+    const double ahead = north * std::cos(state.heading_rad) + east * std::sin(state.heading_rad);
+    row.true_speed_mps = ahead < 0.0 ? -std::hypot(north, east) : std::hypot(north, east);
     row.true_surge_mps = state.surge_mps;
     row.true_yaw_rate_rad_s = state.yaw_rate_rad_s;
     row.true_distance_m = std::hypot(state.north_m, state.east_m);

@@ -1,6 +1,7 @@
 # Tests of the sim component: the simulator library (GoogleTest) and `jaia-aie simulate` (CLI).
 jaia_aie_add_gtest(sim_tests
   SOURCES scenario_test.cpp dynamics_test.cpp sensors_test.cpp error_models_test.cpp
+          real_motion_test.cpp
   LIBS jaia_aie_sim
   LABELS sim SANITIZE_AT_O0)
 target_link_libraries(sim_tests PRIVATE GeographicLib::GeographicLib)
