@@ -1,8 +1,9 @@
-# Tests of the sim component: the simulator library (GoogleTest) and `jaia-aie simulate` (CLI).
+# Tests of the sim component: the simulator library (GoogleTest) and `jaia-aie simulate` (CLI);
+# real_boat_replay_test replays a simulated log, hence the replay library.
 jaia_aie_add_gtest(sim_tests
   SOURCES scenario_test.cpp dynamics_test.cpp sensors_test.cpp error_models_test.cpp
-          real_motion_test.cpp
-  LIBS jaia_aie_sim
+          real_motion_test.cpp real_boat_replay_test.cpp
+  LIBS jaia_aie_sim jaia_aie_replay
   LABELS sim SANITIZE_AT_O0)
 target_link_libraries(sim_tests PRIVATE GeographicLib::GeographicLib)
 
