@@ -100,6 +100,18 @@ if [ -d "$data/scenarios" ]; then
   done
 fi
 
+# The real-boat scenario (no shipped CSV): it runs, and its log has the fix-quality columns.
+if [ -f "$data/scenarios/real_boat.json" ]; then
+  expect 0 "$binary" simulate -c "$data/scenarios/real_boat.json" -o "$work/real_boat.csv"
+  head -n 1 "$work/real_boat.csv" | grep -q ',gps_mode,gps_quality,fix_sd_m,heading_deg,' ||
+    fail "real_boat.csv header: $(head -n 1 "$work/real_boat.csv")"
+fi
+# The legs mission needs its legs.
+expect 1 "$binary" simulate --mission legs -o "$work/no_legs.csv"
+grep -q "mission 'legs' needs mission_settings.legs" "$work/stderr" ||
+  fail "no message for legs without legs: $(cat "$work/stderr")"
+nothing_left no_legs.csv
+
 if [ "$failures" -ne 0 ]; then
   echo "$failures failure(s)"
   exit 1
