@@ -87,13 +87,11 @@ bool GpsModel::measure(LogRow& row, double ground_north_mps, double ground_east_
   return true;
 }
 
-const FixQualityChange* GpsModel::quality_at(double time_s) const {
-  const FixQualityChange* active = nullptr;
-  for (const FixQualityChange& change : p_.fix_quality_changes) {
-    if (change.from_s > time_s) break;
-    active = &change;
-  }
-  return active;
+const FixQualityChange* GpsModel::quality_at(double time_s) {
+  const auto& changes = p_.fix_quality_changes;
+  while (changes_passed_ < changes.size() && changes[changes_passed_].from_s <= time_s)
+    ++changes_passed_;
+  return changes_passed_ == 0 ? nullptr : &changes[changes_passed_ - 1];
 }
 
 void GpsModel::schedule_gap(double from_s) {

@@ -2,6 +2,7 @@
 // The sensors: when they sample (SampleClock) and what they report (GPS, compass, the tank's
 // distance and speed instruments), each drawing from its own random streams.
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #include "common/random.hpp"
@@ -55,8 +56,9 @@ class GpsModel {
   bool measure(LogRow& row, double ground_north_mps, double ground_east_mps);
 
  private:
-  /// The last of gps.fix_quality_changes with from_s <= time_s (null: none yet).
-  const FixQualityChange* quality_at(double time_s) const;
+  /// The last of gps.fix_quality_changes with from_s <= time_s (null: none yet); times in
+  /// order, so a run costs one pass over the list.
+  const FixQualityChange* quality_at(double time_s);
 
   /// The next gap starts an exponential up-time after `from_s` and lasts an exponential time.
   void schedule_gap(double from_s);
@@ -74,6 +76,7 @@ class GpsModel {
   double previous_s_ = 0.0;
   double gap_start_s_ = 0.0;
   double gap_end_s_ = 0.0;
+  std::size_t changes_passed_ = 0;  // fix_quality_changes with from_s <= the latest fix's time
 };
 
 /// Compass: the true heading + a bias (constant + Gauss–Markov drift) + white noise, quantised,
