@@ -22,13 +22,15 @@ one rounds to it at the digits shown (docs showing 2.34 accept 2.3412); a line `
 any number of lines. `--update` writes what was printed into the pages where it differs, so the
 docs' numbers come from this run; the author reviews the diff.
 
-Markers, HTML comments on the lines before a block (the reader of the page does not see them):
+Markers, HTML comments on the lines before a block, one or more a line (the reader of the page
+does not see them):
 
     <!-- docs-example: skip (REASON) -->   not run; the reason is required (installs packages,
                                             needs ../shared, a user's own file, a long run)
-    <!-- docs-example: run: COMMAND -->    a shell command run first, unseen (a user's file made
-                                            from the shipped data); when the block is skipped,
-                                            run instead of it (a shorter equivalent of a long run)
+    <!-- docs-example: run: CODE -->       run first, unseen, in the block's language (a shell
+                                            command; Python for a python block): a user's file or
+                                            variable made from the shipped data; when the block
+                                            is skipped, run instead of it (a shorter equivalent)
     <!-- docs-example: fails -->            a console block whose commands may exit non-zero
     <!-- docs-example: output -->           the bare block that follows is the output shown
 
@@ -51,7 +53,8 @@ DEFAULT_PAGES = ["README.md", "docs/*.md"]
 SHELL_LANGUAGES = {"sh", "bash", "shell"}
 # One block's time limit: the slowest shipped example runs in a few seconds.
 BLOCK_TIMEOUT_S = 120
-MARKER = re.compile(r"^\s*<!--\s*docs-example:\s*(.*?)\s*-->\s*$")
+MARKER = re.compile(r"<!--\s*docs-example:\s*(.*?)\s*-->")
+MARKER_LINE = re.compile(r"^\s*(?:<!--\s*docs-example:.*?-->\s*)+$")
 FENCE = re.compile(r"^(\s*)(```+)\s*([\w+-]*)\s*$")
 # A number: not glued to a word (lake_turns, 00000001.BIN stay text, tokenised the same way on
 # both sides).
@@ -144,10 +147,10 @@ def parse_page(path):
     i = 0
     while i < len(lines):
         line = lines[i]
-        if m := MARKER.match(line):
+        if MARKER_LINE.match(line):
             if not pending:
                 pending_line = i + 1
-            pending.append(m.group(1))
+            pending.extend(m.group(1) for m in MARKER.finditer(line))
             i += 1
             continue
         fence = FENCE.match(line)
@@ -356,10 +359,17 @@ class Runner:
                 for block in blocks:
                     started = time.monotonic()
                     ok = True
-                    for command in block.run:
-                        status, output = shell(command, directory, self.env)
+                    for code in block.run:
+                        if block.kind == "python":
+                            if session is None:
+                                session = PythonSession(self.args.python, directory, self.env)
+                            output, error = session.run(code, f"{block.where} (run:)")
+                            status = 1 if error else 0
+                            output += error or ""
+                        else:
+                            status, output = shell(code, directory, self.env)
                         if status != 0:
-                            self.fail(block, f"its 'run:' command exited {status}: {command}", output)
+                            self.fail(block, f"its 'run:' code failed ({status}): {code}", output)
                             ok = False
                     if not ok:
                         continue
