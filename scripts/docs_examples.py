@@ -1,14 +1,16 @@
 #!/usr/bin/env python3
-"""docs/testing.md, "Docs examples": runs the examples of README.md and docs/*.md and compares
-the output they show with what they print, so that the docs cannot go stale.
+"""docs/testing.md, "Docs examples": runs the examples of README.md, docs/*.md and
+data/README.md and compares the output they show with what they print, so that the docs cannot
+go stale.
 
     scripts/docs_examples.py [--jaia-aie EXE] [--python PYTHON] [--update] [--list] [PAGE...]
 
 A fenced block is an example when its info string is `sh` (or `bash`, `shell`), `console` or
 `python`, or it has none and its first line starts with `$ `. Every example of a page runs in
-order in one temporary directory (with a copy of data/ and a link to scripts/), with EXE's
-directory and PYTHON's first on PATH; the page's Python blocks share one interpreter (PYTHON,
-where the package is installed), so a block may use what an earlier one made.
+order in one temporary directory (a copy of data/, a link to scripts/, build/release a link to
+EXE's build), with EXE's directory and PYTHON's first on PATH; the page's Python blocks share
+one interpreter (PYTHON, where the package is installed), so a block may use what an earlier
+one made.
 
 - An `sh` or `python` block must succeed (exit status 0, no exception).
 - A `console` block's lines after `$ ` are commands (a line ending in `\\` continues on the
@@ -49,7 +51,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-DEFAULT_PAGES = ["README.md", "docs/*.md"]
 SHELL_LANGUAGES = {"sh", "bash", "shell"}
 # One block's time limit: the slowest shipped example runs in a few seconds.
 BLOCK_TIMEOUT_S = 120
@@ -354,6 +355,9 @@ class Runner:
         with tempfile.TemporaryDirectory(prefix="docs-example-") as directory:
             shutil.copytree(ROOT / "data", Path(directory) / "data")
             os.symlink(ROOT / "scripts", Path(directory) / "scripts")
+            # The docs name the build of scripts/demo.sh and scripts/test.sh: build/release.
+            (Path(directory) / "build").mkdir()
+            os.symlink(Path(self.args.jaia_aie).resolve().parent.parent, Path(directory) / "build/release")
             session = None
             try:
                 for block in blocks:
@@ -422,7 +426,7 @@ class Runner:
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("pages", nargs="*", help="Markdown files (default: README.md docs/*.md)")
+    parser.add_argument("pages", nargs="*", help="Markdown files (default: README.md, docs/*.md, data/README.md)")
     parser.add_argument("--jaia-aie", default=str(ROOT / "build/release/apps/jaia-aie"),
                         help="the built command (default: %(default)s)")
     parser.add_argument("--python", default=sys.executable,
@@ -433,7 +437,7 @@ def main(argv=None):
     if args.pages:
         pages = [Path(p).resolve() for p in args.pages]
     else:
-        pages = [ROOT / "README.md"] + sorted((ROOT / "docs").glob("*.md"))
+        pages = [ROOT / "README.md"] + sorted((ROOT / "docs").glob("*.md")) + [ROOT / "data/README.md"]
     try:
         parsed = [(page, parse_page(page)) for page in pages]
     except (PageError, OSError) as e:
