@@ -35,6 +35,8 @@ does not see them):
                                             is skipped, run instead of it (a shorter equivalent)
     <!-- docs-example: fails -->            a console block whose commands may exit non-zero
     <!-- docs-example: output -->           the bare block that follows is the output shown
+    <!-- docs-example: output of: COMMAND --> the bare block that follows is the output of
+                                            COMMAND, a shell command the page does not show
 
 Exit status 0 when every example ran as shown, 1 otherwise, 2 on a malformed page or marker."""
 import argparse
@@ -54,6 +56,7 @@ ROOT = Path(__file__).resolve().parent.parent
 SHELL_LANGUAGES = {"sh", "bash", "shell"}
 # One block's time limit: the slowest shipped example runs in a few seconds.
 BLOCK_TIMEOUT_S = 120
+MAX_SHOWN_LINES = 60  # of a differing output, in the report
 MARKER = re.compile(r"<!--\s*docs-example:\s*(.*?)\s*-->")
 MARKER_LINE = re.compile(r"^\s*(?:<!--\s*docs-example:.*?-->\s*)+$")
 FENCE = re.compile(r"^(\s*)(```+)\s*([\w+-]*)\s*$")
@@ -100,7 +103,7 @@ class Block:
 
 
 def parse_markers(texts, where):
-    markers = {"skip": None, "run": [], "fails": False, "output": False}
+    markers = {"skip": None, "run": [], "fails": False, "output": False, "output_of": None}
     for text in texts:
         if m := re.fullmatch(r"skip\s*\((.*)\)", text):
             if not m.group(1).strip():
@@ -112,9 +115,11 @@ def parse_markers(texts, where):
             markers["run"].append(m.group(1))
         elif text in ("fails", "output"):
             markers[text] = True
+        elif m := re.fullmatch(r"output of:\s*(.+)", text):
+            markers["output_of"] = m.group(1)
         else:
             raise PageError(f"{where}: unknown docs-example marker '{text}' (expected 'skip (REASON)', "
-                            "'run: COMMAND', 'fails' or 'output')")
+                            "'run: CODE', 'fails', 'output' or 'output of: COMMAND')")
     return markers
 
 
@@ -175,6 +180,11 @@ def parse_page(path):
             if language or not blocks or blocks[-1].kind == "console":
                 raise PageError(f"{rel}:{i + 1}: an output block is a bare fence after an sh or python example")
             blocks[-1].expected = Expectation(i + 1, end, indent, body)
+        elif markers["output_of"]:
+            if language:
+                raise PageError(f"{rel}:{i + 1}: 'output of:' marks a bare fence (the output shown)")
+            blocks.append(Block(path, i + 1, "sh", markers["output_of"], skip=markers["skip"], run=markers["run"],
+                                expected=Expectation(i + 1, end, indent, body)))
         else:
             kind = language
             if language in SHELL_LANGUAGES:
@@ -331,7 +341,7 @@ class Runner:
     def fail(self, block, what, output=""):
         self.failures += 1
         print(f"FAIL {block.where}: {what}")
-        for line in printed_lines(output)[-40:]:
+        for line in printed_lines(output)[-MAX_SHOWN_LINES:]:
             print(f"    | {line}")
 
     def compare(self, block, label, expected, output):
@@ -343,11 +353,13 @@ class Runner:
             self.edits.setdefault(block.page, []).append((expected, printed))
             print(f"UPDATE {block.where}: {label}")
             return True
+        first = next((k for k, (x, y) in enumerate(zip(shown, printed)) if not line_matches(x, y)),
+                     min(len(shown), len(printed)))
         self.fail(block, f"{label}: the output differs from the one shown (file lines "
-                  f"{expected.first + 1}-{expected.end}); shown, then printed:")
-        for line in shown:
+                  f"{expected.first + 1}-{expected.end}) from its line {first + 1}; shown, then printed:")
+        for line in shown[:MAX_SHOWN_LINES]:
             print(f"    - {line}")
-        for line in printed:
+        for line in printed[:MAX_SHOWN_LINES]:
             print(f"    + {line}")
         return False
 
