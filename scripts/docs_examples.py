@@ -129,7 +129,7 @@ def console_commands(body, first_line, indent):
     i = 0
     while i < len(body):
         if not body[i].startswith("$ "):
-            raise PageError(f"line {first_line + i + 1}: a console block's output must follow a '$ ' command")
+            raise PageError(f"{first_line + i + 1}: a console block's output must follow a '$ ' command")
         text = body[i][2:]
         while text.endswith("\\") and i + 1 < len(body):
             i += 1
