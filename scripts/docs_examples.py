@@ -441,8 +441,9 @@ def main(argv=None):
     parser.add_argument("pages", nargs="*", help="Markdown files (default: README.md, docs/*.md, data/README.md)")
     parser.add_argument("--jaia-aie", default=str(ROOT / "build/release/apps/jaia-aie"),
                         help="the built command (default: %(default)s)")
-    parser.add_argument("--python", default=sys.executable,
-                        help="the interpreter with the package installed (default: this one)")
+    venv_python = ROOT / "build/python-venv/bin/python"  # scripts/python_test.sh's environment
+    parser.add_argument("--python", default=str(venv_python) if venv_python.exists() else sys.executable,
+                        help="the interpreter with the package installed (default: %(default)s)")
     parser.add_argument("--update", action="store_true", help="write the printed output into the pages")
     parser.add_argument("--list", action="store_true", help="list the examples and their markers, run none")
     args = parser.parse_args(argv)

@@ -2,7 +2,8 @@
 # Quick start, step 2: install what is missing, check the formatting, build with warnings as
 # errors, and run the whole test suite through ctest: once optimised (-O2), once under
 # AddressSanitizer and UndefinedBehaviorSanitizer; the Python package against the optimised
-# build's libraries; then the libFuzzer targets (scripts/fuzz.sh), from the sanitizer build.
+# build's libraries; the docs' examples (scripts/docs_examples.py) with that build and package;
+# then the libFuzzer targets (scripts/fuzz.sh), from the sanitizer build.
 # docs/testing.md, "What scripts/test.sh runs".
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
@@ -37,6 +38,9 @@ if ! wait "$python_prepare"; then
 fi
 JAIA_PYTHON_BUILD_DIR="$JAIA_RELEASE_DIR" \
   bash "$JAIA_ROOT/scripts/python_test.sh" "$JAIA_RELEASE_DIR/apps/jaia-aie"
+jaia_stage "Docs examples (scripts/docs_examples.py: README.md, docs/*.md, data/README.md)"
+"$JAIA_ROOT/build/python-venv/bin/python" "$JAIA_ROOT/scripts/docs_examples.py" \
+  --jaia-aie "$JAIA_RELEASE_DIR/apps/jaia-aie" --python "$JAIA_ROOT/build/python-venv/bin/python"
 
 jaia_stage "Sanitizer and fuzzing build ($JAIA_SANITIZE_DIR)"
 jaia_configure "$JAIA_SANITIZE_DIR" "${JAIA_SANITIZE_ARGS[@]}"
