@@ -21,8 +21,9 @@ one made.
 
 Shown output is compared line by line, runs of spaces as one; a number matches when the printed
 one rounds to it at the digits shown (docs showing 2.34 accept 2.3412); a line `...` stands for
-any number of lines. `--update` writes what was printed into the pages where it differs, so the
-docs' numbers come from this run; the author reviews the diff.
+any number of lines. `--update` writes what was printed into the pages where it differs (whole:
+a differing output's `...` is replaced too), so the docs' numbers come from this run; the author
+reviews the diff.
 
 Markers, HTML comments on the lines before a block, one or more a line (the reader of the page
 does not see them):
