@@ -3,14 +3,14 @@
 data/README.md and compares the output they show with what they print, so that the docs cannot
 go stale.
 
-    scripts/docs_examples.py [--jaia-aie EXE] [--python PYTHON] [--update] [--list] [PAGE...]
+    scripts/docs_examples.py [--jaia-aie EXE] [--python PYTHON] [-j JOBS] [--update] [--list] [PAGE...]
 
 A fenced block is an example when its info string is `sh` (or `bash`, `shell`), `console` or
 `python`, or it has none and its first line starts with `$ `. Every example of a page runs in
 order in one temporary directory (a copy of data/, a link to scripts/, build/release a link to
 EXE's build), with EXE's directory and PYTHON's first on PATH; the page's Python blocks share
 one interpreter (PYTHON, where the package is installed), so a block may use what an earlier
-one made.
+one made. Pages run JOBS at a time, each page's report printed whole, in page order.
 
 - An `sh` or `python` block must succeed (exit status 0, no exception).
 - A `console` block's lines after `$ ` are commands (a line ending in `\\` continues on the
@@ -52,7 +52,9 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import threading
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -353,15 +355,30 @@ class Runner:
         self.passed = 0
         self.skipped = 0
         self.edits = {}  # page -> [(Expectation, printed lines)]
+        # Pages run on threads (their work is in subprocesses); each page's report is printed whole.
+        self.lock = threading.Lock()
+        self.local = threading.local()
         bin_dirs = [str(Path(args.jaia_aie).resolve().parent), str(Path(args.python).absolute().parent)]
         self.env = dict(os.environ, PATH=os.pathsep.join(bin_dirs + [os.environ.get("PATH", "")]),
                         MPLBACKEND="Agg", LC_ALL="C.UTF-8", JAIA_AIE_CLI=str(Path(args.jaia_aie).resolve()))
 
+    def say(self, line):
+        self.local.report.append(line)
+
+    def count(self, name):
+        with self.lock:
+            setattr(self, name, getattr(self, name) + 1)
+
+    def page_report(self, page, blocks):
+        self.local.report = []
+        self.run_page(page, blocks)
+        return "\n".join(self.local.report)
+
     def fail(self, block, what, output=""):
-        self.failures += 1
-        print(f"FAIL {block.where}: {what}")
+        self.count("failures")
+        self.say(f"FAIL {block.where}: {what}")
         for line in printed_lines(output)[-MAX_SHOWN_LINES:]:
-            print(f"    | {line}")
+            self.say(f"    | {line}")
 
     def compare(self, block, label, expected, output):
         printed = printed_lines(output)
@@ -372,16 +389,16 @@ class Runner:
             return True
         if self.args.update:
             self.edits.setdefault(block.page, []).append((expected, printed))
-            print(f"UPDATE {block.where}: {label}")
+            self.say(f"UPDATE {block.where}: {label}")
             return True
         first = next((k for k, (x, y) in enumerate(zip(shown, printed)) if not line_matches(x, y)),
                      min(len(shown), len(printed)))
         self.fail(block, f"{label}: the output differs from the one shown (file lines "
                   f"{expected.first + 1}-{expected.end}) from its line {first + 1}; shown, then printed:")
         for line in shown[:MAX_SHOWN_LINES]:
-            print(f"    - {line}")
+            self.say(f"    - {line}")
         for line in printed[:MAX_SHOWN_LINES]:
-            print(f"    + {line}")
+            self.say(f"    + {line}")
         return False
 
     def run_page(self, page, blocks):
@@ -411,8 +428,8 @@ class Runner:
                     if not ok:
                         continue
                     if block.skip is not None:
-                        self.skipped += 1
-                        print(f"SKIP {block.where}: {block.skip}")
+                        self.count("skipped")
+                        self.say(f"SKIP {block.where}: {block.skip}")
                         continue
                     if block.kind == "python":
                         if session is None:
@@ -441,8 +458,8 @@ class Runner:
                                 ok = False
                                 break
                     if ok:
-                        self.passed += 1
-                        print(f"PASS {block.where} ({block.kind}, {time.monotonic() - started:.1f} s)")
+                        self.count("passed")
+                        self.say(f"PASS {block.where} ({block.kind}, {time.monotonic() - started:.1f} s)")
             finally:
                 if session:
                     session.close()
@@ -466,6 +483,7 @@ def main(argv=None):
     venv_python = ROOT / "build/python-venv/bin/python"  # scripts/python_test.sh's environment
     parser.add_argument("--python", default=str(venv_python) if venv_python.exists() else sys.executable,
                         help="the interpreter with the package installed (default: %(default)s)")
+    parser.add_argument("-j", "--jobs", type=int, default=2, help="pages run at once (default: %(default)s)")
     parser.add_argument("--update", action="store_true", help="write the printed output into the pages")
     parser.add_argument("--list", action="store_true", help="list the examples and their markers, run none")
     args = parser.parse_args(argv)
@@ -489,9 +507,9 @@ def main(argv=None):
         return 2
     started = time.monotonic()
     runner = Runner(args)
-    for page, blocks in parsed:
-        if blocks:
-            runner.run_page(page, blocks)
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        for report in pool.map(lambda page: runner.page_report(*page), [p for p in parsed if p[1]]):
+            print(report, flush=True)
     if args.update:
         runner.write_updates()
     print(f"docs examples: {runner.passed} passed, {runner.failures} failed, {runner.skipped} skipped "
