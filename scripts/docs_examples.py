@@ -337,14 +337,17 @@ class PythonSession:
         self.log.close()
 
 
-def shell(command, cwd, env):
-    """Runs a command in bash (-e, pipefail); returns (exit status, stdout and stderr merged)."""
+def shell(command, cwd, env, stderr=subprocess.STDOUT):
+    """Runs a command in bash (-e, pipefail); returns (exit status, stdout and stderr merged), or
+    with stderr=subprocess.PIPE (exit status, stdout, stderr)."""
     try:
         done = subprocess.run(["bash", "-c", "set -eo pipefail\n" + command], cwd=cwd, env=env,
-                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                              timeout=BLOCK_TIMEOUT_S)
+                              stdout=subprocess.PIPE, stderr=stderr, text=True, timeout=BLOCK_TIMEOUT_S)
     except subprocess.TimeoutExpired as e:
-        return 124, (e.stdout or "") + f"\n(killed after {BLOCK_TIMEOUT_S} s)"
+        killed = (124, (e.stdout or "") + f"\n(killed after {BLOCK_TIMEOUT_S} s)")
+        return killed + ("",) if stderr == subprocess.PIPE else killed
+    if stderr == subprocess.PIPE:
+        return done.returncode, done.stdout, done.stderr
     return done.returncode, done.stdout
 
 
@@ -441,10 +444,15 @@ class Runner:
                         elif block.expected:
                             ok = self.compare(block, "output", block.expected, output)
                     elif block.kind == "sh":
-                        status, output = shell(block.code, directory, self.env)
+                        # A generated region is Markdown: the command's standard output alone.
+                        errors = ""
+                        if block.expected is not None and block.expected.region:
+                            status, output, errors = shell(block.code, directory, self.env, subprocess.PIPE)
+                        else:
+                            status, output = shell(block.code, directory, self.env)
                         if status != 0:
                             ok = False
-                            self.fail(block, f"exit status {status}", output)
+                            self.fail(block, f"exit status {status}", output + errors)
                         elif block.expected:
                             ok = self.compare(block, "output", block.expected, output)
                     else:
