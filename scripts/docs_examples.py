@@ -374,7 +374,11 @@ class Runner:
 
     def page_report(self, page, blocks):
         self.local.report = []
-        self.run_page(page, blocks)
+        try:
+            self.run_page(page, blocks)
+        except OSError as e:  # an interpreter or a directory that cannot be made: the page fails
+            self.count("failures")
+            self.say(f"FAIL {page}: {e}")
         return "\n".join(self.local.report)
 
     def fail(self, block, what, output=""):
@@ -495,6 +499,8 @@ def main(argv=None):
     parser.add_argument("--update", action="store_true", help="write the printed output into the pages")
     parser.add_argument("--list", action="store_true", help="list the examples and their markers, run none")
     args = parser.parse_args(argv)
+    # The pages run elsewhere; absolute, not resolved: a venv's python is a link out of it.
+    args.python = os.path.abspath(args.python)
     if args.pages:
         pages = [Path(p).resolve() for p in args.pages]
     else:
