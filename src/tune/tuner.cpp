@@ -17,6 +17,15 @@ namespace jaia_aie::tune {
 
 namespace {
 
+// A duration for a message, to the millisecond (60 × 0.546 prints 32.76, not 32.760000000000005).
+std::string seconds_of_log(std::int64_t steps, double step_s) {
+  std::string text;
+  append_fixed(text, static_cast<double>(steps) * step_s, 3);
+  while (text.back() == '0') text.pop_back();
+  if (text.back() == '.') text.pop_back();
+  return text;
+}
+
 /// One channel's search: the series, the scales and the counted objective.
 class ChannelSearch {
  public:
@@ -204,7 +213,7 @@ TuneResult tune(const TuneLog& log, const Config& base, const TuneOptions& optio
       throw InputError(log.summary.file + ": only " + std::to_string(series.measurements) +
                        " grid steps with a " + channel_name(channel) +
                        " measurement; tune needs at least " + std::to_string(kMinimumMeasurements) +
-                       " (" + shortest(static_cast<double>(kMinimumMeasurements) * base.step_s) +
+                       " (" + seconds_of_log(kMinimumMeasurements, base.step_s) +
                        " s of log at step_s " + shortest(base.step_s) + ")");
     }
     refuse_without_motion(log.summary.file, channel, series);
