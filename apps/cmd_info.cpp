@@ -15,9 +15,12 @@
 #include "commands.hpp"
 #include "common/errors.hpp"
 #include "config/config.hpp"
+#include "log/dataflash_source.hpp"
 #include "log/hdf5_source.hpp"
 #include "log/log_format.hpp"
+#include "log/log_info.hpp"
 #include "log/log_reader.hpp"
+#include "log/nmea_source.hpp"
 #include "log/schema.hpp"
 #include "log/ulog_source.hpp"
 
@@ -111,10 +114,22 @@ json describe_source(const std::string& path, const Config& config) {
     source = std::move(opened);
   } else if (input.format().format == log::LogFormat::kHdf5 && !input.is_stdin()) {
     source = log::open_hdf5_source(path, config);
+  } else if (input.format().format == log::LogFormat::kDataFlash) {
+    if (input.size_bytes() >= 0) out["dataflash"] = log::dataflash_listing(path, config);
+    source = log::open_dataflash_source(input, config);
+  } else if (input.format().format == log::LogFormat::kNmea) {
+    if (input.size_bytes() >= 0) out["nmea"] = log::nmea_listing(path);
+    source = log::open_nmea_source(input, config);
   }
   if (!source) return out;
+  std::vector<StreamStats> stats;
+  try {
+    stats = stream_stats(*source);
+  } catch (const InputError& error) {  // NMEA with no usable fix or heading: listed anyway
+    out["streams_error"] = error.what();
+  }
   json streams = json::array();
-  for (const StreamStats& s : stream_stats(*source)) {
+  for (const StreamStats& s : stats) {
     if (s.name == log::kColumns[log::kTimeUs].name) {
       out["first_time_us"] = s.first_us;
       out["last_time_us"] = s.last_us;
@@ -188,6 +203,55 @@ std::string number(double value, int precision = 6) {
   return text.str();
 }
 
+void print_dataflash(const json& df, std::ostream& out) {
+  out << "\nDataFlash: " << df["messages"].size() << " message types, " << df["parameters"]
+      << " parameters; heading from " << df["heading_source"].get<std::string>() << '\n';
+  out << "  messages (name: count, rate on the boot clock, instances):\n";
+  for (const json& m : df["messages"]) {
+    out << "    " << std::left << std::setw(5) << m["name"].get<std::string>() << ": " << m["count"]
+        << ", " << number(m["rate_hz"].get<double>(), 3) << " Hz";
+    for (const auto& [instance, of_instance] : m["instances"].items())
+      out << ", [" << instance << "] " << of_instance["count"] << " at "
+          << number(of_instance["rate_hz"].get<double>(), 3) << " Hz";
+    out << '\n';
+  }
+  if (df["gps_instances"].size() > 1)
+    out << "  GPS: " << df["gps_instances"].size() << " instances; fixes are read from [0]\n";
+  out << "  output channels (SERVOn_FUNCTION, min/trim/max, reversed; read as):\n";
+  if (df["outputs"].empty()) out << "    none with a function\n";
+  for (const json& o : df["outputs"]) {
+    const auto value = [&o](const char* key) {
+      return o.contains(key) ? number(o[key].get<double>()) : std::string("-");
+    };
+    const std::string role = o["function_role"].get<std::string>();
+    out << "    " << o["rcou"].get<std::string>() << ": function "
+        << (o["function"].is_null() ? std::string("not logged") : o["function"].dump())
+        << (role.empty() ? "" : " (" + role + ")") << ", " << value("MIN") << "/" << value("TRIM")
+        << "/" << value("MAX") << ", reversed " << value("REVERSED") << "; read as "
+        << (o["read_as"].get<std::string>().empty() ? std::string("nothing")
+                                                    : o["read_as"].get<std::string>())
+        << '\n';
+  }
+  for (const json& t : df["texts"])
+    out << "  MSG " << (t["time_us"].is_null() ? std::string("-") : t["time_us"].dump())
+        << " us: " << t["text"].get<std::string>() << '\n';
+  for (const auto& [reason, count] : df["skipped"].items())
+    if (count.get<std::int64_t>() > 0) out << "  skipped: " << reason << " " << count << '\n';
+}
+
+void print_nmea(const json& n, std::ostream& out) {
+  out << "\nNMEA: " << n["lines"] << " lines, " << n["not_sentence_lines"]
+      << " not a sentence\n  sentences (talker id: count, rate, bad checksum, malformed; "
+         "feeds):\n";
+  for (const json& s : n["sentences"])
+    out << "    " << s["talker"].get<std::string>() << " " << std::left << std::setw(4)
+        << s["sentence"].get<std::string>() << ": " << s["count"] << ", "
+        << number(s["rate_hz"].get<double>(), 3) << " Hz, " << s["bad_checksum"] << ", "
+        << s["malformed"] << "; " << s["feeds"].get<std::string>() << '\n';
+  if (n["sentences_not_listed"].get<std::int64_t>() > 0)
+    out << "  " << n["sentences_not_listed"] << " sentences of further addresses not listed\n";
+}
+
 void print_text(const json& d, std::ostream& out) {
   out << d["file"].get<std::string>() << ": " << d.value("format", std::string("?")) << '\n';
   if (d.contains("duration_s"))
@@ -223,6 +287,10 @@ void print_text(const json& d, std::ostream& out) {
       out << "  logged (level " << w["level"] << ") at " << w["timestamp_us"]
           << " us: " << w["text"].get<std::string>() << '\n';
   }
+  if (d.contains("streams_error"))
+    out << "  the streams stop: " << d["streams_error"].get<std::string>() << '\n';
+  if (d.contains("dataflash")) print_dataflash(d["dataflash"], out);
+  if (d.contains("nmea")) print_nmea(d["nmea"], out);
   if (d.contains("replay") && !d.contains("streams")) {  // a CSV: its columns, no statistics
     out << "\nColumns used (canonical <- the log's; feeds)\n";
     for (const auto& [canonical, origin] : d["replay"]["columns_used"].items()) {

@@ -81,6 +81,32 @@ int field_size(char type) {
   }
 }
 
+bool servo_parameter(std::string_view name, int& channel, std::string_view& what) {
+  if (name.rfind("SERVO", 0) != 0) return false;
+  std::size_t i = 5;
+  channel = 0;
+  while (i < name.size() && name[i] >= '0' && name[i] <= '9' && channel < 100)
+    channel = channel * 10 + (name[i++] - '0');
+  if (i == 5 || i >= name.size() || name[i] != '_') return false;
+  what = name.substr(i + 1);
+  return channel >= 1 && channel <= kRcouChannels;
+}
+
+const char* servo_role(int function) {
+  switch (function) {
+    case kServoGroundSteering:
+      return "ground steering (rudder)";
+    case kServoThrottle:
+      return "throttle";
+    case kServoThrottleLeft:
+      return "throttle left (skid steer)";
+    case kServoThrottleRight:
+      return "throttle right (skid steer)";
+    default:
+      return "";
+  }
+}
+
 int Format::field(std::string_view label) const {
   for (std::size_t i = 0; i < labels.size(); ++i)
     if (labels[i] == label) return static_cast<int>(i);

@@ -29,6 +29,23 @@ struct Format {
 /// The size in bytes of a format character, or 0 for one that ArduPilot does not define.
 int field_size(char type);
 
+/// The RCOU output channels (C1..C14) and the SERVOn_FUNCTION values the reader gives a role
+/// (ArduPilot's SRV_Channel output functions).
+inline constexpr int kRcouChannels = 14;
+enum ServoFunction : int {
+  kServoGroundSteering = 26,
+  kServoThrottle = 70,
+  kServoThrottleLeft = 73,
+  kServoThrottleRight = 74,
+};
+
+/// "SERVO12_TRIM" -> channel 12 and "TRIM"; false for another parameter or a channel beyond
+/// kRcouChannels.
+bool servo_parameter(std::string_view name, int& channel, std::string_view& what);
+/// The role of a SERVOn_FUNCTION value ("throttle", "ground steering", ...); "" for one the
+/// reader does not read.
+const char* servo_role(int function);
+
 /// What the decoder skipped (docs/formats.md; summary.json "skipped").
 struct SkipCounts {
   std::int64_t lost_sync = 0;          ///< places where bytes between messages were skipped

@@ -22,6 +22,8 @@ namespace jaia_aie::log {
 
 namespace {
 
+using dataflash::kRcouChannels;
+using dataflash::servo_parameter;
 using grid::kNaN;
 
 /// The columns this reader fills, in this order (time_us first, as RowSource requires).
@@ -50,7 +52,6 @@ constexpr std::size_t kMaxPendingRows = 4096;
 /// From a pipe (read once) rows wait for the GPS clock up to this many (6 MB), else the log keeps
 /// the boot clock.
 constexpr std::size_t kMaxRowsBeforeClock = 1 << 16;
-constexpr int kRcouChannels = 14;  // RCOU's C1..C14
 
 /// GPS − UTC in seconds at a GPS time (µs since the GPS epoch): the leap seconds since 1980.
 int gps_minus_utc_s(std::int64_t gps_us) {
@@ -79,18 +80,6 @@ double pwm_percent(const Servo& servo, double pwm) {
   if (!(span > 0)) return kNaN;
   const double percent = std::clamp(100.0 * (pwm - servo.trim) / span, -100.0, 100.0);
   return servo.reversed ? -percent : percent;
-}
-
-/// "SERVO12_TRIM" -> channel 12 and "TRIM"; false for another parameter.
-bool servo_parameter(std::string_view name, int& channel, std::string_view& what) {
-  if (name.rfind("SERVO", 0) != 0) return false;
-  std::size_t i = 5;
-  channel = 0;
-  while (i < name.size() && name[i] >= '0' && name[i] <= '9' && channel < 100)
-    channel = channel * 10 + (name[i++] - '0');
-  if (i == 5 || i >= name.size() || name[i] != '_') return false;
-  what = name.substr(i + 1);
-  return channel >= 1 && channel <= kRcouChannels;
 }
 
 struct PendingDataFlashRow {
@@ -202,11 +191,15 @@ class DataFlashSource final : public RowSource {
       if (servos_[c].function == function) return c;
     return 0;
   }
-  int throttle_channel() const { return channel_of(config_.throttle_channel, 70); }
-  int steering_channel() const { return channel_of(config_.steering_channel, 26); }
+  int throttle_channel() const {
+    return channel_of(config_.throttle_channel, dataflash::kServoThrottle);
+  }
+  int steering_channel() const {
+    return channel_of(config_.steering_channel, dataflash::kServoGroundSteering);
+  }
   std::pair<int, int> skid_channels() const {
-    const int left = channel_of(config_.throttle_left_channel, 73);
-    const int right = channel_of(config_.throttle_right_channel, 74);
+    const int left = channel_of(config_.throttle_left_channel, dataflash::kServoThrottleLeft);
+    const int right = channel_of(config_.throttle_right_channel, dataflash::kServoThrottleRight);
     return left > 0 && right > 0 ? std::make_pair(left, right) : std::make_pair(0, 0);
   }
 
