@@ -15,6 +15,7 @@
 #include "commands.hpp"
 #include "common/errors.hpp"
 #include "config/config.hpp"
+#include "log/columns.hpp"
 #include "log/dataflash_source.hpp"
 #include "log/hdf5_source.hpp"
 #include "log/log_format.hpp"
@@ -22,6 +23,7 @@
 #include "log/log_reader.hpp"
 #include "log/nmea_source.hpp"
 #include "log/schema.hpp"
+#include "log/ulog_roles.hpp"
 #include "log/ulog_source.hpp"
 
 namespace jaia_aie::cli {
@@ -35,6 +37,18 @@ struct StreamStats {
   std::string name, origin;
   std::int64_t count = 0;
   double first_us = 0, last_us = 0, longest_gap_us = 0, first = 0, last = 0;
+  void add(double t_us, double value) {
+    if (!std::isfinite(value) || !std::isfinite(t_us)) return;
+    if (count == 0) {
+      first_us = t_us;
+      first = value;
+    } else {
+      longest_gap_us = std::max(longest_gap_us, t_us - last_us);
+    }
+    last_us = t_us;
+    last = value;
+    ++count;
+  }
   double rate_hz() const {
     return count > 1 && last_us > first_us ? (count - 1) / ((last_us - first_us) * 1e-6) : 0.0;
   }
@@ -50,17 +64,7 @@ std::vector<StreamStats> stream_stats(log::RowSource& source) {
   while (source.next(cells)) {
     const double t = cells[0];
     for (std::size_t c = 0; c < cells.size(); ++c) {
-      if (!std::isfinite(cells[c]) || !std::isfinite(t)) continue;
-      StreamStats& s = out[c];
-      if (s.count == 0) {
-        s.first_us = t;
-        s.first = cells[c];
-      } else {
-        s.longest_gap_us = std::max(s.longest_gap_us, t - s.last_us);
-      }
-      s.last_us = t;
-      s.last = cells[c];
-      ++s.count;
+      out[c].add(t, cells[c]);
     }
   }
   return out;
@@ -89,6 +93,8 @@ json topics_json(const log::ULogSource& source) {
           {"info", st.info},
           {"formats", st.formats},
           {"parameters", st.parameters},
+          {"output_parameters", log::ulog_role_parameters(st.parameter_values)},
+          {"output_roles", source.output_roles()},
           {"logged_messages", st.logged_texts},
           {"logged_warnings", warnings},
           {"dropouts", st.dropouts},
@@ -100,6 +106,34 @@ json topics_json(const log::ULogSource& source) {
           {"bad_data_messages", st.bad_data_messages},
           {"unknown_messages", st.unknown_messages},
           {"topics", topics}};
+}
+
+/// A CSV's columns: each used one with its canonical column, unit and statistics, then the
+/// ignored ones (header order).
+json csv_columns(const LogSummary& summary, const Config& config,
+                 const std::array<StreamStats, log::kFieldCount>& stats) {
+  const std::map<std::string, std::string> units = log::foreign_layout(config).units;
+  json columns = json::array();
+  for (const auto& [canonical, column] : summary.columns_used) {
+    const int field = log::field_of(canonical);
+    const auto unit = units.find(canonical);
+    json entry = {{"column", column}, {"canonical", canonical}};
+    if (field >= 0) {
+      const log::ColumnSpec& spec = log::kColumns[static_cast<std::size_t>(field)];
+      const StreamStats& s = stats[static_cast<std::size_t>(field)];
+      entry.update({{"unit", unit != units.end() ? unit->second : std::string(spec.unit)},
+                    {"feeds", spec.meaning},
+                    {"count", s.count},
+                    {"rate_hz", s.rate_hz()},
+                    {"longest_gap_s", s.longest_gap_us * 1e-6},
+                    {"first", s.count > 0 ? json(s.first) : json(nullptr)},
+                    {"last", s.count > 0 ? json(s.last) : json(nullptr)}});
+    }
+    columns.push_back(entry);
+  }
+  for (const std::string& column : summary.columns_ignored)
+    columns.push_back({{"column", column}, {"canonical", nullptr}});
+  return {{"columns", columns}};
 }
 
 /// The format, the per-stream statistics (sources only) and the format's own listing.
@@ -166,6 +200,16 @@ json describe(const std::string& path, const Config& config) {
     LogReadOptions options;
     options.warnings = false;
     std::int64_t steps = 0;
+    // A CSV has no row source: its columns' statistics from the rows as the reader reads them.
+    std::array<StreamStats, log::kFieldCount> csv_stats{};
+    std::string time_column;
+    if (!out.contains("streams")) {
+      options.on_header = [&time_column](const LogSummary& s) { time_column = s.time_column; };
+      options.on_row = [&](const std::array<double, log::kFieldCount>& value) {
+        const double t = time_column == "time_s" ? value[log::kTimeS] * 1e6 : value[log::kTimeUs];
+        for (std::size_t f = 0; f < value.size(); ++f) csv_stats[f].add(t, value[f]);
+      };
+    }
     try {
       const LogSummary s = read_log_grid(
           path, config, [&steps](const GridStep&) { ++steps; }, options);
@@ -183,8 +227,10 @@ json describe(const std::string& path, const Config& config) {
                        {"columns_used", s.columns_used},
                        {"columns_ignored", s.columns_ignored},
                        {"warnings", s.warnings}};
-      if (!out.contains("streams"))  // a CSV: a column used is a column present
+      if (!out.contains("streams")) {  // a CSV: a column used is a column present
         for (const auto& [canonical, origin] : s.columns_used) present.insert(canonical);
+        out["csv"] = csv_columns(s, config, csv_stats);
+      }
     } catch (const InputError& error) {
       out["replay_error"] = error.what();
     }
@@ -276,6 +322,8 @@ void print_text(const json& d, std::ostream& out) {
         << u["parameters"] << " parameters, " << u["logged_messages"] << " logged messages, "
         << u["dropouts"] << " dropouts (" << u["dropout_ms"] << " ms)"
         << (u["truncated"].get<bool>() ? ", truncated" : "") << '\n';
+    if (!u["output_roles"].get<std::string>().empty())
+      out << "  output roles from " << u["output_roles"].get<std::string>() << '\n';
     for (const auto& [key, value] : u["info"].items())
       out << "  " << key << ": " << value.get<std::string>() << '\n';
     out << "  topics (name [multi_id]: messages, rate, longest gap):\n";
@@ -291,13 +339,21 @@ void print_text(const json& d, std::ostream& out) {
     out << "  the streams stop: " << d["streams_error"].get<std::string>() << '\n';
   if (d.contains("dataflash")) print_dataflash(d["dataflash"], out);
   if (d.contains("nmea")) print_nmea(d["nmea"], out);
-  if (d.contains("replay") && !d.contains("streams")) {  // a CSV: its columns, no statistics
-    out << "\nColumns used (canonical <- the log's; feeds)\n";
-    for (const auto& [canonical, origin] : d["replay"]["columns_used"].items()) {
-      const int field = log::field_of(canonical);
-      out << "  " << std::left << std::setw(13) << canonical << " <- " << origin.get<std::string>()
-          << ": " << (field >= 0 ? log::kColumns[static_cast<std::size_t>(field)].meaning : "")
-          << '\n';
+  if (d.contains("csv")) {
+    out << "\nColumns (the log's -> canonical [unit]: count, rate, longest gap; feeds)\n";
+    for (const json& c : d["csv"]["columns"]) {
+      out << "  " << std::left << std::setw(16) << c["column"].get<std::string>() << " -> ";
+      if (c["canonical"].is_null()) {
+        out << "(not used)\n";
+        continue;
+      }
+      out << c["canonical"].get<std::string>();
+      if (c.contains("unit"))
+        out << " [" << c["unit"].get<std::string>() << "]: " << c["count"] << ", "
+            << number(c["rate_hz"].get<double>(), 3) << " Hz, gap "
+            << number(c["longest_gap_s"].get<double>(), 3) << " s; "
+            << c["feeds"].get<std::string>();
+      out << '\n';
     }
   }
   if (d.contains("replay")) {

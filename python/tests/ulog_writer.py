@@ -124,12 +124,26 @@ def times(hz, duration_s):
     return out
 
 
+# The PX4 parameters that give the outputs' roles (docs/formats.md, "PX4 ULog"), per layout:
+# "differential" is a control-allocation skid-steer boat (motor 1 left, motor 2 right);
+# "pwm_roles" a PWM log whose throttle is on MAIN3 (motor 1) and rudder on MAIN6 (servo 1).
+ROLE_PARAMETERS = {"differential": {"CA_AIRFRAME": 6},
+                   "pwm_roles": {"CA_AIRFRAME": 5, "PWM_MAIN_FUNC1": 0, "PWM_MAIN_FUNC3": 101,
+                                 "PWM_MAIN_FUNC6": 201, "PWM_AUX_FUNC1": 400}}
+PWM_ROLE_OUTPUTS = (2, 5)  # output[] of PWM_MAIN_FUNC3 and PWM_MAIN_FUNC6
+
+
 def write_fixture(path, layout, duration_s=DURATION_S):
-    new = layout == "new"
+    """layout: "new" (sensor_gps, actuator_motors/servos), "old" (vehicle_gps_position,
+    actuator_outputs output[0], [1]), or one of ROLE_PARAMETERS' (their roles from parameters)."""
+    differential, pwm_roles = layout == "differential", layout == "pwm_roles"
+    new = layout == "new" or differential
     w = ULogWriter(start_us=BOOT0_US - 500_000)
     w.info("sys_name", "PX4")
     w.info("ver_hw", "JAIA_AIE_TEST")
     w.parameter("SYS_AUTOSTART", 50000)
+    for name, value in ROLE_PARAMETERS.get(layout, {}).items():
+        w.parameter(name, value)
     gps_topic = "sensor_gps" if new else "vehicle_gps_position"
     w.format("gps_extra_s", ["uint32_t device", "float[2] quality"])  # a nested type
     position = (["double latitude_deg", "double longitude_deg"] if new else
@@ -149,7 +163,8 @@ def write_fixture(path, layout, duration_s=DURATION_S):
     w.subscribe(gps_topic, 0)
     w.subscribe(gps_topic, 1)  # a second receiver: never used by default
     w.subscribe("vehicle_attitude", 0)
-    for topic in (["actuator_motors", "actuator_servos"] if new else ["actuator_outputs"]):
+    for topic in (["actuator_motors"] if differential else
+                  ["actuator_motors", "actuator_servos"] if new else ["actuator_outputs"]):
         w.subscribe(topic, 0)
 
     events = []  # (t, order, callback) in time order, as the logger writes them
@@ -180,6 +195,14 @@ def write_fixture(path, layout, duration_s=DURATION_S):
                     "fix_type": 3, "vel_ned_valid": True, "spare": [-1.0, -2.0]})
         elif kind == "attitude":
             w.data("vehicle_attitude", 0, {"timestamp": us, "q": quaternion(heading)})
+        elif differential:  # left and right: a mean of throttle / 2, half a difference of rudder / 2
+            w.data("actuator_motors", 0, {"timestamp": us, "control": [
+                0.5 * (throttle + rudder), 0.5 * (throttle - rudder)] + [0.0] * 10})
+        elif pwm_roles:
+            output = [900.0] * 16  # the others: disarmed
+            output[PWM_ROLE_OUTPUTS[0]] = 1500 + 500 * throttle
+            output[PWM_ROLE_OUTPUTS[1]] = 1500 + 500 * rudder
+            w.data("actuator_outputs", 0, {"timestamp": us, "noutputs": 8, "output": output})
         elif new:
             w.data("actuator_motors", 0, {"timestamp": us, "control": [throttle] + [0.0] * 11})
             w.data("actuator_servos", 0, {"timestamp": us, "control": [rudder] + [0.0] * 7})

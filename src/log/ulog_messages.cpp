@@ -250,8 +250,7 @@ void Reader::handle(char type, std::string_view payload, std::int64_t offset,
       ++stats_.multi_info;
       return;
     case 'P':
-      ++stats_.parameters;
-      return;
+      return parameter(payload);
     case 'Q':
       ++stats_.default_parameters;
       return;
@@ -417,6 +416,19 @@ void Reader::info(std::string_view payload) {
   const std::size_t space = key.find(' ');
   if (space == std::string_view::npos || key.substr(0, 5) != "char[") return;  // text only
   stats_.info[printable(key.substr(space + 1))] = printable(payload.substr(1 + key_length));
+}
+
+void Reader::parameter(std::string_view payload) {
+  ++stats_.parameters;
+  if (payload.empty()) return;
+  const std::size_t key_length = static_cast<unsigned char>(payload[0]);
+  if (1 + key_length + 4 > payload.size()) return;
+  const std::string_view key = payload.substr(1, key_length);
+  const char* value = payload.data() + 1 + key_length;
+  const bool is_int = key.rfind("int32_t ", 0) == 0, is_float = key.rfind("float ", 0) == 0;
+  if (!is_int && !is_float) return;
+  const std::string name = printable(key.substr(key.find(' ') + 1));
+  stats_.parameter_values.emplace(name, is_int ? load<std::int32_t>(value) : load<float>(value));
 }
 
 }  // namespace jaia_aie::log::ulog

@@ -74,6 +74,9 @@ struct Stats {
   std::uint64_t start_us = 0;  ///< the header's timestamp (µs since boot)
   std::int64_t formats = 0, parameters = 0, default_parameters = 0, syncs = 0;
   std::map<std::string, std::string> info;  ///< 'I' messages of text type: key -> value
+  /// 'P' messages (int32_t or float): name -> the first value logged (the definitions section
+  /// logs every parameter before the data; a later change is counted, not kept).
+  std::map<std::string, double> parameter_values;
   std::int64_t multi_info = 0;
   std::int64_t dropouts = 0, dropout_ms = 0;
   std::int64_t logged_texts = 0;
@@ -112,6 +115,7 @@ class Reader {
   void data(std::string_view payload, const OnData& on_data);
   void logged_text(std::string_view payload, bool tagged);
   void info(std::string_view payload);
+  void parameter(std::string_view payload);
   bool resync();  ///< skips to the next sync message after a corrupt header
   std::size_t type_size(const std::string& name, int depth, std::int64_t offset);
 

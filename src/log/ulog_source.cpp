@@ -12,6 +12,7 @@
 
 #include "common/errors.hpp"
 #include "log/schema.hpp"
+#include "log/ulog_roles.hpp"
 
 namespace jaia_aie::log {
 
@@ -80,6 +81,7 @@ class ULogSourceImpl final : public ULogSource {
   const ulog::Stats& stats() const override { return stats_; }
   const std::vector<ulog::Subscription>& topics() const override { return topics_; }
   std::int64_t utc_offset_us() const override { return utc_offset_us_; }
+  const std::string& output_roles() const override { return roles_why_; }
 
  private:
   void decode(const ulog::Subscription& s, std::string_view payload);
@@ -87,6 +89,10 @@ class ULogSourceImpl final : public ULogSource {
   void choose();
   void use(ULogSeries& series);
   static double command_pct(double value, double neutral, double span, ULogSeries& series);
+  /// The output roles from the parameters logged so far (before the data: all of them).
+  ULogRoles roles(bool outputs) const {
+    return ulog_output_roles(reader_->stats().parameter_values, settings_, outputs);
+  }
 
   std::string file_;
   ULogConfig settings_;
@@ -98,14 +104,19 @@ class ULogSourceImpl final : public ULogSource {
   std::array<int, kUlColumns> cell_of_{};  // column in the row, -1 if absent
   std::vector<std::string> names_, origins_, notes_;
   std::int64_t utc_offset_us_ = 0;
-  std::vector<std::int64_t> offsets_;  // UTC - boot time of each GPS message with a time
+  std::vector<std::int64_t> offsets_;     // UTC - boot time of each GPS message with a time
+  const ulog::Reader* reader_ = nullptr;  // while reading: the parameters so far
+  ULogRoles motor_roles_, output_roles_;
+  std::string roles_why_;
 };
 
 ULogSourceImpl::ULogSourceImpl(LogInput& input, const Config& config)
     : file_(input.name()), settings_(config.ulog) {
   ulog::Reader reader(input);
+  reader_ = &reader;
   reader.read([this](const ulog::Subscription& s, std::string_view p) { decode(s, p); });
   stats_ = reader.stats();
+  reader_ = nullptr;
   for (const ulog::Subscription* s : reader.subscriptions()) {
     topics_.push_back(*s);
     topics_.back().fields.clear();  // the layouts are not needed any more
@@ -157,22 +168,34 @@ void ULogSourceImpl::prepare(const ulog::Subscription& s, ULogDecoder& d) {
     series.origins = {origin(d.a) + " (rad, the autopilot's estimate)"};
   } else if (s.topic == "actuator_motors" && (d.a = s.field("control"))) {
     d.kind = ULogDecoder::kMotors;
-    series.columns = {kUlThrottle};
-    series.origins = {origin(d.a) + "[" + std::to_string(settings_.throttle_channel) + "] (-1..1)"};
+    motor_roles_ = roles(false);
+    const ULogRoles& r = motor_roles_;
+    const std::string at = origin(d.a) + "[";
+    series.columns = {kUlThrottle, kUlRudder};
+    series.origins = {r.skid ? "mean of " + at + std::to_string(r.left) + "], [" +
+                                   std::to_string(r.right) + "] (left, right; -1..1)"
+                             : at + std::to_string(r.throttle) + "] (-1..1)",
+                      r.skid ? "half the difference of " + at + std::to_string(r.left) + "], [" +
+                                   std::to_string(r.right) + "] (left, right; -1..1)"
+                             : ""};
   } else if (s.topic == "actuator_servos" && (d.a = s.field("control"))) {
     d.kind = ULogDecoder::kServos;
+    motor_roles_ = roles(false);
     series.columns = {kUlRudder};
-    series.origins = {origin(d.a) + "[" + std::to_string(settings_.rudder_channel.value_or(0)) +
-                      "] (-1..1)"};
+    series.origins = {origin(d.a) + "[" + std::to_string(motor_roles_.rudder) + "] (-1..1)"};
   } else if (s.topic == "actuator_outputs" && (d.a = s.field("output"))) {
     d.kind = ULogDecoder::kOutputs;
+    output_roles_ = roles(true);
+    const ULogRoles& r = output_roles_;
     series.columns = {kUlThrottle, kUlRudder};
     char pwm[64];
     std::snprintf(pwm, sizeof pwm, "] (PWM, %g +- %g us)", settings_.pwm_neutral_us,
                   settings_.pwm_span_us);
+    const std::string at = origin(d.a) + "[";
+    const std::string pair = std::to_string(r.left) + "], [" + std::to_string(r.right) + pwm;
     series.origins = {
-        origin(d.a) + "[" + std::to_string(settings_.throttle_channel) + pwm,
-        origin(d.a) + "[" + std::to_string(settings_.rudder_channel.value_or(1)) + pwm};
+        r.skid ? "mean of " + at + pair : at + std::to_string(r.throttle) + pwm,
+        r.skid ? "half the difference of " + at + pair : at + std::to_string(r.rudder) + pwm};
   }
   if (d.kind == ULogDecoder::kNone) d.series = nullptr;
 }
@@ -226,25 +249,26 @@ void ULogSourceImpl::decode(const ulog::Subscription& s, std::string_view p) {
       return;
     }
     case ULogDecoder::kMotors:
-      d.series->add(
-          t, {command_pct(value(d.a, static_cast<std::size_t>(settings_.throttle_channel)), 0.0,
-                          1.0, *d.series)});
-      return;
-    case ULogDecoder::kServos:
-      d.series->add(
-          t,
-          {command_pct(value(d.a, static_cast<std::size_t>(settings_.rudder_channel.value_or(0))),
-                       0.0, 1.0, *d.series)});
-      return;
     case ULogDecoder::kOutputs: {
+      const bool pwm = d.kind == ULogDecoder::kOutputs;
+      const ULogRoles& r = pwm ? output_roles_ : motor_roles_;
       const auto channel = [&](int c) {
-        return command_pct(value(d.a, static_cast<std::size_t>(c)), settings_.pwm_neutral_us,
-                           settings_.pwm_span_us, *d.series);
+        return command_pct(value(d.a, static_cast<std::size_t>(c)),
+                           pwm ? settings_.pwm_neutral_us : 0.0, pwm ? settings_.pwm_span_us : 1.0,
+                           *d.series);
       };
-      d.series->add(
-          t, {channel(settings_.throttle_channel), channel(settings_.rudder_channel.value_or(1))});
+      if (r.skid) {  // more thrust on the left turns clockwise: a positive rudder
+        const double left = channel(r.left), right = channel(r.right);
+        d.series->add(t, {0.5 * (left + right), 0.5 * (left - right)});
+      } else {
+        d.series->add(t, {channel(r.throttle), pwm ? channel(r.rudder) : kULogNaN});
+      }
       return;
     }
+    case ULogDecoder::kServos:
+      d.series->add(t, {command_pct(value(d.a, static_cast<std::size_t>(motor_roles_.rudder)), 0.0,
+                                    1.0, *d.series)});
+      return;
     case ULogDecoder::kNone:
       return;
   }
@@ -308,9 +332,11 @@ void ULogSourceImpl::choose() {
   if (heading) use(*heading);
   if (ULogSeries* motors = has("actuator_motors")) {
     use(*motors);
-    if (ULogSeries* servos = has("actuator_servos")) use(*servos);
+    if (ULogSeries* servos = has("actuator_servos"); servos && !motor_roles_.skid) use(*servos);
+    roles_why_ = motor_roles_.why;
   } else if (ULogSeries* outputs = has("actuator_outputs")) {
     use(*outputs);
+    roles_why_ = output_roles_.why;
   }
   std::int64_t clamped = 0;
   for (const ULogSeries* used : used_) clamped += used->clamped;
@@ -362,7 +388,9 @@ bool ULogSourceImpl::next(std::vector<double>& cells) {
     const std::size_t width = s->columns.size();
     for (std::size_t c = 0; c < width; ++c) {
       const int cell = cell_of_[s->columns[c]];
-      if (cell >= 0) cells[static_cast<std::size_t>(cell)] = s->values[s->cursor * width + c];
+      const double v = s->values[s->cursor * width + c];
+      // Only values: a topic's empty column (the motors' rudder) leaves the servos' in place.
+      if (cell >= 0 && std::isfinite(v)) cells[static_cast<std::size_t>(cell)] = v;
     }
     ++s->cursor;
   }

@@ -22,6 +22,8 @@ class ULogSource : public RowSource {
   virtual const std::vector<ulog::Subscription>& topics() const = 0;
   /// Boot time + this = µs since the Unix epoch (from the GPS's time_utc_usec); 0 if unknown.
   virtual std::int64_t utc_offset_us() const = 0;
+  /// Where the commands' roles come from (log/ulog_roles.hpp); "" without commands.
+  virtual const std::string& output_roles() const = 0;
 };
 
 /// Reads the whole ULog stream of `input` (its topics' rows are kept; nothing else is). Throws
