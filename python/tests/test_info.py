@@ -49,7 +49,7 @@ def test_dataflash_listing_equals_pymavlink(cli, tmp_path):
         assert messages[name]["last_time_us"] == stamps[-1], name
         # The same count over the same integer microseconds: equal to rounding (1e-12 relative).
         assert messages[name]["rate_hz"] == pytest.approx(rate(stamps), rel=1e-12), name
-    assert listing["gps_instances"] == gps == {"0": 200, "1": 200}
+    assert listing["gps_instances"] == gps == {"0": 100, "1": 100}  # 5 Hz for 20 s each
     assert messages["GPS"]["instances"]["0"]["rate_hz"] == pytest.approx(5.0, rel=1e-12)
     assert listing["parameters"] == len(times["PARM"])
     outputs = {o["channel"]: o for o in listing["outputs"]}
@@ -72,7 +72,7 @@ def test_dataflash_configured_channels_are_listed_as_read(cli, tmp_path):
     path = tmp_path / "boat.bin"
     path.write_bytes(boat_log(seconds=5.0))
     config = tmp_path / "channels.json"
-    config.write_text(json.dumps({"dataflash": {"heading": "ahr2", "channels": {
+    config.write_text(json.dumps({"dataflash": {"channels": {
         "throttle_left": 3, "throttle_right": 1}}}))
     d = info(cli, path, "-c", config)
     outputs = {o["channel"]: o["read_as"] for o in d["dataflash"]["outputs"]}
@@ -80,8 +80,7 @@ def test_dataflash_configured_channels_are_listed_as_read(cli, tmp_path):
                        3: "throttle and rudder (skid steer, left)"}
     streams = {s["column"]: s["origin"] for s in d["streams"]}
     assert streams["throttle_pct"] == "mean of RCOU.C3, C1 (skid steer)"
-    assert streams["heading_deg"] == "AHR2.Yaw"
-    assert d["dataflash"]["heading_source"].startswith("AHR2.Yaw")
+    assert streams["heading_deg"] == "ATT.Yaw"
 
 
 def test_dataflash_plain_throttle_and_steering(cli, tmp_path):

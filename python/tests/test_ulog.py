@@ -14,7 +14,16 @@ import ulog_writer
 LAYOUTS = {  # layout -> (GPS topic, latitude field, its scale to degrees)
     "new": ("sensor_gps", "latitude_deg", "longitude_deg", 1.0),
     "old": ("vehicle_gps_position", "lat", "lon", 1e-7),
+    # Their output roles from the log's parameters (ulog_writer.ROLE_PARAMETERS):
+    "differential": ("sensor_gps", "latitude_deg", "longitude_deg", 1.0),
+    "pwm_roles": ("vehicle_gps_position", "lat", "lon", 1e-7),
 }
+
+
+def px4_output_of(parameters, function):
+    """The actuator_outputs index whose PWM_MAIN_FUNCn is `function` (PX4: motor n = 100 + n,
+    servo n = 200 + n), from the parameters as pyulog reads them."""
+    return next(n - 1 for n in range(1, 17) if parameters.get(f"PWM_MAIN_FUNC{n}") == function)
 
 
 @pytest.fixture(scope="module", params=sorted(LAYOUTS))
@@ -37,14 +46,22 @@ def pyulog_expected(layout, path):
     w, x, y, z = (att[f"q[{i}]"].astype(float) for i in range(4))
     yaw = np.degrees(np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))) % 360.0
     out["heading_deg"] = (att["timestamp"], yaw)
-    if layout == "new":
+    if layout == "differential":  # CA_AIRFRAME 6: motor 1 (control[0]) left, motor 2 right
+        assert log.initial_parameters["CA_AIRFRAME"] == 6
+        motors = log.get_dataset("actuator_motors", 0).data
+        left, right = (100.0 * motors[f"control[{i}]"].astype(float) for i in (0, 1))
+        out["throttle_pct"] = (motors["timestamp"], 0.5 * (left + right))
+        out["rudder_pct"] = (motors["timestamp"], 0.5 * (left - right))
+    elif layout == "new":
         motors = log.get_dataset("actuator_motors", 0).data
         servos = log.get_dataset("actuator_servos", 0).data
         out["throttle_pct"] = (motors["timestamp"], 100.0 * motors["control[0]"].astype(float))
         out["rudder_pct"] = (servos["timestamp"], 100.0 * servos["control[0]"].astype(float))
     else:
         outputs = log.get_dataset("actuator_outputs", 0).data
-        for name, channel in (("throttle_pct", 0), ("rudder_pct", 1)):
+        roles = ((px4_output_of(log.initial_parameters, 101), px4_output_of(log.initial_parameters, 201))
+                 if layout == "pwm_roles" else (0, 1))
+        for name, channel in zip(("throttle_pct", "rudder_pct"), roles):
             pwm = outputs[f"output[{channel}]"].astype(float)
             out[name] = (outputs["timestamp"], 100.0 * (pwm - 1500.0) / 500.0)
     expected = {name: (t.astype(np.int64) + offset, v) for name, (t, v) in out.items()}
@@ -87,6 +104,12 @@ def test_info_agrees_with_pyulog(cli, fixture):
     assert info["ulog"]["dropouts"] == len(log.dropouts)
     assert info["ulog"]["dropout_ms"] == sum(d.duration for d in log.dropouts)
     assert info["ulog"]["info"]["sys_name"] == log.msg_info_dict["sys_name"]
+    # The parameters the output roles come from, as pyulog reads them.
+    assert info["ulog"]["output_parameters"] == {
+        name: value for name, value in log.initial_parameters.items()
+        if name == "CA_AIRFRAME" or name.startswith(("PWM_MAIN_FUNC", "PWM_AUX_FUNC"))}
+    assert info["ulog"]["output_roles"].startswith(
+        {"differential": "CA_AIRFRAME 6", "pwm_roles": "PWM_MAIN_FUNCn"}.get(layout, "the defaults"))
     assert info["replay"]["fixes"] == len(expected["lat_deg"][0])
     assert info["missing"] == []
 
