@@ -238,7 +238,10 @@ json describe(const std::string& path, const Config& config) {
   json missing = json::array();
   for (const log::Field f : {log::kLat, log::kLon, log::kHeading, log::kSog, log::kCog,
                              log::kThrottle, log::kRudder, log::kGpsMode})
-    if (present.count(log::kColumns[f].name) == 0) missing.push_back(log::kColumns[f].name);
+    // NMEA's gps_quality (GGA's fix quality) is what gps_mode is to the other formats.
+    if (present.count(log::kColumns[f].name) == 0 &&
+        !(f == log::kGpsMode && present.count(log::kColumns[log::kGpsQuality].name) > 0))
+      missing.push_back(log::kColumns[f].name);
   out["missing"] = missing;
   return out;
 }
@@ -269,7 +272,7 @@ void print_dataflash(const json& df, std::ostream& out) {
     const auto value = [&o](const char* key) {
       return o.contains(key) ? number(o[key].get<double>()) : std::string("-");
     };
-    const std::string role = o["function_role"].get<std::string>();
+    const std::string role = o["function_name"].get<std::string>();
     out << "    " << o["rcou"].get<std::string>() << ": function "
         << (o["function"].is_null() ? std::string("not logged") : o["function"].dump())
         << (role.empty() ? "" : " (" + role + ")") << ", " << value("MIN") << "/" << value("TRIM")

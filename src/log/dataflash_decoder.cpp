@@ -92,16 +92,23 @@ bool servo_parameter(std::string_view name, int& channel, std::string_view& what
   return channel >= 1 && channel <= kRcouChannels;
 }
 
-const char* servo_role(int function) {
+std::string servo_function_name(int function) {
+  // ArduPilot's SRV_Channel output functions: motors 1-8 are 33-40, 9-12 are 82-85; RC input n
+  // passed through is 50 + n.
+  if (function >= 33 && function <= 40) return "motor " + std::to_string(function - 32);
+  if (function >= 82 && function <= 85) return "motor " + std::to_string(function - 73);
+  if (function >= 51 && function <= 66) return "RC input " + std::to_string(function - 50);
   switch (function) {
+    case 1:
+      return "RC passthrough";
     case kServoGroundSteering:
-      return "ground steering (rudder)";
+      return "ground steering";
     case kServoThrottle:
       return "throttle";
     case kServoThrottleLeft:
-      return "throttle left (skid steer)";
+      return "throttle left";
     case kServoThrottleRight:
-      return "throttle right (skid steer)";
+      return "throttle right";
     default:
       return "";
   }

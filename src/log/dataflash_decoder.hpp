@@ -42,9 +42,9 @@ enum ServoFunction : int {
 /// "SERVO12_TRIM" -> channel 12 and "TRIM"; false for another parameter or a channel beyond
 /// kRcouChannels.
 bool servo_parameter(std::string_view name, int& channel, std::string_view& what);
-/// The role of a SERVOn_FUNCTION value ("throttle", "ground steering", ...); "" for one the
-/// reader does not read.
-const char* servo_role(int function);
+/// A SERVOn_FUNCTION value's name ("throttle", "ground steering", "motor 3", ...); "" for one
+/// not named here.
+std::string servo_function_name(int function);
 
 /// What the decoder skipped (docs/formats.md; summary.json "skipped").
 struct SkipCounts {

@@ -3,6 +3,7 @@
 // addresses and instances; kMaxListedTexts texts): a damaged file cannot grow them.
 #include "log/log_info.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -191,7 +192,7 @@ json dataflash_listing(const std::string& path, const Config& config) {
     json entry = {{"channel", c},
                   {"rcou", "RCOU.C" + std::to_string(c)},
                   {"function", function == servo.values.end() ? json(nullptr) : json(f)},
-                  {"function_role", dataflash::servo_role(f)},
+                  {"function_name", dataflash::servo_function_name(f)},
                   {"read_as", used ? role->second : ""}};
     for (const char* key : {"MIN", "MAX", "TRIM", "REVERSED"}) {
       const auto found = servo.values.find(key);
@@ -199,6 +200,8 @@ json dataflash_listing(const std::string& path, const Config& config) {
     }
     outputs.push_back(entry);
   }
+  std::sort(messages.begin(), messages.end(),
+            [](const json& a, const json& b) { return a["name"] < b["name"]; });
   json gps_instances = json::object();  // GPS's "I": the reader reads instance 0
   for (int type = 0; type < 256; ++type)
     if (types[static_cast<std::size_t>(type)].count > 0 &&

@@ -14,6 +14,7 @@
 
 #include "common/errors.hpp"
 #include "config/config.hpp"
+#include "log/ulog_roles.hpp"
 #include "log_testing.hpp"
 
 namespace jaia_aie::test {
@@ -327,6 +328,47 @@ TEST(ULog, AppendedDataIsReadFromItsOffsetAsTheFlagBitsSay) {
   EXPECT_NEAR(log.rows[1][static_cast<std::size_t>(log.column("heading_deg"))], 90.0, 1e-5);
   EXPECT_EQ(log.stats.corrupt_bytes + log.stats.bad_data_messages + log.stats.unknown_messages, 0);
   EXPECT_FALSE(log.stats.truncated);
+}
+
+// The output roles from the parameters (log/ulog_roles.hpp), as PX4 defines them: the fixtures
+// of python/tests check them end to end against pyulog; here each rule and the override.
+TEST(ULogRoles, TheLogsParametersGiveTheRolesUnlessTheConfigNamesAChannel) {
+  using log::ulog_output_roles;
+  ULogConfig defaults;
+  const log::ULogRoles none = ulog_output_roles({}, defaults, true);
+  EXPECT_FALSE(none.skid);
+  EXPECT_EQ(none.throttle, 0);
+  EXPECT_EQ(none.rudder, 1);  // actuator_outputs' default rudder
+  EXPECT_EQ(ulog_output_roles({}, defaults, false).rudder, 0);
+
+  const log::ULogRoles differential = ulog_output_roles({{"CA_AIRFRAME", 6}}, defaults, false);
+  EXPECT_TRUE(differential.skid);
+  EXPECT_EQ(differential.left, 0);
+  EXPECT_EQ(differential.right, 1);
+  EXPECT_FALSE(ulog_output_roles({{"CA_AIRFRAME", 5}}, defaults, false).skid);
+
+  // PWM: motor 1 (101) on MAIN4, servo 1 (201) on MAIN2; with the differential geometry, motor 2
+  // (102) on MAIN7 makes MAIN4 and MAIN7 a left/right pair.
+  const std::map<std::string, double> pwm = {
+      {"PWM_MAIN_FUNC2", 201}, {"PWM_MAIN_FUNC4", 101}, {"PWM_MAIN_FUNC7", 102}};
+  const log::ULogRoles ackermann = ulog_output_roles(pwm, defaults, true);
+  EXPECT_FALSE(ackermann.skid);
+  EXPECT_EQ(ackermann.throttle, 3);
+  EXPECT_EQ(ackermann.rudder, 1);
+  std::map<std::string, double> skid = pwm;
+  skid["CA_AIRFRAME"] = 6;
+  const log::ULogRoles pair = ulog_output_roles(skid, defaults, true);
+  EXPECT_TRUE(pair.skid);
+  EXPECT_EQ(pair.left, 3);
+  EXPECT_EQ(pair.right, 6);
+
+  ULogConfig configured;
+  configured.rudder_channel = 5;
+  const log::ULogRoles overridden = ulog_output_roles(skid, configured, true);
+  EXPECT_FALSE(overridden.skid);
+  EXPECT_EQ(overridden.throttle, 0);
+  EXPECT_EQ(overridden.rudder, 5);
+  EXPECT_NE(overridden.why.find("configuration"), std::string::npos);
 }
 
 }  // namespace
