@@ -290,11 +290,11 @@ void print_dataflash(const json& df, std::ostream& out) {
 
 void print_nmea(const json& n, std::ostream& out) {
   out << "\nNMEA: " << n["lines"] << " lines, " << n["not_sentence_lines"]
-      << " not a sentence\n  sentences (talker id: count, rate, bad checksum, malformed; "
-         "feeds):\n";
+      << " not a sentence\n  sentences (talker id: count (decoded), rate, bad checksums, "
+         "malformed; feeds):\n";
   for (const json& s : n["sentences"])
     out << "    " << s["talker"].get<std::string>() << " " << std::left << std::setw(4)
-        << s["sentence"].get<std::string>() << ": " << s["count"] << ", "
+        << s["sentence"].get<std::string>() << ": " << s["count"] << " (" << s["decoded"] << "), "
         << number(s["rate_hz"].get<double>(), 3) << " Hz, " << s["bad_checksum"] << ", "
         << s["malformed"] << "; " << s["feeds"].get<std::string>() << '\n';
   if (n["sentences_not_listed"].get<std::int64_t>() > 0)
@@ -345,7 +345,9 @@ void print_text(const json& d, std::ostream& out) {
   if (d.contains("csv")) {
     out << "\nColumns (the log's -> canonical [unit]: count, rate, longest gap; feeds)\n";
     for (const json& c : d["csv"]["columns"]) {
-      out << "  " << std::left << std::setw(16) << c["column"].get<std::string>() << " -> ";
+      const std::string column = c["column"].get<std::string>();
+      out << "  " << std::left << std::setw(16) << (column.empty() ? "(unnamed)" : column)
+          << " -> ";
       if (c["canonical"].is_null()) {
         out << "(not used)\n";
         continue;

@@ -9,9 +9,11 @@
 #include <map>
 
 #include "common/csv.hpp"
+#include "common/errors.hpp"
 #include "log/dataflash_decoder.hpp"
 #include "log/log_format.hpp"
 #include "log/nmea_sentence.hpp"
+#include "log/schema.hpp"
 
 namespace jaia_aie::log {
 
@@ -238,6 +240,9 @@ json nmea_listing(const std::string& path) {
   std::string talker, id;
   while (reader.next(line)) {
     ++lines;
+    if (line.size() > kMaxLineBytes)  // as the reader refuses it (nmea_source.cpp)
+      throw_input_error(input.name(), reader.line_number(), 0,
+                        "line longer than any NMEA sentence (82 characters)");
     if (!nmea_address(line, talker, id)) {
       ++not_sentence;
       continue;

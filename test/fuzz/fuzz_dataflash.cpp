@@ -1,5 +1,6 @@
 // libFuzzer target: the ArduPilot DataFlash reader (log/dataflash_*) through the one log reader,
-// rows handed on as `jaia-aie convert` takes them. An input that does not begin as DataFlash
+// rows handed on as `jaia-aie convert` takes them, and `jaia-aie info`'s listing of the file
+// (log/log_info). An input that does not begin as DataFlash
 // does (A3 95 80: an FMT message) gets that prefix, so every mutation reaches the decoder.
 // Bad input must be an InputError; anything else is a finding.
 #include <sys/mman.h>
@@ -12,6 +13,7 @@
 
 #include "common/errors.hpp"
 #include "config/config.hpp"
+#include "log/log_info.hpp"
 #include "log/log_reader.hpp"
 
 namespace {
@@ -48,6 +50,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::string bytes(reinterpret_cast<const char*>(data), size);
   if (bytes.compare(0, kPrefix.size(), kPrefix) != 0) bytes = kPrefix + bytes;
   file.write(bytes);
+  try {
+    (void)jaia_aie::log::dataflash_listing(file.path, config);
+  } catch (const jaia_aie::InputError&) {
+  }
   try {
     jaia_aie::read_log_grid(
         file.path, config, [](const jaia_aie::GridStep&) {}, options);

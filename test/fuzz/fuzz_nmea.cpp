@@ -1,7 +1,8 @@
 // libFuzzer target: the NMEA 0183 reader (log/nmea_source, log/nmea_sentence). Each input is read
-// twice through an in-memory file (memfd): by the NMEA row source directly, whatever its first
-// bytes look like, and through read_log_grid as a user's log would be (recognised by content,
-// then the grid). Bad input must be an InputError; anything else is a finding.
+// three times through an in-memory file (memfd): by the NMEA row source directly, whatever its
+// first bytes look like, by `jaia-aie info`'s sentence listing (log/log_info), and through
+// read_log_grid as a user's log would be (recognised by content, then the grid). Bad input must be
+// an InputError; anything else is a finding.
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -14,6 +15,7 @@
 #include "common/errors.hpp"
 #include "config/config.hpp"
 #include "log/log_format.hpp"
+#include "log/log_info.hpp"
 #include "log/log_reader.hpp"
 #include "log/nmea_source.hpp"
 
@@ -58,6 +60,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   } catch (const jaia_aie::InputError&) {
     // Bad input, reported as such.
+  }
+  try {
+    (void)jaia_aie::log::nmea_listing(file.path);
+  } catch (const jaia_aie::InputError&) {
   }
   std::int64_t steps = 0;
   try {
