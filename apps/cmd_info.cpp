@@ -327,6 +327,12 @@ void print_text(const json& d, std::ostream& out) {
         << (u["truncated"].get<bool>() ? ", truncated" : "") << '\n';
     if (!u["output_roles"].get<std::string>().empty())
       out << "  output roles from " << u["output_roles"].get<std::string>() << '\n';
+    if (!u["output_parameters"].empty()) {
+      out << "  output parameters:";
+      for (const auto& [name, value] : u["output_parameters"].items())
+        out << ' ' << name << " = " << number(value.get<double>());
+      out << '\n';
+    }
     for (const auto& [key, value] : u["info"].items())
       out << "  " << key << ": " << value.get<std::string>() << '\n';
     out << "  topics (name [multi_id]: messages, rate, longest gap):\n";

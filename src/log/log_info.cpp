@@ -143,7 +143,10 @@ json dataflash_listing(const std::string& path, const Config& config) {
       const int name = format.field("Name"), value = format.field("Value");
       int channel = 0;
       std::string_view what;
-      if (name >= 0 && value >= 0 && dataflash::servo_parameter(decoder.text(name), channel, what))
+      const bool servo =
+          name >= 0 && value >= 0 && dataflash::servo_parameter(decoder.text(name), channel, what);
+      if (servo && (what == "FUNCTION" || what == "MIN" || what == "MAX" || what == "TRIM" ||
+                    what == "REVERSED"))
         servos[static_cast<std::size_t>(channel)].values[std::string(what)] = decoder.number(value);
     } else if (format.name == "MSG" && format.field("Message") >= 0) {
       if (texts.size() < kMaxListedTexts)
@@ -190,7 +193,9 @@ json dataflash_listing(const std::string& path, const Config& config) {
     const auto role = roles.find(c);
     const bool used = role != roles.end();
     if (!used && (function == servo.values.end() || function->second == 0)) continue;
-    const int f = function == servo.values.end() ? 0 : static_cast<int>(function->second);
+    // A value no parameter holds (NaN, 1e30) is no function rather than an undefined cast.
+    const double v = function == servo.values.end() ? 0.0 : function->second;
+    const int f = v >= 0 && v <= 1000 ? static_cast<int>(v) : 0;
     json entry = {{"channel", c},
                   {"rcou", "RCOU.C" + std::to_string(c)},
                   {"function", function == servo.values.end() ? json(nullptr) : json(f)},

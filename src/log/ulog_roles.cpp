@@ -13,6 +13,14 @@ constexpr int kPx4Motor1 = 101, kPx4Motor2 = 102, kPx4Servo1 = 201;
 constexpr int kPx4RoverAckermann = 5, kPx4RoverDifferential = 6;
 constexpr int kPx4MainOutputs = 16;
 
+/// A parameter's value as an integer; -1 for one that is absent or no integer a parameter holds
+/// (a float NaN or 1e30 would make the cast undefined).
+int integer_parameter(const std::map<std::string, double>& p, const std::string& name) {
+  const auto found = p.find(name);
+  if (found == p.end() || !(found->second >= 0 && found->second <= 1e6)) return -1;
+  return static_cast<int>(found->second);
+}
+
 }  // namespace
 
 ULogRoles ulog_output_roles(const std::map<std::string, double>& p, const ULogConfig& config,
@@ -24,9 +32,8 @@ ULogRoles ulog_output_roles(const std::map<std::string, double>& p, const ULogCo
     r.why = "the configuration (ulog.throttle_channel, ulog.rudder_channel)";
     return r;
   }
-  const auto found = p.find("CA_AIRFRAME");
-  const int airframe = found == p.end() ? -1 : static_cast<int>(found->second);
-  const std::string frame = found == p.end() ? "" : "CA_AIRFRAME " + std::to_string(airframe);
+  const int airframe = integer_parameter(p, "CA_AIRFRAME");
+  const std::string frame = "CA_AIRFRAME " + std::to_string(airframe);
   if (!outputs) {  // control allocation: the geometry says which motor and servo is which
     r.skid = airframe == kPx4RoverDifferential;
     r.why = r.skid                           ? frame + " (rover, differential)"
@@ -36,9 +43,7 @@ ULogRoles ulog_output_roles(const std::map<std::string, double>& p, const ULogCo
   }
   int motor1 = -1, motor2 = -1, servo1 = -1;
   for (int n = 1; n <= kPx4MainOutputs; ++n) {
-    const auto f = p.find("PWM_MAIN_FUNC" + std::to_string(n));
-    if (f == p.end()) continue;
-    const int function = static_cast<int>(f->second);
+    const int function = integer_parameter(p, "PWM_MAIN_FUNC" + std::to_string(n));
     if (function == kPx4Motor1 && motor1 < 0) motor1 = n - 1;
     if (function == kPx4Motor2 && motor2 < 0) motor2 = n - 1;
     if (function == kPx4Servo1 && servo1 < 0) servo1 = n - 1;
