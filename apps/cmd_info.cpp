@@ -329,8 +329,11 @@ void print_text(const json& d, std::ostream& out) {
       out << "  output roles from " << u["output_roles"].get<std::string>() << '\n';
     if (!u["output_parameters"].empty()) {
       out << "  output parameters:";
-      for (const auto& [name, value] : u["output_parameters"].items())
-        out << ' ' << name << " = " << number(value.get<double>());
+      const char* separator = " ";
+      for (const auto& [name, value] : u["output_parameters"].items()) {
+        out << separator << name << " = " << number(value.get<double>());
+        separator = ", ";
+      }
       out << '\n';
     }
     for (const auto& [key, value] : u["info"].items())
