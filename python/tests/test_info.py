@@ -2,6 +2,7 @@
 instances, output channels and sentences it lists equal what pymavlink's DFReader reads from the
 same file, or what this file's writers put in it."""
 import json
+import pathlib
 
 import pytest
 
@@ -180,3 +181,29 @@ def test_csv_columns_found_and_mapped(cli, tmp_path):
     assert columns["latitude"]["count"] == 40
     assert columns["latitude"]["rate_hz"] == pytest.approx(2.0, rel=1e-12)
     assert columns["hdg_rad"]["first"] == pytest.approx(0.5 * 180 / 3.141592653589793, rel=1e-12)
+
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+ARDUSUB = ROOT.parent / "shared" / "realdata" / "autopilot" / "ardusub_real_small.BIN"
+
+
+def test_real_ardusub_listing_equals_pymavlink(cli):
+    """The real ArduSub log (../shared/realdata/autopilot, when present): every message type's
+    count and first and last TimeUS, the instances and the SERVOn_FUNCTION values as pymavlink
+    reads them."""
+    if not ARDUSUB.exists():
+        pytest.skip(f"{ARDUSUB} is absent")
+    listing = json.loads(cli("info", ARDUSUB, "--json", check=False).stdout)["dataflash"]
+    times, _, params = pymavlink_tally(ARDUSUB)
+    messages = {m["name"]: m for m in listing["messages"]}
+    assert {name: m["count"] for name, m in messages.items()} == {
+        name: len(stamps) for name, stamps in times.items()}
+    for name, stamps in times.items():
+        timed = [t for t in stamps if t is not None]
+        if timed:
+            assert (messages[name]["first_time_us"], messages[name]["last_time_us"]) == (
+                timed[0], timed[-1]), name
+    for o in listing["outputs"]:
+        assert o["function"] == params[f"SERVO{o['channel']}_FUNCTION"]
+    assert {o["channel"] for o in listing["outputs"]} == {
+        c for c in range(1, 15) if params.get(f"SERVO{c}_FUNCTION", 0) != 0}
