@@ -81,6 +81,39 @@ int field_size(char type) {
   }
 }
 
+bool servo_parameter(std::string_view name, int& channel, std::string_view& what) {
+  if (name.rfind("SERVO", 0) != 0) return false;
+  std::size_t i = 5;
+  channel = 0;
+  while (i < name.size() && name[i] >= '0' && name[i] <= '9' && channel < 100)
+    channel = channel * 10 + (name[i++] - '0');
+  if (i == 5 || i >= name.size() || name[i] != '_') return false;
+  what = name.substr(i + 1);
+  return channel >= 1 && channel <= kRcouChannels;
+}
+
+std::string servo_function_name(int function) {
+  // ArduPilot's SRV_Channel output functions: motors 1-8 are 33-40, 9-12 are 82-85; RC input n
+  // passed through is 50 + n.
+  if (function >= 33 && function <= 40) return "motor " + std::to_string(function - 32);
+  if (function >= 82 && function <= 85) return "motor " + std::to_string(function - 73);
+  if (function >= 51 && function <= 66) return "RC input " + std::to_string(function - 50);
+  switch (function) {
+    case 1:
+      return "RC passthrough";
+    case kServoGroundSteering:
+      return "ground steering";
+    case kServoThrottle:
+      return "throttle";
+    case kServoThrottleLeft:
+      return "throttle left";
+    case kServoThrottleRight:
+      return "throttle right";
+    default:
+      return "";
+  }
+}
+
 int Format::field(std::string_view label) const {
   for (std::size_t i = 0; i < labels.size(); ++i)
     if (labels[i] == label) return static_cast<int>(i);
