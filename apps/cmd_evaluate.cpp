@@ -8,6 +8,7 @@
 #include "common/json_text.hpp"
 #include "config/config.hpp"
 #include "replay/replay.hpp"
+#include "replay/results_order.hpp"
 #include "replay/withhold.hpp"
 
 namespace jaia_aie::cli {
@@ -66,7 +67,7 @@ Command add_evaluate_command(CLI::App& parent) {
             options.progress = !flags->quiet && ::isatty(STDERR_FILENO) == 1;
             const EvaluateResult result = run_evaluate(config, options);
             if (flags->json)
-              std::cout << dump_json(result.json, 2) << '\n';
+              std::cout << results_json_text(result.json) << '\n';
             else
               std::cout << result.table;
             return 0;

@@ -8,11 +8,13 @@ into OUT_DIR:
   surge_theta.png, heading_theta.png          θ coefficients over time (needs --trace)
   surge_input.png, heading_input.png          estimated inputs (AIE, augmented KF) and means
   surge_increments.png, heading_increments.png  measured vs AIE vs KF vs augmented KF
-  heading.png                                 absolute heading, measured and estimated, with the
-                                              navigation smoother's 95 % band
-  track.png                                   map of the measured and reconstructed tracks, the
-                                              navigation filter's and the smoothed track with
-                                              its 95 % ellipses
+  heading.png                                 heading: the navigation filter, the smoother with
+                                              its 95 % band, the measurement and the truth
+  track.png                                   map: the smoothed track with its 95 % ellipses, the
+                                              navigation filter's, the measured fixes and the
+                                              truth (when the log has it)
+  reconstruction.png                          the paper's reconstruction: the tracks and headings
+                                              dead-reckoned from each increment filter's ΔS, Δθ
 --show also opens the figures in windows (needs a display; exits 1 without one, PNGs written).
 Needs matplotlib (Debian: python3-matplotlib).
 """
@@ -29,12 +31,17 @@ INTERACTIVE_BACKEND = matplotlib.get_backend()
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-ESTIMATORS = [("meas", "measured", "tab:red", ":"), ("aie", "AIE", "black", "-"),
+ESTIMATORS = [("meas", "measured", "tab:red", ":"), ("aie", "AIE", "tab:brown", "-"),
               ("kf", "KF, nominal input", "tab:blue", "-"),
               ("augkf", "augmented KF", "tab:green", "--")]
-# The navigation filter (forward) and its RTS smoother: tracks and headings only.
-NAVIGATION = [("nav", "navigation filter", "tab:orange", "-"),
-              ("smooth", "navigation smoother", "tab:purple", "-")]
+# The navigation filter (forward) and its RTS smoother: tracks and headings only. The smoother
+# first: it is the best estimate, drawn over the others.
+NAVIGATION = [("smooth", "navigation smoother", "tab:purple", "-"),
+              ("nav", "navigation filter", "tab:orange", "-")]
+# The log's ground truth (simulated logs): the columns true_north_m, true_heading_deg, ...
+TRUTH = ("true", "truth", "black", "--")
+# The increment filters, whose dead-reckoned tracks are the paper's reconstruction.
+RECONSTRUCTIONS = [e for e in ESTIMATORS if e[0] != "meas"]
 Z95 = 1.959964  # two-sided 95 % quantile of the normal distribution
 
 
@@ -129,14 +136,41 @@ def plot_increments(columns, channel, t, out_dir, written):
     save(fig, out_dir, f"{channel}_increments.png", written)
 
 
+def column(quantity, estimator, unit):
+    """estimates.csv's name of a quantity for an estimator; the truth's columns are true_*."""
+    return f"true_{quantity}_{unit}" if estimator == "true" else f"{quantity}_{estimator}_{unit}"
+
+
+def has_values(columns, name):
+    return name in columns and any(math.isfinite(v) for v in columns[name])
+
+
+def draw_headings(ax, columns, t, series):
+    """The heading of each (estimator, label, colour, style) that has one, seam broken; the
+    first series on top."""
+    for rank, (estimator, label, color, style) in enumerate(series):
+        name = column("heading", estimator, "deg")
+        if has_values(columns, name):
+            seam_t, values = break_seam(t, columns[name])
+            ax.plot(seam_t, values, ls=style, lw=0.9 if estimator != "meas" else 0.7, color=color,
+                    label=label, marker="." if estimator == "meas" else None, ms=1.5,
+                    zorder=10 - rank)
+    ax.set(xlabel="time [s]", ylabel="heading [deg true]", ylim=(0, 360))
+    ax.grid(alpha=0.3)
+
+
+def lead_series(columns):
+    """The navigation smoother and filter, then the truth (when the log has it), then the
+    measurement: what track.png and heading.png show."""
+    series = list(NAVIGATION)
+    if has_values(columns, "true_north_m") or has_values(columns, "true_heading_deg"):
+        series.append(TRUTH)
+    return series + [ESTIMATORS[0]]
+
+
 def plot_heading(columns, t, out_dir, written):
     fig, ax = plt.subplots(figsize=(8, 3.5))
-    for estimator, label, color, style in ESTIMATORS + NAVIGATION:
-        name = f"heading_{estimator}_deg"
-        if name in columns:
-            seam_t, values = break_seam(t, columns[name])
-            ax.plot(seam_t, values, ls=style, lw=0.8, color=color, label=label,
-                    marker="." if estimator == "meas" else None, ms=1.5)
+    draw_headings(ax, columns, t, lead_series(columns))
     if "heading_smooth_deg" in columns and "sd_heading_smooth_deg" in columns:
         # The band in the centre line's own branch, broken where the centre crosses the seam.
         seam_t, centre = break_seam(t, columns["heading_smooth_deg"])
@@ -145,10 +179,20 @@ def plot_heading(columns, t, out_dir, written):
         high = [c + Z95 * sd[x] if math.isfinite(c) else math.nan for x, c in zip(seam_t, centre)]
         ax.fill_between(seam_t, low, high, color="tab:purple", alpha=0.2, lw=0,
                         label="smoother 95 %")
-    ax.set(xlabel="time [s]", ylabel="heading [deg true]", title="heading", ylim=(0, 360))
+    ax.set(title="heading: navigation filter and smoother")
     ax.legend(fontsize=7)
-    ax.grid(alpha=0.3)
     save(fig, out_dir, "heading.png", written)
+
+
+def draw_tracks(ax, columns, series):
+    for rank, (estimator, label, color, style) in enumerate(series):
+        north, east = column("north", estimator, "m"), column("east", estimator, "m")
+        if has_values(columns, north) and has_values(columns, east):
+            ax.plot(columns[east], columns[north], ls=style, lw=0.9 if rank == 0 else 0.8,
+                    color=color, label=label, zorder=10 - rank)
+    ax.set(xlabel="east [m]", ylabel="north [m]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(alpha=0.3)
 
 
 def plot_track(columns, out_dir, written):
@@ -156,10 +200,7 @@ def plot_track(columns, out_dir, written):
     from matplotlib.patches import Patch
 
     fig, ax = plt.subplots(figsize=(6.5, 6.5))
-    for estimator, label, color, style in ESTIMATORS + NAVIGATION:
-        north, east = f"north_{estimator}_m", f"east_{estimator}_m"
-        if north in columns and east in columns:
-            ax.plot(columns[east], columns[north], ls=style, lw=0.9, color=color, label=label)
+    draw_tracks(ax, columns, lead_series(columns))
     names = ("north_smooth_m", "east_smooth_m", "sd_north_smooth_m", "sd_east_smooth_m")
     ellipses = None
     if all(name in columns for name in names):
@@ -176,12 +217,29 @@ def plot_track(columns, out_dir, written):
                 facecolors="tab:purple", alpha=0.12))
             # A legend cannot draw an EllipseCollection: a patch of its colour stands for it.
             ellipses = Patch(facecolor="tab:purple", alpha=0.12, label="smoother 95 %")
-    ax.set(xlabel="east [m]", ylabel="north [m]", title="track (local tangent plane)")
-    ax.set_aspect("equal", adjustable="datalim")
+    ax.set(title="track: navigation filter and smoother (local tangent plane)")
     handles, _ = ax.get_legend_handles_labels()
     ax.legend(handles=handles + ([ellipses] if ellipses else []), fontsize=7)
-    ax.grid(alpha=0.3)
     save(fig, out_dir, "track.png", written)
+
+
+def plot_reconstruction(columns, t, out_dir, written):
+    """The paper's reconstruction (its figures): each increment filter's ΔS, Δθ integrated into
+    a track and a heading, against the truth (or, without truth, the smoother) for reference.
+    Dead reckoning drifts: these are not the navigation estimates."""
+    reference = TRUTH if has_values(columns, "true_north_m") else NAVIGATION[0]
+    reference = (reference[0], f"{reference[1]} (reference)", "0.45", "-")  # grey: a backdrop, not a result
+    series = RECONSTRUCTIONS + [reference]
+    fig, (track, heading) = plt.subplots(1, 2, figsize=(12, 5.5),
+                                         gridspec_kw={"width_ratios": [1, 1.3]})
+    draw_tracks(track, columns, series)
+    track.set(title="tracks")
+    track.legend(fontsize=7)
+    draw_headings(heading, columns, t, series)
+    heading.set(title="headings")
+    fig.suptitle("the paper's reconstruction: dead reckoning from the increment filters' ΔS, Δθ "
+                 "(not the navigation estimate: see track.png)", fontsize=10)
+    save(fig, out_dir, "reconstruction.png", written)
 
 
 def main():
@@ -206,6 +264,7 @@ def main():
         plot_increments(columns, channel, t, args.out_dir, written)
     plot_heading(columns, t, args.out_dir, written)
     plot_track(columns, args.out_dir, written)
+    plot_reconstruction(columns, t, args.out_dir, written)
     for path in written:
         print(path)
     if not all(traced):

@@ -20,6 +20,7 @@
 #include "jaia_aie/angles.hpp"
 #include "replay/estimate_columns.hpp"
 #include "replay/replay.hpp"
+#include "replay/results_order.hpp"
 #include "sim/log_writer.hpp"
 #include "sim/scenario.hpp"
 #include "tune/tuner.hpp"
@@ -92,7 +93,7 @@ nb::dict replay(const std::string& log_path, nb::handle config_object, bool trac
   }
   nb::dict d;
   d["columns"] = arrays.to_dict();
-  d["summary"] = dump_json(result.summary, 2);
+  d["summary"] = results_json_text(result.summary);
   d["fault_warnings"] = result.fault_warnings;
   return d;
 }
@@ -110,7 +111,7 @@ nb::dict evaluate(const std::string& log_path, nb::handle config_object, bool co
     result = run_evaluate(config, options);
   }
   nb::dict d;
-  d["json"] = dump_json(result.json, 2);
+  d["json"] = results_json_text(result.json);
   d["table"] = result.table;
   return d;
 }

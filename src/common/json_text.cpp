@@ -13,6 +13,34 @@ std::string dump_json(const nlohmann::json& document, int indent) {
   return document.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
+namespace {
+
+nlohmann::ordered_json leading_keys(const nlohmann::json& value,
+                                    std::initializer_list<std::string_view> lead) {
+  if (value.is_array()) {
+    nlohmann::ordered_json out = nlohmann::ordered_json::array();
+    for (const nlohmann::json& item : value) out.push_back(leading_keys(item, lead));
+    return out;
+  }
+  if (!value.is_object()) return nlohmann::ordered_json(value);
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  for (const std::string_view key : lead) {
+    const auto it = value.find(std::string(key));
+    if (it != value.end()) out[std::string(key)] = leading_keys(*it, lead);
+  }
+  for (const auto& [key, item] : value.items())
+    if (!out.contains(key)) out[key] = leading_keys(item, lead);
+  return out;
+}
+
+}  // namespace
+
+std::string dump_json_leading(const nlohmann::json& document, int indent,
+                              std::initializer_list<std::string_view> lead) {
+  return leading_keys(document, lead)
+      .dump(indent, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+}
+
 nlohmann::json number_or_null(double value) {
   return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
 }

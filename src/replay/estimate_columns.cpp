@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <limits>
 
 #include "common/number_format.hpp"
 
@@ -90,6 +91,62 @@ void add_navigation(std::vector<EstimateColumn>& out, bool smooth) {
   column("sd_speed_" + e + "_mps", "m/s", "1σ of the speed", &NavigationPoint::sd_speed_mps);
 }
 
+// The log's ground truth (simulated logs; empty cells otherwise), named as the log's own truth
+// columns (log/schema.hpp) so that one name means one quantity.
+void add_truth(std::vector<EstimateColumn>& out) {
+  using Field = double StepEstimates::Truth::*;
+  auto column = [&](const char* name, const char* unit, const char* meaning, Field field) {
+    add(out, name, unit, std::string(meaning) + ", ground truth of the log (empty without)",
+        [field](const EstimateRecord& r) { return r.e.truth.*field; });
+  };
+  column("true_north_m", "m", "metres north of the origin", &StepEstimates::Truth::north_m);
+  column("true_east_m", "m", "metres east of the origin", &StepEstimates::Truth::east_m);
+  column("true_lat_deg", "deg", "latitude (WGS-84)", &StepEstimates::Truth::lat_deg);
+  column("true_lon_deg", "deg", "longitude (WGS-84)", &StepEstimates::Truth::lon_deg);
+  column("true_heading_deg", "deg", "heading in [0, 360)", &StepEstimates::Truth::heading_deg);
+  column("true_speed_mps", "m/s", "surge speed", &StepEstimates::Truth::speed_mps);
+}
+
+// navigation_samples.csv's per-update columns of one sensor: innovation(s), their σ, NIS, gate.
+void add_updates(std::vector<EstimateColumn>& out, NavigationSensor sensor) {
+  struct Sensor {
+    const char* unit_suffix;  // in the column names
+    const char* unit;
+    const char* axes[2];  // "" for a scalar sensor's one axis
+  };
+  static const Sensor kSensors[kNavigationSensors] = {{"m", "m", {"_north", "_east"}},
+                                                      {"deg", "deg", {"", nullptr}},
+                                                      {"mps", "m/s", {"", nullptr}},
+                                                      {"deg", "deg", {"", nullptr}},
+                                                      {"mps", "m/s", {"_north", "_east"}}};
+  const Sensor& s = kSensors[sensor];
+  const std::string name = kNavigationSensorNames[sensor];
+  using Update = NavigationUpdate;
+  auto value = [sensor](double (*read)(const Update&)) {
+    return [sensor, read](const EstimateRecord& r) {
+      return r.updates != nullptr ? read((*r.updates)[sensor])
+                                  : std::numeric_limits<double>::quiet_NaN();
+    };
+  };
+  for (int axis = 0; axis < 2 && s.axes[axis] != nullptr; ++axis) {
+    const std::string suffix = name + s.axes[axis] + "_" + s.unit_suffix;
+    const std::string which =
+        s.axes[axis][0] != '\0' ? std::string(" (") + (s.axes[axis] + 1) + ")" : std::string();
+    add(out, "innovation_" + suffix, s.unit,
+        name + which + " innovation ν = measured − predicted at this update (fused or rejected)",
+        axis == 0 ? value([](const Update& u) { return u.innovation[0]; })
+                  : value([](const Update& u) { return u.innovation[1]; }));
+    add(out, "sd_innovation_" + suffix, s.unit,
+        name + which + " innovation's 1σ, √S (S = H P Hᵀ + R)",
+        axis == 0 ? value([](const Update& u) { return u.sd[0]; })
+                  : value([](const Update& u) { return u.sd[1]; }));
+  }
+  add(out, "nis_" + name, "", name + " NIS νᵀ S⁻¹ ν of this update",
+      value([](const Update& u) { return u.nis; }));
+  add(out, "gate_" + name, "", name + " χ² gate the NIS was tested against (rejected above it)",
+      value([](const Update& u) { return u.gate; }));
+}
+
 // `per_sample`: navigation_samples.csv's rows, one per filter time, instead of grid steps.
 void add_navigation_status(std::vector<EstimateColumn>& out, bool per_sample) {
   for (const bool smooth : {false, true}) {
@@ -133,6 +190,7 @@ std::vector<EstimateColumn> estimate_columns(bool trace, int theta_surge, int th
       [](const EstimateRecord& r) { return r.nav.dS_smooth_m; });
   add(out, "dtheta_smooth_rad", "rad", "heading increment Δθ_k from the smoothed heading",
       [](const EstimateRecord& r) { return r.nav.dtheta_smooth_rad; });
+  add_truth(out);
   for (int est = kFirstFilter; est < kEstimatorCount; ++est) add_status(out, est);
   add_navigation_status(out, false);
   if (!trace) return out;
@@ -162,6 +220,8 @@ std::vector<EstimateColumn> navigation_sample_columns() {
   add_navigation(out, false);
   add_navigation(out, true);
   add_navigation_status(out, true);
+  for (int sensor = 0; sensor < kNavigationSensors; ++sensor)
+    add_updates(out, static_cast<NavigationSensor>(sensor));
   return out;
 }
 

@@ -1,8 +1,9 @@
 #pragma once
 // The one column table of estimates.csv: it writes both the header and every row, so the two
 // cannot drift apart. Columns are grouped: the step and its times, then per estimator (measured,
-// AIE, KF, augmented KF) its increments, inputs, heading and track, then the filters' status
-// words, then (--trace) the AIE's innovations and coefficients. docs/outputs.md lists them.
+// AIE, KF, augmented KF) its increments, inputs, heading and track, then the navigation filter
+// and its smoother, the log's truth (true_*), the filters' status words, then (--trace) the AIE's
+// innovations and coefficients. docs/outputs.md lists them.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -22,7 +23,9 @@ struct EstimateRecord {
   double t_s = 0.0;
   double log_time_s = 0.0;  ///< t_s on the log's own clock (GridStep::log_time_s)
   StepEstimates e;
-  NavigationEstimates nav;                        ///< the navigation filter and its smoother
+  NavigationEstimates nav;  ///< the navigation filter and its smoother
+  /// navigation_samples.csv's rows: each sensor's update at the row's time (null: none).
+  const NavigationUpdates* updates = nullptr;
   std::array<double, 2 * kMaxThetaSize> theta{};  ///< surge θ then heading θ (--trace)
 };
 

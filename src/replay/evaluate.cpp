@@ -71,11 +71,12 @@ EvaluateResult run_evaluate(const Config& config, const EvaluateOptions& options
     for (std::size_t i = 0; i < pipelines.size(); ++i) {
       const char* name = surge_measurement_name(pipelines[i]->truth().surge_measurement);
       result.json[name] = truth[i];
-      result.table += pipelines[i]->truth().table() + navigation[i]->evaluation().table() + "\n";
+      result.table += navigation[i]->evaluation().table() + pipelines[i]->truth().table() + "\n";
     }
   } else {
     result.json = truth.front();
-    result.table = pipelines.front()->truth().table() + navigation.front()->evaluation().table();
+    // The navigation results first: they are the ones to use (README, docs/navigation.md).
+    result.table = navigation.front()->evaluation().table() + pipelines.front()->truth().table();
   }
   return result;
 }

@@ -96,8 +96,10 @@ std::string TruthEvaluation::table() const {
       std::snprintf(buffer, sizeof buffer, "%12s", "-");
     return std::string(buffer);
   };
-  std::snprintf(line, sizeof line, "surge measurement: %s, %lld grid steps\n",
-                surge_measurement_name(surge_measurement), static_cast<long long>(steps));
+  std::snprintf(
+      line, sizeof line,
+      "increment filters (the paper's reconstruction); surge measurement: %s, %lld grid steps\n",
+      surge_measurement_name(surge_measurement), static_cast<long long>(steps));
   out += line;
   std::snprintf(line, sizeof line, "%-16s%12s%12s%12s%12s   %s\n", "RMS error", "meas", "aie", "kf",
                 "augkf", "steps used/skipped (meas, aie)");

@@ -1,6 +1,8 @@
 #include "replay/navigation_samples.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <utility>
@@ -23,6 +25,26 @@ std::int64_t NavigationTrack::sample_rows() const {
 
 NavigationSampleRow NavigationTrack::sample_row(std::int64_t i) { return every_sample_->row(i); }
 
+NavigationUpdates NavigationSamples::no_updates() {
+  constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+  NavigationUpdates out;
+  for (NavigationUpdate& update : out) update = {{kNone, kNone}, {kNone, kNone}, kNone, kNone};
+  return out;
+}
+
+void NavigationSamples::note_update(const Filter& filter, NavigationSensor sensor, double scale) {
+  NavigationUpdate& update = pending_[sensor];
+  const auto& innovation = filter.innovation(sensor);
+  const auto& covariance = filter.innovation_covariance(sensor);
+  const int size = sensor == kSensorGps || sensor == kSensorVelocity ? 2 : 1;
+  for (int i = 0; i < size; ++i) {
+    update.innovation[i] = innovation(i) * scale;
+    update.sd[i] = std::sqrt(covariance(i, i)) * scale;
+  }
+  update.nis = filter.nis(sensor);
+  update.gate = detail::navigation_gate(filter.settings(), sensor).threshold;
+}
+
 NavigationSamples::NavigationSamples(std::size_t chunk, ToPoint point)
     : point_(std::move(point)), records_(chunk), rows_(chunk) {}
 
@@ -40,6 +62,7 @@ NavigationSamples::Entry NavigationSamples::pack(const Filter::Record& r, Status
   }
   e.status = status;
   e.k = k;
+  e.updates = no_updates();
   return e;
 }
 
@@ -60,7 +83,10 @@ NavigationSamples::Filter::Record NavigationSamples::unpack(const Entry& e) {
 }
 
 void NavigationSamples::add(const Filter::Record& record, Status status, std::int64_t k) {
-  records_.push_back(pack(record, status, k));
+  Entry entry = pack(record, status, k);
+  entry.updates = pending_;
+  pending_ = no_updates();
+  records_.push_back(entry);
 }
 
 void NavigationSamples::push_row(const Entry& entry, const Filter::Record& record,
@@ -70,6 +96,7 @@ void NavigationSamples::push_row(const Entry& entry, const Filter::Record& recor
   row.nav = point_(record.filtered_state(), record.filtered_cov());
   row.nav.status = entry.status;
   row.smooth = smooth;
+  row.updates = entry.updates;
   rows_.push_back(row);
 }
 

@@ -34,6 +34,10 @@ class NavigationSamples {
   /// Each forward record, in time order, as given to GridSmoother::add: `status`, the bits its
   /// prediction and updates raised; `k`, its grid step or -1.
   void add(const Filter::Record& record, Status status, std::int64_t k);
+  /// A sensor's update (fused or rejected) at the filter's current time, before that time's
+  /// add(): its innovation, σ, NIS and gate, the angles' scaled by `scale` (to degrees). The
+  /// last update of a sensor at one time is the one kept.
+  void note_update(const Filter& filter, NavigationSensor sensor, double scale);
 
   /// In the grid smoother's backward pass, for each grid step k from the last to the first,
   /// with its smoothed estimate: the row of k, then the rows of the records before it back to
@@ -53,6 +57,7 @@ class NavigationSamples {
     double transition[detail::kNavTransitionPatternSize];
     Status status;
     std::int64_t k;
+    NavigationUpdates updates;
   };
   static Entry pack(const Filter::Record& record, Status status, std::int64_t k);
   static Filter::Record unpack(const Entry& entry);
@@ -64,7 +69,10 @@ class NavigationSamples {
  private:
   void push_row(const Entry& entry, const Filter::Record& record, const NavigationPoint& smooth);
 
+  static NavigationUpdates no_updates();
+
   ToPoint point_;
+  NavigationUpdates pending_ = no_updates();  ///< the updates at the filter's current time
   SpillArray<Entry> records_;
   SpillArray<NavigationSampleRow> rows_;  ///< in reverse time order
   std::int64_t cursor_ = -1;              ///< the next record back

@@ -176,6 +176,7 @@ void NavigationTrack::note(NavigationSensor sensor, long long before, double sca
     statistics.innovation.add(innovation(1) * scale);
   statistics.nis_sum += filter_.nis(sensor);
   ++statistics.nis_count;
+  if (every_sample_) every_sample_->note_update(filter_, sensor, scale);
 }
 
 void NavigationTrack::fuse(const LogSample& sample) {

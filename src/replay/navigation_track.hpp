@@ -106,12 +106,23 @@ struct NavigationEstimates {
   double dS_smooth_m = 0.0, dtheta_smooth_rad = 0.0;  ///< NaN at k = 0
 };
 
+/// One sensor's update at a filter time (navigation_samples.csv), in the sensor's display unit
+/// (m, deg, m/s): the innovation ν, the square roots of the diagonal of its covariance S, the
+/// NIS νᵀ S⁻¹ ν and the χ² gate it was tested against. NaN where the sensor had no update (and
+/// in [1] for the scalar sensors).
+struct NavigationUpdate {
+  std::array<double, 2> innovation{}, sd{};
+  double nis = 0.0, gate = 0.0;
+};
+using NavigationUpdates = std::array<NavigationUpdate, kNavigationSensors>;
+
 /// One filter time of navigation_samples.csv (--every-sample): both estimates there.
 struct NavigationSampleRow {
   double t_s = 0.0;  ///< the filter time, on the grid's clock (GridStep::t_s)
   /// Forward: the filtered estimate; status: the bits its prediction and updates raised.
   /// Smooth: the RTS estimate; status: its backward step's.
   NavigationPoint nav, smooth;
+  NavigationUpdates updates{};  ///< each sensor's update at this time
 };
 
 class NavigationSamples;  // replay/navigation_samples.hpp

@@ -116,6 +116,15 @@ const StepEstimates& ReplayPipeline::step(const GridStep& g) {
       }
     }
   }
+  e.truth.north_m = g.true_north_m;
+  e.truth.east_m = g.true_east_m;
+  e.truth.heading_deg =
+      std::isfinite(g.true_heading_rad) ? degrees_0_360(g.true_heading_rad) : kNaN;
+  e.truth.speed_mps = g.true_speed_mps;
+  e.truth.lat_deg = kNaN;
+  e.truth.lon_deg = kNaN;
+  if (geodetic_ && std::isfinite(g.true_north_m) && std::isfinite(g.true_east_m))
+    plane_->reverse(g.true_north_m, g.true_east_m, e.truth.lat_deg, e.truth.lon_deg);
   evaluate(g);
   previous_ = g;
   ++steps_;

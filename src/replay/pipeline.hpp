@@ -50,6 +50,12 @@ struct StepEstimates {
   Channel surge, heading;
   // Tracks, per estimator ([kMeasured] = the measured, interpolated positions).
   std::array<double, kEstimatorCount> heading_deg{}, north_m{}, east_m{}, lat_deg{}, lon_deg{};
+  /// The log's ground truth at this step, for the outputs' figures (NaN where the log has none).
+  struct Truth {
+    double north_m = 0.0, east_m = 0.0, lat_deg = 0.0, lon_deg = 0.0, heading_deg = 0.0,
+           speed_mps = 0.0;
+  };
+  Truth truth;
 };
 
 /// With kf.input = "command" the log must have the channel's command column: InputError naming

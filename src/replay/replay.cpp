@@ -16,6 +16,7 @@
 #include "replay/navigation_thread.hpp"
 #include "replay/navigation_track.hpp"
 #include "replay/pipeline.hpp"
+#include "replay/results_order.hpp"
 #include "replay/writer.hpp"
 
 namespace jaia_aie {
@@ -50,29 +51,6 @@ nlohmann::json input_json(const LogSummary& log) {
           {"first_grid_time_s", log.first_grid_time_s},
           {"gaps", log.gaps},
           {"grid_steps_skipped", log.grid_steps_skipped}};
-}
-
-const char* const kTrackNames[kTrackCount] = {"measured",           "AIE",
-                                              "KF (nominal input)", "augmented KF",
-                                              "navigation filter",  "navigation smoother"};
-
-const char* track_estimator_name(int track) {
-  return track == kNavTrack ? "nav" : track == kSmoothTrack ? "smooth" : estimator_name(track);
-}
-
-void write_track(std::array<TrackSpool, kTrackCount>& tracks, AtomicOutputFile& file) {
-  std::ostream& track = file.stream();
-  track << "{\"type\":\"FeatureCollection\",\"features\":[\n";
-  for (int est = 0; est < kTrackCount; ++est) {
-    track << (est > 0 ? ",\n" : "") << "{\"type\":\"Feature\",\"properties\":{\"name\":\""
-          << kTrackNames[est] << "\",\"estimator\":\"" << track_estimator_name(est)
-          << "\",\"points\":" << tracks[est].points() << ",\"log_time_s\":[";
-    tracks[est].copy_times_to(track);
-    track << "]},\"geometry\":{\"type\":\"LineString\",\"coordinates\":[";
-    tracks[est].copy_coordinates_to(track);
-    track << "]}}";
-  }
-  track << "\n]}\n";
 }
 
 /// "aie surge: input_runaway on 12 of 600 steps" for each fault bit (not the informational
@@ -264,6 +242,7 @@ nlohmann::json write_navigation_samples(NavigationTrack& navigation, double firs
     record.log_time_s = first_grid_time_s + row.t_s;  // as GridStep::log_time_s
     record.nav.nav = row.nav;
     record.nav.smooth = row.smooth;
+    record.updates = &row.updates;
     append_estimates_row(out, columns, record, &counts);
     if (out.size() > kSamplesFlushBytes) {
       file.stream().write(out.data(), static_cast<std::streamsize>(out.size()));
@@ -305,7 +284,7 @@ void commit_file_set(const std::filesystem::path& dir, AtomicOutputFile* estimat
     std::remove((dir / "navigation_samples.csv").string().c_str());
   }
   summary["files"] = files;
-  write_file_atomically((dir / "summary.json").string(), dump_json(summary, 2) + "\n");
+  write_file_atomically((dir / "summary.json").string(), results_json_text(summary) + "\n");
 }
 
 }  // namespace
@@ -365,7 +344,7 @@ ReplayResult run_replay(const Config& config, const ReplayOptions& options) {
   }
 
   AtomicOutputFile track_file((dir / "track.geojson").string());
-  write_track(tracks, track_file);
+  write_track_geojson(tracks, track_file.stream());
   result.summary = pass.summary(config);
   std::unique_ptr<AtomicOutputFile> samples_file;
   if (options.every_sample) {

@@ -83,6 +83,45 @@ void TrackSpool::copy(std::FILE* file, std::ostream& out) {
   if (std::ferror(file)) throw InputError("cannot read back the temporary track file");
 }
 
+namespace {
+
+struct TrackFeature {
+  int track;
+  const char* name;
+  const char* estimator;  ///< the estimator's name in estimates.csv's columns
+  const char* layer;
+};
+
+// The file order: what a reader should look at first comes first.
+constexpr TrackFeature kTrackFeatures[kTrackCount] = {
+    {kSmoothTrack, "navigation smoother", "smooth", "navigation"},
+    {kNavTrack, "navigation filter", "nav", "navigation"},
+    {kTruthTrack, "truth", "true", "truth"},
+    {kMeasured, "measured", "meas", "measurement"},
+    {kAie, "AIE reconstruction (paper)", "aie", "reconstruction"},
+    {kKf, "KF (nominal input) reconstruction (paper)", "kf", "reconstruction"},
+    {kAugKf, "augmented KF reconstruction (paper)", "augkf", "reconstruction"}};
+
+}  // namespace
+
+void write_track_geojson(std::array<TrackSpool, kTrackCount>& tracks, std::ostream& out) {
+  out << "{\"type\":\"FeatureCollection\",\"features\":[\n";
+  bool first = true;
+  for (const TrackFeature& feature : kTrackFeatures) {
+    TrackSpool& spool = tracks[feature.track];
+    if (feature.track == kTruthTrack && spool.points() == 0) continue;  // a log without truth
+    out << (first ? "" : ",\n") << "{\"type\":\"Feature\",\"properties\":{\"name\":\""
+        << feature.name << "\",\"estimator\":\"" << feature.estimator << "\",\"layer\":\""
+        << feature.layer << "\",\"points\":" << spool.points() << ",\"log_time_s\":[";
+    first = false;
+    spool.copy_times_to(out);
+    out << "]},\"geometry\":{\"type\":\"LineString\",\"coordinates\":[";
+    spool.copy_coordinates_to(out);
+    out << "]}}";
+  }
+  out << "\n]}\n";
+}
+
 EstimatesWriter::EstimatesWriter(const std::vector<EstimateColumn>& columns, std::ostream& out,
                                  std::array<TrackSpool, kTrackCount>& tracks)
     : non_finite_(columns.size()) {
@@ -192,6 +231,7 @@ void EstimatesWriter::format(const EstimateBatch& batch, const std::vector<Estim
     formatter.tracks[kNavTrack].add(record.nav.nav.lon_deg, record.nav.nav.lat_deg, time_json);
     formatter.tracks[kSmoothTrack].add(record.nav.smooth.lon_deg, record.nav.smooth.lat_deg,
                                        time_json);
+    formatter.tracks[kTruthTrack].add(record.e.truth.lon_deg, record.e.truth.lat_deg, time_json);
   }
 }
 

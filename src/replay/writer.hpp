@@ -22,9 +22,12 @@
 
 namespace jaia_aie {
 
-/// The tracks of track.geojson: one per estimator, then the navigation filter and its smoother.
+/// The tracks spooled for track.geojson: one per estimator (indexed as they are), then the
+/// navigation filter, its smoother and the log's truth. write_track_geojson orders them for the
+/// reader: the navigation layer first, the increment filters' reconstructions last.
 inline constexpr int kNavTrack = kEstimatorCount, kSmoothTrack = kEstimatorCount + 1;
-inline constexpr int kTrackCount = kEstimatorCount + 2;
+inline constexpr int kTruthTrack = kEstimatorCount + 2;
+inline constexpr int kTrackCount = kEstimatorCount + 3;
 
 struct EstimateBatch {
   std::vector<EstimateRecord> records = std::vector<EstimateRecord>(512);
@@ -82,6 +85,11 @@ class TrackSpool {
   std::FILE* times_ = nullptr;
   std::int64_t points_ = 0;
 };
+
+/// track.geojson's FeatureCollection (docs/outputs.md): the smoother, the navigation filter, the
+/// truth (when the log has it), the measured fixes, then the increment filters' reconstructed
+/// tracks; each feature's "layer" says which group it is in.
+void write_track_geojson(std::array<TrackSpool, kTrackCount>& tracks, std::ostream& out);
 
 /// estimates.csv written by two formatting threads: the reader's thread fills records, the
 /// formatters format them (header, then rows, in order) into `out` and feed the tracks.

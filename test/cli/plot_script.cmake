@@ -21,7 +21,7 @@ run("${JAIA_AIE}" simulate --mission zigzag --seed 3 --duration 120 -o "${WORK_D
 run("${JAIA_AIE}" replay "${WORK_DIR}/log.csv" -o "${WORK_DIR}/out" --trace --quiet)
 run(${python} "${SOURCE_DIR}/scripts/plot.py" "${WORK_DIR}/out")
 foreach(figure surge_theta heading_theta surge_input heading_input surge_increments
-               heading_increments heading track)
+               heading_increments heading track reconstruction)
   set(path "${WORK_DIR}/out/${figure}.png")
   if(NOT EXISTS "${path}")
     message(FATAL_ERROR "plot.py did not write ${path}")

@@ -4,6 +4,7 @@
 // output set only with the flag.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -223,6 +224,125 @@ TEST(NavigationSamples, PackedEntriesRestoreTheRecordsExactly) {
   }
 }
 
+/// Each distinct filter time's last update per sensor, read from an independent forward pass
+/// (the same calls as forward_records) right after each fuse: what navigation_samples.csv's
+/// innovation_*, sd_innovation_*, nis_* and gate_* cells must hold (angles in degrees).
+std::vector<NavigationUpdates> reference_updates(const Config& config, const CircleLog& log) {
+  Filter filter(navigation_settings(config));
+  const LocalPlane plane(log.grid[0].origin_lat_deg, log.grid[0].origin_lon_deg);
+  std::vector<NavigationUpdates> out;
+  NavigationUpdates pending;
+  const double none = std::nan("");
+  auto clear = [&] {
+    for (NavigationUpdate& u : pending) u = {{none, none}, {none, none}, none, none};
+  };
+  clear();
+  bool started = false;
+  auto advance = [&](double t) {
+    if (started && t > filter.time()) {
+      out.push_back(pending);
+      clear();
+    }
+    started = true;
+    filter.predict_to(t);
+  };
+  auto capture = [&](NavigationSensor sensor, long long before, double scale, double gate) {
+    const NavigationSensorCounts& c = filter.counts(sensor);
+    if (c.fused + c.rejected == before) return;
+    NavigationUpdate& u = pending[sensor];
+    const int size = sensor == kSensorGps || sensor == kSensorVelocity ? 2 : 1;
+    for (int i = 0; i < size; ++i) {
+      u.innovation[i] = filter.innovation(sensor)(i) * scale;
+      u.sd[i] = std::sqrt(filter.innovation_covariance(sensor)(i, i)) * scale;
+    }
+    u.nis = filter.nis(sensor);
+    u.gate = gate;
+  };
+  auto used = [&](NavigationSensor sensor) {
+    return filter.counts(sensor).fused + filter.counts(sensor).rejected;
+  };
+  std::size_t next = 0;
+  for (std::size_t k = 0; k < log.grid.size(); ++k) {
+    for (; next < log.samples.size() && log.samples[next].t_s <= log.grid[k].t_s; ++next) {
+      const LogSample& sample = log.samples[next];
+      advance(sample.t_s);
+      const bool pair = config.navigation.velocity_vector && sample.kind == LogSample::kSog &&
+                        next + 1 < log.samples.size() &&
+                        log.samples[next + 1].kind == LogSample::kCog &&
+                        log.samples[next + 1].t_s == sample.t_s;
+      if (pair) {
+        const long long before = used(kSensorVelocity);
+        const double course = log.samples[++next].a * kRadiansPerDegree;
+        const double sd = config.navigation.sog_sd_mps;
+        filter.fuse_ground_velocity(sample.a * std::cos(course), sample.a * std::sin(course),
+                                    sd * sd);
+        capture(kSensorVelocity, before, 1.0, kChiSquare999TwoDof);
+        continue;
+      }
+      const bool fix = sample.kind == LogSample::kFix;
+      const NavigationSensor sensor = fix ? kSensorGps : kSensorHeading;
+      EXPECT_TRUE(fix || sample.kind == LogSample::kHeading);  // the circle's other kinds
+      const long long before = used(sensor);
+      fuse_sample(filter, config.navigation, plane, sample);
+      capture(sensor, before, fix ? 1.0 : kDegreesPerRadian,
+              fix ? kChiSquare999TwoDof : kChiSquare999OneDof);
+    }
+    advance(log.grid[k].t_s);
+    filter.set_inputs(log.surge_input[k], log.yaw_input[k]);
+  }
+  out.push_back(pending);
+  return out;
+}
+
+// navigation_samples.csv's per-update cells: each filter time's innovations, their σ, the NIS
+// and the gate are the filter's own (an independent pass read after each fuse), at that time's
+// row only; a scalar sensor's NIS is (ν/σ)².
+TEST(NavigationSamples, EachUpdatesInnovationNisAndGateAtItsTime) {
+  const Config config = default_config();  // SOG and COG fused as one velocity vector
+  const CircleLog log = circle_log(60);
+  NavigationTrack track(config, true, 7);
+  track.keep_every_sample();
+  std::size_t next = 0;
+  for (std::size_t k = 0; k < log.grid.size(); ++k) {
+    for (; next < log.samples.size() && log.samples[next].t_s <= log.grid[k].t_s; ++next)
+      track.add_sample(log.samples[next]);
+    track.step(log.grid[k]);
+    track.hold_inputs(inputs_at(log, k));
+  }
+  track.smooth();
+  const std::vector<NavigationUpdates> reference = reference_updates(config, log);
+  ASSERT_EQ(track.sample_rows(), static_cast<std::int64_t>(reference.size()));
+  std::array<int, kNavigationSensors> updates{};
+  for (std::size_t i = 0; i < reference.size(); ++i) {
+    const NavigationSampleRow row = track.sample_row(static_cast<std::int64_t>(i));
+    for (int sensor = 0; sensor < kNavigationSensors; ++sensor) {
+      const NavigationUpdate& want = reference[i][sensor];
+      const NavigationUpdate& got = row.updates[sensor];
+      // Bit for bit: the same filter and calls; NaN (no update) compared as NaN.
+      auto same = [](double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; };
+      for (int j = 0; j < 2; ++j) {
+        EXPECT_TRUE(same(got.innovation[j], want.innovation[j])) << i << " " << sensor;
+        EXPECT_TRUE(same(got.sd[j], want.sd[j])) << i << " " << sensor;
+      }
+      EXPECT_TRUE(same(got.nis, want.nis)) << i << " " << sensor;
+      EXPECT_TRUE(same(got.gate, want.gate)) << i << " " << sensor;
+      if (std::isnan(got.nis)) continue;
+      ++updates[sensor];
+      if (sensor == kSensorHeading) {
+        // S is 1×1: νᵀS⁻¹ν = (ν/√S)²; the filter's LDLᵀ solve rounds differently (1e-12).
+        const double ratio = got.innovation[0] / got.sd[0];
+        EXPECT_NEAR(got.nis, ratio * ratio, 1e-12 * (1.0 + ratio * ratio)) << i;
+      }
+    }
+  }
+  // Every fix, compass sample and SOG/COG pair of the circle is an update at its own time.
+  EXPECT_GT(updates[kSensorGps], 100);
+  EXPECT_GT(updates[kSensorHeading], 100);
+  EXPECT_GT(updates[kSensorVelocity], 100);
+  EXPECT_EQ(updates[kSensorSog], 0);
+  EXPECT_EQ(updates[kSensorCog], 0);
+}
+
 TEST(NavigationSamples, WithoutTheFlagNoRows) {
   const Config config = default_config();
   const CircleLog log = circle_log(20);
@@ -272,7 +392,42 @@ TEST(Replay, EverySampleFileIsOfTheSetOnlyWithTheFlag) {
     if (name.find("_nav_") != std::string::npos || name.find("_smooth_") != std::string::npos ||
         name == "status_nav" || name == "status_smooth")
       if (name != "dS_smooth_m" && name != "dtheta_smooth_rad") expected.push_back(name);
-  EXPECT_EQ(samples[0], expected);
+  // Then each sensor's per-update columns (innovations, their σ, NIS, gate).
+  ASSERT_GT(samples[0].size(), expected.size());
+  EXPECT_EQ(std::vector<std::string>(samples[0].begin(),
+                                     samples[0].begin() + static_cast<long>(expected.size())),
+            expected);
+  for (std::size_t c = expected.size(); c < samples[0].size(); ++c) {
+    const std::string& name = samples[0][c];
+    EXPECT_TRUE(name.rfind("innovation_", 0) == 0 || name.rfind("sd_innovation_", 0) == 0 ||
+                name.rfind("nis_", 0) == 0 || name.rfind("gate_", 0) == 0)
+        << name;
+  }
+  // Each sensor's updates in the file are those summary.json counts and averages (the
+  // summary's from its own accumulators over the run, the file's from the rows).
+  for (const char* sensor : kNavigationSensorNames) {
+    const auto nis =
+        static_cast<std::size_t>(column_index(samples[0], std::string("nis_") + sensor));
+    double sum = 0.0;
+    std::int64_t count = 0;
+    for (std::size_t i = 1; i < samples.size(); ++i)
+      if (!samples[i][nis].empty()) {
+        sum += std::stod(samples[i][nis]);
+        ++count;
+      }
+    const auto& statistics = result.summary["navigation"]["sensors"][sensor];
+    EXPECT_EQ(count,
+              statistics["fused"].get<std::int64_t>() + statistics["rejected"].get<std::int64_t>())
+        << sensor;
+    if (std::string(sensor) == "gps" || std::string(sensor) == "heading") {
+      EXPECT_GT(count, 0) << sensor;
+    }
+    if (count == 0) continue;
+    // The cells are printed shortest round-trip: the mean is the summary's to round-off.
+    EXPECT_NEAR(sum / static_cast<double>(count), statistics["mean_nis"].get<double>(),
+                1e-9 * statistics["mean_nis"].get<double>())
+        << sensor;
+  }
 
   // One row per forward record, in time order, every cell a finite number (geodetic log).
   const auto& summary = result.summary;
@@ -280,7 +435,7 @@ TEST(Replay, EverySampleFileIsOfTheSetOnlyWithTheFlag) {
             summary["navigation"]["forward_records"].get<std::int64_t>());
   EXPECT_EQ(summary["navigation_samples"]["rows"].get<std::size_t>(), samples.size() - 1);
   for (std::size_t i = 1; i < samples.size(); ++i) {
-    ASSERT_EQ(samples[i].size(), expected.size()) << i;
+    ASSERT_EQ(samples[i].size(), samples[0].size()) << i;
     for (std::size_t c = 0; c < expected.size(); ++c)
       EXPECT_TRUE(finite_number(samples[i][c])) << i << " " << expected[c] << " " << samples[i][c];
     if (i > 1) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -205,8 +206,9 @@ TEST(Replay, WritesEstimatesSummaryAndTrack) {
   ASSERT_GE(header.size(), leading.size());
   for (std::size_t i = 0; i < leading.size(); ++i) EXPECT_EQ(header[i], leading[i]);
   auto group_of = [](const std::string& name) {
-    if (name.rfind("status_", 0) == 0) return 6;
-    if (name.rfind("z_", 0) == 0 || name.rfind("theta_", 0) == 0) return 7;
+    if (name.rfind("true_", 0) == 0) return 6;
+    if (name.rfind("status_", 0) == 0) return 7;
+    if (name.rfind("z_", 0) == 0 || name.rfind("theta_", 0) == 0) return 8;
     for (const auto& [tag, group] : {std::pair<const char*, int>{"_smooth", 5},
                                      {"_nav", 5},
                                      {"_augkf", 4},
@@ -254,11 +256,15 @@ TEST(Replay, WritesEstimatesSummaryAndTrack) {
   std::ifstream track_file(dir.file("out/track.geojson"));
   const auto track = nlohmann::json::parse(track_file);
   EXPECT_EQ(track["type"], "FeatureCollection");
-  ASSERT_EQ(track["features"].size(), 6u);
-  const char* estimators[] = {"meas", "aie", "kf", "augkf", "nav", "smooth"};
-  for (int i = 0; i < 6; ++i) {
+  // The navigation layer first, the truth, the fixes, then the paper's reconstructions.
+  ASSERT_EQ(track["features"].size(), 7u);
+  const char* estimators[] = {"smooth", "nav", "true", "meas", "aie", "kf", "augkf"};
+  const char* layers[] = {"navigation",     "navigation",     "truth",         "measurement",
+                          "reconstruction", "reconstruction", "reconstruction"};
+  for (int i = 0; i < 7; ++i) {
     const auto& feature = track["features"][i];
     EXPECT_EQ(feature["properties"]["estimator"], estimators[i]);
+    EXPECT_EQ(feature["properties"]["layer"], layers[i]);
     EXPECT_EQ(feature["geometry"]["type"], "LineString");
     EXPECT_EQ(feature["properties"]["points"], feature["geometry"]["coordinates"].size());
     EXPECT_EQ(feature["properties"]["log_time_s"].size(),
@@ -267,7 +273,68 @@ TEST(Replay, WritesEstimatesSummaryAndTrack) {
     EXPECT_NEAR(first[0].get<double>(), -71.0589, 1e-3);  // [lon, lat]
     EXPECT_NEAR(first[1].get<double>(), 42.3601, 1e-3);
   }
-  EXPECT_EQ(track["features"][1]["properties"]["points"], static_cast<int>(rows.size()) - 1);
+  EXPECT_EQ(track["features"][4]["properties"]["points"], static_cast<int>(rows.size()) - 1);
+}
+
+// The figures' truth: estimates.csv's true_* columns are the log's truth resampled onto the grid
+// (the same numbers the errors in summary.json are computed from), and the truth's track in
+// track.geojson is those positions; a log without truth has empty cells and no truth feature.
+TEST(Replay, WritesTheTruthForTheFigures) {
+  for (const bool truth : {true, false}) {
+    ScratchDir dir;
+    SyntheticLogOptions log;
+    log.rows = 200;
+    log.truth = truth;
+    ReplayOptions options;
+    options.log_path = write_synthetic_log_file(dir.file("sim.csv"), log);
+    options.output_dir = dir.file("out");
+    options.warnings = false;
+    run_replay(default_config(), options);
+    const auto rows = read_csv(dir.file("out/estimates.csv"));
+    const auto& header = rows[0];
+    const auto north = column_index(header, "true_north_m");
+    const auto smooth_north = column_index(header, "north_smooth_m");
+    const auto lat = column_index(header, "true_lat_deg");
+    std::ifstream track_file(dir.file("out/track.geojson"));
+    const auto track = nlohmann::json::parse(track_file);
+    bool has_truth_feature = false;
+    for (const auto& feature : track["features"])
+      if (feature["properties"]["estimator"] == "true") {
+        has_truth_feature = true;
+        ASSERT_EQ(feature["geometry"]["coordinates"].size(), rows.size() - 1);
+        // The feature's latitude is the column's (both printed shortest round-trip).
+        EXPECT_EQ(feature["geometry"]["coordinates"][10][1].get<double>(),
+                  std::stod(rows[11][lat]));
+      }
+    EXPECT_EQ(has_truth_feature, truth);
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+      if (!truth) {
+        EXPECT_EQ(rows[i][north], "");
+        continue;
+      }
+      // The smoother follows the truth within a metre or so (fixes of σ = 0.5 m per axis); 10 m
+      // leaves room for its start-up, while another quantity (the origin, an east) would not fit.
+      EXPECT_NEAR(std::stod(rows[i][north]), std::stod(rows[i][smooth_north]), 10.0) << i;
+    }
+  }
+}
+
+// summary.json opens with the navigation results: the errors against the truth, the smoother's
+// and the filter's before the increment filters'.
+TEST(Replay, SummaryOpensWithTheNavigationResults) {
+  ScratchDir dir;
+  run_replay(default_config(), synthetic_replay_options(dir));
+  std::ifstream file(dir.file("out/summary.json"));
+  const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const auto ordered = nlohmann::ordered_json::parse(text);
+  ASSERT_EQ(ordered.begin().key(), "truth");
+  EXPECT_EQ(std::next(ordered.begin()).key(), "navigation");
+  const auto& position = ordered["truth"]["rmse"]["position_m"];
+  std::vector<std::string> keys;
+  for (auto it = position.begin(); it != position.end(); ++it) keys.push_back(it.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"smooth", "nav", "meas", "aie", "augkf", "kf"}));
+  EXPECT_EQ(ordered["truth"].begin().key(), "rmse");
+  EXPECT_EQ(nlohmann::json::parse(text), nlohmann::json(ordered));  // the same document
 }
 
 TEST(Replay, FailureLeavesNoFinishedLookingFile) {

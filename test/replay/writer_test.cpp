@@ -70,6 +70,10 @@ EstimateRecord draw_record(RandomStream& random, std::int64_t k) {
   const bool smooth_missing = k < 1500;
   r.nav.smooth.lat_deg = smooth_missing ? kNaN : 42.36 + 1e-3 * random.normal();
   r.nav.smooth.lon_deg = smooth_missing ? kNaN : -71.06 + 1e-3 * random.normal();
+  // The truth: missing on a run of records in the middle (as a log whose truth stops).
+  const bool truth_missing = k >= 4000 && k < 6000;
+  r.e.truth.lat_deg = truth_missing ? kNaN : 42.36 + 1e-3 * random.normal();
+  r.e.truth.lon_deg = truth_missing ? kNaN : -71.06 + 1e-3 * random.normal();
   r.nav.dS_smooth_m = draw_value(random);
   r.nav.dtheta_smooth_rad = draw_value(random);
   for (double& theta : r.theta) theta = draw_value(random);
@@ -95,9 +99,11 @@ Expected format_in_order(const std::vector<EstimateColumn>& columns,
     for (int track = 0; track < kTrackCount; ++track) {
       const double lon = track == kNavTrack      ? r.nav.nav.lon_deg
                          : track == kSmoothTrack ? r.nav.smooth.lon_deg
+                         : track == kTruthTrack  ? r.e.truth.lon_deg
                                                  : r.e.lon_deg[track];
       const double lat = track == kNavTrack      ? r.nav.nav.lat_deg
                          : track == kSmoothTrack ? r.nav.smooth.lat_deg
+                         : track == kTruthTrack  ? r.e.truth.lat_deg
                                                  : r.e.lat_deg[track];
       if (!std::isfinite(lon) || !std::isfinite(lat)) continue;
       const char* comma = out.points[track] > 0 ? "," : "";
@@ -135,6 +141,7 @@ TEST(EstimatesWriter, ManyBatchesComeOutAsFromOneFormatter) {
   }
   EXPECT_EQ(expected.points[kAugKf], 0);  // the edge cases the records were drawn for
   EXPECT_GT(expected.points[kSmoothTrack], 0);
+  EXPECT_GT(expected.points[kTruthTrack], 0);
   std::int64_t nan = 0, inf = 0;
   for (std::size_t c = 0; c < columns.size(); ++c) {
     EXPECT_EQ(writer.non_finite_counts()[c].nan, expected.non_finite[c].nan) << columns[c].name;
