@@ -88,11 +88,12 @@ def _drawn_estimate_column(name: str) -> bool:
     # are kept to place the log's true track in the same plane) and the AIE's theta coefficients.
     if name in ("lat_smooth_deg", "lon_smooth_deg"):
         return True
-    return not name.startswith(("lat_", "lon_", "theta_"))
+    return not name.startswith(("lat_", "lon_", "theta_")) and \
+        name not in ("true_lat_deg", "true_lon_deg")
 
 
 def _per_update_column(name: str) -> bool:
-    return name == "t_s" or name.startswith(("nis_", "innovation_"))
+    return name == "t_s" or name.startswith(("nis_", "innovation_", "sd_innovation_", "gate_"))
 
 
 def _log_extras(summary: Dict, directory: pathlib.Path, notes: List[str]) -> Optional[pd.DataFrame]:

@@ -21,6 +21,8 @@ BUCKETS = 1000
 TRACK_POINTS = 3000
 SCATTER_POINTS = 2000
 ELLIPSES = 40
+#: navigation_samples.csv's per-update columns: sensor -> the unit in its column names.
+SENSOR_UNITS = {"gps": "m", "heading": "deg", "sog": "mps", "cog": "deg", "velocity": "mps"}
 #: √χ²₂(0.95): the semi-axis of a 2-D 95 % ellipse in σ (axis-aligned: the files hold no
 #: north-east correlation).
 ELLIPSE_95 = math.sqrt(chi_square_quantile(0.95, 2))
@@ -134,6 +136,11 @@ class Builder:
                   legend_label=f"{LABELS[key]} ±2σ")
 
     def extras(self, name: str):
+        """(t, values) of a truth or command column: the truth from estimates.csv's true_*
+        columns (the replay's own resampling, any log format), else from the log itself."""
+        if name.startswith("true_") and self.r.has(name) and \
+                np.isfinite(self.r.column(name)).any():
+            return self.t, self.r.column(name)
         frame = self.r.log_extras
         if frame is None or name not in frame.columns or not frame[name].notna().any():
             return None
@@ -204,6 +211,9 @@ class Builder:
         smoother's own (lat, lon) -> (north, east) pairs: the replay's projection, not a second
         one (over a few km the fit's residual is far below a line's width)."""
         r = self.r
+        if r.has("true_north_m", "true_east_m") and np.isfinite(r.column("true_north_m")).any():
+            keep = stride_indices(len(self.t), TRACK_POINTS)  # the replay's own plane
+            return r.column("true_north_m")[keep], r.column("true_east_m")[keep]
         lat, lon = self.extras("true_lat_deg"), self.extras("true_lon_deg")
         needed = ("lat_smooth_deg", "lon_smooth_deg", "north_smooth_m", "east_smooth_m")
         if lat is None or lon is None or not r.has(*needed):
@@ -345,13 +355,18 @@ class Builder:
     # ---- innovations, residuals and status
 
     def innovations(self) -> List:
-        """Per sensor: the residual of each measurement against the forward filter (the files
-        hold no per-update innovation), the AIE's innovations with --trace, and any per-sample
-        innovation or NIS column a later version writes (nis_<sensor> with its χ² gate)."""
+        """Per sensor: the residual of each measurement against the forward filter on the grid,
+        the AIE's innovations with --trace, and the innovations and NIS of every update when
+        the replay wrote navigation_samples.csv (replay --every-sample)."""
         r = self.r
         noise = r.summary.get("navigation", {}).get("noise", {})
+        per_update = self._per_sample_statistics()
         out = []
-        if r.has("north_meas_m", "north_nav_m", "east_meas_m", "east_nav_m"):
+        # The grid residuals stand in for the innovations only when those are not in the files
+        # (each plot costs the page's open time; docs/report.md).
+        drawn = {fig.name.split("_", 1)[1] for fig in per_update}
+        if "gps" not in drawn and r.has("north_meas_m", "north_nav_m", "east_meas_m",
+                                        "east_nav_m"):
             fig = self.time_figure("residual_gps", "GPS: fix − forward estimate (per axis)",
                                    "residual (m)")
             sd = noise.get("gps_sd_m")
@@ -360,7 +375,7 @@ class Builder:
                 self.dots(fig, self.t, r.column(f"{axis}_meas_m") - r.column(f"{axis}_nav_m"),
                           "meas", axis, size=2, color=colour)
             out.append(self.finish(fig))
-        if r.has("heading_meas_deg", "heading_nav_deg"):
+        if "heading" not in drawn and r.has("heading_meas_deg", "heading_nav_deg"):
             fig = self.time_figure("residual_heading", "Compass − forward heading",
                                    "residual (deg)")
             self._limits(fig, noise.get("heading_sd_deg"), "±2 × heading_sd_deg")
@@ -374,8 +389,7 @@ class Builder:
                                        f"AIE {channel} innovation z (--trace)", f"z ({unit})")
                 self.dots(fig, self.t, r.column(f"z_{channel}"), "aie", size=2)
                 out.append(self.finish(fig))
-        out.extend(self._per_sample_statistics())
-        return out
+        return per_update + out
 
     def _limits(self, fig, sd, label):
         if isinstance(sd, (int, float)) and math.isfinite(sd):
@@ -385,33 +399,83 @@ class Builder:
             fig.title.text += f"  (dashed: {label} = ±{Z95 * sd:.3g})"
 
     def _per_sample_statistics(self) -> List:
-        """Columns named innovation_<sensor>... or nis_<sensor>, in estimates.csv or
-        navigation_samples.csv (the latter at every update)."""
-        frames = [(self.r.estimates, "grid")]
-        if self.r.samples is not None:
-            frames.append((self.r.samples, "every sample"))
-        gates = self.r.summary.get("navigation", {}).get("gates", {})
+        """Per sensor, from navigation_samples.csv (replay --every-sample): each update's
+        innovation(s) with the ±2σ of its covariance S, and its NIS against the gate it was
+        tested with; updates above the gate (rejected) in red. Decimated for display by
+        min/max buckets, so an outlier survives any zoom-out."""
+        frame = self.r.samples
+        if frame is None:
+            return []
+        t = frame["t_s"].to_numpy(float)
         out = []
-        for frame, where in frames:
-            t = frame["t_s"].to_numpy(float)
-            for name in frame.columns:
-                if not name.startswith(("nis_", "innovation_")):
-                    continue
-                values = frame[name].to_numpy(float)
-                fig = self.time_figure(f"{name}_{where.replace(' ', '_')}",
-                                       f"{name} ({where})", name)
-                self.dots(fig, t, values, "nav", name, size=2)
-                if name.startswith("nis_"):
-                    sensor = name[4:].split("_")[0]
-                    gate = gates.get(sensor, {}).get("threshold") if isinstance(
-                        gates.get(sensor), dict) else gates.get(sensor)
-                    if gate is None:  # the library's default: the χ² 99.9 % quantile
-                        gate = chi_square_quantile(0.999, 2 if sensor == "gps" else 1)
-                    fig.add_layout(Span(location=gate, dimension="width", line_color="#d62728",
-                                        line_dash="dashed"))
-                    fig.title.text += f"  (dashed: gate {gate:.3g})"
-                out.append(self.finish(fig))
+        for sensor, unit in SENSOR_UNITS.items():
+            if f"nis_{sensor}" not in frame.columns:
+                continue
+            nis = frame[f"nis_{sensor}"].to_numpy(float)
+            updated = np.isfinite(nis)
+            if not updated.any():
+                continue
+            gate = frame[f"gate_{sensor}"].to_numpy(float) if f"gate_{sensor}" in frame.columns \
+                else np.full(len(t), np.nan)
+            rejected = updated & (nis > gate)
+            fig = self.time_figure(f"innovation_{sensor}",
+                                   f"{sensor}: innovation ν per update, ±2σ of S (every sample)",
+                                   f"ν ({unit.replace('mps', 'm/s')})")
+            axes = [a for a in ("_north", "_east", "") if f"innovation_{sensor}{a}_{unit}" in
+                    frame.columns]
+            for axis, colour in zip(axes, ("#1f77b4", "#2ca02c")):
+                name = f"{sensor}{axis}_{unit}"
+                nu = frame[f"innovation_{name}"].to_numpy(float)
+                self._update_dots(fig, t[updated], nu[updated], axis[1:] if axis else "ν", colour)
+            for axis, colour in zip(axes, ("#1f77b4", "#2ca02c")):  # the bands over the dots
+                name, label = f"{sensor}{axis}_{unit}", axis[1:] if axis else "ν"
+                sd_name = f"sd_innovation_{name}"
+                if sd_name in frame.columns:
+                    sd = frame[sd_name].to_numpy(float)[updated]
+                    for sign in (-1.0, 1.0):
+                        keep = minmax_indices(sign * sd, BUCKETS)
+                        fig.line(t[updated][keep], sign * Z95 * sd[keep], color="#333",
+                                 line_dash="dashed" if colour == "#1f77b4" else "dotted",
+                                 line_width=1.5, legend_label=f"±2σ {label}")
+            # The axis spans 99.5 % of the innovations and their 2σ: the first update of a
+            # sensor (fused ungated from the prior's large σ) and far outliers would otherwise
+            # flatten the rest; those lie beyond the axis (pan or zoom out to see them).
+            spread = [np.abs(frame[c].to_numpy(float)[updated]) * (Z95 if c.startswith("sd_")
+                                                                    else 1.0)
+                      for c in frame.columns if c.endswith(f"{sensor}{axes[0]}_{unit}") or
+                      (len(axes) > 1 and c.endswith(f"{sensor}{axes[1]}_{unit}"))]
+            spread = np.concatenate(spread) if spread else np.zeros(0)
+            if np.isfinite(spread).any():
+                limit = 1.1 * float(np.nanpercentile(spread, 99.5))
+                if limit > 0:
+                    fig.y_range = Range1d(-limit, limit)
+            if rejected.any():
+                first = f"innovation_{sensor}{axes[0]}_{unit}"
+                nu = frame[first].to_numpy(float)
+                fig.scatter(t[rejected], nu[rejected], size=5, marker="x", color="#d62728",
+                            legend_label=f"rejected ({int(rejected.sum())})")
+            out.append(self.finish(fig))
+            fig = self.time_figure(f"nis_{sensor}", f"{sensor}: NIS νᵀS⁻¹ν per update and the "
+                                   "χ² gate (every sample)", "NIS")
+            self._update_dots(fig, t[updated], nis[updated], "NIS", "#e6820e")
+            if np.isfinite(gate[updated]).any():
+                keep = minmax_indices(gate[updated], BUCKETS)
+                fig.step(t[updated][keep], gate[updated][keep], mode="after", color="#d62728",
+                         line_dash="dashed", legend_label="gate")
+            # Linear up to 1.5 gates: what matters is the NIS near the gate; a rejection far
+            # above it is drawn at the top (its value is in the file and the hover).
+            top = 1.5 * float(np.nanmax(gate[updated])) if np.isfinite(gate[updated]).any() \
+                else float(np.nanpercentile(nis[updated], 99.0))
+            fig.y_range = Range1d(0.0, top)
+            if rejected.any():
+                fig.scatter(t[rejected], np.minimum(nis[rejected], top), size=5, marker="x",
+                            color="#d62728", legend_label=f"rejected ({int(rejected.sum())})")
+            out.append(self.finish(fig))
         return out
+
+    def _update_dots(self, fig, t, values, label, colour):
+        keep = minmax_indices(values, BUCKETS)
+        fig.scatter(t[keep], values[keep], size=2, color=colour, alpha=0.6, legend_label=label)
 
     def status_timeline(self):
         """Each status bit that fired, per filter, as bars over the times it was set."""
