@@ -401,7 +401,7 @@ class Builder:
     def _per_sample_statistics(self) -> List:
         """Per sensor, from navigation_samples.csv (replay --every-sample): each update's
         innovation(s) with the ±2σ of its covariance S, and its NIS against the gate it was
-        tested with; updates above the gate (rejected) in red. Decimated for display by
+        tested with; updates above the gate (rejected, or fused by a reset) in red. Decimated for display by
         min/max buckets, so an outlier survives any zoom-out."""
         frame = self.r.samples
         if frame is None:
@@ -418,43 +418,11 @@ class Builder:
             gate = frame[f"gate_{sensor}"].to_numpy(float) if f"gate_{sensor}" in frame.columns \
                 else np.full(len(t), np.nan)
             rejected = updated & (nis > gate)
-            fig = self.time_figure(f"innovation_{sensor}",
-                                   f"{sensor}: innovation ν per update, ±2σ of S (every sample)",
-                                   f"ν ({unit.replace('mps', 'm/s')})")
             axes = [a for a in ("_north", "_east", "") if f"innovation_{sensor}{a}_{unit}" in
                     frame.columns]
-            for axis, colour in zip(axes, ("#1f77b4", "#2ca02c")):
-                name = f"{sensor}{axis}_{unit}"
-                nu = frame[f"innovation_{name}"].to_numpy(float)
-                self._update_dots(fig, t[updated], nu[updated], axis[1:] if axis else "ν", colour)
-            for axis, colour in zip(axes, ("#1f77b4", "#2ca02c")):  # the bands over the dots
-                name, label = f"{sensor}{axis}_{unit}", axis[1:] if axis else "ν"
-                sd_name = f"sd_innovation_{name}"
-                if sd_name in frame.columns:
-                    sd = frame[sd_name].to_numpy(float)[updated]
-                    for sign in (-1.0, 1.0):
-                        keep = minmax_indices(sign * sd, BUCKETS)
-                        fig.line(t[updated][keep], sign * Z95 * sd[keep], color="#333",
-                                 line_dash="dashed" if colour == "#1f77b4" else "dotted",
-                                 line_width=1.5, legend_label=f"±2σ {label}")
-            # The axis spans 99.5 % of the innovations and their 2σ: the first update of a
-            # sensor (fused ungated from the prior's large σ) and far outliers would otherwise
-            # flatten the rest; those lie beyond the axis (pan or zoom out to see them).
-            spread = [np.abs(frame[c].to_numpy(float)[updated]) * (Z95 if c.startswith("sd_")
-                                                                    else 1.0)
-                      for c in frame.columns if c.endswith(f"{sensor}{axes[0]}_{unit}") or
-                      (len(axes) > 1 and c.endswith(f"{sensor}{axes[1]}_{unit}"))]
-            spread = np.concatenate(spread) if spread else np.zeros(0)
-            if np.isfinite(spread).any():
-                limit = 1.1 * float(np.nanpercentile(spread, 99.5))
-                if limit > 0:
-                    fig.y_range = Range1d(-limit, limit)
-            if rejected.any():
-                first = f"innovation_{sensor}{axes[0]}_{unit}"
-                nu = frame[first].to_numpy(float)
-                fig.scatter(t[rejected], nu[rejected], size=5, marker="x", color="#d62728",
-                            legend_label=f"rejected ({int(rejected.sum())})")
-            out.append(self.finish(fig))
+            if axes:  # a file with the NIS alone still gets its NIS plot
+                out.append(self._innovation_figure(frame, t, sensor, unit, axes, updated,
+                                                   rejected))
             fig = self.time_figure(f"nis_{sensor}", f"{sensor}: NIS νᵀS⁻¹ν per update and the "
                                    "χ² gate (every sample)", "NIS")
             self._update_dots(fig, t[updated], nis[updated], "NIS", "#e6820e")
@@ -469,9 +437,47 @@ class Builder:
             fig.y_range = Range1d(0.0, top)
             if rejected.any():
                 fig.scatter(t[rejected], np.minimum(nis[rejected], top), size=5, marker="x",
-                            color="#d62728", legend_label=f"rejected ({int(rejected.sum())})")
+                            color="#d62728", legend_label=f"above the gate ({int(rejected.sum())})")
             out.append(self.finish(fig))
         return out
+
+    def _innovation_figure(self, frame, t, sensor, unit, axes, updated, rejected):
+        """A sensor's innovations per update (each axis), the ±2σ of S, rejections marked."""
+        fig = self.time_figure(f"innovation_{sensor}",
+                               f"{sensor}: innovation ν per update, ±2σ of S (every sample)",
+                               f"ν ({unit.replace('mps', 'm/s')})")
+        for axis, colour in zip(axes, ("#1f77b4", "#2ca02c")):
+            name = f"{sensor}{axis}_{unit}"
+            nu = frame[f"innovation_{name}"].to_numpy(float)
+            self._update_dots(fig, t[updated], nu[updated], axis[1:] if axis else "ν", colour)
+        for axis, colour in zip(axes, ("#1f77b4", "#2ca02c")):  # the bands over the dots
+            name, label = f"{sensor}{axis}_{unit}", axis[1:] if axis else "ν"
+            sd_name = f"sd_innovation_{name}"
+            if sd_name in frame.columns:
+                sd = frame[sd_name].to_numpy(float)[updated]
+                for sign in (-1.0, 1.0):
+                    keep = minmax_indices(sign * sd, BUCKETS)
+                    fig.line(t[updated][keep], sign * Z95 * sd[keep], color="#333",
+                             line_dash="dashed" if colour == "#1f77b4" else "dotted",
+                             line_width=1.5, legend_label=f"±2σ {label}")
+        # The axis spans 99.5 % of the innovations and their 2σ: the first update of a
+        # sensor (fused ungated from the prior's large σ) and far outliers would otherwise
+        # flatten the rest; those lie beyond the axis (pan or zoom out to see them).
+        spread = [np.abs(frame[c].to_numpy(float)[updated]) * (Z95 if c.startswith("sd_")
+                                                                else 1.0)
+                  for c in frame.columns if c.endswith(f"{sensor}{axes[0]}_{unit}") or
+                  (len(axes) > 1 and c.endswith(f"{sensor}{axes[1]}_{unit}"))]
+        spread = np.concatenate(spread) if spread else np.zeros(0)
+        if np.isfinite(spread).any():
+            limit = 1.1 * float(np.nanpercentile(spread, 99.5))
+            if limit > 0:
+                fig.y_range = Range1d(-limit, limit)
+        if rejected.any():
+            first = f"innovation_{sensor}{axes[0]}_{unit}"
+            nu = frame[first].to_numpy(float)
+            fig.scatter(t[rejected], nu[rejected], size=5, marker="x", color="#d62728",
+                        legend_label=f"above the gate ({int(rejected.sum())})")
+        return self.finish(fig)
 
     def _update_dots(self, fig, t, values, label, colour):
         keep = minmax_indices(values, BUCKETS)

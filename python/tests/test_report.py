@@ -1,5 +1,6 @@
 """The HTML report (docs/report.md): `jaia-aie report`, `replay --report`, jaia_aie.report and
 batch.report, without a browser (test_report_browser.py opens the pages in Chromium)."""
+import csv
 import json
 import os
 import pathlib
@@ -65,10 +66,19 @@ def test_replay_report_is_one_offline_page(lake):
     assert "Bokeh" in page and len(page) < 10e6
     names = figure_names(page)
     expected = {"track", "heading", "speed", "course", "increments_surge", "inputs_surge",
-                "increments_heading", "inputs_heading", "residual_gps", "residual_heading",
+                "increments_heading", "inputs_heading", "innovation_gps", "nis_gps",
+                "innovation_heading", "nis_heading", "innovation_velocity", "nis_velocity",
                 "innovation_aie_surge", "innovation_aie_heading", "status", "paper_track",
                 "paper_heading"}
     assert expected <= names, expected - names
+    # navigation_samples.csv's per-update innovations replace the grid residuals, and the
+    # updates above the gate the page marks are those of the file (counted here by csv).
+    assert not {"residual_gps", "residual_heading"} & names
+    with open(lake / "navigation_samples.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    above = sum(1 for row in rows
+                if row["nis_gps"] and float(row["nis_gps"]) > float(row["gate_gps"]))
+    assert above > 0 and f"above the gate ({above})" in page
     # The navigation leads, the paper's reconstructions come last.
     assert page.index("Navigation filter and smoother") < page.index("reconstructions (")
     # The header: the log, the sensors with their gates, the errors against truth.
@@ -107,7 +117,7 @@ def test_status_runs_merge_consecutive_steps():
 
 def test_robust_to_absent_and_extra_columns(lake, tmp_path):
     """A replay without the navigation columns, with a column nobody knows and with per-update
-    NIS columns (as a later version may write) still gives a page, drawing what is there."""
+    NIS columns without their innovations still gives a page, drawing what is there."""
     target = tmp_path / "reduced"
     target.mkdir()
     shutil.copy(lake / "summary.json", target)
@@ -118,12 +128,15 @@ def test_robust_to_absent_and_extra_columns(lake, tmp_path):
     frame["something_new"] = 1.0
     frame.to_csv(target / "estimates.csv", index=False)
     samples = pd.read_csv(lake / "navigation_samples.csv")
-    samples["nis_heading"] = 1.0
+    # The heading's NIS alone (no innovation, σ or gate columns): its NIS plot, nothing else.
+    samples = samples.drop(columns=[c for c in samples.columns if "heading" in c and
+                                    c != "nis_heading" and c.endswith(("_deg", "heading"))])
     samples.to_csv(target / "navigation_samples.csv", index=False)
     page = write_report(target).read_text(encoding="utf-8")
     names = figure_names(page)
-    assert {"track", "heading", "nis_gps_grid", "nis_heading_every_sample"} <= names
-    assert "crab_nav_deg" in page and "gate 13.8" in page and "gate 10.8" in page
+    assert {"track", "heading", "nis_heading", "innovation_gps", "nis_gps"} <= names
+    assert "innovation_heading" not in names and "residual_gps" not in names
+    assert "crab_nav_deg" in page
     assert "GPS drop-out (smoothed across)" not in page and "GPS reset" not in page
 
 
