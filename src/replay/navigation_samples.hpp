@@ -8,8 +8,9 @@
 //
 // A forward record is plain fixed-size data (trivially copyable); the filter itself is not
 // (its Eigen members), so the records are spilled rather than a filter snapshot re-run, packed
-// to what rts_step reads (about 1.4 kB of temporary file per filter time with its row), two
-// chunks of them in memory, and no second forward pass.
+// to what rts_step reads, with that time's sensor updates (1.9 kB of temporary file per filter
+// time with its row: 1,432 + 472 bytes), two chunks of them in memory, and no second forward
+// pass.
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -49,7 +50,8 @@ class NavigationSamples {
   static constexpr int kTriangle = kPackedSymmetricSize<kStates>;
   /// A forward record as rts_step reads it, packed without loss: the covariances' lower
   /// triangles (the filter symmetrises both exactly) and the transition's entries of
-  /// kNavTransitionPattern (every other entry is the identity's): 1.2 kB against 3.1 kB.
+  /// kNavTransitionPattern (every other entry is the identity's): 1.2 kB against 3.1 kB,
+  /// and 240 bytes of the time's updates.
   struct Entry {
     double time;
     double predicted[kStates], filtered[kStates];
