@@ -204,9 +204,10 @@ def plot_track(columns, out_dir, written):
     names = ("north_smooth_m", "east_smooth_m", "sd_north_smooth_m", "sd_east_smooth_m")
     ellipses = None
     if all(name in columns for name in names):
-        # 95 % ellipses (axis-aligned, the per-axis 1σ scaled by √χ²₂(0.95) = 2.448) at ~300
-        # points along the smoothed track.
-        every = max(1, len(columns["north_smooth_m"]) // 300)
+        # 95 % ellipses (axis-aligned, the per-axis 1σ scaled by √χ²₂(0.95) = 2.448) at ~40
+        # points along the smoothed track, outlined: filled ones at many points merge into a
+        # band that hides the tracks on a short run.
+        every = max(1, len(columns["north_smooth_m"]) // 40)
         rows = [r for i, r in enumerate(zip(*(columns[n] for n in names)))
                 if i % every == 0 and all(math.isfinite(v) for v in r)]
         if rows:
@@ -214,9 +215,10 @@ def plot_track(columns, out_dir, written):
             ax.add_collection(EllipseCollection(
                 [scale * r[3] for r in rows], [scale * r[2] for r in rows], 0.0, units="xy",
                 offsets=[(r[1], r[0]) for r in rows], offset_transform=ax.transData,
-                facecolors="tab:purple", alpha=0.12))
+                facecolors="none", edgecolors="tab:purple", linewidths=0.6, alpha=0.5))
             # A legend cannot draw an EllipseCollection: a patch of its colour stands for it.
-            ellipses = Patch(facecolor="tab:purple", alpha=0.12, label="smoother 95 %")
+            ellipses = Patch(facecolor="none", edgecolor="tab:purple", alpha=0.5,
+                             label="smoother 95 %")
     ax.set(title="track: navigation filter and smoother (local tangent plane)")
     handles, _ = ax.get_legend_handles_labels()
     ax.legend(handles=handles + ([ellipses] if ellipses else []), fontsize=7)
