@@ -8,8 +8,9 @@
 //
 // A forward record is plain fixed-size data (trivially copyable); the filter itself is not
 // (its Eigen members), so the records are spilled rather than a filter snapshot re-run, packed
-// to what rts_step reads (about 1.4 kB of temporary file per filter time with its row), two
-// chunks of them in memory, and no second forward pass.
+// to what rts_step reads, with that time's sensor updates (1.9 kB of temporary file per filter
+// time with its row: 1,432 + 472 bytes), two chunks of them in memory, and no second forward
+// pass.
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -34,6 +35,10 @@ class NavigationSamples {
   /// Each forward record, in time order, as given to GridSmoother::add: `status`, the bits its
   /// prediction and updates raised; `k`, its grid step or -1.
   void add(const Filter::Record& record, Status status, std::int64_t k);
+  /// A sensor's update (fused or rejected) at the filter's current time, before that time's
+  /// add(): its innovation, σ, NIS and gate, the angles' scaled by `scale` (to degrees). The
+  /// last update of a sensor at one time is the one kept.
+  void note_update(const Filter& filter, NavigationSensor sensor, double scale);
 
   /// In the grid smoother's backward pass, for each grid step k from the last to the first,
   /// with its smoothed estimate: the row of k, then the rows of the records before it back to
@@ -45,7 +50,8 @@ class NavigationSamples {
   static constexpr int kTriangle = kPackedSymmetricSize<kStates>;
   /// A forward record as rts_step reads it, packed without loss: the covariances' lower
   /// triangles (the filter symmetrises both exactly) and the transition's entries of
-  /// kNavTransitionPattern (every other entry is the identity's): 1.2 kB against 3.1 kB.
+  /// kNavTransitionPattern (every other entry is the identity's): 1.2 kB against 3.1 kB,
+  /// and 240 bytes of the time's updates.
   struct Entry {
     double time;
     double predicted[kStates], filtered[kStates];
@@ -53,6 +59,7 @@ class NavigationSamples {
     double transition[detail::kNavTransitionPatternSize];
     Status status;
     std::int64_t k;
+    NavigationUpdates updates;
   };
   static Entry pack(const Filter::Record& record, Status status, std::int64_t k);
   static Filter::Record unpack(const Entry& entry);
@@ -64,7 +71,10 @@ class NavigationSamples {
  private:
   void push_row(const Entry& entry, const Filter::Record& record, const NavigationPoint& smooth);
 
+  static NavigationUpdates no_updates();
+
   ToPoint point_;
+  NavigationUpdates pending_ = no_updates();  ///< the updates at the filter's current time
   SpillArray<Entry> records_;
   SpillArray<NavigationSampleRow> rows_;  ///< in reverse time order
   std::int64_t cursor_ = -1;              ///< the next record back
