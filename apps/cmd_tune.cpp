@@ -45,7 +45,7 @@ void print_tune_summary(const tune::TuneResult& result, const std::string& outpu
               << result.navigation->withheld_before << " -> " << result.navigation->withheld_after
               << ")\n";
 
-  std::cout << "jaia-aie: tuned configuration in " << output << " (" << result.evaluations
+  std::cout << "jaia-aie: tuned settings in " << output << " (" << result.evaluations
             << " evaluations, " << result.wall_time_s << " s)\n";
 }
 
@@ -84,9 +84,9 @@ int run_tune(const TuneFlags& flags) {
               << (result.heading_offset_applied ? ": written as navigation.heading_offset_deg"
                                                 : ": not written, ")
               << result.heading_offset_note << '\n';
-  const nlohmann::json tuned = to_json(result.config);
-  // The written file must be one that replay -c accepts: parse it before writing.
-  (void)parse_config(tuned, flags.output);
+  // What tune chose and from which inputs, not a complete configuration: `-c BASE -c TUNED`
+  // keeps the base files' settings (an identified model).
+  const nlohmann::json tuned = tune::tuned_document(result, base, flags.log);
   write_file_atomically(flags.output, dump_json(tuned, 2) + "\n");
   if (!flags.quiet)
     for (const std::string& warning : result.warnings)
@@ -107,7 +107,9 @@ Command add_tune_command(CLI::App& parent) {
       "tune",
       "Choose each channel's noise, AIE and augmented-KF settings and the navigation filter's\n"
       "noise from a log's own measurements (maximum predictive likelihood of the innovations and\n"
-      "of withheld GPS fixes; no ground truth) and write a complete configuration");
+      "of withheld GPS fixes; no ground truth) and write the settings chosen (use it after the "
+      "base:\n"
+      "-c BASE.json -c TUNED.json)");
   auto flags = std::make_shared<TuneFlags>();
   app->add_option("LOG", flags->log,
                   "Log: CSV (native or Jaia Data Vision export), HDF5 or NMEA 0183, told by its "
@@ -117,7 +119,10 @@ Command add_tune_command(CLI::App& parent) {
                   "Base JSON configuration; repeat to combine (later files override earlier ones "
                   "key by key)")
       ->allow_extra_args(false);
-  app->add_option("-o,--output", flags->output, "The tuned configuration (JSON)")->required();
+  app->add_option("-o,--output", flags->output,
+                  "The settings tune chose and its inputs (JSON; apply after the -c files it was "
+                  "tuned with)")
+      ->required();
   app->add_option(
       "--channels", flags->channels,
       "What to tune: surge, heading, nav (the navigation filter); default all three, nav only "

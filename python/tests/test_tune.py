@@ -1,4 +1,8 @@
-"""jaia_aie.tune gives what `jaia-aie tune` writes and prints, to the last bit."""
+"""jaia_aie.tune gives what `jaia-aie tune` writes and prints, to the last bit.
+
+The command writes what it chose (a fragment for after its -c files, docs/tuning.md); Python
+returns the complete tuned configuration, which is the command's -c files and its fragment
+together: `model --effective-config -c BASE -c TUNED`."""
 import json
 
 import pytest
@@ -11,12 +15,14 @@ from conftest import DATA
 LAKE = DATA / "lake_turns.csv"  # 600 s: 1098 surge and heading steps (tune needs 200)
 
 
-def cli_tune(cli, tmp_path, *flags):
-    """(the file -o wrote, as text; what --json printed, without the wall time)."""
+def cli_tune(cli, tmp_path, *flags, base=None):
+    """(the tuned configuration: -c BASE -c the file -o wrote, as text; what --json printed,
+    without the wall time)."""
     out = tmp_path / "tuned.json"
-    printed = json.loads(cli("tune", LAKE, "-o", out, "--json", "-q", *flags).stdout)
+    bases = ["-c", base] if base else []
+    printed = json.loads(cli("tune", LAKE, *bases, "-o", out, "--json", "-q", *flags).stdout)
     printed.pop("wall_time_s")
-    return out.read_text(), printed
+    return cli("model", "--effective-config", *bases, "-c", out).stdout, printed
 
 
 @pytest.fixture(scope="module")
@@ -41,8 +47,8 @@ def test_tune_with_options_equals_the_command(cli, tmp_path):
     path.write_text(json.dumps(base))
     # Each option changes the result: --lead the scored predictions, --keep-measurement the surge
     # measurement (else sog, which the log has).
-    written, printed = cli_tune(cli, tmp_path, "-c", path, "--channels", "surge", "--lead", "2",
-                                "--keep-measurement")
+    written, printed = cli_tune(cli, tmp_path, "--channels", "surge", "--lead", "2",
+                                "--keep-measurement", base=path)
     result = jaia_aie.tune(LAKE, base, ["surge"], keep_measurement=True, lead=2, warnings=False)
     assert result.pop("config") == json.loads(written)
     result.pop("wall_time_s")

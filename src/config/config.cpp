@@ -261,7 +261,9 @@ Config parse_config(const json& document, const std::string& source) {
 Config parse_config(const json& document, const std::string& source, Config config) {
   const JsonObject root(document, source);
   root.allow_only({"step_s", "max_gap_s", "columns", "units", "commands", "drop_repeated_fixes",
-                   "hdf5", "ulog", "dataflash", "surge", "heading", "navigation"});
+                   "hdf5", "ulog", "dataflash", "surge", "heading", "navigation", kProvenanceKey});
+  // Where a written file came from (tune's inputs): a record for the reader, no setting.
+  if (root.has(kProvenanceKey)) (void)root.object(kProvenanceKey);
   // Bounded so that the work per log row (at most max_gap_s / step_s grid steps) and the number of
   // grid steps are bounded by the log's size, never by these values (docs/cli.md).
   config.step_s =
@@ -332,6 +334,7 @@ Config load_configs(const std::vector<std::string>& paths, std::vector<std::stri
     std::map<std::string, json> leaves;
     collect_leaves(document, "", leaves);
     for (auto& [key, value] : leaves) {
+      if (key.rfind(kProvenanceKey, 0) == 0) continue;  // a record of its own file, no setting
       const auto earlier = explicit_values.find(key);
       if (earlier != explicit_values.end() && earlier->second.first != value)
         overrides.push_back(path + ": key '" + key + "' = " + dump_json(value) + " overrides " +

@@ -322,6 +322,14 @@ Config load_configs(const std::vector<std::string>& paths, std::vector<std::stri
 /// The effective configuration, every key, in the same shape as the config file.
 nlohmann::json to_json(const Config& config);
 
+/// The root key of a written file's record of its inputs ({"written_by": "jaia-aie tune", "log":
+/// ..., "config_files": [...]}): accepted by parse_config and ignored, never a setting.
+inline constexpr const char* kProvenanceKey = "provenance";
+
+/// The keys of `changed` whose values differ from `base`'s, in the config file's shape (a matrix
+/// is one value): applied on top of `base` by parse_config, they give `changed` again.
+nlohmann::json config_difference(const Config& base, const Config& changed);
+
 /// {"surge": {"A": 3×3, "B": 3, "C": 3}, "heading": {...}} for the configuration's step.
 nlohmann::json models_json(const Config& config);
 

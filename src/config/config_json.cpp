@@ -80,7 +80,28 @@ json channel_json(const ChannelConfig& c) {
   return out;
 }
 
+/// The members of `changed` (an object) that differ from `base`'s, recursing into objects.
+json object_difference(const json& base, const json& changed) {
+  json out = json::object();
+  for (const auto& item : changed.items()) {
+    const auto in_base = base.find(item.key());
+    if (in_base == base.end()) {
+      out[item.key()] = item.value();
+    } else if (item.value().is_object() && in_base->is_object() && !item.value().empty()) {
+      json inner = object_difference(*in_base, item.value());
+      if (!inner.empty()) out[item.key()] = std::move(inner);
+    } else if (*in_base != item.value()) {
+      out[item.key()] = item.value();
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+json config_difference(const Config& base, const Config& changed) {
+  return object_difference(to_json(base), to_json(changed));
+}
 
 json to_json(const Config& config) {
   json out;

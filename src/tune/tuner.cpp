@@ -307,4 +307,21 @@ nlohmann::json TuneResult::to_json() const {
   return out;
 }
 
+nlohmann::json tuned_document(const TuneResult& result, const Config& base,
+                              const std::string& log_path) {
+  nlohmann::json tuned_parts = nlohmann::json::array();
+  for (const ChannelTuning& t : result.channels) tuned_parts.push_back(channel_name(t.channel));
+  if (result.navigation) tuned_parts.push_back("nav");
+  nlohmann::json document = config_difference(base, result.config);
+  document[kProvenanceKey] = {{"written_by", "jaia-aie tune"},
+                              {"log", log_path},
+                              {"config_files", base.files},
+                              {"tuned", tuned_parts}};
+  // A key whose meaning depends on another (noise.V2 on the measurement, Rtheta's size on
+  // aie.ne) must still come out the same: a difference here is a bug, not bad input.
+  if (to_json(parse_config(document, "<tuned>", base)) != to_json(result.config))
+    throw std::logic_error("tune: the written settings on top of the base differ from the tuned");
+  return document;
+}
+
 }  // namespace jaia_aie::tune

@@ -75,6 +75,14 @@ struct TuneResult {
   nlohmann::json to_json() const;
 };
 
+/// What `jaia-aie tune -o` writes: the settings the tuning changed from `base`
+/// (config_difference: never the model, the layout or anything it did not choose) and, under
+/// kProvenanceKey, the log and `base.files` it came from. A fragment, not a complete
+/// configuration, so that `-c BASE... -c TUNED` keeps what the base files set (an identified
+/// model). Checked before it is returned: on top of `base` it gives `result.config` again.
+nlohmann::json tuned_document(const TuneResult& result, const Config& base,
+                              const std::string& log_path);
+
 /// What `jaia-aie tune` and Python's `tune` do with a log file: read it, estimate the heading
 /// offset (heading_offset.hpp) and, when it is at least kMinimumAppliedOffsetDeg and the log can
 /// be read again (not "-"), read it again with the offset added to the base's; then tune().

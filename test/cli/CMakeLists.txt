@@ -30,6 +30,11 @@ if(Python3_Interpreter_FOUND)
             --jaia-aie $<TARGET_FILE:jaia-aie> --missions straight --seeds 7)
   set_tests_properties(navigation_floor_self_test navigation_floor_one_log
     PROPERTIES LABELS cli TIMEOUT 120)
+  # The documented recipe identify -> tune -> replay keeps the identified model (issue 27).
+  add_test(NAME tune_chain
+    COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/tune_chain_test.py
+            $<TARGET_FILE:jaia-aie> ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/tune_chain)
+  set_tests_properties(tune_chain PROPERTIES LABELS cli TIMEOUT 120)
 endif()
 
 # Configuration chains (issue 27): `model --effective-config` is a file that -c accepts and that
