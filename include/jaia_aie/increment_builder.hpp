@@ -22,6 +22,7 @@
 #include <optional>
 
 #include "jaia_aie/angles.hpp"
+#include "jaia_aie/grid_defaults.hpp"
 #include "jaia_aie/step_grid.hpp"
 #include "jaia_aie/tangent_plane.hpp"
 #include "jaia_aie/validation.hpp"
@@ -32,8 +33,9 @@ namespace jaia_aie {
 enum class SurgeSource { kGpsDifference, kSog };
 
 struct IncrementBuilderSettings {
-  double step_s = 0.546;   ///< grid step T [s]
-  double max_gap_s = 2.0;  ///< longest gap between bracketing samples that is interpolated [s]
+  double step_s = kDefaultStepS;  ///< grid step T [s]
+  /// longest gap between bracketing samples that is interpolated [s]
+  double max_gap_s = kDefaultMaxGapS;
   SurgeSource surge = SurgeSource::kGpsDifference;
 };
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <optional>
 
+#include "jaia_aie/grid_defaults.hpp"
 #include "jaia_aie/validation.hpp"
 
 namespace jaia_aie {
@@ -129,11 +130,11 @@ class IncrementModel {
   }
 
   /// The paper's surge model (printed exponent a = 0.66397, b = 1, γ = 1.4162).
-  static IncrementModel surge_paper(const Scalar& step_s = Scalar(0.546)) {
+  static IncrementModel surge_paper(const Scalar& step_s = Scalar(kDefaultStepS)) {
     return IncrementModel(Scalar(0.66397), Scalar(1.0), Scalar(1.4162), step_s);
   }
   /// The paper's heading model (printed exponent a = 1.82249, b = 1, γ = 0.200474).
-  static IncrementModel heading_paper(const Scalar& step_s = Scalar(0.546)) {
+  static IncrementModel heading_paper(const Scalar& step_s = Scalar(kDefaultStepS)) {
     return IncrementModel(Scalar(1.82249), Scalar(1.0), Scalar(0.200474), step_s);
   }
 

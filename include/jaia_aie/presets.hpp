@@ -18,7 +18,7 @@ struct ChannelPreset {
   Scalar nominal_input;  ///< the known-input filter's constant input (the paper's u = 1)
   AugmentedKfSettings<Scalar> augkf;
 
-  IncrementModel<Scalar> model(const Scalar& step_s = Scalar(0.546)) const {
+  IncrementModel<Scalar> model(const Scalar& step_s = Scalar(kDefaultStepS)) const {
     return IncrementModel<Scalar>(a, b, gain, step_s);
   }
 };

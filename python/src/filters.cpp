@@ -109,7 +109,7 @@ void bind_aie(nb::module_& m) {
           [make](const std::string& channel, double step_s) {
             return construct(from_preset(channel, step_s), make);
           },
-          nb::arg("channel") = "surge", nb::arg("step_s") = 0.546,
+          nb::arg("channel") = "surge", nb::arg("step_s") = kDefaultStepS,
           "The paper's configuration of the channel (jaia_aie/presets.hpp).")
       .def(
           "step",
@@ -230,7 +230,7 @@ void bind_kf(nb::module_& m) {
           [make](const std::string& channel, double step_s) {
             return construct(from_preset(channel, step_s), make);
           },
-          nb::arg("channel") = "surge", nb::arg("step_s") = 0.546)
+          nb::arg("channel") = "surge", nb::arg("step_s") = kDefaultStepS)
       .def(
           "step",
           [](PyKalmanFilter& f, double y, double u) {
@@ -295,7 +295,7 @@ void bind_augkf(nb::module_& m) {
           [make](const std::string& channel, double step_s) {
             return construct(from_preset(channel, step_s), make);
           },
-          nb::arg("channel") = "surge", nb::arg("step_s") = 0.546)
+          nb::arg("channel") = "surge", nb::arg("step_s") = kDefaultStepS)
       .def(
           "step",
           [](AugKf& f, double y) {

@@ -17,7 +17,7 @@ struct LogData {
   Channel channel = Channel::kSurge;
   std::string quantity;  ///< "dS_meas_m" or "dtheta_meas_rad"
   std::string command;   ///< "throttle_pct" or "rudder_pct"
-  double step_s = 0.546;
+  double step_s = kDefaultStepS;
   std::vector<double> t;         ///< t_k [s]
   std::vector<double> measured;  ///< y_k, NaN without a measurement
   std::vector<double> commands;  ///< command in force at t_k (held; 0 before the first)
