@@ -313,6 +313,16 @@ nlohmann::json tuned_document(const TuneResult& result, const Config& base,
   for (const ChannelTuning& t : result.channels) tuned_parts.push_back(channel_name(t.channel));
   if (result.navigation) tuned_parts.push_back("nav");
   nlohmann::json document = config_difference(base, result.config);
+  // A key parse_config re-derives from another goes with it even when its value is the base's:
+  // noise.V2 follows a switched measurement, aie.Rtheta a changed ne.
+  const nlohmann::json complete = to_json(result.config);
+  for (const char* channel : {"surge", "heading"}) {
+    if (!document.contains(channel)) continue;
+    nlohmann::json& c = document[channel];
+    if (c.contains("measurement")) c["noise"]["V2"] = complete[channel]["noise"]["V2"];
+    if (c.contains("aie") && c["aie"].contains("ne"))
+      c["aie"]["Rtheta"] = complete[channel]["aie"]["Rtheta"];
+  }
   document[kProvenanceKey] = {{"written_by", "jaia-aie tune"},
                               {"log", log_path},
                               {"config_files", base.files},
