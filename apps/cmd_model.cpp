@@ -19,7 +19,15 @@ Command add_model_command(CLI::App& parent) {
   app->add_flag("--effective-config", *print_config,
                 "Print the effective configuration instead, every key with defaults filled in "
                 "(a file that -c accepts)");
-  return {app, [config_paths, print_config]() {
+  // Hidden: the docs' table of a section's declared parameters (scripts/config_table.py).
+  auto table_section = std::make_shared<std::string>();
+  app->add_option("--config-table", *table_section, "docs/configuration.md's table of SECTION")
+      ->group("");
+  return {app, [config_paths, print_config, table_section]() {
+            if (!table_section->empty()) {
+              std::cout << config_table(*table_section);
+              return 0;
+            }
             const Config config = load_configs(*config_paths);
             std::cout << dump_json(*print_config ? to_json(config) : models_json(config), 2)
                       << '\n';

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "jaia_aie/grid_defaults.hpp"
 #include "jaia_aie/model.hpp"
 #include "jaia_aie/navigation_settings.hpp"
 #include "jaia_aie/settings.hpp"
@@ -269,8 +270,9 @@ struct DataFlashConfig {
 };
 
 struct Config {
-  double step_s = 0.546;   ///< grid step T [s]
-  double max_gap_s = 2.0;  ///< longest gap between bracketing samples that is interpolated
+  double step_s = kDefaultStepS;  ///< grid step T [s]
+  /// longest gap between bracketing samples that is interpolated
+  double max_gap_s = kDefaultMaxGapS;
   /// Column name mapping: canonical column (e.g. "lat_deg") -> the log's column name.
   std::map<std::string, std::string> columns;
   /// A CSV column's unit when it is not the canonical one: canonical column -> unit
@@ -332,6 +334,10 @@ nlohmann::json config_difference(const Config& base, const Config& changed);
 
 /// {"surge": {"A": 3×3, "B": 3, "C": 3}, "heading": {...}} for the configuration's step.
 nlohmann::json models_json(const Config& config);
+
+/// The markdown table of a section's declared parameters (key, default, unit, valid, meaning),
+/// as docs/configuration.md shows it: "navigation". Other sections: InputError.
+std::string config_table(const std::string& section);
 
 /// The canonical column names the log reader knows (keys allowed under "columns").
 const std::vector<std::string>& canonical_columns();

@@ -6,6 +6,7 @@
 
 #include "common/json_binding.hpp"
 #include "config/config.hpp"
+#include "config/config_parameters.hpp"
 
 namespace jaia_aie::config_sections {
 
@@ -13,6 +14,8 @@ void parse_aie_health(const JsonObject& h, AieHealthSettings<double>& health);
 void parse_variable_forgetting(const JsonObject& f, VariableForgettingSettings<double>& vf);
 AieForgetting parse_forgetting(const JsonValue& value);
 
+/// The navigation block's parameters, one declaration each (navigation_parameters.cpp).
+const config_parameters::Parameters<NavigationConfig>& navigation_config_parameters();
 void parse_navigation(const JsonObject& node, NavigationConfig& n);
 nlohmann::json navigation_json(const NavigationConfig& n);
 

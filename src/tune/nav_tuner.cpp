@@ -5,6 +5,7 @@
 #include <string>
 
 #include "common/errors.hpp"
+#include "config/config_sections.hpp"
 #include "replay/navigation_track.hpp"
 
 namespace jaia_aie::tune {
@@ -12,6 +13,13 @@ namespace jaia_aie::tune {
 namespace {
 
 NavigationSettings<double> settings_of(const Config& c) { return navigation_settings(c); }
+
+/// "navigation.KEY" of a field, its key declared once (config/navigation_parameters.cpp).
+template <class T>
+std::string key(T NavigationConfig::*member) {
+  return std::string("navigation.") +
+         config_parameters::key_of(config_sections::navigation_config_parameters(), member);
+}
 
 }  // namespace
 
@@ -23,25 +31,25 @@ const std::vector<NavigationParameter>& navigation_parameters() {
       // q_U [m²/s³] from 0.01: a 1σ speed change of 0.5 m/s in 25 s, slower than any small
       // boat's response to its throttle. Below it the likelihood traded the speed's calibration
       // for the current's (0.0003 chosen: truth inside the smoothed speed's 95 % 0.84 -> 0.08).
-      {"navigation.process_noise.speed",
+      {key(&NavigationConfig::speed_noise),
        [](const Config& c) { return settings_of(c).speed.process_noise; },
        [](Config& c, double v) { c.navigation.speed_noise = v; }, -2.0, 0.0, false},
-      {"navigation.process_noise.yaw",  // q_r [rad²/s³]
+      {key(&NavigationConfig::yaw_noise),  // q_r [rad²/s³]
        [](const Config& c) { return settings_of(c).yaw.process_noise; },
        [](Config& c, double v) { c.navigation.yaw_noise = v; }, -7.0, 0.0, true},
-      {"navigation.process_noise.heading",  // q_ψ [rad²/s]
+      {key(&NavigationConfig::heading_noise),  // q_ψ [rad²/s]
        [](const Config& c) { return settings_of(c).heading_noise; },
        [](Config& c, double v) { c.navigation.heading_noise = v; }, -10.0, -3.0, false},
-      {"navigation.process_noise.current",  // q_c [m²/s³]
+      {key(&NavigationConfig::current_noise),  // q_c [m²/s³]
        [](const Config& c) { return settings_of(c).current_noise; },
        [](Config& c, double v) { c.navigation.current_noise = v; }, -10.0, -2.0, false},
-      {"navigation.gps_sd_m",  // searched as the variance [m²]: 0.1 m … 20 m
+      {key(&NavigationConfig::gps_sd_m),  // searched as the variance [m²]: 0.1 m … 20 m
        [](const Config& c) { return std::pow(fix_sd_m(c.navigation), 2); },
        [](Config& c, double v) { c.navigation.gps_sd_m = std::sqrt(v); }, -2.0, 2.6, false},
-      {"navigation.heading_sd_deg",  // [deg²]: 0.1° … 20°
+      {key(&NavigationConfig::heading_sd_deg),  // [deg²]: 0.1° … 20°
        [](const Config& c) { return std::pow(compass_sd_deg(c.navigation), 2); },
        [](Config& c, double v) { c.navigation.heading_sd_deg = std::sqrt(v); }, -2.0, 2.6, false},
-      {"navigation.sog_sd_mps",  // [(m/s)²]: 0.003 … 1 m/s (also the COG's σ_v)
+      {key(&NavigationConfig::sog_sd_mps),  // [(m/s)²]: 0.003 … 1 m/s (also the COG's σ_v)
        [](const Config& c) { return c.navigation.sog_sd_mps * c.navigation.sog_sd_mps; },
        [](Config& c, double v) { c.navigation.sog_sd_mps = std::sqrt(v); }, -5.0, 0.0, false},
   };

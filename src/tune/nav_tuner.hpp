@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "config/config.hpp"
@@ -29,7 +30,7 @@ inline constexpr double kRequiredWithheldCoverage = 0.9;
 /// "Defaults") has its lower bound raised to that derived default (docs/tuning.md, "The
 /// hard-turn floor").
 struct NavigationParameter {
-  const char* key;
+  std::string key;  ///< "navigation.process_noise.speed": the declared key (config_sections)
   double (*get)(const Config&);
   void (*set)(Config&, double);
   double low, high;

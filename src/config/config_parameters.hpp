@@ -1,0 +1,175 @@
+#pragma once
+// One declaration per configuration parameter (its JSON key, its field, its range, its unit and
+// its meaning), from which the section's parsing, its JSON for --effective-config and tune, and
+// its table in docs/configuration.md all come. The default is the field's own (the struct's
+// default member initialiser), so it has one home too. Model: PX4 ekf2's params_*.yaml.
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "common/json_binding.hpp"
+
+namespace jaia_aie::config_parameters {
+
+/// A parameter whose JSON is not one number or flag (an enumeration, a per-quality block): how
+/// it is read and written, its default's text (nullptr: write(Owner{})) and what is valid.
+template <class Owner>
+struct Custom {
+  void (*parse)(const JsonValue& value, Owner& owner);
+  nlohmann::json (*write)(const Owner& owner);
+  std::string (*default_text)();
+  const char* valid;
+};
+
+template <class Owner>
+struct Parameter {
+  using Field = std::variant<double Owner::*, std::optional<double> Owner::*, bool Owner::*,
+                             std::optional<bool> Owner::*, Custom<Owner>>;
+  /// The key under the section: "sog_sd_mps", or "group.key" (one level of nesting).
+  const char* key;
+  Field field;
+  NumberRule rule;  ///< numbers only: what is valid, its words also the table's
+  const char* unit;
+  const char* meaning;
+};
+
+template <class Owner>
+using Parameters = std::vector<Parameter<Owner>>;
+
+namespace detail {
+
+template <class T, class Owner>
+bool is_member(const typename Parameter<Owner>::Field& field, T Owner::*member) {
+  const auto* p = std::get_if<T Owner::*>(&field);
+  return p != nullptr && *p == member;
+}
+
+template <class Owner>
+JsonBinder binder(const Parameter<Owner>& p, Owner& owner) {
+  const NumberRule rule = p.rule;
+  return std::visit(
+      [&owner, rule](const auto& field) -> JsonBinder {
+        using F = std::decay_t<decltype(field)>;
+        if constexpr (std::is_same_v<F, double Owner::*>) {
+          return bind_number(owner.*field, rule);
+        } else if constexpr (std::is_same_v<F, std::optional<double> Owner::*>) {
+          return [&target = owner.*field, rule](const JsonValue& v) {
+            if (v.json().is_null())
+              target.reset();
+            else
+              target = v.number(rule);
+          };
+        } else if constexpr (std::is_same_v<F, bool Owner::*>) {
+          return [&target = owner.*field](const JsonValue& v) {
+            if (!v.json().is_boolean()) v.fail_expected("true or false");
+            target = v.json().template get<bool>();
+          };
+        } else if constexpr (std::is_same_v<F, std::optional<bool> Owner::*>) {
+          return [&target = owner.*field](const JsonValue& v) {
+            if (v.json().is_null())
+              target.reset();
+            else if (v.json().is_boolean())
+              target = v.json().template get<bool>();
+            else
+              v.fail_expected("true, false or null");
+          };
+        } else {
+          return [&owner, parse = field.parse](const JsonValue& v) { parse(v, owner); };
+        }
+      },
+      p.field);
+}
+
+template <class Owner>
+nlohmann::json value_json(const Parameter<Owner>& p, const Owner& owner) {
+  return std::visit(
+      [&owner](const auto& field) -> nlohmann::json {
+        using F = std::decay_t<decltype(field)>;
+        if constexpr (std::is_same_v<F, Custom<Owner>>) {
+          return field.write(owner);
+        } else {
+          const auto& value = owner.*field;
+          if constexpr (std::is_same_v<F, std::optional<double> Owner::*> ||
+                        std::is_same_v<F, std::optional<bool> Owner::*>)
+            return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+          else
+            return nlohmann::json(value);
+        }
+      },
+      p.field);
+}
+
+/// "group.key" -> ("group", "key"); "key" -> ("", "key").
+std::pair<std::string, std::string> split_key(const std::string& key);
+
+/// The table's cells: a default value as the docs show it, and what is valid.
+std::string default_cell(const nlohmann::json& value);
+std::string valid_cell(const NumberRule& rule, bool number, bool optional, bool flag);
+
+}  // namespace detail
+
+/// The binders of `parameters` into `owner`, nested keys grouped under their group's object.
+template <class Owner>
+JsonFields bind_parameters(const Parameters<Owner>& parameters, Owner& owner) {
+  JsonFields top;
+  std::vector<std::pair<std::string, JsonFields>> groups;
+  for (const Parameter<Owner>& p : parameters) {
+    const auto [group, key] = detail::split_key(p.key);
+    if (group.empty()) {
+      top.emplace_back(key, detail::binder(p, owner));
+      continue;
+    }
+    auto it = groups.begin();
+    while (it != groups.end() && it->first != group) ++it;
+    if (it == groups.end()) it = groups.insert(groups.end(), {group, {}});
+    it->second.emplace_back(key, detail::binder(p, owner));
+  }
+  for (auto& [group, fields] : groups) top.emplace_back(group, bind_object(std::move(fields)));
+  return top;
+}
+
+/// The section's JSON, every parameter (the shape bind_parameters reads).
+template <class Owner>
+nlohmann::json parameters_json(const Parameters<Owner>& parameters, const Owner& owner) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const Parameter<Owner>& p : parameters) {
+    const auto [group, key] = detail::split_key(p.key);
+    (group.empty() ? out : out[group])[key] = detail::value_json(p, owner);
+  }
+  return out;
+}
+
+/// The markdown table of docs/configuration.md: key, default (Owner{}'s), unit, valid, meaning.
+template <class Owner>
+std::string parameters_table(const Parameters<Owner>& parameters) {
+  const Owner defaults{};
+  std::string out = "| key | default | unit | valid | meaning |\n|---|---|---|---|---|\n";
+  for (const Parameter<Owner>& p : parameters) {
+    std::string default_text, valid;
+    if (const auto* custom = std::get_if<Custom<Owner>>(&p.field)) {
+      default_text = custom->default_text ? custom->default_text()
+                                          : detail::default_cell(custom->write(defaults));
+      valid = custom->valid;
+    } else {
+      const std::size_t kind = p.field.index();  // the variant's order above
+      default_text = detail::default_cell(detail::value_json(p, defaults));
+      valid = detail::valid_cell(p.rule, kind <= 1, kind == 1 || kind == 3, kind >= 2);
+    }
+    const std::string unit = *p.unit ? std::string(" ") + p.unit + " " : " ";
+    out += std::string("| `") + p.key + "` | " + default_text + " |" + unit + "| " + valid + " | " +
+           p.meaning + " |\n";
+  }
+  return out;
+}
+
+/// The declared key of `member` ("process_noise.speed"); throws std::logic_error if undeclared.
+template <class T, class Owner>
+std::string key_of(const Parameters<Owner>& parameters, T Owner::*member) {
+  for (const Parameter<Owner>& p : parameters)
+    if (detail::is_member<T, Owner>(p.field, member)) return p.key;
+  throw std::logic_error("config_parameters: a field without a declaration");
+}
+
+}  // namespace jaia_aie::config_parameters
