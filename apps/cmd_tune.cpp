@@ -107,9 +107,8 @@ Command add_tune_command(CLI::App& parent) {
       "tune",
       "Choose each channel's noise, AIE and augmented-KF settings and the navigation filter's\n"
       "noise from a log's own measurements (maximum predictive likelihood of the innovations and\n"
-      "of withheld GPS fixes; no ground truth) and write the settings chosen (use it after the "
-      "base:\n"
-      "-c BASE.json -c TUNED.json)");
+      "of withheld GPS fixes; no ground truth) and write the settings chosen, to apply after\n"
+      "the base: -c BASE.json -c TUNED.json");
   auto flags = std::make_shared<TuneFlags>();
   app->add_option("LOG", flags->log,
                   "Log: CSV (native or Jaia Data Vision export), HDF5 or NMEA 0183, told by its "
