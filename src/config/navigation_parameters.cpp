@@ -130,7 +130,7 @@ const Parameters<NavigationConfig>& navigation_config_parameters() {
        "ZED-F9P data sheet) is σ 0.0085 m per axis at the base, 0.017 m at 10 km; 0.02 m covers "
        "baselines to ~12 km. RTK float: decimetres while the ambiguities converge; 0.5 m is the "
        "upper part of what receivers report (not measured here). DGPS keeps the autonomous budget: "
-       "the M8's SBAS CEP (2.0 m) is only 20 % below its autonomous 2.5 m `gps_bias` (true, "
+       "the M8's SBAS CEP (2.0 m) is only 20 % below its autonomous 2.5 m. `gps_bias` (true, "
        "false): whether the GPS-bias states (below) apply to it: off, the fix is position + white "
        "noise of its σ (an RTK fix has no metre-level error drifting over minutes). On the RTK "
        "USV's logs (quality 4, [formats.md](formats.md#nmea-0183)) with the heading made the "

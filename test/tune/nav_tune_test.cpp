@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "common/errors.hpp"
 #include "jaia_aie/angles.hpp"
@@ -167,6 +169,33 @@ TEST(NavigationTuner, RecoversAKnownGpsVariance) {
   EXPECT_NEAR(variance, 9.0, 0.15 * 9.0);
   EXPECT_GT(report.after, report.before);
   EXPECT_GT(report.withheld_after, report.withheld_before);
+}
+
+// Each searched setting's key is the configuration's (declared once, config_sections), and
+// setting it through the table writes that key: "navigation.process_noise.speed" and so on.
+TEST(NavigationTuner, KeysAreTheConfigurationsOwn) {
+  const std::vector<std::string> expected = {"navigation.process_noise.speed",
+                                             "navigation.process_noise.yaw",
+                                             "navigation.process_noise.heading",
+                                             "navigation.process_noise.current",
+                                             "navigation.gps_sd_m",
+                                             "navigation.heading_sd_deg",
+                                             "navigation.sog_sd_mps"};
+  ASSERT_EQ(navigation_parameters().size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    const NavigationParameter& p = navigation_parameters()[i];
+    EXPECT_EQ(p.key, expected[i]);
+    Config config = default_config();
+    p.set(config, 0.0625);  // a variance whose square root (0.25) is exact
+    const nlohmann::json written = to_json(config);
+    const nlohmann::json::json_pointer pointer("/" + [&] {
+      std::string path = p.key;
+      std::replace(path.begin(), path.end(), '.', '/');
+      return path;
+    }());
+    const double value = written.at(pointer).get<double>();
+    EXPECT_TRUE(value == 0.0625 || value == 0.25) << p.key << " = " << value;
+  }
 }
 
 // The floor written out from docs/navigation.md's derived default: q_r 0.1 rad²/s³ for input
