@@ -169,13 +169,6 @@ SurgeMeasurement parse_surge_measurement(const JsonValue& value) {
   value.fail_expected("\"gps_difference\" or \"sog\"");
 }
 
-KfInput parse_kf_input(const JsonValue& value) {
-  const json& v = value.json();
-  if (v == "nominal") return KfInput::kNominal;
-  if (v == "command") return KfInput::kCommand;
-  value.fail_expected("\"nominal\" or \"command\"");
-}
-
 void parse_channel(const JsonObject& node, ChannelConfig& c, double step_s) {
   const bool surge = c.channel == Channel::kSurge;
   // Sections whose keys are independent bind declaratively; the others check across keys.
@@ -183,18 +176,8 @@ void parse_channel(const JsonObject& node, ChannelConfig& c, double step_s) {
       {"model", [&c](const JsonValue& v) { parse_model(v.object(), c); }},
       {"noise", [&c](const JsonValue& v) { parse_noise(v.object(), c); }},
       {"aie", [&c](const JsonValue& v) { parse_aie(v.object(), c); }},
-      {"kf", bind_object({
-                 {"nominal_input", bind_number(c.nominal_input, rule::finite())},
-                 {"input", [&c](const JsonValue& v) { c.kf_input = parse_kf_input(v); }},
-                 {"command_scale", bind_number(c.command_scale, rule::finite())},
-                 {"command_offset", bind_number(c.command_offset, rule::finite())},
-                 {"command_dead_band", bind_number(c.command_dead_band, rule::non_negative())},
-             })},
-      {"augkf", bind_object({
-                    {"q_u", bind_number(c.augkf.q_u, rule::non_negative())},
-                    {"input_variance0", bind_number(c.augkf.input_variance0, rule::positive())},
-                    {"input0", bind_number(c.augkf.input0, rule::finite())},
-                })},
+      {"kf", bind_object(config_parameters::bind_parameters(kf_parameters(), c))},
+      {"augkf", bind_object(config_parameters::bind_parameters(augkf_parameters(), c.augkf))},
   };
   if (surge) {
     fields.push_back(

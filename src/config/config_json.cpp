@@ -68,14 +68,8 @@ json channel_json(const ChannelConfig& c) {
         {"short_window", c.aie.variable_forgetting.short_window},
         {"long_window", c.aie.variable_forgetting.long_window},
         {"min_lambda", c.aie.variable_forgetting.min_lambda}}}};
-  out["kf"] = {{"nominal_input", c.nominal_input},
-               {"input", c.kf_input == KfInput::kCommand ? "command" : "nominal"},
-               {"command_scale", c.command_scale},
-               {"command_offset", c.command_offset},
-               {"command_dead_band", c.command_dead_band}};
-  out["augkf"] = {{"q_u", c.augkf.q_u},
-                  {"input_variance0", c.augkf.input_variance0},
-                  {"input0", c.augkf.input0}};
+  out["kf"] = config_parameters::parameters_json(kf_parameters(), c);
+  out["augkf"] = config_parameters::parameters_json(augkf_parameters(), c.augkf);
   if (surge) out["measurement"] = surge_measurement_name(c.measurement);
   return out;
 }

@@ -43,12 +43,16 @@ std::string valid_cell(const NumberRule& rule, bool number, bool optional, bool 
 }  // namespace config_parameters::detail
 
 std::string config_table(const std::string& section) {
+  using config_parameters::parameters_table;
+  const Config defaults = default_config();
   if (section == "navigation")
-    return config_parameters::parameters_table(config_sections::navigation_config_parameters());
-  throw InputError(
-      "--config-table: expected a section with declared parameters (navigation), "
-      "got '" +
-      section + "'");
+    return parameters_table(config_sections::navigation_config_parameters());
+  if (section == "kf")
+    return parameters_table(config_sections::kf_parameters(), {defaults.surge, defaults.heading});
+  if (section == "augkf")
+    return parameters_table(config_sections::augkf_parameters(),
+                            {defaults.surge.augkf, defaults.heading.augkf});
+  throw InputError("--config-table: expected navigation, kf or augkf, got '" + section + "'");
 }
 
 }  // namespace jaia_aie

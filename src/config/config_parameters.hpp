@@ -141,20 +141,28 @@ nlohmann::json parameters_json(const Parameters<Owner>& parameters, const Owner&
   return out;
 }
 
-/// The markdown table of docs/configuration.md: key, default (Owner{}'s), unit, valid, meaning.
+/// The markdown table of docs/configuration.md: key, default, unit, valid, meaning. The default
+/// is `defaults`' value ("a; b" where they differ: the surge and heading channels').
 template <class Owner>
-std::string parameters_table(const Parameters<Owner>& parameters) {
-  const Owner defaults{};
+std::string parameters_table(const Parameters<Owner>& parameters,
+                             const std::vector<Owner>& defaults = {Owner{}}) {
   std::string out = "| key | default | unit | valid | meaning |\n|---|---|---|---|---|\n";
   for (const Parameter<Owner>& p : parameters) {
     std::string default_text, valid;
-    if (const auto* custom = std::get_if<Custom<Owner>>(&p.field)) {
-      default_text = custom->default_text ? custom->default_text()
-                                          : detail::default_cell(custom->write(defaults));
+    const auto* custom = std::get_if<Custom<Owner>>(&p.field);
+    for (const Owner& owner : defaults) {
+      const std::string cell = custom && custom->default_text
+                                   ? custom->default_text()
+                                   : detail::default_cell(detail::value_json(p, owner));
+      if (default_text.empty())
+        default_text = cell;
+      else if (default_text != cell)
+        default_text += "; " + cell;
+    }
+    if (custom) {
       valid = custom->valid;
     } else {
       const std::size_t kind = p.field.index();  // the variant's order above
-      default_text = detail::default_cell(detail::value_json(p, defaults));
       valid = detail::valid_cell(p.rule, kind <= 1, kind == 1 || kind == 3, kind >= 2);
     }
     const std::string unit = *p.unit ? std::string(" ") + p.unit + " " : " ";

@@ -14,6 +14,10 @@ void parse_aie_health(const JsonObject& h, AieHealthSettings<double>& health);
 void parse_variable_forgetting(const JsonObject& f, VariableForgettingSettings<double>& vf);
 AieForgetting parse_forgetting(const JsonValue& value);
 
+/// A channel's kf and augkf blocks, one declaration each (channel_parameters.cpp).
+const config_parameters::Parameters<ChannelConfig>& kf_parameters();
+const config_parameters::Parameters<AugmentedKfSettings<double>>& augkf_parameters();
+
 /// The navigation block's parameters, one declaration each (navigation_parameters.cpp).
 const config_parameters::Parameters<NavigationConfig>& navigation_config_parameters();
 void parse_navigation(const JsonObject& node, NavigationConfig& n);

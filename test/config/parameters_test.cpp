@@ -137,6 +137,34 @@ TEST(NavigationParameters, TheDocsTableHasARowPerDeclaration) {
         "| `input_source.surge` | `\"none\"` |"})
     EXPECT_NE(table.find(row), std::string::npos) << row << "\n" << table;
   EXPECT_THROW(config_table("surge"), InputError);
+  // A channel block's default is each channel's preset, joined where they differ.
+  EXPECT_NE(config_table("augkf").find("| `q_u` | 0.01; 0.1 | u² per step | ≥ 0 |"),
+            std::string::npos)
+      << config_table("augkf");
+  EXPECT_NE(config_table("kf").find("| `command_dead_band` | 0 | % | ≥ 0 |"), std::string::npos);
+}
+
+TEST(ChannelParameters, KfAndAugkfKeysRoundTrip) {
+  const nlohmann::json document = nlohmann::json::parse(R"({"heading": {
+      "kf": {"nominal_input": 0.5, "input": "command", "command_scale": 2, "command_offset": -3,
+             "command_dead_band": 4},
+      "augkf": {"q_u": 0.2, "input_variance0": 3, "input0": -1}}})");
+  const ChannelConfig c = parse_config(document, "ch.json").heading;
+  EXPECT_EQ(c.nominal_input, 0.5);
+  EXPECT_EQ(c.kf_input, KfInput::kCommand);
+  EXPECT_EQ(c.command_scale, 2.0);
+  EXPECT_EQ(c.command_offset, -3.0);
+  EXPECT_EQ(c.command_dead_band, 4.0);
+  EXPECT_EQ(c.augkf.q_u, 0.2);
+  EXPECT_EQ(c.augkf.input_variance0, 3.0);
+  EXPECT_EQ(c.augkf.input0, -1.0);
+  const nlohmann::json written = to_json(parse_config(document, "ch.json"));
+  EXPECT_EQ(written["heading"]["kf"], document["heading"]["kf"]);
+  EXPECT_EQ(written["heading"]["augkf"], document["heading"]["augkf"]);
+  EXPECT_EQ(parameter_error_of(R"({"surge": {"augkf": {"input_variance0": 0}}})"),
+            "nav.json: key 'surge.augkf.input_variance0': expected a number > 0, got 0");
+  EXPECT_EQ(parameter_error_of(R"({"surge": {"kf": {"input": "none"}}})"),
+            "nav.json: key 'surge.kf.input': expected \"nominal\" or \"command\", got \"none\"");
 }
 
 TEST(ConfigDifference, HoldsWhatChangedAndGivesItBack) {
