@@ -169,13 +169,6 @@ SurgeMeasurement parse_surge_measurement(const JsonValue& value) {
   value.fail_expected("\"gps_difference\" or \"sog\"");
 }
 
-KfInput parse_kf_input(const JsonValue& value) {
-  const json& v = value.json();
-  if (v == "nominal") return KfInput::kNominal;
-  if (v == "command") return KfInput::kCommand;
-  value.fail_expected("\"nominal\" or \"command\"");
-}
-
 void parse_channel(const JsonObject& node, ChannelConfig& c, double step_s) {
   const bool surge = c.channel == Channel::kSurge;
   // Sections whose keys are independent bind declaratively; the others check across keys.
@@ -183,18 +176,8 @@ void parse_channel(const JsonObject& node, ChannelConfig& c, double step_s) {
       {"model", [&c](const JsonValue& v) { parse_model(v.object(), c); }},
       {"noise", [&c](const JsonValue& v) { parse_noise(v.object(), c); }},
       {"aie", [&c](const JsonValue& v) { parse_aie(v.object(), c); }},
-      {"kf", bind_object({
-                 {"nominal_input", bind_number(c.nominal_input, rule::finite())},
-                 {"input", [&c](const JsonValue& v) { c.kf_input = parse_kf_input(v); }},
-                 {"command_scale", bind_number(c.command_scale, rule::finite())},
-                 {"command_offset", bind_number(c.command_offset, rule::finite())},
-                 {"command_dead_band", bind_number(c.command_dead_band, rule::non_negative())},
-             })},
-      {"augkf", bind_object({
-                    {"q_u", bind_number(c.augkf.q_u, rule::non_negative())},
-                    {"input_variance0", bind_number(c.augkf.input_variance0, rule::positive())},
-                    {"input0", bind_number(c.augkf.input0, rule::finite())},
-                })},
+      {"kf", bind_object(config_parameters::bind_parameters(kf_parameters(), c))},
+      {"augkf", bind_object(config_parameters::bind_parameters(augkf_parameters(), c.augkf))},
   };
   if (surge) {
     fields.push_back(
@@ -261,7 +244,9 @@ Config parse_config(const json& document, const std::string& source) {
 Config parse_config(const json& document, const std::string& source, Config config) {
   const JsonObject root(document, source);
   root.allow_only({"step_s", "max_gap_s", "columns", "units", "commands", "drop_repeated_fixes",
-                   "hdf5", "ulog", "dataflash", "surge", "heading", "navigation"});
+                   "hdf5", "ulog", "dataflash", "surge", "heading", "navigation", kProvenanceKey});
+  // Where a written file came from (tune's inputs): a record for the reader, no setting.
+  if (root.has(kProvenanceKey)) (void)root.object(kProvenanceKey);
   // Bounded so that the work per log row (at most max_gap_s / step_s grid steps) and the number of
   // grid steps are bounded by the log's size, never by these values (docs/cli.md).
   config.step_s =
@@ -332,6 +317,7 @@ Config load_configs(const std::vector<std::string>& paths, std::vector<std::stri
     std::map<std::string, json> leaves;
     collect_leaves(document, "", leaves);
     for (auto& [key, value] : leaves) {
+      if (key.rfind(kProvenanceKey, 0) == 0) continue;  // a record of its own file, no setting
       const auto earlier = explicit_values.find(key);
       if (earlier != explicit_values.end() && earlier->second.first != value)
         overrides.push_back(path + ": key '" + key + "' = " + dump_json(value) + " overrides " +

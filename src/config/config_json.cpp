@@ -68,19 +68,34 @@ json channel_json(const ChannelConfig& c) {
         {"short_window", c.aie.variable_forgetting.short_window},
         {"long_window", c.aie.variable_forgetting.long_window},
         {"min_lambda", c.aie.variable_forgetting.min_lambda}}}};
-  out["kf"] = {{"nominal_input", c.nominal_input},
-               {"input", c.kf_input == KfInput::kCommand ? "command" : "nominal"},
-               {"command_scale", c.command_scale},
-               {"command_offset", c.command_offset},
-               {"command_dead_band", c.command_dead_band}};
-  out["augkf"] = {{"q_u", c.augkf.q_u},
-                  {"input_variance0", c.augkf.input_variance0},
-                  {"input0", c.augkf.input0}};
+  out["kf"] = config_parameters::parameters_json(kf_parameters(), c);
+  out["augkf"] = config_parameters::parameters_json(augkf_parameters(), c.augkf);
   if (surge) out["measurement"] = surge_measurement_name(c.measurement);
   return out;
 }
 
+/// The members of `changed` (an object) that differ from `base`'s, recursing into objects.
+json object_difference(const json& base, const json& changed) {
+  json out = json::object();
+  for (const auto& item : changed.items()) {
+    const auto in_base = base.find(item.key());
+    if (in_base == base.end()) {
+      out[item.key()] = item.value();
+    } else if (item.value().is_object() && in_base->is_object() && !item.value().empty()) {
+      json inner = object_difference(*in_base, item.value());
+      if (!inner.empty()) out[item.key()] = std::move(inner);
+    } else if (*in_base != item.value()) {
+      out[item.key()] = item.value();
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+json config_difference(const Config& base, const Config& changed) {
+  return object_difference(to_json(base), to_json(changed));
+}
 
 json to_json(const Config& config) {
   json out;
