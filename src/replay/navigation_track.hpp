@@ -21,67 +21,11 @@
 #include "log/log_sample.hpp"
 #include "replay/evaluation.hpp"
 #include "replay/grid_smoother.hpp"
+#include "replay/navigation_feed.hpp"
 #include "replay/pipeline.hpp"
 #include "replay/spill_array.hpp"
 
 namespace jaia_aie {
-
-/// The navigation filter's settings for `config` (the documented defaults for each channel's
-/// input source, the channel models, the configured process noise): the one place replay and
-/// `tune` build them.
-NavigationSettings<double> navigation_settings(const Config& config);
-
-/// The sensor σs and process noise a navigation filter of `settings` runs with under `config`,
-/// the configuration's nulls resolved: summary.json's `navigation.noise` and `tune`'s chosen
-/// values.
-nlohmann::json navigation_noise_json(const NavigationConfig& config,
-                                     const NavigationSettings<double>& settings);
-
-/// The input a channel of source `source` holds after a grid step (replay's hold_inputs):
-/// "nominal" is the known-input KF's (kf.nominal_input, or the logged command with kf.input
-/// "command").
-double navigation_input(InputSource source, const StepEstimates::Channel& channel);
-
-/// Fuses one raw sample into `filter` with `config`'s sensor variances (a fix projected onto
-/// `plane`), or holds its rudder command, as replay does; kNoMeasurement (a course or speed too
-/// slow to fuse) is cleared.
-Status fuse_sample(NavigationFilter<double>& filter, const NavigationConfig& config,
-                   const LocalPlane& plane, const LogSample& sample);
-
-/// SOG `a` and COG `b` of one time: with config.velocity_vector they are fused as one
-/// ground-velocity vector (fuse_velocity_pair) instead of two scalars, by replay and tune alike.
-inline bool is_velocity_pair(const NavigationConfig& config, const LogSample& a,
-                             const LogSample& b) {
-  return config.velocity_vector && a.kind == LogSample::kSog && b.kind == LogSample::kCog &&
-         a.t_s == b.t_s;
-}
-
-/// Fuses SOG and COG of one time as the ground-velocity vector SOG (cos COG, sin COG), σ
-/// config.sog_sd_mps per axis; kNoMeasurement is cleared as in fuse_sample.
-Status fuse_velocity_pair(NavigationFilter<double>& filter, const NavigationConfig& config,
-                          const LogSample& sog, const LogSample& cog);
-
-/// How the filter takes the fix `sample` under `config` (fix_use of its quality, σ and HDOP).
-inline FixUse fix_use_of(const NavigationConfig& config, const LogSample& sample) {
-  return fix_use(config, static_cast<double>(sample.gps_quality),
-                 static_cast<double>(sample.fix_sd_m), static_cast<double>(sample.hdop));
-}
-
-/// The sensor a measurement sample is for (a kind before LogSample::kYawCommand).
-inline NavigationSensor sensor_of(LogSample::Kind kind) {
-  static_assert(int{LogSample::kFix} == kSensorGps && int{LogSample::kHeading} == kSensorHeading &&
-                    int{LogSample::kSog} == kSensorSog && int{LogSample::kCog} == kSensorCog &&
-                    int{LogSample::kYawCommand} == kSensorVelocity,
-                "LogSample's sensors come first, in NavigationSensor's order");
-  return static_cast<NavigationSensor>(kind);
-}
-
-/// Whether a filter of `settings` needs `sample`: every measurement; a rudder command only with
-/// the yaw-noise schedule (otherwise it changes nothing, and advancing the filter to its time
-/// would still split a prediction's sub-steps). Replay and `tune` drop the others alike.
-inline bool navigation_needs(const NavigationSettings<double>& settings, const LogSample& sample) {
-  return sample.kind != LogSample::kYawCommand || settings.yaw_noise_schedule.enabled;
-}
 
 /// The inputs the increment filters leave at a grid step, held by the navigation filter until
 /// the next one (NaN: none yet; the previous inputs stay).
@@ -170,6 +114,7 @@ class NavigationTrack {
   std::vector<std::string> warnings() const;
 
  private:
+  friend class NavigationFeed;  // advance, fuse and fuse_velocity are its updates
   using Filter = NavigationFilter<double>;
   using Record = Filter::Record;
   struct GridEntry {

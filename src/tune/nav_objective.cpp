@@ -7,7 +7,7 @@
 #include "common/geodesy.hpp"
 #include "jaia_aie/angles.hpp"
 #include "jaia_aie/navigation_filter.hpp"
-#include "replay/navigation_track.hpp"
+#include "replay/navigation_feed.hpp"
 
 namespace jaia_aie::tune {
 
@@ -29,10 +29,20 @@ const MeasurementGate<double>& gate_of(const Filter& filter, NavigationSensor se
 /// One pass: the filter, the plane and the score being summed.
 class NavigationPass {
  public:
-  NavigationPass(const Config& config, const NavigationSeries& series)
+  NavigationPass(const Config& config, const NavigationSeries& series, const FixHoldout& holdout)
       : config_(config.navigation),
         filter_(navigation_settings(config)),
-        plane_(series.origin_lat_deg, series.origin_lon_deg) {}
+        plane_(series.origin_lat_deg, series.origin_lon_deg),
+        holdout_(holdout) {}
+
+  /// NavigationFeed's updates: a fix of a withheld block is scored, not fused.
+  void fuse(const LogSample& sample) {
+    if (sample.kind == LogSample::kFix && holdout_.withheld(fix_index_++)) {
+      withhold(sample);
+    } else {
+      fuse_measurement(sample);
+    }
+  }
 
   void advance(double t) { check(filter_.predict_to(t)); }
   void set_inputs(const std::array<double, 2>& u) {
@@ -40,7 +50,7 @@ class NavigationPass {
   }
 
   /// Fuses `sample` as replay does and scores the innovation it formed, if any.
-  void fuse(const LogSample& sample) {
+  void fuse_measurement(const LogSample& sample) {
     if (sample.kind == LogSample::kYawCommand) {  // held, as replay holds it: nothing to score
       check(fuse_sample(filter_, config_, plane_, sample));
       return;
@@ -134,6 +144,8 @@ class NavigationPass {
   LocalPlane plane_;
   NavigationScore score_;
   std::array<bool, kNavigationSensors> initialised_{};
+  const FixHoldout& holdout_;
+  std::int64_t fix_index_ = 0;  ///< fixes seen, withheld or not
 };
 
 }  // namespace
@@ -163,27 +175,12 @@ double gated_log_density(int dimension, double log_det_S, double nis, double gat
 
 NavigationScore score_navigation(const Config& config, const NavigationSeries& series,
                                  const FixHoldout& holdout) {
-  NavigationPass pass(config, series);
-  std::size_t next = 0;
-  std::int64_t fix_index = 0;
-  // As NavigationTrack::step: the samples up to each grid time, then the prediction to it, then
-  // the inputs the increment filters computed there.
+  NavigationPass pass(config, series, holdout);
+  // Replay's schedule (NavigationFeed), then the inputs the increment filters computed there.
+  const NavigationFeed feed(config.navigation, pass.settings());
+  std::int64_t next = 0;
   for (std::size_t k = 0; k < series.grid_t_s.size() && !pass.diverged(); ++k) {
-    const double t = series.grid_t_s[k];
-    for (; next < series.samples.size() && series.samples[next].t_s <= t; ++next) {
-      const LogSample& sample = series.samples[next];
-      if (!navigation_needs(pass.settings(), sample)) continue;  // as replay drops it
-      pass.advance(sample.t_s);
-      if (next + 1 < series.samples.size() &&
-          is_velocity_pair(config.navigation, sample, series.samples[next + 1])) {
-        pass.fuse_velocity(sample, series.samples[++next]);
-      } else if (sample.kind == LogSample::kFix && holdout.withheld(fix_index++)) {
-        pass.withhold(sample);
-      } else {
-        pass.fuse(sample);
-      }
-    }
-    pass.advance(t);
+    next = feed.feed_to(series.grid_t_s[k], series.samples, next, pass);
     if (!series.inputs.empty()) pass.set_inputs(series.inputs[k]);
   }
   NavigationScore score = pass.score();

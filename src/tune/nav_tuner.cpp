@@ -5,7 +5,7 @@
 #include <string>
 
 #include "common/errors.hpp"
-#include "replay/navigation_track.hpp"
+#include "replay/navigation_feed.hpp"
 
 namespace jaia_aie::tune {
 

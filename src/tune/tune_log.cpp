@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "jaia_aie/step_grid.hpp"  // grid::kNaN
-#include "replay/navigation_track.hpp"
+#include "replay/navigation_feed.hpp"
 #include "replay/pipeline.hpp"
 
 namespace jaia_aie::tune {

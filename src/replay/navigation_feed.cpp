@@ -1,0 +1,116 @@
+#include "replay/navigation_feed.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "jaia_aie/angles.hpp"
+
+namespace jaia_aie {
+
+NavigationSettings<double> navigation_settings(const Config& config) {
+  NavigationSettings<double> s =
+      default_navigation_settings<double>(config.navigation.surge_source);
+  s.yaw = default_navigation_settings<double>(config.navigation.heading_source).yaw;
+  s.speed.a = config.surge.model.a;
+  s.speed.b = config.surge.model.b;
+  s.speed.gain = config.surge.model.gain;
+  s.yaw.a = config.heading.model.a;
+  s.yaw.b = config.heading.model.b;
+  s.yaw.gain = config.heading.model.gain;
+  const NavigationConfig& n = config.navigation;
+  if (n.speed_noise) s.speed.process_noise = *n.speed_noise;
+  if (n.yaw_noise) s.yaw.process_noise = *n.yaw_noise;
+  if (n.heading_noise) s.heading_noise = *n.heading_noise;
+  if (n.current_noise) s.current_noise = *n.current_noise;
+  s.gps_bias = n.gps_bias;
+  s.gps_bias_sd = n.gps_bias_sd_m;
+  s.gps_bias_time_constant = n.gps_bias_time_constant_s;
+  s.P0_diagonal(kNavGpsBiasNorth) = s.P0_diagonal(kNavGpsBiasEast) = s.gps_bias_sd * s.gps_bias_sd;
+  s.compass_bias = n.compass_bias;
+  const double bias_sd = n.compass_bias_sd_deg * kRadiansPerDegree;
+  s.P0_diagonal(kNavCompassBias) = bias_sd * bias_sd;
+  YawNoiseSchedule<double>& schedule = s.yaw_noise_schedule;
+  schedule.enabled = n.yaw_schedule.value_or(n.heading_source == InputSource::kNone);
+  if (n.yaw_quiet_noise) schedule.quiet_noise = *n.yaw_quiet_noise;
+  if (n.yaw_full_noise) schedule.full_noise = *n.yaw_full_noise;
+  if (n.yaw_full_command_pct) schedule.full_command = *n.yaw_full_command_pct;
+  return s;
+}
+
+nlohmann::json navigation_noise_json(const NavigationConfig& config,
+                                     const NavigationSettings<double>& s) {
+  return {{"gps_sd_m", fix_sd_m(config)},
+          {"heading_sd_deg", compass_sd_deg(config)},
+          {"sog_sd_mps", config.sog_sd_mps},
+          {"process_noise",
+           {{"speed", s.speed.process_noise},
+            {"yaw", s.yaw.process_noise},
+            {"heading", s.heading_noise},
+            {"current", s.current_noise}}},
+          {"yaw_noise_schedule",
+           {{"enabled", s.yaw_noise_schedule.enabled},
+            {"quiet_noise", s.yaw_noise_schedule.quiet_noise},
+            {"full_noise", s.yaw_noise_schedule.full_noise},
+            {"full_command_pct", s.yaw_noise_schedule.full_command}}}};
+}
+
+double navigation_input(InputSource source, const StepEstimates::Channel& channel) {
+  switch (source) {
+    case InputSource::kAie:
+      return channel.input[kAie];
+    case InputSource::kAugkf:
+      return channel.input[kAugKf];
+    case InputSource::kNominal:  // the known-input KF's: kf.nominal_input, or the command
+      return channel.input[kKf];
+    default:
+      return 0.0;
+  }
+}
+
+Status fuse_sample(NavigationFilter<double>& filter, const NavigationConfig& config,
+                   const LocalPlane& plane, const LogSample& sample) {
+  Status status;
+  switch (sample.kind) {
+    case LogSample::kFix: {
+      double north = 0.0, east = 0.0;
+      plane.forward(sample.a, sample.b, north, east);
+      const FixUse use = fix_use_of(config, sample);
+      const double variance = use.sd_m * use.sd_m;
+      status = filter.fuse_gps(north, east, variance, variance, use.gps_bias);
+      break;
+    }
+    case LogSample::kHeading: {
+      const double sd = compass_sd_deg(config) * kRadiansPerDegree;
+      status = filter.fuse_heading(wrap_pi(sample.a * kRadiansPerDegree), sd * sd);
+      break;
+    }
+    case LogSample::kSog:
+      status = filter.fuse_speed_over_ground(sample.a, config.sog_sd_mps * config.sog_sd_mps);
+      break;
+    case LogSample::kCog: {
+      // σ_course = σ_v / V, with V not below the filter's minimum course speed.
+      const double speed =
+          std::fmax(filter.ground_velocity().norm(), filter.settings().min_course_speed);
+      const double sd = config.sog_sd_mps / speed;
+      status = filter.fuse_course_over_ground(wrap_pi(sample.a * kRadiansPerDegree), sd * sd);
+      break;
+    }
+    case LogSample::kYawCommand:
+      status = filter.set_yaw_command(sample.a);
+      break;
+  }
+  status.bits &= ~static_cast<std::uint32_t>(
+      kNoMeasurement);  // a course or speed too slow to fuse is not a fault
+  return status;
+}
+
+Status fuse_velocity_pair(NavigationFilter<double>& filter, const NavigationConfig& config,
+                          const LogSample& sog, const LogSample& cog) {
+  const double course = cog.a * kRadiansPerDegree;
+  Status status = filter.fuse_ground_velocity(sog.a * std::cos(course), sog.a * std::sin(course),
+                                              config.sog_sd_mps * config.sog_sd_mps);
+  status.bits &= ~static_cast<std::uint32_t>(kNoMeasurement);
+  return status;
+}
+
+}  // namespace jaia_aie

@@ -1,0 +1,120 @@
+#pragma once
+// What the navigation filter is fed, shared by replay (replay/navigation_track.hpp) and `tune`'s
+// navigation objective (tune/nav_objective.cpp): the filter's settings for a configuration, how
+// each raw sample (log/log_sample.hpp) becomes a filter update, and the sample schedule
+// (NavigationFeed: which samples go to which update, at which time). Nothing here keeps a
+// spill file or a smoother.
+#include <cstdint>
+#include <nlohmann/json_fwd.hpp>
+
+#include "common/geodesy.hpp"
+#include "config/config.hpp"
+#include "jaia_aie/navigation_filter.hpp"
+#include "log/log_sample.hpp"
+#include "replay/pipeline.hpp"  // StepEstimates
+
+namespace jaia_aie {
+
+/// The navigation filter's settings for `config` (the documented defaults for each channel's
+/// input source, the channel models, the configured process noise): the one place replay and
+/// `tune` build them.
+NavigationSettings<double> navigation_settings(const Config& config);
+
+/// The sensor σs and process noise a navigation filter of `settings` runs with under `config`,
+/// the configuration's nulls resolved: summary.json's `navigation.noise` and `tune`'s chosen
+/// values.
+nlohmann::json navigation_noise_json(const NavigationConfig& config,
+                                     const NavigationSettings<double>& settings);
+
+/// The input a channel of source `source` holds after a grid step (replay's hold_inputs):
+/// "nominal" is the known-input KF's (kf.nominal_input, or the logged command with kf.input
+/// "command").
+double navigation_input(InputSource source, const StepEstimates::Channel& channel);
+
+/// Fuses one raw sample into `filter` with `config`'s sensor variances (a fix projected onto
+/// `plane`), or holds its rudder command, as replay does; kNoMeasurement (a course or speed too
+/// slow to fuse) is cleared.
+Status fuse_sample(NavigationFilter<double>& filter, const NavigationConfig& config,
+                   const LocalPlane& plane, const LogSample& sample);
+
+/// SOG `a` and COG `b` of one time: with config.velocity_vector they are fused as one
+/// ground-velocity vector (fuse_velocity_pair) instead of two scalars, by replay and tune alike.
+inline bool is_velocity_pair(const NavigationConfig& config, const LogSample& a,
+                             const LogSample& b) {
+  return config.velocity_vector && a.kind == LogSample::kSog && b.kind == LogSample::kCog &&
+         a.t_s == b.t_s;
+}
+
+/// Fuses SOG and COG of one time as the ground-velocity vector SOG (cos COG, sin COG), σ
+/// config.sog_sd_mps per axis; kNoMeasurement is cleared as in fuse_sample.
+Status fuse_velocity_pair(NavigationFilter<double>& filter, const NavigationConfig& config,
+                          const LogSample& sog, const LogSample& cog);
+
+/// How the filter takes the fix `sample` under `config` (fix_use of its quality, σ and HDOP).
+inline FixUse fix_use_of(const NavigationConfig& config, const LogSample& sample) {
+  return fix_use(config, static_cast<double>(sample.gps_quality),
+                 static_cast<double>(sample.fix_sd_m), static_cast<double>(sample.hdop));
+}
+
+/// The sensor a measurement sample is for (a kind before LogSample::kYawCommand).
+inline NavigationSensor sensor_of(LogSample::Kind kind) {
+  static_assert(int{LogSample::kFix} == kSensorGps && int{LogSample::kHeading} == kSensorHeading &&
+                    int{LogSample::kSog} == kSensorSog && int{LogSample::kCog} == kSensorCog &&
+                    int{LogSample::kYawCommand} == kSensorVelocity,
+                "LogSample's sensors come first, in NavigationSensor's order");
+  return static_cast<NavigationSensor>(kind);
+}
+
+/// Whether a filter of `settings` needs `sample`: every measurement; a rudder command only with
+/// the yaw-noise schedule (otherwise it changes nothing, and advancing the filter to its time
+/// would still split a prediction's sub-steps). Replay and `tune` drop the others alike.
+inline bool navigation_needs(const NavigationSettings<double>& settings, const LogSample& sample) {
+  return sample.kind != LogSample::kYawCommand || settings.yaw_noise_schedule.enabled;
+}
+
+/// The sample schedule, the one home of the order in which replay and `tune` update the filter.
+/// Up to a grid time t: each sample with t_s <= t, in order, the filter first predicted to its
+/// time; a sample the filter does not need (navigation_needs) is skipped without a prediction;
+/// SOG and COG of one time are one update when is_velocity_pair; last the prediction to t. (The
+/// inputs the increment filters computed at t are then held from t: the caller's.)
+class NavigationFeed {
+ public:
+  NavigationFeed(const NavigationConfig& config, const NavigationSettings<double>& settings)
+      : config_(config), settings_(settings) {}
+
+  /// Hands samples[next], samples[next + 1], ... with t_s <= t to `updates`:
+  /// `advance(time)` before each update, then `fuse(sample)` or `fuse_velocity(sog, cog)`, and
+  /// `advance(t)` at the end. `Samples` is indexable by position and has size() (a vector, a
+  /// spill); returns the position of the first sample after t.
+  template <class Samples, class Updates>
+  std::int64_t feed_to(double t, Samples& samples, std::int64_t next, Updates& updates) const {
+    const auto size = static_cast<std::int64_t>(samples.size());
+    while (next < size) {
+      const LogSample sample = samples[static_cast<Index<Samples>>(next)];
+      if (sample.t_s > t) break;
+      ++next;
+      if (!navigation_needs(settings_, sample)) continue;
+      updates.advance(sample.t_s);
+      if (next < size) {
+        const LogSample following = samples[static_cast<Index<Samples>>(next)];
+        if (is_velocity_pair(config_, sample, following)) {
+          updates.fuse_velocity(sample, following);
+          ++next;
+          continue;
+        }
+      }
+      updates.fuse(sample);
+    }
+    updates.advance(t);
+    return next;
+  }
+
+ private:
+  template <class Samples>
+  using Index = decltype(std::declval<Samples&>().size());
+
+  const NavigationConfig& config_;
+  const NavigationSettings<double>& settings_;
+};
+
+}  // namespace jaia_aie
