@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs replay (plain and with --trace --every-sample), evaluate (plain and
+# Runs replay (plain, --stdout, and --trace --every-sample), evaluate (plain, --json, --withhold,
 # --compare-measurements) and tune on every shipped log and the golden replay's log, into OUT_DIR.
 # A refactoring that must not change a number runs this with the binary built before and after
 # the change into two directories and compares them: `diff -r BEFORE AFTER` must print nothing.
@@ -38,9 +38,10 @@ for log in "${logs[@]}"; do
   run "$name/evaluate" evaluate "$log" -q
   run "$name/evaluate_json" evaluate "$log" -q --json
   run "$name/evaluate_compare" evaluate "$log" -q --compare-measurements --json
+  run "$name/evaluate_withhold" evaluate "$log" -q --withhold
 done
-# tune: the small logs (lake_turns' navigation search takes longer than a check should).
-for log in "$root"/data/{straight_run.csv,yaw_ramp.csv,bot_turns.h5}; do
+# tune: the logs long enough to tune (straight_run and yaw_ramp: their refusals).
+for log in "$root"/data/{straight_run.csv,yaw_ramp.csv,bot_turns.h5,lake_turns.csv}; do
   name=$(basename "$log" | tr . _)
   run "$name/tune" tune "$log" -q --json -o "$name/tune/tuned.json"
   sed -i '/"wall_time_s"/d' "$name/tune/stdout"  # the one number that differs run to run

@@ -13,9 +13,7 @@
 #include "common/errors.hpp"
 #include "common/json_text.hpp"
 #include "replay/estimate_columns.hpp"
-#include "replay/navigation_thread.hpp"
-#include "replay/navigation_track.hpp"
-#include "replay/pipeline.hpp"
+#include "replay/forward_pass.hpp"
 #include "replay/writer.hpp"
 
 namespace jaia_aie {
@@ -175,56 +173,56 @@ void print_fault_warnings(const ReplayResult& result, bool warnings) {
     std::cerr << "jaia-aie: warning: " << warning << '\n';
 }
 
-/// The forward pass (every estimator, the navigation filter) and the smoother over the whole
-/// log: the smoother needs the whole forward pass, so the rows wait in a spill until it has
-/// run; then each finished record goes to `emit`, in grid order.
-struct ReplayPass {
-  ReplayPipeline pipeline;
-  NavigationTrack navigation;
-  std::vector<EstimateColumn> columns;
-  LogSummary log;
+/// Replay's view of the forward pass: each grid step's record waits in a spill until the
+/// smoother has run (it needs the whole forward pass); then each finished record, its
+/// navigation estimates added, goes to `emit`, in grid order.
+template <class Emit>
+class ReplayRecords : public ForwardPassObserver {
+ public:
+  ReplayRecords(bool trace, Emit& emit) : trace_(trace), emit_(emit) {}
 
-  ReplayPass(const Config& config, bool trace, bool every_sample = false)
-      : pipeline(config, config.surge.measurement, true),
-        navigation(config, true),
-        columns(estimate_columns(trace, pipeline.theta_size(Channel::kSurge),
-                                 pipeline.theta_size(Channel::kHeading))) {
-    if (every_sample) navigation.keep_every_sample();
+  void on_step(std::size_t /*lane*/, const GridStep& g, const StepEstimates& e,
+               const ReplayPipeline& pipeline) override {
+    EstimateRecord record;  // its navigation estimates come after the smoother
+    fill_record(record, g, e, pipeline, trace_);
+    rows_.push_back(record);
+  }
+  void on_smoothed(std::size_t /*lane*/, std::int64_t k, const NavigationEstimates& nav) override {
+    EstimateRecord record = rows_[k];
+    record.nav = nav;
+    emit_(record);
   }
 
-  template <class Emit>
-  void run(const Config& config, const std::string& log_path, bool trace, bool warnings,
-           bool progress, Emit&& emit) {
-    SpillArray<EstimateRecord> rows;
-    NavigationThread navigation_thread(navigation);  // navigation's own until finish()
-    auto on_step = [&](const GridStep& g) {
-      EstimateRecord record;  // its navigation estimates come after the smoother, below
-      const StepEstimates& e = pipeline.step(g);
-      navigation_thread.step(g, navigation.inputs(e));
-      fill_record(record, g, e, pipeline, trace);
-      rows.push_back(record);
-    };
-    LogReadOptions read_options;
-    read_options.warnings = warnings;
-    read_options.progress = progress;
-    read_options.on_header = [&config](const LogSummary& header) {
-      check_command_columns(config, header);
-    };
-    read_options.on_sample = [&](const LogSample& sample) { navigation_thread.add_sample(sample); };
-    log = read_log_grid(log_path, config, on_step, read_options);
-    navigation_thread.finish();
-    navigation.smooth();
-    for (std::int64_t k = 0; k < rows.size(); ++k) {
-      EstimateRecord record = rows[k];
-      record.nav = navigation.next_smoothed();
-      emit(record);
-    }
-  }
-
-  nlohmann::json summary(const Config& config) const {
-    return summary_json(config, log, pipeline, navigation, columns);
-  }
+ private:
+  bool trace_;
+  Emit& emit_;
+  SpillArray<EstimateRecord> rows_;
 };
+
+ForwardPassOptions replay_pass_options(bool warnings, bool progress, bool every_sample) {
+  ForwardPassOptions options;
+  options.warnings = warnings;
+  options.progress = progress;
+  options.every_sample = every_sample;
+  return options;
+}
+
+std::vector<EstimateColumn> replay_columns(const ForwardPass& pass, bool trace) {
+  return estimate_columns(trace, pass.pipeline().theta_size(Channel::kSurge),
+                          pass.pipeline().theta_size(Channel::kHeading));
+}
+
+/// The forward pass over `log_path`, each finished record to `emit`, in grid order.
+template <class Emit>
+void run_records(ForwardPass& pass, const std::string& log_path, bool trace, Emit&& emit) {
+  ReplayRecords<Emit> records(trace, emit);
+  pass.run(log_path, records);
+}
+
+nlohmann::json pass_summary(const Config& config, const ForwardPass& pass, bool trace) {
+  return summary_json(config, pass.log(), pass.pipeline(), pass.navigation(),
+                      replay_columns(pass, trace));
+}
 
 /// {"column": {"nan": n, "inf": m}} for the columns with any cell left empty.
 nlohmann::json non_finite_json(const std::vector<EstimateColumn>& columns,
@@ -344,12 +342,13 @@ ReplayResult run_replay(const Config& config, const ReplayOptions& options) {
   }
   std::array<TrackSpool, kTrackCount> tracks;
 
-  ReplayPass pass(config, options.trace, options.every_sample);
-  const std::vector<EstimateColumn>& columns = pass.columns;
+  ForwardPass pass(config,
+                   replay_pass_options(options.warnings, options.progress, options.every_sample));
+  const std::vector<EstimateColumn> columns = replay_columns(pass, options.trace);
   EstimatesWriter writer(columns, *estimates, tracks);
   try {
-    pass.run(config, options.log_path, options.trace, options.warnings, options.progress,
-             [&writer](const EstimateRecord& record) { writer.next() = record; });
+    run_records(pass, options.log_path, options.trace,
+                [&writer](const EstimateRecord& record) { writer.next() = record; });
   } catch (...) {
     writer.abort();  // rethrows the writer's error if it failed first
     throw;
@@ -366,12 +365,12 @@ ReplayResult run_replay(const Config& config, const ReplayOptions& options) {
 
   AtomicOutputFile track_file((dir / "track.geojson").string());
   write_track(tracks, track_file);
-  result.summary = pass.summary(config);
+  result.summary = pass_summary(config, pass, options.trace);
   std::unique_ptr<AtomicOutputFile> samples_file;
   if (options.every_sample) {
     samples_file = std::make_unique<AtomicOutputFile>((dir / "navigation_samples.csv").string());
     result.summary["navigation_samples"] =
-        write_navigation_samples(pass.navigation, pass.log.first_grid_time_s, *samples_file);
+        write_navigation_samples(pass.navigation(), pass.log().first_grid_time_s, *samples_file);
   }
   result.summary["outputs"] = {
       {"estimates", options.estimates_stream != nullptr ? std::string("<stdout>")
@@ -381,8 +380,8 @@ ReplayResult run_replay(const Config& config, const ReplayOptions& options) {
   if (options.every_sample)
     result.summary["outputs"]["navigation_samples"] = (dir / "navigation_samples.csv").string();
   result.summary["non_finite_cells"] = non_finite_json(columns, writer.non_finite_counts());
-  result.fault_warnings = fault_warnings(pass.pipeline);
-  for (std::string& warning : pass.navigation.warnings())
+  result.fault_warnings = fault_warnings(pass.pipeline());
+  for (std::string& warning : pass.navigation().warnings())
     result.fault_warnings.push_back(std::move(warning));
   for (std::string& warning : infinite_warnings(columns, writer.non_finite_counts()))
     result.fault_warnings.push_back(std::move(warning));
@@ -394,11 +393,11 @@ ReplayResult run_replay(const Config& config, const ReplayOptions& options) {
 
 ReplayResult run_replay_records(const Config& config, const ReplayRecordsOptions& options,
                                 const std::function<void(const EstimateRecord&)>& on_record) {
-  ReplayPass pass(config, options.trace);
-  pass.run(config, options.log_path, options.trace, options.warnings, false, on_record);
+  ForwardPass pass(config, replay_pass_options(options.warnings, false, false));
+  run_records(pass, options.log_path, options.trace, on_record);
   ReplayResult result;
-  result.summary = pass.summary(config);
-  result.fault_warnings = fault_warnings(pass.pipeline);
+  result.summary = pass_summary(config, pass, options.trace);
+  result.fault_warnings = fault_warnings(pass.pipeline());
   print_fault_warnings(result, options.warnings);
   return result;
 }

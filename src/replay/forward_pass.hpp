@@ -1,0 +1,75 @@
+#pragma once
+// The forward pass, the one owner of what replay, evaluate and the Python package run over a
+// log: the reader's two streams (grid steps, raw samples), each grid step through the increment
+// filters (ReplayPipeline) and the navigation filter (NavigationTrack, on a thread of its own:
+// replay/navigation_thread.hpp), then the smoother's backward pass. An observer sees each grid
+// step as it is computed and, after the log, each smoothed navigation record in grid order.
+// Several lanes may share one read (evaluate --compare-measurements: one per surge measurement).
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "config/config.hpp"
+#include "log/grid_step.hpp"
+#include "log/log_reader.hpp"
+#include "replay/navigation_track.hpp"
+#include "replay/pipeline.hpp"
+
+namespace jaia_aie {
+
+struct ForwardPassOptions {
+  /// One lane per entry, each with its own increment filters and navigation filter: the surge
+  /// measurement its increment filters take. Empty: one lane, the configuration's.
+  std::vector<SurgeMeasurement> lanes;
+  bool tracks = true;    ///< the increment filters' reconstructed tracks (track.geojson)
+  bool geodetic = true;  ///< latitude and longitude of the navigation estimates
+  /// Keep every forward record for navigation_samples.csv (NavigationTrack::keep_every_sample).
+  bool every_sample = false;
+  bool warnings = true;   ///< the reader's warnings on stderr
+  bool progress = false;  ///< the reader's progress on stderr
+};
+
+class ForwardPassObserver {
+ public:
+  virtual ~ForwardPassObserver() = default;
+  /// Once the log's header is understood, before any step; may throw InputError to refuse it.
+  virtual void on_header(const LogSummary& /*log*/) {}
+  /// Each grid step of each lane, once its increment filters ran (their state in `pipeline`).
+  virtual void on_step(std::size_t /*lane*/, const GridStep& /*g*/, const StepEstimates& /*e*/,
+                       const ReplayPipeline& /*pipeline*/) {}
+  /// After the log, each lane's navigation estimates at grid step k, k = 0, 1, ... in order.
+  virtual void on_smoothed(std::size_t /*lane*/, std::int64_t /*k*/,
+                           const NavigationEstimates& /*nav*/) {}
+};
+
+class ForwardPass {
+ public:
+  /// Builds every lane's filters from `config` (InputError for settings they refuse).
+  ForwardPass(const Config& config, ForwardPassOptions options);
+  ~ForwardPass();
+  ForwardPass(const ForwardPass&) = delete;
+  ForwardPass& operator=(const ForwardPass&) = delete;
+
+  /// Reads `log_path` ("-" = standard input) once through every lane, calling `observer`;
+  /// throws InputError on bad input. Returns the reader's summary of the log.
+  const LogSummary& run(const std::string& log_path, ForwardPassObserver& observer);
+
+  std::size_t lanes() const { return pipelines_.size(); }
+  const ReplayPipeline& pipeline(std::size_t lane = 0) const { return *pipelines_.at(lane); }
+  /// After run(): the lane's navigation filter, its smoother run and every record read out.
+  NavigationTrack& navigation(std::size_t lane = 0) { return *navigation_.at(lane); }
+  const NavigationTrack& navigation(std::size_t lane = 0) const { return *navigation_.at(lane); }
+  const LogSummary& log() const { return log_; }
+
+ private:
+  Config config_;
+  Config read_config_;  ///< config_, read as "sog" when a lane needs the speed over ground
+  ForwardPassOptions options_;
+  std::vector<std::unique_ptr<ReplayPipeline>> pipelines_;
+  std::vector<std::unique_ptr<NavigationTrack>> navigation_;  ///< one per pipeline (its inputs)
+  LogSummary log_;
+};
+
+}  // namespace jaia_aie
