@@ -14,7 +14,7 @@ using namespace jaia_aie;
 
 /// A filter under way: 60 s of fixes and headings on a gentle turn.
 NavigationFilter<double> filter_under_way() {
-  NavigationFilter<double> f(default_navigation_settings<double>());
+  NavigationFilter<double> f(default_navigation_settings<double>(InputSource::kAie));
   f.set_inputs(0.7, 0.18);
   for (int k = 0; k <= 600; ++k) {
     const double t = 0.1 * k, psi = 0.02 * t;

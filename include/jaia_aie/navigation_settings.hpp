@@ -36,13 +36,19 @@ inline constexpr int kNavMaxStates = 10;
 /// with set_inputs); the names are for the configuration of replay.
 enum class InputSource { kAie, kAugkf, kNominal, kNone };
 
+/// The input source of the library, the Python package and replay (`navigation.input_source`)
+/// alike: none, the generic kinematic filter. With the paper's hyperparameters the AIE's surge
+/// input is shrunk to ~0, and an AIE-driven filter was 1.5–3× worse than the raw GPS on unseen
+/// simulated logs (docs/evaluation.md, "Navigation goals"); a driven source stays selectable.
+inline constexpr InputSource kDefaultInputSource = InputSource::kNone;
+
 /// The channel model x' = -a x + γ b u (x = U with γ_s, or r with γ_h) and its process noise.
 template <class Scalar>
 struct NavigationChannel {
   Scalar a{};     ///< drag over inertia [1/s], >= 0 (ignored for kNone)
   Scalar b{};     ///< input gain (ignored for kNone)
   Scalar gain{};  ///< output gain γ of the increment model
-  InputSource source = InputSource::kAie;
+  InputSource source = kDefaultInputSource;
   Scalar process_noise{};  ///< white-noise intensity q on x' [unit²/s³]
   bool driven() const noexcept { return source != InputSource::kNone; }
 };
@@ -115,7 +121,7 @@ struct NavigationSettings {
 /// explains most of the acceleration and q covers the input estimate's error; with kNone q
 /// covers the whole manoeuvre.
 template <class Scalar = double>
-NavigationSettings<Scalar> default_navigation_settings(InputSource source = InputSource::kAie) {
+NavigationSettings<Scalar> default_navigation_settings(InputSource source = kDefaultInputSource) {
   NavigationSettings<Scalar> s;
   const ChannelPreset<Scalar> surge = surge_preset<Scalar>();
   const ChannelPreset<Scalar> heading = heading_preset<Scalar>();

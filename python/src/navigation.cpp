@@ -242,8 +242,10 @@ void bind_navigation_filter(nb::module_& m) {
   cls.def(nb::new_([](const std::string& input_source, nb::handle settings) {
             return new Filter(make_settings(input_source, settings));
           }),
-          nb::arg("input_source") = "aie", nb::arg("settings").none() = nb::none(),
-          "The documented defaults for the input source ('aie', 'augkf', 'nominal', 'none'), "
+          nb::arg("input_source") = input_source_name(kDefaultInputSource),
+          nb::arg("settings").none() = nb::none(),
+          "The documented defaults for the input source ('none', the default as in replay, or "
+          "'aie', 'augkf', 'nominal'), "
           "with overrides from a dict keyed by the C++ field names (e.g. {'gps': "
           "{'threshold': 9.0}, 'max_substep_s': 0.1, 'gps_bias': False}).")
       .def("reset",
@@ -327,7 +329,8 @@ void bind_navigation_filter(nb::module_& m) {
       .def(nb::new_([](const std::string& input_source, nb::handle settings) {
              return new NavigationFilterWithCompassBias(make_settings(input_source, settings));
            }),
-           nb::arg("input_source") = "aie", nb::arg("settings").none() = nb::none());
+           nb::arg("input_source") = input_source_name(kDefaultInputSource),
+           nb::arg("settings").none() = nb::none());
 }
 
 }  // namespace

@@ -128,6 +128,12 @@ def test_navigation_run_equals_event_loop():
     # noise over 40 s and the current states sharing the velocity.
     assert abs(np.hypot(*nav.ground_velocity) - 1.51) < 0.3
     assert jaia_aie.NavigationFilterWithCompassBias().STATES == 10  # one size, biases switched
+    # The default input source is replay's ("none"), not the AIE-driven filter: the same run bit
+    # for bit as "none", and not that of "aie" (which the held speed input of 1.0 drives).
+    default = jaia_aie.NavigationFilter().run(**args)
+    assert (bits(default["state"]) == bits(batch["state"])).all()
+    driven = jaia_aie.NavigationFilter("aie").run(**args)
+    assert not (bits(driven["state"]) == bits(batch["state"])).all()
 
 
 def test_navigation_yaw_noise_schedule():

@@ -108,11 +108,9 @@ inline std::array<FixQualityRule, kFixQualities> default_fix_quality() {
 }
 
 struct NavigationConfig {
-  // "none" (the generic kinematic filter) by default: with the paper's hyperparameters the AIE's
-  // surge input is shrunk to ~0, and an AIE-driven filter was 1.5-3x worse than the raw GPS on
-  // unseen simulated logs (docs/evaluation.md, "Navigation goals"); "aie" stays selectable.
-  InputSource surge_source = InputSource::kNone;
-  InputSource heading_source = InputSource::kNone;
+  // "none" by default, as the library: jaia_aie/navigation_settings.hpp says why.
+  InputSource surge_source = kDefaultInputSource;
+  InputSource heading_source = kDefaultInputSource;
   /// Per axis, the σ of a fix's error the filter assumes; unset (null): fix_sd_m() below.
   std::optional<double> gps_sd_m;
   /// Per GGA quality (gps_quality column): used or not, its σ, the GPS-bias state or not.

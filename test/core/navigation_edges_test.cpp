@@ -269,7 +269,7 @@ TEST(NavigationTime, NonFiniteAndInvalidMeasurementsAreNotFused) {
 // ---- Settings ----
 
 TEST(NavigationValidation, CreateReportsAndConstructorThrows) {
-  const NavigationSettings<double> good = default_navigation_settings<double>();
+  const NavigationSettings<double> good = default_navigation_settings<double>(InputSource::kAie);
   Validation v;
   EXPECT_TRUE(NavigationFilter<double>::create(good, &v).has_value());
   EXPECT_TRUE(v.ok());
@@ -377,7 +377,7 @@ TEST(NavigationStatus, BitNamesAreUniqueAndSnakeCase) {
 TEST(NavigationFixBias, FixesWithoutTheBiasMatchAFilterWithoutTheBiasStates) {
   const nav_testing::Scenario run =
       nav_testing::simulate(7, 200.0, nav_testing::Faults{}, 0.01, 0.0025, 2.5e-5);
-  NavigationSettings<double> with = default_navigation_settings<double>();
+  NavigationSettings<double> with = default_navigation_settings<double>(InputSource::kAie);
   with.gps_bias = true;
   NavigationSettings<double> without = with;
   without.gps_bias = false;

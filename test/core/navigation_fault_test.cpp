@@ -201,7 +201,7 @@ TEST(NavigationFaults, WithoutSogAndCogGpsAndCompassSuffice) {
 // time). Duplicates must not predict twice: fusing the same fix twice at one time is exactly a
 // fix with half the variance (linear measurement, no prediction in between), to round-off.
 TEST(NavigationFaults, DuplicatedTimestampFusesWithoutPredicting) {
-  NavigationSettings<double> settings = default_navigation_settings<double>();
+  NavigationSettings<double> settings = default_navigation_settings<double>(InputSource::kAie);
   NavigationFilter<double> twice(settings), once(settings);
   for (NavigationFilter<double>* f : {&twice, &once}) {
     f->predict_to(0.0);

@@ -242,7 +242,7 @@ TEST(NavigationFilter, MatchesDenseReferenceThroughADivergence) {
 // F of one sub-step against central differences of the dense propagation, at a state near ±π
 // with a driven yaw channel (so the input term of the mid-step heading is exercised).
 TEST(NavigationJacobians, TransitionMatchesCentralDifferences) {
-  NavigationSettings<double> settings = default_navigation_settings<double>();
+  NavigationSettings<double> settings = default_navigation_settings<double>(InputSource::kAie);
   settings.compass_bias = true;
   DenseNavigationFilter dense(settings);
   dense.set_inputs(0.8, -0.3);
@@ -264,7 +264,7 @@ TEST(NavigationJacobians, TransitionMatchesCentralDifferences) {
 }
 
 TEST(NavigationJacobians, GroundVelocityMeasurementsMatchCentralDifferences) {
-  DenseNavigationFilter dense(default_navigation_settings<double>());
+  DenseNavigationFilter dense(default_navigation_settings<double>(InputSource::kAie));
   Eigen::VectorXd x(9);
   x << 0.0, 0.0, -0.3, 1.2, 0.0, 0.3, -0.2, 0.5, -0.4;
   dense.x = x;
@@ -287,8 +287,8 @@ TEST(NavigationJacobians, GroundVelocityMeasurementsMatchCentralDifferences) {
 // of times that, and far below the estimate's own uncertainty (~0.3 m, ~0.5°).
 TEST(NavigationFilter, FloatTracksDouble) {
   const Scenario s = nav_testing::simulate(13, 300.0, Faults{}, 0.01, 0.0025, 2.5e-5);
-  NavigationFilter<double> d(default_navigation_settings<double>());
-  NavigationFilter<float> f(default_navigation_settings<float>());
+  NavigationFilter<double> d(default_navigation_settings<double>(InputSource::kAie));
+  NavigationFilter<float> f(default_navigation_settings<float>(InputSource::kAie));
   double worst_position = 0.0, worst_heading = 0.0;
   for (const nav_testing::Event& e : s.events) {
     d.predict_to(e.time);

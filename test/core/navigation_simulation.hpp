@@ -80,7 +80,7 @@ inline Scenario simulate(std::uint64_t seed, double duration_s, const Faults& fa
     bias_east.start(correlated);
   }
   double last_fix_time = 0.0;
-  const NavigationSettings<double> model = default_navigation_settings<double>();
+  const NavigationSettings<double> model = default_navigation_settings<double>(InputSource::kAie);
   Scenario out;
   auto jitter = [&] { return timing.uniform(-0.04, 0.04); };
   for (int k = 0; k < duration_s; ++k) {

@@ -72,12 +72,26 @@ void increment_builder() {
   check(!builder->pop(step), "nothing after the last sample");
 }
 
-void documented_loop() {
+/// The documented loop over 60 s of the track; `source`: its navigation filter with another
+/// input source instead (the default's numbers against a driven filter's, docs/library.md).
+/// `along_track`: the compass reads the course (0°) instead of turning: the speed through the
+/// water is then the ground speed, though the filter shares it with a current it cannot tell
+/// apart without a turn.
+void documented_loop(std::optional<jaia_aie::InputSource> source = std::nullopt,
+                     bool along_track = false) {
   jaia_aie::Validation why;
   static std::optional<vehicle::Estimators> e;  // static storage, as the document advises
   e = vehicle::make_estimators(&why);
   check(e.has_value(), "the documented estimators are made");
   if (!e) return;
+  if (source) {
+    auto settings = jaia_aie::default_navigation_settings<double>(*source);
+    settings.yaw_noise_schedule.enabled = true;  // as the document's
+    auto driven = jaia_aie::NavigationFilter<double>::create(settings, &why);
+    check(driven.has_value(), "the driven filter is made");
+    if (!driven) return;
+    e->navigation = *driven;
+  }
   const jaia_aie::TangentPlane plane(42.0, -71.0);
   std::uint32_t bits = 0;
   for (int i = 0; i <= 600; ++i) {  // 60 s
@@ -88,7 +102,9 @@ void documented_loop() {
       bits |= vehicle::on_fix(*e, t, lat, lon);
       bits |= vehicle::on_sog(*e, t, kSpeed);
     }
-    bits |= vehicle::on_heading(*e, t, jaia_aie::wrap_360(heading_at(t)));
+    // Along the track a 0.05° wobble: an unchanging compass is a stuck one (a fault).
+    const double heading_deg = along_track ? 0.05 * std::sin(t) : heading_at(t);
+    bits |= vehicle::on_heading(*e, t, jaia_aie::wrap_360(heading_deg));
     bits |= vehicle::on_rudder(*e, t, 20.0 * std::sin(0.1 * t));
   }
   // Exact measurements: nothing is rejected or faulty (no_measurement at k = 0 is informational).
@@ -96,10 +112,24 @@ void documented_loop() {
   // The first fix is the origin, so the plane of the loop is this one: the filter, fed exact
   // fixes every 0.2 s with 1.5 m σ, ends within its noise of the truth.
   const auto& x = e->navigation.state();
-  check(std::fabs(x(jaia_aie::kNavNorth) - north_at(60.0)) < 1.0, "navigation north");
-  check(std::fabs(x(jaia_aie::kNavEast)) < 1.0, "navigation east");
+  std::printf(
+      "docs/library.md's loop, %s filter, %s, after 60 s at %.2f m/s: speed %.3f m/s, "
+      "ground speed %.3f m/s, %.3f m north of the truth\n",
+      source ? "AIE-driven (kAie)" : "default", along_track ? "heading 0°" : "turning", kSpeed,
+      x(jaia_aie::kNavSpeed), e->navigation.ground_velocity().norm(),
+      x(jaia_aie::kNavNorth) - north_at(60.0));
   check(std::isfinite(e->surge_aie.output()) && std::isfinite(e->heading_aie.input()),
         "the AIEs ran");
+  if (source) return;  // the driven filter's numbers are printed for the document, not checked
+  check(std::fabs(x(jaia_aie::kNavNorth) - north_at(60.0)) < 1.0, "navigation north");
+  check(std::fabs(x(jaia_aie::kNavEast)) < 1.0, "navigation east");
+  // Exact fixes every 0.2 s with 1.5 m σ and an exact SOG taken with σ 0.05 m/s: the ground
+  // speed within 2σ of the truth.
+  check(std::fabs(e->navigation.ground_velocity().norm() - kSpeed) < 0.1, "ground speed");
+  // Along the track the speed through the water and the current explain the same ground
+  // velocity; only their random walks' priors share it out (current σ 0.5 m/s at the start), so
+  // within 60 s the speed holds most of it: 0.3 m/s of 1.5 m/s may be in the current.
+  if (along_track) check(std::fabs(x(jaia_aie::kNavSpeed) - kSpeed) < 0.3, "navigation speed");
 }
 
 }  // namespace
@@ -108,4 +138,6 @@ void firmware_path_checks() {
   tangent_plane();
   increment_builder();
   documented_loop();
+  documented_loop(std::nullopt, true);
+  documented_loop(jaia_aie::InputSource::kAie, true);
 }

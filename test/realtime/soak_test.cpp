@@ -103,7 +103,7 @@ TEST(Soak, HeadingPaperTenMillionSteps) {
 // double filter agrees with the long double one: the EKF forgets, so round-off cannot pile up.
 template <class Scalar>
 struct NavigationSoak {
-  NavigationFilter<Scalar> filter{default_navigation_settings<Scalar>()};
+  NavigationFilter<Scalar> filter{default_navigation_settings<Scalar>(InputSource::kAie)};
   std::uint32_t faults = 0;
 
   void event(long long k) {
