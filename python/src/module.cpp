@@ -8,6 +8,7 @@
 #include "common/errors.hpp"
 #include "common/json_text.hpp"
 #include "jaia_aie/status.hpp"
+#include "replay/resolved_settings.hpp"
 
 namespace jaia_aie::python {
 
@@ -18,8 +19,7 @@ Channel parse_channel(const std::string& name) {
 }
 
 ChannelConfig channel_config(const Config& config, Channel channel) {
-  if (channel == Channel::kHeading) return config.heading;
-  return with_surge_measurement(config, config.surge.measurement).surge;
+  return resolve_settings(config).channel(channel);  // surge: V2 of its measurement
 }
 
 Config to_config(nb::handle config) {

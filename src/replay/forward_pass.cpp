@@ -13,8 +13,9 @@ ForwardPass::ForwardPass(const Config& config, ForwardPassOptions options)
     // Reading as "sog" makes a log without the speed over ground a clear error.
     if (measurement == SurgeMeasurement::kSog)
       read_config_.surge.measurement = SurgeMeasurement::kSog;
-    pipelines_.push_back(std::make_unique<ReplayPipeline>(config, measurement, options_.tracks));
-    navigation_.push_back(std::make_unique<NavigationTrack>(config, options_.geodetic));
+    const ResolvedSettings settings = resolve_settings(config, measurement);
+    pipelines_.push_back(std::make_unique<ReplayPipeline>(settings, options_.tracks));
+    navigation_.push_back(std::make_unique<NavigationTrack>(settings, options_.geodetic));
     if (options_.every_sample) navigation_.back()->keep_every_sample();
   }
 }

@@ -46,7 +46,8 @@ class ForwardPassObserver {
 
 class ForwardPass {
  public:
-  /// Builds every lane's filters from `config` (InputError for settings they refuse).
+  /// Builds every lane's filters from resolve_settings(config, its surge measurement)
+  /// (InputError for settings they refuse).
   ForwardPass(const Config& config, ForwardPassOptions options);
   ~ForwardPass();
   ForwardPass(const ForwardPass&) = delete;

@@ -23,9 +23,9 @@ using grid::kNaN;
 constexpr double kChiSquare95TwoDof = 5.991;
 constexpr double kNormal95 = 1.959964;
 
-NavigationFilter<double> make_filter(const Config& config) {
+NavigationFilter<double> make_filter(const ResolvedSettings& settings) {
   Validation validation;
-  auto filter = NavigationFilter<double>::create(navigation_settings(config), &validation);
+  auto filter = NavigationFilter<double>::create(settings.navigation, &validation);
   if (!filter) throw InputError("configuration: " + std::string(validation.error));
   return *filter;
 }
@@ -33,9 +33,12 @@ NavigationFilter<double> make_filter(const Config& config) {
 }  // namespace
 
 NavigationTrack::NavigationTrack(const Config& config, bool geodetic, std::size_t chunk)
-    : config_(config.navigation),
+    : NavigationTrack(resolve_settings(config), geodetic, chunk) {}
+
+NavigationTrack::NavigationTrack(const ResolvedSettings& settings, bool geodetic, std::size_t chunk)
+    : config_(settings.navigation_config),
       geodetic_(geodetic),
-      filter_(make_filter(config)),
+      filter_(make_filter(settings)),
       samples_(chunk),
       smoother_(chunk),
       grid_(chunk),

@@ -78,6 +78,8 @@ struct NavigationEvaluation {
 class NavigationTrack {
  public:
   /// `chunk`: records per in-memory chunk of each spill (a test makes it small).
+  NavigationTrack(const ResolvedSettings& settings, bool geodetic, std::size_t chunk = 1024);
+  /// As above with resolve_settings(config).
   NavigationTrack(const Config& config, bool geodetic, std::size_t chunk = 1024);
   ~NavigationTrack();
 

@@ -27,15 +27,16 @@ void check_command_columns(const Config& config, const LogSummary& log) {
   }
 }
 
+ReplayPipeline::ReplayPipeline(const ResolvedSettings& settings, bool geodetic, bool fixed_size_aie)
+    : surge_measurement_(settings.surge_measurement), geodetic_(geodetic) {
+  make_filters(surge_, settings.surge, settings.step_s, fixed_size_aie);
+  make_filters(heading_, settings.heading, settings.step_s, fixed_size_aie);
+  truth_.surge_measurement = settings.surge_measurement;
+}
+
 ReplayPipeline::ReplayPipeline(const Config& config, SurgeMeasurement surge_measurement,
                                bool geodetic, bool fixed_size_aie)
-    : surge_measurement_(surge_measurement), geodetic_(geodetic) {
-  // The surge noise default (V2) depends on the measurement this pipeline uses.
-  const Config measured = with_surge_measurement(config, surge_measurement);
-  make_filters(surge_, measured.surge, config.step_s, fixed_size_aie);
-  make_filters(heading_, config.heading, config.step_s, fixed_size_aie);
-  truth_.surge_measurement = surge_measurement;
-}
+    : ReplayPipeline(resolve_settings(config, surge_measurement), geodetic, fixed_size_aie) {}
 
 void ReplayPipeline::make_filters(ChannelFilters& filters, const ChannelConfig& channel,
                                   double step_s, bool fixed_size_aie) {

@@ -21,6 +21,7 @@
 #include "log/log_reader.hpp"
 #include "replay/channel_aie.hpp"
 #include "replay/evaluation.hpp"
+#include "replay/resolved_settings.hpp"
 
 namespace jaia_aie {
 
@@ -61,6 +62,8 @@ class ReplayPipeline {
   /// `geodetic`: also convert the tracks back to latitude/longitude (not needed to evaluate).
   /// Throws InputError if a filter rejects the configuration.
   /// `fixed_size_aie` false: always the run-time-sized AIE (replay/channel_aie.hpp).
+  ReplayPipeline(const ResolvedSettings& settings, bool geodetic, bool fixed_size_aie = true);
+  /// As above with resolve_settings(config, surge_measurement).
   ReplayPipeline(const Config& config, SurgeMeasurement surge_measurement, bool geodetic,
                  bool fixed_size_aie = true);
 
