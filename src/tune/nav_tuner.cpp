@@ -6,7 +6,7 @@
 
 #include "common/errors.hpp"
 #include "config/config_sections.hpp"
-#include "replay/navigation_track.hpp"
+#include "replay/navigation_feed.hpp"
 
 namespace jaia_aie::tune {
 
