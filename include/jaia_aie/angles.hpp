@@ -35,4 +35,17 @@ inline double wrap_360(double degrees) noexcept {
 /// Degrees in [-180, 180).
 inline double wrap_180(double degrees) noexcept { return wrap_360(degrees + 180.0) - 180.0; }
 
+/// The turn from `from_rad` to `to_rad`, in (-π, π].
+template <class Scalar>
+Scalar angle_difference_rad(const Scalar& to_rad, const Scalar& from_rad) noexcept {
+  return wrap_pi(Scalar(to_rad - from_rad));
+}
+
+/// The turn from `from_deg` to `to_deg` in degrees, in (-180, 180]. remainder() is exact, so a
+/// difference already in range keeps its bits (as a hand-written ±360 would).
+inline double angle_difference_deg(double to_deg, double from_deg) noexcept {
+  const double turn = std::remainder(to_deg - from_deg, 360.0);
+  return turn == -180.0 ? 180.0 : turn;
+}
+
 }  // namespace jaia_aie

@@ -132,10 +132,7 @@ struct SignalTrack {
         step.v[slot + 1] = a.east + fraction * (b.east - a.east);
         break;
       case SignalKind::kAngleDegrees: {
-        double d = b.a - a.a;
-        if (d > 180.0) d -= 360.0;
-        if (d <= -180.0) d += 360.0;
-        step.v[slot] = wrap_360(a.a + fraction * d);
+        step.v[slot] = wrap_360(a.a + fraction * angle_difference_deg(b.a, a.a));
         break;
       }
       default:

@@ -76,10 +76,8 @@ class TangentPlane {
     const double z = n0_ * one_minus_e2 * s + (u * s + north_m * c);
     // On the ellipsoid, tan φ = Z / ((1 - e²) p).
     lat_deg = std::atan2(z, one_minus_e2 * std::sqrt(x * x + east_m * east_m)) * kDegreesPerRadian;
-    double lon = lon0_deg_ + std::atan2(east_m, x) * kDegreesPerRadian;
-    if (lon > 180.0) lon -= 360.0;
-    if (lon < -180.0) lon += 360.0;
-    lon_deg = lon;
+    // Longitude is the turn from the prime meridian, in (-180, 180].
+    lon_deg = angle_difference_deg(lon0_deg_ + std::atan2(east_m, x) * kDegreesPerRadian, 0.0);
     return true;
   }
 

@@ -103,9 +103,7 @@ ExperimentData collect(const CsvTable& table, const std::string& value_column, R
   if (kind == ResponseKind::kHeading) {
     // Unwrap in degrees: a jump of more than 180° between samples is a wrap through north.
     for (std::size_t i = 1; i < data.y.size(); ++i) {
-      double step = std::remainder(data.y[i] - data.y[i - 1], 360.0);
-      if (step == -180.0) step = 180.0;
-      data.y[i] = data.y[i - 1] + step;
+      data.y[i] = data.y[i - 1] + angle_difference_deg(data.y[i], data.y[i - 1]);
     }
   }
   for (double& y : data.y) y *= scale;

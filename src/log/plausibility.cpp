@@ -43,8 +43,6 @@ std::string figure(double value) {
   return text;
 }
 
-double wrap_180(double degrees) { return std::remainder(degrees, 360.0); }
-
 std::string key_hint(const std::string& column, const std::string& unit) {
   return "set \"units\": {\"" + column + "\": \"" + unit +
          "\"} (docs/configuration.md, \"Foreign CSV logs\")";
@@ -92,7 +90,8 @@ void PlausibilityChecks::add_row(double t, const std::array<double, kFieldCount>
     cos_lat0_ = std::cos(lat0_ * kPi / 180.0);
   }
   const double north = (value[kLat] - lat0_) * kPi / 180.0 * kEarthRadiusM;
-  const double east = wrap_180(value[kLon] - lon0_) * kPi / 180.0 * kEarthRadiusM * cos_lat0_;
+  const double east =
+      angle_difference_deg(value[kLon], lon0_) * kPi / 180.0 * kEarthRadiusM * cos_lat0_;
   add_fix(t, north, east);
 }
 
@@ -107,8 +106,9 @@ void PlausibilityChecks::add_fix(double t, double north, double east) {
     const double course =
         std::atan2(east - heading_anchor_.east, north - heading_anchor_.north) * 180.0 / kPi;
     ++course_stretches_;
-    if (std::fabs(wrap_180(course - last_heading_)) < kAgreeDeg) ++agree_as_degrees_;
-    if (std::fabs(wrap_180(course - last_heading_ * 180.0 / kPi)) < kAgreeDeg) ++agree_as_radians_;
+    if (std::fabs(angle_difference_deg(course, last_heading_)) < kAgreeDeg) ++agree_as_degrees_;
+    if (std::fabs(angle_difference_deg(course, last_heading_ * 180.0 / kPi)) < kAgreeDeg)
+      ++agree_as_radians_;
     restart(heading_anchor_);
   }
   const double dt = t - sog_anchor_.t;

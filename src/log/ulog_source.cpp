@@ -11,6 +11,7 @@
 #include <map>
 
 #include "common/errors.hpp"
+#include "jaia_aie/angles.hpp"
 #include "log/schema.hpp"
 
 namespace jaia_aie::log {
@@ -52,11 +53,6 @@ struct ULogSeries {
     values.insert(values.end(), row.begin(), row.end());
   }
 };
-
-double ulog_wrap_deg(double deg) {
-  const double d = std::fmod(deg, 360.0);
-  return d < 0.0 ? d + 360.0 : d;
-}
 
 /// How to read one subscription's messages (found once per subscription).
 struct ULogDecoder {
@@ -203,7 +199,7 @@ void ULogSourceImpl::decode(const ulog::Subscription& s, std::string_view p) {
       const double hdop = value(d.f);
       const double cog = value(d.e) * kULogDegreesPerRadian;
       d.series->add(t, {value(d.a) * d.lat_scale, value(d.b) * d.lat_scale, mode, value(d.d),
-                        std::isfinite(cog) ? ulog_wrap_deg(cog) : kULogNaN,
+                        std::isfinite(cog) ? wrap_360(cog) : kULogNaN,
                         hdop >= 0.0 && hdop <= 1000.0 ? hdop : kULogNaN});
       const double utc = value(d.g);
       if (utc >= kULogEarliestUtcUs && utc <= kULogLatestUtcUs && mode >= 2.0 && t > 0 &&
@@ -216,13 +212,13 @@ void ULogSourceImpl::decode(const ulog::Subscription& s, std::string_view p) {
       // Yaw of the body (FRD) in the NED frame: the heading, clockwise from true north.
       const double yaw = std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
       const bool ok = std::isfinite(yaw) && w * w + x * x + y * y + z * z > 0.5;
-      d.series->add(t, {ok ? ulog_wrap_deg(yaw * kULogDegreesPerRadian) : kULogNaN});
+      d.series->add(t, {ok ? wrap_360(yaw * kULogDegreesPerRadian) : kULogNaN});
       return;
     }
     case ULogDecoder::kLocalHeading: {
       const double heading = value(d.a) * kULogDegreesPerRadian;
       const bool good = d.b == nullptr || value(d.b) == 1.0;
-      d.series->add(t, {good && std::isfinite(heading) ? ulog_wrap_deg(heading) : kULogNaN});
+      d.series->add(t, {good && std::isfinite(heading) ? wrap_360(heading) : kULogNaN});
       return;
     }
     case ULogDecoder::kMotors:

@@ -12,8 +12,6 @@ namespace jaia_aie::tune {
 
 namespace {
 
-double wrap_180(double deg) { return std::remainder(deg, 360.0); }
-
 /// Circular median: the circular mean is the centre, and the median of the differences from it
 /// (unwrapped around it) the answer; robust to a minority of runs astern (differences near 180°).
 HeadingOffsetEstimate circular_median(std::vector<double> d, bool from_cog) {
@@ -23,11 +21,11 @@ HeadingOffsetEstimate circular_median(std::vector<double> d, bool from_cog) {
     c += std::cos(x * kRadiansPerDegree);
   }
   const double centre = std::atan2(s, c) / kRadiansPerDegree;
-  for (double& x : d) x = wrap_180(x - centre);
+  for (double& x : d) x = angle_difference_deg(x, centre);
   auto middle = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
   std::nth_element(d.begin(), middle, d.end());
   HeadingOffsetEstimate out;
-  out.offset_deg = wrap_180(centre + *middle);
+  out.offset_deg = angle_difference_deg(centre + *middle, 0.0);
   out.samples = static_cast<std::int64_t>(d.size());
   out.from_cog = from_cog;
   const double median = *middle;
@@ -61,7 +59,7 @@ std::optional<HeadingOffsetEstimate> estimate_heading_offset(
         break;
       case LogSample::kCog:
         if (s.t_s - heading_t <= kStale && s.t_s - sog_t <= kStale && sog >= kUnderWaySpeedMps)
-          from_cog.push_back(wrap_180(s.a - heading));
+          from_cog.push_back(angle_difference_deg(s.a, heading));
         break;
       case LogSample::kFix:
         if (s.t_s - heading_t <= kStale) fixes.push_back({s.t_s, s.a, s.b, heading});
@@ -89,8 +87,8 @@ std::optional<HeadingOffsetEstimate> estimate_heading_offset(
     if (std::hypot(n1 - n0, e1 - e0) < kUnderWaySpeedMps * dt) continue;
     const double course = std::atan2(e1 - e0, n1 - n0) / kRadiansPerDegree;
     const double mean_heading =
-        fixes[j].heading + 0.5 * wrap_180(fixes[i].heading - fixes[j].heading);
-    from_fixes.push_back(wrap_180(course - mean_heading));
+        fixes[j].heading + 0.5 * angle_difference_deg(fixes[i].heading, fixes[j].heading);
+    from_fixes.push_back(angle_difference_deg(course, mean_heading));
   }
   if (static_cast<std::int64_t>(from_fixes.size()) < kMinimumOffsetSamples) return std::nullopt;
   return circular_median(std::move(from_fixes), false);
@@ -120,7 +118,7 @@ TuneResult tune_file(const std::string& path, const Config& base, const TuneOpti
     note = "the log came from standard input and cannot be read again with the offset";
   } else {
     start.navigation.heading_offset_deg =
-        std::remainder(base.navigation.heading_offset_deg + offset->offset_deg, 360.0);
+        angle_difference_deg(base.navigation.heading_offset_deg + offset->offset_deg, 0.0);
     read_options.warnings = false;  // said on the first reading
     read_options.progress = false;
     log = load_tune_log(path, start, read_options);

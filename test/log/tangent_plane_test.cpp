@@ -4,9 +4,11 @@
 #include <GeographicLib/LocalCartesian.hpp>
 
 #include <cmath>
+#include <random>
 #include <string>
 
 #include "common/geodesy.hpp"
+#include "jaia_aie/angles.hpp"
 #include "jaia_aie/tangent_plane.hpp"
 
 namespace jaia_aie::test {
@@ -52,7 +54,7 @@ TEST_P(TangentPlaneAgainstGeographicLib, ForwardReverseAndRoundTrip) {
       double lat2 = 0.0, lon2 = 0.0;
       ASSERT_TRUE(plane.reverse(n, e, lat2, lon2));
       EXPECT_NEAR(lat2, lat, kRoundTripDeg);
-      EXPECT_NEAR(std::remainder(lon2 - lon, 360.0) * std::cos(lat * kRadiansPerDegree), 0.0,
+      EXPECT_NEAR(angle_difference_deg(lon2, lon) * std::cos(lat * kRadiansPerDegree), 0.0,
                   kRoundTripDeg);
       ++points;
     }
@@ -100,6 +102,33 @@ TEST(TangentPlane, ReverseRefusesWhatNoPointProjectsTo) {
   const LocalPlane local(42.0, -71.0);
   local.reverse(2.0e7, 0.0, lat, lon);
   EXPECT_TRUE(std::isnan(lat) && std::isnan(lon));
+}
+
+// angle_difference_deg (jaia_aie/angles.hpp, the one helper the plane's longitude, the grid's
+// heading interpolation, the log checks, tune and identify use): the turn is (a - b) plus a whole
+// number of turns, in (-180, 180], and for headings in [0, 360) it has the bits of the
+// hand-written "±360 once" rule it replaced (both are exact: remainder() is, and so is d ∓ 360
+// for 180 < |d| < 720 by Sterbenz's lemma), so replay's outputs keep their bits.
+TEST(AngleDifference, IsTheShorterTurnWithTheBitsOfTheOneTurnRule) {
+  EXPECT_EQ(angle_difference_deg(0.0, 180.0), 180.0);  // half a turn: +180, as wrap_pi gives +π
+  EXPECT_EQ(angle_difference_deg(180.0, 0.0), 180.0);
+  EXPECT_EQ(angle_difference_deg(1.0, 359.0), 2.0);
+  EXPECT_EQ(angle_difference_deg(359.0, 1.0), -2.0);
+  EXPECT_EQ(angle_difference_deg(-170.0, 170.0), 20.0);
+  EXPECT_EQ(angle_difference_deg(725.0, 0.0), 5.0);  // more than one turn
+  std::mt19937_64 random(20261223);
+  std::uniform_real_distribution<double> heading(0.0, 360.0);
+  for (int i = 0; i < 100000; ++i) {
+    const double to = heading(random), from = heading(random);
+    const double turn = angle_difference_deg(to, from);
+    ASSERT_TRUE(turn > -180.0 && turn <= 180.0) << to << " " << from;
+    double one_turn_rule = to - from;
+    if (one_turn_rule > 180.0) one_turn_rule -= 360.0;
+    if (one_turn_rule <= -180.0) one_turn_rule += 360.0;
+    ASSERT_EQ(turn, one_turn_rule) << to << " " << from;
+    EXPECT_EQ(angle_difference_rad(to * kRadiansPerDegree, from * kRadiansPerDegree),
+              wrap_pi(to * kRadiansPerDegree - from * kRadiansPerDegree));
+  }
 }
 
 }  // namespace
