@@ -23,13 +23,11 @@
 
 #include "jaia_aie/angles.hpp"
 #include "jaia_aie/step_grid.hpp"
+#include "jaia_aie/surge_source.hpp"
 #include "jaia_aie/tangent_plane.hpp"
 #include "jaia_aie/validation.hpp"
 
 namespace jaia_aie {
-
-/// Which measured ΔS the filters take (the replay config's surge.measurement).
-enum class SurgeSource { kGpsDifference, kSog };
 
 struct IncrementBuilderSettings {
   double step_s = 0.546;   ///< grid step T [s]

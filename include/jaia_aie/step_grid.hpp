@@ -22,11 +22,10 @@
 #include <limits>
 
 #include "jaia_aie/angles.hpp"
+#include "jaia_aie/nan.hpp"
 #include "jaia_aie/tangent_plane.hpp"
 
 namespace jaia_aie::grid {
-
-inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 enum class SignalKind { kLinear, kAngleDegrees, kPosition, kHold };
 

@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "bindings.hpp"
+#include "common/filter_names.hpp"
 #include "jaia_aie/navigation_filter.hpp"
 
 namespace jaia_aie::python {
@@ -25,12 +26,9 @@ namespace {
 using Settings = NavigationSettings<double>;
 
 InputSource parse_source(const std::string& name) {
-  if (name == "aie") return InputSource::kAie;
-  if (name == "augkf") return InputSource::kAugkf;
-  if (name == "nominal") return InputSource::kNominal;
-  if (name == "none") return InputSource::kNone;
-  throw std::invalid_argument("input_source: expected 'aie', 'augkf', 'nominal' or 'none', got '" +
-                              name + "'");
+  if (const auto source = parse_input_source_name(name)) return *source;
+  throw std::invalid_argument("input_source: expected " + filter_names::input_source_choices('\'') +
+                              ", got '" + name + "'");
 }
 
 using Setter = std::function<void(nb::handle value, const std::string& key)>;

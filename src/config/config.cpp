@@ -220,19 +220,6 @@ const char* channel_name(Channel channel) {
   return channel == Channel::kSurge ? "surge" : "heading";
 }
 
-const char* input_source_name(InputSource source) {
-  switch (source) {
-    case InputSource::kAugkf:
-      return "augkf";
-    case InputSource::kNominal:
-      return "nominal";
-    case InputSource::kNone:
-      return "none";
-    default:
-      return "aie";
-  }
-}
-
 const char* surge_measurement_name(SurgeMeasurement measurement) {
   return measurement == SurgeMeasurement::kSog ? "sog" : "gps_difference";
 }

@@ -10,9 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "common/filter_names.hpp"
 #include "jaia_aie/model.hpp"
 #include "jaia_aie/navigation_settings.hpp"
 #include "jaia_aie/settings.hpp"
+#include "jaia_aie/surge_source.hpp"
 
 namespace jaia_aie {
 
@@ -20,7 +22,7 @@ enum class Channel { kSurge, kHeading };
 
 /// The surge increment ΔS̄ measured from GPS: the distance between consecutive fixes (the
 /// paper's), or T × the mean speed over ground over the step.
-enum class SurgeMeasurement { kGpsDifference, kSog };
+using SurgeMeasurement = SurgeSource;
 
 /// The known-input KF's input: the constant kf.nominal_input, or the logged command
 /// (throttle_pct for surge, rudder_pct for heading) through kf.command_* (docs/configuration.md).
@@ -153,8 +155,6 @@ struct NavigationConfig {
   std::optional<bool> yaw_schedule;
   std::optional<double> yaw_quiet_noise, yaw_full_noise, yaw_full_command_pct;
 };
-
-const char* input_source_name(InputSource source);
 
 /// A u-blox M8's CEP of 2.5 m is σ = 2.12 m per axis in all, split as the simulator documents it
 /// into white √2.23 = 1.49 m and a correlated part. With the GPS-bias states (gps_bias) the

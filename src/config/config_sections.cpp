@@ -47,10 +47,9 @@ AieForgetting parse_forgetting(const JsonValue& value) {
 
 InputSource parse_input_source(const JsonValue& value) {
   const json& v = value.json();
-  for (const InputSource source :
-       {InputSource::kAie, InputSource::kAugkf, InputSource::kNominal, InputSource::kNone})
-    if (v == input_source_name(source)) return source;
-  value.fail_expected("\"aie\", \"augkf\", \"nominal\" or \"none\"");
+  if (v.is_string())
+    if (const auto source = parse_input_source_name(v.get<std::string>())) return *source;
+  value.fail_expected(filter_names::input_source_choices('"'));
 }
 
 namespace {

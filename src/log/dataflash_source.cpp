@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "common/errors.hpp"
-#include "jaia_aie/step_grid.hpp"  // grid::kNaN
+#include "jaia_aie/nan.hpp"
 #include "log/dataflash_decoder.hpp"
 #include "log/schema.hpp"
 

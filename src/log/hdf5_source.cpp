@@ -17,7 +17,7 @@
 
 #include "common/errors.hpp"
 #include "common/number_format.hpp"
-#include "jaia_aie/step_grid.hpp"  // grid::kNaN
+#include "jaia_aie/nan.hpp"
 #include "log/hdf5_layout.hpp"
 
 namespace jaia_aie::log {

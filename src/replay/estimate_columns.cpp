@@ -26,7 +26,7 @@ void add(std::vector<EstimateColumn>& out, std::string name, std::string unit, s
 void add_estimator(std::vector<EstimateColumn>& out, int est) {
   const std::string e = estimator_name(est);
   const std::string who = kEstimatorMeaning[est];
-  const bool has_input = est == kAie || est == kAugKf;
+  const bool has_input = est == kAie || est == kAugkf;
   add(out, "dS_" + e + "_m", "m", "surge increment ΔS_k, " + who,
       [est](const EstimateRecord& r) { return r.e.surge.increment[est]; });
   if (has_input)

@@ -5,7 +5,7 @@
 #include <utility>
 
 #include "common/json_text.hpp"
-#include "jaia_aie/step_grid.hpp"  // grid::kNaN
+#include "jaia_aie/nan.hpp"
 
 namespace jaia_aie {
 

@@ -14,12 +14,13 @@ namespace jaia_aie {
 /// The measurement and the three filters, in the order of every per-estimator array and of the
 /// estimates.csv groups. Per-filter quantities (status, innovation, input) use the same indices
 /// and leave [kMeasured] unused.
-enum Estimator : int { kMeasured = 0, kAie = 1, kKf = 2, kAugKf = 3, kEstimatorCount = 4 };
+enum Estimator : int { kMeasured = 0, kAie = 1, kKf = 2, kAugkf = 3, kEstimatorCount = 4 };
 /// The filters' range of Estimator.
 inline constexpr int kFirstFilter = kAie;
 /// "meas", "aie", "kf", "augkf".
 inline const char* estimator_name(int estimator) {
-  static constexpr const char* kNames[kEstimatorCount] = {"meas", "aie", "kf", "augkf"};
+  static constexpr const char* kNames[kEstimatorCount] = {
+      filter_names::kMeasured, filter_names::kAie, filter_names::kKf, filter_names::kAugkf};
   return kNames[estimator];
 }
 

@@ -8,7 +8,7 @@
 
 #include "common/json_text.hpp"
 #include "jaia_aie/angles.hpp"
-#include "jaia_aie/step_grid.hpp"  // grid::kNaN
+#include "jaia_aie/nan.hpp"
 #include "replay/navigation_track.hpp"
 
 namespace jaia_aie {

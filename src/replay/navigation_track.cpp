@@ -10,7 +10,7 @@
 #include "common/errors.hpp"
 #include "common/json_text.hpp"
 #include "jaia_aie/angles.hpp"
-#include "jaia_aie/step_grid.hpp"         // grid::kNaN
+#include "jaia_aie/nan.hpp"
 #include "replay/navigation_samples.hpp"  // NavigationTrack::every_sample_
 #include "replay/pipeline.hpp"
 
@@ -84,7 +84,7 @@ double navigation_input(InputSource source, const StepEstimates::Channel& channe
     case InputSource::kAie:
       return channel.input[kAie];
     case InputSource::kAugkf:
-      return channel.input[kAugKf];
+      return channel.input[kAugkf];
     case InputSource::kNominal:  // the known-input KF's: kf.nominal_input, or the command
       return channel.input[kKf];
     default:

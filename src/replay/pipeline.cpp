@@ -6,7 +6,7 @@
 
 #include "common/errors.hpp"
 #include "jaia_aie/angles.hpp"
-#include "jaia_aie/step_grid.hpp"  // grid::kNaN
+#include "jaia_aie/nan.hpp"
 
 namespace jaia_aie {
 
@@ -63,10 +63,10 @@ void ReplayPipeline::run_channel(ChannelFilters& f, double y, double command,
     u = f.config.command_input(f.held_command);
   }
   out.status[kKf] = f.kf->step(y, u);
-  out.status[kAugKf] = f.augkf->step(y);
+  out.status[kAugkf] = f.augkf->step(y);
   out.increment[kAie] = f.aie->output();
   out.increment[kKf] = f.kf->output();
-  out.increment[kAugKf] = f.augkf->output();
+  out.increment[kAugkf] = f.augkf->output();
   out.input = {kNaN, f.aie->input(), u, f.augkf->input()};  // the KF's: the input it was given
   out.innovation = {kNaN, f.aie->innovation(), f.kf->innovation(), f.augkf->innovation()};
   for (int filter = kFirstFilter; filter < kEstimatorCount; ++filter) {
@@ -142,9 +142,9 @@ void ReplayPipeline::evaluate(const GridStep& g) {
         plane_distance(e.north_m[est] - g.true_north_m, e.east_m[est] - g.true_east_m));
   }
   truth_.surge_aie.add(e.surge.input[kAie], g.true_thrust_n);
-  truth_.surge_augkf.add(e.surge.input[kAugKf], g.true_thrust_n);
+  truth_.surge_augkf.add(e.surge.input[kAugkf], g.true_thrust_n);
   truth_.heading_aie.add(e.heading.input[kAie], g.true_yaw_torque_nm);
-  truth_.heading_augkf.add(e.heading.input[kAugKf], g.true_yaw_torque_nm);
+  truth_.heading_augkf.add(e.heading.input[kAugkf], g.true_yaw_torque_nm);
 }
 
 }  // namespace jaia_aie

@@ -9,7 +9,7 @@
 #include "common/geodesy.hpp"
 #include "common/json_text.hpp"
 #include "common/number_format.hpp"
-#include "jaia_aie/step_grid.hpp"  // grid::kNaN
+#include "jaia_aie/nan.hpp"
 #include "replay/evaluation.hpp"
 #include "replay/navigation_track.hpp"
 #include "replay/pipeline.hpp"
@@ -120,9 +120,9 @@ WithholdResult run_withheld_evaluation(const Config& config, const WithholdOptio
         has_throttle = has_throttle || std::isfinite(g.throttle_pct);
         has_rudder = has_rudder || std::isfinite(g.rudder_pct);
         correlation[0].add(e.surge.input[kAie], g.throttle_pct);
-        correlation[1].add(e.surge.input[kAugKf], g.throttle_pct);
+        correlation[1].add(e.surge.input[kAugkf], g.throttle_pct);
         correlation[2].add(e.heading.input[kAie], g.rudder_pct);
-        correlation[3].add(e.heading.input[kAugKf], g.rudder_pct);
+        correlation[3].add(e.heading.input[kAugkf], g.rudder_pct);
       },
       read_options);
   track.smooth();

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 
+#include "common/filter_names.hpp"
 #include "jaia_aie/adaptive_input_estimator.hpp"
 #include "jaia_aie/angles.hpp"
 #include "jaia_aie/augmented_kalman_filter.hpp"
@@ -62,7 +63,7 @@ Score score_channel(const ChannelConfig& channel, double step_s, Filter filter,
         return f.step(y, series.known_input.empty() ? nominal : series.known_input[k]);
       });
     }
-    case Filter::kAugKf: {
+    case Filter::kAugkf: {
       AugmentedKalmanFilter<double> augkf(model, channel.noise, channel.augkf);
       return run(augkf, series,
                  [](AugmentedKalmanFilter<double>& f, std::size_t, double y) { return f.step(y); });
@@ -115,11 +116,11 @@ Score score_aie_lead(const ChannelConfig& channel, double step_s, const ChannelS
 const char* filter_name(Filter filter) {
   switch (filter) {
     case Filter::kAie:
-      return "aie";
+      return filter_names::kAie;
     case Filter::kKf:
-      return "kf";
-    case Filter::kAugKf:
-      return "augkf";
+      return filter_names::kKf;
+    case Filter::kAugkf:
+      return filter_names::kAugkf;
   }
   return "?";
 }

@@ -13,7 +13,7 @@
 namespace jaia_aie::tune {
 
 /// The filter of a channel whose likelihood is scored.
-enum class Filter { kAie, kKf, kAugKf };
+enum class Filter { kAie, kKf, kAugkf };
 
 /// Σ of the Gaussian log-density of innovations; count() is the number of terms.
 class LogLikelihood {

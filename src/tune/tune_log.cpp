@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "jaia_aie/step_grid.hpp"  // grid::kNaN
+#include "jaia_aie/nan.hpp"
 #include "replay/navigation_track.hpp"
 #include "replay/pipeline.hpp"
 

@@ -222,7 +222,7 @@ TuneResult tune(const TuneLog& log, const Config& base, const TuneOptions& optio
     report.channel = channel;
     report.measurements = series.measurements;
     report.aie_before = -search.cost(start, Filter::kAie);
-    report.augkf_before = -search.cost(start, Filter::kAugKf);
+    report.augkf_before = -search.cost(start, Filter::kAugkf);
 
     // 1. The noise and q_u by the augmented KF's likelihood: a proper stochastic model of the
     //    input, so its maximum-likelihood noise is a sound start for the AIE.
@@ -230,18 +230,18 @@ TuneResult tune(const TuneLog& log, const Config& base, const TuneOptions& optio
     const ParameterSpace noise_space = make_space(
         {Parameter::kV1Position, Parameter::kV1Velocity, Parameter::kV2, Parameter::kQu}, scales);
     ChannelConfig noise =
-        search.refine(start, noise_space, Filter::kAugKf, options.max_evaluations).first;
+        search.refine(start, noise_space, Filter::kAugkf, options.max_evaluations).first;
     // 2. The AIE (and the noise it shares with the other filters) by the AIE's likelihood.
     ChannelConfig tuned = tune_aie(search, noise, start, scales, options, progress);
     // 3. q_u again for the final noise.
     progress.set_stage(std::string(channel_name(channel)) + ": q_u (augmented KF)");
     tuned = search
-                .refine(tuned, make_space({Parameter::kQu}, scales), Filter::kAugKf,
+                .refine(tuned, make_space({Parameter::kQu}, scales), Filter::kAugkf,
                         options.max_evaluations)
                 .first;
     tuned.V2_given = true;
     report.aie_after = -search.cost(tuned, Filter::kAie);
-    report.augkf_after = -search.cost(tuned, Filter::kAugKf);
+    report.augkf_after = -search.cost(tuned, Filter::kAugkf);
     report.evaluations = progress.evaluations() - evaluations_before;
     (channel == Channel::kSurge ? result.config.surge : result.config.heading) = tuned;
     result.channels.push_back(report);

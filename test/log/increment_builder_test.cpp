@@ -100,8 +100,7 @@ void expect_replay_grid(const std::string& path, SurgeMeasurement surge) {
   IncrementBuilderSettings settings;
   settings.step_s = config.step_s;
   settings.max_gap_s = config.max_gap_s;
-  settings.surge =
-      surge == SurgeMeasurement::kSog ? SurgeSource::kSog : SurgeSource::kGpsDifference;
+  settings.surge = surge;
   bool overflowed = true;
   const std::vector<GridIncrements> built = build(path, settings, overflowed);
   EXPECT_FALSE(overflowed);

@@ -59,7 +59,7 @@ EstimateRecord draw_record(RandomStream& random, std::int64_t k) {
     r.e.heading_deg[est] = draw_value(random);
     r.e.north_m[est] = draw_value(random);
     r.e.east_m[est] = draw_value(random);
-    const bool missing = est == kAugKf || random.uniform() < 0.05;
+    const bool missing = est == kAugkf || random.uniform() < 0.05;
     r.e.lat_deg[est] = missing ? kNaN : 42.36 + 1e-3 * random.normal();
     r.e.lon_deg[est] = missing ? kNaN : -71.06 + 1e-3 * random.normal();
   }
@@ -133,7 +133,7 @@ TEST(EstimatesWriter, ManyBatchesComeOutAsFromOneFormatter) {
     EXPECT_TRUE(coordinates.str() == expected.coordinates[track]) << track;
     EXPECT_TRUE(times.str() == expected.times[track]) << track;
   }
-  EXPECT_EQ(expected.points[kAugKf], 0);  // the edge cases the records were drawn for
+  EXPECT_EQ(expected.points[kAugkf], 0);  // the edge cases the records were drawn for
   EXPECT_GT(expected.points[kSmoothTrack], 0);
   std::int64_t nan = 0, inf = 0;
   for (std::size_t c = 0; c < columns.size(); ++c) {

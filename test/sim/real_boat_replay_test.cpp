@@ -160,10 +160,10 @@ void replay_seed(const Scenario& file_scenario, std::uint64_t seed) {
     // Legs: ahead at 40 % from 0 to 90 s; astern at −35 % from 210 to 250 s (5 s to turn).
     if (t >= 15.0 && t < 90.0) {
       aie_ahead.add(record.e.surge.input[kAie]);
-      augkf_ahead.add(record.e.surge.input[kAugKf]);
+      augkf_ahead.add(record.e.surge.input[kAugkf]);
     } else if (t >= 215.0 && t < 250.0) {
       aie_astern.add(record.e.surge.input[kAie]);
-      augkf_astern.add(record.e.surge.input[kAugKf]);
+      augkf_astern.add(record.e.surge.input[kAugkf]);
       ds_astern.add(record.e.surge.increment[kMeasured]);
       speed_astern.add(record.nav.nav.speed_mps);
     }

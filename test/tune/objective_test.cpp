@@ -91,7 +91,7 @@ TEST(Objective, AugmentedKfTermsAreTheGaussianDensityOfItsInnovations) {
                       S = static_cast<long double>(filter.innovation_variance());
     reference += std::log(std::exp(-z * z / (2.0L * S)) / std::sqrt(2.0L * kPi<long double> * S));
   }
-  const Score score = score_channel(channel, 0.546, Filter::kAugKf, series);
+  const Score score = score_channel(channel, 0.546, Filter::kAugkf, series);
   EXPECT_EQ(score.terms, 499);
   EXPECT_NEAR(score.log_likelihood, static_cast<double>(reference),
               1e-10 * std::fabs(static_cast<double>(reference)));
