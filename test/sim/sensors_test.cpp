@@ -8,6 +8,7 @@
 #include <cmath>
 #include <string>
 
+#include "jaia_aie/angles.hpp"
 #include "sim/scenario.hpp"
 #include "sim/simulator.hpp"
 #include "sim_test_support.hpp"
@@ -18,8 +19,6 @@ namespace {
 using test::parse_csv;
 using test::Table;
 using test::to_csv;
-
-double wrap_180(double degrees) { return std::remainder(degrees, 360.0); }
 
 struct Moments {
   double mean = 0.0;
@@ -173,7 +172,7 @@ TEST(Sensors, RatesNoiseAndJitterMatchTheConfiguration) {
       if (time > 20.0) sog_error.push_back(std::stod(row[3]) - std::stod(row[13]));
     } else {
       compass_times.push_back(time);
-      heading_error.push_back(wrap_180(std::stod(row[7]) - std::stod(row[12]) - 1.5));
+      heading_error.push_back(angle_difference_deg(std::stod(row[7]), std::stod(row[12]) + 1.5));
     }
   }
   // Rates: every nominal instant k / rate in [0, T] produces one sample (the last one may be

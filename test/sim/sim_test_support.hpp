@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "jaia_aie/angles.hpp"
 #include "sim/log_writer.hpp"
 #include "sim/scenario.hpp"
 
@@ -135,8 +136,7 @@ inline std::vector<double> unwrap_degrees(const std::vector<double>& wrapped) {
       unwrapped.push_back(wrapped[0]);
       continue;
     }
-    double step = std::fmod(wrapped[i] - wrapped[i - 1] + 540.0, 360.0) - 180.0;  // in [-180, 180)
-    unwrapped.push_back(unwrapped.back() + step);
+    unwrapped.push_back(unwrapped.back() + angle_difference_deg(wrapped[i], wrapped[i - 1]));
   }
   return unwrapped;
 }

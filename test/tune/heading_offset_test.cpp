@@ -53,7 +53,7 @@ TEST(HeadingOffset, RecoveredFromCogAndFromFixes) {
       EXPECT_EQ(estimate->from_cog, cog);
       // The median of ~1000 comparisons with 2.2° of noise (2° compass, 1° COG; the fixes'
       // course over 3 m is exact here): its standard error is ~0.1°, so 0.5° is 5σ.
-      EXPECT_NEAR(std::remainder(estimate->offset_deg - offset, 360.0), 0.0, 0.5)
+      EXPECT_NEAR(angle_difference_deg(estimate->offset_deg, offset), 0.0, 0.5)
           << cog << " " << offset;
       EXPECT_GT(estimate->samples, 900);
     }
