@@ -302,7 +302,7 @@ class TravelDirection {
     step.k = k;
     if (k == previous_.k + 1) {
       const double dn = north_m - previous_.north, de = east_m - previous_.east;
-      const double half_turn = 0.5 * wrap_pi(heading_rad - previous_.heading);
+      const double half_turn = 0.5 * angle_difference_rad(heading_rad, previous_.heading);
       const double mid_heading = previous_.heading + half_turn;
       step.length = std::sqrt(dn * dn + de * de);
       step.along = dn * std::cos(mid_heading) + de * std::sin(mid_heading);
@@ -378,7 +378,7 @@ class IncrementRule {
       // Every sample inside the step counts, not only the two ends (a 5 Hz log has two or three
       // inside a 0.546 s step).
       out.dS_sog_m = sign * (sog_integral_m - previous_sog_integral_m_);
-      out.dtheta_rad = wrap_pi(heading_rad - previous_heading_rad_);
+      out.dtheta_rad = angle_difference_rad(heading_rad, previous_heading_rad_);
     }
     previous_k_ = k;
     previous_north_m_ = north_m;
