@@ -22,11 +22,10 @@
 #include <limits>
 
 #include "jaia_aie/angles.hpp"
+#include "jaia_aie/nan.hpp"
 #include "jaia_aie/tangent_plane.hpp"
 
 namespace jaia_aie::grid {
-
-inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 enum class SignalKind { kLinear, kAngleDegrees, kPosition, kHold };
 
@@ -132,10 +131,7 @@ struct SignalTrack {
         step.v[slot + 1] = a.east + fraction * (b.east - a.east);
         break;
       case SignalKind::kAngleDegrees: {
-        double d = b.a - a.a;
-        if (d > 180.0) d -= 360.0;
-        if (d <= -180.0) d += 360.0;
-        step.v[slot] = wrap_360(a.a + fraction * d);
+        step.v[slot] = wrap_360(a.a + fraction * angle_difference_deg(b.a, a.a));
         break;
       }
       default:
@@ -306,7 +302,7 @@ class TravelDirection {
     step.k = k;
     if (k == previous_.k + 1) {
       const double dn = north_m - previous_.north, de = east_m - previous_.east;
-      const double half_turn = 0.5 * wrap_pi(heading_rad - previous_.heading);
+      const double half_turn = 0.5 * angle_difference_rad(heading_rad, previous_.heading);
       const double mid_heading = previous_.heading + half_turn;
       step.length = std::sqrt(dn * dn + de * de);
       step.along = dn * std::cos(mid_heading) + de * std::sin(mid_heading);
@@ -382,7 +378,7 @@ class IncrementRule {
       // Every sample inside the step counts, not only the two ends (a 5 Hz log has two or three
       // inside a 0.546 s step).
       out.dS_sog_m = sign * (sog_integral_m - previous_sog_integral_m_);
-      out.dtheta_rad = wrap_pi(heading_rad - previous_heading_rad_);
+      out.dtheta_rad = angle_difference_rad(heading_rad, previous_heading_rad_);
     }
     previous_k_ = k;
     previous_north_m_ = north_m;

@@ -59,7 +59,7 @@ double navigation_input(InputSource source, const StepEstimates::Channel& channe
     case InputSource::kAie:
       return channel.input[kAie];
     case InputSource::kAugkf:
-      return channel.input[kAugKf];
+      return channel.input[kAugkf];
     case InputSource::kNominal:  // the known-input KF's: kf.nominal_input, or the command
       return channel.input[kKf];
     default:

@@ -10,7 +10,7 @@
 #include "common/errors.hpp"
 #include "common/json_text.hpp"
 #include "jaia_aie/angles.hpp"
-#include "jaia_aie/step_grid.hpp"         // grid::kNaN
+#include "jaia_aie/nan.hpp"
 #include "replay/navigation_samples.hpp"  // NavigationTrack::every_sample_
 #include "replay/pipeline.hpp"
 

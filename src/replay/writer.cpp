@@ -100,7 +100,7 @@ constexpr TrackFeature kTrackFeatures[kTrackCount] = {
     {kMeasured, "measured", "meas", "measurement"},
     {kAie, "AIE reconstruction (paper)", "aie", "reconstruction"},
     {kKf, "KF (nominal input) reconstruction (paper)", "kf", "reconstruction"},
-    {kAugKf, "augmented KF reconstruction (paper)", "augkf", "reconstruction"}};
+    {kAugkf, "augmented KF reconstruction (paper)", "augkf", "reconstruction"}};
 
 }  // namespace
 
