@@ -6,7 +6,7 @@
 # finding's input is copied into test/fuzz/corpus/<target>/ to become a regression input.
 # docs/testing.md, "Fuzzing".
 #   JAIA_FUZZ_TARGETS="config scenario"  only these targets (log_reader nmea config scenario
-#                                        csv_table ulog dataflash)
+#                                        csv_table ulog dataflash hdf5)
 #   JAIA_FUZZ_KEEP_GOING=1               fork mode: record every finding and go on (long runs)
 #   JAIA_FUZZ_BUILD=DIR                  an existing clang build configured with
 #                                        -DJAIA_AIE_FUZZ=ON (scripts/test.sh passes its sanitizer
@@ -18,7 +18,7 @@ jaia_install_packages
 seconds="${1:-60}"
 fuzz_dir="${JAIA_FUZZ_BUILD:-$JAIA_ROOT/build/fuzz}"
 work="${JAIA_FUZZ_WORK:-$JAIA_ROOT/build/fuzz/work}"
-read -r -a targets <<<"${JAIA_FUZZ_TARGETS:-log_reader nmea config scenario csv_table ulog dataflash}"
+read -r -a targets <<<"${JAIA_FUZZ_TARGETS:-log_reader nmea config scenario csv_table ulog dataflash hdf5}"
 
 if [ -z "${JAIA_FUZZ_BUILD:-}" ]; then
   CC=clang CXX=clang++ jaia_configure "$fuzz_dir" -DCMAKE_BUILD_TYPE=Debug \
@@ -43,8 +43,22 @@ seed_sources() {
   ulog) ;;  # test/log/data's ULog fixtures exceed -max_len: the seeds are 2 s copies of them
   # Binary logs written by the tests' own writer (none committed).
   dataflash) python3 "$root/python/tests/dataflash_writer.py" "$work/dataflash/generated" ;;
+  hdf5) hdf5_seeds "$work/hdf5/generated" ;;
   esac
   ls -d "$root/test/fuzz/seeds/$1"/* "$root/test/fuzz/corpus/$1"/* 2>/dev/null || true
+}
+
+# hdf5_seeds DIR: the first rows of two shipped simulated logs in goby_log_tool's HDF5 layout,
+# written by the fixture generator (apps/h5_fixture.cpp; ~33 kB each, none committed); prints
+# their paths.
+hdf5_seeds() {
+  local dir="$1" log
+  mkdir -p "$dir"
+  for log in lake_turns straight_run; do
+    head -n 40 "$JAIA_ROOT/data/$log.csv" >"$dir/$log.csv"
+    "$fuzz_dir/apps/jaia-aie-h5-fixture" "$dir/$log.csv" "$dir/$log.h5" >/dev/null
+    echo "$dir/$log.h5"
+  done
 }
 
 dictionary() {
@@ -54,16 +68,34 @@ dictionary() {
 # libFuzzer's limits: one input > 1 s is a hang, > 512 MB resident an out-of-memory.
 limits=(-timeout=1 -rss_limit_mb=512 -max_len=16384)
 
+# target_limits TARGET: the limits, with room for an HDF5 file (the smallest goby-layout log with
+# every table is ~33 kB: object headers, B-trees and heaps for each of its ~30 datasets).
+target_limits() {
+  if [ "$1" = hdf5 ]; then echo "${limits[@]/-max_len=16384/-max_len=65536}"; else echo "${limits[@]}"; fi
+}
+
+# target_env TARGET: the sanitizer options of the target. libhdf5 (not instrumented) allocates
+# sizes a damaged file declares and handles a failed allocation as a read error, as it does under
+# glibc, whose malloc returns NULL for a size it cannot map: ASan is told to return NULL too
+# instead of aborting. An allocation that succeeds is still bounded by -rss_limit_mb (libFuzzer's
+# malloc limit).
+target_env() {
+  if [ "$1" = hdf5 ]; then echo "ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}allocator_may_return_null=1"; else echo "ASAN_OPTIONS=${ASAN_OPTIONS:-}"; fi
+}
+
 # fuzz_target TARGET: the regression inputs, then SECONDS of fuzzing. Writes
 # $work/TARGET/report (one line) and, for each failure, a line to $work/TARGET/failed.
 fuzz_target() {
   local target="$1" binary regressions inputs mode log status findings known finding coverage runs
+  local -a own_limits sanitizer
   binary="$fuzz_dir/test/fuzz/fuzz_$target"
+  read -r -a own_limits <<<"$(target_limits "$target")"
+  sanitizer=("$(target_env "$target")")
   regressions="$JAIA_ROOT/test/fuzz/corpus/$target"
   mkdir -p "$work/$target"
   rm -f "$work/$target/failed" "$work/$target/report"
   mapfile -t inputs < <(find "$regressions" -type f 2>/dev/null | sort)
-  if [ ${#inputs[@]} -gt 0 ] && ! "$binary" "${limits[@]}" "${inputs[@]}" >"$work/$target/regressions.log" 2>&1; then
+  if [ ${#inputs[@]} -gt 0 ] && ! env "${sanitizer[@]}" "$binary" "${own_limits[@]}" "${inputs[@]}" >"$work/$target/regressions.log" 2>&1; then
     grep -E "Running:|ERROR|SUMMARY|what\(\)" "$work/$target/regressions.log" | tail -n 8 || true
     echo "$target (a regression input)" >>"$work/$target/failed"
   fi
@@ -73,7 +105,7 @@ fuzz_target() {
   rm -rf "$work/$target/seeds" "$work/$target/artifacts"
   mkdir -p "$work/$target/seeds" "$work/$target/corpus" "$work/$target/artifacts"
   while read -r source; do
-    if [ "$target" = ulog ] || [ "$target" = dataflash ]; then  # binary: whole (a few kB each)
+    if [ "$target" = ulog ] || [ "$target" = dataflash ] || [ "$target" = hdf5 ]; then  # binary: whole
       cp "$source" "$work/$target/seeds/"
     else
       head -n 48 "$source" >"$work/$target/seeds/$(basename "$source")"
@@ -83,7 +115,7 @@ fuzz_target() {
   [ "${JAIA_FUZZ_KEEP_GOING:-0}" = 1 ] && mode=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
   log="$work/$target/fuzz.log"
   status=0
-  "$binary" "${limits[@]}" "${mode[@]}" -max_total_time="$seconds" -print_final_stats=1 \
+  env "${sanitizer[@]}" "$binary" "${own_limits[@]}" "${mode[@]}" -max_total_time="$seconds" -print_final_stats=1 \
     -dict="$JAIA_ROOT/test/fuzz/$(dictionary "$target")" -artifact_prefix="$work/$target/artifacts/" \
     "$work/$target/corpus" "$work/$target/seeds" >"$log" 2>&1 || status=$?
   findings=("$work/$target/artifacts"/*)
