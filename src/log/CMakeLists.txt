@@ -4,7 +4,7 @@
 add_library(jaia_aie_log STATIC columns.cpp log_reader.cpp grid_reader_rows.cpp measurements.cpp
                                 progress.cpp resampler.cpp held_copies.cpp plausibility.cpp hdf5_source.cpp log_format.cpp
                                 ulog_messages.cpp ulog_source.cpp dataflash_decoder.cpp dataflash_source.cpp
-                                nmea_sentence.cpp nmea_source.cpp hdf5_writer.cpp)
+                                nmea_sentence.cpp nmea_source.cpp hdf5_writer.cpp hdf5_precheck.cpp)
 target_link_libraries(jaia_aie_log PUBLIC jaia_aie_config jaia_aie_common)
 target_include_directories(jaia_aie_log SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(jaia_aie_log PRIVATE ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})

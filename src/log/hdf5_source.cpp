@@ -4,7 +4,6 @@
 #include "log/hdf5_source.hpp"
 
 #include <hdf5.h>
-#include <sys/stat.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -19,6 +18,7 @@
 #include "common/number_format.hpp"
 #include "jaia_aie/step_grid.hpp"  // grid::kNaN
 #include "log/hdf5_layout.hpp"
+#include "log/hdf5_precheck.hpp"
 
 namespace jaia_aie::log {
 
@@ -42,23 +42,6 @@ class Handle {
   hid_t id_;
   herr_t (*close_)(hid_t);
 };
-
-bool has_signature(const std::string& path) {
-  struct stat info {};
-  if (::stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) return false;  // never a pipe
-  static const unsigned char kSignature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (file == nullptr) return false;
-  bool found = false;
-  // The superblock sits at 0 or, after a user block, at 512, 1024, 2048, ...
-  for (long offset = 0; offset <= (1L << 20) && !found; offset = offset == 0 ? 512 : offset * 2) {
-    unsigned char bytes[8] = {};
-    if (std::fseek(file, offset, SEEK_SET) != 0 || std::fread(bytes, 1, 8, file) != 8) break;
-    found = std::memcmp(bytes, kSignature, 8) == 0;
-  }
-  std::fclose(file);
-  return found;
-}
 
 /// One message's table: its times and the columns it fills.
 struct Table {
@@ -105,10 +88,12 @@ Hdf5Source::Hdf5Source(const std::string& path, const Config& config) : file_(pa
   std::fseek(probe, 0, SEEK_END);
   bytes_ = std::ftell(probe);
   std::fclose(probe);
-  if (!has_signature(path))
+  const std::int64_t superblock = hdf5::find_superblock(path);
+  if (superblock < 0)
     throw InputError(path +
                      ": not an HDF5 file (no HDF5 signature): expected the output of "
                      "goby_log_tool --format HDF5, or a CSV log with another extension");
+  hdf5::check_local_heaps(path, superblock);    // damage libhdf5 would read past
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported here, not printed by HDF5
   h5_ = std::make_unique<Handle>(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!h5_->ok()) throw InputError(path + ": cannot open as HDF5 (damaged or truncated file?)");

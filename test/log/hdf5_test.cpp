@@ -2,7 +2,10 @@
 // goby_log_tool layout: the same grid as the CSV of the same samples, the layout's conventions
 // (publisher index, scheme, integer "unset" values, magnetic IMU heading, path overrides), and
 // bad files named by file and dataset path.
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <limits>
 
 #include "common/errors.hpp"
@@ -367,6 +370,63 @@ TEST(Hdf5, CsvLayoutKeysAreSaidToBeUnused) {
                           "for this hdf5 log"),
             std::string::npos)
       << warnings;
+}
+
+// A group's link names live in a local heap; libhdf5 1.10 copies a name up to its NUL byte
+// without a bound, so a heap whose data ends inside a name (damaged, or its address or size
+// changed) would be read past. The reader refuses such a file before libhdf5 opens it, whichever
+// heap it is (the root group's, a message group's) and however its names were damaged.
+TEST(Hdf5Errors, AGroupNameHeapWithoutItsLastNulIsRefusedBeforeLibhdf5ReadsIt) {
+  ScratchDir dir;
+  const SmallLog log;
+  const std::string good = write_h5(dir, "good.h5", [&](Writer& out) { log.write_tables(out); });
+  std::string bytes;
+  {
+    std::ifstream in(good, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  // The local heaps: "HEAP", version 0, 3 reserved bytes, then the data segment's size, the
+  // first free block's offset and the segment's address, 8 bytes each (the writer's default).
+  struct Heap {
+    std::size_t header, size, address;
+  };
+  auto u64 = [&](std::size_t at) {
+    std::uint64_t v = 0;
+    for (int i = 7; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(bytes[at + i]);
+    return static_cast<std::size_t>(v);
+  };
+  std::vector<Heap> heaps;
+  for (std::size_t at = bytes.find("HEAP"); at != std::string::npos;
+       at = bytes.find("HEAP", at + 1))
+    if (bytes.compare(at + 4, 4, std::string(4, '\0')) == 0)
+      heaps.push_back({at, u64(at + 8), u64(at + 24)});
+  ASSERT_GE(heaps.size(), 3u);        // the root group and at least two message groups below it
+  read_grid(good, default_config());  // the undamaged file reads
+  for (const std::size_t which : {std::size_t{0}, heaps.size() - 1}) {
+    const Heap& heap = heaps[which];
+    // Names without their NUL bytes: every byte after the empty name at offset 0 made 'A'.
+    std::string names = bytes;
+    std::fill(names.begin() + static_cast<long>(heap.address + 8),
+              names.begin() + static_cast<long>(heap.address + heap.size), 'A');
+    expect_error(
+        dir.write("names.h5", names),
+        "names.h5: byte " + std::to_string(heap.header) +
+            ": a damaged HDF5 file: the local heap of a group's link names (data at byte " +
+            std::to_string(heap.address) + ", " + std::to_string(heap.size) +
+            " bytes) ends inside a name");
+    // The heap's address moved onto the latitudes' raw doubles: 50 values near 42 (0x40 their
+    // last byte), more than any heap of this file holds, so the segment ends inside a double.
+    const double first_lat = log.lat[0];
+    const std::size_t lats = bytes.find(std::string(reinterpret_cast<const char*>(&first_lat), 8));
+    ASSERT_NE(lats, std::string::npos);
+    ASSERT_LE(heap.size, 8 * log.lat.size());
+    std::string moved = bytes;
+    for (int i = 0; i < 8; ++i)
+      moved[heap.header + 24 + static_cast<std::size_t>(i)] =
+          static_cast<char>((lats >> (8 * i)) & 0xff);
+    ASSERT_NE(moved[lats + heap.size - 1], '\0');
+    expect_error(dir.write("moved.h5", moved), "moved.h5: byte " + std::to_string(heap.header));
+  }
 }
 
 }  // namespace

@@ -1,0 +1,157 @@
+// The HDF5 pre-checks (log/hdf5_precheck.hpp). Structures from the HDF5 File Format
+// Specification (version 3.0): the superblock (II.A) gives the sizes of offsets and lengths and
+// the base address; a local heap (III.D) is "HEAP", version 0, three reserved bytes, the data
+// segment's size (a length), the offset of the first free block (a length; 1: none) and the data
+// segment's address (an offset). A free block begins with the offset of the next one and its size.
+#include "log/hdf5_precheck.hpp"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <vector>
+
+#include "common/errors.hpp"
+
+namespace jaia_aie::log::hdf5 {
+
+namespace {
+
+constexpr unsigned char kSignature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+constexpr std::uint64_t kNoFreeBlock = 1;  // the specification's "no free block" offset
+
+struct FileCloser {
+  void operator()(std::FILE* f) const { std::fclose(f); }
+};
+using File = std::unique_ptr<std::FILE, FileCloser>;
+
+bool read_at(std::FILE* file, std::int64_t offset, void* out, std::size_t size) {
+  return offset >= 0 && std::fseek(file, static_cast<long>(offset), SEEK_SET) == 0 &&
+         std::fread(out, 1, size, file) == size;
+}
+
+/// A little-endian unsigned number of `size` bytes (2, 4 or 8).
+std::uint64_t little_endian(const unsigned char* bytes, int size) {
+  std::uint64_t value = 0;
+  for (int i = size - 1; i >= 0; --i) value = (value << 8) | bytes[i];
+  return value;
+}
+
+struct Superblock {
+  int offset_size = 8, length_size = 8;
+  std::int64_t base = 0;  // the file position addresses count from
+};
+
+bool read_superblock(std::FILE* file, std::int64_t at, Superblock& out) {
+  unsigned char bytes[64] = {};
+  if (!read_at(file, at, bytes, 24)) return false;
+  const int version = bytes[8];
+  int base_at = 0;
+  if (version <= 1) {  // versions 0 and 1: the sizes at 13 and 14, the base after the flags
+    out.offset_size = bytes[13];
+    out.length_size = bytes[14];
+    base_at = version == 0 ? 24 : 28;
+  } else {  // versions 2 and 3
+    out.offset_size = bytes[9];
+    out.length_size = bytes[10];
+    base_at = 12;
+  }
+  for (const int size : {out.offset_size, out.length_size})
+    if (size != 2 && size != 4 && size != 8) return false;  // libhdf5 refuses the file itself
+  if (!read_at(file, at + base_at, bytes, static_cast<std::size_t>(out.offset_size))) return false;
+  const std::uint64_t base = little_endian(bytes, out.offset_size);
+  // A base of 0 in a file with a user block is what libhdf5 writes: addresses then count from
+  // the superblock (libhdf5 does the same).
+  out.base = base == 0 ? at : static_cast<std::int64_t>(base);
+  return true;
+}
+
+/// Whether the data segment's bytes [from, size) all lie in one free block of the heap's list.
+bool in_free_block(std::FILE* file, const Superblock& sb, std::int64_t segment,
+                   std::uint64_t segment_size, std::uint64_t first_free, std::uint64_t from) {
+  std::uint64_t block = first_free;
+  unsigned char bytes[16] = {};
+  const auto length = static_cast<std::size_t>(sb.length_size);
+  // A free block holds two lengths; a list longer than the segment can hold loops.
+  for (std::uint64_t n = 0; block != kNoFreeBlock && n <= segment_size / (2 * length); ++n) {
+    if (block + 2 * length > segment_size ||
+        !read_at(file, segment + static_cast<std::int64_t>(block), bytes, 2 * length))
+      return false;
+    const std::uint64_t next = little_endian(bytes, sb.length_size);
+    const std::uint64_t size = little_endian(bytes + length, sb.length_size);
+    if (block <= from && size <= segment_size - block && block + size == segment_size) return true;
+    block = next;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::int64_t find_superblock(const std::string& path) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) return -1;  // never a pipe
+  const File file(std::fopen(path.c_str(), "rb"));
+  if (!file) return -1;
+  for (std::int64_t offset = 0; offset <= (std::int64_t{1} << 20);
+       offset = offset == 0 ? 512 : offset * 2) {
+    unsigned char bytes[8] = {};
+    if (!read_at(file.get(), offset, bytes, 8)) break;
+    if (std::memcmp(bytes, kSignature, 8) == 0) return offset;
+  }
+  return -1;
+}
+
+void check_local_heaps(const std::string& path, std::int64_t superblock) {
+  const File file(std::fopen(path.c_str(), "rb"));
+  Superblock sb;
+  if (!file || !read_superblock(file.get(), superblock, sb)) return;  // libhdf5 will say why
+  std::fseek(file.get(), 0, SEEK_END);
+  const std::int64_t file_size = std::ftell(file.get());
+  const std::size_t header =
+      8 + 2 * static_cast<std::size_t>(sb.length_size) + static_cast<std::size_t>(sb.offset_size);
+  // The file a block at a time, each block overlapping the next by a heap header, so that every
+  // header is seen whole once.
+  constexpr std::size_t kBlock = std::size_t{1} << 20;
+  std::vector<unsigned char> block(kBlock + header);
+  for (std::int64_t start = 0; start < file_size; start += static_cast<std::int64_t>(kBlock)) {
+    if (std::fseek(file.get(), static_cast<long>(start), SEEK_SET) != 0) return;
+    const std::size_t got = std::fread(block.data(), 1, block.size(), file.get());
+    const std::size_t scan = std::min(got, kBlock);
+    for (std::size_t i = 0; i < scan; ++i) {
+      const void* found = std::memchr(block.data() + i, 'H', scan - i);
+      if (found == nullptr) break;
+      i = static_cast<std::size_t>(static_cast<const unsigned char*>(found) - block.data());
+      const unsigned char* h = block.data() + i;
+      if (i + header > got || std::memcmp(h, "HEAP", 4) != 0 || h[4] != 0 || h[5] != 0 ||
+          h[6] != 0 || h[7] != 0)
+        continue;
+      const std::uint64_t size = little_endian(h + 8, sb.length_size);
+      const std::uint64_t first_free = little_endian(h + 8 + sb.length_size, sb.length_size);
+      const std::uint64_t address = little_endian(h + 8 + 2 * sb.length_size, sb.offset_size);
+      const std::int64_t at = static_cast<std::int64_t>(i) + start;
+      if (size == 0 || size > static_cast<std::uint64_t>(file_size) ||
+          address > static_cast<std::uint64_t>(file_size - sb.base) ||
+          static_cast<std::int64_t>(address) + sb.base + static_cast<std::int64_t>(size) >
+              file_size)
+        continue;  // not a heap in this file, or one libhdf5 cannot read and refuses
+      const std::int64_t segment = sb.base + static_cast<std::int64_t>(address);
+      // The last NUL byte of the segment: names end there at the latest.
+      std::vector<unsigned char> data(static_cast<std::size_t>(size));
+      if (!read_at(file.get(), segment, data.data(), data.size())) continue;
+      std::size_t tail = data.size();
+      while (tail > 0 && data[tail - 1] != 0) --tail;
+      if (tail == data.size() || in_free_block(file.get(), sb, segment, size, first_free,
+                                               static_cast<std::uint64_t>(tail)))
+        continue;
+      throw InputError(
+          path + ": byte " + std::to_string(at) +
+          ": a damaged HDF5 file: the local heap of a group's link names (data at byte " +
+          std::to_string(segment) + ", " + std::to_string(size) +
+          " bytes) ends inside a name, without its terminating NUL byte");
+    }
+  }
+}
+
+}  // namespace jaia_aie::log::hdf5

@@ -1,0 +1,20 @@
+#pragma once
+// Checks an HDF5 file's bytes before libhdf5 parses them, for damage that libhdf5 1.10 does not
+// detect itself and on which it would read outside its buffers (docs/hdf5.md, "Damaged files").
+// No HDF5 type appears here; the checks read the file with plain I/O, a block at a time.
+#include <cstdint>
+#include <string>
+
+namespace jaia_aie::log::hdf5 {
+
+/// The byte offset of the HDF5 superblock (its signature at 0 or, after a user block, at 512,
+/// 1024, 2048, ... up to 1 MiB), or -1 when `path` is not a regular file with that signature.
+std::int64_t find_superblock(const std::string& path);
+
+/// Throws InputError "PATH: byte N: what" when a local heap (the names of an old-style group's
+/// links) has a data segment inside the file whose last name is not terminated: libhdf5 copies
+/// a link's name up to its NUL byte and would read past the heap. A heap whose unterminated tail
+/// is free space (never a name) passes, as do heaps libhdf5 will refuse itself (outside the file).
+void check_local_heaps(const std::string& path, std::int64_t superblock);
+
+}  // namespace jaia_aie::log::hdf5
