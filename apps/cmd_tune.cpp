@@ -76,6 +76,7 @@ int run_tune(const TuneFlags& flags) {
   LogReadOptions read_options;
   read_options.warnings = !flags.quiet;
   read_options.progress = !flags.quiet && ::isatty(STDERR_FILENO) == 1;
+  check_output_path(flags.output);  // before the minutes of tuning, not after
   const tune::TuneResult result = tune::tune_file(flags.log, base, options, read_options);
   if (!flags.quiet && result.heading_offset)
     std::cerr << "jaia-aie: heading offset (course - heading under way) "

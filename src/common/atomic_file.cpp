@@ -16,6 +16,7 @@
 #include "common/checksum.hpp"
 #include "common/errors.hpp"
 #include "common/signals.hpp"
+#include "common/temporary_file.hpp"
 
 namespace jaia_aie {
 
@@ -70,6 +71,8 @@ class AtomicOutputFile::Buffer : public std::streambuf {
   }
   std::uint64_t bytes() const { return bytes_; }
   std::uint64_t checksum() const { return hash_.digest(); }
+  /// The errno of the write that failed (0: none did).
+  int write_error() const { return write_error_; }
 
  protected:
   int_type overflow(int_type c) override {
@@ -96,13 +99,16 @@ class AtomicOutputFile::Buffer : public std::streambuf {
     return true;
   }
   bool write_all(const char* data, std::size_t size) {
-    if (fd_ < 0) return false;
+    if (fd_ < 0 || write_error_ != 0) return false;
     hash_.update(data, size);
     bytes_ += size;
     while (size > 0) {
       const ssize_t written = ::write(fd_, data, size);
       if (written < 0 && errno == EINTR) continue;
-      if (written <= 0) return false;
+      if (written <= 0) {  // a short write was retried: this one says why
+        write_error_ = written < 0 ? errno : EIO;
+        return false;
+      }
       data += written;
       size -= static_cast<std::size_t>(written);
     }
@@ -126,6 +132,7 @@ class AtomicOutputFile::Buffer : public std::streambuf {
   std::vector<char> buffer_;
   Xxh3Stream hash_;
   std::uint64_t bytes_ = 0, written_back_ = 0;
+  int write_error_ = 0;
 };
 
 void require_regular_file_or_absent(const std::string& path) {
@@ -176,7 +183,13 @@ AtomicOutputFile::AtomicOutputFile(std::string path)
   if (fd < 0) {
     const int error = errno;
     unregister_temporary_path(signal_slot_);
-    throw InputError(path_ + ": cannot open for writing: " + std::strerror(error));
+    const std::string directory = directory_of(path_);
+    struct stat info {};
+    if (error == ENOENT && ::stat(directory.c_str(), &info) != 0)
+      throw InputError(path_ + ": cannot open for writing: the directory " + directory +
+                       " does not exist");
+    throw InputError(path_ +
+                     ": cannot open for writing: " + describe_write_error(error, directory));
   }
   buffer_ = std::make_unique<Buffer>(fd);
   stream_.rdbuf(buffer_.get());
@@ -194,13 +207,12 @@ void AtomicOutputFile::commit() {
   stream_.flush();
   if (!stream_ || !buffer_->flush()) {
     buffer_->close();
-    throw InputError(path_ + ": write failed (disk full or file system error)");
+    throw_write_failure();
   }
   if (!buffer_->sync_to_disk())
     throw InputError(path_ + ": cannot sync the finished file to disk: " + std::strerror(errno));
   if (!buffer_->close())  // NFS and others report a delayed write error here
-    throw InputError(path_ +
-                     ": write failed (disk full or file system error): " + std::strerror(errno));
+    throw InputError(path_ + ": write failed: " + describe_write_error(errno, directory_of(path_)));
   require_regular_file_or_absent(path_);  // again: something may have appeared meanwhile
   if (std::rename(temporary_path_.c_str(), path_.c_str()) != 0) {
     throw InputError(path_ +
@@ -212,6 +224,15 @@ void AtomicOutputFile::commit() {
   bytes_ = buffer_->bytes();
   xxh3_64_ = buffer_->checksum();
   sync_path(directory_of(path_), O_DIRECTORY);  // the rename itself; best effort
+}
+
+void AtomicOutputFile::throw_write_failure() const {
+  const int error = buffer_->write_error() != 0 ? buffer_->write_error() : EIO;
+  throw InputError(path_ + ": write failed: " + describe_write_error(error, directory_of(path_)));
+}
+
+void check_output_path(const std::string& path) {
+  const AtomicOutputFile probe(path);  // its temporary file is created, then removed
 }
 
 void write_file_atomically(const std::string& path, const std::string& contents) {

@@ -32,6 +32,9 @@ class AtomicOutputFile {
   /// final path (then fsyncs the directory); throws InputError on failure.
   void commit();
   const std::string& path() const { return path_; }
+  /// Throws InputError "PATH: write failed: why", a full file system or a file size limit named
+  /// with the directory: for a caller whose stream() has failed.
+  [[noreturn]] void throw_write_failure() const;
   /// After commit(): the file's size in bytes and its XXH3-64 (common/checksum.hpp).
   std::uint64_t bytes() const { return bytes_; }
   std::uint64_t xxh3_64() const { return xxh3_64_; }
@@ -46,6 +49,11 @@ class AtomicOutputFile {
   bool committed_ = false;
   std::uint64_t bytes_ = 0, xxh3_64_ = 0;
 };
+
+/// Checks, before a long computation, that an output can be written at `path` (its directory
+/// exists and takes a new file, and nothing but a regular file is there) by creating and removing
+/// its temporary file; throws InputError naming the path and the reason otherwise.
+void check_output_path(const std::string& path);
 
 /// Writes `contents` to `path` atomically.
 void write_file_atomically(const std::string& path, const std::string& contents);

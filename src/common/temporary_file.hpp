@@ -7,6 +7,17 @@
 
 namespace jaia_aie {
 
+/// The directory scratch files go to: $TMPDIR, else /tmp.
+std::string temporary_directory();
+
+/// Why a write into `directory` failed with `error` (an errno), for a message: a full file system
+/// (ENOSPC, EDQUOT) or a file size limit (EFBIG) named as such, with the directory; otherwise
+/// strerror's text.
+std::string describe_write_error(int error, const std::string& directory);
+
+/// "cannot write PURPOSE in DIRECTORY: why" for a failed write of a scratch file (errno).
+std::string temporary_write_error(const std::string& purpose, int error);
+
 /// A new, already unlinked file open for reading and writing; throws InputError naming
 /// `purpose` and the directory if it cannot be created.
 std::FILE* anonymous_temporary_file(const std::string& purpose);

@@ -40,7 +40,7 @@ class StepSpill {
     }
     if (std::fseek(file_, write_offset_, SEEK_SET) != 0 ||
         std::fwrite(&step, sizeof step, 1, file_) != 1)
-      throw InputError("cannot write the temporary step file (disk full?)");
+      throw InputError(temporary_write_error("the resampler's step spill", errno));
     write_offset_ += static_cast<long>(sizeof step);
     ++count_;
   }

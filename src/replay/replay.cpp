@@ -271,7 +271,7 @@ nlohmann::json write_navigation_samples(NavigationTrack& navigation, double firs
     }
   }
   file.stream().write(out.data(), static_cast<std::streamsize>(out.size()));
-  if (!file.stream()) throw InputError(file.path() + ": write failed (disk full?)");
+  if (!file.stream()) file.throw_write_failure();
   return {{"rows", navigation.sample_rows()},
           {"columns", columns_json(columns)},
           {"non_finite_cells", non_finite_json(columns, counts)}};
@@ -355,6 +355,7 @@ ReplayResult run_replay(const Config& config, const ReplayOptions& options) {
     throw;
   }
   writer.finish();
+  if (!*estimates && estimates_file) estimates_file->throw_write_failure();
   if (!*estimates)
     throw InputError(
         std::string(options.estimates_stream != nullptr ? "standard output" : "estimates.csv") +

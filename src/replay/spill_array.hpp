@@ -66,8 +66,15 @@ class SpillArray {
     if (fd_ < 0) open();
     const std::size_t bytes = tail_.size() * sizeof(T);
     const auto offset = static_cast<off_t>(in_file_) * static_cast<off_t>(sizeof(T));
-    if (::pwrite(fd_, tail_.data(), bytes, offset) != static_cast<ssize_t>(bytes))
-      throw InputError("cannot write a temporary file (disk full?)");
+    // A short write is retried: the retry reports why (a full disk, a file size limit).
+    for (std::size_t done = 0; done < bytes;) {
+      const ssize_t n = ::pwrite(fd_, reinterpret_cast<const char*>(tail_.data()) + done,
+                                 bytes - done, offset + static_cast<off_t>(done));
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0)
+        throw InputError(temporary_write_error("a spilled replay array", n < 0 ? errno : EIO));
+      done += static_cast<std::size_t>(n);
+    }
     in_file_ += static_cast<std::int64_t>(tail_.size());
     tail_.clear();
   }

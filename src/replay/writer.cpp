@@ -1,5 +1,6 @@
 #include "replay/writer.hpp"
 
+#include <cerrno>
 #include <cmath>
 
 #include "common/errors.hpp"
@@ -68,13 +69,13 @@ void TrackSpool::append(const TrackText& text) {
 
 void TrackSpool::write(std::FILE* file, std::string_view text) {
   if (std::fwrite(text.data(), 1, text.size(), file) != text.size())
-    throw InputError("cannot write the temporary track file (disk full?)");
+    throw InputError(temporary_write_error("the temporary track file", errno));
 }
 
 void TrackSpool::copy(std::FILE* file, std::ostream& out) {
   // fflush first: rewind() would clear the error of a failed buffered write.
   if (std::fflush(file) != 0)
-    throw InputError("cannot write the temporary track file (disk full?)");
+    throw InputError(temporary_write_error("the temporary track file", errno));
   std::rewind(file);
   char chunk[1 << 16];
   std::size_t got = 0;

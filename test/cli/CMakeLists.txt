@@ -12,7 +12,7 @@ set_tests_properties(plot_script PROPERTIES LABELS cli TIMEOUT 300
 # Issue 11 (reliability): one test per class of failure, through the built command.
 foreach(case IN ITEMS deep_json json_overflow time_jump long_span temporary_dir step_bounds
                       sim_divergence log_ranges runaway_model lost_stdout not_regular
-                      signal_cleanup file_set out_of_memory)
+                      signal_cleanup file_set out_of_memory disk_full tune_output)
   add_test(NAME reliability_${case}
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.sh $<TARGET_FILE:jaia-aie>
             ${CMAKE_CURRENT_BINARY_DIR}/reliability ${PROJECT_SOURCE_DIR}/data ${case})

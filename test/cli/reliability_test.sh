@@ -251,6 +251,42 @@ case "$case_name" in
     expect_stderr "jaia-aie: error: out of memory while running 'tune'"
     [ ! -e tuned.json ] || fail "a configuration was written"
     ;;
+  disk_full)
+    # A full file system (issue 28): the message names the output or scratch directory and says
+    # it is full. A 64 kB tmpfs mounted in a user namespace (unshare) gives a real ENOSPC; a file
+    # size limit (ulimit -f, SIGXFSZ ignored) gives EFBIG, said as such.
+    unshare -r -m true 2>/dev/null || exit 77
+    mkdir -p small
+    run 1 unshare -r -m sh -c "mount -t tmpfs -o size=64k tmpfs '$work/small' &&
+      exec '$jaia' replay '$data/lake_turns.csv' -o '$work/small/out' -q"
+    expect_stderr "small/out/estimates.csv: write failed: the file system of $work/small/out is full (No space left on device)"
+    # Scratch files ($TMPDIR) full while the outputs have room.
+    run 1 unshare -r -m sh -c "mount -t tmpfs -o size=16k tmpfs '$work/small' &&
+      TMPDIR='$work/small' exec '$jaia' replay '$data/lake_turns.csv' -o '$work/out' -q"
+    expect_stderr "jaia-aie: error: cannot write "  # a spilled array or a track spool
+    expect_stderr " in $work/small: the file system of $work/small is full (No space left on device); set TMPDIR to a directory with room"
+    run 1 sh -c "trap '' XFSZ; ulimit -f 64; exec '$jaia' replay '$data/lake_turns.csv' -o limited -q"
+    expect_stderr "the process's file size limit (ulimit -f) was reached in .* (File too large)"
+    ;;
+  tune_output)
+    # tune -o was checked only after the minutes of tuning (issue 28): a path that cannot be
+    # written is refused first, named with the reason; nothing is tuned (no progress, at once).
+    mkdir -p a_directory && : >a_file
+    for output in missing/tuned.json a_directory a_file/tuned.json; do
+      start=$(date +%s)
+      run 1 "$jaia" tune "$data/lake_turns.csv" -o "$output"
+      [ $(($(date +%s) - start)) -le 5 ] || fail "tune -o $output was refused only after tuning"
+      expect_stderr "jaia-aie: error: $output: "
+      ! grep -q "evaluations" stderr || fail "tune -o $output tuned before refusing"
+    done
+    run 1 "$jaia" tune "$data/lake_turns.csv" -o missing/tuned.json
+    expect_stderr "missing/tuned.json: cannot open for writing: the directory missing does not exist"
+    run 1 "$jaia" tune "$data/lake_turns.csv" -o a_directory
+    expect_stderr "a_directory: refusing to replace a directory"
+    run 1 "$jaia" tune "$data/lake_turns.csv" -o a_file/tuned.json
+    expect_stderr "a_file/tuned.json: cannot open for writing: Not a directory (in a_file)"
+    [ -z "$(ls a_directory)" ] || fail "a temporary file was left in a_directory"
+    ;;
   *)
     fail "unknown case"
     ;;
