@@ -36,6 +36,13 @@ constexpr double kRatioPlausibleLow = 0.67, kRatioPlausibleHigh = 1.5;
 // The GPS check: the compass goes on >= 30 s and >= 10 % of the log past the last fix.
 constexpr double kTrailingCompassS = 30.0, kTrailingFraction = 0.1;
 
+// The pole check: the navigation plane keeps the first fix's north, while a compass and the
+// course over ground give each place's own; they differ by the meridians' convergence, which
+// near a pole reaches degrees within a boat's range (at 89.9°, 1 km east: 5°). 0.5° is half the
+// best compass's error (1-2.4° RMS on the real logs): beyond it the headings are wrong in a way
+// the filter would take for a compass bias or a crab.
+constexpr double kMaxMeridianTurnDeg = 0.5;
+
 // A figure in a message: 3 significant digits (the checks' thresholds are not finer).
 std::string figure(double value) {
   char text[32];
@@ -91,9 +98,33 @@ void PlausibilityChecks::add_row(double t, const std::array<double, kFieldCount>
     lon0_ = value[kLon];
     cos_lat0_ = std::cos(lat0_ * kPi / 180.0);
   }
+  check_meridian_turn(value[kLat], value[kLon], line);
   const double north = (value[kLat] - lat0_) * kPi / 180.0 * kEarthRadiusM;
   const double east = wrap_180(value[kLon] - lon0_) * kPi / 180.0 * kEarthRadiusM * cos_lat0_;
   add_fix(t, north, east);
+}
+
+// The angle between this fix's north and the first fix's, seen in the plane tangent at the first
+// fix: local north (-sinφ cosλ, -sinφ sinλ, cosφ) on the origin's east and north axes.
+void PlausibilityChecks::check_meridian_turn(double lat_deg, double lon_deg, std::int64_t line) {
+  const double phi = lat_deg * kPi / 180.0, phi0 = lat0_ * kPi / 180.0;
+  const double dlon = wrap_180(lon_deg - lon0_) * kPi / 180.0;
+  const double east = -std::sin(phi) * std::sin(dlon);
+  const double north = std::sin(phi) * std::sin(phi0) * std::cos(dlon) + std::cos(phi) * cos_lat0_;
+  const double turn_deg = std::atan2(east, north) * 180.0 / kPi;
+  if (std::fabs(turn_deg) <= kMaxMeridianTurnDeg) return;
+  throw_input_error(
+      file_, line, 0,
+      "a fix at latitude " + shortest(lat_deg) + ", longitude " + shortest(lon_deg) +
+          ", whose north is turned by " + figure(std::fabs(turn_deg)) +
+          " deg from the first fix's (latitude " + shortest(lat0_) + ", longitude " +
+          shortest(lon0_) +
+          "): near a pole the meridians converge, so headings and courses over ground, each "
+          "measured from its own place's north, no longer fit the one north of the navigation "
+          "plane (at most " +
+          figure(kMaxMeridianTurnDeg) +
+          " deg is allowed); jaia-aie does not replay tracks this close to a pole (a shorter "
+          "piece of the log may fit)");
 }
 
 void PlausibilityChecks::add_fix(double t, double north, double east) {

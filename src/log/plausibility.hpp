@@ -37,6 +37,7 @@ class PlausibilityChecks {
   };
   void check_time_steps(std::int64_t line);
   void add_fix(double t, double north, double east);
+  void check_meridian_turn(double lat_deg, double lon_deg, std::int64_t line);
 
   std::string file_;
   const Config& config_;

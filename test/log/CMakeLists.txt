@@ -6,7 +6,7 @@ jaia_aie_add_gtest(jaia_aie_log_tests
   SOURCES csv_dialect_test.cpp log_reader_test.cpp log_reader_columns_test.cpp log_format_test.cpp
           tangent_plane_test.cpp increment_builder_test.cpp spill_tmpdir_test.cpp
           csv_foreign_test.cpp plausibility_shipped_test.cpp ulog_test.cpp nmea_test.cpp
-          nmea_realdata_test.cpp travel_direction_test.cpp
+          nmea_realdata_test.cpp travel_direction_test.cpp pole_antimeridian_test.cpp
   LIBS jaia_aie_log jaia_aie_sim GeographicLib::GeographicLib
   LABELS log SANITIZE_AT_O0)
 target_compile_definitions(jaia_aie_log_tests PRIVATE
