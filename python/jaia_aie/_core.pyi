@@ -197,3 +197,6 @@ def tune(log_path: str, config: ConfigLike, channels: str, keep_measurement: boo
          warnings: bool) -> Dict[str, str]:
     """`jaia-aie tune --json` on a file: {'config': the tuned configuration's JSON text (as -o
     writes it), 'report': the JSON text --json prints}."""
+def request_interrupt() -> None:
+    """Asks every interruptible command running in any thread (tune) to stop: each raises
+    KeyboardInterrupt within one tuning evaluation (batch's Ctrl-C)."""

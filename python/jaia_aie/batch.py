@@ -117,6 +117,11 @@ def _run(task: Callable, logs: Logs, arguments: Tuple, client: Any, address: Opt
         futures = [client.submit(task, key, log, *arguments, key=f"jaia-aie-{i}-{key}",
                                  pure=False) for i, (key, log) in enumerate(pairs)]
         results = client.gather(futures)
+    except KeyboardInterrupt:
+        # Ctrl-C reaches this thread only: the C++ work in the cluster's threads is told to stop
+        # too, so closing the cluster does not wait for whole tunes.
+        jaia_aie._core.request_interrupt()
+        raise
     finally:
         if own_cluster is not None or address is not None:
             client.close()

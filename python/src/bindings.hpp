@@ -6,15 +6,19 @@
 #include <nanobind/ndarray.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstddef>
+#include <future>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
+#include "common/interrupt.hpp"
 #include "config/config.hpp"
 
 namespace jaia_aie::python {
@@ -112,6 +116,42 @@ void run_in_blocks(const void* object, std::size_t n, Body&& body) {
       body(begin, end);
     }
     if (PyErr_CheckSignals() != 0) throw nb::python_error();
+  }
+}
+
+/// A command's work (`work()`: C++ only, it must not touch a Python object) on a worker thread,
+/// while this thread waits with the GIL released and wakes every 20 ms to let Python run its
+/// signal handlers. When one raises (Ctrl-C: KeyboardInterrupt), every interruptible work is
+/// asked to stop (request_interrupt: the work's check_interrupted() throws at its next call,
+/// within one tuning evaluation or 65536 rows), the worker is joined and the exception is raised
+/// here. A work stopped by another thread's request (batch's threads) raises KeyboardInterrupt.
+template <class Work>
+auto interruptible(Work&& work) -> decltype(work()) {
+  using Result = decltype(work());
+  std::packaged_task<Result()> task(std::forward<Work>(work));
+  std::future<Result> result = task.get_future();
+  std::thread worker([&task] {
+    const InterruptScope scope;
+    task();
+  });
+  bool signalled = false;
+  for (bool done = false; !done;) {
+    {
+      nb::gil_scoped_release release;
+      done = result.wait_for(std::chrono::milliseconds(20)) == std::future_status::ready;
+    }
+    if (!done && !signalled && PyErr_CheckSignals() != 0) {
+      signalled = true;  // the Python exception is set; the work is told to stop
+      request_interrupt();
+    }
+  }
+  worker.join();
+  if (signalled) throw nb::python_error();
+  try {
+    return result.get();
+  } catch (const Interrupted&) {
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw nb::python_error();
   }
 }
 

@@ -196,8 +196,7 @@ nb::dict tune(const std::string& log_path, nb::handle config_object, const std::
   options.aie_lead = lead;
   options.prefer_sog = !keep_measurement;
   std::string config_text, report_text;
-  {
-    nb::gil_scoped_release release;
+  interruptible([&] {  // Ctrl-C stops it (bindings.hpp)
     LogReadOptions read_options;
     read_options.warnings = warnings;
     const tune::TuneResult result = tune::tune_file(log_path, base, options, read_options);
@@ -205,7 +204,7 @@ nb::dict tune(const std::string& log_path, nb::handle config_object, const std::
     (void)parse_config(tuned, "<tuned>");  // as the command checks before writing its file
     config_text = dump_json(tuned, 2);
     report_text = dump_json(result.to_json(), 2);
-  }
+  });
   nb::dict d;
   d["config"] = config_text;
   d["report"] = report_text;

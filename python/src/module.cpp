@@ -96,4 +96,5 @@ NB_MODULE(_core, m) {
   python::bind_filters(m);
   python::bind_navigation(m);
   python::bind_commands(m);
+  m.def("request_interrupt", &request_interrupt);  // batch's Ctrl-C (python/src/bindings.hpp)
 }

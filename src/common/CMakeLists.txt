@@ -1,4 +1,4 @@
-add_library(jaia_aie_common STATIC errors.cpp atomic_file.cpp checksum.cpp signals.cpp
+add_library(jaia_aie_common STATIC errors.cpp interrupt.cpp atomic_file.cpp checksum.cpp signals.cpp
                                    temporary_file.cpp number_format.cpp json_text.cpp
                                    json_binding.cpp csv.cpp geodesy.cpp)
 target_include_directories(jaia_aie_common PUBLIC ${PROJECT_SOURCE_DIR}/src)

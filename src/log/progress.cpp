@@ -2,12 +2,15 @@
 
 #include <cstdio>
 
+#include "common/interrupt.hpp"
+
 namespace jaia_aie::log {
 
 Progress::Progress(bool enabled, std::int64_t total_bytes)
     : enabled_(enabled), total_bytes_(total_bytes), start_(Clock::now()), last_(start_) {}
 
 void Progress::update(std::int64_t rows, std::int64_t bytes) {
+  check_interrupted();  // called every 65536 rows: a stop (Python's Ctrl-C) within milliseconds
   if (!enabled_) return;
   const auto now = Clock::now();
   if (now - last_ < std::chrono::milliseconds(500)) return;

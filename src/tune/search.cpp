@@ -6,6 +6,8 @@
 #include <nlopt.hpp>
 #include <stdexcept>
 
+#include "common/interrupt.hpp"
+
 namespace jaia_aie::tune {
 
 SearchProgress::SearchProgress(bool enabled)
@@ -16,6 +18,7 @@ double SearchProgress::elapsed_s() const {
 }
 
 void SearchProgress::count(double cost) {
+  check_interrupted();  // each evaluation is a pass over the log: a stop waits for one at most
   ++evaluations_;
   if (cost < best_) best_ = cost;
   if (!enabled_ || (evaluations_ & 15) != 0) return;
@@ -41,11 +44,20 @@ namespace {
 struct CallbackData {
   const CostFunction* cost;
   Minimum* best;
+  nlopt::opt* opt;
+  bool interrupted = false;
 };
 
 double callback(const std::vector<double>& x, std::vector<double>& /*gradient*/, void* data) {
   auto* d = static_cast<CallbackData*>(data);
-  const double c = (*d->cost)(x);
+  double c = kDivergedCost;
+  try {
+    c = (*d->cost)(x);
+  } catch (const Interrupted&) {  // NLopt would turn it into a failure: stopped, rethrown below
+    d->interrupted = true;
+    d->opt->force_stop();
+    return c;
+  }
   if (c < d->best->cost) {
     d->best->cost = c;
     d->best->x = x;
@@ -72,7 +84,7 @@ Minimum minimize(const CostFunction& cost, const std::vector<double>& x0,
   for (unsigned i = 0; i < n; ++i)
     step[i] = std::min(1.0, 0.25 * (space.upper[i] - space.lower[i]));
   opt.set_initial_step(step);
-  CallbackData data{&cost, &best};
+  CallbackData data{&cost, &best, &opt};
   opt.set_min_objective(callback, &data);
   std::vector<double> x = x0;
   double value = 0.0;
@@ -83,6 +95,7 @@ Minimum minimize(const CostFunction& cost, const std::vector<double>& x0,
   } catch (const std::exception&) {
     // Round-off or an exhausted model: the best point seen so far is kept.
   }
+  if (data.interrupted) throw Interrupted();
   return best;
 }
 
