@@ -83,6 +83,17 @@ class Hdf5Source final : public RowSource {
 };
 
 Hdf5Source::Hdf5Source(const std::string& path, const Config& config) : file_(path) {
+  // Everything is read here. On the way out, whichever way, the file is closed and this thread's
+  // HDF5 error stack cleared: libhdf5 keeps one stack per thread, and the records a failed call
+  // leaves on a worker thread's stack (Python's batch) hold references libhdf5 cannot release at
+  // exit ("HDF5: infinite loop closing library").
+  struct Done {
+    std::unique_ptr<Handle>& file;
+    ~Done() {
+      file.reset();
+      H5Eclear2(H5E_DEFAULT);
+    }
+  } done{h5_};
   std::FILE* probe = std::fopen(path.c_str(), "rb");
   if (probe == nullptr) throw InputError(path + ": cannot open the log: " + std::strerror(errno));
   std::fseek(probe, 0, SEEK_END);

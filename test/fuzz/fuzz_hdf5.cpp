@@ -4,7 +4,9 @@
 // table is read with the IMU heading (and a declination), the configuration such a log needs. Bad
 // input must be an InputError; anything else is a finding, and so is an HDF5 identifier left open
 // after an input (a leaked file, dataset, type or space: libhdf5 then reports "infinite loop
-// closing library" at exit, and the next H5Fopen of the same file would share its state).
+// closing library" at exit, and the next H5Fopen of the same file would share its state), or
+// error records left on the thread's HDF5 error stack (the same message when the thread is one
+// of Python batch's workers: docs/hdf5.md, "Damaged files").
 // libhdf5 itself is not instrumented: only crashes, hangs and memory inside it are seen.
 #include <fcntl.h>
 #include <hdf5.h>
@@ -87,8 +89,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // Bad input, reported as such: the expected outcome for most mutations.
   }
   const ssize_t open_ids = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL);
-  if (open_ids != 0) {
-    std::fprintf(stderr, "fuzz_hdf5: %zd HDF5 identifier(s) left open after the input\n", open_ids);
+  const ssize_t errors = H5Eget_num(H5E_DEFAULT);
+  if (open_ids != 0 || errors != 0) {
+    std::fprintf(stderr,
+                 "fuzz_hdf5: after the input, %zd HDF5 identifier(s) open and %zd error record(s) "
+                 "on the thread's error stack\n",
+                 open_ids, errors);
     std::abort();
   }
   return 0;
