@@ -78,9 +78,14 @@ target_limits() {
 # sizes a damaged file declares and handles a failed allocation as a read error, as it does under
 # glibc, whose malloc returns NULL for a size it cannot map: ASan is told to return NULL too
 # instead of aborting. An allocation that succeeds is still bounded by -rss_limit_mb (libFuzzer's
-# malloc limit).
+# malloc limit). Leaks of memory libhdf5 allocates are its own (test/fuzz/hdf5.supp).
 target_env() {
-  if [ "$1" = hdf5 ]; then echo "ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}allocator_may_return_null=1"; else echo "ASAN_OPTIONS=${ASAN_OPTIONS:-}"; fi
+  if [ "$1" = hdf5 ]; then
+    echo "ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}allocator_may_return_null=1" \
+      "LSAN_OPTIONS=${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$JAIA_ROOT/test/fuzz/hdf5.supp"
+  else
+    echo "ASAN_OPTIONS=${ASAN_OPTIONS:-}"
+  fi
 }
 
 # fuzz_target TARGET: the regression inputs, then SECONDS of fuzzing. Writes
@@ -90,7 +95,7 @@ fuzz_target() {
   local -a own_limits sanitizer
   binary="$fuzz_dir/test/fuzz/fuzz_$target"
   read -r -a own_limits <<<"$(target_limits "$target")"
-  sanitizer=("$(target_env "$target")")
+  read -r -a sanitizer <<<"$(target_env "$target")"
   regressions="$JAIA_ROOT/test/fuzz/corpus/$target"
   mkdir -p "$work/$target"
   rm -f "$work/$target/failed" "$work/$target/report"
