@@ -237,6 +237,8 @@ std::size_t Hdf5Source::dataset_rows(const std::string& dataset) const {
   if (rank != 1)
     fail(dataset, "expected a 1-D numeric dataset (one number per message), got rank " +
                       std::to_string(rank));
+  // A damaged datatype reads as 0 bytes (the error value): no number has that size.
+  if (H5Tget_size(type.get()) == 0) fail(dataset, "a numeric type of 0 bytes: a damaged datatype");
   hsize_t n = 0;
   H5Sget_simple_extent_dims(space.get(), &n, nullptr);
   const double declared_bytes =
