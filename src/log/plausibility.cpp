@@ -113,18 +113,17 @@ void PlausibilityChecks::check_meridian_turn(double lat_deg, double lon_deg, std
   const double north = std::sin(phi) * std::sin(phi0) * std::cos(dlon) + std::cos(phi) * cos_lat0_;
   const double turn_deg = std::atan2(east, north) * 180.0 / kPi;
   if (std::fabs(turn_deg) <= kMaxMeridianTurnDeg) return;
+  // The first fix beyond the limit is the one named: its turn is the limit, just.
   throw_input_error(
       file_, line, 0,
       "a fix at latitude " + shortest(lat_deg) + ", longitude " + shortest(lon_deg) +
-          ", whose north is turned by " + figure(std::fabs(turn_deg)) +
+          ", whose north is turned by more than " + figure(kMaxMeridianTurnDeg) +
           " deg from the first fix's (latitude " + shortest(lat0_) + ", longitude " +
           shortest(lon0_) +
           "): near a pole the meridians converge, so headings and courses over ground, each "
           "measured from its own place's north, no longer fit the one north of the navigation "
-          "plane (at most " +
-          figure(kMaxMeridianTurnDeg) +
-          " deg is allowed); jaia-aie does not replay tracks this close to a pole (a shorter "
-          "piece of the log may fit)");
+          "plane; jaia-aie does not replay tracks this close to a pole (a shorter piece of the "
+          "log may fit)");
 }
 
 void PlausibilityChecks::add_fix(double t, double north, double east) {

@@ -66,7 +66,9 @@ void expect_refused_near_a_pole(const std::string& name, const std::string& log)
     const std::string what = error.what();
     EXPECT_EQ(what.rfind(path + ":", 0), 0u) << what;
     EXPECT_NE(what.find("near a pole the meridians converge"), std::string::npos) << what;
-    EXPECT_NE(what.find("(at most 0.5 deg is allowed)"), std::string::npos) << what;
+    EXPECT_NE(what.find("whose north is turned by more than 0.5 deg from the first fix's"),
+              std::string::npos)
+        << what;
   }
 }
 
