@@ -4,7 +4,6 @@
 #include "log/hdf5_source.hpp"
 
 #include <hdf5.h>
-#include <sys/stat.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -19,6 +18,7 @@
 #include "common/number_format.hpp"
 #include "jaia_aie/nan.hpp"
 #include "log/hdf5_layout.hpp"
+#include "log/hdf5_precheck.hpp"
 
 namespace jaia_aie::log {
 
@@ -42,23 +42,6 @@ class Handle {
   hid_t id_;
   herr_t (*close_)(hid_t);
 };
-
-bool has_signature(const std::string& path) {
-  struct stat info {};
-  if (::stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) return false;  // never a pipe
-  static const unsigned char kSignature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (file == nullptr) return false;
-  bool found = false;
-  // The superblock sits at 0 or, after a user block, at 512, 1024, 2048, ...
-  for (long offset = 0; offset <= (1L << 20) && !found; offset = offset == 0 ? 512 : offset * 2) {
-    unsigned char bytes[8] = {};
-    if (std::fseek(file, offset, SEEK_SET) != 0 || std::fread(bytes, 1, 8, file) != 8) break;
-    found = std::memcmp(bytes, kSignature, 8) == 0;
-  }
-  std::fclose(file);
-  return found;
-}
 
 /// One message's table: its times and the columns it fills.
 struct Table {
@@ -100,15 +83,28 @@ class Hdf5Source final : public RowSource {
 };
 
 Hdf5Source::Hdf5Source(const std::string& path, const Config& config) : file_(path) {
+  // Everything is read here. On the way out, whichever way, the file is closed and this thread's
+  // HDF5 error stack cleared: libhdf5 keeps one stack per thread, and the records a failed call
+  // leaves on a worker thread's stack (Python's batch) hold references libhdf5 cannot release at
+  // exit ("HDF5: infinite loop closing library").
+  struct Done {
+    std::unique_ptr<Handle>& file;
+    ~Done() {
+      file.reset();
+      H5Eclear2(H5E_DEFAULT);
+    }
+  } done{h5_};
   std::FILE* probe = std::fopen(path.c_str(), "rb");
   if (probe == nullptr) throw InputError(path + ": cannot open the log: " + std::strerror(errno));
   std::fseek(probe, 0, SEEK_END);
   bytes_ = std::ftell(probe);
   std::fclose(probe);
-  if (!has_signature(path))
+  const std::int64_t superblock = hdf5::find_superblock(path);
+  if (superblock < 0)
     throw InputError(path +
                      ": not an HDF5 file (no HDF5 signature): expected the output of "
                      "goby_log_tool --format HDF5, or a CSV log with another extension");
+  hdf5::check_local_heaps(path, superblock);    // damage libhdf5 would read past
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported here, not printed by HDF5
   h5_ = std::make_unique<Handle>(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!h5_->ok()) throw InputError(path + ": cannot open as HDF5 (damaged or truncated file?)");
@@ -241,6 +237,8 @@ std::size_t Hdf5Source::dataset_rows(const std::string& dataset) const {
   if (rank != 1)
     fail(dataset, "expected a 1-D numeric dataset (one number per message), got rank " +
                       std::to_string(rank));
+  // A damaged datatype reads as 0 bytes (the error value): no number has that size.
+  if (H5Tget_size(type.get()) == 0) fail(dataset, "a numeric type of 0 bytes: a damaged datatype");
   hsize_t n = 0;
   H5Sget_simple_extent_dims(space.get(), &n, nullptr);
   const double declared_bytes =
