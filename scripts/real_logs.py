@@ -9,10 +9,17 @@ For each BlueBoat run (native CSV with throttle_pct and rudder_pct) and each RTK
 configuration and after `jaia-aie tune` on that run: `jaia-aie evaluate --withhold` (GPS fixes
 hidden 5 s in every 30 s; the forward filter's, the smoother's and the straight line's RMS
 error against them, the share inside the 95 % ellipse) and the correlation of each input
-estimate with its command. Prints Markdown. Exits 0 with a notice when the folder is absent
-(a fresh clone has no ../shared)."""
+estimate with its command. Then, for each consumer-grade copy of an RTK USV run, the heading
+against its RTK truth (`<stamp>_truth.csv`: HDT + the dual-antenna offset) after the first 30 s:
+the raw compass's, the forward filter's and the smoother's RMS error, the largest excursion, the
+share of grid times with the truth inside the 95 % interval (±1.96 σ), and the compass's slow
+error alone (the RMS of its 10 s means: what no smoother of this compass removes). Prints
+Markdown. Exits 0 with a notice when the folder is absent (a fresh clone has no ../shared)."""
 import argparse
+import bisect
+import csv
 import json
+import math
 import statistics
 import subprocess
 import sys
@@ -36,6 +43,98 @@ def withheld(exe, log, config=None):
     return json.loads(out) if code == 0 else (err[-1] if err else f"exit {code}")
 
 
+SETTLE_S = 30.0  # the issue's goals start after the first 30 s (the filter's start-up)
+SLOW_WINDOW_S = 10.0
+UNDER_WAY_MPS = 0.8  # the data set's README: under way above 0.8 m/s
+DAY_S = 86400.0
+
+
+def wrap180(deg):
+    return (deg + 180.0) % 360.0 - 180.0
+
+
+def rms(values):
+    return math.sqrt(sum(v * v for v in values) / len(values)) if values else None
+
+
+def read_truth(path):
+    """(time of day [s], heading [deg]) in time order."""
+    with open(path, newline="") as f:
+        rows = [(float(r["time_of_day_s"]), float(r["heading_deg"])) for r in csv.DictReader(f)]
+    return sorted(rows)
+
+
+def truth_at(truth, times, t):
+    """The truth heading at time of day t: linear between its 5 Hz samples (through the short
+    way round), None outside them or across a gap over 1 s."""
+    i = bisect.bisect_left(times, t)
+    if i == 0 or i == len(times):
+        return truth[i][1] if i < len(times) and times[i] == t else None
+    (t0, h0), (t1, h1) = truth[i - 1], truth[i]
+    if t1 - t0 > 1.0:
+        return None
+    return h0 + wrap180(h1 - h0) * (t - t0) / (t1 - t0)
+
+
+def heading_vs_truth(exe, log, truth_path, out):
+    """The heading figures of one consumer copy (module docstring), or an error text."""
+    replay_dir = out / f"{log.stem}_replay"
+    code, _, err = run(exe, "replay", log, "-o", replay_dir, "-q")
+    if code != 0:
+        return err[-1] if err else f"exit {code}"
+    truth = read_truth(truth_path)
+    times = [t for t, _ in truth]
+    errors = {"meas": [], "nav": [], "smooth": []}
+    inside = {"nav": 0, "smooth": 0}
+    slow, window, under_way, start, window_start = [], [], 0, None, None
+    with open(replay_dir / "estimates.csv", newline="") as f:
+        for r in csv.DictReader(f):
+            t = float(r["t_s"])
+            start = t if start is None else start
+            true_heading = truth_at(truth, times, float(r["log_time_s"]) % DAY_S)
+            if t - start < SETTLE_S or true_heading is None:
+                continue
+            e = {k: wrap180(float(r[f"heading_{k}_deg"]) - true_heading) for k in errors}
+            for k in errors:
+                errors[k].append(e[k])
+            for k in inside:
+                inside[k] += abs(e[k]) <= 1.959964 * float(r[f"sd_heading_{k}_deg"])
+            under_way += float(r["speed_smooth_mps"]) > UNDER_WAY_MPS
+            window_start = t if window_start is None else window_start
+            window.append(e["meas"])
+            if t - window_start >= SLOW_WINDOW_S:
+                slow.append(sum(window) / len(window))
+                window, window_start = [], None
+    n = len(errors["meas"])
+    if n == 0:
+        return "no grid time inside the truth"
+    raw = rms(errors["meas"])
+    result = {"raw": raw, "slow": rms(slow) / raw, "under_way": under_way / n}
+    for k in ("nav", "smooth"):
+        result[k] = rms(errors[k]) / raw
+        result[f"{k}_max"] = max(abs(v) for v in errors[k])
+        result[f"{k}_inside"] = inside[k] / n
+    return result
+
+
+def print_heading_table(rows):
+    print("\nHeading of the consumer-grade copies against the RTK truth, after the first "
+          f"{SETTLE_S:.0f} s (defaults; forward / smoothed as ratios to the raw compass's RMS; "
+          "max: the largest error; inside: truth inside the 95 % interval; slow alone: the "
+          "compass's 10 s means' RMS over its RMS; under way: smoothed speed over "
+          f"{UNDER_WAY_MPS} m/s):\n")
+    print("| log | under way | raw compass [°] | forward / smoothed | max forward / smoothed [°] "
+          "| inside 95 % forward / smoothed | slow alone |")
+    print("|---|---|---|---|---|---|---|")
+    for name, h in rows:
+        if isinstance(h, str):
+            print(f"| {name} | not measured: {h} | | | | | |")
+            continue
+        print(f"| {name} | {h['under_way']:.0%} | {h['raw']:.2f} | {h['nav']:.2f} / "
+              f"{h['smooth']:.2f} | {h['nav_max']:.1f} / {h['smooth_max']:.1f} "
+              f"| {h['nav_inside']:.2f} / {h['smooth_inside']:.2f} | {h['slow']:.2f} |")
+
+
 def fmt(v, digits=2):
     return "–" if v is None else f"{v:.{digits}f}"
 
@@ -49,12 +148,20 @@ def main():
     p.add_argument("--jaia-aie", default=ROOT / "build/release/apps/jaia-aie", type=Path)
     p.add_argument("--realdata", default=ROOT.parent / "shared/realdata", type=Path)
     p.add_argument("--out", type=Path, help="keep the tuned configurations here")
+    p.add_argument("--heading-only", action="store_true",
+                   help="only the consumer copies' heading against the RTK truth")
     a = p.parse_args()
     if not a.realdata.is_dir():
         print(f"real_logs.py: {a.realdata} is absent: nothing to measure (skipped)")
         return 0
     out = a.out or Path(tempfile.mkdtemp(prefix="jaia-aie-real-"))
     out.mkdir(parents=True, exist_ok=True)
+    headings = [(c.name, heading_vs_truth(a.jaia_aie, c, c.with_name(
+        c.name.replace("_consumer.nmea", "_truth.csv")), out))
+        for c in sorted((a.realdata / "rtk-usv").glob("*_consumer.nmea"))]
+    if a.heading_only:
+        print_heading_table(headings)
+        return 0
     logs = sorted((a.realdata / "blueboat").glob("blueboat_*.csv"))
     logs += sorted(p for p in (a.realdata / "rtk-usv").glob("*.nmea"))
     print("| log | config | withheld fixes | nav RMS [m] | smooth RMS [m] | straight line [m] "

@@ -57,6 +57,7 @@ class NavigationFilter {
     P_ = settings_.P0_diagonal.asDiagonal();
     x_predicted_ = x_;
     P_predicted_ = P_;
+    bias_sensitivity_.setZero();
     transition_.setIdentity();
     change_ = {};
     time_ = 0.0;
@@ -116,6 +117,7 @@ class NavigationFilter {
     const Scalar h = Scalar(dt / substeps);
     transition_.setIdentity();
     for (int i = 0; i < substeps; ++i) substep(h);
+    if (!settings_.compass_bias) bias_sensitivity_ = transition_ * bias_sensitivity_;
     detail::symmetrise(P_);
     x_predicted_ = x_;
     P_predicted_ = P_;
@@ -267,6 +269,9 @@ class NavigationFilter {
     return sensors_[sensor].counts;
   }
   const Settings& settings() const noexcept { return settings_; }
+  /// Without the compass-bias state, J = ∂x̂/∂bψ of a constant bias not estimated: the error's
+  /// covariance is P + σ_b² J Jᵀ (docs/navigation.md, "The heading's interval"). 0 with it.
+  const Vector& compass_bias_sensitivity() const noexcept { return bias_sensitivity_; }
   /// How many times the yaw rate went beyond settings().max_yaw_rate (kNavigationDiverged).
   long long divergences() const noexcept { return divergences_; }
 
@@ -393,6 +398,8 @@ class NavigationFilter {
         detail::ldlt_solve_transposed<Scalar, M, kStates>(factor, PHt.transpose());
     x_.noalias() += K * innovation;
     x_(kNavHeading) = wrap_pi(x_(kNavHeading));
+    if (!settings_.compass_bias)
+      detail::update_bias_sensitivity(K, H, sensor == kSensorHeading, bias_sensitivity_);
     detail::joseph_update(K, PHt, S, P_);
     change_.append(K, H, innovation, factor);
     check_and_symmetrise(status);
@@ -415,6 +422,7 @@ class NavigationFilter {
 
   void reinitialise(std::uint32_t mask) noexcept {
     detail::reinitialise_states(mask, settings_.P0_diagonal, P_);
+    detail::forget_bias_sensitivity(mask, bias_sensitivity_);
     change_.rank = -1;  // not a low-rank change of the prediction any more
   }
 
@@ -427,7 +435,7 @@ class NavigationFilter {
   }
 
   Settings settings_;
-  Vector x_, x_predicted_;
+  Vector x_, x_predicted_, bias_sensitivity_;  ///< the last: compass_bias_sensitivity()
   Matrix P_, P_predicted_, transition_;
   detail::NavigationChange<Scalar, kStates> change_{};
   double time_ = 0.0;

@@ -5,6 +5,7 @@
 // operations (F is the identity but for five rows), so P ← F P Fᵀ + Q h costs ~5 row updates.
 #include <Eigen/Core>
 #include <cmath>
+#include <cstdint>
 
 #include "jaia_aie/angles.hpp"
 #include "jaia_aie/model.hpp"  // detail::zoh_*_factor
@@ -156,6 +157,25 @@ void navigation_substep(const NavigationSettings<Scalar>& settings, const Scalar
   }
   if (settings.compass_bias) P(kNavCompassBias, kNavCompassBias) += settings.compass_bias_noise * h;
   apply_navigation_jacobian(F, transition);
+}
+
+/// NavigationFilter::compass_bias_sensitivity J after an update of gain K: J + K (∂z/∂bψ − H J),
+/// ∂z/∂bψ 1 for the compass (it reads ψ + bψ) and 0 for every other sensor.
+template <class Scalar, int N, int M>
+void update_bias_sensitivity(const Eigen::Matrix<Scalar, N, M>& K,
+                             const Eigen::Matrix<Scalar, M, N>& H, bool compass,
+                             Eigen::Matrix<Scalar, N, 1>& J) noexcept {
+  Eigen::Matrix<Scalar, M, 1> effect = H * J;
+  if (compass) effect(0) -= Scalar(1);
+  J.noalias() -= K * effect;
+}
+
+/// A state started again (reinitialise_states' mask) carries no effect of the bias: its P0 holds
+/// it.
+template <class Scalar, int N>
+void forget_bias_sensitivity(std::uint32_t mask, Eigen::Matrix<Scalar, N, 1>& J) noexcept {
+  for (int i = 0; i < N; ++i)
+    if ((mask & (1u << i)) != 0) J(i) = Scalar(0);
 }
 
 }  // namespace jaia_aie::detail

@@ -14,7 +14,9 @@ NavigationTrack::~NavigationTrack() = default;
 
 void NavigationTrack::keep_every_sample() {
   every_sample_ = std::make_unique<NavigationSamples>(
-      chunk_, [this](const Filter::Vector& x, const Filter::Matrix& P) { return point(x, P); });
+      chunk_, [this](const Filter::Vector& x, const Filter::Matrix& P, const BiasSensitivity& j) {
+        return point(x, P, j);
+      });
 }
 
 std::int64_t NavigationTrack::sample_rows() const {
@@ -59,15 +61,18 @@ NavigationSamples::Filter::Record NavigationSamples::unpack(const Entry& e) {
   return r;
 }
 
-void NavigationSamples::add(const Filter::Record& record, Status status, std::int64_t k) {
-  records_.push_back(pack(record, status, k));
+void NavigationSamples::add(const Filter::Record& record, Status status, std::int64_t k,
+                            const BiasSensitivity& j) {
+  Entry entry = pack(record, status, k);
+  entry.bias_sensitivity = j;
+  records_.push_back(entry);
 }
 
 void NavigationSamples::push_row(const Entry& entry, const Filter::Record& record,
                                  const NavigationPoint& smooth) {
   NavigationSampleRow row;
   row.t_s = record.time;
-  row.nav = point_(record.filtered_state(), record.filtered_cov());
+  row.nav = point_(record.filtered_state(), record.filtered_cov(), entry.bias_sensitivity);
   row.nav.status = entry.status;
   row.smooth = smooth;
   rows_.push_back(row);
@@ -84,7 +89,7 @@ void NavigationSamples::smooth_back_from(std::int64_t k, const Filter::Vector& x
   Entry later = records_[cursor_];  // copies: a read may reload the spill's cache
   Filter::Record later_record = unpack(later);
   SmoothedEstimate<double, Filter::kStates> smoothed{later_record.time, x, P};
-  NavigationPoint point = point_(x, P);
+  NavigationPoint point = point_(x, P, later.bias_sensitivity);
   point.status = status;
   push_row(later, later_record, point);
   while (--cursor_ >= 0) {
@@ -93,7 +98,7 @@ void NavigationSamples::smooth_back_from(std::int64_t k, const Filter::Vector& x
     const Filter::Record record = unpack(entry);
     SmoothedEstimate<double, Filter::kStates> earlier;
     const Status step = rts_step(record, later_record, smoothed, earlier);
-    point = point_(earlier.state, earlier.covariance);
+    point = point_(earlier.state, earlier.covariance, entry.bias_sensitivity);
     point.status = step;
     push_row(entry, record, point);
     smoothed = earlier;

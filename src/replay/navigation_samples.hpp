@@ -27,13 +27,15 @@ class NavigationSamples {
  public:
   using Filter = NavigationFilter<double>;
   /// The estimate's point (NavigationTrack's conversion: degrees, 1σ, lat/lon).
-  using ToPoint = std::function<NavigationPoint(const Filter::Vector&, const Filter::Matrix&)>;
+  using ToPoint = std::function<NavigationPoint(const Filter::Vector&, const Filter::Matrix&,
+                                                const BiasSensitivity&)>;
 
   NavigationSamples(std::size_t chunk, ToPoint point);
 
   /// Each forward record, in time order, as given to GridSmoother::add: `status`, the bits its
-  /// prediction and updates raised; `k`, its grid step or -1.
-  void add(const Filter::Record& record, Status status, std::int64_t k);
+  /// prediction and updates raised; `k`, its grid step or -1; `j`, the filter's bias sensitivity
+  /// there (the smoothed row uses it too, as the grid's does).
+  void add(const Filter::Record& record, Status status, std::int64_t k, const BiasSensitivity& j);
 
   /// In the grid smoother's backward pass, for each grid step k from the last to the first,
   /// with its smoothed estimate: the row of k, then the rows of the records before it back to
@@ -53,6 +55,7 @@ class NavigationSamples {
     double transition[detail::kNavTransitionPatternSize];
     Status status;
     std::int64_t k;
+    BiasSensitivity bias_sensitivity;
   };
   static Entry pack(const Filter::Record& record, Status status, std::int64_t k);
   static Filter::Record unpack(const Entry& entry);

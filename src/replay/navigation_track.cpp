@@ -22,6 +22,17 @@ using grid::kNaN;
 /// 95 % quantiles of χ² with 2 degrees of freedom and of the standard normal (two-sided).
 constexpr double kChiSquare95TwoDof = 5.991;
 constexpr double kNormal95 = 1.959964;
+/// Without the compass-bias state, the part of the compass's whole error that is bias (the
+/// constant and the drift: √(2.1² − 1²) = 1.85°, config.hpp's split) does not average out: it is
+/// carried in the reported covariance as a consider state, never estimated (docs/navigation.md,
+/// "The heading's interval"). With the state the bias is the state's, and this is 0.
+double unestimated_bias_variance(const NavigationConfig& n) {
+  if (n.compass_bias) return 0.0;
+  const double sd =
+      std::sqrt(kCompassWholeSdDeg * kCompassWholeSdDeg - kCompassWhiteSdDeg * kCompassWhiteSdDeg) *
+      kRadiansPerDegree;
+  return sd * sd;
+}
 
 NavigationFilter<double> make_filter(const Config& config) {
   Validation validation;
@@ -158,7 +169,7 @@ void NavigationTrack::add_record() {
   if (every_sample_) {
     const Record record = filter_.record();
     smoother_.add(record, pending_k_);
-    every_sample_->add(record, since_time_, pending_k_);
+    every_sample_->add(record, since_time_, pending_k_, bias_sensitivity());
   } else {
     smoother_.add(filter_.record_view(), pending_k_);  // read in place: no copy
   }
@@ -213,7 +224,29 @@ void NavigationTrack::fuse_velocity(const LogSample& sog, const LogSample& cog) 
   note(kSensorVelocity, before, 1.0);
 }
 
-NavigationPoint NavigationTrack::point(const Filter::Vector& x, const Filter::Matrix& P) const {
+BiasSensitivity NavigationTrack::bias_sensitivity() const {
+  const Filter::Vector& j = filter_.compass_bias_sensitivity();
+  return {j(kNavNorth), j(kNavEast), j(kNavHeading), j(kNavSpeed)};
+}
+
+NavigationPoint NavigationTrack::point(const Filter::Vector& x, const Filter::Matrix& P,
+                                       const BiasSensitivity& j) const {
+  NavigationPoint p = covariance_point(x, P);
+  const double v = unestimated_bias_variance(config_);
+  if (v == 0.0) return p;
+  const auto widen = [](double& sd, double scale, double share) {
+    sd = std::sqrt(sd * sd + share * share * scale);
+  };
+  widen(p.sd_north_m, v, j[0]);
+  widen(p.sd_east_m, v, j[1]);
+  p.cov_north_east_m2 += v * j[0] * j[1];
+  widen(p.sd_heading_deg, v, j[2] * kDegreesPerRadian);
+  widen(p.sd_speed_mps, v, j[3]);
+  return p;
+}
+
+NavigationPoint NavigationTrack::covariance_point(const Filter::Vector& x,
+                                                  const Filter::Matrix& P) const {
   NavigationPoint p;
   p.north_m = x(kNavNorth);
   p.east_m = x(kNavEast);
@@ -257,11 +290,12 @@ const NavigationPoint& NavigationTrack::step(const GridStep& g) {
   }
   advance(g.t_s);
   pending_k_ = g.k;
-  current_ = point(filter_.state(), filter_.covariance());
+  const BiasSensitivity sensitivity = bias_sensitivity();
+  current_ = point(filter_.state(), filter_.covariance(), sensitivity);
   current_.status = since_grid_;
   since_grid_ = Status{};
-  const GridEntry entry{current_, g.true_north_m, g.true_east_m, g.true_heading_rad,
-                        g.true_speed_mps};
+  const GridEntry entry{current_,           g.true_north_m,   g.true_east_m,
+                        g.true_heading_rad, g.true_speed_mps, sensitivity};
   grid_.push_back(entry);
   const bool first = g.k == 0;
   evaluate(evaluation_.nav, current_, entry,
@@ -290,7 +324,10 @@ void NavigationTrack::smooth() {
   add_record();
   smoother_.smooth(
       [this](std::int64_t k, const Filter::Vector& x, const Filter::Matrix& P, Status status) {
-        NavigationPoint p = point(x, P);
+        // The forward J at the same time: where the heading follows the compass both are 1
+        // (J_s = J_f + C (J_s⁺ − Φ J_f) keeps a constant J), the case that matters.
+        const BiasSensitivity j = grid_[k].bias_sensitivity;
+        NavigationPoint p = point(x, P, j);
         p.status = status;
         smoothed_.push_back(p);
         if (every_sample_) every_sample_->smooth_back_from(k, x, P, status);

@@ -100,6 +100,10 @@ struct NavigationPoint {
   Status status;  ///< forward: every bit raised since the previous grid time; smooth: the step's
 };
 
+/// The forward filter's compass_bias_sensitivity() of north, east, heading and speed: the σ of
+/// a NavigationPoint carry the unestimated compass bias through it.
+using BiasSensitivity = std::array<double, 4>;
+
 /// Both estimates at one grid step, and the smoothed increments.
 struct NavigationEstimates {
   NavigationPoint nav, smooth;
@@ -175,6 +179,7 @@ class NavigationTrack {
   struct GridEntry {
     NavigationPoint nav;
     double true_north_m, true_east_m, true_heading_rad, true_speed_mps;
+    BiasSensitivity bias_sensitivity;
   };
   struct SensorStatistics {
     RmsAccumulator innovation;
@@ -188,7 +193,11 @@ class NavigationTrack {
   /// SOG and COG of one epoch as the ground-velocity vector (NavigationConfig::velocity_vector).
   void fuse_velocity(const LogSample& sog, const LogSample& cog);
   void note(NavigationSensor sensor, long long before, double scale);
-  NavigationPoint point(const Filter::Vector& x, const Filter::Matrix& P) const;
+  /// The point of x and P, its σ with the unestimated compass bias's share σ_b² j jᵀ added.
+  NavigationPoint point(const Filter::Vector& x, const Filter::Matrix& P,
+                        const BiasSensitivity& j) const;
+  NavigationPoint covariance_point(const Filter::Vector& x, const Filter::Matrix& P) const;
+  BiasSensitivity bias_sensitivity() const;
   void evaluate(NavigationEvaluation::Errors& errors, const NavigationPoint& p, const GridEntry& g,
                 double dS, double dtheta, const GridEntry* previous) const;
 

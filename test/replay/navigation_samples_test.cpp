@@ -99,14 +99,20 @@ Config aie_driven_config() {
 }
 
 /// The independent forward pass: the same filter fed the same samples and inputs in the same
-/// order, one record per distinct time, all kept in memory.
-std::vector<Filter::Record> forward_records(const Config& config, const CircleLog& log) {
+/// order, one record per distinct time, all kept in memory (with `sensitivities`, the filter's
+/// compass_bias_sensitivity() at each record).
+std::vector<Filter::Record> forward_records(const Config& config, const CircleLog& log,
+                                            std::vector<Filter::Vector>* sensitivities = nullptr) {
   Filter filter(navigation_settings(config));
   const LocalPlane plane(log.grid[0].origin_lat_deg, log.grid[0].origin_lon_deg);
   std::vector<Filter::Record> records;
   bool started = false;
+  auto keep = [&] {
+    records.push_back(filter.record());
+    if (sensitivities) sensitivities->push_back(filter.compass_bias_sensitivity());
+  };
   auto advance = [&](double t) {
-    if (started && t > filter.time()) records.push_back(filter.record());
+    if (started && t > filter.time()) keep();
     started = true;
     filter.predict_to(t);
   };
@@ -132,7 +138,7 @@ std::vector<Filter::Record> forward_records(const Config& config, const CircleLo
     advance(log.grid[k].t_s);
     filter.set_inputs(log.surge_input[k], log.yaw_input[k]);
   }
-  records.push_back(filter.record());
+  keep();
   return records;
 }
 
@@ -157,7 +163,15 @@ TEST(NavigationSamples, EverySampleSmoothedIsRtsOverEveryRecord) {
   }
   track.smooth();
 
-  const std::vector<Filter::Record> records = forward_records(config, log);
+  std::vector<Filter::Vector> sensitivities;
+  const std::vector<Filter::Record> records = forward_records(config, log, &sensitivities);
+  // The σ carry the unestimated compass bias (compass_bias off): σ_b² J Jᵀ with the forward J
+  // and σ_b² the compass's whole error less its white part (docs/navigation.md, "The heading's
+  // interval").
+  ASSERT_FALSE(config.navigation.compass_bias);
+  const double bias_variance =
+      (kCompassWholeSdDeg * kCompassWholeSdDeg - kCompassWhiteSdDeg * kCompassWhiteSdDeg) *
+      kRadiansPerDegree * kRadiansPerDegree;
   std::vector<SmoothedEstimate<double, Filter::kStates>> reference(records.size());
   EXPECT_TRUE(rts_smooth(records.data(), records.size(), reference.data()).ok());
   ASSERT_GT(records.size(), 2 * log.grid.size());  // several records per grid step
@@ -173,16 +187,22 @@ TEST(NavigationSamples, EverySampleSmoothedIsRtsOverEveryRecord) {
     EXPECT_EQ(row.nav.east_m, r.filtered[kNavEast]) << i;
     EXPECT_EQ(row.nav.heading_rad, wrap_pi(r.filtered[kNavHeading])) << i;
     EXPECT_EQ(row.nav.speed_mps, r.filtered[kNavSpeed]) << i;
-    EXPECT_EQ(row.nav.sd_north_m, std::sqrt(r.filtered_cov()(kNavNorth, kNavNorth))) << i;
+    const Filter::Vector& j = sensitivities[i];
+    const auto with_bias = [&](double variance, int state) {
+      return std::sqrt(variance + bias_variance * j(state) * j(state));
+    };
+    expect_close(row.nav.sd_north_m, with_bias(r.filtered_cov()(kNavNorth, kNavNorth), kNavNorth),
+                 "forward sd", i);
     // The smoothed estimate is rts_smooth's over all the records.
     const auto& s = reference[i];
     expect_close(row.smooth.north_m, s.state(kNavNorth), "north", i);
     expect_close(row.smooth.east_m, s.state(kNavEast), "east", i);
     expect_close(row.smooth.speed_mps, s.state(kNavSpeed), "speed", i);
     EXPECT_LE(std::fabs(wrap_pi(row.smooth.heading_rad - s.state(kNavHeading))), 1e-9) << i;
-    expect_close(row.smooth.sd_north_m, std::sqrt(s.covariance(kNavNorth, kNavNorth)), "sd", i);
+    expect_close(row.smooth.sd_north_m, with_bias(s.covariance(kNavNorth, kNavNorth), kNavNorth),
+                 "sd", i);
     expect_close(row.smooth.sd_heading_deg,
-                 std::sqrt(s.covariance(kNavHeading, kNavHeading)) * kDegreesPerRadian,
+                 with_bias(s.covariance(kNavHeading, kNavHeading), kNavHeading) * kDegreesPerRadian,
                  "sd heading", i);
     if (std::fabs(row.smooth.heading_rad) > 170.0 * kRadiansPerDegree) ++wrapped;
     // The grid rows are estimates.csv's: the same numbers as next_smoothed().

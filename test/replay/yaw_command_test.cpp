@@ -102,8 +102,15 @@ TEST(YawCommand, IsHeldFromItsOwnTimeAsAFirmwareLoopHoldsIt) {
     // The same operations on the same numbers: equal to the last bit.
     EXPECT_EQ(points[k].north_m, reference.state()(kNavNorth)) << k;
     EXPECT_EQ(points[k].heading_rad, wrap_pi(reference.state()(kNavHeading))) << k;
-    EXPECT_EQ(points[k].sd_heading_deg,
-              std::sqrt(reference.covariance()(kNavHeading, kNavHeading)) * kDegreesPerRadian)
+    // Its σ with the unestimated compass bias's σ_b² J² (docs/navigation.md, "The heading's
+    // interval"): the same numbers in another order, so to a few ulp.
+    const double bias_variance =
+        (kCompassWholeSdDeg * kCompassWholeSdDeg - kCompassWhiteSdDeg * kCompassWhiteSdDeg);
+    const double j = reference.compass_bias_sensitivity()(kNavHeading);
+    EXPECT_DOUBLE_EQ(points[k].sd_heading_deg,
+                     std::sqrt(reference.covariance()(kNavHeading, kNavHeading) *
+                                   kDegreesPerRadian * kDegreesPerRadian +
+                               bias_variance * j * j))
         << k;
   }
   EXPECT_EQ(commands, 60);
