@@ -211,10 +211,10 @@ class NavigationFilter {
   /// The ground velocity [m/s, north and east] of one epoch's SOG and COG, SOG (cos COG,
   /// sin COG), with each axis's variance: a Doppler receiver's velocity error is about the same
   /// per axis at any speed, so unlike COG alone it informs at a drift too, and the heading only
-  /// through U (its weight goes to 0 with U). Fused at any speed; a persistent disagreement
-  /// re-initialises U and the current, never the heading.
-  Status fuse_ground_velocity(const Scalar& north, const Scalar& east,
-                              const Scalar& variance) noexcept {
+  /// through U (its weight goes to 0 with U), and crab_variance σ_β² [rad²] adds σ_β² U² across
+  /// it. Fused at any speed; a persistent disagreement resets U and the current, not ψ.
+  Status fuse_ground_velocity(const Scalar& north, const Scalar& east, const Scalar& variance,
+                              const Scalar& crab_variance = Scalar(0)) noexcept {
     using std::isfinite;
     Status status;
     if (!precheck(kSensorVelocity, isfinite(north) && isfinite(east),
@@ -224,7 +224,7 @@ class NavigationFilter {
     Eigen::Matrix<Scalar, 2, kStates> H;
     detail::velocity_jacobian(g, H);
     const Vector2 innovation(north - g.v(0), east - g.v(1));
-    const Matrix2 R = Vector2(variance, variance).asDiagonal();
+    const Matrix2 R = detail::velocity_noise(variance, crab_variance, g.heading);
     return update<2>(kSensorVelocity, innovation, H, R, kVelocityRejected, kVelocityReset);
   }
 

@@ -178,4 +178,17 @@ void forget_bias_sensitivity(std::uint32_t mask, Eigen::Matrix<Scalar, N, 1>& J)
     if ((mask & (1u << i)) != 0) J(i) = Scalar(0);
 }
 
+/// The ground velocity's noise: σ_v² per axis, plus a crab β the model does not carry (course =
+/// ψ + β, β white of variance σ_β²) across the heading: σ_β² (∂v/∂ψ)(∂v/∂ψ)ᵀ = σ_β² U² n nᵀ,
+/// nothing at a drift (U ≈ 0), where the Doppler velocity keeps its whole worth.
+template <class Scalar>
+Eigen::Matrix<Scalar, 2, 2> velocity_noise(const Scalar& variance, const Scalar& crab_variance,
+                                           const Scalar (&velocity_by_heading)[2]) noexcept {
+  const Scalar* h = velocity_by_heading;  // ∂v/∂ψ = U n
+  Eigen::Matrix<Scalar, 2, 2> R;
+  R << variance + crab_variance * h[0] * h[0], crab_variance * h[0] * h[1],
+      crab_variance * h[0] * h[1], variance + crab_variance * h[1] * h[1];
+  return R;
+}
+
 }  // namespace jaia_aie::detail

@@ -142,6 +142,10 @@ struct NavigationConfig {
   std::optional<double> heading_sd_deg;
   /// Doppler speed over ground (u-blox M8: 0.05 m/s); the course's σ is this over the speed.
   double sog_sd_mps = 0.05;
+  /// A crab the filter does not estimate (course = heading + β, β white, σ this): the
+  /// ground-velocity vector's σ across the heading grows by σ_β U. 0: none (docs/navigation.md,
+  /// "The heading goals").
+  double crab_sd_deg = 0.0;
   /// The filter's process noise ("process_noise": speed.process_noise, yaw.process_noise,
   /// heading_noise, current_noise of NavigationSettings); unset (null) = the library's default
   /// for the input source. `jaia-aie tune --channels nav` sets them (docs/tuning.md).

@@ -111,6 +111,7 @@ void parse_navigation(const JsonObject& node, NavigationConfig& n) {
       {"hdop_reference", bind_optional_number(n.hdop_reference, rule::positive())},
       {"heading_sd_deg", bind_optional_number(n.heading_sd_deg, rule::positive())},
       {"sog_sd_mps", bind_number(n.sog_sd_mps, rule::positive())},
+      {"crab_sd_deg", bind_number(n.crab_sd_deg, rule::range(0.0, 90.0))},
       {"process_noise",
        bind_object({
            {"speed", bind_optional_number(n.speed_noise, rule::non_negative())},
@@ -158,6 +159,7 @@ json navigation_json(const NavigationConfig& n) {
           {"hdop_reference", optional_json(n.hdop_reference)},
           {"heading_sd_deg", optional_json(n.heading_sd_deg)},
           {"sog_sd_mps", n.sog_sd_mps},
+          {"crab_sd_deg", n.crab_sd_deg},
           {"process_noise",
            {{"speed", optional_json(n.speed_noise)},
             {"yaw", optional_json(n.yaw_noise)},

@@ -209,8 +209,9 @@ void NavigationTrack::fuse(const LogSample& sample) {
 Status fuse_velocity_pair(NavigationFilter<double>& filter, const NavigationConfig& config,
                           const LogSample& sog, const LogSample& cog) {
   const double course = cog.a * kRadiansPerDegree;
+  const double crab = config.crab_sd_deg * kRadiansPerDegree;
   Status status = filter.fuse_ground_velocity(sog.a * std::cos(course), sog.a * std::sin(course),
-                                              config.sog_sd_mps * config.sog_sd_mps);
+                                              config.sog_sd_mps * config.sog_sd_mps, crab * crab);
   status.bits &= ~static_cast<std::uint32_t>(kNoMeasurement);
   return status;
 }

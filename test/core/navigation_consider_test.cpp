@@ -1,6 +1,7 @@
-// The unestimated compass bias's sensitivity J = ∂x/∂bψ (NavigationFilter::
-// compass_bias_sensitivity, docs/navigation.md "The heading's interval") against its definition:
-// the change of the whole run's estimate when every compass reading moves by δ, over δ.
+// What the filter carries without estimating it (docs/navigation.md, "The heading's interval" and
+// "The heading goals"): the compass bias's sensitivity J = ∂x̂/∂bψ (compass_bias_sensitivity)
+// against its definition, the change of the whole run's estimate when every compass reading
+// moves by δ, over δ; and a crab's variance across the heading in the ground velocity's noise.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -104,6 +105,26 @@ TEST(NavigationConsider, NoSensitivityWhenTheBiasIsEstimated) {
     largest = std::fmax(largest, f.compass_bias_sensitivity().cwiseAbs().maxCoeff());
   });
   EXPECT_EQ(largest, 0.0);
+}
+
+TEST(NavigationConsider, CrabVarianceWidensTheVelocityAcrossTheHeadingOnly) {
+  const NavigationSettings<double> settings = consider_settings(false);
+  NavigationFilter<double> plain(settings), crabbing(settings);
+  constexpr double kVariance = 0.0025, kCrab = 0.05 * 0.05;  // (0.05 m/s)², (0.05 rad)²
+  for (NavigationFilter<double>* f : {&plain, &crabbing}) f->predict_to(1.0);
+  const double heading = plain.state()(kNavHeading), speed = plain.state()(kNavSpeed);
+  const auto v = plain.ground_velocity();
+  EXPECT_TRUE(plain.fuse_ground_velocity(v(0), v(1), kVariance).ok());
+  EXPECT_TRUE(crabbing.fuse_ground_velocity(v(0), v(1), kVariance, kCrab).ok());
+  // S differs by R's crab part alone: σ_β² U² n nᵀ, n = (−sin ψ, cos ψ) across the heading.
+  const Eigen::Vector2d across(-std::sin(heading), std::cos(heading));
+  const Eigen::Matrix2d expected = kCrab * speed * speed * across * across.transpose();
+  const Eigen::Matrix2d difference = crabbing.innovation_covariance(kSensorVelocity) -
+                                     plain.innovation_covariance(kSensorVelocity);
+  // The same S otherwise (P0's heading σ π makes it ~20): rounding of 1e-16 relative only.
+  const double scale = plain.innovation_covariance(kSensorVelocity).cwiseAbs().maxCoeff();
+  EXPECT_LT((difference - expected).cwiseAbs().maxCoeff(), 1e-14 * scale);
+  EXPECT_GT(expected.norm(), 1e-3);  // and the part is there to be seen
 }
 
 }  // namespace
