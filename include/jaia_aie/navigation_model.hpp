@@ -5,6 +5,7 @@
 // operations (F is the identity but for five rows), so P ← F P Fᵀ + Q h costs ~5 row updates.
 #include <Eigen/Core>
 #include <cmath>
+#include <cstdint>
 
 #include "jaia_aie/angles.hpp"
 #include "jaia_aie/model.hpp"  // detail::zoh_*_factor
@@ -156,6 +157,38 @@ void navigation_substep(const NavigationSettings<Scalar>& settings, const Scalar
   }
   if (settings.compass_bias) P(kNavCompassBias, kNavCompassBias) += settings.compass_bias_noise * h;
   apply_navigation_jacobian(F, transition);
+}
+
+/// NavigationFilter::compass_bias_sensitivity J after an update of gain K: J + K (∂z/∂bψ − H J),
+/// ∂z/∂bψ 1 for the compass (it reads ψ + bψ) and 0 for every other sensor.
+template <class Scalar, int N, int M>
+void update_bias_sensitivity(const Eigen::Matrix<Scalar, N, M>& K,
+                             const Eigen::Matrix<Scalar, M, N>& H, bool compass,
+                             Eigen::Matrix<Scalar, N, 1>& J) noexcept {
+  Eigen::Matrix<Scalar, M, 1> effect = H * J;
+  if (compass) effect(0) -= Scalar(1);
+  J.noalias() -= K * effect;
+}
+
+/// A state started again (reinitialise_states' mask) carries no effect of the bias: its P0 holds
+/// it.
+template <class Scalar, int N>
+void forget_bias_sensitivity(std::uint32_t mask, Eigen::Matrix<Scalar, N, 1>& J) noexcept {
+  for (int i = 0; i < N; ++i)
+    if ((mask & (1u << i)) != 0) J(i) = Scalar(0);
+}
+
+/// The ground velocity's noise: σ_v² per axis, plus a crab β the model does not carry (course =
+/// ψ + β, β white of variance σ_β²) across the heading: σ_β² (∂v/∂ψ)(∂v/∂ψ)ᵀ = σ_β² U² n nᵀ,
+/// nothing at a drift (U ≈ 0), where the Doppler velocity keeps its whole worth.
+template <class Scalar>
+Eigen::Matrix<Scalar, 2, 2> velocity_noise(const Scalar& variance, const Scalar& crab_variance,
+                                           const Scalar (&velocity_by_heading)[2]) noexcept {
+  const Scalar* h = velocity_by_heading;  // ∂v/∂ψ = U n
+  Eigen::Matrix<Scalar, 2, 2> R;
+  R << variance + crab_variance * h[0] * h[0], crab_variance * h[0] * h[1],
+      crab_variance * h[0] * h[1], variance + crab_variance * h[1] * h[1];
+  return R;
 }
 
 }  // namespace jaia_aie::detail

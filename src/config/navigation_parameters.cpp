@@ -189,6 +189,12 @@ const Parameters<NavigationConfig>& navigation_config_parameters() {
        "1σ of the Doppler speed over ground (u-blox M8), and of each axis of the ground-velocity "
        "vector (`velocity_vector`); for a COG fused alone its σ is this over the speed (not below "
        "the filter's 0.5 m/s minimum course speed)"},
+      {"crab_sd_deg", &NavigationConfig::crab_sd_deg, rule::range(0.0, 90.0), "deg",
+       "1σ of a crab the filter does not estimate (course = heading + β, β white): the "
+       "ground-velocity vector's σ across the heading grows by σ_β U, nothing at a drift. 0: none. "
+       "3 took the forward heading on the two RTK USV runs under way from 1.06–1.16× to "
+       "0.94–1.03× the raw compass's error but cost the simulator's smoothed position 5–6 % "
+       "(docs/navigation.md, \"The heading goals (issue 25), measured\")"},
       {"process_noise.speed", &NavigationConfig::speed_noise, rule::non_negative(), "m²/s³",
        "q_U, the speed's process noise; `null` = the library's default for the input source "
        "(`default_navigation_settings`); `jaia-aie tune` sets it "

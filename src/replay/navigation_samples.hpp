@@ -28,13 +28,15 @@ class NavigationSamples {
  public:
   using Filter = NavigationFilter<double>;
   /// The estimate's point (NavigationTrack's conversion: degrees, 1σ, lat/lon).
-  using ToPoint = std::function<NavigationPoint(const Filter::Vector&, const Filter::Matrix&)>;
+  using ToPoint = std::function<NavigationPoint(const Filter::Vector&, const Filter::Matrix&,
+                                                const BiasSensitivity&)>;
 
   NavigationSamples(std::size_t chunk, ToPoint point);
 
   /// Each forward record, in time order, as given to GridSmoother::add: `status`, the bits its
-  /// prediction and updates raised; `k`, its grid step or -1.
-  void add(const Filter::Record& record, Status status, std::int64_t k);
+  /// prediction and updates raised; `k`, its grid step or -1; `j`, the filter's bias sensitivity
+  /// there (the smoothed row uses it too, as the grid's does).
+  void add(const Filter::Record& record, Status status, std::int64_t k, const BiasSensitivity& j);
   /// A sensor's update (fused or rejected) at the filter's current time, before that time's
   /// add(): its innovation, σ, NIS and gate, the angles' scaled by `scale` (to degrees). The
   /// last update of a sensor at one time is the one kept.
@@ -60,6 +62,7 @@ class NavigationSamples {
     Status status;
     std::int64_t k;
     NavigationUpdates updates;
+    BiasSensitivity bias_sensitivity;
   };
   static Entry pack(const Filter::Record& record, Status status, std::int64_t k);
   static Filter::Record unpack(const Entry& entry);
