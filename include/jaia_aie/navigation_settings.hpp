@@ -53,7 +53,8 @@ struct NavigationChannel {
   bool driven() const noexcept { return source != InputSource::kNone; }
 };
 
-/// The yaw-rate noise scheduled by the rudder command (off by default). The vehicle turns when
+/// The yaw-rate noise scheduled by the rudder command (default_navigation_settings: on for
+/// InputSource::kNone, off for a driven yaw rate). The vehicle turns when
 /// its rudder is over, so its yaw rate may change fast then and slowly on a steady leg:
 /// q_r(c) = quiet_noise + (full_noise − quiet_noise) · min(1, (c / full_command)²), with c the
 /// command last given to set_yaw_command. Before the first command (and after reset()) the
@@ -135,13 +136,13 @@ NavigationSettings<Scalar> default_navigation_settings(InputSource source = kDef
   // q = (0.96 / 3 rad/s²)² · 1 s ≈ 0.1 (docs/navigation.md, "Defaults"). The earlier 0.01 took
   // 0.1 rad/s per second, 10σ below a hard turn, and the filter lagged every turn.
   s.yaw = {heading.a, heading.b, heading.gain, source, Scalar(driven ? 0.025 : 0.1)};
-  // The schedule's values for a kinematic yaw rate (off here; replay turns it on for source
-  // "none"). The rudder's share of the yaw acceleration is b c, so its variance goes as c².
-  // Full rudder takes r to r_max ≈ 0.96 rad/s within the yaw time constant I / N_r ≈ 0.43 s: a
-  // 3σ change over it gives q₁ = (0.96 / 3)² / 0.43 ≈ 0.24 at c₁ = 100 %. With the rudder
-  // centred q₀ covers what no command explains (a wave, a gust): 0.045 rad/s² over 1 s, 0.002
-  // (docs/navigation.md, "The yaw-rate noise schedule").
-  s.yaw_noise_schedule = {false, Scalar(0.002), Scalar(0.24), Scalar(100.0)};
+  // The schedule, on for a kinematic yaw rate (kNone) in the library, Python and replay alike:
+  // without commands (set_yaw_command) it changes nothing. The rudder's share of the yaw
+  // acceleration is b c, so its variance goes as c². Full rudder takes r to r_max ≈ 0.96 rad/s
+  // within the yaw time constant I / N_r ≈ 0.43 s: a 3σ change over it gives q₁ = (0.96 / 3)² /
+  // 0.43 ≈ 0.24 at c₁ = 100 %. With the rudder centred q₀ covers what no command explains (a wave,
+  // a gust): 0.045 rad/s² over 1 s, 0.002 (docs/navigation.md, "The yaw-rate noise schedule").
+  s.yaw_noise_schedule = {!driven, Scalar(0.002), Scalar(0.24), Scalar(100.0)};
   s.heading_noise = Scalar(1e-6);       // 0.06°/√s: keeps P positive definite when r ≈ 0
   s.current_noise = Scalar(2.5e-5);     // 0.05 m/s over 100 s
   s.compass_bias_noise = Scalar(5e-7);  // 1° over 10 min

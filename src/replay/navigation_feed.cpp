@@ -30,7 +30,8 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   const double bias_sd = n.compass_bias_sd_deg * kRadiansPerDegree;
   s.P0_diagonal(kNavCompassBias) = bias_sd * bias_sd;
   YawNoiseSchedule<double>& schedule = s.yaw_noise_schedule;
-  schedule.enabled = n.yaw_schedule.value_or(n.heading_source == InputSource::kNone);
+  schedule.enabled = n.yaw_schedule.value_or(
+      default_navigation_settings<double>(n.heading_source).yaw_noise_schedule.enabled);
   if (n.yaw_quiet_noise) schedule.quiet_noise = *n.yaw_quiet_noise;
   if (n.yaw_full_noise) schedule.full_noise = *n.yaw_full_noise;
   if (n.yaw_full_command_pct) schedule.full_command = *n.yaw_full_command_pct;

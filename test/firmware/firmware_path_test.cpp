@@ -86,7 +86,6 @@ void documented_loop(std::optional<jaia_aie::InputSource> source = std::nullopt,
   if (!e) return;
   if (source) {
     auto settings = jaia_aie::default_navigation_settings<double>(*source);
-    settings.yaw_noise_schedule.enabled = true;  // as the document's
     auto driven = jaia_aie::NavigationFilter<double>::create(settings, &why);
     check(driven.has_value(), "the driven filter is made");
     if (!driven) return;
