@@ -210,8 +210,10 @@ void NavigationTrack::smooth() {
   smoother_.smooth(
       [this](std::int64_t k, const Filter::Vector& x, const Filter::Matrix& P, Status status) {
         // The forward J at the same time: where the heading follows the compass both are 1
-        // (J_s = J_f + C (J_s⁺ − Φ J_f) keeps a constant J), the case that matters.
-        const BiasSensitivity j = grid_[k].bias_sensitivity;
+        // (J_s = J_f + C (J_s⁺ − Φ J_f) keeps a constant J), the case that matters. The smoother
+        // goes from the last grid entry to the first; k is the log's grid step, which skips the
+        // steps of a gap, so it is no index into grid_.
+        const BiasSensitivity j = grid_[grid_.size() - 1 - smoothed_.size()].bias_sensitivity;
         NavigationPoint p = point(x, P, j);
         p.status = status;
         smoothed_.push_back(p);

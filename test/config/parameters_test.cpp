@@ -46,6 +46,7 @@ TEST(NavigationParameters, WriteThePublicKeys) {
                                     "compass_bias_sd_deg",
                                     "heading_offset_deg",
                                     "velocity_vector",
+                                    "crab_sd_deg",
                                     "yaw_noise_schedule.enabled",
                                     "yaw_noise_schedule.quiet_noise",
                                     "yaw_noise_schedule.full_noise",
