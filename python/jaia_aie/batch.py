@@ -61,9 +61,18 @@ def _error_text(error: Exception) -> str:
     return f"{type(error).__name__}: {error}"
 
 
+class StoppedByInterrupt(Exception):
+    """A cluster task stopped by a Ctrl-C of the calling thread (_run asks the C++ work to stop).
+    The C++ work raises KeyboardInterrupt, a BaseException, which would take down the cluster's
+    worker thread or event loop, and closing the cluster would then wait for ever: in the
+    cluster it is this ordinary error; the calling thread raises KeyboardInterrupt."""
+
+
 def _replay_task(key: str, log: Any, config: Any, estimates: bool, errors: str) -> Any:
     try:
         frame, summary = jaia_aie.replay(log, config, warnings=False)
+    except KeyboardInterrupt:
+        raise StoppedByInterrupt(key) from None
     except Exception as error:  # recorded per log: one bad log never loses the batch
         if errors == "raise":
             raise
@@ -78,6 +87,8 @@ def _replay_task(key: str, log: Any, config: Any, estimates: bool, errors: str) 
 def _evaluate_task(key: str, log: Any, config: Any, compare: bool, errors: str) -> Any:
     try:
         result = jaia_aie.evaluate(log, config, compare_measurements=compare, warnings=False)
+    except KeyboardInterrupt:
+        raise StoppedByInterrupt(key) from None
     except Exception as error:  # recorded per log: one bad log never loses the batch
         if errors == "raise":
             raise
@@ -91,6 +102,8 @@ def _tune_task(key: str, log: Any, config: Any, channels: Any, keep_measurement:
     try:
         result = jaia_aie.tune(log, config, channels, keep_measurement=keep_measurement,
                                lead=lead, warnings=False)
+    except KeyboardInterrupt:
+        raise StoppedByInterrupt(key) from None
     except Exception as error:  # recorded per log: one bad log never loses the batch
         if errors == "raise":
             raise
@@ -113,13 +126,16 @@ def _run(task: Callable, logs: Logs, arguments: Tuple, client: Any, address: Opt
             options.update(cluster_options or {})
             own_cluster = LocalCluster(**options)
             client = Client(own_cluster)
+    futures: List[Any] = []
     try:
         futures = [client.submit(task, key, log, *arguments, key=f"jaia-aie-{i}-{key}",
                                  pure=False) for i, (key, log) in enumerate(pairs)]
         results = client.gather(futures)
     except KeyboardInterrupt:
         # Ctrl-C reaches this thread only: the C++ work in the cluster's threads is told to stop
-        # too, so closing the cluster does not wait for whole tunes.
+        # too, so closing the cluster does not wait for whole tunes; the tasks not yet started are
+        # cancelled first (one started after the request would run whole).
+        client.cancel(futures)
         jaia_aie._core.request_interrupt()
         raise
     finally:

@@ -48,4 +48,6 @@ def test_ctrl_c_stops_batch_tune_promptly():
     from jaia_aie import batch
 
     # The cluster's threads run the tunes; the signal reaches the calling thread only.
-    assert seconds_to_stop(2.0, lambda: batch.tune([LOG, LOG])) <= PROMPT_S
+    # Four tunes on the two threads: ~6 s of work, so the signal at 2 s lands mid-batch (two took
+    # 2.9 s on an idle machine, the cluster starting included: the signal came too late at times).
+    assert seconds_to_stop(2.0, lambda: batch.tune([LOG] * 4)) <= PROMPT_S
