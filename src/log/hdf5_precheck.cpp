@@ -109,6 +109,7 @@ void check_local_heaps(const std::string& path, std::int64_t superblock) {
   if (!file || !read_superblock(file.get(), superblock, sb)) return;  // libhdf5 will say why
   std::fseek(file.get(), 0, SEEK_END);
   const std::int64_t file_size = std::ftell(file.get());
+  if (sb.base < 0 || sb.base >= file_size) return;  // addresses outside the file: libhdf5 refuses
   const std::size_t header =
       8 + 2 * static_cast<std::size_t>(sb.length_size) + static_cast<std::size_t>(sb.offset_size);
   // The file a block at a time, each block overlapping the next by a heap header, so that every
@@ -131,12 +132,17 @@ void check_local_heaps(const std::string& path, std::int64_t superblock) {
       const std::uint64_t first_free = little_endian(h + 8 + sb.length_size, sb.length_size);
       const std::uint64_t address = little_endian(h + 8 + 2 * sb.length_size, sb.offset_size);
       const std::int64_t at = static_cast<std::int64_t>(i) + start;
-      if (size == 0 || size > static_cast<std::uint64_t>(file_size) ||
-          address > static_cast<std::uint64_t>(file_size - sb.base) ||
-          static_cast<std::int64_t>(address) + sb.base + static_cast<std::int64_t>(size) >
-              file_size)
-        continue;  // not a heap in this file, or one libhdf5 cannot read and refuses
+      if (size == 0 || address >= static_cast<std::uint64_t>(file_size - sb.base) ||
+          (first_free != kNoFreeBlock && first_free >= size))
+        continue;  // not a heap's header, or one whose segment libhdf5 refuses before reading
       const std::int64_t segment = sb.base + static_cast<std::int64_t>(address);
+      // libhdf5 allocates the declared segment before it finds the segment outside the file.
+      if (size > static_cast<std::uint64_t>(file_size - segment))
+        throw InputError(path + ": byte " + std::to_string(at) +
+                         ": a damaged HDF5 file: the local heap of a group's link names declares " +
+                         std::to_string(size) + " bytes of data at byte " +
+                         std::to_string(segment) + ", past the end of the file (" +
+                         std::to_string(file_size) + " bytes)");
       // The last NUL byte of the segment: names end there at the latest.
       std::vector<unsigned char> data(static_cast<std::size_t>(size));
       if (!read_at(file.get(), segment, data.data(), data.size())) continue;

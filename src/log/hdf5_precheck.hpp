@@ -14,7 +14,8 @@ std::int64_t find_superblock(const std::string& path);
 /// Throws InputError "PATH: byte N: what" when a local heap (the names of an old-style group's
 /// links) has a data segment inside the file whose last name is not terminated: libhdf5 copies
 /// a link's name up to its NUL byte and would read past the heap. A heap whose unterminated tail
-/// is free space (never a name) passes, as do heaps libhdf5 will refuse itself (outside the file).
+/// is free space (never a name) passes. Throws too when a heap's data segment begins in the file
+/// and is declared to run past its end: libhdf5 would first allocate the declared size.
 void check_local_heaps(const std::string& path, std::int64_t superblock);
 
 }  // namespace jaia_aie::log::hdf5

@@ -426,6 +426,19 @@ TEST(Hdf5Errors, AGroupNameHeapWithoutItsLastNulIsRefusedBeforeLibhdf5ReadsIt) {
           static_cast<char>((lats >> (8 * i)) & 0xff);
     ASSERT_NE(moved[lats + heap.size - 1], '\0');
     expect_error(dir.write("moved.h5", moved), "moved.h5: byte " + std::to_string(heap.header));
+    // The heap's size made 720 MB (what the fuzzer found): libhdf5 would allocate that much
+    // before it saw the segment run past the end of a file of a few kB.
+    std::string grown = bytes;
+    const std::uint64_t declared = 754975072;
+    for (int i = 0; i < 8; ++i)
+      grown[heap.header + 8 + static_cast<std::size_t>(i)] =
+          static_cast<char>((declared >> (8 * i)) & 0xff);
+    expect_error(dir.write("grown.h5", grown),
+                 "grown.h5: byte " + std::to_string(heap.header) +
+                     ": a damaged HDF5 file: the local heap of a group's link names declares "
+                     "754975072 bytes of data at byte " +
+                     std::to_string(heap.address) + ", past the end of the file (" +
+                     std::to_string(bytes.size()) + " bytes)");
   }
 }
 
