@@ -177,11 +177,14 @@ std::string Hdf5Source::resolve_group(const std::string& message) {
   H5G_info_t info{};
   if (!root.ok() || H5Gget_info(root.get(), &info) < 0) return "";
   std::vector<std::string> candidates;
-  for (hsize_t i = 0; i < info.nlinks; ++i) {
+  // A damaged group can declare more links than the file has bytes; the indices are dense, so the
+  // first that cannot be read ends the list (one call per declared link would not end).
+  const hsize_t links = std::min<hsize_t>(info.nlinks, static_cast<hsize_t>(bytes_));
+  for (hsize_t i = 0; i < links; ++i) {
     char name[1024] = {};
     if (H5Lget_name_by_idx(root.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name, sizeof name,
                            H5P_DEFAULT) < 0)
-      continue;
+      break;
     const std::string child = name;
     if (child.rfind(group + ";", 0) == 0 &&
         H5Lexists(h5_->get(), ("/" + child + type).c_str(), H5P_DEFAULT) > 0)
