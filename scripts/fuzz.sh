@@ -1,13 +1,10 @@
 #!/usr/bin/env bash
-# scripts/fuzz.sh [SECONDS | --repeatable]: builds the libFuzzer targets (clang, ASan + UBSan),
-# runs every regression input of test/fuzz/corpus/<target>/ through its target, then fuzzes each
-# target for SECONDS (default 60) from a random seed, as many targets at a time as there are cores
-# (JAIA_JOBS). --repeatable (what scripts/test.sh, hence CI, runs) fuzzes each target for a fixed
-# number of inputs from seed 1 and an empty corpus instead (about 30 s each on an idle core): the
-# same inputs on every machine, so a run that passed here passes in CI, and a finding there is
-# reproduced here by the same command. Fails on any finding (crash, sanitizer report, uncaught
-# exception, > 1 s for one input, > 512 MB); each finding's input is copied into
-# test/fuzz/corpus/<target>/ to become a regression input. docs/testing.md, "Fuzzing".
+# scripts/fuzz.sh [SECONDS]: builds the libFuzzer targets (clang, ASan + UBSan), runs every
+# regression input of test/fuzz/corpus/<target>/ through its target, then fuzzes each target for
+# SECONDS (default 60), as many targets at a time as there are cores (JAIA_JOBS). Fails on any
+# finding (crash, sanitizer report, uncaught exception, > 1 s for one input, > 512 MB); each
+# finding's input is copied into test/fuzz/corpus/<target>/ to become a regression input.
+# docs/testing.md, "Fuzzing".
 #   JAIA_FUZZ_TARGETS="config scenario"  only these targets (log_reader nmea config scenario
 #                                        csv_table ulog dataflash hdf5)
 #   JAIA_FUZZ_KEEP_GOING=1               fork mode: record every finding and go on (long runs)
@@ -18,13 +15,7 @@
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 jaia_install_packages
-repeatable=0
-if [ "${1:-}" = --repeatable ]; then
-  repeatable=1
-  seconds=300 # a bound only: on a slow machine the run stops early, after a prefix of its inputs
-else
-  seconds="${1:-60}"
-fi
+seconds="${1:-60}"
 fuzz_dir="${JAIA_FUZZ_BUILD:-$JAIA_ROOT/build/fuzz}"
 work="${JAIA_FUZZ_WORK:-$JAIA_ROOT/build/fuzz/work}"
 read -r -a targets <<<"${JAIA_FUZZ_TARGETS:-log_reader nmea config scenario csv_table ulog dataflash hdf5}"
@@ -68,20 +59,6 @@ hdf5_seeds() {
     "$fuzz_dir/apps/jaia-aie-h5-fixture" "$dir/$log.csv" "$dir/$log.h5" >/dev/null
     echo "$dir/$log.h5"
   done
-}
-
-# repeatable_runs TARGET: the inputs --repeatable runs (about 30 s of the target on one idle core
-# of the CI machine: the counts its 30-second runs reached, rounded down).
-repeatable_runs() {
-  case "$1" in
-  log_reader) echo 25000 ;;
-  nmea) echo 6000 ;;
-  config | scenario) echo 300000 ;;
-  csv_table) echo 20000 ;;
-  ulog) echo 30000 ;;
-  dataflash) echo 20000 ;;
-  hdf5) echo 7000 ;;
-  esac
 }
 
 dictionary() {
@@ -141,10 +118,6 @@ fuzz_target() {
   done < <(seed_sources "$target")
   mode=()
   [ "${JAIA_FUZZ_KEEP_GOING:-0}" = 1 ] && mode=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
-  if [ "$repeatable" = 1 ]; then # what libFuzzer draws depends on its seed and its corpus only
-    mode=(-seed=1 -runs="$(repeatable_runs "$target")")
-    rm -rf "$work/$target/corpus" && mkdir -p "$work/$target/corpus"
-  fi
   log="$work/$target/fuzz.log"
   status=0
   env "${sanitizer[@]}" "$binary" "${own_limits[@]}" "${mode[@]}" -max_total_time="$seconds" -print_final_stats=1 \
@@ -166,18 +139,12 @@ fuzz_target() {
   # The last status line: "#RUNS ... cov: N ft: M" (fork mode prints no stat:: lines).
   coverage=$(grep -Eo "cov: [0-9]+ ft: [0-9]+" "$log" | tail -n 1 || true)
   runs=$(grep -Eo "^#[0-9]+" "$log" | tail -n 1 || true)
-  local budget="${seconds} s"
-  [ "$repeatable" = 1 ] && budget="seed 1, $(repeatable_runs "$target") inputs"
-  echo "fuzz_$target: $budget, ${runs:-#?} runs, corpus $(find "$work/$target/corpus" -type f | wc -l) inputs, ${coverage:-no coverage line}" >"$work/$target/report"
+  echo "fuzz_$target: ${seconds} s, ${runs:-#?} runs, corpus $(find "$work/$target/corpus" -type f | wc -l) inputs, ${coverage:-no coverage line}" >"$work/$target/report"
 }
 
 # Several targets at a time (each libFuzzer process is single-threaded); their output goes to
 # their logs, so nothing interleaves.
-if [ "$repeatable" = 1 ]; then
-  echo "==> Fuzzing ${targets[*]}: the regression inputs, then a fixed set of inputs each (seed 1), $JAIA_JOBS at a time"
-else
-  echo "==> Fuzzing ${targets[*]}: the regression inputs, then $seconds s each, $JAIA_JOBS at a time"
-fi
+echo "==> Fuzzing ${targets[*]}: the regression inputs, then $seconds s each, $JAIA_JOBS at a time"
 running=0
 for target in "${targets[@]}"; do
   if [ "$running" -ge "$JAIA_JOBS" ]; then
