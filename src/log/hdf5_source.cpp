@@ -13,6 +13,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <string_view>
 
 #include "common/errors.hpp"
 #include "common/number_format.hpp"
@@ -174,22 +175,33 @@ std::string Hdf5Source::resolve_group(const std::string& message) {
   const std::string type = message.substr(message.find('/', 1));
   if (group.find(';') != std::string::npos) return "";
   Handle root(H5Gopen2(h5_->get(), "/", H5P_DEFAULT), H5Gclose);
-  H5G_info_t info{};
-  if (!root.ok() || H5Gget_info(root.get(), &info) < 0) return "";
+  if (!root.ok()) return "";
+  // One pass over the root's links (H5Literate): a call per index re-walks the group's B-tree
+  // each time, which on a damaged group declaring many links does not end in reasonable time.
+  // Only the names "<group>;..." are kept, and none longer than a group's name can sensibly be
+  // (a damaged heap can make every link's name the same long string).
+  struct Matches {
+    std::string prefix;
+    std::vector<std::string> names;
+  } matches{group + ";", {}};
+  const auto collect = [](hid_t, const char* name, const H5L_info_t*, void* out) noexcept {
+    auto& m = *static_cast<Matches*>(out);
+    constexpr std::size_t kLongestName = 1024;
+    const std::size_t length = ::strnlen(name, kLongestName + 1);
+    if (length > kLongestName || std::string_view(name, length).rfind(m.prefix, 0) != 0)
+      return herr_t{0};
+    try {
+      m.names.emplace_back(name, length);
+    } catch (...) {  // no exception may cross libhdf5's C frames
+      return herr_t{-1};
+    }
+    return herr_t{0};
+  };
+  if (H5Literate(root.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, collect, &matches) < 0) return "";
   std::vector<std::string> candidates;
-  // A damaged group can declare more links than the file has bytes; the indices are dense, so the
-  // first that cannot be read ends the list (one call per declared link would not end).
-  const hsize_t links = std::min<hsize_t>(info.nlinks, static_cast<hsize_t>(bytes_));
-  for (hsize_t i = 0; i < links; ++i) {
-    char name[1024] = {};
-    if (H5Lget_name_by_idx(root.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name, sizeof name,
-                           H5P_DEFAULT) < 0)
-      break;
-    const std::string child = name;
-    if (child.rfind(group + ";", 0) == 0 &&
-        H5Lexists(h5_->get(), ("/" + child + type).c_str(), H5P_DEFAULT) > 0)
+  for (const std::string& child : matches.names)
+    if (H5Lexists(h5_->get(), ("/" + child + type).c_str(), H5P_DEFAULT) > 0)
       candidates.push_back("/" + child + type);
-  }
   std::sort(candidates.begin(), candidates.end());
   if (candidates.size() > 1)
     notes_.push_back(std::to_string(candidates.size()) + " publishers match " + message +
