@@ -106,8 +106,8 @@ class GridReader {
   };
   std::array<WrapCount, kFieldCount> wrapped_{};
   /// The newest of each kind before the grid starts.
-  std::array<LogSample, LogSample::kKinds> pre_grid_samples_{};
-  std::array<bool, LogSample::kKinds> have_pre_grid_sample_{};
+  std::array<LogSample, kLogSampleKinds> pre_grid_samples_{};
+  std::array<bool, kLogSampleKinds> have_pre_grid_sample_{};
   /// The rudder command last forwarded: a command is held until it changes, so a repeated one is
   /// not forwarded again (NaN: none yet).
   double forwarded_yaw_command_ = std::numeric_limits<double>::quiet_NaN();

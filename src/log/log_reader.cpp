@@ -157,45 +157,45 @@ void GridReader::accept_row(Row& row) {
 // The row's raw samples on the grid's clock (on_sample); held until the grid starts.
 void GridReader::forward_samples(const Row& row, double t) {
   const auto& value = row.value;
-  LogSample samples[LogSample::kKinds];
+  LogSample samples[kLogSampleKinds];
   int count = 0;
-  if (usable_fix(value)) {
-    LogSample& fix = samples[count++] = {LogSample::kFix, t, value[kLat], value[kLon]};
-    fix.gps_quality = static_cast<float>(value[kGpsQuality]);
-    fix.fix_sd_m = static_cast<float>(value[kFixSd]);
-    fix.hdop = static_cast<float>(value[kHdop]);
-  }
+  if (usable_fix(value))
+    samples[count++] = FixSample{t,
+                                 value[kLat],
+                                 value[kLon],
+                                 static_cast<float>(value[kGpsQuality]),
+                                 static_cast<float>(value[kFixSd]),
+                                 static_cast<float>(value[kHdop])};
   if (std::isfinite(value[kHeading]))
-    samples[count++] = {LogSample::kHeading, t, wrap_360(value[kHeading]), 0.0};
-  if (std::isfinite(value[kSog])) samples[count++] = {LogSample::kSog, t, value[kSog], 0.0};
-  if (std::isfinite(value[kCog]))
-    samples[count++] = {LogSample::kCog, t, wrap_360(value[kCog]), 0.0};
+    samples[count++] = HeadingSample{t, wrap_360(value[kHeading])};
+  if (std::isfinite(value[kSog])) samples[count++] = SogSample{t, value[kSog]};
+  if (std::isfinite(value[kCog])) samples[count++] = CogSample{t, wrap_360(value[kCog])};
   if (std::isfinite(value[kRudder]) && !(value[kRudder] == forwarded_yaw_command_)) {
-    samples[count++] = {LogSample::kYawCommand, t, value[kRudder], 0.0};
+    samples[count++] = CommandSample{t, value[kRudder]};
     forwarded_yaw_command_ = value[kRudder];
   }
   if (!resampler_.started()) {
     for (int i = 0; i < count; ++i) {
-      pre_grid_samples_[samples[i].kind] = samples[i];
-      have_pre_grid_sample_[samples[i].kind] = true;
+      pre_grid_samples_[samples[i].index()] = samples[i];
+      have_pre_grid_sample_[samples[i].index()] = true;
     }
     return;
   }
   const double t0 = resampler_.grid_t0();
   for (;;) {  // the held samples first, oldest first
     int oldest = -1;
-    for (int kind = 0; kind < LogSample::kKinds; ++kind)
-      if (have_pre_grid_sample_[kind] &&
-          (oldest < 0 || pre_grid_samples_[kind].t_s < pre_grid_samples_[oldest].t_s))
+    for (int kind = 0; kind < kLogSampleKinds; ++kind)
+      if (have_pre_grid_sample_[kind] && (oldest < 0 || sample_time(pre_grid_samples_[kind]) <
+                                                            sample_time(pre_grid_samples_[oldest])))
         oldest = kind;
     if (oldest < 0) break;
     have_pre_grid_sample_[oldest] = false;
     LogSample held = pre_grid_samples_[oldest];
-    held.t_s -= t0;
+    shift_sample_time(held, -t0);
     options_.on_sample(held);
   }
   for (int i = 0; i < count; ++i) {
-    samples[i].t_s -= t0;
+    shift_sample_time(samples[i], -t0);
     options_.on_sample(samples[i]);
   }
 }

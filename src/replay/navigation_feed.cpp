@@ -70,47 +70,45 @@ double navigation_input(InputSource source, const StepEstimates::Channel& channe
 
 Status fuse_sample(NavigationFilter<double>& filter, const NavigationConfig& config,
                    const LocalPlane& plane, const LogSample& sample) {
-  Status status;
-  switch (sample.kind) {
-    case LogSample::kFix: {
-      double north = 0.0, east = 0.0;
-      plane.forward(sample.a, sample.b, north, east);
-      const FixUse use = fix_use_of(config, sample);
-      const double variance = use.sd_m * use.sd_m;
-      status = filter.fuse_gps(north, east, variance, variance, use.gps_bias);
-      break;
-    }
-    case LogSample::kHeading: {
-      const double sd = compass_sd_deg(config) * kRadiansPerDegree;
-      status = filter.fuse_heading(wrap_pi(sample.a * kRadiansPerDegree), sd * sd);
-      break;
-    }
-    case LogSample::kSog:
-      status = filter.fuse_speed_over_ground(sample.a, config.sog_sd_mps * config.sog_sd_mps);
-      break;
-    case LogSample::kCog: {
-      // σ_course = σ_v / V, with V not below the filter's minimum course speed.
-      const double speed =
-          std::fmax(filter.ground_velocity().norm(), filter.settings().min_course_speed);
-      const double sd = config.sog_sd_mps / speed;
-      status = filter.fuse_course_over_ground(wrap_pi(sample.a * kRadiansPerDegree), sd * sd);
-      break;
-    }
-    case LogSample::kYawCommand:
-      status = filter.set_yaw_command(sample.a);
-      break;
-  }
+  Status status = std::visit(
+      Overloaded{
+          [&](const FixSample& fix) {
+            double north = 0.0, east = 0.0;
+            plane.forward(fix.latitude_deg, fix.longitude_deg, north, east);
+            const FixUse use = fix_use_of(config, fix);
+            const double variance = use.sd_m * use.sd_m;
+            return filter.fuse_gps(north, east, variance, variance, use.gps_bias);
+          },
+          [&](const HeadingSample& heading) {
+            const double sd = compass_sd_deg(config) * kRadiansPerDegree;
+            return filter.fuse_heading(wrap_pi(heading.heading_deg * kRadiansPerDegree), sd * sd);
+          },
+          [&](const SogSample& sog) {
+            return filter.fuse_speed_over_ground(sog.sog_mps,
+                                                 config.sog_sd_mps * config.sog_sd_mps);
+          },
+          [&](const CogSample& cog) {
+            // σ_course = σ_v / V, with V not below the filter's minimum course speed.
+            const double speed =
+                std::fmax(filter.ground_velocity().norm(), filter.settings().min_course_speed);
+            const double sd = config.sog_sd_mps / speed;
+            return filter.fuse_course_over_ground(wrap_pi(cog.cog_deg * kRadiansPerDegree),
+                                                  sd * sd);
+          },
+          [&](const CommandSample& command) { return filter.set_yaw_command(command.rudder_pct); }},
+      sample);
   status.bits &= ~static_cast<std::uint32_t>(
       kNoMeasurement);  // a course or speed too slow to fuse is not a fault
   return status;
 }
 
 Status fuse_velocity_pair(NavigationFilter<double>& filter, const NavigationConfig& config,
-                          const LogSample& sog, const LogSample& cog) {
-  const double course = cog.a * kRadiansPerDegree;
+                          const SogSample& sog, const CogSample& cog) {
+  const double course = cog.cog_deg * kRadiansPerDegree;
   const double crab = config.crab_sd_deg * kRadiansPerDegree;
-  Status status = filter.fuse_ground_velocity(sog.a * std::cos(course), sog.a * std::sin(course),
-                                              config.sog_sd_mps * config.sog_sd_mps, crab * crab);
+  Status status =
+      filter.fuse_ground_velocity(sog.sog_mps * std::cos(course), sog.sog_mps * std::sin(course),
+                                  config.sog_sd_mps * config.sog_sd_mps, crab * crab);
   status.bits &= ~static_cast<std::uint32_t>(kNoMeasurement);
   return status;
 }

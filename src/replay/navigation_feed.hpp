@@ -6,6 +6,8 @@
 // spill file or a smoother.
 #include <cstdint>
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <variant>
 
 #include "common/geodesy.hpp"
 #include "config/config.hpp"
@@ -41,35 +43,38 @@ Status fuse_sample(NavigationFilter<double>& filter, const NavigationConfig& con
 /// ground-velocity vector (fuse_velocity_pair) instead of two scalars, by replay and tune alike.
 inline bool is_velocity_pair(const NavigationConfig& config, const LogSample& a,
                              const LogSample& b) {
-  return config.velocity_vector && a.kind == LogSample::kSog && b.kind == LogSample::kCog &&
-         a.t_s == b.t_s;
+  return config.velocity_vector && std::holds_alternative<SogSample>(a) &&
+         std::holds_alternative<CogSample>(b) && sample_time(a) == sample_time(b);
 }
 
 /// Fuses SOG and COG of one time as the ground-velocity vector SOG (cos COG, sin COG), σ
 /// config.sog_sd_mps per axis; kNoMeasurement is cleared as in fuse_sample.
 Status fuse_velocity_pair(NavigationFilter<double>& filter, const NavigationConfig& config,
-                          const LogSample& sog, const LogSample& cog);
+                          const SogSample& sog, const CogSample& cog);
 
-/// How the filter takes the fix `sample` under `config` (fix_use of its quality, σ and HDOP).
-inline FixUse fix_use_of(const NavigationConfig& config, const LogSample& sample) {
-  return fix_use(config, static_cast<double>(sample.gps_quality),
-                 static_cast<double>(sample.fix_sd_m), static_cast<double>(sample.hdop));
+/// How the filter takes `fix` under `config` (fix_use of its quality, σ and HDOP).
+inline FixUse fix_use_of(const NavigationConfig& config, const FixSample& fix) {
+  return fix_use(config, static_cast<double>(fix.gps_quality), static_cast<double>(fix.fix_sd_m),
+                 static_cast<double>(fix.hdop));
 }
 
-/// The sensor a measurement sample is for (a kind before LogSample::kYawCommand).
-inline NavigationSensor sensor_of(LogSample::Kind kind) {
-  static_assert(int{LogSample::kFix} == kSensorGps && int{LogSample::kHeading} == kSensorHeading &&
-                    int{LogSample::kSog} == kSensorSog && int{LogSample::kCog} == kSensorCog &&
-                    int{LogSample::kYawCommand} == kSensorVelocity,
-                "LogSample's sensors come first, in NavigationSensor's order");
-  return static_cast<NavigationSensor>(kind);
+/// The sensor a measurement is for; a rudder command is none.
+inline std::optional<NavigationSensor> sensor_of(const LogSample& sample) {
+  return std::visit(
+      Overloaded{
+          [](const FixSample&) -> std::optional<NavigationSensor> { return kSensorGps; },
+          [](const HeadingSample&) -> std::optional<NavigationSensor> { return kSensorHeading; },
+          [](const SogSample&) -> std::optional<NavigationSensor> { return kSensorSog; },
+          [](const CogSample&) -> std::optional<NavigationSensor> { return kSensorCog; },
+          [](const CommandSample&) -> std::optional<NavigationSensor> { return std::nullopt; }},
+      sample);
 }
 
 /// Whether a filter of `settings` needs `sample`: every measurement; a rudder command only with
 /// the yaw-noise schedule (otherwise it changes nothing, and advancing the filter to its time
 /// would still split a prediction's sub-steps). Replay and `tune` drop the others alike.
 inline bool navigation_needs(const NavigationSettings<double>& settings, const LogSample& sample) {
-  return sample.kind != LogSample::kYawCommand || settings.yaw_noise_schedule.enabled;
+  return !std::holds_alternative<CommandSample>(sample) || settings.yaw_noise_schedule.enabled;
 }
 
 /// The sample schedule, the one home of the order in which replay and `tune` update the filter.
@@ -83,22 +88,23 @@ class NavigationFeed {
       : config_(config), settings_(settings) {}
 
   /// Hands samples[next], samples[next + 1], ... with t_s <= t to `updates`:
-  /// `advance(time)` before each update, then `fuse(sample)` or `fuse_velocity(sog, cog)`, and
-  /// `advance(t)` at the end. `Samples` is indexable by position and has size() (a vector, a
-  /// spill); returns the position of the first sample after t.
+  /// `advance(time)` before each update, then `fuse(sample)` or `fuse_velocity(sog, cog)` (a
+  /// SogSample, a CogSample), and `advance(t)` at the end. `Samples` is indexable by position and
+  /// has size() (a vector, a spill); returns the position of the first sample after t.
   template <class Samples, class Updates>
   std::int64_t feed_to(double t, Samples& samples, std::int64_t next, Updates& updates) const {
     const auto size = static_cast<std::int64_t>(samples.size());
     while (next < size) {
       const LogSample sample = samples[static_cast<Index<Samples>>(next)];
-      if (sample.t_s > t) break;
+      const double sample_t = sample_time(sample);
+      if (sample_t > t) break;
       ++next;
       if (!navigation_needs(settings_, sample)) continue;
-      updates.advance(sample.t_s);
+      updates.advance(sample_t);
       if (next < size) {
         const LogSample following = samples[static_cast<Index<Samples>>(next)];
         if (is_velocity_pair(config_, sample, following)) {
-          updates.fuse_velocity(sample, following);
+          updates.fuse_velocity(std::get<SogSample>(sample), std::get<CogSample>(following));
           ++next;
           continue;
         }

@@ -97,23 +97,23 @@ void NavigationTrack::note(NavigationSensor sensor, long long before, double sca
 }
 
 void NavigationTrack::fuse(const LogSample& sample) {
-  if (sample.kind == LogSample::kYawCommand) {  // no measurement: nothing to count or note
+  const std::optional<NavigationSensor> sensor = sensor_of(sample);
+  if (!sensor) {  // a rudder command, no measurement: nothing to count or note
     const Status status = fuse_sample(filter_, config_, *plane_, sample);
     since_grid_.bits |= status.bits;
     since_time_.bits |= status.bits;
     ++yaw_commands_;
     return;
   }
-  const NavigationSensor sensor = sensor_of(sample.kind);
-  const long long before = filter_.counts(sensor).fused + filter_.counts(sensor).rejected;
+  const long long before = filter_.counts(*sensor).fused + filter_.counts(*sensor).rejected;
   const Status status = fuse_sample(filter_, config_, *plane_, sample);
   since_grid_.bits |= status.bits;
   since_time_.bits |= status.bits;
-  const bool angle = sample.kind == LogSample::kHeading || sample.kind == LogSample::kCog;
-  note(sensor, before, angle ? kDegreesPerRadian : 1.0);
+  const bool angle = *sensor == kSensorHeading || *sensor == kSensorCog;
+  note(*sensor, before, angle ? kDegreesPerRadian : 1.0);
 }
 
-void NavigationTrack::fuse_velocity(const LogSample& sog, const LogSample& cog) {
+void NavigationTrack::fuse_velocity(const SogSample& sog, const CogSample& cog) {
   const long long before =
       filter_.counts(kSensorVelocity).fused + filter_.counts(kSensorVelocity).rejected;
   const Status status = fuse_velocity_pair(filter_, config_, sog, cog);

@@ -149,7 +149,7 @@ class NavigationTrack {
   void add_record();
   void fuse(const LogSample& sample);
   /// SOG and COG of one epoch as the ground-velocity vector (NavigationConfig::velocity_vector).
-  void fuse_velocity(const LogSample& sog, const LogSample& cog);
+  void fuse_velocity(const SogSample& sog, const CogSample& cog);
   void note(NavigationSensor sensor, long long before, double scale);
   /// The point of x and P, its σ with the unestimated compass bias's share σ_b² j jᵀ added.
   NavigationPoint point(const Filter::Vector& x, const Filter::Matrix& P,

@@ -101,12 +101,12 @@ WithholdResult run_withheld_evaluation(const Config& config, const WithholdOptio
   read_options.warnings = options.warnings;
   read_options.progress = options.progress;
   read_options.on_sample = [&](const LogSample& sample) {
-    if (sample.kind == LogSample::kFix) {
-      if (hidden(sample.t_s)) {
-        withheld.push_back({sample.t_s, sample.a, sample.b});
+    if (const FixSample* fix = std::get_if<FixSample>(&sample)) {
+      if (hidden(fix->t_s)) {
+        withheld.push_back({fix->t_s, fix->latitude_deg, fix->longitude_deg});
         return;
       }
-      fused.push_back({sample.t_s, sample.a, sample.b});
+      fused.push_back({fix->t_s, fix->latitude_deg, fix->longitude_deg});
     }
     track.add_sample(sample);
   };

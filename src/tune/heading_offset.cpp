@@ -47,26 +47,26 @@ std::optional<HeadingOffsetEstimate> estimate_heading_offset(
     double t, lat, lon, heading;
   };
   std::vector<Fix> fixes;
-  for (const LogSample& s : samples) {
-    switch (s.kind) {
-      case LogSample::kHeading:
-        heading = s.a;
-        heading_t = s.t_s;
-        break;
-      case LogSample::kSog:
-        sog = s.a;
-        sog_t = s.t_s;
-        break;
-      case LogSample::kCog:
-        if (s.t_s - heading_t <= kStale && s.t_s - sog_t <= kStale && sog >= kUnderWaySpeedMps)
-          from_cog.push_back(angle_difference_deg(s.a, heading));
-        break;
-      case LogSample::kFix:
-        if (s.t_s - heading_t <= kStale) fixes.push_back({s.t_s, s.a, s.b, heading});
-        break;
-      default:
-        break;
-    }
+  for (const LogSample& sample : samples) {
+    std::visit(Overloaded{[&](const HeadingSample& s) {
+                            heading = s.heading_deg;
+                            heading_t = s.t_s;
+                          },
+                          [&](const SogSample& s) {
+                            sog = s.sog_mps;
+                            sog_t = s.t_s;
+                          },
+                          [&](const CogSample& s) {
+                            if (s.t_s - heading_t <= kStale && s.t_s - sog_t <= kStale &&
+                                sog >= kUnderWaySpeedMps)
+                              from_cog.push_back(angle_difference_deg(s.cog_deg, heading));
+                          },
+                          [&](const FixSample& s) {
+                            if (s.t_s - heading_t <= kStale)
+                              fixes.push_back({s.t_s, s.latitude_deg, s.longitude_deg, heading});
+                          },
+                          [](const CommandSample&) {}},
+               sample);
   }
   if (static_cast<std::int64_t>(from_cog.size()) >= kMinimumOffsetSamples)
     return circular_median(std::move(from_cog), true);

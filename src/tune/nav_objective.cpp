@@ -37,8 +37,9 @@ class NavigationPass {
 
   /// NavigationFeed's updates: a fix of a withheld block is scored, not fused.
   void fuse(const LogSample& sample) {
-    if (sample.kind == LogSample::kFix && holdout_.withheld(fix_index_++)) {
-      withhold(sample);
+    const FixSample* fix = std::get_if<FixSample>(&sample);
+    if (fix && holdout_.withheld(fix_index_++)) {
+      withhold(*fix);
     } else {
       fuse_measurement(sample);
     }
@@ -51,28 +52,28 @@ class NavigationPass {
 
   /// Fuses `sample` as replay does and scores the innovation it formed, if any.
   void fuse_measurement(const LogSample& sample) {
-    if (sample.kind == LogSample::kYawCommand) {  // held, as replay holds it: nothing to score
+    const std::optional<NavigationSensor> sensor = sensor_of(sample);
+    if (!sensor) {  // a rudder command, held as replay holds it: nothing to score
       check(fuse_sample(filter_, config_, plane_, sample));
       return;
     }
-    const NavigationSensor sensor = sensor_of(sample.kind);
-    const Formed before = formed(sensor);
+    const Formed before = formed(*sensor);
     check(fuse_sample(filter_, config_, plane_, sample));
-    score_update(sensor, before);
+    score_update(*sensor, before);
   }
 
   /// SOG and COG of one time as the ground-velocity vector, as replay fuses them.
-  void fuse_velocity(const LogSample& sog, const LogSample& cog) {
+  void fuse_velocity(const SogSample& sog, const CogSample& cog) {
     const Formed before = formed(kSensorVelocity);
     check(fuse_velocity_pair(filter_, config_, sog, cog));
     score_update(kSensorVelocity, before);
   }
 
   /// A withheld fix: scored by the predicted position and covariance, not fused.
-  void withhold(const LogSample& fix) {
+  void withhold(const FixSample& fix) {
     if (!initialised_[kSensorGps]) return;  // nothing to predict from yet
     double north = 0.0, east = 0.0;
-    plane_.forward(fix.a, fix.b, north, east);
+    plane_.forward(fix.latitude_deg, fix.longitude_deg, north, east);
     Filter::Vector2 predicted;
     Filter::Matrix2 S;
     const FixUse use = fix_use_of(config_, fix);

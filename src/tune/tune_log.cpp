@@ -37,7 +37,7 @@ NavigationSeries navigation_series(const TuneLog& log, const Config& config) {
   NavigationSeries series;
   series.samples = log.samples;
   for (const LogSample& sample : log.samples)
-    if (sample.kind == LogSample::kFix) ++series.fixes;
+    if (std::holds_alternative<FixSample>(sample)) ++series.fixes;
   series.grid_t_s.reserve(log.steps.size());
   for (const GridStep& g : log.steps) series.grid_t_s.push_back(g.t_s);
   if (!log.steps.empty()) {

@@ -256,8 +256,9 @@ TuneResult tune(const TuneLog& log, const Config& base, const TuneOptions& optio
     result.channels.push_back(report);
   }
   if (options.navigation) {
-    const auto fixes = std::count_if(log.samples.begin(), log.samples.end(),
-                                     [](const LogSample& s) { return s.kind == LogSample::kFix; });
+    const auto fixes =
+        std::count_if(log.samples.begin(), log.samples.end(),
+                      [](const LogSample& s) { return std::holds_alternative<FixSample>(s); });
     if (fixes < kMinimumFixes && !options.navigation_required)
       result.navigation_skipped = "only " + std::to_string(fixes) + " GPS fixes (at least " +
                                   std::to_string(kMinimumFixes) + " needed)";
