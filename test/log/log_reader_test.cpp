@@ -338,22 +338,22 @@ TEST(Grid, ForwardsEachChangeOfTheRudderCommandAtItsTime) {
       "0,,,10,5\n0.1,,,10,7\n0.2,42,-71,10,7\n0.3,,,11,7\n0.4,42,-71,11,-3\n0.5,,,12,\n"
       "0.6,42,-71,12,-3\n0.7,,,12,0\n0.8,42,-71,12,0\n1.2,42,-71,12,0\n1.6,42,-71,12,0\n";
   ScratchDir dir;
-  std::vector<LogSample> commands;
+  std::vector<CommandSample> commands;
   std::vector<double> sensor_times;
   LogReadOptions options;
   options.warnings = false;
   options.on_sample = [&](const LogSample& sample) {
-    if (sample.kind == LogSample::kYawCommand)
-      commands.push_back(sample);
+    if (const CommandSample* command = std::get_if<CommandSample>(&sample))
+      commands.push_back(*command);
     else
-      sensor_times.push_back(sample.t_s);
+      sensor_times.push_back(sample_time(sample));
   };
   read_log_grid(
       dir.write("rudder.csv", log), default_config(), [](const GridStep&) {}, options);
   ASSERT_EQ(commands.size(), 3u);
-  EXPECT_EQ(commands[0].a, 7.0);
-  EXPECT_EQ(commands[1].a, -3.0);
-  EXPECT_EQ(commands[2].a, 0.0);
+  EXPECT_EQ(commands[0].rudder_pct, 7.0);
+  EXPECT_EQ(commands[1].rudder_pct, -3.0);
+  EXPECT_EQ(commands[2].rudder_pct, 0.0);
   // On the grid's clock, like the sensors' samples: 0.3 s apart as in the log.
   EXPECT_NEAR(commands[1].t_s - commands[0].t_s, 0.3, 1e-12);
   EXPECT_NEAR(commands[2].t_s - commands[1].t_s, 0.3, 1e-12);

@@ -33,9 +33,10 @@ TEST(NmeaRealData, EveryRtkUsvLogReadsWithPlausibleFixCounts) {
     options.warnings = false;
     std::int64_t quality_matches = 0, fix_samples = 0;
     options.on_sample = [&](const LogSample& s) {
-      if (s.kind != LogSample::kFix) return;
+      const FixSample* fix = std::get_if<FixSample>(&s);
+      if (!fix) return;
       ++fix_samples;
-      if (s.gps_quality == (consumer ? 1.0f : 4.0f)) ++quality_matches;
+      if (fix->gps_quality == (consumer ? 1.0f : 4.0f)) ++quality_matches;
     };
     const LogSummary summary = read_log_grid(
         path, Config{}, [](const GridStep&) {}, options);

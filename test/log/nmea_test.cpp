@@ -127,17 +127,17 @@ TEST(NmeaReader, EpochsGiveTheCanonicalColumnsAndTheDateGivesUnixTime) {
   int fixes = 0, headings = 0;
   double last_fix_t = -1.0;
   for (const LogSample& s : read.samples) {
-    if (s.kind == LogSample::kFix) {
+    if (const FixSample* fix = std::get_if<FixSample>(&s)) {
       ++fixes;
-      last_fix_t = s.t_s;
-      EXPECT_EQ(s.gps_quality, 4.0f);
-      EXPECT_TRUE(std::isnan(s.fix_sd_m));  // no GST
-    } else if (s.kind == LogSample::kHeading) {
+      last_fix_t = fix->t_s;
+      EXPECT_EQ(fix->gps_quality, 4.0f);
+      EXPECT_TRUE(std::isnan(fix->fix_sd_m));  // no GST
+    } else if (const HeadingSample* heading = std::get_if<HeadingSample>(&s)) {
       ++headings;
-      EXPECT_EQ(s.t_s, last_fix_t);
-      EXPECT_NEAR(s.a, 50.0, 1e-9);
-    } else if (s.kind == LogSample::kSog) {
-      EXPECT_NEAR(s.a, 2.0, 1e-5);  // 5 decimals of knots in VTG
+      EXPECT_EQ(heading->t_s, last_fix_t);
+      EXPECT_NEAR(heading->heading_deg, 50.0, 1e-9);
+    } else if (const SogSample* sog = std::get_if<SogSample>(&s)) {
+      EXPECT_NEAR(sog->sog_mps, 2.0, 1e-5);  // 5 decimals of knots in VTG
     }
   }
   EXPECT_EQ(fixes, 101);
@@ -211,12 +211,17 @@ TEST(NmeaReader, HdgIsMadeTrueAndUntimedHeadingsAreSpreadToTheNextEpoch) {
     log += i < 5 ? nf::hdg(100.0, -2.0, 5.0) : nf::hdt(300.0 + i) + nf::hdt(300.5 + i);
   }
   const auto read = read_nmea(dir.write("hdg.nmea", log));
-  std::vector<LogSample> headings, fixes;
-  for (const LogSample& s : read.samples)
-    (s.kind == LogSample::kHeading ? headings : fixes).push_back(s);
+  std::vector<HeadingSample> headings;
+  std::vector<FixSample> fixes;
+  for (const LogSample& s : read.samples) {
+    if (const HeadingSample* heading = std::get_if<HeadingSample>(&s))
+      headings.push_back(*heading);
+    else
+      fixes.push_back(std::get<FixSample>(s));  // GGA and headings only: throws on another kind
+  }
   ASSERT_EQ(headings.size(), 15u);
   for (int i = 0; i < 5; ++i) {
-    EXPECT_NEAR(headings[static_cast<std::size_t>(i)].a, 103.0, 1e-9);
+    EXPECT_NEAR(headings[static_cast<std::size_t>(i)].heading_deg, 103.0, 1e-9);
     EXPECT_EQ(headings[static_cast<std::size_t>(i)].t_s, fixes[static_cast<std::size_t>(i)].t_s);
   }
   // Epochs 5 and 6: their two HDT at t and t + 0.1 s. Epoch 6 holds the drop-out's four more
@@ -225,9 +230,9 @@ TEST(NmeaReader, HdgIsMadeTrueAndUntimedHeadingsAreSpreadToTheNextEpoch) {
   const double expected_t[10] = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
   const double expected_a[10] = {305, 305.5, 306, 306.5, 307, 307.5, 308, 308.5, 309, 309.5};
   for (int k = 0; k < 10; ++k) {
-    const LogSample& h = headings[static_cast<std::size_t>(5 + k)];
+    const HeadingSample& h = headings[static_cast<std::size_t>(5 + k)];
     EXPECT_NEAR(h.t_s - t5, expected_t[k], 1e-6) << k;  // µs time stamps
-    EXPECT_NEAR(h.a, expected_a[k], 1e-9) << k;
+    EXPECT_NEAR(h.heading_deg, expected_a[k], 1e-9) << k;
   }
   // After its epoch's time: one HDT of epochs 5 and 9 (the last: spread over one 0.2 s receiver
   // period), five of epoch 6.
@@ -254,7 +259,8 @@ TEST(NmeaReader, MagneticHeadingsNeedTheDeclinationKey) {
   config.hdf5.magnetic_declination_deg = 12.5;
   const auto read = read_nmea(path, config);
   for (const LogSample& s : read.samples)
-    if (s.kind == LogSample::kHeading) EXPECT_NEAR(s.a, 2.5, 1e-9);
+    if (const HeadingSample* heading = std::get_if<HeadingSample>(&s))
+      EXPECT_NEAR(heading->heading_deg, 2.5, 1e-9);
 }
 
 TEST(NmeaReader, FixQualityAndGstReachTheFilterAndUnusableFixesAreRejected) {
@@ -272,9 +278,10 @@ TEST(NmeaReader, FixQualityAndGstReachTheFilterAndUnusableFixesAreRejected) {
   EXPECT_EQ(read.summary.fixes, 15);  // quality 0 (invalid) and 6 (dead reckoning) rejected
   EXPECT_EQ(read.summary.fixes_rejected_quality, 10);
   for (const LogSample& s : read.samples) {
-    if (s.kind != LogSample::kFix) continue;
-    EXPECT_TRUE(s.gps_quality == 4.0f || s.gps_quality == 5.0f || s.gps_quality == 2.0f);
-    EXPECT_NEAR(s.fix_sd_m, std::sqrt((0.03 * 0.03 + 0.04 * 0.04) / 2.0), 1e-6);  // float
+    const FixSample* fix = std::get_if<FixSample>(&s);
+    if (!fix) continue;
+    EXPECT_TRUE(fix->gps_quality == 4.0f || fix->gps_quality == 5.0f || fix->gps_quality == 2.0f);
+    EXPECT_NEAR(fix->fix_sd_m, std::sqrt((0.03 * 0.03 + 0.04 * 0.04) / 2.0), 1e-6);  // float
   }
   Config config;
   config.navigation.fix_quality[6].use = true;

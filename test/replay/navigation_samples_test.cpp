@@ -57,7 +57,7 @@ CircleLog circle_log(int grid_steps) {
     const double heading_deg =
         wrap_360((psi + kRadiansPerDegree * noise.normal()) * kDegreesPerRadian);
     if (i % 2 != 0) {
-      log.samples.push_back({LogSample::kHeading, t, heading_deg, 0.0});
+      log.samples.push_back(HeadingSample{t, heading_deg});
       continue;
     }
     // Clockwise at U along ψ: (north, east)' = U (cos ψ, sin ψ), radius U / ψ'.
@@ -66,10 +66,10 @@ CircleLog circle_log(int grid_steps) {
     const double east = -radius * (std::cos(psi) - std::cos(psi0)) + 0.5 * noise.normal();
     double lat = 0.0, lon = 0.0;
     plane.reverse(north, east, lat, lon);
-    log.samples.push_back({LogSample::kFix, t, lat, lon});
-    if (i % 4 == 0) log.samples.push_back({LogSample::kHeading, t, heading_deg, 0.0});
-    log.samples.push_back({LogSample::kSog, t, speed + 0.05 * noise.normal(), 0.0});
-    log.samples.push_back({LogSample::kCog, t, wrap_360(psi * kDegreesPerRadian), 0.0});
+    log.samples.push_back(FixSample{t, lat, lon});
+    if (i % 4 == 0) log.samples.push_back(HeadingSample{t, heading_deg});
+    log.samples.push_back(SogSample{t, speed + 0.05 * noise.normal()});
+    log.samples.push_back(CogSample{t, wrap_360(psi * kDegreesPerRadian)});
   }
   for (int k = 0; k < grid_steps; ++k) {
     GridStep g;
@@ -119,19 +119,19 @@ std::vector<Filter::Record> forward_records(const Config& config, const CircleLo
   };
   std::size_t next = 0;
   for (std::size_t k = 0; k < log.grid.size(); ++k) {
-    for (; next < log.samples.size() && log.samples[next].t_s <= log.grid[k].t_s; ++next) {
+    for (; next < log.samples.size() && sample_time(log.samples[next]) <= log.grid[k].t_s; ++next) {
       const LogSample& sample = log.samples[next];
-      advance(sample.t_s);
+      advance(sample_time(sample));
       // SOG and COG of one time as one ground-velocity vector (navigation.velocity_vector).
-      const bool pair = config.navigation.velocity_vector && sample.kind == LogSample::kSog &&
-                        next + 1 < log.samples.size() &&
-                        log.samples[next + 1].kind == LogSample::kCog &&
-                        log.samples[next + 1].t_s == sample.t_s;
-      if (pair) {
-        const double course = log.samples[++next].a * kRadiansPerDegree;
+      const SogSample* sog = std::get_if<SogSample>(&sample);
+      const CogSample* cog =
+          next + 1 < log.samples.size() ? std::get_if<CogSample>(&log.samples[next + 1]) : nullptr;
+      if (config.navigation.velocity_vector && sog && cog && cog->t_s == sog->t_s) {
+        ++next;
+        const double course = cog->cog_deg * kRadiansPerDegree;
         const double sd = config.navigation.sog_sd_mps;
-        filter.fuse_ground_velocity(sample.a * std::cos(course), sample.a * std::sin(course),
-                                    sd * sd);
+        filter.fuse_ground_velocity(sog->sog_mps * std::cos(course),
+                                    sog->sog_mps * std::sin(course), sd * sd);
         continue;
       }
       fuse_sample(filter, config.navigation, plane, sample);
@@ -157,7 +157,7 @@ TEST(NavigationSamples, EverySampleSmoothedIsRtsOverEveryRecord) {
   std::size_t next = 0;
   std::vector<NavigationPoint> forward_at_grid;
   for (std::size_t k = 0; k < log.grid.size(); ++k) {
-    for (; next < log.samples.size() && log.samples[next].t_s <= log.grid[k].t_s; ++next)
+    for (; next < log.samples.size() && sample_time(log.samples[next]) <= log.grid[k].t_s; ++next)
       track.add_sample(log.samples[next]);
     forward_at_grid.push_back(track.step(log.grid[k]));
     track.hold_inputs(inputs_at(log, k));
@@ -283,25 +283,25 @@ std::vector<NavigationUpdates> reference_updates(const Config& config, const Cir
   };
   std::size_t next = 0;
   for (std::size_t k = 0; k < log.grid.size(); ++k) {
-    for (; next < log.samples.size() && log.samples[next].t_s <= log.grid[k].t_s; ++next) {
+    for (; next < log.samples.size() && sample_time(log.samples[next]) <= log.grid[k].t_s; ++next) {
       const LogSample& sample = log.samples[next];
-      advance(sample.t_s);
-      const bool pair = config.navigation.velocity_vector && sample.kind == LogSample::kSog &&
-                        next + 1 < log.samples.size() &&
-                        log.samples[next + 1].kind == LogSample::kCog &&
-                        log.samples[next + 1].t_s == sample.t_s;
-      if (pair) {
+      advance(sample_time(sample));
+      const SogSample* sog = std::get_if<SogSample>(&sample);
+      const CogSample* cog =
+          next + 1 < log.samples.size() ? std::get_if<CogSample>(&log.samples[next + 1]) : nullptr;
+      if (config.navigation.velocity_vector && sog && cog && cog->t_s == sog->t_s) {
+        ++next;
         const long long before = used(kSensorVelocity);
-        const double course = log.samples[++next].a * kRadiansPerDegree;
+        const double course = cog->cog_deg * kRadiansPerDegree;
         const double sd = config.navigation.sog_sd_mps;
-        filter.fuse_ground_velocity(sample.a * std::cos(course), sample.a * std::sin(course),
-                                    sd * sd);
+        filter.fuse_ground_velocity(sog->sog_mps * std::cos(course),
+                                    sog->sog_mps * std::sin(course), sd * sd);
         capture(kSensorVelocity, before, 1.0, kChiSquare999TwoDof);
         continue;
       }
-      const bool fix = sample.kind == LogSample::kFix;
+      const bool fix = std::holds_alternative<FixSample>(sample);
       const NavigationSensor sensor = fix ? kSensorGps : kSensorHeading;
-      EXPECT_TRUE(fix || sample.kind == LogSample::kHeading);  // the circle's other kinds
+      EXPECT_TRUE(fix || std::holds_alternative<HeadingSample>(sample));  // the circle's others
       const long long before = used(sensor);
       fuse_sample(filter, config.navigation, plane, sample);
       capture(sensor, before, fix ? 1.0 : kDegreesPerRadian,
@@ -324,7 +324,7 @@ TEST(NavigationSamples, EachUpdatesInnovationNisAndGateAtItsTime) {
   track.keep_every_sample();
   std::size_t next = 0;
   for (std::size_t k = 0; k < log.grid.size(); ++k) {
-    for (; next < log.samples.size() && log.samples[next].t_s <= log.grid[k].t_s; ++next)
+    for (; next < log.samples.size() && sample_time(log.samples[next]) <= log.grid[k].t_s; ++next)
       track.add_sample(log.samples[next]);
     track.step(log.grid[k]);
     track.hold_inputs(inputs_at(log, k));
@@ -369,7 +369,7 @@ TEST(NavigationSamples, WithoutTheFlagNoRows) {
   NavigationTrack track(config, true);
   std::size_t next = 0;
   for (std::size_t k = 0; k < log.grid.size(); ++k) {
-    for (; next < log.samples.size() && log.samples[next].t_s <= log.grid[k].t_s; ++next)
+    for (; next < log.samples.size() && sample_time(log.samples[next]) <= log.grid[k].t_s; ++next)
       track.add_sample(log.samples[next]);
     track.step(log.grid[k]);
     track.hold_inputs(inputs_at(log, k));

@@ -69,15 +69,15 @@ std::vector<NavigationEstimates> run_circle(std::size_t chunk, int grid_steps,
     const double t = 0.5 * k;
     for (; sample * 0.1 <= t + 1e-12; ++sample) {
       const double ts = sample * 0.1, psi = heading_at(ts);
-      add_sample({LogSample::kHeading, ts, wrap_360(psi * kDegreesPerRadian), 0.0});
+      add_sample(HeadingSample{ts, wrap_360(psi * kDegreesPerRadian)});
       if (sample % 2 != 0) continue;
       // The centre of the circle lies to starboard of the start (0, 0) heading north.
       const double north = radius * std::sin(psi), east = radius * (1.0 - std::cos(psi));
       double lat = 0.0, lon = 0.0;
       plane.reverse(north, east, lat, lon);
-      add_sample({LogSample::kFix, ts, lat, lon});
-      add_sample({LogSample::kSog, ts, speed, 0.0});
-      add_sample({LogSample::kCog, ts, wrap_360(psi * kDegreesPerRadian), 0.0});
+      add_sample(FixSample{ts, lat, lon});
+      add_sample(SogSample{ts, speed});
+      add_sample(CogSample{ts, wrap_360(psi * kDegreesPerRadian)});
     }
     GridStep g;
     g.k = k;

@@ -30,17 +30,18 @@ std::vector<LogSample> turning_samples(bool commands) {
     const double t = 0.1 * i;
     const double psi = 0.3 * std::sin(0.1 * t);  // weaving about north
     const double north = 1.5 * t, east = 15.0 * (1.0 - std::cos(0.1 * t));
-    samples.push_back({LogSample::kHeading, t, wrap_360(psi * kDegreesPerRadian), 0.0});
+    samples.push_back(HeadingSample{t, wrap_360(psi * kDegreesPerRadian)});
     if (i % 2 == 0) {
       double lat = 0.0, lon = 0.0;
       plane.reverse(north, east, lat, lon);
-      samples.push_back({LogSample::kFix, t, lat, lon});
+      samples.push_back(FixSample{t, lat, lon});
     }
     if (commands && i % 10 == 0)
-      samples.push_back({LogSample::kYawCommand, t + 0.05, 70.0 * std::cos(0.1 * t), 0.0});
+      samples.push_back(CommandSample{t + 0.05, 70.0 * std::cos(0.1 * t)});
   }
-  std::stable_sort(samples.begin(), samples.end(),
-                   [](const LogSample& a, const LogSample& b) { return a.t_s < b.t_s; });
+  std::stable_sort(samples.begin(), samples.end(), [](const LogSample& a, const LogSample& b) {
+    return sample_time(a) < sample_time(b);
+  });
   return samples;
 }
 
@@ -61,7 +62,7 @@ std::vector<NavigationPoint> track_points(const Config& config,
   std::size_t next = 0;
   for (int k = 0; k <= 120; ++k) {
     const GridStep g = grid_step(k);
-    for (; next < samples.size() && samples[next].t_s <= g.t_s; ++next)
+    for (; next < samples.size() && sample_time(samples[next]) <= g.t_s; ++next)
       track.add_sample(samples[next]);
     out.push_back(track.step(g));
   }
@@ -88,11 +89,11 @@ TEST(YawCommand, IsHeldFromItsOwnTimeAsAFirmwareLoopHoldsIt) {
   int commands = 0;
   for (int k = 0; k <= 120; ++k) {
     const double t = grid_step(k).t_s;
-    for (; next < samples.size() && samples[next].t_s <= t; ++next) {
+    for (; next < samples.size() && sample_time(samples[next]) <= t; ++next) {
       const LogSample& s = samples[next];
-      reference.predict_to(s.t_s);
-      if (s.kind == LogSample::kYawCommand) {
-        ASSERT_TRUE(reference.set_yaw_command(s.a).ok());
+      reference.predict_to(sample_time(s));
+      if (const CommandSample* command = std::get_if<CommandSample>(&s)) {
+        ASSERT_TRUE(reference.set_yaw_command(command->rudder_pct).ok());
         ++commands;
       } else {
         fuse_sample(reference, config.navigation, plane, s);

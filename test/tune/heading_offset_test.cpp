@@ -35,11 +35,11 @@ std::vector<LogSample> samples(double offset_deg, double speed, double astern, b
     east += 0.2 * speed * std::sin(course * kRadiansPerDegree);
     double lat = 0.0, lon = 0.0;
     plane.reverse(north, east, lat, lon);
-    out.push_back({LogSample::kHeading, t, wrap_360(heading + 2.0 * noise.normal()), 0.0});
-    out.push_back({LogSample::kFix, t, lat, lon});
+    out.push_back(HeadingSample{t, wrap_360(heading + 2.0 * noise.normal())});
+    out.push_back(FixSample{t, lat, lon});
     if (cog) {
-      out.push_back({LogSample::kSog, t, speed, 0.0});
-      out.push_back({LogSample::kCog, t, wrap_360(course + noise.normal()), 0.0});
+      out.push_back(SogSample{t, speed});
+      out.push_back(CogSample{t, wrap_360(course + noise.normal())});
     }
   }
   return out;
@@ -83,7 +83,8 @@ TEST(HeadingOffset, TheConfiguredOffsetReachesEveryHeading) {
   LogReadOptions options;
   options.warnings = false;
   options.on_sample = [&raw](const LogSample& s) {
-    if (s.kind == LogSample::kHeading) raw.push_back(s.a);
+    if (const HeadingSample* heading = std::get_if<HeadingSample>(&s))
+      raw.push_back(heading->heading_deg);
   };
   read_log_grid(
       path, config, [&grid](const GridStep& g) { grid.push_back(g.heading_meas_rad); }, options);
@@ -107,17 +108,9 @@ TEST(HeadingOffset, ACourseUnrelatedToTheHeadingHasAWideSpread) {
   std::vector<LogSample> log;
   for (int i = 0; i < 400; ++i) {
     const double t = 0.2 * i;
-    LogSample heading, sog, cog;
-    heading.kind = LogSample::kHeading;
-    sog.kind = LogSample::kSog;
-    cog.kind = LogSample::kCog;
-    heading.t_s = sog.t_s = cog.t_s = t;
-    heading.a = 90.0;
-    sog.a = 1.0;
-    cog.a = any_course(random);
-    log.push_back(heading);
-    log.push_back(sog);
-    log.push_back(cog);
+    log.push_back(HeadingSample{t, 90.0});
+    log.push_back(SogSample{t, 1.0});
+    log.push_back(CogSample{t, any_course(random)});
   }
   const auto estimate = estimate_heading_offset(log);
   ASSERT_TRUE(estimate.has_value());

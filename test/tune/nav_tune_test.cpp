@@ -51,28 +51,32 @@ double reference_log_likelihood(const Config& config, const NavigationSeries& se
   bool gps_seen = false, heading_seen = false;
   std::size_t next = 0;
   for (double t : series.grid_t_s) {
-    for (; next < series.samples.size() && series.samples[next].t_s <= t; ++next) {
+    for (; next < series.samples.size() && sample_time(series.samples[next]) <= t; ++next) {
       const LogSample& s = series.samples[next];
-      (void)f.predict_to(s.t_s);
-      if (n.velocity_vector && s.kind == LogSample::kSog && next + 1 < series.samples.size() &&
-          series.samples[next + 1].kind == LogSample::kCog &&
-          series.samples[next + 1].t_s == s.t_s) {
-        const double course = series.samples[++next].a * kRadiansPerDegree;
+      (void)f.predict_to(sample_time(s));
+      const SogSample* sog = std::get_if<SogSample>(&s);
+      const CogSample* cog = next + 1 < series.samples.size()
+                                 ? std::get_if<CogSample>(&series.samples[next + 1])
+                                 : nullptr;
+      if (n.velocity_vector && sog && cog && cog->t_s == sog->t_s) {
+        ++next;
+        const double course = cog->cog_deg * kRadiansPerDegree;
         const auto& c = f.counts(kSensorVelocity);
         const long long formed = c.fused + c.rejected;
-        (void)f.fuse_ground_velocity(s.a * std::cos(course), s.a * std::sin(course),
-                                     n.sog_sd_mps * n.sog_sd_mps);
+        (void)f.fuse_ground_velocity(sog->sog_mps * std::cos(course),
+                                     sog->sog_mps * std::sin(course), n.sog_sd_mps * n.sog_sd_mps);
         if (c.fused + c.rejected == formed) continue;
         sum += density(f.innovation(kSensorVelocity), f.innovation_covariance(kSensorVelocity), 2,
                        f.settings().velocity.threshold);
         ++terms;
         continue;
       }
-      const NavigationSensor sensor = static_cast<NavigationSensor>(s.kind);
+      // The sensors in NavigationSensor's order, as LogSample's alternatives (no command here).
+      const NavigationSensor sensor = static_cast<NavigationSensor>(s.index());
       const long long before = f.counts(sensor).fused + f.counts(sensor).rejected;
-      if (s.kind == LogSample::kFix) {
+      if (const FixSample* fix_sample = std::get_if<FixSample>(&s)) {
         double north = 0.0, east = 0.0;
-        plane.forward(s.a, s.b, north, east);
+        plane.forward(fix_sample->latitude_deg, fix_sample->longitude_deg, north, east);
         if (holdout.withheld(fix++)) {
           if (!gps_seen) continue;
           // The fix is position + GPS bias (when on): both blocks of the covariance, written out.
@@ -90,17 +94,17 @@ double reference_log_likelihood(const Config& config, const NavigationSeries& se
           continue;
         }
         (void)f.fuse_gps(north, east, gps_var, gps_var);
-      } else if (s.kind == LogSample::kHeading) {
-        (void)f.fuse_heading(wrap_pi(s.a * kRadiansPerDegree), heading_var);
-      } else if (s.kind == LogSample::kSog) {
-        (void)f.fuse_speed_over_ground(s.a, n.sog_sd_mps * n.sog_sd_mps);
+      } else if (const HeadingSample* heading = std::get_if<HeadingSample>(&s)) {
+        (void)f.fuse_heading(wrap_pi(heading->heading_deg * kRadiansPerDegree), heading_var);
+      } else if (sog) {
+        (void)f.fuse_speed_over_ground(sog->sog_mps, n.sog_sd_mps * n.sog_sd_mps);
       } else {
         const double v = std::max(f.ground_velocity().norm(), f.settings().min_course_speed);
-        (void)f.fuse_course_over_ground(wrap_pi(s.a * kRadiansPerDegree),
+        (void)f.fuse_course_over_ground(wrap_pi(std::get<CogSample>(s).cog_deg * kRadiansPerDegree),
                                         std::pow(n.sog_sd_mps / v, 2));
       }
       if (f.counts(sensor).fused + f.counts(sensor).rejected == before) continue;
-      bool& seen = s.kind == LogSample::kFix ? gps_seen : heading_seen;
+      bool& seen = sensor == kSensorGps ? gps_seen : heading_seen;
       if (sensor == kSensorGps || sensor == kSensorHeading) {
         if (!seen) {
           seen = true;

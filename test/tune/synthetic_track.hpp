@@ -41,16 +41,15 @@ inline tune::TuneLog synthetic_track(const Config& config, const TrackNoise& noi
       double lat = 0.0, lon = 0.0;
       plane.reverse(north + noise.gps_sd_m * sensors.normal(),
                     east + noise.gps_sd_m * sensors.normal(), lat, lon);
-      log.samples.push_back({LogSample::kFix, t, lat, lon});
+      log.samples.push_back(FixSample{t, lat, lon});
       const double vn = speed * std::cos(heading) + noise.velocity_sd_mps * sensors.normal();
       const double ve = speed * std::sin(heading) + noise.velocity_sd_mps * sensors.normal();
-      log.samples.push_back({LogSample::kSog, t, std::sqrt(vn * vn + ve * ve), 0.0});
-      log.samples.push_back(
-          {LogSample::kCog, t, wrap_360(std::atan2(ve, vn) * kDegreesPerRadian), 0.0});
+      log.samples.push_back(SogSample{t, std::sqrt(vn * vn + ve * ve)});
+      log.samples.push_back(CogSample{t, wrap_360(std::atan2(ve, vn) * kDegreesPerRadian)});
     }
     if (i % 10 == 5) {  // 10 Hz compass
       const double measured = heading * kDegreesPerRadian + noise.heading_sd_deg * sensors.normal();
-      log.samples.push_back({LogSample::kHeading, t, wrap_360(measured), 0.0});
+      log.samples.push_back(HeadingSample{t, wrap_360(measured)});
     }
     if (t >= static_cast<double>(next_grid) * config.step_s) {
       GridStep g;
