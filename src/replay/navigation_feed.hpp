@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
+#include <type_traits>
 #include <variant>
 
 #include "common/geodesy.hpp"
@@ -57,6 +58,13 @@ inline FixUse fix_use_of(const NavigationConfig& config, const FixSample& fix) {
   return fix_use(config, static_cast<double>(fix.gps_quality), static_cast<double>(fix.fix_sd_m),
                  static_cast<double>(fix.hdop));
 }
+
+static_assert(
+    std::is_same_v<std::variant_alternative_t<kSensorGps, LogSample>, FixSample> &&
+        std::is_same_v<std::variant_alternative_t<kSensorHeading, LogSample>, HeadingSample> &&
+        std::is_same_v<std::variant_alternative_t<kSensorSog, LogSample>, SogSample> &&
+        std::is_same_v<std::variant_alternative_t<kSensorCog, LogSample>, CogSample>,
+    "LogSample's sensors come first, in NavigationSensor's order");
 
 /// The sensor a measurement is for; a rudder command is none.
 inline std::optional<NavigationSensor> sensor_of(const LogSample& sample) {

@@ -36,7 +36,7 @@ struct NavigationSeries {
   /// Inputs (u_s, u_h) held after each grid step; empty when neither channel is driven.
   std::vector<std::array<double, 2>> inputs;
   double origin_lat_deg = 0.0, origin_lon_deg = 0.0;
-  std::int64_t fixes = 0;  ///< kFix samples
+  std::int64_t fixes = 0;  ///< the FixSamples among `samples`
 };
 
 /// Per sensor (kSensorGps ... kSensorVelocity) and for the withheld fixes, the slot after them:

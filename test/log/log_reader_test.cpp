@@ -361,5 +361,55 @@ TEST(Grid, ForwardsEachChangeOfTheRudderCommandAtItsTime) {
   EXPECT_NEAR(commands[2].t_s - sensor_times.back(), 0.7 - 1.6, 1e-12);
 }
 
+// Each canonical column reaches the field of its unit: a fix carries its row's quality, σ and
+// HDOP; the heading has the mounting offset and both angles are wrapped into [0, 360); a row's
+// SOG is followed by its COG (the feed fuses the two as one velocity vector only so).
+TEST(Grid, EachColumnReachesItsTypedSample) {
+  std::string log =
+      "time_s,lat_deg,lon_deg,heading_deg,sog_mps,cog_deg,hdop,gps_quality,"
+      "fix_sd_m,rudder_pct\n";
+  for (int i = 0; i < 6; ++i)
+    log += std::to_string(0.2 * i) + ",42," + std::to_string(-71.0 + 1e-5 * i) +
+           ",-10,1.5,370,0.9,4,0.02,12\n";
+  ScratchDir dir;
+  Config config = default_config();
+  config.navigation.heading_offset_deg = 5.0;
+  std::vector<LogSample> samples;
+  LogReadOptions options;
+  options.warnings = false;  // the wrapped angles' warning
+  options.on_sample = [&](const LogSample& sample) { samples.push_back(sample); };
+  read_log_grid(
+      dir.write("typed.csv", log), config, [](const GridStep&) {}, options);
+  // Per row a fix, a heading, SOG, COG; the command once (a repeated one is not news).
+  ASSERT_EQ(samples.size(), 6u * 4u + 1u);
+  int commands = 0;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    std::visit(Overloaded{[](const FixSample& fix) {
+                            EXPECT_EQ(fix.latitude_deg, 42.0);
+                            EXPECT_NEAR(fix.longitude_deg, -71.0 + 1e-5 * (fix.t_s / 0.2), 1e-9);
+                            EXPECT_EQ(fix.gps_quality, 4.0f);
+                            EXPECT_EQ(fix.fix_sd_m, 0.02f);
+                            EXPECT_EQ(fix.hdop, 0.9f);
+                          },
+                          [](const HeadingSample& heading) {
+                            EXPECT_NEAR(heading.heading_deg, 355.0, 1e-12);  // -10 + 5
+                          },
+                          [&](const SogSample& sog) {
+                            EXPECT_EQ(sog.sog_mps, 1.5);
+                            ASSERT_LT(i + 1, samples.size());
+                            const CogSample* cog = std::get_if<CogSample>(&samples[i + 1]);
+                            ASSERT_NE(cog, nullptr);
+                            EXPECT_EQ(cog->t_s, sog.t_s);
+                          },
+                          [](const CogSample& cog) { EXPECT_NEAR(cog.cog_deg, 10.0, 1e-12); },
+                          [&](const CommandSample& command) {
+                            EXPECT_EQ(command.rudder_pct, 12.0);
+                            ++commands;
+                          }},
+               samples[i]);
+  }
+  EXPECT_EQ(commands, 1);
+}
+
 }  // namespace
 }  // namespace jaia_aie::test

@@ -12,6 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "common/errors.hpp"
@@ -28,6 +30,59 @@
 
 namespace jaia_aie::test {
 namespace {
+
+// A sample of the wrong kind or unit does not compile where a typed one is fused: the velocity
+// pair takes a SOG then a COG, a fix's use reads a fix.
+static_assert(std::is_invocable_v<decltype(&fuse_velocity_pair), NavigationFilter<double>&,
+                                  const NavigationConfig&, const SogSample&, const CogSample&>);
+static_assert(!std::is_invocable_v<decltype(&fuse_velocity_pair), NavigationFilter<double>&,
+                                   const NavigationConfig&, const CogSample&, const SogSample&>);
+static_assert(
+    !std::is_invocable_v<decltype(&fix_use_of), const NavigationConfig&, const HeadingSample&>);
+
+// The sample queue spills the variant as raw bytes: every kind reads back as written.
+TEST(SpillArray, ReadsBackSamplesOfEveryKind) {
+  SpillArray<LogSample> spill(2);
+  const auto sample = [](int i) -> LogSample {
+    const double t = 0.1 * i;
+    switch (i % 5) {
+      case 0:
+        return FixSample{t, 42.0 + i, -71.0 - i, 4.0f, 0.02f * static_cast<float>(i), 0.9f};
+      case 1:
+        return HeadingSample{t, 3.0 * i};
+      case 2:
+        return SogSample{t, 0.5 * i};
+      case 3:
+        return CogSample{t, 7.0 * i};
+      default:
+        return CommandSample{t, -2.0 * i};
+    }
+  };
+  for (int i = 0; i < 23; ++i) spill.push_back(sample(i));
+  ASSERT_TRUE(spill.spilled());
+  for (std::int64_t i = 22; i >= 0; --i) {
+    const LogSample expected = sample(static_cast<int>(i));
+    const LogSample read = spill[i];
+    ASSERT_EQ(read.index(), expected.index()) << i;
+    EXPECT_EQ(sample_time(read), sample_time(expected)) << i;
+    if (const FixSample* fix = std::get_if<FixSample>(&read)) {
+      const FixSample& want = std::get<FixSample>(expected);
+      EXPECT_EQ(fix->latitude_deg, want.latitude_deg);
+      EXPECT_EQ(fix->longitude_deg, want.longitude_deg);
+      EXPECT_EQ(fix->fix_sd_m, want.fix_sd_m);
+      EXPECT_EQ(fix->hdop, want.hdop);
+    } else if (const CommandSample* command = std::get_if<CommandSample>(&read)) {
+      EXPECT_EQ(command->rudder_pct, std::get<CommandSample>(expected).rudder_pct);
+    } else if (const CogSample* cog = std::get_if<CogSample>(&read)) {
+      EXPECT_EQ(cog->cog_deg, std::get<CogSample>(expected).cog_deg);
+    } else if (const SogSample* sog = std::get_if<SogSample>(&read)) {
+      EXPECT_EQ(sog->sog_mps, std::get<SogSample>(expected).sog_mps);
+    } else {
+      EXPECT_EQ(std::get<HeadingSample>(read).heading_deg,
+                std::get<HeadingSample>(expected).heading_deg);
+    }
+  }
+}
 
 TEST(SpillArray, ReadsBackWhatWasWrittenInEitherDirection) {
   SpillArray<double> spill(3);  // three in memory: most of the 20 go to the file
