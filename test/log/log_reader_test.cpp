@@ -338,27 +338,77 @@ TEST(Grid, ForwardsEachChangeOfTheRudderCommandAtItsTime) {
       "0,,,10,5\n0.1,,,10,7\n0.2,42,-71,10,7\n0.3,,,11,7\n0.4,42,-71,11,-3\n0.5,,,12,\n"
       "0.6,42,-71,12,-3\n0.7,,,12,0\n0.8,42,-71,12,0\n1.2,42,-71,12,0\n1.6,42,-71,12,0\n";
   ScratchDir dir;
-  std::vector<LogSample> commands;
+  std::vector<CommandSample> commands;
   std::vector<double> sensor_times;
   LogReadOptions options;
   options.warnings = false;
   options.on_sample = [&](const LogSample& sample) {
-    if (sample.kind == LogSample::kYawCommand)
-      commands.push_back(sample);
+    if (const CommandSample* command = std::get_if<CommandSample>(&sample))
+      commands.push_back(*command);
     else
-      sensor_times.push_back(sample.t_s);
+      sensor_times.push_back(sample_time(sample));
   };
   read_log_grid(
       dir.write("rudder.csv", log), default_config(), [](const GridStep&) {}, options);
   ASSERT_EQ(commands.size(), 3u);
-  EXPECT_EQ(commands[0].a, 7.0);
-  EXPECT_EQ(commands[1].a, -3.0);
-  EXPECT_EQ(commands[2].a, 0.0);
+  EXPECT_EQ(commands[0].rudder_pct, 7.0);
+  EXPECT_EQ(commands[1].rudder_pct, -3.0);
+  EXPECT_EQ(commands[2].rudder_pct, 0.0);
   // On the grid's clock, like the sensors' samples: 0.3 s apart as in the log.
   EXPECT_NEAR(commands[1].t_s - commands[0].t_s, 0.3, 1e-12);
   EXPECT_NEAR(commands[2].t_s - commands[1].t_s, 0.3, 1e-12);
   ASSERT_FALSE(sensor_times.empty());
   EXPECT_NEAR(commands[2].t_s - sensor_times.back(), 0.7 - 1.6, 1e-12);
+}
+
+// Each canonical column reaches the field of its unit: a fix carries its row's quality, σ and
+// HDOP; the heading has the mounting offset and both angles are wrapped into [0, 360); a row's
+// SOG is followed by its COG (the feed fuses the two as one velocity vector only so).
+TEST(Grid, EachColumnReachesItsTypedSample) {
+  std::string log =
+      "time_s,lat_deg,lon_deg,heading_deg,sog_mps,cog_deg,hdop,gps_quality,"
+      "fix_sd_m,rudder_pct\n";
+  for (int i = 0; i < 6; ++i)
+    log += std::to_string(0.2 * i) + ",42," + std::to_string(-71.0 + 1e-5 * i) +
+           ",-10,1.5,370,0.9,4,0.02,12\n";
+  ScratchDir dir;
+  Config config = default_config();
+  config.navigation.heading_offset_deg = 5.0;
+  std::vector<LogSample> samples;
+  LogReadOptions options;
+  options.warnings = false;  // the wrapped angles' warning
+  options.on_sample = [&](const LogSample& sample) { samples.push_back(sample); };
+  read_log_grid(
+      dir.write("typed.csv", log), config, [](const GridStep&) {}, options);
+  // Per row a fix, a heading, SOG, COG; the command once (a repeated one is not news).
+  ASSERT_EQ(samples.size(), 6u * 4u + 1u);
+  int commands = 0;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    std::visit(Overloaded{[](const FixSample& fix) {
+                            EXPECT_EQ(fix.latitude_deg, 42.0);
+                            EXPECT_NEAR(fix.longitude_deg, -71.0 + 1e-5 * (fix.t_s / 0.2), 1e-9);
+                            EXPECT_EQ(fix.gps_quality, 4.0f);
+                            EXPECT_EQ(fix.fix_sd_m, 0.02f);
+                            EXPECT_EQ(fix.hdop, 0.9f);
+                          },
+                          [](const HeadingSample& heading) {
+                            EXPECT_NEAR(heading.heading_deg, 355.0, 1e-12);  // -10 + 5
+                          },
+                          [&](const SogSample& sog) {
+                            EXPECT_EQ(sog.sog_mps, 1.5);
+                            ASSERT_LT(i + 1, samples.size());
+                            const CogSample* cog = std::get_if<CogSample>(&samples[i + 1]);
+                            ASSERT_NE(cog, nullptr);
+                            EXPECT_EQ(cog->t_s, sog.t_s);
+                          },
+                          [](const CogSample& cog) { EXPECT_NEAR(cog.cog_deg, 10.0, 1e-12); },
+                          [&](const CommandSample& command) {
+                            EXPECT_EQ(command.rudder_pct, 12.0);
+                            ++commands;
+                          }},
+               samples[i]);
+  }
+  EXPECT_EQ(commands, 1);
 }
 
 }  // namespace
