@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
-"""How long a report.html takes to open (docs/report.md, "Display only: decimation"): loads the
-page N times in Debian's headless Chromium (selenium through /usr/bin/chromedriver, nothing
-downloaded) and prints, per load, the wall time until Bokeh's document is idle (every plot
-drawn) and the CPU time the browser's processes used over it, then the medians, the page's size, its plot count
-and the machine's load average.
+"""How long a report.html takes to open (docs/report.md, "Opening the page"): loads the page N
+times in Debian's headless Chromium (selenium through /usr/bin/chromedriver, nothing downloaded)
+in a 1400 x 1000 window and prints, per load, the wall time until the first view is drawn (the
+sections the page drew at open, their documents idle; any other Bokeh page: its documents idle)
+and the CPU time the browser's processes used over it; with --rest, also the time to draw every
+other section after that (what scrolling through the whole page costs); then the medians, the
+page's size, the plots drawn at open and in all, and the machine's load average.
 
-Usage: scripts/report_timing.py REPORT.html [--loads N]   (needs selenium; the test extra)
+Usage: scripts/report_timing.py REPORT.html [--loads N] [--rest]   (needs selenium: test extra)
 """
 import argparse
 import os
@@ -63,49 +65,80 @@ def renderer_cpu_s(browser) -> float:
     return total / ticks
 
 
-def load_once(browser, page: pathlib.Path):
+#: True when what the page has asked for is drawn: a report's own handle (docs/report.md), or
+#: for any other Bokeh page its documents idle.
+DRAWN = """return window.jaiaReport ? jaiaReport.idle() :
+                  !!(window.Bokeh && Bokeh.documents.length &&
+                     Bokeh.documents.every(d => d.is_idle));"""
+
+
+def wait_drawn(browser, page, start, cpu_before):
+    while time.perf_counter() - start < TIMEOUT_S:
+        if browser.execute_script(DRAWN):
+            return time.perf_counter() - start, renderer_cpu_s(browser) - cpu_before
+        time.sleep(0.05)
+    sys.exit(f"report_timing.py: {page}: not drawn after {TIMEOUT_S} s")
+
+
+def load_once(browser, page: pathlib.Path, rest: bool):
+    """(wall, CPU) to the first view drawn, the plots it drew, and with rest (wall, CPU) to draw
+    the others."""
     browser.get("about:blank")
     cpu_before = renderer_cpu_s(browser)
     start = time.perf_counter()
     browser.get(page.as_uri())
-    while time.perf_counter() - start < TIMEOUT_S:
-        if browser.execute_script("return !!(window.Bokeh && Bokeh.documents.length && "
-                                  "Bokeh.documents[0].is_idle)"):
-            wall = time.perf_counter() - start
-            return wall, renderer_cpu_s(browser) - cpu_before
-        time.sleep(0.1)
-    sys.exit(f"report_timing.py: {page}: not drawn after {TIMEOUT_S} s")
+    first = wait_drawn(browser, page, start, cpu_before)
+    opened = plot_count(browser)
+    if not rest:
+        return first, opened, None
+    cpu_before, start = renderer_cpu_s(browser), time.perf_counter()
+    browser.execute_script("if (window.jaiaReport) jaiaReport.drawAll();")
+    return first, opened, wait_drawn(browser, page, start, cpu_before)
 
 
 def plot_count(browser) -> int:
     return browser.execute_script(
-        "return [...Bokeh.documents[0].all_models].filter(m => m.type === 'Figure').length")
+        "return Bokeh.documents.flatMap(d => [...d.all_models])"
+        ".filter(m => m.type === 'Figure').length")
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("page", type=pathlib.Path)
     parser.add_argument("--loads", type=int, default=7)
+    parser.add_argument("--rest", action="store_true",
+                        help="after the first view, draw every other section and time that too")
     args = parser.parse_args()
     page = args.page.resolve()
     if not page.is_file():
         sys.exit(f"report_timing.py: {page}: no such file")
     browser = open_browser()
     try:
-        load_once(browser, page)  # warm-up: the browser's own start-up is not the page's
-        walls, cpus = [], []
+        load_once(browser, page, False)  # warm-up: the browser's start-up is not the page's
+        firsts, rests = [], []
         for n in range(args.loads):
-            wall, cpu = load_once(browser, page)
-            walls.append(wall)
-            cpus.append(cpu)
-            print(f"load {n + 1}: {wall:.2f} s wall, {cpu:.2f} s browser CPU, "
-                  f"load average {os.getloadavg()[0]:.1f}")
+            first, opened, rest = load_once(browser, page, args.rest)
+            firsts.append(first)
+            if rest:
+                rests.append(rest)
+            print(f"load {n + 1}: first view {first[0]:.2f} s wall, {first[1]:.2f} s browser CPU"
+                  + (f"; the rest {rest[0]:.2f} s wall, {rest[1]:.2f} s CPU" if rest else "")
+                  + f"; load average {os.getloadavg()[0]:.1f}")
+        browser.execute_script("if (window.jaiaReport) jaiaReport.drawAll();")
+        wait_drawn(browser, page, time.perf_counter(), 0.0)
         plots = plot_count(browser)
     finally:
         browser.quit()
-    print(f"{page.name}: {page.stat().st_size / 1e6:.2f} MB, {plots} plots; median "
-          f"{statistics.median(walls):.2f} s wall, {statistics.median(cpus):.2f} s browser CPU "
-          f"over {args.loads} loads; load average {' '.join(f'{v:.1f}' for v in os.getloadavg())}")
+
+    def median(pairs, i):
+        return statistics.median(p[i] for p in pairs)
+
+    print(f"{page.name}: {page.stat().st_size / 1e6:.2f} MB, {opened} of {plots} plots drawn at "
+          f"open; first view: median {median(firsts, 0):.2f} s wall, {median(firsts, 1):.2f} s "
+          f"browser CPU over {args.loads} loads"
+          + (f"; the rest: {median(rests, 0):.2f} s wall, {median(rests, 1):.2f} s CPU"
+             if rests else "")
+          + f"; load average {' '.join(f'{v:.1f}' for v in os.getloadavg())}")
 
 
 if __name__ == "__main__":

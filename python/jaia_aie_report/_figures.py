@@ -1,7 +1,9 @@
 """The Bokeh figures of one replay's page: the navigation first, the paper's reconstructions last.
 
-Every time plot shares one x range (pan or zoom one, all follow). Series are thinned for display
-only (_data.minmax_indices keeps each bucket's extremes); the files keep every number."""
+Each section is a Bokeh root of its own (the page draws it when it comes into view) whose time
+plots share one x range named "time"; the page's script keeps the sections' ranges in step (pan
+or zoom one plot, all follow). Series are thinned for display only (_data.minmax_indices keeps
+each bucket's extremes); the files keep every number."""
 from __future__ import annotations
 
 import math
@@ -40,7 +42,7 @@ LEFT_BORDER = 150
 
 
 class Builder:
-    """Figures for one replay, all time plots on one shared x range."""
+    """Figures for one replay; the time plots of a section share one x range (new_section)."""
 
     def __init__(self, replay: Replay):
         self.r = replay
@@ -49,9 +51,15 @@ class Builder:
         self.step = float(replay.summary.get("grid", {}).get("step_s") or
                           (np.nanmedian(np.diff(t)) if len(t) > 1 else 1.0))
         start, end = (float(np.nanmin(t)), float(np.nanmax(t))) if len(t) else (0.0, 1.0)
-        self.x_range = Range1d(start, end if end > start else start + 1.0, name="time")
+        self.time_span = (start, end if end > start else start + 1.0)
+        self.new_section()
         self.dropouts = self._gps_dropouts()
         self.time_figures: List = []
+
+    def new_section(self):
+        """A fresh time range for the next section's plots: a section is a document of its own
+        (a model belongs to one document), linked to the others by the page's script."""
+        self.x_range = Range1d(*self.time_span, name="time")
 
     # ---- helpers
 
@@ -579,18 +587,32 @@ def one_toolbar(figures: List) -> List:
 
 
 def build(replay: Replay) -> Dict[str, object]:
-    """The page's Bokeh roots, by section (empty sections left out)."""
+    """The page's Bokeh roots, by section (empty sections left out), each with its own time
+    range (Builder.new_section)."""
     b = Builder(replay)
-    navigation = one_toolbar([f for f in (b.heading(), b.speed(), b.course()) if f is not None])
-    inputs = one_toolbar([f for f in (b.increments("surge"), b.inputs("surge"),
-                                      b.increments("heading"), b.inputs("heading"))
-                          if f is not None])
-    diagnostics = one_toolbar([f for f in b.innovations() + [b.status_timeline()]
-                               if f is not None])
-    sections = {"track": b.track(), "navigation": column(navigation, sizing_mode="stretch_width"),
-                "inputs": column(inputs, sizing_mode="stretch_width") if inputs else None,
-                "diagnostics": column(diagnostics, sizing_mode="stretch_width")
-                if diagnostics else None}
-    paper = one_toolbar(b.reconstructions())
-    sections["paper"] = column(paper, sizing_mode="stretch_width") if paper else None
-    return {k: v for k, v in sections.items() if v is not None}
+    sections = {"track": b.track()}
+    b.new_section()
+    sections["navigation"] = [b.heading(), b.speed(), b.course()]
+    b.new_section()
+    sections["inputs"] = [b.increments("surge"), b.inputs("surge"), b.increments("heading"),
+                          b.inputs("heading")]
+    b.new_section()
+    sections["diagnostics"] = b.innovations() + [b.status_timeline()]
+    b.new_section()
+    sections["paper"] = b.reconstructions()
+    roots = {}
+    for key, content in sections.items():
+        if isinstance(content, list):
+            figures = one_toolbar([f for f in content if f is not None])
+            content = column(figures, sizing_mode="stretch_width") if figures else None
+        if content is not None:
+            roots[key] = content
+    return roots
+
+
+def drawn_height(root) -> int:
+    """The pixels a section will take once drawn (its plots' heights, and the toolbar above the
+    first): the page reserves them so that a section not yet drawn is not in view too early."""
+    children = getattr(root, "children", None)
+    heights = [c.height or 0 for c in children] if children is not None else [root.height or 0]
+    return int(sum(heights)) + 30

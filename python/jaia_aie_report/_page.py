@@ -201,26 +201,92 @@ SECTIONS = [
 
 
 def render(replay: Replay) -> str:
-    from bokeh.embed import components
+    from bokeh.embed import json_item
     from bokeh.resources import INLINE
 
-    from ._figures import build
+    from ._figures import build, drawn_height
 
     roots = build(replay)
-    script, divs = components(roots)
+    items = {key: json_item(root) for key, root in roots.items()}
     resources = _resources(list(roots.values()), INLINE)
     name = pathlib.Path(str(replay.summary.get("input", {}).get("file", replay.directory))).name
     body = []
     for key, title, note in SECTIONS:
-        if key in divs:
-            body.append(f"<h2>{esc(title)}</h2><p class=note>{esc(note)}</p>{divs[key]}")
+        if key in items:
+            # The section's document, parsed and drawn only when it comes into view
+            # (DRAW_ON_DEMAND); until then its place is kept at the height it will have.
+            data = json.dumps(items[key], separators=(",", ":")).replace("</", "<\\/")
+            body.append(f"<h2>{esc(title)}</h2><p class=note>{esc(note)}</p>"
+                        f'<div class="section" id="section-{key}" data-section="{key}" '
+                        f'style="min-height: {drawn_height(roots[key])}px"></div>'
+                        f'<script type="application/json" id="data-{key}">{data}</script>')
     return (f"<!DOCTYPE html><html lang=en><head><meta charset=utf-8>"
             f"<title>jaia-aie report: {esc(name)}</title>{resources}<style>{STYLE}</style>"
             f"</head><body><h1>jaia-aie report: {esc(name)}</h1>"
             f"<p class=note>Replay outputs in {esc(replay.directory.resolve())}; "
             f"docs/outputs.md explains every column. Plots are thinned for display (each "
-            f"bucket keeps its extremes); the files hold every number.</p>"
-            f"{header(replay)}{''.join(body)}{script}</body></html>")
+            f"bucket keeps its extremes); the files hold every number. A section is drawn when "
+            f"it comes into view.</p>"
+            f"{header(replay)}{''.join(body)}<script>{DRAW_ON_DEMAND}</script></body></html>")
+
+
+#: Draws each section (a Bokeh document of its own) when it comes within LOOKAHEAD of the view,
+#: and keeps the sections' time ranges (each named "time") in step: a pan or zoom in one section
+#: is copied to the others, and a section drawn later starts at the current interval. A
+#: browser test drives it (python/tests/test_report_browser.py); window.jaiaReport is its
+#: handle: idle() (every section asked for is drawn and its document idle), drawAll(), state.
+DRAW_ON_DEMAND = """
+(function () {
+  const LOOKAHEAD = "0px 0px 300px 0px";
+  const state = {}, ranges = [];
+  let interval = null, copying = false, observed = false;
+  function follow(range) {
+    if (copying) return;
+    copying = true;
+    interval = [range.start, range.end];
+    for (const other of ranges)
+      if (other !== range) other.setv({start: range.start, end: range.end});
+    copying = false;
+  }
+  async function draw(element) {
+    const key = element.dataset.section;
+    if (state[key]) return;
+    state[key] = "drawing";
+    try {
+      const item = JSON.parse(document.getElementById("data-" + key).textContent);
+      await Bokeh.embed.embed_item(item, element.id);
+      const doc = Bokeh.documents.find(d => d.get_model_by_id(item.root_id) != null);
+      const range = doc.get_model_by_name("time");
+      if (range != null) {
+        if (interval != null) range.setv({start: interval[0], end: interval[1]});
+        ranges.push(range);
+        range.connect(range.change, () => follow(range));
+      }
+      element.style.minHeight = "";
+      state[key] = "drawn";
+    } catch (error) {
+      state[key] = "failed";
+      console.error("jaia-aie report: section " + key + " not drawn:", error);
+    }
+  }
+  const sections = [...document.querySelectorAll("div.section")];
+  function drawAll() { return Promise.all(sections.map(draw)); }
+  function idle() {
+    return observed && Object.values(state).every(s => s === "drawn" || s === "failed") &&
+           Bokeh.documents.every(d => d.is_idle);
+  }
+  window.jaiaReport = {state, idle, drawAll, draw: key =>
+    draw(document.getElementById("section-" + key))};
+  if (!("IntersectionObserver" in window)) { observed = true; drawAll(); return; }
+  const observer = new IntersectionObserver(entries => {
+    for (const entry of entries)
+      if (entry.isIntersecting) { observer.unobserve(entry.target); draw(entry.target); }
+    observed = true;
+  }, {rootMargin: LOOKAHEAD});
+  sections.forEach(s => observer.observe(s));
+  window.addEventListener("beforeprint", drawAll);
+})();
+"""
 
 
 def _resources(roots, inline) -> str:

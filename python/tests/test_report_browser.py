@@ -1,8 +1,9 @@
 """The report in a real browser: Debian's headless Chromium, driven by selenium through Debian's
 chromedriver (nothing downloaded). The shipped sample's report and a fleet page load with no
-console error and nothing fetched, every plot is drawn on a canvas of non-zero size, zooming one
-time axis redraws the others, and screenshots are written for a person to look at
-($JAIA_AIE_SCREENSHOT_DIR, default build/report-screenshots).
+console error and nothing fetched; the report draws its first section at open and each other one
+when scrolled to, every plot on a canvas of non-zero size; zooming one time axis redraws the
+others, in its section and in the others (drawn before or after the zoom); screenshots are
+written for a person to look at ($JAIA_AIE_SCREENSHOT_DIR, default build/report-screenshots).
 
 Without chromium the test skips, except in CI ($CI set), where scripts/common.sh installs it."""
 import os
@@ -72,13 +73,20 @@ def screenshot_dir() -> pathlib.Path:
     return directory
 
 
-# Every plot's view, through BokehJS's own view tree (the canvases live in shadow DOM).
+# Every plot's view drawn so far, through BokehJS's own view tree (the canvases live in shadow
+# DOM), and a model by name from whichever section's document holds it.
 PLOT_VIEWS = """
 function views(v, acc) { acc.push(v); for (const c of (v.child_views ?? [])) views(c, acc);
                          return acc; }
 const plots = [...Bokeh.index.roots].flatMap(v => views(v, []))
   .filter(v => v.model.type === 'Figure');
+const model = name => Bokeh.documents.map(d => d.get_model_by_name(name)).find(m => m != null);
 """
+#: What the report has asked for is drawn (its handle, python/jaia_aie_report/_page.py); any
+#: other page: Bokeh's documents idle.
+DRAWN = """return window.jaiaReport ? jaiaReport.idle() :
+                  !!(window.Bokeh && Bokeh.documents.length &&
+                     Bokeh.documents.every(d => d.is_idle));"""
 
 
 def load(browser, path: pathlib.Path) -> float:
@@ -92,11 +100,10 @@ def load(browser, path: pathlib.Path) -> float:
 def wait_drawn(browser, path, start) -> float:
     deadline = start + RENDER_TIMEOUT_S
     while time.perf_counter() < deadline:
-        if browser.execute_script("return !!(window.Bokeh && Bokeh.documents.length && "
-                                  "Bokeh.documents[0].is_idle)"):
+        if browser.execute_script(DRAWN):
             return time.perf_counter() - start
         time.sleep(0.05)
-    pytest.fail(f"{path}: Bokeh's document not idle after {RENDER_TIMEOUT_S} s")
+    pytest.fail(f"{path}: not drawn after {RENDER_TIMEOUT_S} s")
 
 
 def console_errors(browser):
@@ -111,53 +118,97 @@ def fetched(browser):
 
 
 def full_page_screenshot(browser, path: pathlib.Path):
-    height = browser.execute_script("return document.documentElement.scrollHeight")
-    browser.set_window_size(1400, max(700, min(height, 12000)))
+    # The window's size includes the browser's frame (outer - inner height): without it the
+    # bottom of the page was cut off.
+    height, frame = browser.execute_script("return [document.documentElement.scrollHeight, "
+                                           "window.outerHeight - window.innerHeight]")
+    browser.set_window_size(1400, max(700, min(height + frame, 12000)))
     time.sleep(0.5)  # the plots re-layout to the new window before they are shot
     browser.save_screenshot(str(path))
     browser.set_window_size(1400, 1000)
     assert path.stat().st_size > 10_000
 
 
-def test_report_renders_and_zoom_is_linked(browser, pages):
+def sections_state(browser):
+    return browser.execute_script("return {...jaiaReport.state}")
+
+
+def scroll_to(browser, path, key: str):
+    """Scrolls the section into view as a reader would, and waits until it is drawn."""
+    browser.execute_script(f"document.getElementById('section-{key}').scrollIntoView()")
+    deadline = time.perf_counter() + RENDER_TIMEOUT_S
+    while sections_state(browser).get(key) != "drawn":
+        assert time.perf_counter() < deadline, f"section {key} not drawn when scrolled to"
+        time.sleep(0.05)
+    wait_drawn(browser, path, time.perf_counter())
+
+
+def plot_state(browser, name: str):
+    """The plot's time interval as drawn (its own scale, recomputed when it renders, at its
+    frame's left and right edges) and its pixels."""
+    return browser.execute_script(PLOT_VIEWS + f"""
+      const v = plots.find(p => p.model.name === '{name}');
+      const f = v.frame, s = f.x_scale;
+      return [s.invert(f.bbox.left), s.invert(f.bbox.right),
+              v.canvas_view.primary.canvas.toDataURL()];""")
+
+
+def zoom(browser, name: str, start: float, end: float):
+    browser.execute_script(PLOT_VIEWS + f"model('{name}').x_range.setv({{start: {start}, "
+                           f"end: {end}}});")
+
+
+def wait_redrawn(browser, name, start, end, before):
+    """Waits until the plot is drawn over [start, end] with other pixels than `before`."""
+    deadline = time.perf_counter() + 10
+    while time.perf_counter() < deadline:
+        after = plot_state(browser, name)
+        if abs(after[0] - start) < 1e-6 and abs(after[1] - end) < 1e-6 and after[2] != before:
+            break
+        time.sleep(0.1)
+    assert after[:2] == pytest.approx([start, end], abs=1e-6), name
+    assert after[2] != before, f"{name} not redrawn"
+
+
+def test_report_draws_on_demand_and_zoom_is_linked(browser, pages):
     report = pages / "lake_turns" / "report.html"
     seconds = load(browser, report)
-    print(f"report.html: {report.stat().st_size / 1e6:.2f} MB, drawn in {seconds:.2f} s")
+    print(f"report.html: {report.stat().st_size / 1e6:.2f} MB, first view in {seconds:.2f} s")
     assert console_errors(browser) == []
     assert fetched(browser) == []
+    keys = browser.execute_script(
+        "return [...document.querySelectorAll('div.section')].map(e => e.dataset.section)")
+    assert keys == ["track", "navigation", "inputs", "diagnostics", "paper"]
+    # At open (a 1400 x 1000 window) the first section is drawn, the last one (far below) not.
+    state = sections_state(browser)
+    assert state.get("track") == "drawn" and "paper" not in state, state
+
+    # A time zoom in one plot redraws the others of its section over the same interval.
+    scroll_to(browser, report, "navigation")
+    before = plot_state(browser, "speed")[2]
+    zoom(browser, "heading", 100, 200)
+    wait_redrawn(browser, "speed", 100, 200, before)
+    # A section drawn after the zoom starts at that interval; a zoom there moves the others.
+    assert "diagnostics" not in sections_state(browser)
+    scroll_to(browser, report, "diagnostics")
+    assert plot_state(browser, "status")[:2] == pytest.approx([100, 200], abs=1e-6)
+    before = plot_state(browser, "heading")[2]
+    zoom(browser, "status", 60, 240)
+    wait_redrawn(browser, "heading", 60, 240, before)
+
+    # Every section, scrolled to, draws every plot on a canvas of non-zero size.
+    for key in keys:
+        scroll_to(browser, report, key)
+    assert set(sections_state(browser).values()) == {"drawn"}
     sizes = browser.execute_script(PLOT_VIEWS + """
       return plots.map(v => { const c = v.canvas_view.primary.canvas;
                               return [v.model.name, c.width, c.height]; });""")
     names = [name for name, _, _ in sizes]
     assert len(sizes) >= 12 and {"track", "heading", "speed", "status", "paper_track"} <= set(names)
     assert all(w > 0 and h > 0 for _, w, h in sizes), sizes
-
-    # Zoom the heading plot's time axis through BokehJS; the speed plot must be redrawn over
-    # the same interval: its own scale (recomputed when it renders) maps its frame's left and
-    # right edges to the new start and end, and its pixels change.
-    def speed_state():
-        return browser.execute_script(PLOT_VIEWS + """
-          const v = plots.find(p => p.model.name === 'speed');
-          const f = v.frame, s = f.x_scale;
-          return [s.invert(f.bbox.left), s.invert(f.bbox.right),
-                  v.canvas_view.primary.canvas.toDataURL()];""")
-
-    before = speed_state()
-    browser.execute_script("""
-      const heading = Bokeh.documents[0].get_model_by_name('heading');
-      heading.x_range.setv({start: 100, end: 200});""")
-    deadline = time.perf_counter() + 10
-    while time.perf_counter() < deadline:
-        after = speed_state()
-        if abs(after[0] - 100) < 1e-6 and abs(after[1] - 200) < 1e-6 and after[2] != before[2]:
-            break
-        time.sleep(0.1)
-    assert after[:2] == pytest.approx([100, 200], abs=1e-6)
-    assert after[2] != before[2]
-    browser.execute_script("""
-      const heading = Bokeh.documents[0].get_model_by_name('heading');
-      heading.x_range.setv({start: 60, end: 240});""")
+    assert plot_state(browser, "paper_heading")[:2] == pytest.approx([60, 240], abs=1e-6)
     assert console_errors(browser) == []
+    browser.execute_script("window.scrollTo(0, 0)")
     full_page_screenshot(browser, screenshot_dir() / "report.png")
 
 
