@@ -11,7 +11,7 @@ from typing import Dict, List, Optional
 
 import numpy as np
 from bokeh.layouts import column
-from bokeh.models import (BoxAnnotation, ColumnDataSource, FactorRange, HoverTool, LinearAxis,
+from bokeh.models import (ColumnDataSource, FactorRange, HoverTool, LinearAxis,
                           Range1d, Span)
 from bokeh.plotting import figure
 
@@ -69,9 +69,12 @@ class Builder:
                      active_drag="xpan", toolbar_location="above",
                      x_axis_label="t (s since the first grid step)", y_axis_label=y_label,
                      output_backend="canvas", min_border_left=LEFT_BORDER, min_border_right=80)
-        for start, end in self.dropouts:
-            fig.add_layout(BoxAnnotation(left=start, right=end, fill_color="#ff0000",
-                                         fill_alpha=0.08, line_alpha=0))
+        if self.dropouts:
+            # One glyph of strips, not an annotation per drop-out: a day's log has ~80 of
+            # them on 13 plots, and 1,048 annotations tripled the page's drawing time.
+            starts, ends = zip(*self.dropouts)
+            fig.vstrip(x0=list(starts), x1=list(ends), fill_color="#ff0000", fill_alpha=0.08,
+                       line_alpha=0, level="underlay", name="gps_dropouts")
         self.time_figures.append(fig)
         return fig
 
@@ -267,10 +270,11 @@ class Builder:
             keep = stride_indices(len(x), SCATTER_POINTS)
             fig.scatter(x[keep], y[keep], marker=marker, size=9, line_width=2, color=colour,
                         fill_alpha=0.3, legend_label=label)
-        for index, (start, end) in enumerate(self.dropouts):
-            inside = (self.t >= start) & (self.t <= end)
-            fig.line(east[inside], north[inside], color="#d62728", line_width=5, alpha=0.5,
-                     legend_label="GPS drop-out (smoothed across)")
+        if self.dropouts:  # one glyph for all of them (a day's log has ~80)
+            inside = [(self.t >= start) & (self.t <= end) for start, end in self.dropouts]
+            fig.multi_line([east[i] for i in inside], [north[i] for i in inside],
+                           color="#d62728", line_width=5, alpha=0.5,
+                           legend_label="GPS drop-out (smoothed across)")
 
     def heading(self):
         r = self.r

@@ -275,8 +275,7 @@ DRAW_ON_DEMAND = """
     return observed && Object.values(state).every(s => s === "drawn" || s === "failed") &&
            Bokeh.documents.every(d => d.is_idle);
   }
-  window.jaiaReport = {state, idle, drawAll, draw: key =>
-    draw(document.getElementById("section-" + key))};
+  window.jaiaReport = {state, idle, drawAll};
   if (!("IntersectionObserver" in window)) { observed = true; drawAll(); return; }
   const observer = new IntersectionObserver(entries => {
     for (const entry of entries)
@@ -284,7 +283,6 @@ DRAW_ON_DEMAND = """
     observed = true;
   }, {rootMargin: LOOKAHEAD});
   sections.forEach(s => observer.observe(s));
-  window.addEventListener("beforeprint", drawAll);
 })();
 """
 

@@ -20,10 +20,12 @@ from jaia_aie import batch
 
 pytest.importorskip("bokeh")
 
+from bokeh.models import Plot  # noqa: E402
 from conftest import DATA  # noqa: E402
 from jaia_aie_report import ReportError, write_report  # noqa: E402
 from jaia_aie_report._data import (STATUS_BITS, chi_square_quantile,  # noqa: E402
                                    minmax_indices, read_replay, status_runs)
+from jaia_aie_report._figures import build  # noqa: E402
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -153,7 +155,23 @@ def test_marks_dropouts_and_resets(lake, tmp_path):
     page = write_report(target).read_text(encoding="utf-8")
     assert "GPS drop-out (smoothed across)" in page and "GPS reset" in page
     assert "nav: gps_reset" in page  # its row of the status timeline
-    assert page.count('"name":"BoxAnnotation"') >= 13  # shaded on every time plot
+    # Shaded on every time plot (all but the status timeline): one strip glyph each, over the
+    # stretch without fixes (to a grid step at each end: the strip spans the steps without one).
+    step = json.loads((lake / "summary.json").read_text())["grid"]["step_s"]
+    roots = build(read_replay(target))
+    # On the track, the smoothed stretch across it: one line of the 30 s's grid steps.
+    [across] = [r for r in roots["track"].renderers if r.glyph.__class__.__name__ == "MultiLine"]
+    [xs] = across.data_source.data["xs"]
+    assert abs(len(xs) - 30 / step) <= 2
+    plots = [f for root in roots.values()
+             for f in root.select({"type": Plot}) if f.x_range.name == "time"]
+    assert len(plots) >= 12
+    for fig in plots:
+        strips = fig.select({"name": "gps_dropouts"})
+        assert len(strips) == (0 if fig.name == "status" else 1), fig.name
+        for strip in strips:
+            assert list(strip.data_source.data["x0"]) == pytest.approx([100], abs=step)
+            assert list(strip.data_source.data["x1"]) == pytest.approx([130], abs=step)
 
 
 def test_python_functions(lake, tmp_path):
