@@ -5,9 +5,12 @@ in a 1400 x 1000 window and prints, per load, the wall time until the first view
 sections the page drew at open, their documents idle; any other Bokeh page: its documents idle)
 and the CPU time the browser's processes used over it; with --rest, also the time to draw every
 other section after that (what scrolling through the whole page costs); then the medians, the
-page's size, the plots drawn at open and in all, and the machine's load average.
+page's size, the plots drawn at open and in all, and the machine's load average. With --zoom,
+at the end (every section drawn, the window at the navigation section) ten zooms of the time
+axis, each until the browser has drawn two frames after it: the wall and CPU time per zoom,
+what panning and zooming feel like.
 
-Usage: scripts/report_timing.py REPORT.html [--loads N] [--rest]   (needs selenium: test extra)
+Usage: scripts/report_timing.py REPORT.html [--loads N] [--rest] [--zoom]   (needs selenium)
 """
 import argparse
 import os
@@ -96,6 +99,35 @@ def load_once(browser, page: pathlib.Path, rest: bool):
     return first, opened, wait_drawn(browser, page, start, cpu_before)
 
 
+#: Ten zooms in and out of the time axis (any section's: the page keeps them in step), each
+#: resolved after two animation frames, by when BokehJS has painted what the zoom changed.
+ZOOMS = """
+const done = arguments[arguments.length - 1];
+const range = Bokeh.documents.map(d => d.get_model_by_name("time")).find(r => r != null);
+const [a, b] = [range.start, range.end];
+let i = 0;
+function step() {
+  if (i === 10) { range.setv({start: a, end: b}); done(true); return; }
+  const width = (b - a) * (i % 2 ? 0.9 : 0.2), start = a + (b - a - width) * i / 10;
+  range.setv({start, end: start + width});
+  i += 1;
+  requestAnimationFrame(() => requestAnimationFrame(step));
+}
+step();
+"""
+
+
+def zoom_cost(browser):
+    """(wall, CPU) per zoom with every section drawn."""
+    browser.set_script_timeout(TIMEOUT_S)
+    # In view, as a reader zooms (a report redraws the sections in view at once).
+    browser.execute_script("document.getElementById('section-navigation')?.scrollIntoView()")
+    time.sleep(1.0)
+    cpu_before, start = renderer_cpu_s(browser), time.perf_counter()
+    browser.execute_async_script(ZOOMS)
+    return (time.perf_counter() - start) / 10, (renderer_cpu_s(browser) - cpu_before) / 10
+
+
 def plot_count(browser) -> int:
     return browser.execute_script(
         "return Bokeh.documents.flatMap(d => [...d.all_models])"
@@ -108,6 +140,8 @@ def main():
     parser.add_argument("--loads", type=int, default=7)
     parser.add_argument("--rest", action="store_true",
                         help="after the first view, draw every other section and time that too")
+    parser.add_argument("--zoom", action="store_true",
+                        help="at the end, time ten zooms of the time axis (every section drawn)")
     args = parser.parse_args()
     page = args.page.resolve()
     if not page.is_file():
@@ -127,6 +161,7 @@ def main():
         browser.execute_script("if (window.jaiaReport) jaiaReport.drawAll();")
         wait_drawn(browser, page, time.perf_counter(), 0.0)
         plots = plot_count(browser)
+        zoom = zoom_cost(browser) if args.zoom else None
     finally:
         browser.quit()
 
@@ -139,6 +174,8 @@ def main():
           + (f"; the rest: {median(rests, 0):.2f} s wall, {median(rests, 1):.2f} s CPU"
              if rests else "")
           + f"; load average {' '.join(f'{v:.1f}' for v in os.getloadavg())}")
+    if zoom:
+        print(f"a zoom with every section drawn: {zoom[0]:.2f} s wall, {zoom[1]:.2f} s CPU")
 
 
 if __name__ == "__main__":

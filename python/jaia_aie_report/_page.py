@@ -232,21 +232,28 @@ def render(replay: Replay) -> str:
 
 #: Draws each section (a Bokeh document of its own) when it comes within LOOKAHEAD of the view,
 #: and keeps the sections' time ranges (each named "time") in step: a pan or zoom in one section
-#: is copied to the others, and a section drawn later starts at the current interval. A
-#: browser test drives it (python/tests/test_report_browser.py); window.jaiaReport is its
-#: handle: idle() (every section asked for is drawn and its document idle), drawAll(), state.
+#: is copied at once to the others in view, and to any other when it comes into view (redrawing
+#: plots nobody sees made each zoom cost every plot of the page); a section drawn later starts
+#: at the current interval. A browser test drives it (python/tests/test_report_browser.py);
+#: window.jaiaReport is its handle: idle() (every section asked for drawn, its document idle),
+#: drawAll(), state.
 DRAW_ON_DEMAND = """
 (function () {
   const LOOKAHEAD = "0px 0px 300px 0px";
-  const state = {}, ranges = [];
+  const state = {}, ranges = {}, inView = new Set();
   let interval = null, copying = false, observed = false;
+  function show(key) {  // the section's range set to the current interval
+    const range = ranges[key];
+    if (range == null || interval == null ||
+        (range.start === interval[0] && range.end === interval[1])) return;
+    copying = true;
+    range.setv({start: interval[0], end: interval[1]});
+    copying = false;
+  }
   function follow(range) {
     if (copying) return;
-    copying = true;
     interval = [range.start, range.end];
-    for (const other of ranges)
-      if (other !== range) other.setv({start: range.start, end: range.end});
-    copying = false;
+    for (const key of inView) show(key);
   }
   async function draw(element) {
     const key = element.dataset.section;
@@ -258,8 +265,8 @@ DRAW_ON_DEMAND = """
       const doc = Bokeh.documents.find(d => d.get_model_by_id(item.root_id) != null);
       const range = doc.get_model_by_name("time");
       if (range != null) {
-        if (interval != null) range.setv({start: interval[0], end: interval[1]});
-        ranges.push(range);
+        ranges[key] = range;
+        show(key);
         range.connect(range.change, () => follow(range));
       }
       element.style.minHeight = "";
@@ -276,10 +283,19 @@ DRAW_ON_DEMAND = """
            Bokeh.documents.every(d => d.is_idle);
   }
   window.jaiaReport = {state, idle, drawAll};
-  if (!("IntersectionObserver" in window)) { observed = true; drawAll(); return; }
+  if (!("IntersectionObserver" in window)) {
+    observed = true;
+    sections.forEach(s => inView.add(s.dataset.section));
+    drawAll();
+    return;
+  }
   const observer = new IntersectionObserver(entries => {
-    for (const entry of entries)
-      if (entry.isIntersecting) { observer.unobserve(entry.target); draw(entry.target); }
+    for (const entry of entries) {
+      const key = entry.target.dataset.section;
+      if (!entry.isIntersecting) { inView.delete(key); continue; }
+      inView.add(key);
+      if (state[key]) show(key); else draw(entry.target);
+    }
     observed = true;
   }, {rootMargin: LOOKAHEAD});
   sections.forEach(s => observer.observe(s));

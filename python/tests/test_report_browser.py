@@ -2,7 +2,8 @@
 chromedriver (nothing downloaded). The shipped sample's report and a fleet page load with no
 console error and nothing fetched; the report draws its first section at open and each other one
 when scrolled to, every plot on a canvas of non-zero size; zooming one time axis redraws the
-others, in its section and in the others (drawn before or after the zoom); screenshots are
+others, in its section and in the others (drawn before or after the zoom, out of view when it
+happened); screenshots are
 written for a person to look at ($JAIA_AIE_SCREENSHOT_DIR, default build/report-screenshots).
 
 Without chromium the test skips, except in CI ($CI set), where scripts/common.sh installs it."""
@@ -194,6 +195,10 @@ def test_report_draws_on_demand_and_zoom_is_linked(browser, pages):
     assert plot_state(browser, "status")[:2] == pytest.approx([100, 200], abs=1e-6)
     before = plot_state(browser, "heading")[2]
     zoom(browser, "status", 60, 240)
+    # The heading's section, out of view (the inputs' lie between), follows when scrolled to.
+    assert browser.execute_script(PLOT_VIEWS + "const r = model('heading').x_range;"
+                                  "return [r.start, r.end];") == [100, 200]
+    scroll_to(browser, report, "navigation")
     wait_redrawn(browser, "heading", 60, 240, before)
 
     # Every section, scrolled to, draws every plot on a canvas of non-zero size.
