@@ -214,8 +214,9 @@ def render(replay: Replay) -> str:
     for key, title, note in SECTIONS:
         if key in items:
             # The section's document, parsed and drawn only when it comes into view
-            # (DRAW_ON_DEMAND); until then its place is kept at the height it will have.
-            data = json.dumps(items[key], separators=(",", ":")).replace("</", "<\\/")
+            # (DRAW_ON_DEMAND); until then its place is kept at the height it will have. No "<"
+            # in a script element's text ("</script>" or "<!--" in a title would derail it).
+            data = json.dumps(items[key], separators=(",", ":")).replace("<", "\\u003c")
             body.append(f"<h2>{esc(title)}</h2><p class=note>{esc(note)}</p>"
                         f'<div class="section" id="section-{key}" data-section="{key}" '
                         f'style="min-height: {drawn_height(roots[key])}px"></div>'
