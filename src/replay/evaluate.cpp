@@ -6,6 +6,7 @@
 #include "common/errors.hpp"
 #include "log/schema.hpp"
 #include "replay/forward_pass.hpp"
+#include "replay/navigation_track.hpp"
 #include "replay/replay.hpp"
 
 namespace jaia_aie {

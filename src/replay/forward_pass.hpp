@@ -5,6 +5,7 @@
 // replay/navigation_thread.hpp), then the smoother's backward pass. An observer sees each grid
 // step as it is computed and, after the log, each smoothed navigation record in grid order.
 // Several lanes may share one read (evaluate --compare-measurements: one per surge measurement).
+// A log read once and held in memory (RecordedLog: tune's) runs through the same lanes again.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -14,10 +15,20 @@
 #include "config/config.hpp"
 #include "log/grid_step.hpp"
 #include "log/log_reader.hpp"
-#include "replay/navigation_track.hpp"
+#include "log/log_sample.hpp"
 #include "replay/pipeline.hpp"
 
 namespace jaia_aie {
+
+class NavigationTrack;       // replay/navigation_track.hpp
+struct NavigationEstimates;  // replay/navigation_track.hpp
+
+/// A log read once into memory: its grid steps and raw samples, each in time order.
+struct RecordedLog {
+  LogSummary summary;
+  std::vector<GridStep> steps;
+  std::vector<LogSample> samples;
+};
 
 struct ForwardPassOptions {
   /// One lane per entry, each with its own increment filters and navigation filter: the surge
@@ -27,6 +38,9 @@ struct ForwardPassOptions {
   bool geodetic = true;  ///< latitude and longitude of the navigation estimates
   /// Keep every forward record for navigation_samples.csv (NavigationTrack::keep_every_sample).
   bool every_sample = false;
+  /// Each lane's navigation filter and smoother. Without: the increment filters alone, and no
+  /// on_smoothed (tune, which runs the navigation filter itself on the samples it keeps).
+  bool navigation = true;
   bool warnings = true;   ///< the reader's warnings on stderr
   bool progress = false;  ///< the reader's progress on stderr
 };
@@ -36,6 +50,9 @@ class ForwardPassObserver {
   virtual ~ForwardPassObserver() = default;
   /// Once the log's header is understood, before any step; may throw InputError to refuse it.
   virtual void on_header(const LogSummary& /*log*/) {}
+  /// Each raw sample as read, in time order, before any lane's navigation filter sees it;
+  /// false hides it from them (evaluate --withhold hides the fixes it scores).
+  virtual bool on_sample(const LogSample& /*sample*/) { return true; }
   /// Each grid step of each lane, once its increment filters ran (their state in `pipeline`).
   virtual void on_step(std::size_t /*lane*/, const GridStep& /*g*/, const StepEstimates& /*e*/,
                        const ReplayPipeline& /*pipeline*/) {}
@@ -56,15 +73,21 @@ class ForwardPass {
   /// Reads `log_path` ("-" = standard input) once through every lane, calling `observer`;
   /// throws InputError on bad input. Returns the reader's summary of the log.
   const LogSummary& run(const std::string& log_path, ForwardPassObserver& observer);
+  /// As above over a recorded log: each sample handed on before the first grid step at or after
+  /// its time (as the reader hands them on), the rest after the last step.
+  const LogSummary& run(const RecordedLog& log, ForwardPassObserver& observer);
 
   std::size_t lanes() const { return pipelines_.size(); }
   const ReplayPipeline& pipeline(std::size_t lane = 0) const { return *pipelines_.at(lane); }
-  /// After run(): the lane's navigation filter, its smoother run and every record read out.
+  /// After run() with options.navigation: the lane's navigation filter, its smoother run and
+  /// every record read out.
   NavigationTrack& navigation(std::size_t lane = 0) { return *navigation_.at(lane); }
   const NavigationTrack& navigation(std::size_t lane = 0) const { return *navigation_.at(lane); }
   const LogSummary& log() const { return log_; }
 
  private:
+  class Streams;  // one run's wiring of the two streams through the lanes
+
   Config config_;
   Config read_config_;  ///< config_, read as "sog" when a lane needs the speed over ground
   ForwardPassOptions options_;

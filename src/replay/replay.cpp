@@ -14,6 +14,7 @@
 #include "common/json_text.hpp"
 #include "replay/estimate_columns.hpp"
 #include "replay/forward_pass.hpp"
+#include "replay/navigation_track.hpp"
 #include "replay/results_order.hpp"
 #include "replay/writer.hpp"
 

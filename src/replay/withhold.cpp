@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -11,9 +12,8 @@
 #include "common/number_format.hpp"
 #include "jaia_aie/nan.hpp"
 #include "replay/evaluation.hpp"
+#include "replay/forward_pass.hpp"
 #include "replay/navigation_track.hpp"
-#include "replay/pipeline.hpp"
-#include "replay/replay.hpp"
 
 namespace jaia_aie {
 
@@ -80,55 +80,74 @@ class Correlation {
   double sx_ = 0.0, sy_ = 0.0, sxx_ = 0.0, syy_ = 0.0, sxy_ = 0.0;
 };
 
+/// The fix `sample` is, if it is one (the one reading of LogSample's fields here).
+std::optional<Fix> fix_of(const LogSample& sample) {
+  if (sample.kind != LogSample::kFix) return std::nullopt;
+  return Fix{sample.t_s, sample.a, sample.b};
+}
+
+/// Withhold's view of the forward pass: the fixes in the blocks hidden from the navigation
+/// filter and kept to score it by; each step's input estimates against the commands; the
+/// forward and smoothed positions on the grid.
+class WithheldBlocks : public ForwardPassObserver {
+ public:
+  WithheldBlocks(double block_s, double period_s) : block_s_(block_s), period_s_(period_s) {}
+
+  bool on_sample(const LogSample& sample) override {
+    const std::optional<Fix> fix = fix_of(sample);
+    if (!fix) return true;
+    const bool hide = hidden(fix->t);
+    (hide ? withheld : fused).push_back(*fix);
+    return !hide;
+  }
+  void on_step(std::size_t /*lane*/, const GridStep& g, const StepEstimates& e,
+               const ReplayPipeline& /*pipeline*/) override {
+    grid_t.push_back(g.t_s);
+    has_throttle = has_throttle || std::isfinite(g.throttle_pct);
+    has_rudder = has_rudder || std::isfinite(g.rudder_pct);
+    correlation[0].add(e.surge.input[kAie], g.throttle_pct);
+    correlation[1].add(e.surge.input[kAugkf], g.throttle_pct);
+    correlation[2].add(e.heading.input[kAie], g.rudder_pct);
+    correlation[3].add(e.heading.input[kAugkf], g.rudder_pct);
+  }
+  void on_smoothed(std::size_t /*lane*/, std::int64_t k, const NavigationEstimates& nav) override {
+    const double t = grid_t[static_cast<std::size_t>(k)];
+    forward.push_back(position_of(t, nav.nav));
+    smoothed.push_back(position_of(t, nav.smooth));
+  }
+
+  std::vector<Fix> withheld, fused;
+  std::vector<Position> forward, smoothed;
+  std::vector<double> grid_t;
+  /// Per input estimate (surge AIE, surge augmented KF, heading AIE, heading augmented KF).
+  std::array<Correlation, 4> correlation;
+  bool has_throttle = false, has_rudder = false;
+
+ private:
+  /// A fix at t (grid clock) is hidden in [n P − B, n P) for n = 1, 2, ...
+  bool hidden(double t) const { return t > 0.0 && std::fmod(t, period_s_) >= period_s_ - block_s_; }
+
+  double block_s_, period_s_;
+};
+
 }  // namespace
 
 WithholdResult run_withheld_evaluation(const Config& config, const WithholdOptions& options) {
   if (!(options.block_s > 0.0 && options.period_s > options.block_s))
     throw InputError("--withhold: expected 0 < BLOCK_S < PERIOD_S");
-  // A fix at t_s (grid clock) is hidden in [n P − B, n P) for n = 1, 2, ...
-  auto hidden = [&](double t) {
-    return t > 0.0 && std::fmod(t, options.period_s) >= options.period_s - options.block_s;
-  };
-  ReplayPipeline pipeline(config, config.surge.measurement, false);
-  NavigationTrack track(config, false);
-  std::vector<Fix> withheld, fused;
-  std::vector<Position> forward;
-  std::vector<double> grid_t;
-  // Per input estimate (surge AIE, surge augmented KF, heading AIE, heading augmented KF).
-  std::array<Correlation, 4> correlation;
-  bool has_throttle = false, has_rudder = false;
-  LogReadOptions read_options;
-  read_options.warnings = options.warnings;
-  read_options.progress = options.progress;
-  read_options.on_sample = [&](const LogSample& sample) {
-    if (sample.kind == LogSample::kFix) {
-      if (hidden(sample.t_s)) {
-        withheld.push_back({sample.t_s, sample.a, sample.b});
-        return;
-      }
-      fused.push_back({sample.t_s, sample.a, sample.b});
-    }
-    track.add_sample(sample);
-  };
-  const LogSummary summary = read_log_grid(
-      options.log_path, config,
-      [&](const GridStep& g) {
-        const StepEstimates& e = pipeline.step(g);
-        forward.push_back(position_of(g.t_s, track.step(g)));
-        track.hold_inputs(track.inputs(e));
-        grid_t.push_back(g.t_s);
-        has_throttle = has_throttle || std::isfinite(g.throttle_pct);
-        has_rudder = has_rudder || std::isfinite(g.rudder_pct);
-        correlation[0].add(e.surge.input[kAie], g.throttle_pct);
-        correlation[1].add(e.surge.input[kAugkf], g.throttle_pct);
-        correlation[2].add(e.heading.input[kAie], g.rudder_pct);
-        correlation[3].add(e.heading.input[kAugkf], g.rudder_pct);
-      },
-      read_options);
-  track.smooth();
-  std::vector<Position> smoothed;
-  for (std::size_t k = 0; k < grid_t.size(); ++k)
-    smoothed.push_back(position_of(grid_t[k], track.next_smoothed().smooth));
+  ForwardPassOptions pass_options;
+  pass_options.tracks = false;
+  pass_options.geodetic = false;
+  pass_options.warnings = options.warnings;
+  pass_options.progress = options.progress;
+  ForwardPass pass(config, pass_options);
+  WithheldBlocks blocks(options.block_s, options.period_s);
+  const LogSummary& summary = pass.run(options.log_path, blocks);
+  const std::vector<Fix>& withheld = blocks.withheld;
+  const std::vector<Fix>& fused = blocks.fused;
+  const std::vector<Position>& forward = blocks.forward;
+  const std::vector<Position>& smoothed = blocks.smoothed;
+  const auto& correlation = blocks.correlation;
   if (withheld.empty() || forward.empty())
     throw InputError(summary.file + ": no GPS fix falls in a withheld block (" +
                      shortest(options.block_s) + " s of every " + shortest(options.period_s) +
@@ -181,15 +200,15 @@ WithholdResult run_withheld_evaluation(const Config& config, const WithholdOptio
     raw.add(std::hypot(na + w * (nb - na) - north, ea + w * (eb - ea) - east));
   }
   const double n = static_cast<double>(std::max<std::int64_t>(scored, 1));
-  const nlohmann::json navigation = track.summary_json();
+  const nlohmann::json navigation = pass.navigation().summary_json();
   nlohmann::json nis = nlohmann::json::object();
   for (const auto& [sensor, values] : navigation.at("sensors").items())
     nis[sensor] = values.at("mean_nis");
   nlohmann::json commands = nlohmann::json::object();
-  if (has_throttle)
+  if (blocks.has_throttle)
     commands["surge_vs_throttle"] = {{"aie", number_or_null(correlation[0].value())},
                                      {"augkf", number_or_null(correlation[1].value())}};
-  if (has_rudder)
+  if (blocks.has_rudder)
     commands["heading_vs_rudder"] = {{"aie", number_or_null(correlation[2].value())},
                                      {"augkf", number_or_null(correlation[3].value())}};
   WithholdResult result;
@@ -207,7 +226,7 @@ WithholdResult run_withheld_evaluation(const Config& config, const WithholdOptio
                      {"smooth", static_cast<double>(smooth_inside) / n}}}}},
                  {"mean_nis", nis},
                  {"command_correlation", commands},
-                 {"steps", static_cast<std::int64_t>(grid_t.size())}};
+                 {"steps", static_cast<std::int64_t>(blocks.grid_t.size())}};
   std::ostringstream table;
   table.precision(3);
   table << "withheld GPS fixes: " << withheld.size() << " (" << options.block_s << " s of every "
