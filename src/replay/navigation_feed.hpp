@@ -31,6 +31,19 @@ nlohmann::json navigation_noise_json(const NavigationConfig& config,
 /// "command").
 double navigation_input(InputSource source, const StepEstimates::Channel& channel);
 
+/// The inputs the increment filters leave at a grid step, held by the navigation filter until
+/// the next one (NaN: none yet; the previous inputs stay).
+struct NavigationInputs {
+  double surge = 0.0, yaw = 0.0;
+};
+
+/// The inputs of `config`'s sources in `e` (navigation_input of each channel): what replay's
+/// navigation filter and tune's navigation objective hold after a grid step.
+inline NavigationInputs navigation_inputs(const NavigationConfig& config, const StepEstimates& e) {
+  return {navigation_input(config.surge_source, e.surge),
+          navigation_input(config.heading_source, e.heading)};
+}
+
 /// Fuses one raw sample into `filter` with `config`'s sensor variances (a fix projected onto
 /// `plane`), or holds its rudder command, as replay does; kNoMeasurement (a course or speed too
 /// slow to fuse) is cleared.

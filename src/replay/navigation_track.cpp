@@ -194,8 +194,7 @@ const NavigationPoint& NavigationTrack::step(const GridStep& g) {
 }
 
 NavigationInputs NavigationTrack::inputs(const StepEstimates& e) const {
-  return {navigation_input(config_.surge_source, e.surge),
-          navigation_input(config_.heading_source, e.heading)};
+  return navigation_inputs(config_, e);
 }
 
 void NavigationTrack::hold_inputs(const NavigationInputs& inputs) {

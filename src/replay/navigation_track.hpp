@@ -27,12 +27,6 @@
 
 namespace jaia_aie {
 
-/// The inputs the increment filters leave at a grid step, held by the navigation filter until
-/// the next one (NaN: none yet; the previous inputs stay).
-struct NavigationInputs {
-  double surge = 0.0, yaw = 0.0;
-};
-
 /// The navigation estimate at one grid time (angles in degrees, [0, 360); 1σ from the
 /// covariance; lat/lon NaN unless geodetic).
 struct NavigationPoint {

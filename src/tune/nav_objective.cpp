@@ -8,6 +8,7 @@
 #include "jaia_aie/angles.hpp"
 #include "jaia_aie/navigation_filter.hpp"
 #include "replay/navigation_feed.hpp"
+#include "replay/resolved_settings.hpp"
 
 namespace jaia_aie::tune {
 
@@ -29,9 +30,10 @@ const MeasurementGate<double>& gate_of(const Filter& filter, NavigationSensor se
 /// One pass: the filter, the plane and the score being summed.
 class NavigationPass {
  public:
-  NavigationPass(const Config& config, const NavigationSeries& series, const FixHoldout& holdout)
-      : config_(config.navigation),
-        filter_(navigation_settings(config)),
+  NavigationPass(const ResolvedSettings& settings, const NavigationSeries& series,
+                 const FixHoldout& holdout)
+      : config_(settings.navigation_config),
+        filter_(settings.navigation),
         plane_(series.origin_lat_deg, series.origin_lon_deg),
         holdout_(holdout) {}
 
@@ -175,9 +177,11 @@ double gated_log_density(int dimension, double log_det_S, double nis, double gat
 
 NavigationScore score_navigation(const Config& config, const NavigationSeries& series,
                                  const FixHoldout& holdout) {
-  NavigationPass pass(config, series, holdout);
-  // Replay's schedule (NavigationFeed), then the inputs the increment filters computed there.
-  const NavigationFeed feed(config.navigation, pass.settings());
+  // The filter replay's forward pass builds (replay/resolved_settings.hpp), fed on replay's
+  // schedule (NavigationFeed), then the inputs the increment filters computed there.
+  const ResolvedSettings settings = resolve_settings(config);
+  NavigationPass pass(settings, series, holdout);
+  const NavigationFeed feed(settings.navigation_config, pass.settings());
   std::int64_t next = 0;
   for (std::size_t k = 0; k < series.grid_t_s.size() && !pass.diverged(); ++k) {
     next = feed.feed_to(series.grid_t_s[k], series.samples, next, pass);

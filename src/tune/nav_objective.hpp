@@ -1,6 +1,6 @@
 #pragma once
 // The navigation filter's tuning objective (docs/tuning.md, "The navigation filter"): one
-// forward pass of the filter exactly as replay runs it (navigation_settings, fuse_sample, the
+// forward pass of the filter exactly as replay runs it (resolve_settings, NavigationFeed, the
 // inputs held over each grid step), scoring
 //   * every innovation the filter forms (GPS, compass, SOG, COG) by its Gaussian log-density
 //     log N(ν; 0, S), and

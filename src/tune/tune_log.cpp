@@ -10,26 +10,66 @@ namespace jaia_aie::tune {
 
 namespace {
 
+/// Only the increment filters (the navigation filter tune runs itself, on the samples kept), no
+/// reconstructed tracks, no geodetic output.
+ForwardPassOptions increment_filters_only(bool warnings, bool progress) {
+  ForwardPassOptions options;
+  options.navigation = false;
+  options.tracks = false;
+  options.geodetic = false;
+  options.warnings = warnings;
+  options.progress = progress;
+  return options;
+}
+
 void blank_truth(GridStep& g) {
   using grid::kNaN;
   g.true_north_m = g.true_east_m = g.true_heading_rad = g.true_speed_mps = kNaN;
   g.true_thrust_n = g.true_yaw_torque_nm = kNaN;
 }
 
+/// Tune's reading of the forward pass: every raw sample and grid step kept, the truth blanked.
+class LogRecorder : public ForwardPassObserver {
+ public:
+  explicit LogRecorder(TuneLog& log) : log_(log) {}
+  bool on_sample(const LogSample& sample) override {
+    log_.samples.push_back(sample);
+    return true;
+  }
+  void on_step(std::size_t /*lane*/, const GridStep& g, const StepEstimates& /*e*/,
+               const ReplayPipeline& /*pipeline*/) override {
+    log_.steps.push_back(g);
+    blank_truth(log_.steps.back());
+  }
+
+ private:
+  TuneLog& log_;
+};
+
+/// The inputs a navigation filter of `config` holds after each grid step, as replay's does.
+class HeldInputs : public ForwardPassObserver {
+ public:
+  HeldInputs(const NavigationConfig& config, std::vector<std::array<double, 2>>& inputs)
+      : config_(config), inputs_(inputs) {}
+  void on_step(std::size_t /*lane*/, const GridStep& /*g*/, const StepEstimates& e,
+               const ReplayPipeline& /*pipeline*/) override {
+    const NavigationInputs u = navigation_inputs(config_, e);
+    inputs_.push_back({u.surge, u.yaw});
+  }
+
+ private:
+  const NavigationConfig& config_;
+  std::vector<std::array<double, 2>>& inputs_;
+};
+
 }  // namespace
 
 TuneLog load_tune_log(const std::string& path, const Config& config,
                       const LogReadOptions& options) {
   TuneLog log;
-  LogReadOptions read = options;
-  read.on_sample = [&log](const LogSample& sample) { log.samples.push_back(sample); };
-  log.summary = read_log_grid(
-      path, config,
-      [&log](const GridStep& g) {
-        log.steps.push_back(g);
-        blank_truth(log.steps.back());
-      },
-      read);
+  ForwardPass pass(config, increment_filters_only(options.warnings, options.progress));
+  LogRecorder recorder(log);
+  log.summary = pass.run(path, recorder);
   return log;
 }
 
@@ -46,13 +86,10 @@ NavigationSeries navigation_series(const TuneLog& log, const Config& config) {
   }
   const NavigationConfig& n = config.navigation;
   if (n.surge_source == InputSource::kNone && n.heading_source == InputSource::kNone) return series;
-  ReplayPipeline pipeline(config, config.surge.measurement, false);
   series.inputs.reserve(log.steps.size());
-  for (const GridStep& g : log.steps) {
-    const StepEstimates& e = pipeline.step(g);
-    series.inputs.push_back(
-        {navigation_input(n.surge_source, e.surge), navigation_input(n.heading_source, e.heading)});
-  }
+  ForwardPass pass(config, increment_filters_only(false, false));
+  HeldInputs inputs(n, series.inputs);
+  pass.run(log, inputs);
   return series;
 }
 

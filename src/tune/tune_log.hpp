@@ -9,22 +9,21 @@
 #include "log/grid_step.hpp"
 #include "log/log_reader.hpp"
 #include "log/log_sample.hpp"
+#include "replay/forward_pass.hpp"
 #include "tune/nav_objective.hpp"
 #include "tune/objective.hpp"
 
 namespace jaia_aie::tune {
 
-struct TuneLog {
-  LogSummary summary;
-  std::vector<GridStep> steps;     ///< true_* fields NaN
-  std::vector<LogSample> samples;  ///< the raw sensor samples (no truth), in time order
-};
+/// The grid steps (their true_* fields NaN) and the raw sensor samples (no truth), in time order.
+using TuneLog = RecordedLog;
 
-/// Reads `path` with `config`'s step, columns and surge measurement.
+/// Reads `path` through the forward pass of `config` (its step, columns and surge measurement;
+/// the increment filters alone), with `options`' warnings and progress.
 TuneLog load_tune_log(const std::string& path, const Config& config, const LogReadOptions& options);
 
-/// The navigation filter's view of `log`; with a driven input source, the increment filters of
-/// `config` run once over the log (as in replay) for the inputs held over each grid step.
+/// The navigation filter's view of `log`; with a driven input source, the forward pass of
+/// `config`'s increment filters over the recorded log for the inputs held after each grid step.
 NavigationSeries navigation_series(const TuneLog& log, const Config& config);
 
 /// The measured increments of `channel` (surge: `surge_measurement`; heading: Δθ).
