@@ -79,8 +79,7 @@ class ColumnArrays {
 
 nb::dict replay(const std::string& log_path, nb::handle config_object, bool trace, bool warnings) {
   const Config config = to_config(config_object);
-  ColumnArrays arrays(
-      estimate_columns(trace, 2 * config.surge.aie.ne + 1, 2 * config.heading.aie.ne + 1));
+  ColumnArrays arrays(replay_estimate_columns(config, trace));
   ReplayResult result;
   {
     nb::gil_scoped_release release;

@@ -294,9 +294,12 @@ std::string default_output_dir(const std::string& log_path) {
   return (std::filesystem::path(".") / "jaia-aie-out" / (stem.empty() ? "log" : stem)).string();
 }
 
+std::vector<EstimateColumn> replay_estimate_columns(const Config& config, bool trace) {
+  return estimate_columns(trace, 2 * config.surge.aie.ne + 1, 2 * config.heading.aie.ne + 1);
+}
+
 std::string estimates_header(const Config& config, bool trace) {
-  return estimates_header(
-      estimate_columns(trace, 2 * config.surge.aie.ne + 1, 2 * config.heading.aie.ne + 1));
+  return estimates_header(replay_estimate_columns(config, trace));
 }
 
 ReplayResult run_replay(const Config& config, const ReplayOptions& options) {

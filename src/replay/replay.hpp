@@ -39,7 +39,11 @@ struct ReplayResult {
 /// "./jaia-aie-out/<log file name without extension>" ("stdin" for "-").
 std::string default_output_dir(const std::string& log_path);
 
-/// The header of estimates.csv (without the trailing newline); replay/estimate_columns.hpp.
+/// estimates.csv's columns under `config` (with trace, θ's: 2 aie.ne + 1 per channel), the
+/// table replay writes and the Python package's replay fills; replay/estimate_columns.hpp.
+std::vector<EstimateColumn> replay_estimate_columns(const Config& config, bool trace);
+
+/// The header of estimates.csv (without the trailing newline): replay_estimate_columns'.
 std::string estimates_header(const Config& config, bool trace);
 
 /// Runs the replay and writes its files; throws InputError on bad input. No output file
