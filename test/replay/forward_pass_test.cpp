@@ -6,9 +6,11 @@
 
 #include <cstdint>
 #include <cstring>
+#include <fstream>
 #include <string>
 #include <vector>
 
+#include "common/errors.hpp"
 #include "replay/forward_pass.hpp"
 #include "replay/navigation_track.hpp"
 #include "synthetic_log.hpp"
@@ -166,6 +168,34 @@ TEST(ForwardPass, AHiddenSampleIsOneTheNavigationFilterNeverHad) {
   full_pass.run(hidden.log, full);
   ASSERT_EQ(full.forward.size(), hidden.forward.size());
   EXPECT_NE(full.forward, hidden.forward);
+}
+
+TEST(ForwardPass, ACommandTheSettingsNeedAndTheLogLacksIsRefusedByEveryPass) {
+  // With kf.input "command" the known-input KF would run on no command at all: replay, evaluate,
+  // evaluate --withhold and tune (their passes read here) refuse the log by its missing column.
+  const std::string path = ::testing::TempDir() + "forward_pass_no_commands.csv";
+  {
+    std::ofstream out(path);
+    out << "time_s,lat_deg,lon_deg,heading_deg\n";
+    for (int i = 0; i < 50; ++i)
+      out << 0.1 * i << ",42.36," << -71.05 + 1e-6 * i << "," << 90 << "\n";
+  }
+  Config config = default_config();
+  config.surge.kf_input = KfInput::kCommand;
+  for (const bool navigation : {true, false}) {
+    ForwardPassOptions options = quiet();
+    options.navigation = navigation;
+    ForwardPass pass(config, options);
+    Recording observer;
+    try {
+      pass.run(path, observer);
+      ADD_FAILURE() << "expected an InputError";
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string(error.what()).find("has no 'throttle_pct' column"), std::string::npos)
+          << error.what();
+    }
+    EXPECT_TRUE(observer.log.steps.empty());
+  }
 }
 
 }  // namespace
