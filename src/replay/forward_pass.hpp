@@ -1,9 +1,10 @@
 #pragma once
-// The forward pass, the one owner of what replay, evaluate and the Python package run over a
-// log: the reader's two streams (grid steps, raw samples), each grid step through the increment
+// The forward pass, the one owner of what replay, evaluate, tune and the Python package run over
+// a log: the reader's two streams (grid steps, raw samples), each grid step through the increment
 // filters (ReplayPipeline) and the navigation filter (NavigationTrack, on a thread of its own:
-// replay/navigation_thread.hpp), then the smoother's backward pass. An observer sees each grid
-// step as it is computed and, after the log, each smoothed navigation record in grid order.
+// replay/navigation_thread.hpp), then the smoother's backward pass. An observer sees each raw
+// sample (and may hide it from the navigation filter), each grid step as it is computed and,
+// after the log, each smoothed navigation record in grid order.
 // Several lanes may share one read (evaluate --compare-measurements: one per surge measurement).
 // A log read once and held in memory (RecordedLog: tune's) runs through the same lanes again.
 #include <cstddef>
