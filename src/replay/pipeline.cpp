@@ -79,9 +79,7 @@ void ReplayPipeline::run_channel(ChannelFilters& f, double y, double command,
 
 const StepEstimates& ReplayPipeline::step(const GridStep& g) {
   StepEstimates& e = estimates_;
-  const double dS =
-      surge_measurement_ == SurgeMeasurement::kSog ? g.dS_sog_m : g.dS_gps_difference_m;
-  run_channel(surge_, dS, g.throttle_pct, e.surge);
+  run_channel(surge_, surge_increment_m(g, surge_measurement_), g.throttle_pct, e.surge);
   run_channel(heading_, g.dtheta_meas_rad, g.rudder_pct, e.heading);
 
   // Tracks (docs/algorithm.md §5): start at the measured position and heading of step 0 (the

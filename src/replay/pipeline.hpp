@@ -59,6 +59,11 @@ struct StepEstimates {
   Truth truth;
 };
 
+/// The surge increment a filter taking `measurement` sees at `g` (NaN: none): replay's and tune's.
+inline double surge_increment_m(const GridStep& g, SurgeMeasurement measurement) {
+  return measurement == SurgeMeasurement::kSog ? g.dS_sog_m : g.dS_gps_difference_m;
+}
+
 /// With kf.input = "command" the log must have the channel's command column: InputError naming
 /// the log and the column otherwise (call once the header is read).
 void check_command_columns(const Config& config, const LogSummary& log);

@@ -98,9 +98,8 @@ ChannelSeries channel_series(const TuneLog& log, Channel channel,
   ChannelSeries series;
   series.measured.reserve(log.steps.size());
   for (const GridStep& g : log.steps) {
-    const double dS =
-        surge_measurement == SurgeMeasurement::kSog ? g.dS_sog_m : g.dS_gps_difference_m;
-    const double y = channel == Channel::kSurge ? dS : g.dtheta_meas_rad;
+    const double y =
+        channel == Channel::kSurge ? surge_increment_m(g, surge_measurement) : g.dtheta_meas_rad;
     series.measured.push_back(y);
     if (std::isfinite(y)) ++series.measurements;
   }
