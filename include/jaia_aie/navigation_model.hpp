@@ -113,7 +113,8 @@ Eigen::Matrix<Scalar, N, N> covariance_times_transition_transposed(const Transit
 }
 
 /// One sub-step of length h with the inputs held: x by the discretised dynamics,
-/// P ← F P Fᵀ + Q h (first-order white-noise discretisation, Q diagonal) and Φ ← F Φ. The GPS
+/// P ← F P Fᵀ + Q h (first-order white-noise discretisation; Q diagonal but for the currents'
+/// sway block) and Φ ← F Φ. The GPS
 /// bias is discretised exactly: b ← e b, Q_b = σ² (1 − e²), e = e^(−h/τ). yaw_noise is the yaw
 /// rate's intensity q_r for this sub-step (scheduled_yaw_noise).
 template <class Scalar, int N>
@@ -147,8 +148,13 @@ void navigation_substep(const NavigationSettings<Scalar>& settings, const Scalar
   P(kNavHeading, kNavHeading) += settings.heading_noise * h;
   P(kNavSpeed, kNavSpeed) += settings.speed.process_noise * h;
   P(kNavYawRate, kNavYawRate) += yaw_noise * h;
-  P(kNavCurrentNorth, kNavCurrentNorth) += settings.current_noise * h;
-  P(kNavCurrentEast, kNavCurrentEast) += settings.current_noise * h;
+  // The sway acceleration across the mid-step heading, n = (−s, c), enters through the
+  // currents: Q_c = q_c I + q_v n nᵀ.
+  const Scalar sway = settings.sway_noise * h;
+  P(kNavCurrentNorth, kNavCurrentNorth) += settings.current_noise * h + sway * s * s;
+  P(kNavCurrentEast, kNavCurrentEast) += settings.current_noise * h + sway * c * c;
+  P(kNavCurrentNorth, kNavCurrentEast) -= sway * s * c;
+  P(kNavCurrentEast, kNavCurrentNorth) -= sway * s * c;
   if (settings.gps_bias) {
     const Scalar bias_noise =
         settings.gps_bias_sd * settings.gps_bias_sd * (Scalar(1) - bias_decay * bias_decay);

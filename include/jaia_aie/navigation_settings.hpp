@@ -92,6 +92,10 @@ struct NavigationSettings {
   YawNoiseSchedule<Scalar> yaw_noise_schedule;  ///< yaw.process_noise scheduled by the command
   Scalar heading_noise{};                       ///< q_ψ [rad²/s]
   Scalar current_noise{};                       ///< q_c per axis [m²/s³] (random walk)
+  /// q_v [m²/s³]: white acceleration of the ground velocity across the heading (sway, leeway,
+  /// waves), added to the current states along (−sin ψ, cos ψ); the current is then "the ground
+  /// velocity not along the heading" (docs/navigation.md, "Sway noise").
+  Scalar sway_noise{};
   Scalar compass_bias_noise{};  ///< q_b [rad²/s] (random walk; with compass_bias only)
   /// The fix is position + b_gps + white noise, b_gps per axis a first-order Gauss–Markov
   /// process b' = −b / τ + w of stationary std gps_bias_sd (off: the fix is position + white).
@@ -143,8 +147,12 @@ NavigationSettings<Scalar> default_navigation_settings(InputSource source = kDef
   // 0.43 ≈ 0.24 at c₁ = 100 %. With the rudder centred q₀ covers what no command explains (a wave,
   // a gust): 0.045 rad/s² over 1 s, 0.002 (docs/navigation.md, "The yaw-rate noise schedule").
   s.yaw_noise_schedule = {!driven, Scalar(0.002), Scalar(0.24), Scalar(100.0)};
-  s.heading_noise = Scalar(1e-6);       // 0.06°/√s: keeps P positive definite when r ≈ 0
-  s.current_noise = Scalar(2.5e-5);     // 0.05 m/s over 100 s
+  s.heading_noise = Scalar(1e-6);    // 0.06°/√s: keeps P positive definite when r ≈ 0
+  s.current_noise = Scalar(2.5e-5);  // 0.05 m/s over 100 s
+  // Sway noise off: through the currents it frees the velocity across the heading (RTK fixes
+  // no longer gated on a real boat) but blurs U from the current, so a drifting boat's U
+  // wanders (docs/navigation.md, "Sway noise"). 0.02 is the measured opt-in value.
+  s.sway_noise = Scalar(0);
   s.compass_bias_noise = Scalar(5e-7);  // 1° over 10 min
   // A u-blox NEO-M8's 2.5 m CEP split as the simulator documents it (docs/simulator.md, "GPS"):
   // white 2.23 m² per axis, correlated σ 1.5 m with τ 120 s (docs/navigation.md, "Defaults").
@@ -212,10 +220,10 @@ Validation validate_navigation_settings(const NavigationSettings<Scalar>& s) noe
                     : "navigation: 'yaw.process_noise' must be finite and >= 0"};
   }
   if (!non_negative(s.heading_noise) || !non_negative(s.current_noise) ||
-      !non_negative(s.compass_bias_noise))
+      !non_negative(s.sway_noise) || !non_negative(s.compass_bias_noise))
     return {
-        "navigation: 'heading_noise', 'current_noise' and 'compass_bias_noise' must be "
-        "finite and >= 0"};
+        "navigation: 'heading_noise', 'current_noise', 'sway_noise' and 'compass_bias_noise' "
+        "must be finite and >= 0"};
   const YawNoiseSchedule<Scalar>& schedule = s.yaw_noise_schedule;
   if (schedule.enabled &&
       (!non_negative(schedule.quiet_noise) || !non_negative(schedule.full_noise) ||

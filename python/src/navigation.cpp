@@ -100,6 +100,7 @@ Settings make_settings(const std::string& input_source, nb::handle overrides) {
       {"yaw", channel(s.yaw)},
       {"heading_noise", number(s.heading_noise)},
       {"current_noise", number(s.current_noise)},
+      {"sway_noise", number(s.sway_noise)},
       {"compass_bias_noise", number(s.compass_bias_noise)},
       {"gps_bias", boolean(s.gps_bias)},
       {"gps_bias_sd", number(s.gps_bias_sd)},

@@ -148,9 +148,9 @@ struct NavigationConfig {
   /// "The heading goals").
   double crab_sd_deg = 0.0;
   /// The filter's process noise ("process_noise": speed.process_noise, yaw.process_noise,
-  /// heading_noise, current_noise of NavigationSettings); unset (null) = the library's default
-  /// for the input source. `jaia-aie tune --channels nav` sets them (docs/tuning.md).
-  std::optional<double> speed_noise, yaw_noise, heading_noise, current_noise;
+  /// heading_noise, current_noise, sway_noise of NavigationSettings); unset (null) = the library's
+  /// default for the input source. `jaia-aie tune --channels nav` sets them (docs/tuning.md).
+  std::optional<double> speed_noise, yaw_noise, heading_noise, current_noise, sway_noise;
   /// The yaw-rate noise scheduled by the rudder command (YawNoiseSchedule; "yaw_noise_schedule":
   /// enabled, quiet_noise, full_noise, full_command_pct). Unset (null) = the library's values,
   /// and enabled for the kinematic yaw rate (input_source.heading "none") only, the source they

@@ -206,6 +206,9 @@ const Parameters<NavigationConfig>& navigation_config_parameters() {
        "q_ψ, the heading's; as above"},
       {"process_noise.current", &NavigationConfig::current_noise, rule::non_negative(), "m²/s³",
        "q_c, the current's; as above"},
+      {"process_noise.sway", &NavigationConfig::sway_noise, rule::non_negative(), "m²/s³",
+       "q_v, the ground velocity's white acceleration across the heading (sway, leeway, waves), "
+       "taken up by the current states (docs/navigation.md, \"Sway noise\"); as above"},
       {"yaw_noise_schedule.enabled", &NavigationConfig::yaw_schedule, kNoRule, "",
        "the yaw rate's process noise follows the rudder command (`rudder_pct`): q_r(c) = q₀ + (q₁ "
        "− q₀) · min(1, (c / c₁)²) (docs/navigation.md, \"The yaw-rate noise schedule\"). `null`: "

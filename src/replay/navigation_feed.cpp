@@ -22,6 +22,7 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   if (n.yaw_noise) s.yaw.process_noise = *n.yaw_noise;
   if (n.heading_noise) s.heading_noise = *n.heading_noise;
   if (n.current_noise) s.current_noise = *n.current_noise;
+  if (n.sway_noise) s.sway_noise = *n.sway_noise;
   s.gps_bias = n.gps_bias;
   s.gps_bias_sd = n.gps_bias_sd_m;
   s.gps_bias_time_constant = n.gps_bias_time_constant_s;
@@ -47,7 +48,8 @@ nlohmann::json navigation_noise_json(const NavigationConfig& config,
            {{"speed", s.speed.process_noise},
             {"yaw", s.yaw.process_noise},
             {"heading", s.heading_noise},
-            {"current", s.current_noise}}},
+            {"current", s.current_noise},
+            {"sway", s.sway_noise}}},
           {"yaw_noise_schedule",
            {{"enabled", s.yaw_noise_schedule.enabled},
             {"quiet_noise", s.yaw_noise_schedule.quiet_noise},

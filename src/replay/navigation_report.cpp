@@ -35,10 +35,11 @@ nlohmann::json NavigationTrack::summary_json() const {
         {"reset", counts.resets},
         {"skipped", counts.skipped},
         {"innovation_rms", number_or_null(statistics.innovation.rms())},
-        {"mean_nis",
+        {"mean_nis",  // of the updates the gate accepted (docs/navigation.md)
          statistics.nis_count == 0
              ? nlohmann::json(nullptr)
-             : nlohmann::json(statistics.nis_sum / static_cast<double>(statistics.nis_count))}};
+             : nlohmann::json(statistics.nis_sum / static_cast<double>(statistics.nis_count))},
+        {"nis_updates", statistics.nis_count}};
   }
   nlohmann::json smoother = nlohmann::json::object();
   for (const auto& [bit, name] : kStatusBitNames)
@@ -70,6 +71,11 @@ namespace {
 /// independent values than samples: the bounds are the 0.1 % and 99.9 % quantiles of
 /// χ²(10)/10, the mean of 10 independent values per degree of freedom.
 constexpr double kMeanNisLow = 0.148, kMeanNisHigh = 2.96;
+/// The gates are 99.9 % quantiles: a consistent filter rejects 0.1 % of its innovations, a
+/// receiver's outliers add a few tenths of a percent (the simulator's 0.2 %). Ten times the
+/// gate's share, and at least 10 rejections (a short log's few), is a model that does not fit.
+constexpr double kRejectedShareHigh = 0.01;
+constexpr long long kRejectedCountHigh = 10;
 constexpr int kSensorDegreesOfFreedom[kNavigationSensors] = {2, 1, 1, 1, 2};
 
 }  // namespace
@@ -86,13 +92,25 @@ std::vector<std::string> NavigationTrack::warnings() const {
     out.emplace_back(line);
   }
   for (int i = 0; i < kNavigationSensors; ++i) {
+    const NavigationSensorCounts& counts = filter_.counts(static_cast<NavigationSensor>(i));
+    const long long tested = counts.fused + counts.rejected;
+    if (counts.rejected >= kRejectedCountHigh &&
+        static_cast<double>(counts.rejected) > kRejectedShareHigh * static_cast<double>(tested)) {
+      std::snprintf(line, sizeof line,
+                    "navigation %s: %lld of %lld updates rejected by the gate (%.1f %%, over "
+                    "%.0f %%): the filter's model or noise does not fit this log",
+                    kNavigationSensorNames[i], counts.rejected, tested,
+                    100.0 * static_cast<double>(counts.rejected) / static_cast<double>(tested),
+                    100.0 * kRejectedShareHigh);
+      out.emplace_back(line);
+    }
     const SensorStatistics& s = statistics_[static_cast<std::size_t>(i)];
     if (s.nis_count == 0) continue;
     const double mean = s.nis_sum / static_cast<double>(s.nis_count) / kSensorDegreesOfFreedom[i];
     if (mean >= kMeanNisLow && mean <= kMeanNisHigh) continue;
     std::snprintf(line, sizeof line,
-                  "navigation %s: mean NIS per degree of freedom %.3g, outside [%.3g, %.3g]: its "
-                  "noise (or the model) does not fit this log",
+                  "navigation %s: mean NIS per degree of freedom %.3g (of the accepted updates), "
+                  "outside [%.3g, %.3g]: its noise (or the model) does not fit this log",
                   kNavigationSensorNames[i], mean, kMeanNisLow, kMeanNisHigh);
     out.emplace_back(line);
   }

@@ -83,16 +83,22 @@ void NavigationTrack::add_record() {
   pending_k_ = -1;
 }
 
-void NavigationTrack::note(NavigationSensor sensor, long long before, double scale) {
+void NavigationTrack::note(NavigationSensor sensor, const NavigationSensorCounts& before,
+                           double scale) {
   const NavigationSensorCounts& counts = filter_.counts(sensor);
-  if (counts.fused + counts.rejected == before) return;  // skipped: no innovation formed
+  if (counts.fused == before.fused && counts.rejected == before.rejected)
+    return;  // skipped: no innovation formed
   SensorStatistics& statistics = statistics_[sensor];
   const auto& innovation = filter_.innovation(sensor);
   statistics.innovation.add(innovation(0) * scale);
   if (sensor == kSensorGps || sensor == kSensorVelocity)
     statistics.innovation.add(innovation(1) * scale);
-  statistics.nis_sum += filter_.nis(sensor);
-  ++statistics.nis_count;
+  // The consistency check (mean NIS) is over the innovations the gate let through; a rejected
+  // one (an outlier's NIS under a centimetre σ is ~10⁶) and a reset's are counted apart.
+  if (counts.rejected == before.rejected && counts.resets == before.resets) {
+    statistics.nis_sum += filter_.nis(sensor);
+    ++statistics.nis_count;
+  }
   if (every_sample_) every_sample_->note_update(filter_, sensor, scale);
 }
 
@@ -105,7 +111,7 @@ void NavigationTrack::fuse(const LogSample& sample) {
     return;
   }
   const NavigationSensor sensor = sensor_of(sample.kind);
-  const long long before = filter_.counts(sensor).fused + filter_.counts(sensor).rejected;
+  const NavigationSensorCounts before = filter_.counts(sensor);
   const Status status = fuse_sample(filter_, config_, *plane_, sample);
   since_grid_.bits |= status.bits;
   since_time_.bits |= status.bits;
@@ -114,8 +120,7 @@ void NavigationTrack::fuse(const LogSample& sample) {
 }
 
 void NavigationTrack::fuse_velocity(const LogSample& sog, const LogSample& cog) {
-  const long long before =
-      filter_.counts(kSensorVelocity).fused + filter_.counts(kSensorVelocity).rejected;
+  const NavigationSensorCounts before = filter_.counts(kSensorVelocity);
   const Status status = fuse_velocity_pair(filter_, config_, sog, cog);
   since_grid_.bits |= status.bits;
   since_time_.bits |= status.bits;

@@ -150,7 +150,9 @@ class NavigationTrack {
   void fuse(const LogSample& sample);
   /// SOG and COG of one epoch as the ground-velocity vector (NavigationConfig::velocity_vector).
   void fuse_velocity(const LogSample& sog, const LogSample& cog);
-  void note(NavigationSensor sensor, long long before, double scale);
+  /// After an update: its innovation into the statistics (and the every-sample rows); the
+  /// mean NIS only when the gate accepted it (`before`: the sensor's counts before it).
+  void note(NavigationSensor sensor, const NavigationSensorCounts& before, double scale);
   /// The point of x and P, its σ with the unestimated compass bias's share σ_b² j jᵀ added.
   NavigationPoint point(const Filter::Vector& x, const Filter::Matrix& P,
                         const BiasSensitivity& j) const;

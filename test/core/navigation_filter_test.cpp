@@ -219,6 +219,22 @@ TEST(NavigationFilter, MatchesDenseReferenceWithVelocityVector) {
   EXPECT_GE(counts[kSensorGps].resets, 1);
 }
 
+// The sway noise (the ground velocity's white acceleration across the heading, through the
+// currents' 2×2 block, off by default) against the dense transcription's Q: a true sway of
+// 0.15 m/s and the velocity vector, the kinematic filter with both biases.
+TEST(NavigationFilter, MatchesDenseReferenceWithSwayNoise) {
+  Faults faults;
+  faults.velocity_vector = true;
+  faults.sway_mps = 0.15;
+  const Scenario s = nav_testing::simulate(17, 300.0, faults, 0.04, 0.01, 2.5e-5);
+  NavigationSettings<double> settings = default_navigation_settings<double>(InputSource::kNone);
+  settings.compass_bias = true;
+  settings.sway_noise = 0.02;
+  SensorCounts counts;
+  expect_matches_dense(s, settings, counts);
+  EXPECT_GT(counts[kSensorVelocity].fused, 250);  // 1 Hz over 300 s
+}
+
 // A filter started spinning at 4 rad/s (beyond max_yaw_rate, 2.88 rad/s) diverges at its
 // first prediction; both implementations restart ψ and r the same way, fuse the next compass
 // reading ungated and then agree on the rest of the run (the recovery is part of the model).

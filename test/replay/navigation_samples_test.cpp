@@ -428,23 +428,31 @@ TEST(Replay, EverySampleFileIsOfTheSetOnlyWithTheFlag) {
   for (const char* sensor : kNavigationSensorNames) {
     const auto nis =
         static_cast<std::size_t>(column_index(samples[0], std::string("nis_") + sensor));
+    const auto gate =
+        static_cast<std::size_t>(column_index(samples[0], std::string("gate_") + sensor));
+    // The mean NIS is over the updates the gate accepted (NIS <= gate; a rejection's and a
+    // reset's NIS is above it): the rows' own gate cell decides, independently of the summary.
     double sum = 0.0;
-    std::int64_t count = 0;
+    std::int64_t count = 0, accepted = 0;
     for (std::size_t i = 1; i < samples.size(); ++i)
       if (!samples[i][nis].empty()) {
-        sum += std::stod(samples[i][nis]);
         ++count;
+        const double value = std::stod(samples[i][nis]);
+        if (value > std::stod(samples[i][gate])) continue;
+        sum += value;
+        ++accepted;
       }
     const auto& statistics = result.summary["navigation"]["sensors"][sensor];
     EXPECT_EQ(count,
               statistics["fused"].get<std::int64_t>() + statistics["rejected"].get<std::int64_t>())
         << sensor;
+    EXPECT_EQ(accepted, statistics["nis_updates"].get<std::int64_t>()) << sensor;
     if (std::string(sensor) == "gps" || std::string(sensor) == "heading") {
       EXPECT_GT(count, 0) << sensor;
     }
-    if (count == 0) continue;
+    if (accepted == 0) continue;
     // The cells are printed shortest round-trip: the mean is the summary's to round-off.
-    EXPECT_NEAR(sum / static_cast<double>(count), statistics["mean_nis"].get<double>(),
+    EXPECT_NEAR(sum / static_cast<double>(accepted), statistics["mean_nis"].get<double>(),
                 1e-9 * statistics["mean_nis"].get<double>())
         << sensor;
   }

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -42,14 +43,26 @@ TEST(SpillArray, ReadsBackWhatWasWrittenInEitherDirection) {
   EXPECT_EQ(spill[0], 7.0);
 }
 
-/// A vehicle on a circle of radius 50 m at 1.5 m/s: noise-free GPS at 5 Hz, compass at 10 Hz,
-/// SOG and COG with the fixes, grid steps every 0.5 s; every estimate of the run, in order.
-/// `threaded`: fed through a NavigationThread, as replay does.
+/// What run_circle adds to its noise-free fixes: white noise of σ `sd_m` per axis (seeded), and
+/// every `outlier_every`-th fix (0: none) moved `outlier_m` north.
+struct CircleFixNoise {
+  double sd_m = 0.0;
+  int outlier_every = 0;
+  double outlier_m = 0.0;
+};
+
+/// A vehicle on a circle of radius 50 m at 1.5 m/s: GPS at 5 Hz (noise-free unless `noise`),
+/// compass at 10 Hz, SOG and COG with the fixes, grid steps every 0.5 s; every estimate of the
+/// run, in order. `threaded`: fed through a NavigationThread, as replay does.
 std::vector<NavigationEstimates> run_circle(std::size_t chunk, int grid_steps,
                                             bool threaded = false,
-                                            std::vector<std::string>* warnings = nullptr) {
+                                            std::vector<std::string>* warnings = nullptr,
+                                            const CircleFixNoise& noise = {},
+                                            nlohmann::json* summary = nullptr) {
   const Config config = default_config();
   NavigationTrack track(config, true, chunk);
+  RandomStream random(25, 1);
+  int fixes = 0;
   std::optional<NavigationThread> thread;
   if (threaded) thread.emplace(track);
   auto add_sample = [&](const LogSample& s) {
@@ -72,7 +85,10 @@ std::vector<NavigationEstimates> run_circle(std::size_t chunk, int grid_steps,
       add_sample({LogSample::kHeading, ts, wrap_360(psi * kDegreesPerRadian), 0.0});
       if (sample % 2 != 0) continue;
       // The centre of the circle lies to starboard of the start (0, 0) heading north.
-      const double north = radius * std::sin(psi), east = radius * (1.0 - std::cos(psi));
+      double north = radius * std::sin(psi), east = radius * (1.0 - std::cos(psi));
+      north += noise.sd_m * random.normal();
+      east += noise.sd_m * random.normal();
+      if (noise.outlier_every > 0 && ++fixes % noise.outlier_every == 0) north += noise.outlier_m;
       double lat = 0.0, lon = 0.0;
       plane.reverse(north, east, lat, lon);
       add_sample({LogSample::kFix, ts, lat, lon});
@@ -99,6 +115,7 @@ std::vector<NavigationEstimates> run_circle(std::size_t chunk, int grid_steps,
   if (thread) thread->finish();
   track.smooth();
   if (warnings) *warnings = track.warnings();
+  if (summary) *summary = track.summary_json();
   std::vector<NavigationEstimates> out;
   for (std::int64_t k = 0; k < track.grid_steps(); ++k) out.push_back(track.next_smoothed());
   return out;
@@ -288,6 +305,53 @@ TEST(NavigationTrack, WarnsWhenASensorsMeanNisIsFarFromOne) {
     gps = gps || w.find("navigation gps: mean NIS") != std::string::npos;
   }
   EXPECT_TRUE(gps) << warnings.size() << " warnings";
+}
+
+/// The GPS's mean NIS per degree of freedom and the warnings of a noisy circle (σ 1.49 m, the
+/// filter's own autonomous-fix σ) with 15 m outliers every `outlier_every`-th fix.
+double circle_gps_nis(int outlier_every, std::vector<std::string>& warnings, nlohmann::json& gps) {
+  nlohmann::json summary;
+  run_circle(1024, 1200, false, &warnings, {1.49, outlier_every, 15.0}, &summary);
+  gps = summary["sensors"]["gps"];
+  return gps["mean_nis"].get<double>() / 2.0;
+}
+
+bool has_warning(const std::vector<std::string>& warnings, const std::string& text) {
+  for (const std::string& w : warnings)
+    if (w.find(text) != std::string::npos) return true;
+  return false;
+}
+
+// Mean NIS over the accepted updates (Bar-Shalom's consistency check), rejections counted
+// apart. 600 s of 5 Hz fixes at the σ the filter assumes, and 15 m outliers in 0.5 % of them:
+// each outlier's NIS is ~(15 / 1.6)² ≈ 90 before the gate, so averaged in, 15 of them would lift
+// the mean per dof by ~0.2 from ~1; the check must not depend on them at all. Accepted, the
+// GPS's mean NIS per dof stays in [0.5, 1.5] (a correlated GPS-bias state and 3000 innovations:
+// a consistent filter's is 1 within ~±0.2) and moves by under 0.05 (the outliers are rejected, the
+// fixes between them the same), every outlier is rejected, and the rejected share (0.5 %, under
+// the warning's 1 %) is not warned about; with outliers in 5 % of the fixes it is.
+TEST(NavigationTrack, MeanNisAveragesTheAcceptedUpdatesAndRejectionsAreCountedApart) {
+  std::vector<std::string> warnings;
+  nlohmann::json gps;
+  const double clean = circle_gps_nis(0, warnings, gps);
+  EXPECT_GE(clean, 0.5);
+  EXPECT_LE(clean, 1.5);
+  EXPECT_EQ(gps["nis_updates"].get<long long>(),
+            gps["fused"].get<long long>() - gps["reset"].get<long long>());
+  const auto tested = [&] {
+    return gps["fused"].get<long long>() + gps["rejected"].get<long long>();
+  };
+  const double with_outliers = circle_gps_nis(200, warnings, gps);
+  EXPECT_GE(gps["rejected"].get<long long>(), tested() / 200);
+  EXPECT_NEAR(with_outliers, clean, 0.05);
+  EXPECT_FALSE(has_warning(warnings, "navigation gps: mean NIS")) << with_outliers;
+  EXPECT_FALSE(has_warning(warnings, "updates rejected by the gate"));
+  circle_gps_nis(20, warnings, gps);
+  EXPECT_GE(gps["rejected"].get<long long>(), tested() / 20);
+  EXPECT_TRUE(has_warning(warnings, "navigation gps: ")) << warnings.size() << " warnings";
+  EXPECT_TRUE(has_warning(warnings, "updates rejected by the gate"));
+  std::printf("GPS mean NIS per dof: clean %.3f, 0.5 %% outliers %.3f (accepted updates)\n", clean,
+              with_outliers);
 }
 
 }  // namespace

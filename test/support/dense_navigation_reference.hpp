@@ -83,8 +83,9 @@ class DenseNavigationFilter {
     Phi = Mat::Identity(n_, n_);
     for (int i = 0; i < steps; ++i) {
       const Mat F = jacobian(x, h);
+      const Mat Q = process_noise(x, h);
       x = propagate(x, h);
-      P = F * P * F.transpose() + process_noise(h);
+      P = F * P * F.transpose() + Q;
       Phi = F * Phi;
     }
     P = 0.5 * (P + P.transpose());
@@ -277,7 +278,7 @@ class DenseNavigationFilter {
     return F;
   }
 
-  Mat process_noise(double h) const {
+  Mat process_noise(const Vec& x0, double h) const {
     Mat Q = Mat::Zero(n_, n_);
     Q(kNavHeading, kNavHeading) = s_.heading_noise * h;
     Q(kNavSpeed, kNavSpeed) = s_.speed.process_noise * h;
@@ -289,8 +290,12 @@ class DenseNavigationFilter {
               fraction * s_.yaw_noise_schedule.full_noise;
     }
     Q(kNavYawRate, kNavYawRate) = q_yaw * h;
-    Q(kNavCurrentNorth, kNavCurrentNorth) = s_.current_noise * h;
-    Q(kNavCurrentEast, kNavCurrentEast) = s_.current_noise * h;
+    // Sway: white acceleration q_v across the mid-step heading, n = (−sin, cos), in the currents.
+    const Channel yw = channel(s_.yaw, u_yaw_, h);
+    const double mid = x0(kNavHeading) + (yw.g * x0(kNavYawRate) + yw.k * yw.d) / 2.0;
+    Eigen::Vector2d n(-std::sin(mid), std::cos(mid));
+    Q.block<2, 2>(kNavCurrentNorth, kNavCurrentNorth) =
+        s_.current_noise * h * Eigen::Matrix2d::Identity() + s_.sway_noise * h * n * n.transpose();
     if (gps_bias_north_ >= 0) {
       // Exact discretisation of b' = −b / τ + w with stationary variance σ².
       const double e = gps_bias_decay(h);
