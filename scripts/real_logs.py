@@ -207,6 +207,7 @@ def main():
               f"the throttle median {statistics.median(surge):.2f} (min {min(surge):.2f}), its "
               f"heading input against the rudder median {statistics.median(heading):.2f} "
               f"(min {min(heading):.2f}).")
+    print_heading_table(headings)  # measured first, printed after the position table
     return 0
 
 
