@@ -39,6 +39,7 @@ TEST(NavigationParameters, WriteThePublicKeys) {
                                     "process_noise.yaw",
                                     "process_noise.heading",
                                     "process_noise.current",
+                                    "process_noise.sway",
                                     "gps_bias.enabled",
                                     "gps_bias.sd_m",
                                     "gps_bias.time_constant_s",
@@ -64,7 +65,8 @@ TEST(NavigationParameters, EveryValueRoundTrips) {
       "fix_quality": {"dgps": {"use": false, "sd_m": 0.9, "gps_bias": false}},
       "fix_sd_from_log": false, "hdop_reference": 1.5, "heading_sd_deg": 1.25,
       "sog_sd_mps": 0.08,
-      "process_noise": {"speed": 0.02, "yaw": 0.3, "heading": 1e-6, "current": 2e-5},
+      "process_noise": {"speed": 0.02, "yaw": 0.3, "heading": 1e-6, "current": 2e-5,
+                        "sway": 0.01},
       "gps_bias": {"enabled": false, "sd_m": 2.5, "time_constant_s": 60},
       "compass_bias": true, "compass_bias_sd_deg": 4, "heading_offset_deg": -12.5,
       "velocity_vector": false,
@@ -86,6 +88,7 @@ TEST(NavigationParameters, EveryValueRoundTrips) {
   EXPECT_EQ(n.yaw_noise, 0.3);
   EXPECT_EQ(n.heading_noise, 1e-6);
   EXPECT_EQ(n.current_noise, 2e-5);
+  EXPECT_EQ(n.sway_noise, 0.01);
   EXPECT_FALSE(n.gps_bias);
   EXPECT_EQ(n.gps_bias_sd_m, 2.5);
   EXPECT_EQ(n.gps_bias_time_constant_s, 60.0);
