@@ -34,7 +34,10 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME tune_chain
     COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/tune_chain_test.py
             $<TARGET_FILE:jaia-aie> ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/tune_chain)
-  set_tests_properties(tune_chain PROPERTIES LABELS cli TIMEOUT 120)
+  # COST: started first. Under the sanitizers it is the longest test (about a minute: two tunes
+  # through the fuzz-instrumented libraries); started last, on a fresh clone with no timing
+  # history, it ran alone on one core at the end.
+  set_tests_properties(tune_chain PROPERTIES LABELS cli TIMEOUT 120 COST 100)
 endif()
 
 # Configuration chains (issue 27): `model --effective-config` is a file that -c accepts and that
