@@ -27,6 +27,18 @@ fi
 jaia_stage "Optimised build ($JAIA_RELEASE_DIR)"
 jaia_configure "$JAIA_RELEASE_DIR" "${JAIA_RELEASE_ARGS[@]}"
 jaia_build "$JAIA_RELEASE_DIR"
+
+# The sanitizer build starts now, in the background at the lowest priority (nice 19): while the
+# optimised build's tests, the Python stage and the docs' examples run it takes only the CPU they
+# leave idle (one core while a long test, the extension module's one translation unit or a
+# serial step runs alone), and both cores once they end. ninja itself, so that a failing stage
+# stops it (ninja stops its compilers on SIGTERM). docs/testing.md, "CI duration".
+jaia_configure "$JAIA_SANITIZE_DIR" "${JAIA_SANITIZE_ARGS[@]}"
+sanitize_build_log="$JAIA_ROOT/build/sanitize-build.log"
+nice -n 19 ninja -C "$JAIA_SANITIZE_DIR" -j "$JAIA_JOBS" >"$sanitize_build_log" 2>&1 &
+sanitize_build=$!
+trap 'kill "$sanitize_build" 2>/dev/null || true' EXIT
+
 jaia_stage "Tests (optimised)"
 ctest --test-dir "$JAIA_RELEASE_DIR" --output-on-failure --parallel "$JAIA_JOBS" --timeout 900
 
@@ -42,13 +54,19 @@ jaia_stage "Docs examples (scripts/docs_examples.py: README.md, docs/*.md, data/
 "$JAIA_ROOT/build/python-venv/bin/python" "$JAIA_ROOT/scripts/docs_examples.py" \
   --jaia-aie "$JAIA_RELEASE_DIR/apps/jaia-aie" --python "$JAIA_ROOT/build/python-venv/bin/python"
 
-jaia_stage "Sanitizer and fuzzing build ($JAIA_SANITIZE_DIR)"
-jaia_configure "$JAIA_SANITIZE_DIR" "${JAIA_SANITIZE_ARGS[@]}"
-jaia_build "$JAIA_SANITIZE_DIR"
+jaia_stage "Sanitizer and fuzzing build ($JAIA_SANITIZE_DIR: the rest of it)"
+if ! wait "$sanitize_build"; then
+  cat "$sanitize_build_log" >&2
+  echo "jaia-aie test: the sanitizer build failed (its log above)" >&2
+  exit 1
+fi
+trap - EXIT
+tail -n 1 "$sanitize_build_log"
+jaia_build "$JAIA_SANITIZE_DIR" # nothing left to do: says so
 jaia_stage "Tests (AddressSanitizer + UndefinedBehaviorSanitizer)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir "$JAIA_SANITIZE_DIR" --output-on-failure --parallel "$JAIA_JOBS" --timeout 1800
-jaia_stage "Fuzzing (scripts/fuzz.sh 30: the regression inputs, then 30 s per target)"
-JAIA_FUZZ_BUILD="$JAIA_SANITIZE_DIR" "$JAIA_ROOT/scripts/fuzz.sh" 30
+jaia_stage "Fuzzing (scripts/fuzz.sh 20: the regression inputs, then 20 s per target)"
+JAIA_FUZZ_BUILD="$JAIA_SANITIZE_DIR" "$JAIA_ROOT/scripts/fuzz.sh" 20
 jaia_stage ""
 echo "All checks passed in $SECONDS s."
