@@ -66,7 +66,7 @@ jaia_build "$JAIA_SANITIZE_DIR" # nothing left to do: says so
 jaia_stage "Tests (AddressSanitizer + UndefinedBehaviorSanitizer)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir "$JAIA_SANITIZE_DIR" --output-on-failure --parallel "$JAIA_JOBS" --timeout 1800
-jaia_stage "Fuzzing (scripts/fuzz.sh 20: the regression inputs, then 20 s per target)"
-JAIA_FUZZ_BUILD="$JAIA_SANITIZE_DIR" "$JAIA_ROOT/scripts/fuzz.sh" 20
+jaia_stage "Fuzzing (scripts/fuzz.sh 30: the regression inputs, then 30 s per target)"
+JAIA_FUZZ_BUILD="$JAIA_SANITIZE_DIR" "$JAIA_ROOT/scripts/fuzz.sh" 30
 jaia_stage ""
 echo "All checks passed in $SECONDS s."
