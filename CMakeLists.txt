@@ -34,9 +34,10 @@ if(JAIA_AIE_SANITIZE OR JAIA_AIE_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Fuzzing: the compiled libraries are instrumented for libFuzzer's coverage (src/CMakeLists.txt);
-# the fuzz targets alone link libFuzzer's main (test/fuzz/CMakeLists.txt). Tests and the command
-# link the instrumented libraries like any others (the sanitizer runtime provides the hooks).
+# Fuzzing: the compiled libraries that the fuzz targets link are instrumented for libFuzzer's
+# coverage (cmake/JaiaAieFuzzInstrumentation.cmake, below); the fuzz targets alone link
+# libFuzzer's main (test/fuzz/CMakeLists.txt). Tests and the command link the instrumented
+# libraries like any others (the sanitizer runtime provides the hooks).
 if(JAIA_AIE_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "JAIA_AIE_FUZZ needs clang (CXX=clang++)")
 endif()
@@ -74,6 +75,8 @@ if(JAIA_AIE_BUILD_TOOLS)
   add_subdirectory(apps)
   if(JAIA_AIE_FUZZ)
     add_subdirectory(test/fuzz)
+    include(JaiaAieFuzzInstrumentation)
+    jaia_aie_instrument_fuzzed_libraries()
   endif()
 endif()
 

@@ -1,8 +1,6 @@
 # Compiled parts. Each component owns its directory; the filter headers never link Ceres.
-if(JAIA_AIE_FUZZ)
-  # libFuzzer's coverage instrumentation of the parsers it feeds (the root CMakeLists.txt).
-  add_compile_options(-fsanitize=fuzzer-no-link)
-endif()
+# libFuzzer's coverage instrumentation: the libraries the fuzz targets link
+# (cmake/JaiaAieFuzzInstrumentation.cmake, called from the root CMakeLists.txt).
 # Unity builds (batches of 8 files; JAIA_AIE_UNITY_BUILD): the files of a library share the
 # JSON, Eigen and filter headers and their instantiations, so batches compile in about 55 % of
 # the compiler time of separate files (docs/testing.md, "CI duration").
