@@ -141,7 +141,8 @@ TEST(ForwardPass, AHiddenSampleIsOneTheNavigationFilterNeverHad) {
   std::vector<std::vector<std::uint64_t>> forward;
   std::int64_t left_out = 0;
   for (const GridStep& g : hidden.log.steps) {
-    for (; next < hidden.log.samples.size() && hidden.log.samples[next].t_s <= g.t_s; ++next) {
+    for (; next < hidden.log.samples.size() && sample_time(hidden.log.samples[next]) <= g.t_s;
+         ++next) {
       const LogSample& sample = hidden.log.samples[next];
       if (hidden.hides(sample)) {
         ++left_out;
