@@ -1,11 +1,7 @@
-// Parsing the configuration: the channels, the document and its files (the self-contained
-// sections: config_sections.cpp; written back as JSON: config_json.cpp).
+// Parsing the configuration: the channel's model, the document and its files (the sections
+// declared key by key: config_sections.hpp; written back as JSON: config_json.cpp).
 #include "config/config.hpp"
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
-#include <algorithm>
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -27,41 +23,6 @@ using json = nlohmann::json;
 namespace rule = number_rule;
 using namespace config_sections;  // the self-contained sections (config_sections.hpp)
 
-/// A square matrix given as a scalar (s I), a list of n numbers (the diagonal) or an n×n list
-/// of lists; must be symmetric.
-template <class Matrix>
-Matrix square_matrix(const JsonObject& object, const std::string& key, const Matrix& fallback,
-                     int n) {
-  if (!object.has(key)) return fallback;
-  const JsonValue value = object.member(key);
-  const json& v = value.json();
-  const std::string expectation = "a number, a list of " + std::to_string(n) +
-                                  " numbers (a diagonal) or a " + std::to_string(n) + "x" +
-                                  std::to_string(n) + " list of lists";
-  Matrix m = Matrix::Zero(n, n);
-  auto element = [&](const json& e) {
-    if (!e.is_number() || !std::isfinite(e.get<double>())) value.fail_expected(expectation);
-    return e.get<double>();
-  };
-  if (v.is_number()) {
-    m = Matrix::Identity(n, n) * element(v);
-  } else if (v.is_array() && static_cast<int>(v.size()) == n &&
-             std::all_of(v.begin(), v.end(), [](const json& e) { return e.is_number(); })) {
-    for (int i = 0; i < n; ++i) m(i, i) = element(v[static_cast<std::size_t>(i)]);
-  } else if (v.is_array() && static_cast<int>(v.size()) == n) {
-    for (int i = 0; i < n; ++i) {
-      const json& row = v[static_cast<std::size_t>(i)];
-      if (!row.is_array() || static_cast<int>(row.size()) != n) value.fail_expected(expectation);
-      for (int j = 0; j < n; ++j) m(i, j) = element(row[static_cast<std::size_t>(j)]);
-    }
-    if (((m - m.transpose()).cwiseAbs().maxCoeff()) > 1e-12 * m.cwiseAbs().maxCoeff())
-      value.fail_expected("a symmetric matrix");
-  } else {
-    value.fail_expected(expectation);
-  }
-  return m;
-}
-
 /// Default V2 of the "sog" surge measurement: (T × 0.1 m/s)².
 double sog_increment_variance(double step_s) { return (0.1 * step_s) * (0.1 * step_s); }
 
@@ -76,13 +37,6 @@ ChannelConfig default_channel(Channel channel) {
   c.nominal_input = preset.nominal_input;
   c.augkf = preset.augkf;
   return c;
-}
-
-/// The default Rθ is a multiple of the identity; a changed ne keeps that multiple.
-double default_rtheta_scale(Channel channel) {
-  const ChannelPreset<double> preset =
-      channel == Channel::kSurge ? surge_preset<double>() : heading_preset<double>();
-  return preset.aie.Rtheta(0, 0);
 }
 
 /// "model": either a, b (and gain) or the physical pair (surge m, d; heading I, c).
@@ -116,59 +70,6 @@ void parse_model(const JsonObject& m, ChannelConfig& c) {
   }
 }
 
-void parse_noise(const JsonObject& n, ChannelConfig& c) {
-  n.allow_only({"V1", "V2", "P0", "x0"});
-  c.noise.V1 = square_matrix(n, "V1", c.noise.V1, 3);
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> v1(c.noise.V1);
-  if (v1.eigenvalues().minCoeff() < -1e-12 * c.noise.V1.cwiseAbs().maxCoeff())
-    n.fail("V1", "expected a positive semidefinite matrix");
-  c.noise.V2 = n.number("V2", c.noise.V2, rule::positive());
-  c.V2_given = c.V2_given || n.has("V2");
-  c.noise.P0 = square_matrix(n, "P0", c.noise.P0, 3);
-  if (c.noise.P0.llt().info() != Eigen::Success)
-    n.fail("P0", "expected a positive definite matrix");
-  if (n.has("x0")) {
-    const JsonValue x0 = n.member("x0");
-    const json& v = x0.json();
-    if (!v.is_array() || v.size() != 3 ||
-        !std::all_of(v.begin(), v.end(), [](const json& e) { return e.is_number(); }))
-      x0.fail_expected("a list of 3 numbers [p, v, p_prev]");
-    for (int i = 0; i < 3; ++i) c.noise.x0(i) = v[static_cast<std::size_t>(i)].get<double>();
-  }
-}
-
-void parse_aie(const JsonObject& a, ChannelConfig& c) {
-  a.allow_only({"ne", "nf", "Rz", "Rd", "Rtheta", "lambda", "max_abs_input", "health", "forgetting",
-                "variable_forgetting"});
-  if (a.has("health")) parse_aie_health(a.object("health"), c.aie.health);
-  if (a.has("forgetting")) c.aie.forgetting = parse_forgetting(a.member("forgetting"));
-  if (a.has("variable_forgetting"))
-    parse_variable_forgetting(a.object("variable_forgetting"), c.aie.variable_forgetting);
-  const int old_size = 2 * c.aie.ne + 1;
-  c.aie.ne = a.integer("ne", c.aie.ne, 1, kMaxNe);
-  c.aie.nf = a.integer("nf", c.aie.nf, 1, kMaxNf);
-  c.aie.Rz = a.number("Rz", c.aie.Rz, rule::positive());
-  c.aie.Rd = a.number("Rd", c.aie.Rd, rule::positive());
-  c.aie.lambda = a.number("lambda", c.aie.lambda, rule::unit_interval_open_closed());
-  c.aie.max_abs_input = a.number("max_abs_input", c.aie.max_abs_input, rule::positive());
-  c.max_abs_input_given = c.max_abs_input_given || a.has("max_abs_input");
-  const int size = 2 * c.aie.ne + 1;
-  if (size != old_size) {
-    c.aie.Rtheta =
-        AieSettings<double>::ThetaMatrix::Identity(size, size) * default_rtheta_scale(c.channel);
-  }
-  c.aie.Rtheta = square_matrix(a, "Rtheta", c.aie.Rtheta, size);
-  if (Eigen::LLT<AieSettings<double>::ThetaMatrix>(c.aie.Rtheta).info() != Eigen::Success)
-    a.fail("Rtheta", "expected a positive definite matrix");
-}
-
-SurgeMeasurement parse_surge_measurement(const JsonValue& value) {
-  const json& v = value.json();
-  if (v == "gps_difference") return SurgeMeasurement::kGpsDifference;
-  if (v == "sog") return SurgeMeasurement::kSog;
-  value.fail_expected("\"gps_difference\" or \"sog\"");
-}
-
 void parse_channel(const JsonObject& node, ChannelConfig& c, double step_s) {
   const bool surge = c.channel == Channel::kSurge;
   // Sections whose keys are independent bind declaratively; the others check across keys.
@@ -179,10 +80,9 @@ void parse_channel(const JsonObject& node, ChannelConfig& c, double step_s) {
       {"kf", bind_object(config_parameters::bind_parameters(kf_parameters(), c))},
       {"augkf", bind_object(config_parameters::bind_parameters(augkf_parameters(), c.augkf))},
   };
-  if (surge) {
-    fields.push_back(
-        {"measurement", [&c](const JsonValue& v) { c.measurement = parse_surge_measurement(v); }});
-  }
+  if (surge)
+    for (auto& field : config_parameters::bind_parameters(surge_parameters(), c))
+      fields.push_back(std::move(field));
   node.bind(fields);
   // The measurement noise default follows the measurement: T × speed over ground is far less
   // noisy than the distance between two fixes (a receiver's speed accuracy is ~0.1 m/s).
@@ -230,17 +130,9 @@ Config parse_config(const json& document, const std::string& source) {
 
 Config parse_config(const json& document, const std::string& source, Config config) {
   const JsonObject root(document, source);
-  root.allow_only({"step_s", "max_gap_s", "columns", "units", "commands", "drop_repeated_fixes",
-                   "hdf5", "ulog", "dataflash", "surge", "heading", "navigation", kProvenanceKey});
+  parse_root(root, config);
   // Where a written file came from (tune's inputs): a record for the reader, no setting.
   if (root.has(kProvenanceKey)) (void)root.object(kProvenanceKey);
-  // Bounded so that the work per log row (at most max_gap_s / step_s grid steps) and the number of
-  // grid steps are bounded by the log's size, never by these values (docs/cli.md).
-  config.step_s =
-      root.number("step_s", config.step_s, rule::range(1e-3, 60.0).described(" (seconds)"));
-  config.max_gap_s =
-      root.number("max_gap_s", config.max_gap_s, rule::range(1e-3, 3600.0).described(" (seconds)"));
-  parse_csv_layout(root, config);
   if (root.has("hdf5")) parse_hdf5(root.object("hdf5"), config.hdf5);
   if (root.has("ulog")) parse_ulog(root.object("ulog"), config.ulog);
   if (root.has("dataflash")) parse_dataflash(root.object("dataflash"), config.dataflash);

@@ -1,5 +1,6 @@
-// The configuration of a CSV log's own layout ("columns", "units", "commands",
-// "drop_repeated_fixes"; docs/configuration.md, "Foreign CSV logs"): parsed and written here.
+// The root's own keys: the grid (step_s, max_gap_s) and a CSV log's layout ("columns", "units",
+// "commands", "drop_repeated_fixes"; docs/configuration.md, "Foreign CSV logs"), each declared
+// once (config_parameters.hpp); the commands' cross-key rules follow parsing.
 #include <string>
 #include <vector>
 
@@ -8,10 +9,12 @@
 
 namespace jaia_aie::config_sections {
 
-namespace {
-
-using nlohmann::json;
+using json = nlohmann::json;
 namespace rule = number_rule;
+using config_parameters::Custom;
+using config_parameters::Parameters;
+
+namespace {
 
 // A servo pulse: 500–2500 µs covers every RC and ESC convention; a span is at most that range.
 NumberRule neutral_rule() { return rule::range(500.0, 2500.0).described(" (µs)"); }
@@ -57,16 +60,11 @@ SkidSteer parse_skid_steer(const JsonObject& node) {
   return s;
 }
 
-void parse_commands(const JsonObject& node, const std::map<std::string, std::string>& columns,
-                    CommandMapping& commands) {
-  node.allow_only({"throttle", "rudder", "skid_steer"});
-  auto present = [&node](const char* key) { return node.has(key) && !node.json()[key].is_null(); };
-  if (present("throttle")) commands.throttle = parse_pwm(node.object("throttle"));
-  if (present("rudder")) commands.rudder = parse_pwm(node.object("rudder"));
-  if (present("skid_steer")) commands.skid_steer = parse_skid_steer(node.object("skid_steer"));
+/// One source per command: the PWM mappings or the skid steer, and never a mapped column too.
+void check_commands(const JsonObject& node, const std::map<std::string, std::string>& columns,
+                    const CommandMapping& commands) {
   if (commands.skid_steer && (commands.throttle || commands.rudder))
     node.fail("skid_steer", "gives both commands: leave out 'throttle' and 'rudder' with it");
-  // One source per command: a mapped column or the PWM / skid-steer mapping, never both.
   const char* throttle_key = commands.throttle ? "throttle" : "skid_steer";
   const char* rudder_key = commands.rudder ? "rudder" : "skid_steer";
   const bool throttle = commands.throttle || commands.skid_steer;
@@ -85,60 +83,144 @@ json pwm_json(const std::optional<PwmCommand>& c) {
           {"reversed", c->reversed}};
 }
 
-}  // namespace
-
-void parse_csv_layout(const JsonObject& root, Config& config) {
-  if (root.has("columns")) {
-    const JsonObject columns = root.object("columns");
-    columns.allow_only(canonical_columns());
-    for (const auto& item : columns.json().items()) {
-      if (!item.value().is_string() || item.value().get<std::string>().empty())
-        columns.member(item.key()).fail_expected("the log's column name (a non-empty string)");
-      config.columns[item.key()] = item.value().get<std::string>();
-    }
+void parse_columns(const JsonValue& value, Config& config) {
+  const JsonObject columns = value.object();
+  columns.allow_only(canonical_columns());
+  for (const auto& item : columns.json().items()) {
+    if (!item.value().is_string() || item.value().get<std::string>().empty())
+      columns.member(item.key()).fail_expected("the log's column name (a non-empty string)");
+    config.columns[item.key()] = item.value().get<std::string>();
   }
-  if (root.has("units")) {
-    const JsonObject units = root.object("units");
-    std::vector<std::string> keys;
-    for (const auto& [field, choices] : log::unit_choices())
-      keys.emplace_back(log::kColumns[static_cast<std::size_t>(field)].name);
-    units.allow_only(keys);
-    for (const auto& item : units.json().items()) {
-      const int field = log::field_of(item.key());
-      std::string expected;
-      for (const log::UnitChoice& choice : *log::unit_choices_of(field))
-        expected += (expected.empty() ? "\"" : ", \"") + std::string(choice.name) + "\"";
-      if (!item.value().is_string() ||
-          log::unit_factor(field, item.value().get<std::string>()) == 0.0)
-        units.member(item.key()).fail_expected("one of " + expected);
-      config.units[item.key()] = item.value().get<std::string>();
-    }
-  }
-  if (root.has("commands"))
-    parse_commands(root.object("commands"), config.columns, config.commands);
-  config.drop_repeated_fixes = flag(root, "drop_repeated_fixes", config.drop_repeated_fixes);
 }
 
-void csv_layout_json(const Config& config, json& out) {
-  json columns = json::object();
-  for (const auto& [canonical, name] : config.columns) columns[canonical] = name;
-  out["columns"] = columns;
-  json units = json::object();
-  for (const auto& [canonical, unit] : config.units) units[canonical] = unit;
-  out["units"] = units;
-  json skid = nullptr;
-  if (const auto& s = config.commands.skid_steer)
-    skid = {{"left", s->left},
-            {"right", s->right},
-            {"neutral_us", s->neutral_us},
-            {"span_us", s->span_us},
-            {"left_reversed", s->left_reversed},
-            {"right_reversed", s->right_reversed},
-            {"rudder_reversed", s->rudder_reversed}};
-  out["commands"] = {{"throttle", pwm_json(config.commands.throttle)},
-                     {"rudder", pwm_json(config.commands.rudder)},
-                     {"skid_steer", skid}};
-  out["drop_repeated_fixes"] = config.drop_repeated_fixes;
+void parse_units(const JsonValue& value, Config& config) {
+  const JsonObject units = value.object();
+  std::vector<std::string> keys;
+  for (const auto& [field, choices] : log::unit_choices())
+    keys.emplace_back(log::kColumns[static_cast<std::size_t>(field)].name);
+  units.allow_only(keys);
+  for (const auto& item : units.json().items()) {
+    const int field = log::field_of(item.key());
+    std::string expected;
+    for (const log::UnitChoice& choice : *log::unit_choices_of(field))
+      expected += (expected.empty() ? "\"" : ", \"") + std::string(choice.name) + "\"";
+    if (!item.value().is_string() ||
+        log::unit_factor(field, item.value().get<std::string>()) == 0.0)
+      units.member(item.key()).fail_expected("one of " + expected);
+    config.units[item.key()] = item.value().get<std::string>();
+  }
+}
+
+/// The units' valid cell: each column's choices, as log/units.hpp declares them.
+std::string units_valid() {
+  std::string out = "canonical name → unit:";
+  const char* separator = " ";
+  for (const auto& [field, choices] : log::unit_choices()) {
+    out +=
+        separator + std::string("`") + log::kColumns[static_cast<std::size_t>(field)].name + "`: ";
+    std::string names;
+    for (const log::UnitChoice& choice : *log::unit_choices_of(field))
+      names += (names.empty() ? "`\"" : ", `\"") + std::string(choice.name) + "\"`";
+    out += names;
+    separator = "; ";
+  }
+  return out;
+}
+
+json string_map_json(const std::map<std::string, std::string>& map) {
+  json out = json::object();
+  for (const auto& [key, value] : map) out[key] = value;
+  return out;
+}
+
+json skid_steer_json(const std::optional<SkidSteer>& s) {
+  if (!s) return nullptr;
+  return {{"left", s->left},
+          {"right", s->right},
+          {"neutral_us", s->neutral_us},
+          {"span_us", s->span_us},
+          {"left_reversed", s->left_reversed},
+          {"right_reversed", s->right_reversed},
+          {"rudder_reversed", s->rudder_reversed}};
+}
+
+// A command block given as null leaves the command as it was (an earlier file's).
+const Custom<Config> kColumns = {parse_columns,
+                                 [](const Config& c) { return string_map_json(c.columns); },
+                                 nullptr, "canonical name → non-empty string"};
+const Custom<Config> kUnits = {parse_units,
+                               [](const Config& c) { return string_map_json(c.units); }, nullptr,
+                               nullptr, units_valid};
+const Custom<Config> kThrottle = {
+    [](const JsonValue& v, Config& c) {
+      if (!v.json().is_null()) c.commands.throttle = parse_pwm(v.object());
+    },
+    [](const Config& c) { return pwm_json(c.commands.throttle); }, nullptr,
+    "`{\"pwm\": COLUMN, \"neutral_us\": 1500, \"span_us\": 400, \"reversed\": false}`; "
+    "`neutral_us` 500–2500 µs, `span_us` 1–1000 µs"};
+const Custom<Config> kRudder = {[](const JsonValue& v, Config& c) {
+                                  if (!v.json().is_null())
+                                    c.commands.rudder = parse_pwm(v.object());
+                                },
+                                [](const Config& c) { return pwm_json(c.commands.rudder); },
+                                nullptr, "as `throttle`"};
+const Custom<Config> kSkidSteer = {
+    [](const JsonValue& v, Config& c) {
+      if (!v.json().is_null()) c.commands.skid_steer = parse_skid_steer(v.object());
+    },
+    [](const Config& c) { return skid_steer_json(c.commands.skid_steer); }, nullptr,
+    "`{\"left\": COLUMN, \"right\": COLUMN, \"neutral_us\": 1500, \"span_us\": 400, "
+    "\"left_reversed\": false, \"right_reversed\": false, \"rudder_reversed\": false}`"};
+
+const NumberRule kNoNumber{};  // a flag or a custom value: no number to check
+
+}  // namespace
+
+const Parameters<Config>& root_parameters() {
+  // step_s and max_gap_s are bounded so that the work per log row (at most max_gap_s / step_s
+  // grid steps) and the number of grid steps are bounded by the log's size (docs/cli.md).
+  static const Parameters<Config> parameters = {
+      {"step_s", &Config::step_s, rule::range(1e-3, 60.0).described(" (seconds)"), "s",
+       "the grid step `T` (the paper's)"},
+      {"max_gap_s", &Config::max_gap_s, rule::range(1e-3, 3600.0).described(" (seconds)"), "s",
+       "the longest gap between two samples that is still interpolated "
+       "([algorithm.md §2](algorithm.md#2-measurements-from-a-log))"},
+      {"columns", kColumns, kNoNumber, "",
+       "the log's own column names for canonical columns, e.g. `{\"lat_deg\": \"Latitude\"}`. The "
+       "keys must be canonical column names ([cli.md](cli.md#input-logs)). A mapped column "
+       "missing from the log's header is an error."},
+      {"units", kUnits, kNoNumber, "",
+       "the unit a CSV column is in, when not the canonical one; its values are converted before "
+       "the range checks ([Foreign CSV logs](#foreign-csv-logs))"},
+      {"commands.throttle", kThrottle, kNoNumber, "",
+       "a command logged as a servo pulse width: % = ±(pwm − `neutral_us`) / `span_us` × 100"},
+      {"commands.rudder", kRudder, kNoNumber, "", "as `commands.throttle`, for the rudder"},
+      {"commands.skid_steer", kSkidSteer, kNoNumber, "",
+       "two thrusters: each pulse width as above, then `throttle_pct` = (left + right) / 2 and "
+       "`rudder_pct` = (left − right) / 2, or (right − left) / 2 with `rudder_reversed`; not with "
+       "`commands.throttle`/`rudder` nor a mapped `throttle_pct`/`rudder_pct`"},
+      {"drop_repeated_fixes", &Config::drop_repeated_fixes, kNoNumber, "",
+       "a fix whose latitude and longitude equal the last fix kept is a held copy (a table "
+       "written faster than its GPS), dropped with a count in the warnings"},
+  };
+  return parameters;
+}
+
+const std::vector<std::string>& root_sections() {
+  static const std::vector<std::string> sections = {"hdf5",    "ulog",       "dataflash",   "surge",
+                                                    "heading", "navigation", kProvenanceKey};
+  return sections;
+}
+
+void parse_root(const JsonObject& root, Config& config) {
+  config_parameters::parse_parameters(root_parameters(), root, config, root_sections());
+  if (root.has("commands"))
+    check_commands(root.object("commands"), config.columns, config.commands);
+}
+
+void root_json(const Config& config, json& out) {
+  const json own = config_parameters::parameters_json(root_parameters(), config);
+  for (const auto& item : own.items()) out[item.key()] = item.value();
 }
 
 }  // namespace jaia_aie::config_sections

@@ -1,6 +1,5 @@
 // The configuration written back as JSON (to_json: every key, as parse_config reads it) and the
 // discretised models (models_json); the parsing is in config.cpp and config_sections.cpp.
-#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include "config/config.hpp"
@@ -12,25 +11,6 @@ namespace {
 
 using json = nlohmann::json;
 using namespace config_sections;  // the sections' writers (config_sections.hpp)
-
-json matrix_json(const Eigen::MatrixXd& m) {
-  if (m.rows() == m.cols() &&
-      m.isApprox(Eigen::MatrixXd::Identity(m.rows(), m.cols()) * m(0, 0), 0.0))
-    return m(0, 0);
-  json rows = json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    json row = json::array();
-    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-json vector_json(const Eigen::VectorXd& v) {
-  json out = json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v(i));
-  return out;
-}
 
 json channel_json(const ChannelConfig& c) {
   const bool surge = c.channel == Channel::kSurge;
@@ -45,29 +25,8 @@ json channel_json(const ChannelConfig& c) {
   }
   model["gain"] = c.model.gain;
   out["model"] = model;
-  out["noise"] = {{"V1", matrix_json(c.noise.V1)},
-                  {"V2", c.noise.V2},
-                  {"P0", matrix_json(c.noise.P0)},
-                  {"x0", vector_json(c.noise.x0)}};
-  out["aie"] = {
-      {"ne", c.aie.ne},
-      {"nf", c.aie.nf},
-      {"Rz", c.aie.Rz},
-      {"Rd", c.aie.Rd},
-      {"Rtheta", matrix_json(c.aie.Rtheta)},
-      {"lambda", c.aie.lambda},
-      {"max_abs_input", c.aie.max_abs_input},
-      {"health",
-       {{"enabled", c.aie.health.enabled},
-        {"window", c.aie.health.window},
-        {"nis_threshold", c.aie.health.nis_threshold},
-        {"covariance_growth", c.aie.health.covariance_growth}}},
-      {"forgetting", c.aie.forgetting == AieForgetting::kVariable ? "variable" : "constant"},
-      {"variable_forgetting",
-       {{"eta", c.aie.variable_forgetting.eta},
-        {"short_window", c.aie.variable_forgetting.short_window},
-        {"long_window", c.aie.variable_forgetting.long_window},
-        {"min_lambda", c.aie.variable_forgetting.min_lambda}}}};
+  out["noise"] = noise_json(c);
+  out["aie"] = aie_json(c);
   out["kf"] = config_parameters::parameters_json(kf_parameters(), c);
   out["augkf"] = config_parameters::parameters_json(augkf_parameters(), c.augkf);
   if (surge) out["measurement"] = surge_measurement_name(c.measurement);
@@ -99,9 +58,7 @@ json config_difference(const Config& base, const Config& changed) {
 
 json to_json(const Config& config) {
   json out;
-  out["step_s"] = config.step_s;
-  out["max_gap_s"] = config.max_gap_s;
-  csv_layout_json(config, out);
+  root_json(config, out);
   out["hdf5"] = hdf5_json(config.hdf5);
   out["ulog"] = ulog_json(config.ulog);
   out["dataflash"] = dataflash_json(config.dataflash);

@@ -9,7 +9,21 @@
 
 namespace jaia_aie {
 
-namespace config_parameters::detail {
+namespace config_parameters {
+
+NumberRule integer_rule(int low, int high) {
+  return {[low, high](double x) { return x >= low && x <= high; },
+          "an integer from " + std::to_string(low) + " to " + std::to_string(high)};
+}
+
+namespace detail {
+
+int integer_of(const JsonValue& v, const NumberRule& rule) {
+  if (!v.json().is_number_integer()) v.fail_expected(rule.expectation);
+  const auto x = v.json().get<long long>();
+  if (!rule.valid(static_cast<double>(x))) v.fail_expected(rule.expectation);
+  return static_cast<int>(x);
+}
 
 std::pair<std::string, std::string> split_key(const std::string& key) {
   const std::size_t dot = key.find('.');
@@ -18,7 +32,7 @@ std::pair<std::string, std::string> split_key(const std::string& key) {
 }
 
 std::string default_cell(const nlohmann::json& value) {
-  if (value.is_null() || value.is_string()) return "`" + dump_json(value) + "`";
+  if (value.is_null() || value.is_string() || value.is_structured()) return "`" + dump_json(value) + "`";
   // A whole number as the docs write it (120, not 120.0).
   if (value.is_number_float() && std::abs(value.get<double>()) < 1e15 &&
       value.get<double>() == std::trunc(value.get<double>()))
@@ -26,9 +40,11 @@ std::string default_cell(const nlohmann::json& value) {
   return dump_json(value);
 }
 
-std::string valid_cell(const NumberRule& rule, bool number, bool optional, bool flag) {
-  std::string valid = flag ? "true, false" : rule.expectation;
-  if (number) {
+std::string valid_cell(const NumberRule& rule, const FieldKind& kind) {
+  std::string valid = kind.flag ? "true, false" : rule.expectation;
+  if (kind.integer && valid.rfind("an ", 0) == 0)
+    valid = valid.substr(3);  // "integer from 0 to 14"
+  if (kind.number) {
     // The parser's words without "a number": "> 0", "in (0, 1]", "from 1 to 2", or "finite".
     const std::string prefix = "a number";
     if (valid.rfind(prefix, 0) == 0) valid = valid.substr(prefix.size());
@@ -36,23 +52,40 @@ std::string valid_cell(const NumberRule& rule, bool number, bool optional, bool 
     if (valid.empty()) valid = "finite";
     if (valid.rfind(">= ", 0) == 0) valid = "≥ " + valid.substr(3);
   }
-  if (optional) valid += flag ? ", `null`" : " or `null`";
+  if (kind.optional) valid += kind.flag ? ", `null`" : " or `null`";
   return valid;
 }
 
-}  // namespace config_parameters::detail
+}  // namespace detail
+}  // namespace config_parameters
 
 std::string config_table(const std::string& section) {
-  using config_parameters::parameters_table;
-  const Config defaults = default_config();
-  if (section == "navigation")
-    return parameters_table(config_sections::navigation_config_parameters());
-  if (section == "kf")
-    return parameters_table(config_sections::kf_parameters(), {defaults.surge, defaults.heading});
+  using config_parameters::kTableHeader;
+  using config_parameters::parameters_rows;
+  using namespace config_sections;
+  const Config d = default_config();
+  if (section == "root")
+    return kTableHeader + parameters_rows(root_parameters(), {d}) +
+           parameters_rows(hdf5_parameters(), {d.hdf5}, "hdf5.") +
+           parameters_rows(ulog_parameters(), {d.ulog}, "ulog.") +
+           parameters_rows(dataflash_parameters(), {d.dataflash}, "dataflash.") +
+           parameters_rows(surge_parameters(), {d.surge}, "surge.");
+  if (section == "noise")
+    return kTableHeader + parameters_rows(noise_parameters(), {d.surge.noise, d.heading.noise});
+  if (section == "aie")
+    return kTableHeader + parameters_rows(aie_parameters(), {d.surge.aie, d.heading.aie}) +
+           parameters_rows(aie_health_parameters(), {d.surge.aie.health, d.heading.aie.health},
+                           "health.") +
+           parameters_rows(variable_forgetting_parameters(),
+                           {d.surge.aie.variable_forgetting, d.heading.aie.variable_forgetting},
+                           "variable_forgetting.");
+  if (section == "kf") return kTableHeader + parameters_rows(kf_parameters(), {d.surge, d.heading});
   if (section == "augkf")
-    return parameters_table(config_sections::augkf_parameters(),
-                            {defaults.surge.augkf, defaults.heading.augkf});
-  throw InputError("--config-table: expected navigation, kf or augkf, got '" + section + "'");
+    return kTableHeader + parameters_rows(augkf_parameters(), {d.surge.augkf, d.heading.augkf});
+  if (section == "navigation")
+    return kTableHeader + parameters_rows(navigation_config_parameters());
+  throw InputError("--config-table: expected root, noise, aie, kf, augkf or navigation, got '" +
+                   section + "'");
 }
 
 }  // namespace jaia_aie

@@ -14,23 +14,25 @@
 namespace jaia_aie::config_parameters {
 
 /// A parameter whose JSON is not one number or flag (an enumeration, a per-quality block): how
-/// it is read and written, its default's text (nullptr: write(Owner{})) and what is valid.
+/// it is read and written, its default's text (nullptr: write(defaults)) and what is valid.
 template <class Owner>
 struct Custom {
   void (*parse)(const JsonValue& value, Owner& owner);
   nlohmann::json (*write)(const Owner& owner);
-  std::string (*default_text)();
+  std::string (*default_text)(const Owner& defaults);
   const char* valid;
+  std::string (*valid_text)() = nullptr;  ///< instead of `valid`, text made from other tables
 };
 
 template <class Owner>
 struct Parameter {
   using Field = std::variant<double Owner::*, std::optional<double> Owner::*, bool Owner::*,
-                             std::optional<bool> Owner::*, Custom<Owner>>;
+                             std::optional<bool> Owner::*, int Owner::*,
+                             std::optional<int> Owner::*, Custom<Owner>>;
   /// The key under the section: "sog_sd_mps", or "group.key" (one level of nesting).
   const char* key;
   Field field;
-  NumberRule rule;  ///< numbers only: what is valid, its words also the table's
+  NumberRule rule;  ///< numbers only (integer_rule for an int): what is valid, also the table's
   const char* unit;
   const char* meaning;
 };
@@ -38,7 +40,13 @@ struct Parameter {
 template <class Owner>
 using Parameters = std::vector<Parameter<Owner>>;
 
+/// An int field's rule: "an integer from LOW to HIGH", as JsonValue::integer words it.
+NumberRule integer_rule(int low, int high);
+
 namespace detail {
+
+/// An int in the rule's range, with JsonValue::integer's message.
+int integer_of(const JsonValue& v, const NumberRule& rule);
 
 template <class T, class Owner>
 bool is_member(const typename Parameter<Owner>::Field& field, T Owner::*member) {
@@ -75,6 +83,16 @@ JsonBinder binder(const Parameter<Owner>& p, Owner& owner) {
             else
               v.fail_expected("true, false or null");
           };
+        } else if constexpr (std::is_same_v<F, int Owner::*>) {
+          return
+              [&target = owner.*field, rule](const JsonValue& v) { target = integer_of(v, rule); };
+        } else if constexpr (std::is_same_v<F, std::optional<int> Owner::*>) {
+          return [&target = owner.*field, rule](const JsonValue& v) {
+            if (v.json().is_null())
+              target.reset();
+            else
+              target = integer_of(v, rule);
+          };
         } else {
           return [&owner, parse = field.parse](const JsonValue& v) { parse(v, owner); };
         }
@@ -92,7 +110,8 @@ nlohmann::json value_json(const Parameter<Owner>& p, const Owner& owner) {
         } else {
           const auto& value = owner.*field;
           if constexpr (std::is_same_v<F, std::optional<double> Owner::*> ||
-                        std::is_same_v<F, std::optional<bool> Owner::*>)
+                        std::is_same_v<F, std::optional<bool> Owner::*> ||
+                        std::is_same_v<F, std::optional<int> Owner::*>)
             return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
           else
             return nlohmann::json(value);
@@ -101,12 +120,36 @@ nlohmann::json value_json(const Parameter<Owner>& p, const Owner& owner) {
       p.field);
 }
 
+/// What kind of value a field holds, for the table's "valid" cell.
+struct FieldKind {
+  bool number = false, integer = false, flag = false, optional = false;
+};
+template <class Owner>
+FieldKind kind_of(const typename Parameter<Owner>::Field& field) {
+  return std::visit(
+      [](const auto& f) {
+        using F = std::decay_t<decltype(f)>;
+        FieldKind k;
+        k.number =
+            std::is_same_v<F, double Owner::*> || std::is_same_v<F, std::optional<double> Owner::*>;
+        k.integer =
+            std::is_same_v<F, int Owner::*> || std::is_same_v<F, std::optional<int> Owner::*>;
+        k.flag =
+            std::is_same_v<F, bool Owner::*> || std::is_same_v<F, std::optional<bool> Owner::*>;
+        k.optional = std::is_same_v<F, std::optional<double> Owner::*> ||
+                     std::is_same_v<F, std::optional<int> Owner::*> ||
+                     std::is_same_v<F, std::optional<bool> Owner::*>;
+        return k;
+      },
+      field);
+}
+
 /// "group.key" -> ("group", "key"); "key" -> ("", "key").
 std::pair<std::string, std::string> split_key(const std::string& key);
 
 /// The table's cells: a default value as the docs show it, and what is valid.
 std::string default_cell(const nlohmann::json& value);
-std::string valid_cell(const NumberRule& rule, bool number, bool optional, bool flag);
+std::string valid_cell(const NumberRule& rule, const FieldKind& kind);
 
 }  // namespace detail
 
@@ -130,6 +173,43 @@ JsonFields bind_parameters(const Parameters<Owner>& parameters, Owner& owner) {
   return top;
 }
 
+/// Parses `node` into `owner` by the declarations, in their order (a later key may depend on an
+/// earlier one: the AIE's Rtheta on ne): keys other than the declared ones and `other_keys`
+/// (sections parsed by the caller) are refused, as is any undeclared key inside a group.
+template <class Owner>
+void parse_parameters(const Parameters<Owner>& parameters, const JsonObject& node, Owner& owner,
+                      const std::vector<std::string>& other_keys = {}) {
+  std::vector<std::string> known;  // the declared keys, then the others ("known here: ...")
+  std::vector<std::pair<std::string, std::vector<std::string>>> groups;
+  for (const Parameter<Owner>& p : parameters) {
+    const auto [group, key] = detail::split_key(p.key);
+    if (group.empty()) {
+      known.push_back(key);
+      continue;
+    }
+    auto it = groups.begin();
+    while (it != groups.end() && it->first != group) ++it;
+    if (it == groups.end()) {
+      known.push_back(group);
+      it = groups.insert(groups.end(), {group, {}});
+    }
+    it->second.push_back(key);
+  }
+  known.insert(known.end(), other_keys.begin(), other_keys.end());
+  node.allow_only(known);
+  for (const auto& [group, keys] : groups)
+    if (node.has(group)) node.object(group).allow_only(keys);
+  for (const Parameter<Owner>& p : parameters) {
+    const auto [group, key] = detail::split_key(p.key);
+    if (group.empty()) {
+      if (node.has(key)) detail::binder(p, owner)(node.member(key));
+    } else if (node.has(group)) {
+      const JsonObject inner = node.object(group);
+      if (inner.has(key)) detail::binder(p, owner)(inner.member(key));
+    }
+  }
+}
+
 /// The section's JSON, every parameter (the shape bind_parameters reads).
 template <class Owner>
 nlohmann::json parameters_json(const Parameters<Owner>& parameters, const Owner& owner) {
@@ -141,35 +221,46 @@ nlohmann::json parameters_json(const Parameters<Owner>& parameters, const Owner&
   return out;
 }
 
-/// The markdown table of docs/configuration.md: key, default, unit, valid, meaning. The default
-/// is `defaults`' value ("a; b" where they differ: the surge and heading channels').
+/// The markdown table's header (parameters_rows follow it).
+inline const char* const kTableHeader =
+    "| key | default | unit | valid | meaning |\n|---|---|---|---|---|\n";
+
+/// The rows of docs/configuration.md's table: key (after `prefix`: "health."), default, unit,
+/// valid, meaning. The default is `defaults`' value ("a; b" where they differ: the surge and
+/// heading channels').
 template <class Owner>
-std::string parameters_table(const Parameters<Owner>& parameters,
-                             const std::vector<Owner>& defaults = {Owner{}}) {
-  std::string out = "| key | default | unit | valid | meaning |\n|---|---|---|---|---|\n";
+std::string parameters_rows(const Parameters<Owner>& parameters,
+                            const std::vector<Owner>& defaults = {Owner{}},
+                            const std::string& prefix = "") {
+  std::string out;
   for (const Parameter<Owner>& p : parameters) {
     std::string default_text, valid;
     const auto* custom = std::get_if<Custom<Owner>>(&p.field);
     for (const Owner& owner : defaults) {
       const std::string cell = custom && custom->default_text
-                                   ? custom->default_text()
+                                   ? custom->default_text(owner)
                                    : detail::default_cell(detail::value_json(p, owner));
       if (default_text.empty())
         default_text = cell;
       else if (default_text != cell)
         default_text += "; " + cell;
     }
-    if (custom) {
-      valid = custom->valid;
-    } else {
-      const std::size_t kind = p.field.index();  // the variant's order above
-      valid = detail::valid_cell(p.rule, kind <= 1, kind == 1 || kind == 3, kind >= 2);
-    }
+    if (custom)
+      valid = custom->valid_text ? custom->valid_text() : custom->valid;
+    else
+      valid = detail::valid_cell(p.rule, detail::kind_of<Owner>(p.field));
     const std::string unit = *p.unit ? std::string(" ") + p.unit + " " : " ";
-    out += std::string("| `") + p.key + "` | " + default_text + " |" + unit + "| " + valid + " | " +
+    out += "| `" + prefix + p.key + "` | " + default_text + " |" + unit + "| " + valid + " | " +
            p.meaning + " |\n";
   }
   return out;
+}
+
+/// The whole table: the header and parameters_rows.
+template <class Owner>
+std::string parameters_table(const Parameters<Owner>& parameters,
+                             const std::vector<Owner>& defaults = {Owner{}}) {
+  return kTableHeader + parameters_rows(parameters, defaults);
 }
 
 /// The declared key of `member` ("process_noise.speed"); throws std::logic_error if undeclared.

@@ -1,7 +1,9 @@
 #pragma once
-// The configuration's self-contained sections (the AIE's health and forgetting keys, the
-// navigation filter's block, the HDF5 reader's block): parsed and written here, so that
-// config.cpp keeps the channels and the document (docs/configuration.md lists every key).
+// The configuration's sections, each key declared once (config_parameters.hpp) in the file that
+// parses and writes its section: the root keys and a CSV log's layout (config_csv.cpp), the
+// readers' blocks (reader_parameters.cpp), a channel's noise, aie, kf and augkf blocks
+// (channel_parameters.cpp) and the navigation block (navigation_parameters.cpp). config.cpp
+// keeps the channel's model (its keys depend on each other) and the document.
 #include <nlohmann/json.hpp>
 
 #include "common/json_binding.hpp"
@@ -10,28 +12,40 @@
 
 namespace jaia_aie::config_sections {
 
-void parse_aie_health(const JsonObject& h, AieHealthSettings<double>& health);
-void parse_variable_forgetting(const JsonObject& f, VariableForgettingSettings<double>& vf);
-AieForgetting parse_forgetting(const JsonValue& value);
+/// The root's own keys (step_s, max_gap_s, the CSV layout); the sections are parsed by the caller.
+const config_parameters::Parameters<Config>& root_parameters();
+/// The root keys that are sections of their own (parsed and written by the caller).
+const std::vector<std::string>& root_sections();
+void parse_root(const JsonObject& root, Config& config);
+void root_json(const Config& config, nlohmann::json& out);
 
-/// A channel's kf and augkf blocks, one declaration each (channel_parameters.cpp).
+/// A channel's blocks (channel_parameters.cpp); surge_parameters: the surge channel's own keys.
+const config_parameters::Parameters<ChannelConfig>& surge_parameters();
+const config_parameters::Parameters<NoiseSettings<double>>& noise_parameters();
+const config_parameters::Parameters<AieSettings<double>>& aie_parameters();
+const config_parameters::Parameters<AieHealthSettings<double>>& aie_health_parameters();
+const config_parameters::Parameters<VariableForgettingSettings<double>>&
+variable_forgetting_parameters();
 const config_parameters::Parameters<ChannelConfig>& kf_parameters();
 const config_parameters::Parameters<AugmentedKfSettings<double>>& augkf_parameters();
+void parse_noise(const JsonObject& node, ChannelConfig& c);
+nlohmann::json noise_json(const ChannelConfig& c);
+void parse_aie(const JsonObject& node, ChannelConfig& c);
+nlohmann::json aie_json(const ChannelConfig& c);
 
 /// The navigation block's parameters, one declaration each (navigation_parameters.cpp).
 const config_parameters::Parameters<NavigationConfig>& navigation_config_parameters();
 void parse_navigation(const JsonObject& node, NavigationConfig& n);
 nlohmann::json navigation_json(const NavigationConfig& n);
 
+/// The readers' blocks (reader_parameters.cpp).
+const config_parameters::Parameters<Hdf5Config>& hdf5_parameters();
+const config_parameters::Parameters<ULogConfig>& ulog_parameters();
+const config_parameters::Parameters<DataFlashConfig>& dataflash_parameters();
 void parse_hdf5(const JsonObject& node, Hdf5Config& hdf5);
 nlohmann::json hdf5_json(const Hdf5Config& hdf5);
 void parse_ulog(const JsonObject& node, ULogConfig& ulog);
 nlohmann::json ulog_json(const ULogConfig& ulog);
-
-/// A CSV log's own layout: "columns", "units", "commands", "drop_repeated_fixes" (config_csv.cpp).
-void parse_csv_layout(const JsonObject& root, Config& config);
-void csv_layout_json(const Config& config, nlohmann::json& out);
-
 void parse_dataflash(const JsonObject& node, DataFlashConfig& dataflash);
 nlohmann::json dataflash_json(const DataFlashConfig& dataflash);
 

@@ -72,7 +72,7 @@ json fix_quality_json(const NavigationConfig& n) {
 
 /// The default rules in words, from default_fix_quality(): the qualities that differ from
 /// "used, gps_sd_m's σ, with the GPS-bias state".
-std::string fix_quality_defaults() {
+std::string fix_quality_defaults(const NavigationConfig&) {
   const auto rules = default_fix_quality();
   std::string rejected, own_sd, no_bias;
   auto add = [](std::string& list, const std::string& item) {
