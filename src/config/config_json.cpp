@@ -1,5 +1,6 @@
 // The configuration written back as JSON (to_json: every key, as parse_config reads it) and the
-// discretised models (models_json); the parsing is in config.cpp and config_sections.cpp.
+// discretised models (models_json); the parsing is in config.cpp and the sections' files
+// (config_sections.hpp).
 #include <nlohmann/json.hpp>
 
 #include "config/config.hpp"

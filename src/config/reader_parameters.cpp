@@ -87,6 +87,26 @@ const Custom<DataFlashConfig> kDataFlashHeading = {
     },
     nullptr, "`\"att\"`, `\"ahr2\"`, `\"mag\"`"};
 
+// A declination given as null leaves the one an earlier file set (as before the declarations).
+const char* const kDeclinationValid =
+    "from -180 to 180 (degrees, east positive); `null` leaves it as it was";
+const Custom<Hdf5Config> kHdf5Declination = {
+    [](const JsonValue& v, Hdf5Config& h) {
+      if (!v.json().is_null()) h.magnetic_declination_deg = v.number(declination_rule());
+    },
+    [](const Hdf5Config& h) {
+      return h.magnetic_declination_deg ? json(*h.magnetic_declination_deg) : json(nullptr);
+    },
+    nullptr, kDeclinationValid};
+const Custom<DataFlashConfig> kDataFlashDeclination = {
+    [](const JsonValue& v, DataFlashConfig& d) {
+      if (!v.json().is_null()) d.magnetic_declination_deg = v.number(declination_rule());
+    },
+    [](const DataFlashConfig& d) {
+      return d.magnetic_declination_deg ? json(*d.magnetic_declination_deg) : json(nullptr);
+    },
+    nullptr, kDeclinationValid};
+
 }  // namespace
 
 const Parameters<Hdf5Config>& hdf5_parameters() {
@@ -98,7 +118,7 @@ const Parameters<Hdf5Config>& hdf5_parameters() {
       {"heading", kHdf5Heading, kCustom, "",
        "the `.h5` heading: NodeStatus `pose/heading` (true) or the IMU's `euler_angles/heading` "
        "(magnetic)"},
-      {"magnetic_declination_deg", &Hdf5Config::magnetic_declination_deg, declination_rule(), "°",
+      {"magnetic_declination_deg", kHdf5Declination, kCustom, "°",
        "added to the IMU's magnetic heading (true = magnetic + declination); required with "
        "`\"imu\"`; the NMEA reader adds it to HDM and to HDG without a variation "
        "([formats.md](formats.md#nmea-0183))"},
@@ -139,8 +159,8 @@ const Parameters<DataFlashConfig>& dataflash_parameters() {
        "a DataFlash log's heading: `ATT.Yaw` (the autopilot's EKF attitude), `AHR2.Yaw` (its DCM "
        "backup), or the compass `MAG` (instance 0) as `atan2(−MagY, MagX)`, level-vehicle, "
        "magnetic ([formats.md](formats.md#ardupilot-dataflash))"},
-      {"magnetic_declination_deg", &DataFlashConfig::magnetic_declination_deg, declination_rule(),
-       "°", "added to the `MAG` heading (true = magnetic + declination); required with `\"mag\"`"},
+      {"magnetic_declination_deg", kDataFlashDeclination, kCustom, "°",
+       "added to the `MAG` heading (true = magnetic + declination); required with `\"mag\"`"},
       {"channels.throttle", &DataFlashConfig::throttle_channel, channel, "",
        "the `RCOU` channel (`C1`..`C14`) that is the throttle, overriding the log's "
        "`SERVOn_FUNCTION` = 70; 0: from the log"},

@@ -2,6 +2,7 @@
 # JSON binder it shares with the simulator's scenario file (common/json_binding).
 jaia_aie_add_gtest(config_tests
   SOURCES config_test.cpp json_binding_test.cpp robust_input_test.cpp parameters_test.cpp
+    sections_test.cpp
   LIBS jaia_aie_config
   LABELS config SANITIZE_AT_O0)
 
