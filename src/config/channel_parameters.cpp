@@ -258,9 +258,11 @@ const Parameters<Aie>& aie_parameters() {
        "the identity at the new size"},
       {"lambda", &Aie::lambda, rule::unit_interval_open_closed(), "", "RLS forgetting factor"},
       {"max_abs_input", &Aie::max_abs_input, rule::positive(), "unit of u",
-       "`\\|û\\|` above this raises the `input_runaway` status bit and, with `health.enabled`, resets "
+       "`\\|û\\|` above this raises the `input_runaway` status bit and, with `health.enabled`, "
+       "resets "
        "the AIE. Unless given, it follows the model, an identified one included: the input that "
-       "would hold 10 m/s (surge) or 2 rad/s (heading), `a · rate / \\|γ b\\|` (`steady_input_bound`, "
+       "would hold 10 m/s (surge) or 2 rad/s (heading), `a · rate / \\|γ b\\|` "
+       "(`steady_input_bound`, "
        "`kMaxSteadySpeedMps`, `kMaxSteadyYawRateRadPerS` in `jaia_aie/presets.hpp`: 5× a "
        "Jaiabot's top speed, a turn on the spot); the defaults are the paper's models'. A model "
        "without drag (`a` = 0) holds no steady rate: then 1e4"},

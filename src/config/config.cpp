@@ -20,7 +20,6 @@ namespace jaia_aie {
 namespace {
 
 using json = nlohmann::json;
-namespace rule = number_rule;
 using namespace config_sections;  // the self-contained sections (config_sections.hpp)
 
 /// Default V2 of the "sog" surge measurement: (T × 0.1 m/s)².
@@ -37,37 +36,6 @@ ChannelConfig default_channel(Channel channel) {
   c.nominal_input = preset.nominal_input;
   c.augkf = preset.augkf;
   return c;
-}
-
-/// "model": either a, b (and gain) or the physical pair (surge m, d; heading I, c).
-void parse_model(const JsonObject& m, ChannelConfig& c) {
-  const bool surge = c.channel == Channel::kSurge;
-  const std::string inertia_key = surge ? "m" : "I";
-  const std::string drag_key = surge ? "d" : "c";
-  m.allow_only({"a", "b", "gain", inertia_key, drag_key});
-  const bool physical = m.has(inertia_key) || m.has(drag_key);
-  if (physical && (m.has("a") || m.has("b")))
-    m.fail(m.has("a") ? "a" : "b",
-           "give either 'a' and 'b' or '" + inertia_key + "' and '" + drag_key + "', not both");
-  if (physical && !(m.has(inertia_key) && m.has(drag_key)))
-    m.fail(m.has(inertia_key) ? drag_key : inertia_key,
-           "missing: '" + inertia_key + "' and '" + drag_key + "' go together");
-  c.model.gain = m.number("gain", c.model.gain, rule::non_zero());
-  if (physical) {
-    const double inertia = m.number(inertia_key, 1.0, rule::positive());
-    const double drag = m.number(drag_key, 0.0, rule::non_negative());
-    c.model.inertia = inertia;
-    c.model.drag = drag;
-    c.model.a = drag / inertia;
-    c.model.b = 1.0 / inertia;
-  } else {
-    c.model.a = m.number("a", c.model.a, rule::non_negative());
-    c.model.b = m.number("b", c.model.b, rule::non_zero());
-    if (m.has("a") || m.has("b")) {
-      c.model.inertia.reset();
-      c.model.drag.reset();
-    }
-  }
 }
 
 void parse_channel(const JsonObject& node, ChannelConfig& c, double step_s) {

@@ -16,16 +16,7 @@ using namespace config_sections;  // the sections' writers (config_sections.hpp)
 json channel_json(const ChannelConfig& c) {
   const bool surge = c.channel == Channel::kSurge;
   json out;
-  json model;
-  if (c.model.inertia && c.model.drag) {
-    model[surge ? "m" : "I"] = *c.model.inertia;
-    model[surge ? "d" : "c"] = *c.model.drag;
-  } else {
-    model["a"] = c.model.a;
-    model["b"] = c.model.b;
-  }
-  model["gain"] = c.model.gain;
-  out["model"] = model;
+  out["model"] = model_json(c);
   out["noise"] = noise_json(c);
   out["aie"] = aie_json(c);
   out["kf"] = config_parameters::parameters_json(kf_parameters(), c);

@@ -32,7 +32,8 @@ std::pair<std::string, std::string> split_key(const std::string& key) {
 }
 
 std::string default_cell(const nlohmann::json& value) {
-  if (value.is_null() || value.is_string() || value.is_structured()) return "`" + dump_json(value) + "`";
+  if (value.is_null() || value.is_string() || value.is_structured())
+    return "`" + dump_json(value) + "`";
   // A whole number as the docs write it (120, not 120.0).
   if (value.is_number_float() && std::abs(value.get<double>()) < 1e15 &&
       value.get<double>() == std::trunc(value.get<double>()))
@@ -50,6 +51,7 @@ std::string valid_cell(const NumberRule& rule, const FieldKind& kind) {
     if (valid.rfind(prefix, 0) == 0) valid = valid.substr(prefix.size());
     if (!valid.empty() && valid[0] == ' ') valid = valid.substr(1);
     if (valid.empty()) valid = "finite";
+    if (valid == "a non-zero number") valid = "≠ 0";
     if (valid.rfind(">= ", 0) == 0) valid = "≥ " + valid.substr(3);
   }
   if (kind.optional) valid += kind.flag ? ", `null`" : " or `null`";
@@ -70,6 +72,12 @@ std::string config_table(const std::string& section) {
            parameters_rows(ulog_parameters(), {d.ulog}, "ulog.") +
            parameters_rows(dataflash_parameters(), {d.dataflash}, "dataflash.") +
            parameters_rows(surge_parameters(), {d.surge}, "surge.");
+  if (section == "model")
+    return kTableHeader + parameters_rows(model_parameters(), {d.surge.model, d.heading.model}) +
+           parameters_rows(physical_model_parameters(Channel::kSurge), {physical_model_not_given()},
+                           "surge.model.") +
+           parameters_rows(physical_model_parameters(Channel::kHeading),
+                           {physical_model_not_given()}, "heading.model.");
   if (section == "noise")
     return kTableHeader + parameters_rows(noise_parameters(), {d.surge.noise, d.heading.noise});
   if (section == "aie")
@@ -84,8 +92,9 @@ std::string config_table(const std::string& section) {
     return kTableHeader + parameters_rows(augkf_parameters(), {d.surge.augkf, d.heading.augkf});
   if (section == "navigation")
     return kTableHeader + parameters_rows(navigation_config_parameters());
-  throw InputError("--config-table: expected root, noise, aie, kf, augkf or navigation, got '" +
-                   section + "'");
+  throw InputError(
+      "--config-table: expected root, model, noise, aie, kf, augkf or navigation, got '" + section +
+      "'");
 }
 
 }  // namespace jaia_aie

@@ -19,6 +19,17 @@ const std::vector<std::string>& root_sections();
 void parse_root(const JsonObject& root, Config& config);
 void root_json(const Config& config, nlohmann::json& out);
 
+/// A channel's model (model_parameters.cpp): a, b, gain, or the physical pair of the channel
+/// (surge m, d; heading I, c), read into a PhysicalModel (NaN: not given, written as null).
+struct PhysicalModel {
+  double inertia, drag;
+};
+const config_parameters::Parameters<ModelConfig>& model_parameters();
+const config_parameters::Parameters<PhysicalModel>& physical_model_parameters(Channel channel);
+PhysicalModel physical_model_not_given();
+void parse_model(const JsonObject& m, ChannelConfig& c);
+nlohmann::json model_json(const ChannelConfig& c);
+
 /// A channel's blocks (channel_parameters.cpp); surge_parameters: the surge channel's own keys.
 const config_parameters::Parameters<ChannelConfig>& surge_parameters();
 const config_parameters::Parameters<NoiseSettings<double>>& noise_parameters();

@@ -1,7 +1,7 @@
 // The sections declared key by key besides the navigation block (config_sections.hpp): the root
-// keys, the readers' blocks, surge.measurement and a channel's noise and aie blocks. A range error
-// names its key (one per section), every key reads back as written, and the docs table has one
-// row per declaration.
+// keys, the readers' blocks, surge.measurement and a channel's model, noise and aie blocks. A range
+// error names its key (one per section), every key reads back as written, and the docs table has
+// one row per declaration.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -24,7 +24,8 @@ std::string section_error(const char* document) {
 }
 
 // The messages are those the hand-written parsers gave (compared with the binary before the
-// declarations on 69 refused files: the same text for all but the order of "known here").
+// declarations on 69 refused files and 13 model blocks: the same text for all but the order of
+// "known here").
 TEST(DeclaredSections, ARangeErrorNamesItsKey) {
   EXPECT_EQ(section_error(R"({"max_gap_s": 0})"),
             "s.json: key 'max_gap_s': expected a number from 0.001 to 3600 (seconds), got 0");
@@ -49,6 +50,10 @@ TEST(DeclaredSections, ARangeErrorNamesItsKey) {
   EXPECT_EQ(section_error(R"({"surge": {"aie": {"variable_forgetting": {"min_lambda": 1.5}}}})"),
             "s.json: key 'surge.aie.variable_forgetting.min_lambda': expected a number in (0, 1], "
             "got 1.5");
+  EXPECT_EQ(section_error(R"({"heading": {"model": {"I": 2, "c": -1}}})"),
+            "s.json: key 'heading.model.c': expected a number >= 0, got -1");
+  EXPECT_EQ(section_error(R"({"surge": {"model": {"m": null, "d": 1}}})"),
+            "s.json: key 'surge.model.m': expected a number > 0, got null");
   EXPECT_EQ(section_error(R"({"surge": {"measurement": "gps"}})"),
             "s.json: key 'surge.measurement': expected \"gps_difference\" or \"sog\", got \"gps\"");
   // The heading channel has no measurement key.
@@ -71,6 +76,18 @@ TEST(DeclaredSections, CrossKeyRulesFollowParsing) {
                               "columns": {"throttle_pct": "t"}})")
                 .find("key 'commands.throttle': feeds throttle_pct"),
             std::string::npos);
+  EXPECT_NE(section_error(R"({"surge": {"model": {"m": 1, "b": 2}}})")
+                .find("key 'surge.model.b': give either 'a' and 'b' or 'm' and 'd', not both"),
+            std::string::npos);
+  // A model given physically reads back physically, and a later a or b makes it direct again.
+  const nlohmann::json physical = nlohmann::json::parse(R"({"m": 0.5, "d": 0.25, "gain": 2.0})");
+  Config p = parse_config(nlohmann::json{{"surge", {{"model", physical}}}}, "p");
+  EXPECT_EQ(to_json(p)["surge"]["model"], physical);
+  EXPECT_EQ(p.surge.model.a, 0.5);
+  EXPECT_EQ(p.surge.model.b, 2.0);
+  p = parse_config(nlohmann::json::parse(R"({"surge": {"model": {"b": 3}}})"), "q", p);
+  EXPECT_EQ(to_json(p)["surge"]["model"],
+            nlohmann::json::parse(R"({"a": 0.5, "b": 3.0, "gain": 2.0})"));
   // Rtheta is read at the size the same file's ne gives, whatever the document's order.
   const Config c =
       parse_config(nlohmann::json::parse(R"({"surge": {"aie": {"Rtheta": 2, "ne": 2}}})"), "s");
@@ -130,6 +147,9 @@ TEST(DeclaredSections, TheDocsTablesHaveARowPerDeclaration) {
   expect_rows(ulog_parameters(), "root", "ulog.");
   expect_rows(dataflash_parameters(), "root", "dataflash.");
   expect_rows(surge_parameters(), "root", "surge.");
+  expect_rows(model_parameters(), "model", "");
+  expect_rows(physical_model_parameters(Channel::kSurge), "model", "surge.model.");
+  expect_rows(physical_model_parameters(Channel::kHeading), "model", "heading.model.");
   expect_rows(noise_parameters(), "noise", "");
   expect_rows(aie_parameters(), "aie", "");
   expect_rows(aie_health_parameters(), "aie", "health.");
