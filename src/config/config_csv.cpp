@@ -20,43 +20,79 @@ namespace {
 NumberRule neutral_rule() { return rule::range(500.0, 2500.0).described(" (µs)"); }
 NumberRule span_rule() { return rule::range(1.0, 1000.0).described(" (µs)"); }
 
-bool flag(const JsonObject& node, const std::string& key, bool fallback) {
-  if (!node.has(key)) return fallback;
-  const JsonValue v = node.member(key);
-  if (!v.json().is_boolean()) v.fail_expected("true or false");
-  return v.json().get<bool>();
-}
-
-std::string column_name(const JsonObject& node, const std::string& key) {
-  if (!node.has(key)) node.fail(key, "missing: expected the log's column name (a string)");
-  const JsonValue v = node.member(key);
+/// A column name: a non-empty string; declared as a Custom of the struct that holds it.
+std::string column_of(const JsonValue& v) {
   if (!v.json().is_string() || v.json().get<std::string>().empty())
     v.fail_expected("the log's column name (a non-empty string)");
   return v.json().get<std::string>();
 }
 
+void require(const JsonObject& node, const char* key) {
+  if (!node.has(key)) node.fail(key, "missing: expected the log's column name (a string)");
+}
+
+const NumberRule kNotNumeric{};  // a string or a flag: no number to check
+constexpr const char* kColumnValid = "the log's column name (required)";
+std::string no_default(const PwmCommand&) { return "–"; }
+std::string no_default_pair(const SkidSteer&) { return "–"; }
+
+}  // namespace
+
+const Parameters<PwmCommand>& pwm_parameters() {
+  static const Parameters<PwmCommand> parameters = {
+      {"pwm",
+       Custom<PwmCommand>{[](const JsonValue& v, PwmCommand& c) { c.column = column_of(v); },
+                          [](const PwmCommand& c) { return json(c.column); }, no_default,
+                          kColumnValid},
+       kNotNumeric, "", "the column of pulse widths"},
+      {"neutral_us", &PwmCommand::neutral_us, neutral_rule(), "µs", "the pulse read as 0 %"},
+      {"span_us", &PwmCommand::span_us, span_rule(), "µs",
+       "the distance from neutral read as 100 %"},
+      {"reversed", &PwmCommand::reversed, kNotNumeric, "",
+       "a pulse above neutral is a negative command"},
+  };
+  return parameters;
+}
+
+const Parameters<SkidSteer>& skid_steer_parameters() {
+  static const Parameters<SkidSteer> parameters = {
+      {"left",
+       Custom<SkidSteer>{[](const JsonValue& v, SkidSteer& s) { s.left = column_of(v); },
+                         [](const SkidSteer& s) { return json(s.left); }, no_default_pair,
+                         kColumnValid},
+       kNotNumeric, "", "the left thruster's column of pulse widths"},
+      {"right",
+       Custom<SkidSteer>{[](const JsonValue& v, SkidSteer& s) { s.right = column_of(v); },
+                         [](const SkidSteer& s) { return json(s.right); }, no_default_pair,
+                         kColumnValid},
+       kNotNumeric, "", "the right thruster's, another column"},
+      {"neutral_us", &SkidSteer::neutral_us, neutral_rule(), "µs", "as `commands.throttle`"},
+      {"span_us", &SkidSteer::span_us, span_rule(), "µs", "as `commands.throttle`"},
+      {"left_reversed", &SkidSteer::left_reversed, kNotNumeric, "",
+       "the left thruster's pulse above neutral is a negative command"},
+      {"right_reversed", &SkidSteer::right_reversed, kNotNumeric, "", "the same, right"},
+      {"rudder_reversed", &SkidSteer::rudder_reversed, kNotNumeric, "",
+       "rudder = (right − left) / 2 instead of (left − right) / 2"},
+  };
+  return parameters;
+}
+
+namespace {
+
+// The keys are declared; a column is required, and the two thrusters are two columns.
 PwmCommand parse_pwm(const JsonObject& node) {
-  node.allow_only({"pwm", "neutral_us", "span_us", "reversed"});
   PwmCommand c;
-  c.column = column_name(node, "pwm");
-  c.neutral_us = node.number("neutral_us", c.neutral_us, neutral_rule());
-  c.span_us = node.number("span_us", c.span_us, span_rule());
-  c.reversed = flag(node, "reversed", c.reversed);
+  config_parameters::parse_parameters(pwm_parameters(), node, c);
+  require(node, "pwm");
   return c;
 }
 
 SkidSteer parse_skid_steer(const JsonObject& node) {
-  node.allow_only({"left", "right", "neutral_us", "span_us", "left_reversed", "right_reversed",
-                   "rudder_reversed"});
   SkidSteer s;
-  s.left = column_name(node, "left");
-  s.right = column_name(node, "right");
+  config_parameters::parse_parameters(skid_steer_parameters(), node, s);
+  require(node, "left");
+  require(node, "right");
   if (s.left == s.right) node.fail("right", "the same column as 'left': expected two thrusters");
-  s.neutral_us = node.number("neutral_us", s.neutral_us, neutral_rule());
-  s.span_us = node.number("span_us", s.span_us, span_rule());
-  s.left_reversed = flag(node, "left_reversed", s.left_reversed);
-  s.right_reversed = flag(node, "right_reversed", s.right_reversed);
-  s.rudder_reversed = flag(node, "rudder_reversed", s.rudder_reversed);
   return s;
 }
 
@@ -76,11 +112,7 @@ void check_commands(const JsonObject& node, const std::map<std::string, std::str
 }
 
 json pwm_json(const std::optional<PwmCommand>& c) {
-  if (!c) return nullptr;
-  return {{"pwm", c->column},
-          {"neutral_us", c->neutral_us},
-          {"span_us", c->span_us},
-          {"reversed", c->reversed}};
+  return c ? config_parameters::parameters_json(pwm_parameters(), *c) : json(nullptr);
 }
 
 void parse_columns(const JsonValue& value, Config& config) {
@@ -134,14 +166,7 @@ json string_map_json(const std::map<std::string, std::string>& map) {
 }
 
 json skid_steer_json(const std::optional<SkidSteer>& s) {
-  if (!s) return nullptr;
-  return {{"left", s->left},
-          {"right", s->right},
-          {"neutral_us", s->neutral_us},
-          {"span_us", s->span_us},
-          {"left_reversed", s->left_reversed},
-          {"right_reversed", s->right_reversed},
-          {"rudder_reversed", s->rudder_reversed}};
+  return s ? config_parameters::parameters_json(skid_steer_parameters(), *s) : json(nullptr);
 }
 
 // A command block given as null leaves the command as it was (an earlier file's).
@@ -151,26 +176,24 @@ const Custom<Config> kColumns = {parse_columns,
 const Custom<Config> kUnits = {parse_units,
                                [](const Config& c) { return string_map_json(c.units); }, nullptr,
                                nullptr, units_valid};
-const Custom<Config> kThrottle = {
-    [](const JsonValue& v, Config& c) {
-      if (!v.json().is_null()) c.commands.throttle = parse_pwm(v.object());
-    },
-    [](const Config& c) { return pwm_json(c.commands.throttle); }, nullptr,
-    "`{\"pwm\": COLUMN, \"neutral_us\": 1500, \"span_us\": 400, \"reversed\": false}`; "
-    "`neutral_us` 500–2500 µs, `span_us` 1–1000 µs"};
+const Custom<Config> kThrottle = {[](const JsonValue& v, Config& c) {
+                                    if (!v.json().is_null())
+                                      c.commands.throttle = parse_pwm(v.object());
+                                  },
+                                  [](const Config& c) { return pwm_json(c.commands.throttle); },
+                                  nullptr, "an object: the keys `commands.throttle.*` below"};
 const Custom<Config> kRudder = {[](const JsonValue& v, Config& c) {
                                   if (!v.json().is_null())
                                     c.commands.rudder = parse_pwm(v.object());
                                 },
                                 [](const Config& c) { return pwm_json(c.commands.rudder); },
-                                nullptr, "as `throttle`"};
+                                nullptr, "an object: the keys of `commands.throttle`"};
 const Custom<Config> kSkidSteer = {
     [](const JsonValue& v, Config& c) {
       if (!v.json().is_null()) c.commands.skid_steer = parse_skid_steer(v.object());
     },
     [](const Config& c) { return skid_steer_json(c.commands.skid_steer); }, nullptr,
-    "`{\"left\": COLUMN, \"right\": COLUMN, \"neutral_us\": 1500, \"span_us\": 400, "
-    "\"left_reversed\": false, \"right_reversed\": false, \"rudder_reversed\": false}`"};
+    "an object: the keys `commands.skid_steer.*` below"};
 
 const NumberRule kNoNumber{};  // a flag or a custom value: no number to check
 

@@ -68,6 +68,8 @@ std::string config_table(const std::string& section) {
   const Config d = default_config();
   if (section == "root")
     return kTableHeader + parameters_rows(root_parameters(), {d}) +
+           parameters_rows(pwm_parameters(), {PwmCommand{}}, "commands.throttle.") +
+           parameters_rows(skid_steer_parameters(), {SkidSteer{}}, "commands.skid_steer.") +
            parameters_rows(hdf5_parameters(), {d.hdf5}, "hdf5.") +
            parameters_rows(ulog_parameters(), {d.ulog}, "ulog.") +
            parameters_rows(dataflash_parameters(), {d.dataflash}, "dataflash.") +

@@ -16,6 +16,9 @@ namespace jaia_aie::config_sections {
 const config_parameters::Parameters<Config>& root_parameters();
 /// The root keys that are sections of their own (parsed and written by the caller).
 const std::vector<std::string>& root_sections();
+/// The commands' blocks: commands.throttle and .rudder, commands.skid_steer.
+const config_parameters::Parameters<PwmCommand>& pwm_parameters();
+const config_parameters::Parameters<SkidSteer>& skid_steer_parameters();
 void parse_root(const JsonObject& root, Config& config);
 void root_json(const Config& config, nlohmann::json& out);
 

@@ -32,6 +32,13 @@ TEST(DeclaredSections, ARangeErrorNamesItsKey) {
   EXPECT_EQ(section_error(R"({"commands": {"throttle": {"pwm": "a", "neutral_us": 3000}}})"),
             "s.json: key 'commands.throttle.neutral_us': expected a number from 500 to 2500 (µs), "
             "got 3000");
+  EXPECT_EQ(section_error(R"({"commands": {"skid_steer": {"left": "a", "right": "b",
+                                                          "span_us": 0}}})"),
+            "s.json: key 'commands.skid_steer.span_us': expected a number from 1 to 1000 (µs), "
+            "got 0");
+  EXPECT_EQ(section_error(R"({"commands": {"rudder": {"neutral_us": 1500}}})"),
+            "s.json: key 'commands.rudder.pwm': missing: expected the log's column name (a "
+            "string)");
   EXPECT_EQ(section_error(R"({"hdf5": {"magnetic_declination_deg": 200}})"),
             "s.json: key 'hdf5.magnetic_declination_deg': expected a number from -180 to 180 "
             "(degrees, east positive), got 200");
@@ -143,6 +150,8 @@ TEST(DeclaredSections, TheDocsTablesHaveARowPerDeclaration) {
           << table;
   };
   expect_rows(root_parameters(), "root", "");
+  expect_rows(pwm_parameters(), "root", "commands.throttle.");
+  expect_rows(skid_steer_parameters(), "root", "commands.skid_steer.");
   expect_rows(hdf5_parameters(), "root", "hdf5.");
   expect_rows(ulog_parameters(), "root", "ulog.");
   expect_rows(dataflash_parameters(), "root", "dataflash.");
