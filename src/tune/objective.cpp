@@ -1,6 +1,7 @@
 #include "tune/objective.hpp"
 
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "common/filter_names.hpp"
@@ -48,28 +49,31 @@ void LogLikelihood::add(double innovation, double variance) {
   ++count_;
 }
 
-Score score_channel(const ChannelConfig& channel, double step_s, Filter filter,
+Score score_channel(const ChannelConfig& channel, double step_s, Estimator filter,
                     const ChannelSeries& series) {
   const IncrementModel<double> model = channel.make_model(step_s);
   switch (filter) {
-    case Filter::kAie: {
+    case kAie: {
       ChannelAie aie(model, channel.noise, channel.aie);
       return run(aie, series, [](ChannelAie& f, std::size_t, double y) { return f.step(y); });
     }
-    case Filter::kKf: {
+    case kKf: {
       KalmanFilter<double> kf(model, channel.noise);
       const double nominal = channel.nominal_input;
       return run(kf, series, [&series, nominal](KalmanFilter<double>& f, std::size_t k, double y) {
         return f.step(y, series.known_input.empty() ? nominal : series.known_input[k]);
       });
     }
-    case Filter::kAugkf: {
+    case kAugkf: {
       AugmentedKalmanFilter<double> augkf(model, channel.noise, channel.augkf);
       return run(augkf, series,
                  [](AugmentedKalmanFilter<double>& f, std::size_t, double y) { return f.step(y); });
     }
+    case kMeasured:
+    case kEstimatorCount:
+      break;
   }
-  return {};
+  throw std::invalid_argument("score_channel: expected a filter (aie, kf or augkf)");
 }
 
 Score score_aie_lead(const ChannelConfig& channel, double step_s, const ChannelSeries& series,
@@ -111,18 +115,6 @@ Score score_aie_lead(const ChannelConfig& channel, double step_s, const ChannelS
   score.terms = likelihood.count();
   if (!std::isfinite(score.log_likelihood)) score.diverged = true;
   return score;
-}
-
-const char* filter_name(Filter filter) {
-  switch (filter) {
-    case Filter::kAie:
-      return filter_names::kAie;
-    case Filter::kKf:
-      return filter_names::kKf;
-    case Filter::kAugkf:
-      return filter_names::kAugkf;
-  }
-  return "?";
 }
 
 }  // namespace jaia_aie::tune

@@ -9,11 +9,9 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "replay/evaluation.hpp"  // Estimator: which filter is scored
 
 namespace jaia_aie::tune {
-
-/// The filter of a channel whose likelihood is scored.
-enum class Filter { kAie, kKf, kAugkf };
 
 /// Σ of the Gaussian log-density of innovations; count() is the number of terms.
 class LogLikelihood {
@@ -45,10 +43,10 @@ struct Score {
   double mean() const { return terms > 0 ? log_likelihood / static_cast<double>(terms) : 0.0; }
 };
 
-/// Runs `filter` of `channel` (step `step_s`) over `series` once and scores its one-step
-/// predictions (the innovations). Invalid settings throw std::invalid_argument (the filters' own
-/// check).
-Score score_channel(const ChannelConfig& channel, double step_s, Filter filter,
+/// Runs `filter` (kAie, kKf or kAugkf; kMeasured throws std::invalid_argument) of `channel`
+/// (step `step_s`) over `series` once and scores its one-step predictions (the innovations).
+/// Invalid settings throw std::invalid_argument (the filters' own check).
+Score score_channel(const ChannelConfig& channel, double step_s, Estimator filter,
                     const ChannelSeries& series);
 
 /// The AIE's `lead`-step predictive log-likelihood: y_{k+L} scored against the prediction made
@@ -57,7 +55,5 @@ Score score_channel(const ChannelConfig& channel, double step_s, Filter filter,
 /// increments of independently noisy samples (docs/tuning.md).
 Score score_aie_lead(const ChannelConfig& channel, double step_s, const ChannelSeries& series,
                      int lead);
-
-const char* filter_name(Filter filter);
 
 }  // namespace jaia_aie::tune

@@ -33,11 +33,11 @@ class ChannelSearch {
       : series_(series), step_s_(step_s), aie_lead_(aie_lead), progress_(progress) {}
 
   /// −(mean log-likelihood) of `filter` with `c`; kDivergedCost if it diverges or is rejected.
-  double cost(const ChannelConfig& c, Filter filter) {
+  double cost(const ChannelConfig& c, Estimator filter) {
     double value = kDivergedCost;
     try {
-      const Score s = filter == Filter::kAie ? score_aie_lead(c, step_s_, series_, aie_lead_)
-                                             : score_channel(c, step_s_, filter, series_);
+      const Score s = filter == kAie ? score_aie_lead(c, step_s_, series_, aie_lead_)
+                                     : score_channel(c, step_s_, filter, series_);
       if (!s.diverged && s.terms > 0) value = -s.mean();
     } catch (const std::invalid_argument&) {
       // Settings the filter rejects (e.g. a covariance that is not positive definite).
@@ -48,7 +48,7 @@ class ChannelSearch {
 
   /// `start` with `space`'s parameters minimising `filter`'s cost from `start`'s values.
   std::pair<ChannelConfig, double> refine(const ChannelConfig& start, const ParameterSpace& space,
-                                          Filter filter, int max_evaluations) {
+                                          Estimator filter, int max_evaluations) {
     const CostFunction f = [&](const std::vector<double>& x) {
       ChannelConfig c = start;
       space.apply(x, c);
@@ -116,7 +116,7 @@ ChannelConfig tune_aie(ChannelSearch& search, const ChannelConfig& start, const 
             coarse.apply({coarse.lower[0] + rd * (coarse.upper[0] - coarse.lower[0]),
                           coarse.lower[1] + rt * (coarse.upper[1] - coarse.lower[1])},
                          c);
-            const double value = search.cost(c, Filter::kAie);
+            const double value = search.cost(c, kAie);
             if (value < best.cost) best = {c, value};
           }
         }
@@ -133,12 +133,12 @@ ChannelConfig tune_aie(ChannelSearch& search, const ChannelConfig& start, const 
   ChannelConfig from_base = base;
   from_base.noise = start.noise;
   from_base.V2_given = true;
-  candidates.push_back({from_base, search.cost(from_base, Filter::kAie)});
-  Candidate best{base, search.cost(base, Filter::kAie)};
+  candidates.push_back({from_base, search.cost(from_base, kAie)});
+  Candidate best{base, search.cost(base, kAie)};
   for (const Candidate& c : candidates) {
     progress.set_stage(std::string(channel_name(start.channel)) + ": aie local ne=" +
                        std::to_string(c.config.aie.ne) + " nf=" + std::to_string(c.config.aie.nf));
-    auto [config, cost] = search.refine(c.config, fine, Filter::kAie, options.max_evaluations);
+    auto [config, cost] = search.refine(c.config, fine, kAie, options.max_evaluations);
     if (cost < best.cost) best = {config, cost};
   }
   return best.config;
@@ -230,27 +230,25 @@ TuneResult tune(const TuneLog& log, const Config& base, const TuneOptions& optio
     ChannelTuning report;
     report.channel = channel;
     report.measurements = series.measurements;
-    report.aie_before = -search.cost(start, Filter::kAie);
-    report.augkf_before = -search.cost(start, Filter::kAugkf);
+    report.aie_before = -search.cost(start, kAie);
+    report.augkf_before = -search.cost(start, kAugkf);
 
     // 1. The noise and q_u by the augmented KF's likelihood: a proper stochastic model of the
     //    input, so its maximum-likelihood noise is a sound start for the AIE.
     progress.set_stage(std::string(channel_name(channel)) + ": noise (augmented KF)");
     const ParameterSpace noise_space = make_space(
         {Parameter::kV1Position, Parameter::kV1Velocity, Parameter::kV2, Parameter::kQu}, scales);
-    ChannelConfig noise =
-        search.refine(start, noise_space, Filter::kAugkf, options.max_evaluations).first;
+    ChannelConfig noise = search.refine(start, noise_space, kAugkf, options.max_evaluations).first;
     // 2. The AIE (and the noise it shares with the other filters) by the AIE's likelihood.
     ChannelConfig tuned = tune_aie(search, noise, start, scales, options, progress);
     // 3. q_u again for the final noise.
     progress.set_stage(std::string(channel_name(channel)) + ": q_u (augmented KF)");
-    tuned = search
-                .refine(tuned, make_space({Parameter::kQu}, scales), Filter::kAugkf,
-                        options.max_evaluations)
-                .first;
+    tuned =
+        search.refine(tuned, make_space({Parameter::kQu}, scales), kAugkf, options.max_evaluations)
+            .first;
     tuned.V2_given = true;
-    report.aie_after = -search.cost(tuned, Filter::kAie);
-    report.augkf_after = -search.cost(tuned, Filter::kAugkf);
+    report.aie_after = -search.cost(tuned, kAie);
+    report.augkf_after = -search.cost(tuned, kAugkf);
     report.evaluations = progress.evaluations() - evaluations_before;
     (channel == Channel::kSurge ? result.config.surge : result.config.heading) = tuned;
     result.channels.push_back(report);

@@ -59,7 +59,7 @@ TEST(Objective, KnownInputKfMatchesTheDenseGaussianLikelihood) {
   ChannelSeries series;
   series.measured = data.y;
   series.known_input = data.input;
-  const Score score = score_channel(channel, 0.546, Filter::kKf, series);
+  const Score score = score_channel(channel, 0.546, kKf, series);
   ASSERT_FALSE(score.diverged);
   EXPECT_EQ(score.terms, 300);
   const double reference = dense_log_likelihood(model, channel.noise, data.input, data.y);
@@ -91,7 +91,7 @@ TEST(Objective, AugmentedKfTermsAreTheGaussianDensityOfItsInnovations) {
                       S = static_cast<long double>(filter.innovation_variance());
     reference += std::log(std::exp(-z * z / (2.0L * S)) / std::sqrt(2.0L * kPi<long double> * S));
   }
-  const Score score = score_channel(channel, 0.546, Filter::kAugkf, series);
+  const Score score = score_channel(channel, 0.546, kAugkf, series);
   EXPECT_EQ(score.terms, 499);
   EXPECT_NEAR(score.log_likelihood, static_cast<double>(reference),
               1e-10 * std::fabs(static_cast<double>(reference)));
@@ -107,7 +107,7 @@ TEST(Objective, LeadOneIsTheInnovationScore) {
       test::synthetic_channel(channel.make_model(0.546), channel.noise, 1e-3, 1.0, 400, 5);
   ChannelSeries series;
   series.measured = data.y;
-  const Score one = score_channel(channel, 0.546, Filter::kAie, series);
+  const Score one = score_channel(channel, 0.546, kAie, series);
   const Score lead = score_aie_lead(channel, 0.546, series, 1);
   EXPECT_EQ(one.log_likelihood, lead.log_likelihood);
   const Score two = score_aie_lead(channel, 0.546, series, 2);
