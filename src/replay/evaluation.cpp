@@ -67,15 +67,17 @@ nlohmann::json TruthEvaluation::to_json() const {
     used[name] = u;
     skipped[name] = s;
   }
+  const char* const aie = estimator_name(kAie);
+  const char* const augkf = estimator_name(kAugkf);
   json correlation = {{"surge",
-                       {{"aie", number_or_null(surge_aie.pearson())},
-                        {"augkf", number_or_null(surge_augkf.pearson())}}},
+                       {{aie, number_or_null(surge_aie.pearson())},
+                        {augkf, number_or_null(surge_augkf.pearson())}}},
                       {"heading",
-                       {{"aie", number_or_null(heading_aie.pearson())},
-                        {"augkf", number_or_null(heading_augkf.pearson())}}}};
+                       {{aie, number_or_null(heading_aie.pearson())},
+                        {augkf, number_or_null(heading_augkf.pearson())}}}};
   json correlation_used = {
-      {"surge", {{"aie", surge_aie.count()}, {"augkf", surge_augkf.count()}}},
-      {"heading", {{"aie", heading_aie.count()}, {"augkf", heading_augkf.count()}}}};
+      {"surge", {{aie, surge_aie.count()}, {augkf, surge_augkf.count()}}},
+      {"heading", {{aie, heading_aie.count()}, {augkf, heading_augkf.count()}}}};
   return {{"rmse", rmse},
           {"input_correlation", correlation},
           {"steps", steps},

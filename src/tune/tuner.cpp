@@ -287,8 +287,8 @@ nlohmann::json TuneResult::to_json() const {
           {"augkf", {{"q_u", c.augkf.q_u}}}}},
         {"objective",
          {{"unit", "mean log-likelihood per measurement"},
-          {"aie", {{"before", t.aie_before}, {"after", t.aie_after}}},
-          {"augkf", {{"before", t.augkf_before}, {"after", t.augkf_after}}}}},
+          {estimator_name(kAie), {{"before", t.aie_before}, {"after", t.aie_after}}},
+          {estimator_name(kAugkf), {{"before", t.augkf_before}, {"after", t.augkf_after}}}}},
         {"measurements", t.measurements},
         {"evaluations", t.evaluations},
     };
