@@ -85,16 +85,19 @@ namespace {
 // The keys are declared; a column is required, and the two thrusters are two columns.
 PwmCommand parse_pwm(const JsonObject& node) {
   PwmCommand c;
-  config_parameters::parse_parameters(pwm_parameters(), node, c);
+  config_parameters::check_keys(pwm_parameters(), node);
   require(node, "pwm");
+  config_parameters::parse_parameters(pwm_parameters(), node, c);
   return c;
 }
 
 SkidSteer parse_skid_steer(const JsonObject& node) {
   SkidSteer s;
-  config_parameters::parse_parameters(skid_steer_parameters(), node, s);
+  config_parameters::check_keys(skid_steer_parameters(), node);
   require(node, "left");
+  (void)column_of(node.member("left"));  // a bad left is named before a missing right
   require(node, "right");
+  config_parameters::parse_parameters(skid_steer_parameters(), node, s);
   if (s.left == s.right) node.fail("right", "the same column as 'left': expected two thrusters");
   return s;
 }

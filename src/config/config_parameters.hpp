@@ -173,12 +173,11 @@ JsonFields bind_parameters(const Parameters<Owner>& parameters, Owner& owner) {
   return top;
 }
 
-/// Parses `node` into `owner` by the declarations, in their order (a later key may depend on an
-/// earlier one: the AIE's Rtheta on ne): keys other than the declared ones and `other_keys`
-/// (sections parsed by the caller) are refused, as is any undeclared key inside a group.
+/// Refuses the keys of `node` other than the declared ones and `other_keys` (sections parsed by
+/// the caller), and any undeclared key inside a group ("unknown key (known here: ...)").
 template <class Owner>
-void parse_parameters(const Parameters<Owner>& parameters, const JsonObject& node, Owner& owner,
-                      const std::vector<std::string>& other_keys = {}) {
+void check_keys(const Parameters<Owner>& parameters, const JsonObject& node,
+                const std::vector<std::string>& other_keys = {}) {
   std::vector<std::string> known;  // the declared keys, then the others ("known here: ...")
   std::vector<std::pair<std::string, std::vector<std::string>>> groups;
   for (const Parameter<Owner>& p : parameters) {
@@ -199,6 +198,14 @@ void parse_parameters(const Parameters<Owner>& parameters, const JsonObject& nod
   node.allow_only(known);
   for (const auto& [group, keys] : groups)
     if (node.has(group)) node.object(group).allow_only(keys);
+}
+
+/// Parses `node` into `owner` by the declarations, in their order (a later key may depend on an
+/// earlier one: the AIE's Rtheta on ne), after check_keys.
+template <class Owner>
+void parse_parameters(const Parameters<Owner>& parameters, const JsonObject& node, Owner& owner,
+                      const std::vector<std::string>& other_keys = {}) {
+  check_keys(parameters, node, other_keys);
   for (const Parameter<Owner>& p : parameters) {
     const auto [group, key] = detail::split_key(p.key);
     if (group.empty()) {
