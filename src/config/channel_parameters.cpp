@@ -245,6 +245,9 @@ const Parameters<Noise>& noise_parameters() {
 
 const Parameters<Aie>& aie_parameters() {
   static const Parameters<Aie> parameters = {
+      {"forgetting", kForgetting, kNotANumber, "",
+       "the RLS forgetting: the constant `lambda`, or variable-rate forgetting (λ_k from the "
+       "recent innovations, Bruce, Goel & Bernstein 2020)"},
       {"ne", &Aie::ne, integer_rule(1, kMaxNe), "",
        "order of the input subsystem; `lθ = 2 ne + 1`"},
       {"nf", &Aie::nf, integer_rule(1, kMaxNf), "steps",
@@ -252,10 +255,6 @@ const Parameters<Aie>& aie_parameters() {
       {"Rz", &Aie::Rz, rule::positive(), "", "weight of the retrospective error"},
       {"Rd", &Aie::Rd, rule::positive(), "",
        "weight of the estimate's size; a large value shrinks `û` towards 0"},
-      {"Rtheta", kRtheta, kNotANumber, "",
-       "regularisation; `P^θ_0 = Rθ⁻¹` (the paper's 10^−0.01 I₉ for surge, 10^−2 I₇ for heading). "
-       "A file that changes `ne` without giving `Rtheta` gets the channel's default multiple of "
-       "the identity at the new size"},
       {"lambda", &Aie::lambda, rule::unit_interval_open_closed(), "", "RLS forgetting factor"},
       {"max_abs_input", &Aie::max_abs_input, rule::positive(), "unit of u",
        "`\\|û\\|` above this raises the `input_runaway` status bit and, with `health.enabled`, "
@@ -266,9 +265,10 @@ const Parameters<Aie>& aie_parameters() {
        "`kMaxSteadySpeedMps`, `kMaxSteadyYawRateRadPerS` in `jaia_aie/presets.hpp`: 5× a "
        "Jaiabot's top speed, a turn on the spot); the defaults are the paper's models'. A model "
        "without drag (`a` = 0) holds no steady rate: then 1e4"},
-      {"forgetting", kForgetting, kNotANumber, "",
-       "the RLS forgetting: the constant `lambda`, or variable-rate forgetting (λ_k from the "
-       "recent innovations, Bruce, Goel & Bernstein 2020)"},
+      {"Rtheta", kRtheta, kNotANumber, "",
+       "regularisation; `P^θ_0 = Rθ⁻¹` (the paper's 10^−0.01 I₉ for surge, 10^−2 I₇ for heading). "
+       "A file that changes `ne` without giving `Rtheta` gets the channel's default multiple of "
+       "the identity at the new size"},
   };
   return parameters;
 }
@@ -314,12 +314,10 @@ void parse_noise(const JsonObject& node, ChannelConfig& c) {
 json noise_json(const ChannelConfig& c) { return parameters_json(noise_parameters(), c.noise); }
 
 void parse_aie(const JsonObject& node, ChannelConfig& c) {
-  const int old_size = 2 * c.aie.ne + 1;
-  parse_parameters(aie_parameters(), node, c.aie, {"health", "variable_forgetting"});
-  if (2 * c.aie.ne + 1 != old_size && !node.has("Rtheta"))
-    c.aie.Rtheta = Aie::ThetaMatrix::Identity(2 * c.aie.ne + 1, 2 * c.aie.ne + 1) *
-                   default_rtheta_scale(c.channel);
-  c.max_abs_input_given = c.max_abs_input_given || node.has("max_abs_input");
+  // The blocks first, then the keys in their declared order, as before the declarations (a file
+  // with several errors is told the same one first).
+  const std::vector<std::string> blocks = {"health", "variable_forgetting"};
+  config_parameters::check_keys(aie_parameters(), node, blocks);
   if (node.has("health"))
     parse_parameters(aie_health_parameters(), node.object("health"), c.aie.health);
   if (node.has("variable_forgetting")) {
@@ -329,6 +327,12 @@ void parse_aie(const JsonObject& node, ChannelConfig& c) {
     if (!(vf.short_window < vf.long_window))
       f.fail("short_window", "expected fewer steps than long_window");
   }
+  const int old_size = 2 * c.aie.ne + 1;
+  parse_parameters(aie_parameters(), node, c.aie, blocks);
+  if (2 * c.aie.ne + 1 != old_size && !node.has("Rtheta"))
+    c.aie.Rtheta = Aie::ThetaMatrix::Identity(2 * c.aie.ne + 1, 2 * c.aie.ne + 1) *
+                   default_rtheta_scale(c.channel);
+  c.max_abs_input_given = c.max_abs_input_given || node.has("max_abs_input");
 }
 
 json aie_json(const ChannelConfig& c) {
