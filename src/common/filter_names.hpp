@@ -1,8 +1,10 @@
 #pragma once
 // One home for the name of each estimator as the user reads and writes it: configuration values
 // (navigation.input_source), JSON keys of summary.json and tune's report, estimates.csv's column
-// groups and the Python API. Replay's Estimator, tune's Filter and the library's InputSource each
-// say "which filter" for their own use; their names all come from here.
+// groups and the Python API. Replay's Estimator (src/replay/evaluation.hpp) is the one enum of a
+// channel's filters, for replay, evaluate and tune alike; the library's InputSource says where the
+// navigation filter's input comes from (a filter's estimate, the nominal input or none). Their
+// names all come from here.
 #include <optional>
 #include <string>
 #include <string_view>
