@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <set>
+#include <utility>
 #include <vector>
 
 #include "common/errors.hpp"
@@ -40,14 +42,16 @@ std::uint64_t little_endian(const unsigned char* bytes, int size) {
 }
 
 struct Superblock {
+  int version = 0;
   int offset_size = 8, length_size = 8;
-  std::int64_t base = 0;  // the file position addresses count from
+  std::int64_t base = 0;        // the file position addresses count from
+  std::int64_t root_entry = 0;  // versions 0 and 1: the root group's symbol table entry
 };
 
 bool read_superblock(std::FILE* file, std::int64_t at, Superblock& out) {
   unsigned char bytes[64] = {};
   if (!read_at(file, at, bytes, 24)) return false;
-  const int version = bytes[8];
+  const int version = out.version = bytes[8];
   int base_at = 0;
   if (version <= 1) {  // versions 0 and 1: the sizes at 13 and 14, the base after the flags
     out.offset_size = bytes[13];
@@ -65,6 +69,8 @@ bool read_superblock(std::FILE* file, std::int64_t at, Superblock& out) {
   // A base of 0 in a file with a user block is what libhdf5 writes: addresses then count from
   // the superblock (libhdf5 does the same).
   out.base = base == 0 ? at : static_cast<std::int64_t>(base);
+  // After the base: the free-space, end-of-file and driver addresses, then the root's entry.
+  out.root_entry = at + base_at + 4 * out.offset_size;
   return true;
 }
 
@@ -87,6 +93,145 @@ bool in_free_block(std::FILE* file, const Superblock& sb, std::int64_t segment,
   return false;
 }
 
+/// The walk of the old-style groups (File Format Specification III.A.1 v1 B-trees, III.B
+/// symbol table nodes, III.C symbol table entries, IV.A.1.a version 1 object headers, IV.A.2.g
+/// and .r: the symbol table and continuation messages) from the root, as libhdf5 follows them to
+/// find a table: every address it would read must lie in the file. libhdf5 1.10 does not check
+/// an undefined or out-of-file address there before reading it (a heap address set to all ones
+/// crashed it in H5F__accum_read). Structures of other kinds are left to libhdf5.
+class GroupWalk {
+ public:
+  GroupWalk(std::FILE* file, const std::string& path, const Superblock& sb, std::int64_t size)
+      : file_(file), path_(path), sb_(sb), size_(size) {}
+
+  void run() {
+    unsigned char entry[64] = {};
+    if (sb_.version > 1 || !read_at(file_, sb_.root_entry, entry, entry_size())) return;
+    symbol_table_entry(sb_.root_entry, entry);
+    // Each structure is visited once, and the walk reads at most a few times the file's size.
+    while (!headers_.empty() && reads_ < 64 + size_ / 8) {
+      const std::uint64_t header = headers_.back();
+      headers_.pop_back();
+      object_header(header);
+    }
+  }
+
+ private:
+  std::size_t entry_size() const { return 2 * static_cast<std::size_t>(sb_.offset_size) + 24; }
+  std::uint64_t offset(const unsigned char* at) const { return little_endian(at, sb_.offset_size); }
+  std::uint64_t length(const unsigned char* at) const { return little_endian(at, sb_.length_size); }
+
+  /// Refuses the file unless `address` (of `what`, read at byte `at`) lies in it.
+  std::int64_t require(std::uint64_t address, std::int64_t at, const char* what) const {
+    const auto limit = static_cast<std::uint64_t>(size_ - sb_.base);
+    if (address >= limit)
+      throw InputError(path_ + ": byte " + std::to_string(at) + ": a damaged HDF5 file: " + what +
+                       " at address " + std::to_string(address) +
+                       (address == ~std::uint64_t{0} ? " (undefined)" : "") +
+                       ", outside the file (" + std::to_string(size_) + " bytes)");
+    return sb_.base + static_cast<std::int64_t>(address);
+  }
+
+  bool first_visit(std::uint64_t address) { return visited_.insert(address).second; }
+
+  bool read(std::int64_t at, unsigned char* out, std::size_t size) {
+    ++reads_;
+    return read_at(file_, at, out, size);
+  }
+
+  void symbol_table_entry(std::int64_t at, const unsigned char* entry) {
+    const std::size_t o = static_cast<std::size_t>(sb_.offset_size);
+    require(offset(entry + o), at, "a group entry's object header");
+    headers_.push_back(offset(entry + o));
+    if (little_endian(entry + 2 * o, 4) == 1) {  // cached: the group's B-tree and name heap
+      require(offset(entry + 2 * o + 8), at, "a group entry's cached B-tree");
+      require(offset(entry + 2 * o + 8 + o), at, "a group entry's cached name heap");
+    }
+  }
+
+  void object_header(std::uint64_t address) {
+    if (!first_visit(address)) return;
+    const std::int64_t at = require(address, 0, "an object header");
+    unsigned char prefix[16] = {};
+    if (!read(at, prefix, 16) || prefix[0] != 1) return;  // version 2 ("OHDR") or libhdf5 says
+    std::vector<std::pair<std::int64_t, std::uint64_t>> blocks{
+        {at + 16, little_endian(prefix + 8, 4)}};
+    for (std::size_t b = 0; b < blocks.size() && b < 64; ++b) {
+      auto [position, left] = blocks[b];
+      unsigned char message[8 + 32] = {};
+      while (left >= 8 && read(position, message, 8)) {
+        const std::uint64_t type = little_endian(message, 2), data = little_endian(message + 2, 2);
+        if (8 + data > left) break;
+        const std::size_t o = static_cast<std::size_t>(sb_.offset_size);
+        const std::size_t need =
+            type == 0x10 ? o + static_cast<std::size_t>(sb_.length_size) : 2 * o;
+        if ((type == 0x10 || type == 0x11) && data >= need &&
+            read(position + 8, message + 8, need)) {
+          if (type == 0x10) {  // continuation: more messages elsewhere
+            const std::int64_t more =
+                require(offset(message + 8), position, "an object header's continuation");
+            const std::uint64_t more_size = length(message + 8 + o);
+            if (more_size > static_cast<std::uint64_t>(size_ - more))
+              throw InputError(path_ + ": byte " + std::to_string(position) +
+                               ": a damaged HDF5 file: an object header's continuation runs past "
+                               "the end of the file");
+            blocks.emplace_back(more, more_size);
+          } else {  // symbol table: the group's B-tree and its name heap
+            require(offset(message + 8 + o), position, "a group's name heap");
+            group_tree(offset(message + 8), position, 0);
+          }
+        }
+        position += static_cast<std::int64_t>(8 + data);
+        left -= 8 + data;
+      }
+    }
+  }
+
+  void group_tree(std::uint64_t address, std::int64_t from, int depth) {
+    const std::int64_t at = require(address, from, "a group's B-tree");
+    if (depth > 32 || !first_visit(address)) return;
+    const std::size_t o = static_cast<std::size_t>(sb_.offset_size);
+    const std::size_t l = static_cast<std::size_t>(sb_.length_size);
+    unsigned char node[8] = {};
+    if (!read(at, node, 8) || std::memcmp(node, "TREE", 4) != 0 || node[4] != 0) return;
+    const int level = node[5];
+    const std::uint64_t children = little_endian(node + 6, 2);
+    std::vector<unsigned char> keys_and_children((children + 1) * l + children * o);
+    const std::int64_t first = at + 8 + 2 * static_cast<std::int64_t>(o);
+    if (!read(first, keys_and_children.data(), keys_and_children.size())) return;
+    for (std::uint64_t c = 0; c < children; ++c) {
+      const std::size_t child_at = static_cast<std::size_t>(c) * (l + o) + l;
+      const std::uint64_t child = offset(keys_and_children.data() + child_at);
+      if (level > 0)
+        group_tree(child, first + static_cast<std::int64_t>(child_at), depth + 1);
+      else
+        symbol_node(child, first + static_cast<std::int64_t>(child_at));
+    }
+  }
+
+  void symbol_node(std::uint64_t address, std::int64_t from) {
+    const std::int64_t at = require(address, from, "a group's symbol table node");
+    if (!first_visit(address)) return;
+    unsigned char node[8] = {};
+    if (!read(at, node, 8) || std::memcmp(node, "SNOD", 4) != 0) return;
+    const std::uint64_t symbols = little_endian(node + 6, 2);
+    unsigned char entry[64] = {};
+    for (std::uint64_t i = 0; i < symbols; ++i) {
+      const std::int64_t entry_at = at + 8 + static_cast<std::int64_t>(i * entry_size());
+      if (!read(entry_at, entry, entry_size())) return;
+      symbol_table_entry(entry_at, entry);
+    }
+  }
+
+  std::FILE* file_;
+  const std::string& path_;
+  const Superblock& sb_;
+  std::int64_t size_;
+  std::vector<std::uint64_t> headers_;
+  std::set<std::uint64_t> visited_;
+  std::int64_t reads_ = 0;
+};
+
 }  // namespace
 
 std::int64_t find_superblock(const std::string& path) {
@@ -101,6 +246,16 @@ std::int64_t find_superblock(const std::string& path) {
     if (std::memcmp(bytes, kSignature, 8) == 0) return offset;
   }
   return -1;
+}
+
+void check_group_addresses(const std::string& path, std::int64_t superblock) {
+  const File file(std::fopen(path.c_str(), "rb"));
+  Superblock sb;
+  if (!file || !read_superblock(file.get(), superblock, sb)) return;  // libhdf5 will say why
+  std::fseek(file.get(), 0, SEEK_END);
+  const std::int64_t file_size = std::ftell(file.get());
+  if (sb.base < 0 || sb.base >= file_size) return;  // addresses outside the file: libhdf5 refuses
+  GroupWalk(file.get(), path, sb, file_size).run();
 }
 
 void check_local_heaps(const std::string& path, std::int64_t superblock) {

@@ -11,6 +11,13 @@ namespace jaia_aie::log::hdf5 {
 /// 1024, 2048, ... up to 1 MiB), or -1 when `path` is not a regular file with that signature.
 std::int64_t find_superblock(const std::string& path);
 
+/// Throws InputError "PATH: byte N: what" when an address libhdf5 follows from the root through
+/// old-style groups (object headers and their continuations, symbol table messages, B-tree nodes,
+/// symbol table nodes and entries) lies outside the file or is undefined: libhdf5 1.10 reads it
+/// without that check. Other structures (version 2 superblocks and object headers) are left to
+/// libhdf5.
+void check_group_addresses(const std::string& path, std::int64_t superblock);
+
 /// Throws InputError "PATH: byte N: what" when a local heap (the names of an old-style group's
 /// links) has a data segment inside the file whose last name is not terminated: libhdf5 copies
 /// a link's name up to its NUL byte and would read past the heap. A heap whose unterminated tail

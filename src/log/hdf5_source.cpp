@@ -105,8 +105,9 @@ Hdf5Source::Hdf5Source(const std::string& path, const Config& config) : file_(pa
     throw InputError(path +
                      ": not an HDF5 file (no HDF5 signature): expected the output of "
                      "goby_log_tool --format HDF5, or a CSV log with another extension");
-  hdf5::check_local_heaps(path, superblock);    // damage libhdf5 would read past
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported here, not printed by HDF5
+  hdf5::check_group_addresses(path, superblock);  // addresses libhdf5 would follow unchecked
+  hdf5::check_local_heaps(path, superblock);      // damage libhdf5 would read past
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);    // errors are reported here, not printed by HDF5
   h5_ = std::make_unique<Handle>(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!h5_->ok()) throw InputError(path + ": cannot open as HDF5 (damaged or truncated file?)");
 

@@ -442,5 +442,43 @@ TEST(Hdf5Errors, AGroupNameHeapWithoutItsLastNulIsRefusedBeforeLibhdf5ReadsIt) {
   }
 }
 
+// libhdf5 1.10 follows the addresses of old-style groups (a symbol table message's B-tree and
+// name heap, a symbol table entry's object header and cached copies) without checking that they
+// lie in the file: a name heap's address made all ones crashed it (fuzz_hdf5). The reader walks
+// those structures first and refuses such a file, naming the byte that holds the address.
+TEST(Hdf5Errors, AGroupAddressOutsideTheFileIsRefusedBeforeLibhdf5FollowsIt) {
+  ScratchDir dir;
+  const SmallLog log;
+  const std::string good = write_h5(dir, "good.h5", [&](Writer& out) { log.write_tables(out); });
+  std::string bytes;
+  {
+    std::ifstream in(good, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  auto u64_bytes = [](std::uint64_t v) {
+    std::string out(8, '\0');
+    for (int i = 0; i < 8; ++i) out[static_cast<std::size_t>(i)] = static_cast<char>(v >> (8 * i));
+    return out;
+  };
+  // The last local heap's address, as the group's symbol table message (and the cached copy in
+  // its entry) hold it: after the B-tree's address, 8 bytes each (the writer's default sizes).
+  const std::size_t heap = bytes.rfind("HEAP");
+  ASSERT_NE(heap, std::string::npos);
+  std::vector<std::size_t> holders;
+  for (std::size_t at = bytes.find(u64_bytes(heap)); at != std::string::npos;
+       at = bytes.find(u64_bytes(heap), at + 1))
+    holders.push_back(at);
+  ASSERT_GE(holders.size(), 1u);
+  for (const std::uint64_t address : {~std::uint64_t{0}, std::uint64_t{bytes.size()}}) {
+    std::string damaged = bytes;
+    for (const std::size_t at : holders) damaged.replace(at, 8, u64_bytes(address));
+    const std::string what = address == ~std::uint64_t{0} ? " (undefined)" : "";
+    expect_error(dir.write("heap.h5", damaged), "at address " + std::to_string(address) + what +
+                                                    ", outside the file (" +
+                                                    std::to_string(bytes.size()) + " bytes)");
+  }
+  read_grid(good, default_config());  // the undamaged file reads
+}
+
 }  // namespace
 }  // namespace jaia_aie::test
