@@ -28,13 +28,13 @@ void BM_TuneObjective(benchmark::State& state) {
   const Config config = default_config();
   const ChannelConfig& channel = state.range(0) == 0 ? config.surge : config.heading;
   const tune::ChannelSeries series = hour_series(channel);
-  const auto filter = static_cast<tune::Filter>(state.range(1));
+  const auto filter = static_cast<Estimator>(kFirstFilter + state.range(1));
   for (auto _ : state) {
     const tune::Score score = tune::score_channel(channel, config.step_s, filter, series);
     benchmark::DoNotOptimize(score.log_likelihood);
   }
   state.SetItemsProcessed(state.iterations() * kHourSteps);
-  state.SetLabel(std::string(channel_name(channel.channel)) + " " + tune::filter_name(filter));
+  state.SetLabel(std::string(channel_name(channel.channel)) + " " + estimator_name(filter));
 }
 // {channel: 0 surge (ne 4, nf 8), 1 heading (ne 3, nf 4)} × {filter: 0 AIE, 1 KF, 2 augmented KF}
 BENCHMARK(BM_TuneObjective)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
