@@ -141,11 +141,12 @@ class GroupWalk {
 
   void symbol_table_entry(std::int64_t at, const unsigned char* entry) {
     const std::size_t o = static_cast<std::size_t>(sb_.offset_size);
-    require(offset(entry + o), at, "a group entry's object header");
+    const auto field = [at](std::size_t k) { return at + static_cast<std::int64_t>(k); };
+    require(offset(entry + o), field(o), "a group entry's object header");
     headers_.push_back(offset(entry + o));
     if (little_endian(entry + 2 * o, 4) == 1) {  // cached: the group's B-tree and name heap
-      require(offset(entry + 2 * o + 8), at, "a group entry's cached B-tree");
-      require(offset(entry + 2 * o + 8 + o), at, "a group entry's cached name heap");
+      require(offset(entry + 2 * o + 8), field(2 * o + 8), "a group entry's cached B-tree");
+      require(offset(entry + 3 * o + 8), field(3 * o + 8), "a group entry's cached name heap");
     }
   }
 
@@ -169,7 +170,7 @@ class GroupWalk {
             read(position + 8, message + 8, need)) {
           if (type == 0x10) {  // continuation: more messages elsewhere
             const std::int64_t more =
-                require(offset(message + 8), position, "an object header's continuation");
+                require(offset(message + 8), position + 8, "an object header's continuation");
             const std::uint64_t more_size = length(message + 8 + o);
             if (more_size > static_cast<std::uint64_t>(size_ - more))
               throw InputError(path_ + ": byte " + std::to_string(position) +
@@ -177,8 +178,9 @@ class GroupWalk {
                                "the end of the file");
             blocks.emplace_back(more, more_size);
           } else {  // symbol table: the group's B-tree and its name heap
-            require(offset(message + 8 + o), position, "a group's name heap");
-            group_tree(offset(message + 8), position, 0);
+            require(offset(message + 8 + o), position + 8 + static_cast<std::int64_t>(o),
+                    "a group's name heap");
+            group_tree(offset(message + 8), position + 8, 0);
           }
         }
         position += static_cast<std::int64_t>(8 + data);
