@@ -234,6 +234,17 @@ class GroupWalk {
   std::int64_t reads_ = 0;
 };
 
+/// The file opened for a check, its superblock read and its size; false when libhdf5 will refuse
+/// the file itself (no readable superblock, or addresses that count from outside the file).
+bool open_for_check(const std::string& path, std::int64_t superblock, File& file, Superblock& sb,
+                    std::int64_t& file_size) {
+  file.reset(std::fopen(path.c_str(), "rb"));
+  if (!file || !read_superblock(file.get(), superblock, sb)) return false;
+  std::fseek(file.get(), 0, SEEK_END);
+  file_size = std::ftell(file.get());
+  return sb.base >= 0 && sb.base < file_size;
+}
+
 }  // namespace
 
 std::int64_t find_superblock(const std::string& path) {
@@ -251,22 +262,18 @@ std::int64_t find_superblock(const std::string& path) {
 }
 
 void check_group_addresses(const std::string& path, std::int64_t superblock) {
-  const File file(std::fopen(path.c_str(), "rb"));
+  File file;
   Superblock sb;
-  if (!file || !read_superblock(file.get(), superblock, sb)) return;  // libhdf5 will say why
-  std::fseek(file.get(), 0, SEEK_END);
-  const std::int64_t file_size = std::ftell(file.get());
-  if (sb.base < 0 || sb.base >= file_size) return;  // addresses outside the file: libhdf5 refuses
+  std::int64_t file_size = 0;
+  if (!open_for_check(path, superblock, file, sb, file_size)) return;  // libhdf5 will say why
   GroupWalk(file.get(), path, sb, file_size).run();
 }
 
 void check_local_heaps(const std::string& path, std::int64_t superblock) {
-  const File file(std::fopen(path.c_str(), "rb"));
+  File file;
   Superblock sb;
-  if (!file || !read_superblock(file.get(), superblock, sb)) return;  // libhdf5 will say why
-  std::fseek(file.get(), 0, SEEK_END);
-  const std::int64_t file_size = std::ftell(file.get());
-  if (sb.base < 0 || sb.base >= file_size) return;  // addresses outside the file: libhdf5 refuses
+  std::int64_t file_size = 0;
+  if (!open_for_check(path, superblock, file, sb, file_size)) return;  // libhdf5 will say why
   const std::size_t header =
       8 + 2 * static_cast<std::size_t>(sb.length_size) + static_cast<std::size_t>(sb.offset_size);
   // The file a block at a time, each block overlapping the next by a heap header, so that every

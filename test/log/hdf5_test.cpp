@@ -215,6 +215,12 @@ TEST(Hdf5, ConfigurationBlockIsCheckedAndReadsBack) {
   EXPECT_EQ(to_json(parse_config(to_json(config), "effective.json")), to_json(config));
 }
 
+/// The bytes of a file written by the test, to damage a copy of.
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 void expect_error(const std::string& path, const std::string& expected) {
   try {
     read_grid(path, default_config());
@@ -380,11 +386,7 @@ TEST(Hdf5Errors, AGroupNameHeapWithoutItsLastNulIsRefusedBeforeLibhdf5ReadsIt) {
   ScratchDir dir;
   const SmallLog log;
   const std::string good = write_h5(dir, "good.h5", [&](Writer& out) { log.write_tables(out); });
-  std::string bytes;
-  {
-    std::ifstream in(good, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  const std::string bytes = file_bytes(good);
   // The local heaps: "HEAP", version 0, 3 reserved bytes, then the data segment's size, the
   // first free block's offset and the segment's address, 8 bytes each (the writer's default).
   struct Heap {
@@ -450,11 +452,7 @@ TEST(Hdf5Errors, AGroupAddressOutsideTheFileIsRefusedBeforeLibhdf5FollowsIt) {
   ScratchDir dir;
   const SmallLog log;
   const std::string good = write_h5(dir, "good.h5", [&](Writer& out) { log.write_tables(out); });
-  std::string bytes;
-  {
-    std::ifstream in(good, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  const std::string bytes = file_bytes(good);
   auto u64_bytes = [](std::uint64_t v) {
     std::string out(8, '\0');
     for (int i = 0; i < 8; ++i) out[static_cast<std::size_t>(i)] = static_cast<char>(v >> (8 * i));
