@@ -289,24 +289,25 @@ void check_local_heaps(const std::string& path, std::int64_t superblock) {
       if (found == nullptr) break;
       i = static_cast<std::size_t>(static_cast<const unsigned char*>(found) - block.data());
       const unsigned char* h = block.data() + i;
-      if (i + header > got || std::memcmp(h, "HEAP", 4) != 0 || h[4] != 0 || h[5] != 0 ||
-          h[6] != 0 || h[7] != 0)
-        continue;
+      // libhdf5 checks the signature and the version, not the three reserved bytes.
+      if (i + header > got || std::memcmp(h, "HEAP", 4) != 0 || h[4] != 0) continue;
       const std::uint64_t size = little_endian(h + 8, sb.length_size);
       const std::uint64_t first_free = little_endian(h + 8 + sb.length_size, sb.length_size);
       const std::uint64_t address = little_endian(h + 8 + 2 * sb.length_size, sb.offset_size);
       const std::int64_t at = static_cast<std::int64_t>(i) + start;
-      if (size == 0 || address >= static_cast<std::uint64_t>(file_size - sb.base) ||
-          (first_free != kNoFreeBlock && first_free >= size))
-        continue;  // not a heap's header, or one whose segment libhdf5 refuses before reading
-      const std::int64_t segment = sb.base + static_cast<std::int64_t>(address);
-      // libhdf5 allocates the declared segment before it finds the segment outside the file.
+      const bool in_file = address < static_cast<std::uint64_t>(file_size - sb.base);
+      const std::int64_t segment = in_file ? sb.base + static_cast<std::int64_t>(address) : 0;
+      // libhdf5 allocates the declared segment before it checks the segment's address or free
+      // list, and before it finds the segment running past the end of the file.
       if (size > static_cast<std::uint64_t>(file_size - segment))
         throw InputError(path + ": byte " + std::to_string(at) +
                          ": a damaged HDF5 file: the local heap of a group's link names declares " +
-                         std::to_string(size) + " bytes of data at byte " +
-                         std::to_string(segment) + ", past the end of the file (" +
-                         std::to_string(file_size) + " bytes)");
+                         std::to_string(size) + " bytes of data" +
+                         (in_file ? " at byte " + std::to_string(segment) + ", past the end of the"
+                                  : ", more than the whole") +
+                         " file (" + std::to_string(file_size) + " bytes)");
+      if (size == 0 || !in_file || (first_free != kNoFreeBlock && first_free >= size))
+        continue;  // a segment libhdf5 refuses before reading it, after a bounded allocation
       // The last NUL byte of the segment: names end there at the latest.
       std::vector<unsigned char> data(static_cast<std::size_t>(size));
       if (!read_at(file.get(), segment, data.data(), data.size())) continue;

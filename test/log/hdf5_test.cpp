@@ -441,6 +441,22 @@ TEST(Hdf5Errors, AGroupNameHeapWithoutItsLastNulIsRefusedBeforeLibhdf5ReadsIt) {
                      "754975072 bytes of data at byte " +
                      std::to_string(heap.address) + ", past the end of the file (" +
                      std::to_string(bytes.size()) + " bytes)");
+    // libhdf5 does not check the three reserved bytes after the version (CI's fuzzer set one),
+    // nor the segment's address before it allocates the declared size.
+    std::string reserved = grown;
+    reserved[heap.header + 5] = '\x07';
+    expect_error(dir.write("reserved.h5", reserved),
+                 "reserved.h5: byte " + std::to_string(heap.header) +
+                     ": a damaged HDF5 file: the local heap of a group's link names declares "
+                     "754975072 bytes of data at byte " +
+                     std::to_string(heap.address));
+    std::string nowhere = grown;
+    for (int i = 0; i < 8; ++i) nowhere[heap.header + 24 + static_cast<std::size_t>(i)] = '\xff';
+    expect_error(dir.write("nowhere.h5", nowhere),
+                 "nowhere.h5: byte " + std::to_string(heap.header) +
+                     ": a damaged HDF5 file: the local heap of a group's link names declares "
+                     "754975072 bytes of data, more than the whole file (" +
+                     std::to_string(bytes.size()) + " bytes)");
   }
 }
 
