@@ -154,7 +154,10 @@ def header(replay: Replay) -> str:
         estimators = ["meas", "nav", "smooth", "aie", "kf", "augkf"]
         rows = [[esc(q)] + [number(v.get(e), 3) for e in estimators]
                 for q, v in truth["rmse"].items()]
-        parts.append(grid_table("RMS error against truth", ["quantity"] + estimators, rows))
+        # The paper's filters estimate increments only: summed from the first fix, their track
+        # drifts by design (docs/outputs.md), which a bare 183 m would not say.
+        parts.append(grid_table("RMS error against truth (aie, kf, augkf: the paper's dead "
+                                "reckoning, no fixes, so it drifts)", ["quantity"] + estimators, rows))
         consistency = truth.get("consistency") or {}
         if consistency:
             keys = sorted({k for v in consistency.values() for k in v})

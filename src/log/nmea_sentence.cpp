@@ -131,6 +131,21 @@ double non_negative(std::string_view field, const char* what) {
   return value;
 }
 
+/// Half a unit of a number field's last decimal (0.5 for one without a decimal point).
+double half_last_digit(std::string_view field) {
+  const std::size_t point = field.find('.');
+  const std::size_t decimals = point == std::string_view::npos ? 0 : field.size() - point - 1;
+  return 0.5 * std::pow(10.0, -static_cast<double>(std::min<std::size_t>(decimals, 15)));
+}
+
+/// A speed in knots and a course from two fields, with their rounding.
+void velocity(Sentence& s, std::string_view knots, std::string_view course) {
+  s.sog_mps = non_negative(knots, "a speed in knots") * kMetresPerSecondPerKnot;
+  s.cog_deg = angle(course, "a course");
+  s.sog_rounding_mps = half_last_digit(knots) * kMetresPerSecondPerKnot;
+  s.cog_rounding_deg = half_last_digit(course);
+}
+
 /// A signed east-positive angle from a magnitude and E/W; NaN when the magnitude is empty.
 double east_positive(std::string_view magnitude, std::string_view side, const char* what) {
   const double value = non_negative(magnitude, what);
@@ -188,8 +203,7 @@ void decode_fields(const std::vector<std::string_view>& f, Sentence& s) {
       if (f[2] == "V") break;  // the receiver says the fix and velocity are void
       s.lat_deg = coordinate(f[3], f[4], 2);
       s.lon_deg = coordinate(f[5], f[6], 3);
-      s.sog_mps = non_negative(f[7], "a speed in knots") * kMetresPerSecondPerKnot;
-      s.cog_deg = angle(f[8], "a course");
+      velocity(s, f[7], f[8]);
       // NMEA 2.3's mode indicator (A autonomous, D differential, ...); without it a valid fix.
       s.quality = f.size() > 12 && !f[12].empty() ? gns_quality(f[12].substr(0, 1)) : 1.0;
       break;
@@ -198,11 +212,9 @@ void decode_fields(const std::vector<std::string_view>& f, Sentence& s) {
       need(f, 5);
       if (f.size() >= 9 && f[2] == "T") {  // NMEA 2.0+: each value followed by its unit letter
         if (f.size() > 9 && f[9] == "N") break;  // mode N: not valid
-        s.cog_deg = angle(f[1], "a course");
-        s.sog_mps = non_negative(f[5], "a speed in knots") * kMetresPerSecondPerKnot;
+        velocity(s, f[5], f[1]);
       } else {  // NMEA 1.5: true course, magnetic course, knots, km/h
-        s.cog_deg = angle(f[1], "a course");
-        s.sog_mps = non_negative(f[3], "a speed in knots") * kMetresPerSecondPerKnot;
+        velocity(s, f[3], f[1]);
       }
       break;
     case Id::kGst: {

@@ -35,6 +35,9 @@ struct Sentence {
   double hdop;
   double fix_sd_m;  ///< GST: √((σ_lat² + σ_lon²) / 2), the σ per axis
   double sog_mps, cog_deg;
+  /// Half a unit of the last decimal the speed and course fields give (RMC, VTG): what two
+  /// sentences of one epoch may differ by through rounding alone.
+  double sog_rounding_mps = 0.0, cog_rounding_deg = 0.0;
   /// HDT, THS: true heading; HDG, HDM: magnetic (HDG's deviation applied), in degrees.
   double heading_deg;
   bool heading_magnetic = false;

@@ -36,19 +36,39 @@ enum NmeaColumn { kNTime, kNLat, kNLon, kNHeading, kNSog, kNCog, kNHdop, kNQuali
 /// more are counted and dropped.
 constexpr std::size_t kMaxEpochHeadings = 65536;
 
+/// A speed and course over ground as one sentence gave them, with their rounding.
+struct GroundVelocity {
+  bool given = false;
+  double sog = kNmeaNaN, cog = kNmeaNaN, sog_rounding = 0.0, cog_rounding = 0.0;
+};
+
 /// The sentences of one time. Each quantity comes from the best sentence of the epoch that has
-/// it (a rank: GGA over GNS over RMC for the fix, VTG over RMC for the velocity). Its untimed
-/// headings (true, degrees) are spread over the time to the next epoch (NmeaSource::close).
+/// it (a rank: GGA over GNS over RMC for the fix; for the velocity, NmeaSource::close). Its
+/// untimed headings (true, degrees) are spread over the time to the next epoch.
 struct Epoch {
   std::int64_t time_us = 0;
-  int fix_rank = 0, velocity_rank = 0;
+  int fix_rank = 0;
   double lat = kNmeaNaN, lon = kNmeaNaN, quality = kNmeaNaN, hdop = kNmeaNaN;
   double fix_sd = kNmeaNaN, sog = kNmeaNaN, cog = kNmeaNaN;
+  GroundVelocity rmc, vtg;
   std::vector<double> headings;
 };
 
 int fix_rank(Id id) { return id == Id::kGga ? 3 : id == Id::kGns ? 2 : id == Id::kRmc ? 1 : 0; }
-int velocity_rank(Id id) { return id == Id::kVtg ? 2 : id == Id::kRmc ? 1 : 0; }
+
+/// Whether an untimed VTG can be its epoch's: equal to the epoch's RMC within the two
+/// sentences' rounding in what both give (some loggers write each VTG after the RMC of the
+/// epoch before its own).
+bool same_epoch(const GroundVelocity& rmc, const GroundVelocity& vtg) {
+  constexpr double kSlack = 1e-9;  // the decimal fields' binary rounding
+  const bool sog_differs =
+      std::isfinite(rmc.sog) && std::isfinite(vtg.sog) &&
+      std::abs(rmc.sog - vtg.sog) > rmc.sog_rounding + vtg.sog_rounding + kSlack;
+  const bool cog_differs = std::isfinite(rmc.cog) && std::isfinite(vtg.cog) &&
+                           std::abs(angle_difference_deg(vtg.cog, rmc.cog)) >
+                               rmc.cog_rounding + vtg.cog_rounding + kSlack;
+  return !sog_differs && !cog_differs;
+}
 
 class NmeaSource final : public RowSource {
  public:
@@ -62,8 +82,8 @@ class NmeaSource final : public RowSource {
                  "GGA/GNS/RMC",
                  "GGA/GNS/RMC",
                  "HDT/THS/HDG/HDM",
-                 "VTG/RMC",
-                 "VTG/RMC",
+                 "VTG/RMC (RMC when they differ)",
+                 "VTG/RMC (RMC when they differ)",
                  "GGA/GNS",
                  "GGA/GNS/RMC",
                  "GST"} {
@@ -120,6 +140,7 @@ class NmeaSource final : public RowSource {
   std::int64_t without_epoch_ = 0;
   std::int64_t* last_line_bad_ = nullptr;  ///< the count the last line went to, if it was bad
   std::int64_t magnetic_skipped_ = 0, headings_spread_ = 0, headings_dropped_ = 0;
+  std::int64_t vtg_of_another_epoch_ = 0;
   std::string first_bad_;  ///< "line N: reason" of the first bad line
 };
 
@@ -165,12 +186,12 @@ void NmeaSource::merge(const Sentence& s, Epoch& epoch) {
     epoch.quality = s.quality;
     if (s.id != Id::kRmc) epoch.hdop = s.hdop;
   }
-  if (velocity_rank(s.id) > epoch.velocity_rank &&
-      (std::isfinite(s.sog_mps) || std::isfinite(s.cog_deg))) {
-    epoch.velocity_rank = velocity_rank(s.id);
-    epoch.sog = s.sog_mps;
-    epoch.cog = s.cog_deg;
-  }
+  GroundVelocity* velocity = s.id == Id::kRmc   ? &epoch.rmc
+                             : s.id == Id::kVtg ? &epoch.vtg
+                                                : nullptr;
+  if (velocity != nullptr && !velocity->given &&
+      (std::isfinite(s.sog_mps) || std::isfinite(s.cog_deg)))
+    *velocity = {true, s.sog_mps, s.cog_deg, s.sog_rounding_mps, s.cog_rounding_deg};
   if (s.id == Id::kGst && std::isfinite(s.fix_sd_m)) epoch.fix_sd = s.fix_sd_m;
   if (!std::isfinite(s.heading_deg)) return;
   double heading = s.heading_deg;
@@ -195,6 +216,14 @@ void NmeaSource::merge(const Sentence& s, Epoch& epoch) {
 void NmeaSource::close(std::int64_t next_time_us) {
   closed_ = std::move(*open_);
   open_.reset();
+  // The velocity: VTG's (often more decimals) unless it disagrees with the epoch's own RMC, whose
+  // time is its own; then the VTG is another epoch's.
+  const bool use_vtg =
+      closed_.vtg.given && (!closed_.rmc.given || same_epoch(closed_.rmc, closed_.vtg));
+  if (closed_.vtg.given && !use_vtg) ++vtg_of_another_epoch_;
+  const GroundVelocity& velocity = use_vtg ? closed_.vtg : closed_.rmc;
+  closed_.sog = velocity.sog;
+  closed_.cog = velocity.cog;
   have_closed_ = true;
   emit_index_ = 0;
   const std::size_t n = closed_.headings.size();
@@ -351,7 +380,8 @@ std::map<std::string, std::int64_t> NmeaSource::counts() const {
           {"magnetic_without_declination", magnetic_skipped_},
           {"headings", headings_},
           {"headings_spread", headings_spread_},
-          {"headings_dropped", headings_dropped_}};
+          {"headings_dropped", headings_dropped_},
+          {"vtg_of_another_epoch", vtg_of_another_epoch_}};
 }
 
 std::vector<std::string> NmeaSource::closing_notes() const {
@@ -365,6 +395,10 @@ std::vector<std::string> NmeaSource::closing_notes() const {
   if (out_of_order_ > 0)
     out.push_back(std::to_string(out_of_order_) +
                   " NMEA sentence(s) with a time before their epoch's skipped");
+  if (vtg_of_another_epoch_ > 0)
+    out.push_back(std::to_string(vtg_of_another_epoch_) +
+                  " VTG sentence(s) differed from their epoch's RMC by more than rounding (written "
+                  "with another epoch's velocity): that epoch's RMC speed and course used");
   if (magnetic_skipped_ > 0)
     out.push_back(std::to_string(magnetic_skipped_) +
                   " magnetic heading(s) (HDM, or HDG without variation) skipped: set '" +

@@ -144,6 +144,52 @@ TEST(NmeaReader, EpochsGiveTheCanonicalColumnsAndTheDateGivesUnixTime) {
   EXPECT_EQ(headings, 101);
 }
 
+// Some loggers write each epoch's VTG after the RMC of the epoch before (the RTK USV's logs:
+// every VTG equals the next RMC). An untimed VTG that differs from its epoch's RMC by more than
+// the two fields' rounding is another epoch's: the epoch's own RMC velocity is used, and counted.
+TEST(NmeaReader, AVtgThatIsAnotherEpochsVelocityGivesWayToItsEpochsRmc) {
+  ScratchDir dir;
+  const nf::StraightTrack track;
+  const double start = 3 * 3600.0;
+  const int epochs = 51;  // 10 s at 5 Hz
+  // Speeding up by 0.05 m/s per epoch: consecutive speeds differ by 0.097 kn, far more than
+  // RMC's rounding (0.0005 kn, 3 decimals) plus VTG's (0.000005 kn).
+  const auto knots = [](int i) { return (1.0 + 0.05 * i) * 3600.0 / 1852.0; };
+  std::string lagging, aligned;
+  for (int i = 0; i < epochs; ++i) {
+    const auto [lat, lon] = track.at(0.2 * i);
+    const std::string fix =
+        nf::gga(start + 0.2 * i, lat, lon, 4) +
+        nf::rmc(start + 0.2 * i, lat, lon, knots(i), track.course_deg, "071224");
+    lagging += fix + nf::vtg(track.course_deg, knots(i + 1)) + nf::hdt(50.0);
+    aligned += fix + nf::vtg(track.course_deg, knots(i)) + nf::hdt(50.0);
+  }
+  const auto speeds = [](const NmeaRead& read) {
+    std::vector<double> out;
+    for (const LogSample& s : read.samples)
+      if (const SogSample* sog = std::get_if<SogSample>(&s)) out.push_back(sog->sog_mps);
+    return out;
+  };
+  const NmeaRead late = read_nmea(dir.write("lagging.nmea", lagging));
+  EXPECT_EQ(late.summary.format_counts.at("vtg_of_another_epoch"), epochs);
+  const std::vector<double> late_speeds = speeds(late);
+  ASSERT_EQ(late_speeds.size(), static_cast<std::size_t>(epochs));
+  for (int i = 0; i < epochs; ++i)  // RMC's speed: within its rounding, 0.0005 kn
+    EXPECT_NEAR(late_speeds[static_cast<std::size_t>(i)], 1.0 + 0.05 * i, 0.0005 * 1852.0 / 3600.0);
+  ASSERT_EQ(late.summary.warnings.size(), 1u);
+  EXPECT_NE(late.summary.warnings[0].find("51 VTG sentence(s) differed from their epoch's RMC"),
+            std::string::npos)
+      << late.summary.warnings[0];
+  // The same log with each VTG in its own epoch: VTG's five decimals are used, nothing counted.
+  const NmeaRead own = read_nmea(dir.write("aligned.nmea", aligned));
+  EXPECT_EQ(own.summary.format_counts.at("vtg_of_another_epoch"), 0);
+  EXPECT_TRUE(own.summary.warnings.empty());
+  const std::vector<double> own_speeds = speeds(own);
+  ASSERT_EQ(own_speeds.size(), static_cast<std::size_t>(epochs));
+  for (int i = 0; i < epochs; ++i)  // VTG's rounding: 0.000005 kn
+    EXPECT_NEAR(own_speeds[static_cast<std::size_t>(i)], 1.0 + 0.05 * i, 1e-5 * 1852.0 / 3600.0);
+}
+
 TEST(NmeaReader, BadSentencesAreCountedSkippedAndWarnedOnce) {
   ScratchDir dir;
   const nf::StraightTrack track;
