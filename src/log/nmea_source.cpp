@@ -395,10 +395,6 @@ std::vector<std::string> NmeaSource::closing_notes() const {
   if (out_of_order_ > 0)
     out.push_back(std::to_string(out_of_order_) +
                   " NMEA sentence(s) with a time before their epoch's skipped");
-  if (vtg_of_another_epoch_ > 0)
-    out.push_back(std::to_string(vtg_of_another_epoch_) +
-                  " VTG sentence(s) differed from their epoch's RMC by more than rounding (written "
-                  "with another epoch's velocity): that epoch's RMC speed and course used");
   if (magnetic_skipped_ > 0)
     out.push_back(std::to_string(magnetic_skipped_) +
                   " magnetic heading(s) (HDM, or HDG without variation) skipped: set '" +

@@ -176,10 +176,8 @@ TEST(NmeaReader, AVtgThatIsAnotherEpochsVelocityGivesWayToItsEpochsRmc) {
   ASSERT_EQ(late_speeds.size(), static_cast<std::size_t>(epochs));
   for (int i = 0; i < epochs; ++i)  // RMC's speed: within its rounding, 0.0005 kn
     EXPECT_NEAR(late_speeds[static_cast<std::size_t>(i)], 1.0 + 0.05 * i, 0.0005 * 1852.0 / 3600.0);
-  ASSERT_EQ(late.summary.warnings.size(), 1u);
-  EXPECT_NE(late.summary.warnings[0].find("51 VTG sentence(s) differed from their epoch's RMC"),
-            std::string::npos)
-      << late.summary.warnings[0];
+  // Read right, so no warning (the logs of a boat whose logger does this would all carry one).
+  EXPECT_TRUE(late.summary.warnings.empty());
   // The same log with each VTG in its own epoch: VTG's five decimals are used, nothing counted.
   const NmeaRead own = read_nmea(dir.write("aligned.nmea", aligned));
   EXPECT_EQ(own.summary.format_counts.at("vtg_of_another_epoch"), 0);
