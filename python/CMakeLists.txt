@@ -10,7 +10,7 @@ set(JAIA_AIE_PYTHON_LIBRARIES jaia_aie_common jaia_aie_config jaia_aie_log jaia_
 
 # NOMINSIZE: optimise for speed (nanobind's default is -Os), the filters' steps are inlined here.
 nanobind_add_module(_core NOMINSIZE
-  src/module.cpp src/filters.cpp src/navigation.cpp src/commands.cpp)
+  src/module.cpp src/filters.cpp src/navigation.cpp src/commands.cpp src/geometry.cpp)
 target_link_libraries(_core PRIVATE ${JAIA_AIE_PYTHON_LIBRARIES})
 # jaia_aie.__version__: the project's version (CMakeLists.txt, its one home; the command's too).
 # Defined for the target, not for module.cpp alone: a source with properties of its own would

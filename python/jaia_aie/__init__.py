@@ -6,6 +6,8 @@ The filters of the C++ header library (``AdaptiveInputEstimator``, ``KalmanFilte
 ``evaluate``, ``identify_step``, ``identify_ramp``, ``simulate`` and ``tune``; ``report``
 writes the HTML page of a replay's output directory (``jaia-aie report``, docs/report.md). Bad input raises
 ``InputError`` (a ``ValueError``) with the command's message (``file:line:column: ...``).
+The pipeline's tangent plane, angle helpers and grid rule: ``TangentPlane``,
+``angle_difference_deg`` (and ``_rad``, ``wrap_360``, ``wrap_180``, ``wrap_pi``) and ``resample``.
 Fleet batches on Dask: ``jaia_aie.batch``. See docs/python.md.
 """
 from __future__ import annotations
@@ -27,11 +29,22 @@ from ._core import (
     NavigationFilter,
     NavigationFilterWithCompassBias,
 )
+from ._geometry import (
+    TangentPlane,
+    angle_difference_deg,
+    angle_difference_rad,
+    resample,
+    wrap_180,
+    wrap_360,
+    wrap_pi,
+)
 
 __all__ = [
     "AdaptiveInputEstimator", "AugmentedKalmanFilter", "Config", "InputError", "KalmanFilter",
     "NavigationFilter", "NavigationFilterWithCompassBias", "Status", "estimates_columns",
     "evaluate", "identify_ramp", "identify_step", "replay", "report", "simulate", "tune",
+    "TangentPlane", "angle_difference_deg", "angle_difference_rad", "resample", "wrap_180",
+    "wrap_360", "wrap_pi",
 ]
 #: project(VERSION) in the repository's CMakeLists.txt, compiled into the extension module.
 __version__ = _core.__version__

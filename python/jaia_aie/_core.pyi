@@ -1,6 +1,6 @@
 """Type stubs of the extension module jaia_aie._core (python/src/*.cpp)."""
 import os
-from typing import Any, Dict, List, Optional, Union, overload
+from typing import Any, Dict, List, Optional, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -200,3 +200,37 @@ def tune(log_path: str, config: ConfigLike, channels: str, keep_measurement: boo
 def request_interrupt() -> None:
     """Asks every interruptible command running in any thread (tune) to stop: each raises
     KeyboardInterrupt within one tuning evaluation (batch's Ctrl-C)."""
+
+# The geometry (python/src/geometry.cpp). The package's names (jaia_aie.angle_difference_deg,
+# jaia_aie.resample, ...: jaia_aie/_geometry.py) take any ArrayLike and broadcast; these take
+# 1-D float64 arrays of equal length.
+class TangentPlane:
+    """The plane tangent to the WGS-84 ellipsoid at an origin (height 0), as replay's tracks use
+    it (jaia_aie/tangent_plane.hpp)."""
+    def __init__(self, origin_lat_deg: float, origin_lon_deg: float) -> None: ...
+    @property
+    def origin_lat_deg(self) -> float: ...
+    @property
+    def origin_lon_deg(self) -> float: ...
+    def forward(self, lat_deg: ArrayLike, lon_deg: ArrayLike) -> Tuple[Any, Any]:
+        """(north_m, east_m) of the origin; NaN in, NaN out; a latitude outside [-90, 90] is a
+        ValueError. Broadcasts (jaia_aie/_geometry.py): floats for numbers, else arrays."""
+    def reverse(self, north_m: ArrayLike, east_m: ArrayLike) -> Tuple[Any, Any]:
+        """(lat_deg, lon_deg) at height 0, longitude in (-180, 180]; NaN where no point of the
+        ellipsoid projects there."""
+
+def angle_difference_deg(to_deg: FloatArray, from_deg: FloatArray) -> FloatArray:
+    """The turn from from_deg to to_deg, in (-180, 180]."""
+def angle_difference_rad(to_rad: FloatArray, from_rad: FloatArray) -> FloatArray:
+    """The turn from from_rad to to_rad, in (-pi, pi]."""
+def wrap_pi(angle_rad: FloatArray) -> FloatArray:
+    """In (-pi, pi]."""
+def wrap_360(degrees: FloatArray) -> FloatArray:
+    """In [0, 360)."""
+def wrap_180(degrees: FloatArray) -> FloatArray:
+    """In [-180, 180)."""
+def resample(times_s: FloatArray, values: FloatArray, grid_times_s: FloatArray,
+             kind: str = "linear", max_gap_s: float = 2.0) -> FloatArray:
+    """One signal on the grid times by replay's rule (jaia_aie/step_grid.hpp): kind 'linear',
+    'angle_deg' (shorter arc, [0, 360)) or 'hold'; NaN where no pair within max_gap_s brackets
+    a grid time."""

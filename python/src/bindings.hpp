@@ -1,6 +1,6 @@
 #pragma once
 // Shared pieces of the Python bindings (module _core of the package jaia_aie): the
-// configuration from a Python object, numpy arrays that own a std::vector, and the four
+// configuration from a Python object, numpy arrays that own a std::vector, and the
 // registration functions, one per file.
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
@@ -168,5 +168,6 @@ void bind_config(nb::module_& m);
 void bind_filters(nb::module_& m);
 void bind_navigation(nb::module_& m);
 void bind_commands(nb::module_& m);
+void bind_geometry(nb::module_& m);
 
 }  // namespace jaia_aie::python

@@ -1,5 +1,6 @@
 // The extension module jaia_aie._core: the configuration, the status bits, InputError, and the
-// registration of the filters (filters.cpp, navigation.cpp) and the commands (commands.cpp).
+// registration of the filters (filters.cpp, navigation.cpp), the commands (commands.cpp) and the
+// geometry (geometry.cpp).
 #include <nanobind/stl/string.h>
 
 #include <stdexcept>
@@ -96,5 +97,6 @@ NB_MODULE(_core, m) {
   python::bind_filters(m);
   python::bind_navigation(m);
   python::bind_commands(m);
+  python::bind_geometry(m);
   m.def("request_interrupt", &request_interrupt);  // batch's Ctrl-C (python/src/bindings.hpp)
 }
