@@ -31,7 +31,9 @@ the filter.
 
 Usage: scripts/navigation_floor.py [--jaia-aie PATH] [--seeds 101 102 103] [--missions M ...]
                                    [--self-test]
-Python 3 standard library only.
+Needs the Python package jaia_aie (docs/python.md), for the pipeline's own tangent plane, angle
+difference and grid rule: run it with build/python-venv/bin/python (scripts/python_test.sh makes
+that environment). Its tests are python/tests/test_pipeline_scripts.py.
 """
 import argparse
 import bisect
@@ -43,6 +45,13 @@ import random
 import subprocess
 import sys
 import tempfile
+
+try:
+    import jaia_aie
+except ImportError as error:
+    sys.exit(f"{sys.argv[0]} needs the Python package jaia_aie ({error}): run it with "
+             "build/python-venv/bin/python after scripts/python_test.sh, or `pip install .` "
+             "(docs/python.md)")
 
 MISSIONS = [("turns", 600), ("zigzag", 600), ("survey", 600), ("straight", 120)]
 
@@ -58,8 +67,6 @@ GATE_CHI2_2DOF = 11.829
 # the filter, not the fixes, is off: its one unguarded fix (the diffuse start) was an outlier.
 RESTART_AFTER_REJECTIONS = 3
 
-# The grid's rules as the replay uses them (src/config/config.hpp: max_gap_s).
-MAX_GAP_S = 2.0
 SLOW_WINDOW_S = 60.0  # centred running mean: the heading error's "slow" part
 # The fast part split again at this window: "mid" (the 5 s means' wander within the minute)
 # and "high" (what is left within 5 s, where the compass's white noise lives).
@@ -68,98 +75,40 @@ MID_WINDOW_S = 5.0
 # forward filter's fast heading error in turns (lag) from that on steady legs (noise).
 TURNING_RATE_DEG_S = 1.0
 
-WGS84_A_M = 6378137.0
-WGS84_F = 1.0 / 298.257223563
-
-
-class FlatPlane:
-    """North/east metres from an origin on a plane tangent to WGS-84, by the radii of curvature
-    at the origin. Over the few hundred metres of these runs the scale varies by ~1e-4, so a
-    fix's error (a few metres) is off by well under a millimetre; and only such differences
-    (fix - truth) enter the results."""
-
-    def __init__(self, lat0_deg, lon0_deg):
-        e2 = WGS84_F * (2.0 - WGS84_F)
-        s = math.sin(math.radians(lat0_deg))
-        w = math.sqrt(1.0 - e2 * s * s)
-        self.lat0, self.lon0 = lat0_deg, lon0_deg
-        self.m_per_deg_north = math.radians(1.0) * WGS84_A_M * (1.0 - e2) / w ** 3
-        self.m_per_deg_east = (math.radians(1.0) * WGS84_A_M / w *
-                               math.cos(math.radians(lat0_deg)))
-
-    def forward(self, lat_deg, lon_deg):
-        return ((lat_deg - self.lat0) * self.m_per_deg_north,
-                (lon_deg - self.lon0) * self.m_per_deg_east)
-
-
-def wrap_deg(angle):
-    """In (-180, 180]."""
-    angle = math.fmod(angle, 360.0)
-    if angle > 180.0:
-        angle -= 360.0
-    elif angle <= -180.0:
-        angle += 360.0
-    return angle
+# The replay's settings: the default configuration's (evaluate and replay run without -c).
+MAX_GAP_S = jaia_aie.Config(None).max_gap_s
 
 
 class Log:
-    """A simulated log: the fixes (time, north, east), the truth on every row, in one plane."""
+    """A simulated log: the fixes (time, north, east), the truth on every row, in the tangent plane
+    at the first row's true position (jaia_aie.TangentPlane, replay's plane; only differences
+    fix - truth enter the results, so the origin does not matter)."""
 
     def __init__(self, path):
-        self.fix_t, self.fix_n, self.fix_e = [], [], []
-        self.truth_t, self.truth_n, self.truth_e, self.truth_heading = [], [], [], []
-        plane = None
         with open(path, newline="") as f:
-            for row in csv.DictReader(f):
-                t = float(row["time_s"])
-                true_lat, true_lon = float(row["true_lat_deg"]), float(row["true_lon_deg"])
-                if plane is None:
-                    plane = FlatPlane(true_lat, true_lon)
-                n, e = plane.forward(true_lat, true_lon)
-                if self.truth_t and t == self.truth_t[-1]:  # the resampler: the later replaces
-                    self.truth_t.pop(), self.truth_n.pop(), self.truth_e.pop()
-                    self.truth_heading.pop()
-                self.truth_t.append(t)
-                self.truth_n.append(n)
-                self.truth_e.append(e)
-                self.truth_heading.append(float(row["true_heading_deg"]))
-                if row["lat_deg"]:  # empty: no fix on this row (a compass row, a drop-out)
-                    fn, fe = plane.forward(float(row["lat_deg"]), float(row["lon_deg"]))
-                    self.fix_t.append(t)
-                    self.fix_n.append(fn)
-                    self.fix_e.append(fe)
-        # The fix's error against the truth at its own row.
-        self.fix_error_n = [fn - n for fn, n in zip(self.fix_n, self.true_at_fixes(self.truth_n))]
-        self.fix_error_e = [fe - e for fe, e in zip(self.fix_e, self.true_at_fixes(self.truth_e))]
+            rows = list(csv.DictReader(f))
 
-    def true_at_fixes(self, values):
-        return [interpolate(self.truth_t, values, t) for t in self.fix_t]
+        def column(name):  # empty: no value on this row (no fix on a compass row, a drop-out)
+            return [float(row[name]) if row[name] else math.nan for row in rows]
 
+        self.truth_t = column("time_s")
+        true_lat, true_lon = column("true_lat_deg"), column("true_lon_deg")
+        plane = jaia_aie.TangentPlane(true_lat[0], true_lon[0])
+        self.truth_n, self.truth_e = plane.forward(true_lat, true_lon)
+        self.truth_heading = column("true_heading_deg")
+        fixes = [(t, lat, lon) for t, lat, lon in zip(self.truth_t, column("lat_deg"),
+                                                         column("lon_deg")) if not math.isnan(lat)]
+        self.fix_t = [t for t, _, _ in fixes]
+        self.fix_n, self.fix_e = plane.forward([lat for _, lat, _ in fixes],
+                                               [lon for _, _, lon in fixes])
+        # The fix's error against the truth at its own row (a second row at the same time
+        # replaces the first, as in the resampler).
+        self.fix_error_n = (self.fix_n - self.on_grid(self.truth_n, self.fix_t)).tolist()
+        self.fix_error_e = (self.fix_e - self.on_grid(self.truth_e, self.fix_t)).tolist()
 
-def interpolate(times, values, t, max_gap=math.inf):
-    """The resampler's rule (include/jaia_aie/step_grid.hpp): the sample at t, else the linear
-    interpolation of the two samples that bracket t if they are at most max_gap apart, else NaN.
-    """
-    i = bisect.bisect_right(times, t) - 1
-    if i < 0:
-        return math.nan
-    if times[i] == t:
-        return values[i]
-    if i + 1 >= len(times) or times[i + 1] - times[i] > max_gap:
-        return math.nan
-    fraction = (t - times[i]) / (times[i + 1] - times[i])
-    return values[i] + fraction * (values[i + 1] - values[i])
-
-
-def interpolate_angle_deg(times, values, t):
-    """The same along the shorter arc, wrapped to (-180, 180]."""
-    i = bisect.bisect_right(times, t) - 1
-    if i < 0:
-        return math.nan
-    if times[i] == t or i + 1 >= len(times):
-        return wrap_deg(values[i]) if times[i] == t else math.nan
-    fraction = (t - times[i]) / (times[i + 1] - times[i])
-    return wrap_deg(values[i] + fraction * wrap_deg(values[i + 1] - values[i]))
+    def on_grid(self, values, times, kind="linear"):
+        """The truth at the given times by the resampler's rule (jaia_aie.resample)."""
+        return jaia_aie.resample(self.truth_t, values, times, kind, MAX_GAP_S)
 
 
 class OffsetOracle:
@@ -324,15 +273,15 @@ def read_estimates(path):
             ["log_time_s", "heading_meas_deg", "heading_nav_deg", "heading_smooth_deg"]}
 
 
-def analyse(jaia_aie, tmp, mission, duration, seed):
+def analyse(command, tmp, mission, duration, seed):
     """One log: the position errors of the raw fixes, the oracle and the filter, and the heading
     errors split into slow and fast parts."""
     log_path = os.path.join(tmp, f"{mission}_{seed}.csv")
-    run([jaia_aie, "simulate", "--mission", mission, "--seed", str(seed),
+    run([command, "simulate", "--mission", mission, "--seed", str(seed),
          "--duration", str(duration), "-o", log_path])
-    evaluation = json.loads(run([jaia_aie, "evaluate", log_path, "--json", "--quiet"]))
+    evaluation = json.loads(run([command, "evaluate", log_path, "--json", "--quiet"]))
     replay_dir = os.path.join(tmp, f"{mission}_{seed}")
-    run([jaia_aie, "replay", log_path, "-o", replay_dir, "-q"])
+    run([command, "replay", log_path, "-o", replay_dir, "-q"])
     estimates = read_estimates(os.path.join(replay_dir, "estimates.csv"))
     grid_t = estimates["log_time_s"]
     log = Log(log_path)
@@ -349,15 +298,15 @@ def analyse(jaia_aie, tmp, mission, duration, seed):
         forward_var.append(oracle.offset_variance())
     smoothed_c, smoothed_var = oracle.offset(), oracle.offset_variance()
 
-    raw_sq, forward_sq, forward_expected_sq = [], [], []
+    # The raw fix on the grid as the replay makes it (interpolated between the bracketing fixes
+    # within max_gap_s) minus the truth interpolated the same way.
+    dn = jaia_aie.resample(log.fix_t, log.fix_n, grid_t, "linear", MAX_GAP_S) - \
+        log.on_grid(log.truth_n, grid_t)
+    de = jaia_aie.resample(log.fix_t, log.fix_e, grid_t, "linear", MAX_GAP_S) - \
+        log.on_grid(log.truth_e, grid_t)
+    raw_sq = (dn * dn + de * de).tolist()
+    forward_sq, forward_expected_sq = [], []
     for t in grid_t:
-        # The raw fix on the grid as the replay makes it (interpolated between the bracketing
-        # fixes within max_gap_s) minus the truth interpolated the same way.
-        dn = interpolate(log.fix_t, log.fix_n, t, MAX_GAP_S) - interpolate(log.truth_t,
-                                                                           log.truth_n, t)
-        de = interpolate(log.fix_t, log.fix_e, t, MAX_GAP_S) - interpolate(log.truth_t,
-                                                                           log.truth_e, t)
-        raw_sq.append(dn * dn + de * de)
         i = bisect.bisect_right(forward_t, t) - 1
         if i < 0:  # before the first fix (the grid starts at a fix: never)
             continue
@@ -368,16 +317,17 @@ def analyse(jaia_aie, tmp, mission, duration, seed):
         squares = [s for s in squares if not math.isnan(s)]
         return math.sqrt(sum(squares) / len(squares))
 
-    true_heading = [interpolate_angle_deg(log.truth_t, log.truth_heading, t) for t in grid_t]
+    true_heading = log.on_grid(log.truth_heading, grid_t, "angle_deg").tolist()
 
     def heading_errors(name):
-        return [wrap_deg(h - th) for h, th in zip(estimates[name], true_heading)]
+        return jaia_aie.angle_difference_deg(estimates[name], true_heading).tolist()
 
     # Turning: the true heading's rate over the grid step ending here (the first: the next).
     turning = []
     for k in range(len(grid_t)):
         a, b = (k - 1, k) if k else (0, 1)
-        rate = wrap_deg(true_heading[b] - true_heading[a]) / (grid_t[b] - grid_t[a])
+        rate = jaia_aie.angle_difference_deg(true_heading[b], true_heading[a]) / (grid_t[b] -
+                                                                                 grid_t[a])
         turning.append(abs(rate) > TURNING_RATE_DEG_S)
 
     position = evaluation["rmse"]["position_m"]
@@ -572,13 +522,9 @@ def self_test():
         oracle.add(time, [e, e])
     assert oracle.restarts == 1 and times[0] not in check_against_gls(oracle), oracle.restarts
 
-    # The running mean and the resampler's interpolation rules.
+    # The running mean (the grid's rule and the angles are the package's, tested with it).
     assert centred_running_mean([0, 1, 2, 3], [1.0, math.nan, 3.0, 5.0], 1.0) == \
         [1.0, 2.0, 4.0, 4.0]
-    assert interpolate([0.0, 1.0, 4.0], [0.0, 2.0, 8.0], 0.5) == 1.0
-    assert math.isnan(interpolate([0.0, 1.0, 4.0], [0.0, 2.0, 8.0], 2.0, MAX_GAP_S))
-    assert interpolate([0.0, 1.0, 4.0], [0.0, 2.0, 8.0], 4.0, MAX_GAP_S) == 8.0
-    assert abs(interpolate_angle_deg([0.0, 1.0], [350.0, 10.0], 0.75) - 5.0) < 1e-12
     print("self-test passed")
 
 

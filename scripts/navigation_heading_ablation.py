@@ -22,10 +22,10 @@ lagged would have its minimum at a positive shift on manoeuvring missions).
 Usage: scripts/navigation_heading_ablation.py [--jaia-aie PATH] [--seeds 61 ... 80]
            [--missions turns ...] [--variant NAME=JSON[@EDIT] ...] [--lag] [--json OUT]
 Development seeds only (61-80): nothing here is to be chosen on the evaluation seeds 101-133.
-Python 3 standard library only.
+Needs the Python package jaia_aie, as scripts/navigation_floor.py: run it with
+build/python-venv/bin/python.
 """
 import argparse
-import bisect
 import csv
 import json
 import math
@@ -34,34 +34,31 @@ import sys
 import tempfile
 
 # The decomposition's helpers and constants, as navigation_floor.py defines them (the script's
-# own directory is on the module path).
-from navigation_floor import (SLOW_WINDOW_S, TURNING_RATE_DEG_S, centred_running_mean,
-                              read_estimates, rms, run, wrap_deg)
+# own directory is on the module path); it also says so when the package is missing.
+from navigation_floor import (MAX_GAP_S, SLOW_WINDOW_S, TURNING_RATE_DEG_S,
+                              centred_running_mean, read_estimates, rms, run)
+
+import jaia_aie  # noqa: E402 (after navigation_floor's check that it is installed)
 
 MISSIONS = {"turns": 600, "zigzag": 600, "survey": 600, "straight": 120}
 EDITS = {"nocog": ("cog_deg",), "nosog": ("sog_mps",), "nosogcog": ("sog_mps", "cog_deg")}
 
 
 def read_truth(path):
-    """The true heading on every row (the later of duplicated times replaces the earlier)."""
-    t, h = [], []
+    """The true heading on every row."""
     with open(path, newline="") as f:
-        for row in csv.DictReader(f):
-            time = float(row["time_s"])
-            if t and time == t[-1]:
-                t.pop(), h.pop()
-            t.append(time)
-            h.append(float(row["true_heading_deg"]))
-    return t, h
+        rows = list(csv.DictReader(f))
+    return [float(r["time_s"]) for r in rows], [float(r["true_heading_deg"]) for r in rows]
 
 
-def angle_at(times, values, t):
-    """Linear interpolation along the shorter arc, NaN outside."""
-    i = bisect.bisect_right(times, t) - 1
-    if i < 0 or i + 1 >= len(times):
-        return values[i] if 0 <= i < len(times) and times[i] == t else math.nan
-    f = (t - times[i]) / (times[i + 1] - times[i])
-    return wrap_deg(values[i] + f * wrap_deg(values[i + 1] - values[i]))
+def angle_at(times, values, grid_t):
+    """The heading at the grid times by the resampler's rule (jaia_aie.resample: along the
+    shorter arc, NaN outside; the later of duplicated times replaces the earlier)."""
+    return jaia_aie.resample(times, values, grid_t, "angle_deg", MAX_GAP_S).tolist()
+
+
+def heading_errors(estimates, truth):
+    return jaia_aie.angle_difference_deg(estimates, truth).tolist()
 
 
 def edit_log(source, target, columns):
@@ -82,17 +79,17 @@ def decompose(grid_t, errors, turning):
             "fast_steady": rms([f for f, tu in zip(fast, turning) if not tu])}
 
 
-def analyse(jaia_aie, tmp, mission, seed, name, config, edit, lag):
+def analyse(jaia_aie_command, tmp, mission, seed, name, config, edit, lag):
     log = os.path.join(tmp, f"{mission}_{seed}.csv")
     if not os.path.exists(log):
-        run([jaia_aie, "simulate", "--mission", mission, "--seed", str(seed), "--duration",
+        run([jaia_aie_command, "simulate", "--mission", mission, "--seed", str(seed), "--duration",
              str(MISSIONS[mission]), "-o", log])
     replay_log = log
     if edit:
         replay_log = os.path.join(tmp, f"{mission}_{seed}_{edit}.csv")
         if not os.path.exists(replay_log):
             edit_log(log, replay_log, EDITS[edit])
-    command = [jaia_aie, "replay", replay_log, "-o", os.path.join(tmp, "out"), "-q"]
+    command = [jaia_aie_command, "replay", replay_log, "-o", os.path.join(tmp, "out"), "-q"]
     if config:
         cfg = os.path.join(tmp, f"{name}.json")
         with open(cfg, "w") as f:
@@ -104,15 +101,15 @@ def analyse(jaia_aie, tmp, mission, seed, name, config, edit, lag):
         summary = json.load(f)
     truth_t, truth_h = read_truth(log)
     grid_t = est["log_time_s"]
-    true_h = [angle_at(truth_t, truth_h, t) for t in grid_t]
+    true_h = angle_at(truth_t, truth_h, grid_t)
     turning = []
     for k in range(len(grid_t)):
         a, b = (k - 1, k) if k else (0, 1)
-        turning.append(abs(wrap_deg(true_h[b] - true_h[a]) / (grid_t[b] - grid_t[a]))
-                       > TURNING_RATE_DEG_S)
+        turning.append(abs(jaia_aie.angle_difference_deg(true_h[b], true_h[a]) /
+                           (grid_t[b] - grid_t[a])) > TURNING_RATE_DEG_S)
     out = {}
     for key in ("meas", "nav", "smooth"):
-        errors = [wrap_deg(h - th) for h, th in zip(est[f"heading_{key}_deg"], true_h)]
+        errors = heading_errors(est[f"heading_{key}_deg"], true_h)
         out[key] = decompose(grid_t, errors, turning)
     position = summary["truth"]["rmse"]["position_m"]
     out["position"] = {k: position[k] for k in ("meas", "nav", "smooth")}
@@ -125,9 +122,8 @@ def analyse(jaia_aie, tmp, mission, seed, name, config, edit, lag):
     if lag:
         out["lag"] = {}
         for shift_ms in (-100, -50, -20, -10, 0, 10, 20, 50, 100):
-            shifted = [angle_at(truth_t, truth_h, t + shift_ms / 1000.0) for t in grid_t]
-            out["lag"][shift_ms] = rms([wrap_deg(h - th)
-                                        for h, th in zip(est["heading_nav_deg"], shifted)])
+            shifted = angle_at(truth_t, truth_h, [t + shift_ms / 1000.0 for t in grid_t])
+            out["lag"][shift_ms] = rms(heading_errors(est["heading_nav_deg"], shifted))
     return out
 
 

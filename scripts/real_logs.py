@@ -14,9 +14,10 @@ against its RTK truth (`<stamp>_truth.csv`: HDT + the dual-antenna offset) after
 the raw compass's, the forward filter's and the smoother's RMS error, the largest excursion, the
 share of grid times with the truth inside the 95 % interval (±1.96 σ), and the compass's slow
 error alone (the RMS of its 10 s means: what no smoother of this compass removes). Prints
-Markdown. Exits 0 with a notice when the folder is absent (a fresh clone has no ../shared)."""
+Markdown. Exits 0 with a notice when the folder is absent (a fresh clone has no ../shared).
+Needs the Python package jaia_aie (the grid rule and the angle difference): run it with
+build/python-venv/bin/python."""
 import argparse
-import bisect
 import csv
 import json
 import math
@@ -25,6 +26,13 @@ import subprocess
 import sys
 import tempfile
 from pathlib import Path
+
+try:
+    import jaia_aie
+except ImportError as error:  # said in main(), after the skip without ../shared
+    jaia_aie, MISSING_PACKAGE = None, (
+        f"{sys.argv[0]} needs the Python package jaia_aie ({error}): run it with "
+        "build/python-venv/bin/python after scripts/python_test.sh (docs/python.md)")
 
 ROOT = Path(__file__).resolve().parent.parent
 # 5 s hidden in every 30 s: the BlueBoat's shortest runs (45 s) get a block.
@@ -47,10 +55,7 @@ SETTLE_S = 30.0  # the issue's goals start after the first 30 s (the filter's st
 SLOW_WINDOW_S = 10.0
 UNDER_WAY_MPS = 0.8  # the data set's README: under way above 0.8 m/s
 DAY_S = 86400.0
-
-
-def wrap180(deg):
-    return (deg + 180.0) % 360.0 - 180.0
+TRUTH_MAX_GAP_S = 1.0  # the truth's 5 Hz samples are interpolated across at most this
 
 
 def rms(values):
@@ -64,16 +69,17 @@ def read_truth(path):
     return sorted(rows)
 
 
-def truth_at(truth, times, t):
-    """The truth heading at time of day t: linear between its 5 Hz samples (through the short
-    way round), None outside them or across a gap over 1 s."""
-    i = bisect.bisect_left(times, t)
-    if i == 0 or i == len(times):
-        return truth[i][1] if i < len(times) and times[i] == t else None
-    (t0, h0), (t1, h1) = truth[i - 1], truth[i]
-    if t1 - t0 > 1.0:
-        return None
-    return h0 + wrap180(h1 - h0) * (t - t0) / (t1 - t0)
+def truth_at(truth, times_of_day):
+    """The truth heading at each time of day by the grid's rule (jaia_aie.resample: linear
+    between its 5 Hz samples the short way round, NaN outside them or across a gap over 1 s).
+    The times are sorted for it (a run across midnight is out of order) and put back."""
+    order = sorted(range(len(times_of_day)), key=times_of_day.__getitem__)
+    headings = jaia_aie.resample([t for t, _ in truth], [h for _, h in truth],
+                                 [times_of_day[i] for i in order], "angle_deg", TRUTH_MAX_GAP_S)
+    out = [math.nan] * len(order)
+    for i, h in zip(order, headings.tolist()):
+        out[i] = h
+    return out
 
 
 def heading_vs_truth(exe, log, truth_path, out):
@@ -82,29 +88,29 @@ def heading_vs_truth(exe, log, truth_path, out):
     code, _, err = run(exe, "replay", log, "-o", replay_dir, "-q")
     if code != 0:
         return err[-1] if err else f"exit {code}"
-    truth = read_truth(truth_path)
-    times = [t for t, _ in truth]
+    with open(replay_dir / "estimates.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    truth = truth_at(read_truth(truth_path), [float(r["log_time_s"]) % DAY_S for r in rows])
     errors = {"meas": [], "nav": [], "smooth": []}
     inside = {"nav": 0, "smooth": 0}
     slow, window, under_way, start, window_start = [], [], 0, None, None
-    with open(replay_dir / "estimates.csv", newline="") as f:
-        for r in csv.DictReader(f):
-            t = float(r["t_s"])
-            start = t if start is None else start
-            true_heading = truth_at(truth, times, float(r["log_time_s"]) % DAY_S)
-            if t - start < SETTLE_S or true_heading is None:
-                continue
-            e = {k: wrap180(float(r[f"heading_{k}_deg"]) - true_heading) for k in errors}
-            for k in errors:
-                errors[k].append(e[k])
-            for k in inside:
-                inside[k] += abs(e[k]) <= 1.959964 * float(r[f"sd_heading_{k}_deg"])
-            under_way += float(r["speed_smooth_mps"]) > UNDER_WAY_MPS
-            window_start = t if window_start is None else window_start
-            window.append(e["meas"])
-            if t - window_start >= SLOW_WINDOW_S:
-                slow.append(sum(window) / len(window))
-                window, window_start = [], None
+    for r, true_heading in zip(rows, truth):
+        t = float(r["t_s"])
+        start = t if start is None else start
+        if t - start < SETTLE_S or math.isnan(true_heading):
+            continue
+        e = {k: jaia_aie.angle_difference_deg(float(r[f"heading_{k}_deg"]), true_heading)
+             for k in errors}
+        for k in errors:
+            errors[k].append(e[k])
+        for k in inside:
+            inside[k] += abs(e[k]) <= 1.959964 * float(r[f"sd_heading_{k}_deg"])
+        under_way += float(r["speed_smooth_mps"]) > UNDER_WAY_MPS
+        window_start = t if window_start is None else window_start
+        window.append(e["meas"])
+        if t - window_start >= SLOW_WINDOW_S:
+            slow.append(sum(window) / len(window))
+            window, window_start = [], None
     n = len(errors["meas"])
     if n == 0:
         return "no grid time inside the truth"
@@ -154,6 +160,8 @@ def main():
     if not a.realdata.is_dir():
         print(f"real_logs.py: {a.realdata} is absent: nothing to measure (skipped)")
         return 0
+    if jaia_aie is None:
+        sys.exit(MISSING_PACKAGE)
     out = a.out or Path(tempfile.mkdtemp(prefix="jaia-aie-real-"))
     out.mkdir(parents=True, exist_ok=True)
     headings = [(c.name, heading_vs_truth(a.jaia_aie, c, c.with_name(

@@ -32,13 +32,18 @@ def _find_cli():
 
 
 @pytest.fixture(scope="session")
-def cli():
+def cli_path():
+    """The command's path (skipped as for cli when there is none)."""
     path = _find_cli()
     if path is None:
         pytest.skip("no jaia-aie command built (set JAIA_AIE_CLI or build build/release)")
+    return path
 
+
+@pytest.fixture(scope="session")
+def cli(cli_path):
     def run(*args, check=True):
-        done = subprocess.run([path, *map(str, args)], capture_output=True, text=True)
+        done = subprocess.run([cli_path, *map(str, args)], capture_output=True, text=True)
         if check and done.returncode != 0:
             raise AssertionError(f"jaia-aie {' '.join(map(str, args))}: {done.stderr}")
         return done

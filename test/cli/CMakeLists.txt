@@ -19,17 +19,10 @@ foreach(case IN ITEMS deep_json json_overflow time_jump long_span temporary_dir 
   set_tests_properties(reliability_${case} PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 120)
 endforeach()
 
-# scripts/navigation_floor.py (issue 10's information floor, docs/evaluation.md): its oracle
-# against the batch GLS solution, then one short log end to end through the built command.
+# scripts/navigation_floor.py uses the Python package, so its tests are in the pytest suite
+# (python/tests/test_pipeline_scripts.py), which runs after the package is built.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
-  add_test(NAME navigation_floor_self_test
-    COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/navigation_floor.py --self-test)
-  add_test(NAME navigation_floor_one_log
-    COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/navigation_floor.py
-            --jaia-aie $<TARGET_FILE:jaia-aie> --missions straight --seeds 7)
-  set_tests_properties(navigation_floor_self_test navigation_floor_one_log
-    PROPERTIES LABELS cli TIMEOUT 120)
   # The documented recipe identify -> tune -> replay keeps the identified model (issue 27).
   add_test(NAME tune_chain
     COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/tune_chain_test.py

@@ -1,0 +1,85 @@
+"""The scripts that use the pipeline through this package (its tangent plane, angle difference
+and grid rule) rather than copies of them: scripts/navigation_floor.py (docs/evaluation.md, "The
+position floor, measured"), its oracle against the batch GLS solution (--self-test) and one short
+log end to end through the command; scripts/navigation_heading_ablation.py on one log;
+scripts/real_logs.py's heading part on ../shared/realdata when it is there; and the clear error
+of each without the package. The first two were ctests while the script used the standard
+library only; they run here, where the package is."""
+import re
+import subprocess
+import sys
+
+import pytest
+
+from conftest import ROOT
+
+SCRIPT = ROOT / "scripts" / "navigation_floor.py"
+ABLATION = ROOT / "scripts" / "navigation_heading_ablation.py"
+REAL_LOGS = ROOT / "scripts" / "real_logs.py"
+REALDATA = ROOT.parent / "shared" / "realdata"
+
+
+def run_script(*args, interpreter=(sys.executable,), script=SCRIPT):
+    return subprocess.run([*interpreter, str(script), *map(str, args)], capture_output=True,
+                          text=True, timeout=120)
+
+
+def test_oracle_equals_the_batch_solution():
+    done = run_script("--self-test")
+    assert done.returncode == 0, done.stderr
+    assert "self-test passed" in done.stdout
+
+
+def test_one_log_end_to_end(cli_path):
+    done = run_script("--jaia-aie", cli_path, "--missions", "straight", "--seeds", "7")
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.count("| straight |") == 5  # one row in each of the five tables
+    checks = re.search(r"differs from `evaluate`'s `meas` by at most (\S+) %; the heading RMS "
+                       r"from estimates.csv differs from evaluate's by at most (\S+) %", done.stdout)
+    assert checks, done.stdout
+    # The script puts the fixes and the truth on replay's grid with the package's plane and rule,
+    # so its raw and heading RMS are evaluate's to round-off (4e-10 % and 4e-13 % seen; its own
+    # flat-earth plane was 5e-4 % off): 1e-6 % leaves room for the round-off alone.
+    assert float(checks.group(1)) < 1e-6 and float(checks.group(2)) < 1e-6
+
+
+def test_heading_ablation_on_one_log(cli_path):
+    # It takes the decomposition from navigation_floor.py and the grid rule from the package.
+    done = run_script("--jaia-aie", cli_path, "--seeds", "61", "--missions", "straight",
+                      script=ABLATION)
+    assert done.returncode == 0, done.stderr
+    assert "| default | straight |" in done.stdout
+    assert "warning" not in done.stdout  # its heading RMS is replay's to 1e-6
+
+
+def test_real_logs_heading_part(cli_path, tmp_path):
+    consumer_copies = sorted((REALDATA / "rtk-usv").glob("*_consumer.nmea"))
+    if not consumer_copies:
+        pytest.skip(f"{REALDATA}/rtk-usv is absent (the real logs are kept outside the repository)")
+    # One run (a second of work, not seven): a folder of links to it and its truth.
+    (tmp_path / "rtk-usv").mkdir()
+    copy = consumer_copies[0]
+    for path in (copy, copy.with_name(copy.name.replace("_consumer.nmea", "_truth.csv"))):
+        (tmp_path / "rtk-usv" / path.name).symlink_to(path)
+    done = run_script("--jaia-aie", cli_path, "--realdata", tmp_path, "--heading-only",
+                      script=REAL_LOGS)
+    assert done.returncode == 0, done.stderr
+    rows = [line for line in done.stdout.splitlines() if "_consumer.nmea |" in line]
+    assert len(rows) == 1 and "not measured" not in rows[0], done.stdout
+
+
+def test_without_the_package_a_clear_error():
+    # -S -E: no site-packages and no PYTHONPATH, as a system Python without jaia_aie.
+    for script in (SCRIPT, ABLATION):
+        done = run_script("--help", interpreter=(sys.executable, "-S", "-E"), script=script)
+        assert done.returncode != 0
+        assert "needs the Python package jaia_aie" in done.stderr, done.stderr
+    # real_logs.py skips without the real logs before it needs the package.
+    done = run_script("--realdata", ROOT / "no-such-folder", interpreter=(sys.executable, "-S",
+                                                                           "-E"), script=REAL_LOGS)
+    assert done.returncode == 0 and "skipped" in done.stdout, done.stderr
+    if REALDATA.is_dir():
+        done = run_script("--realdata", REALDATA, "--heading-only",
+                          interpreter=(sys.executable, "-S", "-E"), script=REAL_LOGS)
+        assert done.returncode != 0
+        assert "needs the Python package jaia_aie" in done.stderr, done.stderr
