@@ -43,12 +43,18 @@ def _elementwise(function: Callable[..., Any], names: Tuple[str, ...], values: T
     return tuple(shaped(r) for r in result) if isinstance(result, tuple) else shaped(result)
 
 
+def _arguments(name: str, names: Tuple[str, ...], values: Tuple[Any, ...],
+               named: dict) -> Tuple[Any, ...]:
+    """The arguments in order, given by position or by name."""
+    given = list(values) + [named.pop(n) for n in names[len(values):] if n in named]
+    if named or len(given) != len(names):
+        raise TypeError(f"{name}() takes the arguments ({', '.join(names)})")
+    return tuple(given)
+
+
 def _broadcasting(function: Callable[..., Any], *names: str) -> Callable[..., FloatOrArray]:
-    def elementwise(*values: Any) -> FloatOrArray:
-        if len(values) != len(names):
-            raise TypeError(f"{function.__name__}() takes {len(names)} arguments "
-                            f"({', '.join(names)}), got {len(values)}")
-        return _elementwise(function, names, values)
+    def elementwise(*values: Any, **named: Any) -> FloatOrArray:
+        return _elementwise(function, names, _arguments(function.__name__, names, values, named))
 
     elementwise.__name__ = elementwise.__qualname__ = function.__name__
     elementwise.__doc__ = f"{function.__name__}({', '.join(names)}): {_description(function)}"
@@ -63,8 +69,9 @@ wrap_180 = _broadcasting(_core.wrap_180, "degrees")
 
 
 def _broadcasting_method(method: Callable[..., Any], *names: str) -> Callable[..., Any]:
-    def elementwise(self: TangentPlane, first: Any, second: Any) -> Tuple[FloatOrArray, ...]:
-        return _elementwise(lambda a, b: method(self, a, b), names, (first, second))
+    def elementwise(self: TangentPlane, *values: Any, **named: Any) -> Tuple[FloatOrArray, ...]:
+        return _elementwise(lambda a, b: method(self, a, b), names,
+                            _arguments(method.__name__, names, values, named))
 
     elementwise.__name__ = method.__name__
     elementwise.__qualname__ = f"TangentPlane.{method.__name__}"

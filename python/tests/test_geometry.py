@@ -103,6 +103,10 @@ def test_tangent_plane_arguments():
     assert north.shape == east.shape == (2,) and north[0] == 0.0
     grid = plane.forward(np.full((2, 3), 10.0), np.full((2, 3), 20.0))
     assert grid[0].shape == (2, 3)
+    assert plane.forward(10.0, lon_deg=20.0) == plane.forward(lat_deg=10.0, lon_deg=20.0)
+    assert jaia_aie.angle_difference_deg(from_deg=10.0, to_deg=350.0) == -20.0
+    with pytest.raises(TypeError, match=r"takes the arguments \(to_deg, from_deg\)"):
+        jaia_aie.angle_difference_deg(1.0, 2.0, 3.0)
     assert all(math.isnan(v) for v in plane.forward(math.nan, 20.0))  # no fix: no position
     with pytest.raises(ValueError, match=r"lat_deg\[1\] = 95.0+ is outside \[-90, 90\]"):
         plane.forward([10.0, 95.0], [20.0, 20.0])
