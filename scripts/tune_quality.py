@@ -69,9 +69,9 @@ def correlation(result):
     return c["surge"]["aie"], c["heading"]["aie"]
 
 
-def oracle(log, defaults):
+def oracle(log, defaults, sog_defaults):
     """Grid over the surge measurement, V1 and V2 multiples, Rd and the Rθ scale, both channels
-    at once (V2 multiplies the measurement's own default)."""
+    at once (V2 multiplies the measurement's own default: sog_defaults' with the SOG)."""
     best = [float("inf"), float("inf")]
     for measurement, v1, v2, rd, rt in itertools.product(
             ["gps_difference", "sog"], [1e-3, 1e-2, 1e-1, 1.0, 10.0], [0.1, 1.0, 10.0],
@@ -82,7 +82,7 @@ def oracle(log, defaults):
             V1 = [[x * v1 for x in row] for row in d["noise"]["V1"]]
             V2 = d["noise"]["V2"]
             if channel == "surge" and measurement == "sog":
-                V2 = (0.1 * 0.546) ** 2  # the sog default (docs/configuration.md)
+                V2 = sog_defaults["surge"]["noise"]["V2"]
             config[channel] = {"noise": {"V1": V1, "V2": V2 * v2},
                                "aie": {"Rd": rd,
                                        "Rtheta": rt}}
@@ -95,6 +95,10 @@ def oracle(log, defaults):
 
 
 defaults = json.loads(run("model", "--effective-config"))
+# The surge V2 that goes with the SOG measurement, as the command fills it in (its one home).
+sog_config = out / "sog_measurement.json"
+sog_config.write_text(json.dumps({"surge": {"measurement": "sog"}}))
+sog_defaults = json.loads(run("model", "--effective-config", "-c", str(sog_config)))
 rows, nav_rows, calibration = [], [], []
 for case in cases:
     mission, seed = case.split(":")
@@ -108,7 +112,8 @@ for case in cases:
     print(case, nav_rows[-1], flush=True)
     if nav_only:
         continue
-    rows.append((case, rmse(default_result), rmse(tuned_result), oracle(log, defaults),
+    rows.append((case, rmse(default_result), rmse(tuned_result),
+                 oracle(log, defaults, sog_defaults),
                  correlation(default_result), correlation(tuned_result)))
     print(case, rows[-1], flush=True)
 
