@@ -48,6 +48,7 @@ import tempfile
 
 try:
     import jaia_aie
+    import numpy as np  # the package's dependency
 except ImportError as error:
     sys.exit(f"{sys.argv[0]} needs the Python package jaia_aie ({error}): run it with "
              "build/python-venv/bin/python after scripts/python_test.sh, or `pip install .` "
@@ -196,27 +197,12 @@ class OffsetOracle:
 def gls_offset(times, errors, white_variance=WHITE_VARIANCE_M2, bias_std=BIAS_STD_M,
                bias_time_constant=BIAS_TIME_CONSTANT_S):
     """The batch generalised least-squares c of one axis: (1ᵀ Σ⁻¹ e) / (1ᵀ Σ⁻¹ 1), Σ the
-    Gauss–Markov + white covariance, by Cholesky (O(n³): for the check on short series)."""
-    n = len(times)
-    sigma = [[bias_std ** 2 * math.exp(-abs(times[i] - times[j]) / bias_time_constant) +
-              (white_variance if i == j else 0.0) for j in range(n)] for i in range(n)]
-    lower = [[0.0] * n for _ in range(n)]
-    for i in range(n):
-        for j in range(i + 1):
-            s = sigma[i][j] - sum(lower[i][k] * lower[j][k] for k in range(j))
-            lower[i][j] = math.sqrt(s) if i == j else s / lower[j][j]
-
-    def solve(b):  # Σ⁻¹ b: forward then backward substitution
-        y = [0.0] * n
-        for i in range(n):
-            y[i] = (b[i] - sum(lower[i][k] * y[k] for k in range(i))) / lower[i][i]
-        x = [0.0] * n
-        for i in reversed(range(n)):
-            x[i] = (y[i] - sum(lower[k][i] * x[k] for k in range(i + 1, n))) / lower[i][i]
-        return x
-
-    weights = solve([1.0] * n)
-    return sum(w * e for w, e in zip(weights, errors)) / sum(weights)
+    Gauss–Markov + white covariance, by a dense solve (O(n³): for the check on short series)."""
+    t = np.asarray(times)
+    sigma = bias_std ** 2 * np.exp(-np.abs(t[:, None] - t[None, :]) / bias_time_constant)
+    sigma += white_variance * np.eye(t.size)
+    weights = np.linalg.solve(sigma, np.ones(t.size))
+    return float(weights @ np.asarray(errors) / weights.sum())
 
 
 def rms(values):
