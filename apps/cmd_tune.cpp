@@ -132,7 +132,7 @@ Command add_tune_command(CLI::App& parent) {
                 "the wall time as JSON");
   app->add_flag("--keep-measurement", flags->keep_measurement,
                 "Keep the configured surge measurement (default: switch to 'sog' when the log has "
-                "sog_mps; docs/tuning.md)");
+                "sog_mps, else from 'gps_difference' to 'gps_along_heading'; docs/tuning.md)");
   app->add_option("--lead", flags->lead,
                   "Steps ahead of the AIE's scored predictions (docs/tuning.md; default 1)")
       ->check(CLI::Range(1, 20));

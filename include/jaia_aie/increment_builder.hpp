@@ -47,6 +47,7 @@ struct GridIncrements {
   /// The newest fix / heading at or before the step (no gap limit): where tracks start.
   double held_north_m = grid::kNaN, held_east_m = grid::kNaN, held_heading_rad = grid::kNaN;
   double dS_gps_difference_m = grid::kNaN, dS_sog_m = grid::kNaN;
+  double dS_gps_along_heading_m = grid::kNaN;
   double dS_m = grid::kNaN;  ///< the one the settings chose
   double dtheta_rad = grid::kNaN;
 };
@@ -138,8 +139,10 @@ class IncrementBuilder {
         rule_.next(step.k, out.north_m, out.east_m, out.heading_rad, v[kSogIntegralSlot]);
     out.dS_gps_difference_m = increments.dS_gps_difference_m;
     out.dS_sog_m = increments.dS_sog_m;
+    out.dS_gps_along_heading_m = increments.dS_gps_along_heading_m;
     out.dtheta_rad = increments.dtheta_rad;
-    out.dS_m = settings_.surge == SurgeSource::kSog ? out.dS_sog_m : out.dS_gps_difference_m;
+    out.dS_m = select_surge_increment(settings_.surge, out.dS_gps_difference_m,
+                                      out.dS_gps_along_heading_m, out.dS_sog_m);
     steps.pop();
     return true;
   }

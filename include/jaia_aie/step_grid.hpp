@@ -361,8 +361,11 @@ class TravelDirection {
 /// The measured increments of a grid step.
 struct StepIncrements {
   double dS_gps_difference_m = kNaN;  ///< ±|r_k − r_{k−1}| in the plane (sign: TravelDirection)
-  double dS_sog_m = kNaN;             ///< ±T × the mean interpolated speed over the step
-  double dtheta_rad = kNaN;           ///< wrap(θ_k − θ_{k−1})
+  /// (r_k − r_{k−1}) · h, h the unit heading halfway through the step: signed by itself, and
+  /// fix noise adds zero-mean error instead of the upward bias of the distance.
+  double dS_gps_along_heading_m = kNaN;
+  double dS_sog_m = kNaN;    ///< ±T × the mean interpolated speed over the step
+  double dtheta_rad = kNaN;  ///< wrap(θ_k − θ_{k−1})
 };
 
 /// ΔS and Δθ from consecutive grid steps, given in order of k.
@@ -373,8 +376,11 @@ class IncrementRule {
     StepIncrements out;
     const double sign = direction_.update(k, north_m, east_m, heading_rad, sog_integral_m);
     if (!(k == 0 || k != previous_k_ + 1)) {  // not the first step nor the first after a gap
-      out.dS_gps_difference_m =
-          sign * plane_distance(north_m - previous_north_m_, east_m - previous_east_m_);
+      const double dn = north_m - previous_north_m_, de = east_m - previous_east_m_;
+      out.dS_gps_difference_m = sign * plane_distance(dn, de);
+      const double mid_heading =
+          previous_heading_rad_ + 0.5 * angle_difference_rad(heading_rad, previous_heading_rad_);
+      out.dS_gps_along_heading_m = dn * std::cos(mid_heading) + de * std::sin(mid_heading);
       // Every sample inside the step counts, not only the two ends (a 5 Hz log has two or three
       // inside a 0.546 s step).
       out.dS_sog_m = sign * (sog_integral_m - previous_sog_integral_m_);

@@ -180,21 +180,24 @@ const Custom<ChannelConfig> kMeasurement = {
       const json& v = value.json();
       if (v == "gps_difference")
         c.measurement = SurgeMeasurement::kGpsDifference;
+      else if (v == "gps_along_heading")
+        c.measurement = SurgeMeasurement::kGpsAlongHeading;
       else if (v == "sog")
         c.measurement = SurgeMeasurement::kSog;
       else
-        value.fail_expected("\"gps_difference\" or \"sog\"");
+        value.fail_expected("\"gps_difference\", \"gps_along_heading\" or \"sog\"");
     },
     [](const ChannelConfig& c) { return json(surge_measurement_name(c.measurement)); }, nullptr,
-    "`\"gps_difference\"`, `\"sog\"`"};
+    "`\"gps_difference\"`, `\"gps_along_heading\"`, `\"sog\"`"};
 
 }  // namespace
 
 const Parameters<ChannelConfig>& surge_parameters() {
   static const Parameters<ChannelConfig> parameters = {
       {"measurement", kMeasurement, kNotANumber, "",
-       "the surge increment: the distance between consecutive interpolated fixes, or `step_s` × "
-       "the mean of two interpolated speeds over ground (needs `sog_mps`)"},
+       "the surge increment: the distance between consecutive interpolated fixes, their "
+       "difference's part along the heading (signed, unbiased; `tune`'s choice without SOG), or "
+       "`step_s` × the mean of two interpolated speeds over ground (needs `sog_mps`)"},
   };
   return parameters;
 }

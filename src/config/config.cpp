@@ -72,7 +72,15 @@ const char* channel_name(Channel channel) {
 }
 
 const char* surge_measurement_name(SurgeMeasurement measurement) {
-  return measurement == SurgeMeasurement::kSog ? "sog" : "gps_difference";
+  switch (measurement) {
+    case SurgeMeasurement::kSog:
+      return "sog";
+    case SurgeMeasurement::kGpsAlongHeading:
+      return "gps_along_heading";
+    case SurgeMeasurement::kGpsDifference:
+      break;
+  }
+  return "gps_difference";
 }
 
 Config default_config() {

@@ -22,6 +22,7 @@ struct GridStep {
          true_thrust_n = 0.0, true_yaw_torque_nm = 0.0;  ///< NaN if none
   double dS_gps_difference_m = 0.0;  ///< |r_k - r_{k-1}|, whatever the configured measurement
   double dS_sog_m = 0.0;  ///< ∫ sog dt over the step (interpolated, every sample), NaN without
+  double dS_gps_along_heading_m = 0.0;  ///< (r_k - r_{k-1}) · the heading halfway through the step
   double origin_lat_deg = 0.0, origin_lon_deg = 0.0;  ///< the tangent plane's origin
   /// The newest position / heading sample at or before t_k (sample-and-hold, no gap limit);
   /// where a track must start even when step 0 has no interpolated measurement.

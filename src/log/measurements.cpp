@@ -31,9 +31,10 @@ GridStep MeasurementBuilder::build(const ResampledStep& step, std::int64_t k, do
       rule_.next(k, out.north_meas_m, out.east_meas_m, out.heading_meas_rad, v[kSogIntegral]);
   out.dS_gps_difference_m = increments.dS_gps_difference_m;
   out.dS_sog_m = increments.dS_sog_m;
+  out.dS_gps_along_heading_m = increments.dS_gps_along_heading_m;
   out.dtheta_meas_rad = increments.dtheta_rad;
-  out.dS_meas_m =
-      surge_measurement_ == SurgeMeasurement::kSog ? out.dS_sog_m : out.dS_gps_difference_m;
+  out.dS_meas_m = select_surge_increment(surge_measurement_, out.dS_gps_difference_m,
+                                         out.dS_gps_along_heading_m, out.dS_sog_m);
   return out;
 }
 

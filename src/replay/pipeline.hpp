@@ -61,7 +61,8 @@ struct StepEstimates {
 
 /// The surge increment a filter taking `measurement` sees at `g` (NaN: none): replay's and tune's.
 inline double surge_increment_m(const GridStep& g, SurgeMeasurement measurement) {
-  return measurement == SurgeMeasurement::kSog ? g.dS_sog_m : g.dS_gps_difference_m;
+  return select_surge_increment(measurement, g.dS_gps_difference_m, g.dS_gps_along_heading_m,
+                                g.dS_sog_m);
 }
 
 /// With kf.input = "command" the log must have the channel's command column: InputError naming

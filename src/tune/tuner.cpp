@@ -203,10 +203,17 @@ TuneResult tune(const TuneLog& log, const Config& base, const TuneOptions& optio
       channel_series(log, Channel::kSurge, SurgeMeasurement::kSog).measurements;
   const std::int64_t gps_steps =
       channel_series(log, Channel::kSurge, SurgeMeasurement::kGpsDifference).measurements;
-  if (options.prefer_sog && sog_steps >= kMinimumMeasurements && sog_steps >= gps_steps / 2 &&
-      std::find(options.channels.begin(), options.channels.end(), Channel::kSurge) !=
-          options.channels.end())
-    result.config = with_surge_measurement(base, SurgeMeasurement::kSog);
+  // Without SOG, the fixes' difference along the heading rather than their distance: the
+  // distance is biased upwards by fix noise and signed only once TravelDirection has seen 0.6 m
+  // of path, so a slow boat going astern reads ahead (docs/tuning.md, "The surge measurement").
+  const bool tunes_surge = std::find(options.channels.begin(), options.channels.end(),
+                                     Channel::kSurge) != options.channels.end();
+  if (options.prefer_sog && tunes_surge) {
+    if (sog_steps >= kMinimumMeasurements && sog_steps >= gps_steps / 2)
+      result.config = with_surge_measurement(base, SurgeMeasurement::kSog);
+    else if (base.surge.measurement == SurgeMeasurement::kGpsDifference)
+      result.config = with_surge_measurement(base, SurgeMeasurement::kGpsAlongHeading);
+  }
   for (Channel channel : options.channels) {
     const ChannelSeries series = channel_series(log, channel, result.config.surge.measurement);
     if (series.measurements < kMinimumMeasurements) {

@@ -39,8 +39,9 @@ struct TuneOptions {
   int local_searches = 4;     ///< orders refined by a local search after the coarse grid
   int max_evaluations = 400;  ///< per local search
   /// Tune the surge channel on the speed over ground (surge.measurement = "sog") when the log
-  /// has it: the distance between noisy fixes is biased (docs/tuning.md), and no objective
-  /// without truth can remove a bias the model does not know.
+  /// has it, else on the fixes' difference along the heading ("gps_along_heading") instead of
+  /// their distance: the distance between noisy fixes is biased (docs/tuning.md), and no
+  /// objective without truth can remove a bias the model does not know.
   bool prefer_sog = true;
   /// false: only the noise and q_u, by the augmented KF's likelihood (no AIE search).
   bool tune_aie = true;

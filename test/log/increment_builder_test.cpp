@@ -124,6 +124,7 @@ void expect_replay_grid(const std::string& path, SurgeMeasurement surge) {
     ASSERT_TRUE(same_bits(b.held_heading_rad, r.held_heading_rad, "held heading", r.k));
     ASSERT_TRUE(same_bits(b.dS_gps_difference_m, r.dS_gps_difference_m, "dS gps", r.k));
     ASSERT_TRUE(same_bits(b.dS_sog_m, r.dS_sog_m, "dS sog", r.k));
+    ASSERT_TRUE(same_bits(b.dS_gps_along_heading_m, r.dS_gps_along_heading_m, "dS along", r.k));
     ASSERT_TRUE(same_bits(b.dS_m, r.dS_meas_m, "dS", r.k));
     ASSERT_TRUE(same_bits(b.dtheta_rad, r.dtheta_meas_rad, "dtheta", r.k));
   }
@@ -185,11 +186,28 @@ TEST(IncrementBuilder, ReversingBoatGivesReplaysSignedGrid) {
   const std::string path = dir.write("reversing.csv", log.str());
   expect_replay_grid(path, SurgeMeasurement::kGpsDifference);
   expect_replay_grid(path, SurgeMeasurement::kSog);
+  expect_replay_grid(path, SurgeMeasurement::kGpsAlongHeading);
   // The sign rule is exercised, not only agreed on: astern steps are negative.
-  int negative = 0;
-  for (const GridStep& g : read_grid(path, default_config()))
+  int negative = 0, along_negative = 0, along_exact = 0;
+  for (const GridStep& g : read_grid(path, default_config())) {
     if (g.dS_sog_m < 0.0 && g.dS_gps_difference_m < 0.0) ++negative;
+    if (g.dS_gps_along_heading_m < 0.0) ++along_negative;
+    // Away from the two reversals the fixes move at a constant velocity along the heading, so
+    // the projection is ±speed × T, to 2 %: the file's degrees are 111 000 and 82 000 m, within
+    // 1 % of WGS-84's at 42° N, which scales the step and turns it off the heading by < 0.5°.
+    const double t = g.t_s;
+    const bool steady = (t > 0.6 && t < 19.4) || (t > 20.6 && t < 39.4) || t > 40.6;
+    if (steady && std::isfinite(g.dS_gps_along_heading_m)) {
+      const double expected = (t > 20.0 && t < 40.0 ? -0.8 : 1.2) * 0.546;
+      if (std::fabs(g.dS_gps_along_heading_m - expected) < 0.02 * std::fabs(expected))
+        ++along_exact;
+    }
+  }
   EXPECT_GT(negative, 20);  // of ~37 astern steps, less the detection's lag
+  // The projection needs no detection: every astern step but the two that span a reversal.
+  EXPECT_GE(along_negative, 35);
+  EXPECT_LE(along_negative, 37);
+  EXPECT_GE(along_exact, 100);  // ~110 grid steps, less the ~6 around the reversals
 }
 
 TEST(IncrementBuilder, RefusesWhatReplayWouldReject) {

@@ -1,5 +1,6 @@
-// `tune` on every BlueBoat run of ../shared/realdata (issue 25.5): each tunes, keeps the GPS
-// differences (their sog_mps column is empty), and leaves the navigation filter calibrated.
+// `tune` on every BlueBoat run of ../shared/realdata (issue 25.5): each tunes, takes the fixes'
+// difference along the heading (their sog_mps column is empty), and leaves the navigation filter
+// calibrated.
 // Skipped where the folder is absent (a fresh clone; the logs carry no licence).
 #include <gtest/gtest.h>
 
@@ -25,7 +26,7 @@ TEST(RealLogs, TuneWorksOnEveryBlueBoatRun) {
     LogReadOptions read;
     read.warnings = false;
     const TuneResult result = tune_file(run.string(), default_config(), options, read);
-    EXPECT_EQ(result.config.surge.measurement, SurgeMeasurement::kGpsDifference) << run;
+    EXPECT_EQ(result.config.surge.measurement, SurgeMeasurement::kGpsAlongHeading) << run;
     EXPECT_EQ(result.channels.size(), 2u) << run;
     if (result.navigation) {
       EXPECT_GE(result.navigation->coverage_after,

@@ -23,7 +23,7 @@ TuneLog surge_only_log(const std::vector<double>& y) {
   for (std::size_t k = 0; k < y.size(); ++k) {
     GridStep g;
     g.k = static_cast<std::int64_t>(k);
-    g.dS_meas_m = g.dS_gps_difference_m = y[k];
+    g.dS_meas_m = g.dS_gps_difference_m = g.dS_gps_along_heading_m = y[k];
     g.dS_sog_m = std::numeric_limits<double>::quiet_NaN();
     g.dtheta_meas_rad = std::numeric_limits<double>::quiet_NaN();
     log.steps.push_back(g);
@@ -89,7 +89,8 @@ TEST(Tuner, AnEmptySogColumnIsNoSog) {
   options.navigation = false;
   options.max_evaluations = 20;
   const TuneResult result = tune(log, base, options);
-  EXPECT_EQ(result.config.surge.measurement, SurgeMeasurement::kGpsDifference);
+  // No SOG: the fixes' difference along the heading, signed and unbiased (docs/tuning.md).
+  EXPECT_EQ(result.config.surge.measurement, SurgeMeasurement::kGpsAlongHeading);
   EXPECT_EQ(result.channels.at(0).measurements, 400);  // every GPS difference
 }
 
