@@ -33,10 +33,14 @@ std::string one_decimal(double value) {
 
 /// The one-line-per-channel summary on stdout (without --json).
 void print_tune_summary(const tune::TuneResult& result, const std::string& output) {
-  for (const tune::ChannelTuning& t : result.channels)
-    std::cout << channel_name(t.channel) << ": AIE log-likelihood per measurement " << t.aie_before
-              << " -> " << t.aie_after << ", augmented KF " << t.augkf_before << " -> "
-              << t.augkf_after << '\n';
+  for (const tune::ChannelTuning& t : result.channels) {
+    std::cout << channel_name(t.channel);
+    // The measurement tune switched to (docs/tuning.md, "The surge measurement").
+    if (t.channel == Channel::kSurge)
+      std::cout << " (" << surge_measurement_name(result.config.surge.measurement) << ')';
+    std::cout << ": AIE log-likelihood per measurement " << t.aie_before << " -> " << t.aie_after
+              << ", augmented KF " << t.augkf_before << " -> " << t.augkf_after << '\n';
+  }
   if (!result.navigation_skipped.empty())
     std::cout << "nav: not tuned: " << result.navigation_skipped << '\n';
   if (result.navigation)
