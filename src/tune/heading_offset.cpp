@@ -101,6 +101,7 @@ TuneResult tune_file(const std::string& path, const Config& base, const TuneOpti
   Config start = base;
   const std::optional<HeadingOffsetEstimate> offset = estimate_heading_offset(log.samples);
   std::string note;
+  bool off_keel = false;  // a constant offset found and not applied
   if (!offset) {
     note = "fewer than " + std::to_string(kMinimumOffsetSamples) +
            " comparisons of course and heading under way (speed >= " + shortest(kUnderWaySpeedMps) +
@@ -116,6 +117,7 @@ TuneResult tune_file(const std::string& path, const Config& base, const TuneOpti
            "heading)";
   } else if (path == "-") {
     note = "the log came from standard input and cannot be read again with the offset";
+    off_keel = true;
   } else {
     start.navigation.heading_offset_deg =
         angle_difference_deg(base.navigation.heading_offset_deg + offset->offset_deg, 0.0);
@@ -123,7 +125,9 @@ TuneResult tune_file(const std::string& path, const Config& base, const TuneOpti
     read_options.progress = false;
     log = load_tune_log(path, start, read_options);
   }
-  TuneResult result = tune(log, start, options);
+  TuneOptions tune_options = options;
+  tune_options.heading_off_keel = off_keel;
+  TuneResult result = tune(log, start, tune_options);
   result.heading_offset = offset;
   result.heading_offset_applied = offset && note.empty();
   result.heading_offset_note = note;

@@ -211,7 +211,8 @@ TuneResult tune(const TuneLog& log, const Config& base, const TuneOptions& optio
   if (options.prefer_sog && tunes_surge) {
     if (sog_steps >= kMinimumMeasurements && sog_steps >= gps_steps / 2)
       result.config = with_surge_measurement(base, SurgeMeasurement::kSog);
-    else if (base.surge.measurement == SurgeMeasurement::kGpsDifference)
+    else if (base.surge.measurement == SurgeMeasurement::kGpsDifference &&
+             !options.heading_off_keel)
       result.config = with_surge_measurement(base, SurgeMeasurement::kGpsAlongHeading);
   }
   for (Channel channel : options.channels) {

@@ -43,6 +43,10 @@ struct TuneOptions {
   /// their distance: the distance between noisy fixes is biased (docs/tuning.md), and no
   /// objective without truth can remove a bias the model does not know.
   bool prefer_sog = true;
+  /// The heading is known to be off the keel by an offset that could not be applied (a log from
+  /// standard input, tune_file): its difference along the heading would be scaled by the
+  /// offset's cosine, so the surge channel keeps "gps_difference".
+  bool heading_off_keel = false;
   /// false: only the noise and q_u, by the augmented KF's likelihood (no AIE search).
   bool tune_aie = true;
   /// Lead L of the AIE's predictive likelihood (tune/objective.hpp: score_aie_lead).

@@ -92,6 +92,10 @@ TEST(Tuner, AnEmptySogColumnIsNoSog) {
   // No SOG: the fixes' difference along the heading, signed and unbiased (docs/tuning.md).
   EXPECT_EQ(result.config.surge.measurement, SurgeMeasurement::kGpsAlongHeading);
   EXPECT_EQ(result.channels.at(0).measurements, 400);  // every GPS difference
+  // A heading known to be off the keel (an offset tune could not apply) would scale the part
+  // along it: the distance is kept.
+  options.heading_off_keel = true;
+  EXPECT_EQ(tune(log, base, options).config.surge.measurement, SurgeMeasurement::kGpsDifference);
 }
 
 // Increments that never vary (a boat that never moves) are refused with the reason, not tuned
