@@ -33,10 +33,14 @@ std::string one_decimal(double value) {
 
 /// The one-line-per-channel summary on stdout (without --json).
 void print_tune_summary(const tune::TuneResult& result, const std::string& output) {
-  for (const tune::ChannelTuning& t : result.channels)
-    std::cout << channel_name(t.channel) << ": AIE log-likelihood per measurement " << t.aie_before
-              << " -> " << t.aie_after << ", augmented KF " << t.augkf_before << " -> "
-              << t.augkf_after << '\n';
+  for (const tune::ChannelTuning& t : result.channels) {
+    std::cout << channel_name(t.channel);
+    // The measurement tune switched to (docs/tuning.md, "The surge measurement").
+    if (t.channel == Channel::kSurge)
+      std::cout << " (" << surge_measurement_name(result.config.surge.measurement) << ')';
+    std::cout << ": AIE log-likelihood per measurement " << t.aie_before << " -> " << t.aie_after
+              << ", augmented KF " << t.augkf_before << " -> " << t.augkf_after << '\n';
+  }
   if (!result.navigation_skipped.empty())
     std::cout << "nav: not tuned: " << result.navigation_skipped << '\n';
   if (result.navigation)
@@ -132,7 +136,7 @@ Command add_tune_command(CLI::App& parent) {
                 "the wall time as JSON");
   app->add_flag("--keep-measurement", flags->keep_measurement,
                 "Keep the configured surge measurement (default: switch to 'sog' when the log has "
-                "sog_mps; docs/tuning.md)");
+                "sog_mps, else from 'gps_difference' to 'gps_along_heading'; docs/tuning.md)");
   app->add_option("--lead", flags->lead,
                   "Steps ahead of the AIE's scored predictions (docs/tuning.md; default 1)")
       ->check(CLI::Range(1, 20));

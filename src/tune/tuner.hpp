@@ -39,9 +39,14 @@ struct TuneOptions {
   int local_searches = 4;     ///< orders refined by a local search after the coarse grid
   int max_evaluations = 400;  ///< per local search
   /// Tune the surge channel on the speed over ground (surge.measurement = "sog") when the log
-  /// has it: the distance between noisy fixes is biased (docs/tuning.md), and no objective
-  /// without truth can remove a bias the model does not know.
+  /// has it, else on the fixes' difference along the heading ("gps_along_heading") instead of
+  /// their distance: the distance between noisy fixes is biased (docs/tuning.md), and no
+  /// objective without truth can remove a bias the model does not know.
   bool prefer_sog = true;
+  /// The heading is known to be off the keel by an offset that could not be applied (a log from
+  /// standard input, tune_file): its difference along the heading would be scaled by the
+  /// offset's cosine, so the surge channel keeps "gps_difference".
+  bool heading_off_keel = false;
   /// false: only the noise and q_u, by the augmented KF's likelihood (no AIE search).
   bool tune_aie = true;
   /// Lead L of the AIE's predictive likelihood (tune/objective.hpp: score_aie_lead).
