@@ -41,6 +41,11 @@ Scalar angle_difference_rad(const Scalar& to_rad, const Scalar& from_rad) noexce
   return wrap_pi(Scalar(to_rad - from_rad));
 }
 
+/// The heading halfway along the shorter turn from `from_rad` to `to_rad` (not wrapped).
+inline double mid_angle_rad(double from_rad, double to_rad) noexcept {
+  return from_rad + 0.5 * angle_difference_rad(to_rad, from_rad);
+}
+
 /// The turn from `from_deg` to `to_deg` in degrees, in (-180, 180]. remainder() is exact, so a
 /// difference already in range keeps its bits (as a hand-written ±360 would).
 inline double angle_difference_deg(double to_deg, double from_deg) noexcept {

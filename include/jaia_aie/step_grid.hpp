@@ -378,8 +378,7 @@ class IncrementRule {
     if (!(k == 0 || k != previous_k_ + 1)) {  // not the first step nor the first after a gap
       const double dn = north_m - previous_north_m_, de = east_m - previous_east_m_;
       out.dS_gps_difference_m = sign * plane_distance(dn, de);
-      const double mid_heading =
-          previous_heading_rad_ + 0.5 * angle_difference_rad(heading_rad, previous_heading_rad_);
+      const double mid_heading = mid_angle_rad(previous_heading_rad_, heading_rad);
       out.dS_gps_along_heading_m = dn * std::cos(mid_heading) + de * std::sin(mid_heading);
       // Every sample inside the step counts, not only the two ends (a 5 Hz log has two or three
       // inside a 0.546 s step).

@@ -21,6 +21,17 @@ inline double plane_distance(double north_m, double east_m) noexcept {
   return std::sqrt(north_m * north_m + east_m * east_m);
 }
 
+/// The length of a step of a track, negative when the step points against the heading halfway
+/// along it (a boat going astern), as the signed surge increments are: the truth's ΔS and the
+/// navigation filter's own. A heading that is NaN (not known) leaves the distance positive.
+inline double signed_plane_distance(double north_m, double east_m, double from_heading_rad,
+                                    double to_heading_rad) noexcept {
+  const double heading = mid_angle_rad(from_heading_rad, to_heading_rad);
+  const double along = north_m * std::cos(heading) + east_m * std::sin(heading);
+  const double distance = plane_distance(north_m, east_m);
+  return along < 0.0 ? -distance : distance;
+}
+
 /// The plane tangent to the WGS-84 ellipsoid at an origin (height 0).
 class TangentPlane {
  public:

@@ -186,7 +186,8 @@ std::vector<EstimateColumn> estimate_columns(bool trace, int theta_surge, int th
   for (int est = kMeasured; est < kEstimatorCount; ++est) add_estimator(out, est);
   add_navigation(out, false);
   add_navigation(out, true);
-  add(out, "dS_smooth_m", "m", "surge increment ΔS_k from the smoothed track",
+  add(out, "dS_smooth_m", "m",
+      "surge increment ΔS_k from the smoothed track (negative astern of its heading)",
       [](const EstimateRecord& r) { return r.nav.dS_smooth_m; });
   add(out, "dtheta_smooth_rad", "rad", "heading increment Δθ_k from the smoothed heading",
       [](const EstimateRecord& r) { return r.nav.dtheta_smooth_rad; });

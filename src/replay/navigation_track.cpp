@@ -190,8 +190,9 @@ const NavigationPoint& NavigationTrack::step(const GridStep& g) {
   const bool first = g.k == 0;
   evaluate(evaluation_.nav, current_, entry,
            first ? kNaN
-                 : plane_distance(current_.north_m - previous_forward_.nav.north_m,
-                                  current_.east_m - previous_forward_.nav.east_m),
+                 : signed_plane_distance(current_.north_m - previous_forward_.nav.north_m,
+                                         current_.east_m - previous_forward_.nav.east_m,
+                                         previous_forward_.nav.heading_rad, current_.heading_rad),
            first ? kNaN : wrap_pi(current_.heading_rad - previous_forward_.nav.heading_rad),
            first ? nullptr : &previous_forward_);
   previous_forward_ = entry;
@@ -233,8 +234,9 @@ NavigationEstimates NavigationTrack::next_smoothed() {
   NavigationEstimates out{g.nav, s, kNaN, kNaN};
   const bool first = next_k_ == 0;
   if (!first) {
-    out.dS_smooth_m = plane_distance(s.north_m - previous_smoothed_.north_m,
-                                     s.east_m - previous_smoothed_.east_m);
+    out.dS_smooth_m = signed_plane_distance(s.north_m - previous_smoothed_.north_m,
+                                            s.east_m - previous_smoothed_.east_m,
+                                            previous_smoothed_.heading_rad, s.heading_rad);
     out.dtheta_smooth_rad = wrap_pi(s.heading_rad - previous_smoothed_.heading_rad);
   }
   evaluate(evaluation_.smooth, s, g, out.dS_smooth_m, out.dtheta_smooth_rad,
@@ -253,10 +255,11 @@ void NavigationTrack::evaluate(NavigationEvaluation::Errors& errors, const Navig
   const double heading_error = wrap_pi(p.heading_rad - g.true_heading_rad);
   errors.heading_deg.add(heading_error * kDegreesPerRadian);
   errors.speed_mps.add(p.speed_mps - g.true_speed_mps);
-  const double true_dS = previous == nullptr
-                             ? kNaN
-                             : plane_distance(g.true_north_m - previous->true_north_m,
-                                              g.true_east_m - previous->true_east_m);
+  const double true_dS =
+      previous == nullptr ? kNaN
+                          : signed_plane_distance(g.true_north_m - previous->true_north_m,
+                                                  g.true_east_m - previous->true_east_m,
+                                                  previous->true_heading_rad, g.true_heading_rad);
   const double true_dtheta =
       previous == nullptr ? kNaN : wrap_pi(g.true_heading_rad - previous->true_heading_rad);
   errors.dS_m.add(dS - true_dS);

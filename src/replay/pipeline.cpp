@@ -135,9 +135,11 @@ void ReplayPipeline::evaluate(const GridStep& g) {
   ++truth_.steps;
   // No true increment at the first step, nor at the first after a gap (log/resampler.hpp).
   const bool after_previous = g.k != 0 && g.k == previous_.k + 1;
-  const double true_dS = !after_previous ? kNaN
-                                         : plane_distance(g.true_north_m - previous_.true_north_m,
-                                                          g.true_east_m - previous_.true_east_m);
+  const double true_dS =
+      !after_previous ? kNaN
+                      : signed_plane_distance(g.true_north_m - previous_.true_north_m,
+                                              g.true_east_m - previous_.true_east_m,
+                                              previous_.true_heading_rad, g.true_heading_rad);
   const double true_dtheta =
       !after_previous ? kNaN : wrap_pi(g.true_heading_rad - previous_.true_heading_rad);
   const double true_heading_deg = g.true_heading_rad * kDegreesPerRadian;
