@@ -131,5 +131,24 @@ TEST(AngleDifference, IsTheShorterTurnWithTheBitsOfTheOneTurnRule) {
   }
 }
 
+// A step's signed length: its sign is that of the step's component along the heading halfway
+// along it (the shorter turn, also across ±π), its size the plain distance.
+TEST(SignedPlaneDistance, IsNegativeAsternOfTheMidStepHeading) {
+  const double pi = kPi<double>;
+  EXPECT_DOUBLE_EQ(signed_plane_distance(3.0, 4.0, 0.0, 0.0), 5.0);           // ahead, north
+  EXPECT_DOUBLE_EQ(signed_plane_distance(-3.0, -4.0, 0.0, 0.0), -5.0);        // astern
+  EXPECT_DOUBLE_EQ(signed_plane_distance(0.0, -2.0, -pi / 2, -pi / 2), 2.0);  // heading west
+  // From 179° to −179°: halfway is 180° (south), not 0°, so a step south is ahead.
+  const double deg = kRadiansPerDegree;
+  EXPECT_DOUBLE_EQ(signed_plane_distance(-1.0, 0.0, 179.0 * deg, -179.0 * deg), 1.0);
+  EXPECT_DOUBLE_EQ(signed_plane_distance(1.0, 0.0, 179.0 * deg, -179.0 * deg), -1.0);
+  // A heading turned by 100° within the step: halfway (50°) decides, not either end.
+  EXPECT_GT(signed_plane_distance(std::cos(50.0 * deg), std::sin(50.0 * deg), 0.0, 100.0 * deg),
+            0.0);
+  // No heading: the distance, as before headings were known.
+  EXPECT_DOUBLE_EQ(signed_plane_distance(-3.0, -4.0, std::nan(""), 0.0), 5.0);
+  EXPECT_DOUBLE_EQ(mid_angle_rad(179.0 * deg, -179.0 * deg), 180.0 * deg);
+}
+
 }  // namespace
 }  // namespace jaia_aie::test
