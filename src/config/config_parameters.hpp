@@ -5,7 +5,9 @@
 // default member initialiser), so it has one home too. Model: PX4 ekf2's params_*.yaml.
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -24,11 +26,41 @@ struct Custom {
   std::string (*valid_text)() = nullptr;  ///< instead of `valid`, text made from other tables
 };
 
+/// A field one struct down, (owner.*group).*member, for a key "group.key" whose C++ nests as the
+/// JSON does: nested<&NavigationConfig::process_noise, &ProcessNoiseConfig::speed>() is
+/// "process_noise.speed".
+template <class Owner, class T>
+struct Nested {
+  T& (*of)(Owner& owner);
+  const T& (*of_const)(const Owner& owner);
+};
+
+namespace detail {
+template <class MemberPointer>
+struct member_pointer;
+template <class Class, class T>
+struct member_pointer<T Class::*> {
+  using owner = Class;
+  using type = T;
+};
+}  // namespace detail
+
+template <auto Group, auto Member>
+auto nested() {
+  using Owner = typename detail::member_pointer<decltype(Group)>::owner;
+  using T = typename detail::member_pointer<decltype(Member)>::type;
+  return Nested<Owner, T>{[](Owner& o) -> T& { return (o.*Group).*Member; },
+                          [](const Owner& o) -> const T& { return (o.*Group).*Member; }};
+}
+
 template <class Owner>
 struct Parameter {
-  using Field = std::variant<double Owner::*, std::optional<double> Owner::*, bool Owner::*,
-                             std::optional<bool> Owner::*, int Owner::*,
-                             std::optional<int> Owner::*, Custom<Owner>>;
+  using Field =
+      std::variant<double Owner::*, std::optional<double> Owner::*, bool Owner::*,
+                   std::optional<bool> Owner::*, int Owner::*, std::optional<int> Owner::*,
+                   Nested<Owner, double>, Nested<Owner, std::optional<double>>, Nested<Owner, bool>,
+                   Nested<Owner, std::optional<bool>>, Nested<Owner, int>,
+                   Nested<Owner, std::optional<int>>, Custom<Owner>>;
   /// The key under the section: "sog_sd_mps", or "group.key" (one level of nesting).
   const char* key;
   Field field;
@@ -48,10 +80,52 @@ namespace detail {
 /// An int in the rule's range, with JsonValue::integer's message.
 int integer_of(const JsonValue& v, const NumberRule& rule);
 
-template <class T, class Owner>
-bool is_member(const typename Parameter<Owner>::Field& field, T Owner::*member) {
-  const auto* p = std::get_if<T Owner::*>(&field);
-  return p != nullptr && *p == member;
+/// A field's value type (double, std::optional<int>, ...); Custom: void.
+template <class Field>
+struct value_of {
+  using type = void;
+};
+template <class Owner, class T>
+struct value_of<T Owner::*> {
+  using type = T;
+};
+template <class Owner, class T>
+struct value_of<Nested<Owner, T>> {
+  using type = T;
+};
+template <class Field>
+using value_t = typename value_of<Field>::type;
+
+/// The value a plain or nested field refers to in `owner`.
+template <class Owner, class T>
+T& field_ref(T Owner::*field, Owner& owner) {
+  return owner.*field;
+}
+template <class Owner, class T>
+const T& field_ref(T Owner::*field, const Owner& owner) {
+  return owner.*field;
+}
+template <class Owner, class T>
+T& field_ref(const Nested<Owner, T>& field, Owner& owner) {
+  return field.of(owner);
+}
+template <class Owner, class T>
+const T& field_ref(const Nested<Owner, T>& field, const Owner& owner) {
+  return field.of_const(owner);
+}
+
+/// Where the parameter's value is in `owner` (nullptr for a Custom value): key_of's identity.
+template <class Owner>
+const void* address_in(const typename Parameter<Owner>::Field& field, const Owner& owner) {
+  return std::visit(
+      [&owner](const auto& f) -> const void* {
+        using F = std::decay_t<decltype(f)>;
+        if constexpr (std::is_same_v<F, Custom<Owner>>)
+          return nullptr;
+        else
+          return &field_ref(f, owner);
+      },
+      field);
 }
 
 template <class Owner>
@@ -60,22 +134,25 @@ JsonBinder binder(const Parameter<Owner>& p, Owner& owner) {
   return std::visit(
       [&owner, rule](const auto& field) -> JsonBinder {
         using F = std::decay_t<decltype(field)>;
-        if constexpr (std::is_same_v<F, double Owner::*>) {
-          return bind_number(owner.*field, rule);
-        } else if constexpr (std::is_same_v<F, std::optional<double> Owner::*>) {
-          return [&target = owner.*field, rule](const JsonValue& v) {
+        using T = value_t<F>;
+        if constexpr (std::is_same_v<F, Custom<Owner>>) {
+          return [&owner, parse = field.parse](const JsonValue& v) { parse(v, owner); };
+        } else if constexpr (std::is_same_v<T, double>) {
+          return bind_number(field_ref(field, owner), rule);
+        } else if constexpr (std::is_same_v<T, std::optional<double>>) {
+          return [&target = field_ref(field, owner), rule](const JsonValue& v) {
             if (v.json().is_null())
               target.reset();
             else
               target = v.number(rule);
           };
-        } else if constexpr (std::is_same_v<F, bool Owner::*>) {
-          return [&target = owner.*field](const JsonValue& v) {
+        } else if constexpr (std::is_same_v<T, bool>) {
+          return [&target = field_ref(field, owner)](const JsonValue& v) {
             if (!v.json().is_boolean()) v.fail_expected("true or false");
             target = v.json().template get<bool>();
           };
-        } else if constexpr (std::is_same_v<F, std::optional<bool> Owner::*>) {
-          return [&target = owner.*field](const JsonValue& v) {
+        } else if constexpr (std::is_same_v<T, std::optional<bool>>) {
+          return [&target = field_ref(field, owner)](const JsonValue& v) {
             if (v.json().is_null())
               target.reset();
             else if (v.json().is_boolean())
@@ -83,18 +160,18 @@ JsonBinder binder(const Parameter<Owner>& p, Owner& owner) {
             else
               v.fail_expected("true, false or null");
           };
-        } else if constexpr (std::is_same_v<F, int Owner::*>) {
-          return
-              [&target = owner.*field, rule](const JsonValue& v) { target = integer_of(v, rule); };
-        } else if constexpr (std::is_same_v<F, std::optional<int> Owner::*>) {
-          return [&target = owner.*field, rule](const JsonValue& v) {
+        } else if constexpr (std::is_same_v<T, int>) {
+          return [&target = field_ref(field, owner), rule](const JsonValue& v) {
+            target = integer_of(v, rule);
+          };
+        } else {
+          static_assert(std::is_same_v<T, std::optional<int>>);
+          return [&target = field_ref(field, owner), rule](const JsonValue& v) {
             if (v.json().is_null())
               target.reset();
             else
               target = integer_of(v, rule);
           };
-        } else {
-          return [&owner, parse = field.parse](const JsonValue& v) { parse(v, owner); };
         }
       },
       p.field);
@@ -105,13 +182,14 @@ nlohmann::json value_json(const Parameter<Owner>& p, const Owner& owner) {
   return std::visit(
       [&owner](const auto& field) -> nlohmann::json {
         using F = std::decay_t<decltype(field)>;
+        using T = value_t<F>;
         if constexpr (std::is_same_v<F, Custom<Owner>>) {
           return field.write(owner);
         } else {
-          const auto& value = owner.*field;
-          if constexpr (std::is_same_v<F, std::optional<double> Owner::*> ||
-                        std::is_same_v<F, std::optional<bool> Owner::*> ||
-                        std::is_same_v<F, std::optional<int> Owner::*>)
+          const auto& value = field_ref(field, owner);
+          if constexpr (std::is_same_v<T, std::optional<double>> ||
+                        std::is_same_v<T, std::optional<bool>> ||
+                        std::is_same_v<T, std::optional<int>>)
             return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
           else
             return nlohmann::json(value);
@@ -128,17 +206,14 @@ template <class Owner>
 FieldKind kind_of(const typename Parameter<Owner>::Field& field) {
   return std::visit(
       [](const auto& f) {
-        using F = std::decay_t<decltype(f)>;
+        using T = value_t<std::decay_t<decltype(f)>>;
         FieldKind k;
-        k.number =
-            std::is_same_v<F, double Owner::*> || std::is_same_v<F, std::optional<double> Owner::*>;
-        k.integer =
-            std::is_same_v<F, int Owner::*> || std::is_same_v<F, std::optional<int> Owner::*>;
-        k.flag =
-            std::is_same_v<F, bool Owner::*> || std::is_same_v<F, std::optional<bool> Owner::*>;
-        k.optional = std::is_same_v<F, std::optional<double> Owner::*> ||
-                     std::is_same_v<F, std::optional<int> Owner::*> ||
-                     std::is_same_v<F, std::optional<bool> Owner::*>;
+        k.number = std::is_same_v<T, double> || std::is_same_v<T, std::optional<double>>;
+        k.integer = std::is_same_v<T, int> || std::is_same_v<T, std::optional<int>>;
+        k.flag = std::is_same_v<T, bool> || std::is_same_v<T, std::optional<bool>>;
+        k.optional = std::is_same_v<T, std::optional<double>> ||
+                     std::is_same_v<T, std::optional<int>> ||
+                     std::is_same_v<T, std::optional<bool>>;
         return k;
       },
       field);
@@ -270,12 +345,27 @@ std::string parameters_table(const Parameters<Owner>& parameters,
   return kTableHeader + parameters_rows(parameters, defaults);
 }
 
-/// The declared key of `member` ("process_noise.speed"); throws std::logic_error if undeclared.
+/// The declared key of the field at `address_in(probe)`, `probe` a default Owner; throws
+/// std::logic_error if no parameter declares that field.
+template <class Owner>
+std::string key_at(const Parameters<Owner>& parameters, const Owner& probe, const void* address) {
+  for (const Parameter<Owner>& p : parameters)
+    if (detail::address_in(p.field, probe) == address) return p.key;
+  throw std::logic_error("config_parameters: a field without a declaration");
+}
+
+/// The declared key of `member` ("gps_sd_m").
 template <class T, class Owner>
 std::string key_of(const Parameters<Owner>& parameters, T Owner::*member) {
-  for (const Parameter<Owner>& p : parameters)
-    if (detail::is_member<T, Owner>(p.field, member)) return p.key;
-  throw std::logic_error("config_parameters: a field without a declaration");
+  static const Owner probe{};
+  return key_at(parameters, probe, &(probe.*member));
+}
+
+/// The declared key of the nested field `group`.`member` ("process_noise.speed").
+template <class Group, class T, class Owner>
+std::string key_of(const Parameters<Owner>& parameters, Group Owner::*group, T Group::*member) {
+  static const Owner probe{};
+  return key_at(parameters, probe, &((probe.*group).*member));
 }
 
 }  // namespace jaia_aie::config_parameters
