@@ -110,10 +110,15 @@ inline std::array<FixQualityRule, kFixQualities> default_fix_quality() {
   return rules;
 }
 
+/// navigation.input_source: where each channel's input u comes from. "none" by default, as the
+/// library: jaia_aie/navigation_settings.hpp says why.
+struct InputSourceConfig {
+  InputSource surge = kDefaultInputSource;
+  InputSource heading = kDefaultInputSource;
+};
+
 struct NavigationConfig {
-  // "none" by default, as the library: jaia_aie/navigation_settings.hpp says why.
-  InputSource surge_source = kDefaultInputSource;
-  InputSource heading_source = kDefaultInputSource;
+  InputSourceConfig input_source;
   /// Per axis, the σ of a fix's error the filter assumes; unset (null): fix_sd_m() below.
   std::optional<double> gps_sd_m;
   /// Per GGA quality (gps_quality column): used or not, its σ, the GPS-bias state or not.

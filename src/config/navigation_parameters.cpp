@@ -23,13 +23,13 @@ InputSource parse_input_source(const JsonValue& value) {
 
 constexpr const char* kSourceValues = "`\"aie\"`, `\"augkf\"`, `\"nominal\"`, `\"none\"`";
 const Custom<NavigationConfig> kSurgeSource = {
-    [](const JsonValue& v, NavigationConfig& n) { n.surge_source = parse_input_source(v); },
-    [](const NavigationConfig& n) { return json(input_source_name(n.surge_source)); }, nullptr,
-    kSourceValues};
+    [](const JsonValue& v, NavigationConfig& n) { n.input_source.surge = parse_input_source(v); },
+    [](const NavigationConfig& n) { return json(input_source_name(n.input_source.surge)); },
+    nullptr, kSourceValues};
 const Custom<NavigationConfig> kHeadingSource = {
-    [](const JsonValue& v, NavigationConfig& n) { n.heading_source = parse_input_source(v); },
-    [](const NavigationConfig& n) { return json(input_source_name(n.heading_source)); }, nullptr,
-    kSourceValues};
+    [](const JsonValue& v, NavigationConfig& n) { n.input_source.heading = parse_input_source(v); },
+    [](const NavigationConfig& n) { return json(input_source_name(n.input_source.heading)); },
+    nullptr, kSourceValues};
 
 bool boolean_of(const JsonValue& v) {
   if (!v.json().is_boolean()) v.fail_expected("true or false");

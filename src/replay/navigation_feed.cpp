@@ -9,8 +9,8 @@ namespace jaia_aie {
 
 NavigationSettings<double> navigation_settings(const Config& config) {
   NavigationSettings<double> s =
-      default_navigation_settings<double>(config.navigation.surge_source);
-  s.yaw = default_navigation_settings<double>(config.navigation.heading_source).yaw;
+      default_navigation_settings<double>(config.navigation.input_source.surge);
+  s.yaw = default_navigation_settings<double>(config.navigation.input_source.heading).yaw;
   s.speed.a = config.surge.model.a;
   s.speed.b = config.surge.model.b;
   s.speed.gain = config.surge.model.gain;
@@ -32,7 +32,7 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   s.P0_diagonal(kNavCompassBias) = bias_sd * bias_sd;
   YawNoiseSchedule<double>& schedule = s.yaw_noise_schedule;
   schedule.enabled = n.yaw_schedule.value_or(
-      default_navigation_settings<double>(n.heading_source).yaw_noise_schedule.enabled);
+      default_navigation_settings<double>(n.input_source.heading).yaw_noise_schedule.enabled);
   if (n.yaw_quiet_noise) schedule.quiet_noise = *n.yaw_quiet_noise;
   if (n.yaw_full_noise) schedule.full_noise = *n.yaw_full_noise;
   if (n.yaw_full_command_pct) schedule.full_command = *n.yaw_full_command_pct;

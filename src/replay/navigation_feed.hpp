@@ -43,8 +43,8 @@ struct NavigationInputs {
 /// The inputs of `config`'s sources in `e` (navigation_input of each channel): what replay's
 /// navigation filter and tune's navigation objective hold after a grid step.
 inline NavigationInputs navigation_inputs(const NavigationConfig& config, const StepEstimates& e) {
-  return {navigation_input(config.surge_source, e.surge),
-          navigation_input(config.heading_source, e.heading)};
+  return {navigation_input(config.input_source.surge, e.surge),
+          navigation_input(config.input_source.heading, e.heading)};
 }
 
 /// Fuses one raw sample into `filter` with `config`'s sensor variances (a fix projected onto

@@ -45,8 +45,8 @@ nlohmann::json NavigationTrack::summary_json() const {
   for (const auto& [bit, name] : kStatusBitNames)
     if (smoother_.status().has(bit)) smoother[name] = true;
   return {{"input_source",
-           {{"surge", input_source_name(config_.surge_source)},
-            {"heading", input_source_name(config_.heading_source)}}},
+           {{"surge", input_source_name(config_.input_source.surge)},
+            {"heading", input_source_name(config_.input_source.heading)}}},
           {"noise", navigation_noise_json(config_, filter_.settings())},
           {"yaw_commands", yaw_commands_},
           {"sensors", sensors},

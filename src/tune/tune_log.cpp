@@ -85,7 +85,8 @@ NavigationSeries navigation_series(const TuneLog& log, const Config& config) {
     series.origin_lon_deg = log.steps.front().origin_lon_deg;
   }
   const NavigationConfig& n = config.navigation;
-  if (n.surge_source == InputSource::kNone && n.heading_source == InputSource::kNone) return series;
+  if (n.input_source.surge == InputSource::kNone && n.input_source.heading == InputSource::kNone)
+    return series;
   series.inputs.reserve(log.steps.size());
   ForwardPass pass(config, increment_filters_only(false, false));
   HeldInputs inputs(n, series.inputs);

@@ -73,8 +73,8 @@ TEST(NavigationParameters, EveryValueRoundTrips) {
       "yaw_noise_schedule": {"enabled": false, "quiet_noise": 0.003, "full_noise": 0.5,
                              "full_command_pct": 80}}})");
   const NavigationConfig n = parse_config(document, "nav.json").navigation;
-  EXPECT_EQ(n.surge_source, InputSource::kAugkf);
-  EXPECT_EQ(n.heading_source, InputSource::kNominal);
+  EXPECT_EQ(n.input_source.surge, InputSource::kAugkf);
+  EXPECT_EQ(n.input_source.heading, InputSource::kNominal);
   EXPECT_EQ(n.gps_sd_m, 0.7);
   EXPECT_FALSE(n.fix_quality[2].use);
   EXPECT_EQ(n.fix_quality[2].sd_m, 0.9);

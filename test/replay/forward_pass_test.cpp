@@ -21,8 +21,8 @@ namespace {
 /// Both channels drive the navigation filter, so that the inputs' hand-on is under test too.
 Config driven_config() {
   Config config = default_config();
-  config.navigation.surge_source = InputSource::kAie;
-  config.navigation.heading_source = InputSource::kAie;
+  config.navigation.input_source.surge = InputSource::kAie;
+  config.navigation.input_source.heading = InputSource::kAie;
   return config;
 }
 

@@ -94,8 +94,8 @@ StepEstimates inputs_at(const CircleLog& log, std::size_t k) {
 
 Config aie_driven_config() {
   Config config = default_config();
-  config.navigation.surge_source = InputSource::kAie;  // the held inputs drive the dynamics
-  config.navigation.heading_source = InputSource::kAie;
+  config.navigation.input_source.surge = InputSource::kAie;  // the held inputs drive the dynamics
+  config.navigation.input_source.heading = InputSource::kAie;
   return config;
 }
 

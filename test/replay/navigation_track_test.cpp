@@ -271,10 +271,10 @@ TEST(Config, NavigationInputSourceKeys) {
       parse_config(nlohmann::json::parse(R"({"navigation": {"input_source": {"surge": "aie",
                                "heading": "augkf"}, "gps_sd_m": 3}})"),
                    "test.json");
-  EXPECT_EQ(config.navigation.surge_source, InputSource::kAie);
-  EXPECT_EQ(config.navigation.heading_source, InputSource::kAugkf);
+  EXPECT_EQ(config.navigation.input_source.surge, InputSource::kAie);
+  EXPECT_EQ(config.navigation.input_source.heading, InputSource::kAugkf);
   EXPECT_EQ(config.navigation.gps_sd_m, 3.0);
-  EXPECT_EQ(parse_config(to_json(config), "round trip").navigation.heading_source,
+  EXPECT_EQ(parse_config(to_json(config), "round trip").navigation.input_source.heading,
             InputSource::kAugkf);
   try {
     parse_config(nlohmann::json::parse(R"({"navigation": {"input_source": {"surge": "gps"}}})"),

@@ -148,7 +148,7 @@ TEST(Config, YawNoiseScheduleKeys) {
   EXPECT_EQ(resolved.yaw_noise_schedule.full_noise, library.yaw_noise_schedule.full_noise);
   EXPECT_EQ(resolved.yaw_noise_schedule.full_command, library.yaw_noise_schedule.full_command);
   Config driven = defaults;
-  driven.navigation.heading_source = InputSource::kAie;
+  driven.navigation.input_source.heading = InputSource::kAie;
   EXPECT_FALSE(navigation_settings(driven).yaw_noise_schedule.enabled);
 
   const Config set = parse_config(nlohmann::json::parse(R"({"navigation": {"input_source":

@@ -213,7 +213,7 @@ TEST(NavigationTuner, HardTurnFloorIsTheDerivedDefault) {
   EXPECT_NEAR(space.lower[1], std::log10(0.1), 1e-12);  // log10 of the documented number
   EXPECT_EQ(space.lower[0], -2.0);                      // q_U: the physical floor
   EXPECT_EQ(space.lower[2], -10.0);                     // q_ψ: the table's bound
-  config.navigation.heading_source = InputSource::kAugkf;
+  config.navigation.input_source.heading = InputSource::kAugkf;
   space = navigation_space(config);
   EXPECT_NEAR(space.lower[1], std::log10(0.025), 1e-12);
   for (std::size_t i = 0; i < space.lower.size(); ++i) EXPECT_LT(space.lower[i], space.upper[i]);
