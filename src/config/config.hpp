@@ -117,6 +117,14 @@ struct InputSourceConfig {
   InputSource heading = kDefaultInputSource;
 };
 
+/// navigation.gps_bias: the GPS-bias states (first-order Gauss–Markov per axis): on, σ 1.5 m,
+/// τ 120 s.
+struct GpsBiasConfig {
+  bool enabled = true;
+  double sd_m = 1.5;
+  double time_constant_s = 120.0;
+};
+
 struct NavigationConfig {
   InputSourceConfig input_source;
   /// Per axis, the σ of a fix's error the filter assumes; unset (null): fix_sd_m() below.
@@ -127,10 +135,7 @@ struct NavigationConfig {
   bool fix_sd_from_log = true;
   /// With a value h0: a fix's σ (not its own) is scaled by max(1, HDOP / h0); unset: HDOP unused.
   std::optional<double> hdop_reference;
-  /// The GPS-bias states (first-order Gauss–Markov per axis): on, σ 1.5 m, τ 120 s.
-  bool gps_bias = true;
-  double gps_bias_sd_m = 1.5;
-  double gps_bias_time_constant_s = 120.0;
+  GpsBiasConfig gps_bias;
   /// The compass-bias state (a random walk): off, as in the library. A real boat crabs, so the
   /// course cannot tell the compass's bias from the crab and the state takes up course minus
   /// heading (docs/navigation.md, "Real boats"); on suits a boat known not to crab.
@@ -179,7 +184,7 @@ inline constexpr double kCompassWhiteSdDeg = 1.0, kCompassWholeSdDeg = 2.1;
 /// The fix's σ per axis the filter uses: gps_sd_m if set, else the white or the whole error as
 /// gps_bias is on or off.
 inline double fix_sd_m(const NavigationConfig& n) {
-  return n.gps_sd_m ? *n.gps_sd_m : n.gps_bias ? kFixWhiteSdM : kFixWholeSdM;
+  return n.gps_sd_m ? *n.gps_sd_m : n.gps_bias.enabled ? kFixWhiteSdM : kFixWholeSdM;
 }
 /// How the filter takes one fix: rejected (use false), or its σ per axis [m] and whether the
 /// GPS-bias state applies. quality, own_sd_m, hdop: the log's gps_quality, fix_sd_m and hdop
@@ -194,7 +199,7 @@ inline FixUse fix_use(const NavigationConfig& n, double quality, double own_sd_m
   const FixQualityRule& rule = n.fix_quality[static_cast<std::size_t>(q)];
   FixUse out;
   out.use = rule.use;
-  out.gps_bias = n.gps_bias && rule.gps_bias;
+  out.gps_bias = n.gps_bias.enabled && rule.gps_bias;
   if (n.fix_sd_from_log && own_sd_m > 0.0) {  // NaN fails the test
     out.sd_m = own_sd_m;
     return out;

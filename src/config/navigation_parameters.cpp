@@ -10,6 +10,7 @@ namespace jaia_aie::config_sections {
 using json = nlohmann::json;
 namespace rule = number_rule;
 using config_parameters::Custom;
+using config_parameters::nested;
 using config_parameters::Parameters;
 
 namespace {
@@ -144,12 +145,15 @@ const Parameters<NavigationConfig>& navigation_config_parameters() {
        "with a value h₀, a fix's σ (its quality's or `gps_sd_m`, never its own GST σ) is scaled by "
        "max(1, HDOP / h₀); `null`: HDOP is not used (the M8 budget already holds for a typical "
        "HDOP ≈ 1; set h₀ = 1 to widen fixes of a poor geometry)"},
-      {"gps_bias.enabled", &NavigationConfig::gps_bias, kNoRule, "",
+      {"gps_bias.enabled", nested<&NavigationConfig::gps_bias, &GpsBiasConfig::enabled>(), kNoRule,
+       "",
        "the GPS-bias states: a fix is position + b_gps + white, b_gps per axis first-order "
        "Gauss–Markov (docs/navigation.md)"},
-      {"gps_bias.sd_m", &NavigationConfig::gps_bias_sd_m, rule::positive(), "m",
+      {"gps_bias.sd_m", nested<&NavigationConfig::gps_bias, &GpsBiasConfig::sd_m>(),
+       rule::positive(), "m",
        "stationary σ of b_gps per axis (the M8's CEP budget less the white part)"},
-      {"gps_bias.time_constant_s", &NavigationConfig::gps_bias_time_constant_s, rule::positive(),
+      {"gps_bias.time_constant_s",
+       nested<&NavigationConfig::gps_bias, &GpsBiasConfig::time_constant_s>(), rule::positive(),
        "s", "τ of b_gps (published GPS error models use 60–300 s)"},
       {"compass_bias", &NavigationConfig::compass_bias, kNoRule, "",
        "the compass-bias state (a random walk, docs/navigation.md). Off since 2026-12-23: a real "

@@ -23,9 +23,9 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   if (n.heading_noise) s.heading_noise = *n.heading_noise;
   if (n.current_noise) s.current_noise = *n.current_noise;
   if (n.sway_noise) s.sway_noise = *n.sway_noise;
-  s.gps_bias = n.gps_bias;
-  s.gps_bias_sd = n.gps_bias_sd_m;
-  s.gps_bias_time_constant = n.gps_bias_time_constant_s;
+  s.gps_bias = n.gps_bias.enabled;
+  s.gps_bias_sd = n.gps_bias.sd_m;
+  s.gps_bias_time_constant = n.gps_bias.time_constant_s;
   s.P0_diagonal(kNavGpsBiasNorth) = s.P0_diagonal(kNavGpsBiasEast) = s.gps_bias_sd * s.gps_bias_sd;
   s.compass_bias = n.compass_bias;
   const double bias_sd = n.compass_bias_sd_deg * kRadiansPerDegree;

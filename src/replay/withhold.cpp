@@ -169,8 +169,9 @@ WithholdResult run_withheld_evaluation(const Config& config, const WithholdOptio
   // models it, the correlated GPS error's stationary variance (the estimate's covariance holds
   // only the position's).
   const NavigationConfig& n_config = config.navigation;
-  const double fix_variance = std::pow(fix_sd_m(n_config), 2) +
-                              (n_config.gps_bias ? std::pow(n_config.gps_bias_sd_m, 2) : 0.0);
+  const double fix_variance =
+      std::pow(fix_sd_m(n_config), 2) +
+      (n_config.gps_bias.enabled ? std::pow(n_config.gps_bias.sd_m, 2) : 0.0);
   for (const Fix& fix : withheld) {
     double north = 0.0, east = 0.0;
     plane.forward(fix.lat, fix.lon, north, east);

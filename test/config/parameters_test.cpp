@@ -89,9 +89,9 @@ TEST(NavigationParameters, EveryValueRoundTrips) {
   EXPECT_EQ(n.heading_noise, 1e-6);
   EXPECT_EQ(n.current_noise, 2e-5);
   EXPECT_EQ(n.sway_noise, 0.01);
-  EXPECT_FALSE(n.gps_bias);
-  EXPECT_EQ(n.gps_bias_sd_m, 2.5);
-  EXPECT_EQ(n.gps_bias_time_constant_s, 60.0);
+  EXPECT_FALSE(n.gps_bias.enabled);
+  EXPECT_EQ(n.gps_bias.sd_m, 2.5);
+  EXPECT_EQ(n.gps_bias.time_constant_s, 60.0);
   EXPECT_TRUE(n.compass_bias);
   EXPECT_EQ(n.compass_bias_sd_deg, 4.0);
   EXPECT_EQ(n.heading_offset_deg, -12.5);
