@@ -125,6 +125,13 @@ struct GpsBiasConfig {
   double time_constant_s = 120.0;
 };
 
+/// navigation.process_noise: the filter's process noise (NavigationSettings' speed.process_noise,
+/// yaw.process_noise, heading_noise, current_noise, sway_noise); unset (null) = the library's
+/// default for the input source. `jaia-aie tune --channels nav` sets them (docs/tuning.md).
+struct ProcessNoiseConfig {
+  std::optional<double> speed, yaw, heading, current, sway;
+};
+
 struct NavigationConfig {
   InputSourceConfig input_source;
   /// Per axis, the σ of a fix's error the filter assumes; unset (null): fix_sd_m() below.
@@ -157,10 +164,7 @@ struct NavigationConfig {
   /// ground-velocity vector's σ across the heading grows by σ_β U. 0: none (docs/navigation.md,
   /// "The heading goals").
   double crab_sd_deg = 0.0;
-  /// The filter's process noise ("process_noise": speed.process_noise, yaw.process_noise,
-  /// heading_noise, current_noise, sway_noise of NavigationSettings); unset (null) = the library's
-  /// default for the input source. `jaia-aie tune --channels nav` sets them (docs/tuning.md).
-  std::optional<double> speed_noise, yaw_noise, heading_noise, current_noise, sway_noise;
+  ProcessNoiseConfig process_noise;
   /// The yaw-rate noise scheduled by the rudder command (YawNoiseSchedule; "yaw_noise_schedule":
   /// enabled, quiet_noise, full_noise, full_command_pct). Unset (null) = the library's values,
   /// and enabled for the kinematic yaw rate (input_source.heading "none") only, the source they

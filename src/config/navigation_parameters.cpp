@@ -199,18 +199,24 @@ const Parameters<NavigationConfig>& navigation_config_parameters() {
        "3 took the forward heading on the two RTK USV runs under way from 1.06–1.16× to "
        "0.94–1.03× the raw compass's error but cost the simulator's smoothed position 5–6 % "
        "(docs/navigation.md, \"The heading goals (issue 25), measured\")"},
-      {"process_noise.speed", &NavigationConfig::speed_noise, rule::non_negative(), "m²/s³",
+      {"process_noise.speed",
+       nested<&NavigationConfig::process_noise, &ProcessNoiseConfig::speed>(), rule::non_negative(),
+       "m²/s³",
        "q_U, the speed's process noise; `null` = the library's default for the input source "
        "(`default_navigation_settings`); `jaia-aie tune` sets it "
        "([tuning.md](tuning.md#the-navigation-filter---channels-nav))"},
-      {"process_noise.yaw", &NavigationConfig::yaw_noise, rule::non_negative(), "rad²/s³",
+      {"process_noise.yaw", nested<&NavigationConfig::process_noise, &ProcessNoiseConfig::yaw>(),
+       rule::non_negative(), "rad²/s³",
        "q_r, the yaw rate's; as above. With the yaw-noise schedule on, it is q_r only until the "
        "log's first rudder command"},
-      {"process_noise.heading", &NavigationConfig::heading_noise, rule::non_negative(), "rad²/s",
-       "q_ψ, the heading's; as above"},
-      {"process_noise.current", &NavigationConfig::current_noise, rule::non_negative(), "m²/s³",
-       "q_c, the current's; as above"},
-      {"process_noise.sway", &NavigationConfig::sway_noise, rule::non_negative(), "m²/s³",
+      {"process_noise.heading",
+       nested<&NavigationConfig::process_noise, &ProcessNoiseConfig::heading>(),
+       rule::non_negative(), "rad²/s", "q_ψ, the heading's; as above"},
+      {"process_noise.current",
+       nested<&NavigationConfig::process_noise, &ProcessNoiseConfig::current>(),
+       rule::non_negative(), "m²/s³", "q_c, the current's; as above"},
+      {"process_noise.sway", nested<&NavigationConfig::process_noise, &ProcessNoiseConfig::sway>(),
+       rule::non_negative(), "m²/s³",
        "q_v, the ground velocity's white acceleration across the heading (sway, leeway, waves), "
        "taken up by the current states (docs/navigation.md, \"Sway noise\"); as above"},
       {"yaw_noise_schedule.enabled", &NavigationConfig::yaw_schedule, kNoRule, "",

@@ -18,11 +18,11 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   s.yaw.b = config.heading.model.b;
   s.yaw.gain = config.heading.model.gain;
   const NavigationConfig& n = config.navigation;
-  if (n.speed_noise) s.speed.process_noise = *n.speed_noise;
-  if (n.yaw_noise) s.yaw.process_noise = *n.yaw_noise;
-  if (n.heading_noise) s.heading_noise = *n.heading_noise;
-  if (n.current_noise) s.current_noise = *n.current_noise;
-  if (n.sway_noise) s.sway_noise = *n.sway_noise;
+  if (n.process_noise.speed) s.speed.process_noise = *n.process_noise.speed;
+  if (n.process_noise.yaw) s.yaw.process_noise = *n.process_noise.yaw;
+  if (n.process_noise.heading) s.heading_noise = *n.process_noise.heading;
+  if (n.process_noise.current) s.current_noise = *n.process_noise.current;
+  if (n.process_noise.sway) s.sway_noise = *n.process_noise.sway;
   s.gps_bias = n.gps_bias.enabled;
   s.gps_bias_sd = n.gps_bias.sd_m;
   s.gps_bias_time_constant = n.gps_bias.time_constant_s;

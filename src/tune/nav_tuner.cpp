@@ -20,6 +20,12 @@ std::string key(T NavigationConfig::*member) {
   return std::string("navigation.") +
          config_parameters::key_of(config_sections::navigation_config_parameters(), member);
 }
+/// "navigation.GROUP.KEY" of a field of a group (navigation.process_noise.speed).
+template <class Group, class T>
+std::string key(Group NavigationConfig::*group, T Group::*member) {
+  return std::string("navigation.") +
+         config_parameters::key_of(config_sections::navigation_config_parameters(), group, member);
+}
 
 }  // namespace
 
@@ -31,18 +37,18 @@ const std::vector<NavigationParameter>& navigation_parameters() {
       // q_U [m²/s³] from 0.01: a 1σ speed change of 0.5 m/s in 25 s, slower than any small
       // boat's response to its throttle. Below it the likelihood traded the speed's calibration
       // for the current's (0.0003 chosen: truth inside the smoothed speed's 95 % 0.84 -> 0.08).
-      {key(&NavigationConfig::speed_noise),
+      {key(&NavigationConfig::process_noise, &ProcessNoiseConfig::speed),
        [](const Config& c) { return settings_of(c).speed.process_noise; },
-       [](Config& c, double v) { c.navigation.speed_noise = v; }, -2.0, 0.0, false},
-      {key(&NavigationConfig::yaw_noise),  // q_r [rad²/s³]
+       [](Config& c, double v) { c.navigation.process_noise.speed = v; }, -2.0, 0.0, false},
+      {key(&NavigationConfig::process_noise, &ProcessNoiseConfig::yaw),  // q_r [rad²/s³]
        [](const Config& c) { return settings_of(c).yaw.process_noise; },
-       [](Config& c, double v) { c.navigation.yaw_noise = v; }, -7.0, 0.0, true},
-      {key(&NavigationConfig::heading_noise),  // q_ψ [rad²/s]
+       [](Config& c, double v) { c.navigation.process_noise.yaw = v; }, -7.0, 0.0, true},
+      {key(&NavigationConfig::process_noise, &ProcessNoiseConfig::heading),  // q_ψ [rad²/s]
        [](const Config& c) { return settings_of(c).heading_noise; },
-       [](Config& c, double v) { c.navigation.heading_noise = v; }, -10.0, -3.0, false},
-      {key(&NavigationConfig::current_noise),  // q_c [m²/s³]
+       [](Config& c, double v) { c.navigation.process_noise.heading = v; }, -10.0, -3.0, false},
+      {key(&NavigationConfig::process_noise, &ProcessNoiseConfig::current),  // q_c [m²/s³]
        [](const Config& c) { return settings_of(c).current_noise; },
-       [](Config& c, double v) { c.navigation.current_noise = v; }, -10.0, -2.0, false},
+       [](Config& c, double v) { c.navigation.process_noise.current = v; }, -10.0, -2.0, false},
       {key(&NavigationConfig::gps_sd_m),  // searched as the variance [m²]: 0.1 m … 20 m
        [](const Config& c) { return std::pow(fix_sd_m(c.navigation), 2); },
        [](Config& c, double v) { c.navigation.gps_sd_m = std::sqrt(v); }, -2.0, 2.6, false},
@@ -58,7 +64,7 @@ const std::vector<NavigationParameter>& navigation_parameters() {
 
 ParameterSpace navigation_space(const Config& config) {
   Config derived = config;  // the library's default for the configured input source
-  derived.navigation.yaw_noise.reset();
+  derived.navigation.process_noise.yaw.reset();
   ParameterSpace space;
   for (const NavigationParameter& p : navigation_parameters()) {
     double low = p.low;

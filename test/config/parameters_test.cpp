@@ -84,11 +84,11 @@ TEST(NavigationParameters, EveryValueRoundTrips) {
   EXPECT_EQ(n.hdop_reference, 1.5);
   EXPECT_EQ(n.heading_sd_deg, 1.25);
   EXPECT_EQ(n.sog_sd_mps, 0.08);
-  EXPECT_EQ(n.speed_noise, 0.02);
-  EXPECT_EQ(n.yaw_noise, 0.3);
-  EXPECT_EQ(n.heading_noise, 1e-6);
-  EXPECT_EQ(n.current_noise, 2e-5);
-  EXPECT_EQ(n.sway_noise, 0.01);
+  EXPECT_EQ(n.process_noise.speed, 0.02);
+  EXPECT_EQ(n.process_noise.yaw, 0.3);
+  EXPECT_EQ(n.process_noise.heading, 1e-6);
+  EXPECT_EQ(n.process_noise.current, 2e-5);
+  EXPECT_EQ(n.process_noise.sway, 0.01);
   EXPECT_FALSE(n.gps_bias.enabled);
   EXPECT_EQ(n.gps_bias.sd_m, 2.5);
   EXPECT_EQ(n.gps_bias.time_constant_s, 60.0);
@@ -177,7 +177,7 @@ TEST(ConfigDifference, HoldsWhatChangedAndGivesItBack) {
   Config changed = base;
   changed.surge.noise.V2 = 0.25;
   changed.surge.V2_given = true;
-  changed.navigation.speed_noise = 0.03;
+  changed.navigation.process_noise.speed = 0.03;
   const nlohmann::json difference = config_difference(base, changed);
   EXPECT_EQ(difference, nlohmann::json::parse(R"({"surge": {"noise": {"V2": 0.25}},
                                                   "navigation": {"process_noise": {"speed": 0.03}}})"));

@@ -207,7 +207,7 @@ TEST(NavigationTuner, KeysAreTheConfigurationsOwn) {
 TEST(NavigationTuner, HardTurnFloorIsTheDerivedDefault) {
   Config config = default_config();
   // The base's own process noise does not move the floor: it is the vehicle's, not the base's.
-  config.navigation.yaw_noise = 1e-6;
+  config.navigation.process_noise.yaw = 1e-6;
   ParameterSpace space = navigation_space(config);
   ASSERT_EQ(space.lower.size(), navigation_parameters().size());
   EXPECT_NEAR(space.lower[1], std::log10(0.1), 1e-12);  // log10 of the documented number
@@ -224,10 +224,10 @@ TEST(NavigationTuner, ALogWithoutTurnsDoesNotTakeTheYawNoiseBelowTheFloor) {
   test::TrackNoise noise;  // q_r 1e-4: gentle turns, 3 decades below the default 0.1
   const TuneLog log = test::synthetic_track(config, noise, 120.0, 5);
   // A base at the track's own q_r, below the floor, which the likelihood prefers.
-  config.navigation.yaw_noise = noise.yaw_q;
+  config.navigation.process_noise.yaw = noise.yaw_q;
   SearchProgress progress(false);
   const NavigationTuning report = tune_navigation(log, config, FixHoldout{}, 60, progress);
-  const double q_yaw = *config.navigation.yaw_noise;
+  const double q_yaw = *config.navigation.process_noise.yaw;
   // At or above the floor (1e-12 relative: the round trip through log10 and 10^x) ...
   EXPECT_GE(q_yaw, 0.1 * (1.0 - 1e-12));
   // ... and at it: the likelihood of a gentle track pushes q_r down (within the search's 10^-2
@@ -243,7 +243,7 @@ TEST(NavigationTuner, TheChoiceStaysCalibrated) {
   const TuneLog log = test::synthetic_track(default_config(), test::TrackNoise{}, 300.0, 17);
   for (const double base_speed_noise : {0.01, 1e-5}) {
     Config config = default_config();
-    config.navigation.speed_noise = base_speed_noise;
+    config.navigation.process_noise.speed = base_speed_noise;
     SearchProgress progress(false);
     const NavigationTuning report = tune_navigation(log, config, FixHoldout{}, 150, progress);
     EXPECT_GE(report.coverage_after, std::min(kRequiredWithheldCoverage, report.coverage_before));
