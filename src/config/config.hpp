@@ -132,6 +132,16 @@ struct ProcessNoiseConfig {
   std::optional<double> speed, yaw, heading, current, sway;
 };
 
+/// navigation.yaw_noise_schedule: the yaw-rate noise scheduled by the rudder command (the
+/// library's YawNoiseSchedule; its full_command is full_command_pct here). Unset (null) = the
+/// library's values, and enabled for the kinematic yaw rate (input_source.heading "none") only,
+/// the source they were measured with (docs/navigation.md). A log without rudder_pct runs
+/// unscheduled.
+struct YawNoiseScheduleConfig {
+  std::optional<bool> enabled;
+  std::optional<double> quiet_noise, full_noise, full_command_pct;
+};
+
 struct NavigationConfig {
   InputSourceConfig input_source;
   /// Per axis, the σ of a fix's error the filter assumes; unset (null): fix_sd_m() below.
@@ -165,12 +175,7 @@ struct NavigationConfig {
   /// "The heading goals").
   double crab_sd_deg = 0.0;
   ProcessNoiseConfig process_noise;
-  /// The yaw-rate noise scheduled by the rudder command (YawNoiseSchedule; "yaw_noise_schedule":
-  /// enabled, quiet_noise, full_noise, full_command_pct). Unset (null) = the library's values,
-  /// and enabled for the kinematic yaw rate (input_source.heading "none") only, the source they
-  /// were measured with (docs/navigation.md). A log without rudder_pct runs unscheduled.
-  std::optional<bool> yaw_schedule;
-  std::optional<double> yaw_quiet_noise, yaw_full_noise, yaw_full_command_pct;
+  YawNoiseScheduleConfig yaw_noise_schedule;
 };
 
 /// A u-blox M8's CEP of 2.5 m is σ = 2.12 m per axis in all, split as the simulator documents it

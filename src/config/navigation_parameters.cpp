@@ -219,21 +219,26 @@ const Parameters<NavigationConfig>& navigation_config_parameters() {
        rule::non_negative(), "m²/s³",
        "q_v, the ground velocity's white acceleration across the heading (sway, leeway, waves), "
        "taken up by the current states (docs/navigation.md, \"Sway noise\"); as above"},
-      {"yaw_noise_schedule.enabled", &NavigationConfig::yaw_schedule, kNoRule, "",
+      {"yaw_noise_schedule.enabled",
+       nested<&NavigationConfig::yaw_noise_schedule, &YawNoiseScheduleConfig::enabled>(), kNoRule,
+       "",
        "the yaw rate's process noise follows the rudder command (`rudder_pct`): q_r(c) = q₀ + (q₁ "
        "− q₀) · min(1, (c / c₁)²) (docs/navigation.md, \"The yaw-rate noise schedule\"). `null`: "
        "on when `input_source.heading` is `\"none\"` (the kinematic yaw rate its values were "
        "measured with), off otherwise. A log without `rudder_pct`, or before its first command, "
        "runs with `process_noise.yaw`"},
-      {"yaw_noise_schedule.quiet_noise", &NavigationConfig::yaw_quiet_noise, rule::non_negative(),
-       "rad²/s³",
+      {"yaw_noise_schedule.quiet_noise",
+       nested<&NavigationConfig::yaw_noise_schedule, &YawNoiseScheduleConfig::quiet_noise>(),
+       rule::non_negative(), "rad²/s³",
        "q₀, the noise with the rudder centred; `null`: 0.002 (a yaw acceleration of 0.045 rad/s² "
        "over a second that no command explains: a wave, a gust)"},
-      {"yaw_noise_schedule.full_noise", &NavigationConfig::yaw_full_noise, rule::non_negative(),
-       "rad²/s³",
+      {"yaw_noise_schedule.full_noise",
+       nested<&NavigationConfig::yaw_noise_schedule, &YawNoiseScheduleConfig::full_noise>(),
+       rule::non_negative(), "rad²/s³",
        "q₁, the noise at \\|c\\| ≥ c₁; `null`: 0.24 (full rudder takes r to r_max ≈ 0.96 rad/s "
        "within the yaw time constant I / N_r ≈ 0.43 s: a 3σ change over it is (0.96 / 3)² / 0.43)"},
-      {"yaw_noise_schedule.full_command_pct", &NavigationConfig::yaw_full_command_pct,
+      {"yaw_noise_schedule.full_command_pct",
+       nested<&NavigationConfig::yaw_noise_schedule, &YawNoiseScheduleConfig::full_command_pct>(),
        rule::positive(), "%",
        "c₁, the command of full noise; `null`: 100 (full rudder, where q₁ was derived; the "
        "rudder's share of the yaw acceleration goes as c, its variance as c²)"},

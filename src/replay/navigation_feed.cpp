@@ -31,11 +31,12 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   const double bias_sd = n.compass_bias_sd_deg * kRadiansPerDegree;
   s.P0_diagonal(kNavCompassBias) = bias_sd * bias_sd;
   YawNoiseSchedule<double>& schedule = s.yaw_noise_schedule;
-  schedule.enabled = n.yaw_schedule.value_or(
+  const YawNoiseScheduleConfig& given = n.yaw_noise_schedule;
+  schedule.enabled = given.enabled.value_or(
       default_navigation_settings<double>(n.input_source.heading).yaw_noise_schedule.enabled);
-  if (n.yaw_quiet_noise) schedule.quiet_noise = *n.yaw_quiet_noise;
-  if (n.yaw_full_noise) schedule.full_noise = *n.yaw_full_noise;
-  if (n.yaw_full_command_pct) schedule.full_command = *n.yaw_full_command_pct;
+  if (given.quiet_noise) schedule.quiet_noise = *given.quiet_noise;
+  if (given.full_noise) schedule.full_noise = *given.full_noise;
+  if (given.full_command_pct) schedule.full_command = *given.full_command_pct;
   return s;
 }
 

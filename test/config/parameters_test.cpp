@@ -96,10 +96,10 @@ TEST(NavigationParameters, EveryValueRoundTrips) {
   EXPECT_EQ(n.compass_bias_sd_deg, 4.0);
   EXPECT_EQ(n.heading_offset_deg, -12.5);
   EXPECT_FALSE(n.velocity_vector);
-  EXPECT_EQ(n.yaw_schedule, false);
-  EXPECT_EQ(n.yaw_quiet_noise, 0.003);
-  EXPECT_EQ(n.yaw_full_noise, 0.5);
-  EXPECT_EQ(n.yaw_full_command_pct, 80.0);
+  EXPECT_EQ(n.yaw_noise_schedule.enabled, false);
+  EXPECT_EQ(n.yaw_noise_schedule.quiet_noise, 0.003);
+  EXPECT_EQ(n.yaw_noise_schedule.full_noise, 0.5);
+  EXPECT_EQ(n.yaw_noise_schedule.full_command_pct, 80.0);
   // Written and read again: the same document (every key, so a key written but not read, or
   // read into another field, shows).
   const nlohmann::json written = to_json(parse_config(document, "nav.json"));

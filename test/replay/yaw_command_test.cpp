@@ -121,7 +121,7 @@ TEST(YawCommand, IsHeldFromItsOwnTimeAsAFirmwareLoopHoldsIt) {
 // is the unscheduled one, bit for bit; with them the commands change the estimate.
 TEST(YawCommand, ALogWithoutCommandsRunsTheUnscheduledFilter) {
   const Config on = default_config(), off = config_with_schedule("false");
-  ASSERT_FALSE(off.navigation.yaw_schedule.value_or(true));
+  ASSERT_FALSE(off.navigation.yaw_noise_schedule.enabled.value_or(true));
   const auto without = track_points(on, turning_samples(false));
   const auto unscheduled = track_points(off, turning_samples(false));
   const auto with = track_points(on, turning_samples(true));
@@ -140,7 +140,7 @@ TEST(YawCommand, ALogWithoutCommandsRunsTheUnscheduledFilter) {
 TEST(Config, YawNoiseScheduleKeys) {
   // null: the library's values, on for a kinematic yaw rate only.
   const Config defaults = default_config();
-  EXPECT_FALSE(defaults.navigation.yaw_schedule.has_value());
+  EXPECT_FALSE(defaults.navigation.yaw_noise_schedule.enabled.has_value());
   const NavigationSettings<double> library = default_navigation_settings<double>();
   const NavigationSettings<double> resolved = navigation_settings(defaults);
   EXPECT_TRUE(resolved.yaw_noise_schedule.enabled);
@@ -161,9 +161,9 @@ TEST(Config, YawNoiseScheduleKeys) {
   EXPECT_EQ(s.yaw_noise_schedule.full_noise, 0.5);
   EXPECT_EQ(s.yaw_noise_schedule.full_command, 25.0);
   const Config again = parse_config(to_json(set), "round trip");
-  EXPECT_EQ(again.navigation.yaw_schedule, set.navigation.yaw_schedule);
-  EXPECT_EQ(again.navigation.yaw_full_command_pct, 25.0);
-  EXPECT_FALSE(parse_config(to_json(defaults), "round trip").navigation.yaw_schedule);
+  EXPECT_EQ(again.navigation.yaw_noise_schedule.enabled, set.navigation.yaw_noise_schedule.enabled);
+  EXPECT_EQ(again.navigation.yaw_noise_schedule.full_command_pct, 25.0);
+  EXPECT_FALSE(parse_config(to_json(defaults), "round trip").navigation.yaw_noise_schedule.enabled);
 
   for (const char* bad : {R"({"enabled": "yes"})", R"({"full_command_pct": 0})",
                           R"({"quiet_noise": -1})", R"({"full": 1})"})
