@@ -279,15 +279,19 @@ struct ULogConfig {
 /// The DataFlash reader's heading source (docs/formats.md, "ArduPilot DataFlash").
 enum class DataFlashHeading { kAtt, kAhr2, kMag };
 
-/// How an ArduPilot DataFlash log (.bin) is read: the heading's source and, overriding the log's
-/// own SERVOn_FUNCTION parameters, which RCOU output channel (1-14; 0: from the log) has which
-/// role.
+/// dataflash.channels: overriding the log's own SERVOn_FUNCTION parameters, which RCOU output
+/// channel (1-14; 0: from the log) has which role.
+struct DataFlashChannels {
+  int throttle = 0, steering = 0;
+  int throttle_left = 0, throttle_right = 0;  ///< skid steer
+};
+
+/// How an ArduPilot DataFlash log (.bin) is read: the heading's source and the channels' roles.
 struct DataFlashConfig {
   DataFlashHeading heading = DataFlashHeading::kAtt;
   /// true = magnetic + declination (east positive); required with heading "mag".
   std::optional<double> magnetic_declination_deg;
-  int throttle_channel = 0, steering_channel = 0;
-  int throttle_left_channel = 0, throttle_right_channel = 0;  ///< skid steer
+  DataFlashChannels channels;
 };
 
 struct Config {

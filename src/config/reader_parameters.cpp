@@ -11,6 +11,7 @@ using json = nlohmann::json;
 namespace rule = number_rule;
 using config_parameters::Custom;
 using config_parameters::integer_rule;
+using config_parameters::nested;
 using config_parameters::Parameters;
 using config_parameters::parameters_json;
 using config_parameters::parse_parameters;
@@ -161,15 +162,18 @@ const Parameters<DataFlashConfig>& dataflash_parameters() {
        "magnetic ([formats.md](formats.md#ardupilot-dataflash))"},
       {"magnetic_declination_deg", kDataFlashDeclination, kCustom, "°",
        "added to the `MAG` heading (true = magnetic + declination); required with `\"mag\"`"},
-      {"channels.throttle", &DataFlashConfig::throttle_channel, channel, "",
+      {"channels.throttle", nested<&DataFlashConfig::channels, &DataFlashChannels::throttle>(),
+       channel, "",
        "the `RCOU` channel (`C1`..`C14`) that is the throttle, overriding the log's "
        "`SERVOn_FUNCTION` = 70; 0: from the log"},
-      {"channels.steering", &DataFlashConfig::steering_channel, channel, "",
-       "the ground-steering channel (`SERVOn_FUNCTION` = 26); 0: from the log"},
-      {"channels.throttle_left", &DataFlashConfig::throttle_left_channel, channel, "",
+      {"channels.steering", nested<&DataFlashConfig::channels, &DataFlashChannels::steering>(),
+       channel, "", "the ground-steering channel (`SERVOn_FUNCTION` = 26); 0: from the log"},
+      {"channels.throttle_left",
+       nested<&DataFlashConfig::channels, &DataFlashChannels::throttle_left>(), channel, "",
        "with `throttle_right` (both or neither) a skid-steer pair (`SERVOn_FUNCTION` = 73, 74): "
        "throttle = their mean, rudder = half their difference; 0: from the log"},
-      {"channels.throttle_right", &DataFlashConfig::throttle_right_channel, channel, "",
+      {"channels.throttle_right",
+       nested<&DataFlashConfig::channels, &DataFlashChannels::throttle_right>(), channel, "",
        "see `throttle_left`"},
   };
   return parameters;
@@ -198,7 +202,7 @@ void parse_dataflash(const JsonObject& node, DataFlashConfig& dataflash) {
               "the MAG heading is magnetic: give the declination (degrees, east positive) to "
               "turn it into the true heading the filters need");
   if (node.has("channels") &&
-      (dataflash.throttle_left_channel == 0) != (dataflash.throttle_right_channel == 0))
+      (dataflash.channels.throttle_left == 0) != (dataflash.channels.throttle_right == 0))
     node.fail("channels", "skid steer needs both throttle_left and throttle_right");
 }
 

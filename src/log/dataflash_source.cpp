@@ -192,14 +192,14 @@ class DataFlashSource final : public RowSource {
     return 0;
   }
   int throttle_channel() const {
-    return channel_of(config_.throttle_channel, dataflash::kServoThrottle);
+    return channel_of(config_.channels.throttle, dataflash::kServoThrottle);
   }
   int steering_channel() const {
-    return channel_of(config_.steering_channel, dataflash::kServoGroundSteering);
+    return channel_of(config_.channels.steering, dataflash::kServoGroundSteering);
   }
   std::pair<int, int> skid_channels() const {
-    const int left = channel_of(config_.throttle_left_channel, dataflash::kServoThrottleLeft);
-    const int right = channel_of(config_.throttle_right_channel, dataflash::kServoThrottleRight);
+    const int left = channel_of(config_.channels.throttle_left, dataflash::kServoThrottleLeft);
+    const int right = channel_of(config_.channels.throttle_right, dataflash::kServoThrottleRight);
     return left > 0 && right > 0 ? std::make_pair(left, right) : std::make_pair(0, 0);
   }
 

@@ -176,15 +176,15 @@ json dataflash_listing(const std::string& path, const Config& config) {
   const DataFlashConfig& df = config.dataflash;
   // As the reader chooses: a skid-steer pair when both are known, else throttle and steering.
   std::map<int, const char*> roles;
-  const int left = chosen_channel(df.throttle_left_channel, dataflash::kServoThrottleLeft, servos);
+  const int left = chosen_channel(df.channels.throttle_left, dataflash::kServoThrottleLeft, servos);
   const int right =
-      chosen_channel(df.throttle_right_channel, dataflash::kServoThrottleRight, servos);
+      chosen_channel(df.channels.throttle_right, dataflash::kServoThrottleRight, servos);
   if (left > 0 && right > 0) {
     roles[left] = "throttle and rudder (skid steer, left)";
     roles[right] = "throttle and rudder (skid steer, right)";
   } else {
-    roles[chosen_channel(df.throttle_channel, dataflash::kServoThrottle, servos)] = "throttle";
-    roles[chosen_channel(df.steering_channel, dataflash::kServoGroundSteering, servos)] = "rudder";
+    roles[chosen_channel(df.channels.throttle, dataflash::kServoThrottle, servos)] = "throttle";
+    roles[chosen_channel(df.channels.steering, dataflash::kServoGroundSteering, servos)] = "rudder";
   }
   roles.erase(0);
   for (int c = 1; c <= dataflash::kRcouChannels; ++c) {

@@ -132,8 +132,8 @@ TEST(DataFlash, ChannelRolesFromTheConfigurationWhenTheLogHasNone) {
   ScratchDir dir;
   EXPECT_TRUE(with(read(dir, boat(2, false).data()).rows, log::kThrottle).empty());
   Config config = default_config();
-  config.dataflash.throttle_channel = 3;
-  config.dataflash.steering_channel = 1;
+  config.dataflash.channels.throttle = 3;
+  config.dataflash.channels.steering = 1;
   const Read r = read(dir, boat(2, false).data(), config);
   ASSERT_FALSE(with(r.rows, log::kThrottle).empty());
   EXPECT_EQ(with(r.rows, log::kThrottle)[0][log::kRudder], -50.0);
@@ -251,7 +251,7 @@ TEST(DataFlash, ConfigurationBlockIsCheckedAndReadsBack) {
       nlohmann::json::parse(R"({"dataflash": {"heading": "ahr2", "channels": {"steering": 2}}})"),
       "config.json");
   EXPECT_EQ(config.dataflash.heading, DataFlashHeading::kAhr2);
-  EXPECT_EQ(config.dataflash.steering_channel, 2);
+  EXPECT_EQ(config.dataflash.channels.steering, 2);
   EXPECT_EQ(to_json(parse_config(to_json(config), "effective.json")), to_json(config));
 }
 
