@@ -243,7 +243,7 @@ struct Hdf5Config {
 
 /// A command logged as a servo pulse width: percent = ±(pwm − neutral_us) / span_us × 100.
 struct PwmCommand {
-  std::string column;  ///< the log's column of pulse widths [µs]
+  std::string pwm;  ///< the log's column of pulse widths [µs]
   double neutral_us = 1500.0, span_us = 400.0;
   bool reversed = false;  ///< a pulse above neutral means a negative command
 };

@@ -41,8 +41,8 @@ std::string no_default_pair(const SkidSteer&) { return "–"; }
 const Parameters<PwmCommand>& pwm_parameters() {
   static const Parameters<PwmCommand> parameters = {
       {"pwm",
-       Custom<PwmCommand>{[](const JsonValue& v, PwmCommand& c) { c.column = column_of(v); },
-                          [](const PwmCommand& c) { return json(c.column); }, no_default,
+       Custom<PwmCommand>{[](const JsonValue& v, PwmCommand& c) { c.pwm = column_of(v); },
+                          [](const PwmCommand& c) { return json(c.pwm); }, no_default,
                           kColumnValid},
        kNotNumeric, "", "the column of pulse widths"},
       {"neutral_us", &PwmCommand::neutral_us, neutral_rule(), "µs", "the pulse read as 0 %"},

@@ -40,8 +40,8 @@ std::string ColumnMap::name_of(int field) const {
 ForeignLayout foreign_layout(const Config& config) {
   ForeignLayout layout;
   const CommandMapping& commands = config.commands;
-  if (commands.throttle) layout.command_columns[kThrottlePwm] = commands.throttle->column;
-  if (commands.rudder) layout.command_columns[kRudderPwm] = commands.rudder->column;
+  if (commands.throttle) layout.command_columns[kThrottlePwm] = commands.throttle->pwm;
+  if (commands.rudder) layout.command_columns[kRudderPwm] = commands.rudder->pwm;
   if (commands.skid_steer) {
     layout.command_columns[kLeftPwm] = commands.skid_steer->left;
     layout.command_columns[kRightPwm] = commands.skid_steer->right;
