@@ -35,7 +35,7 @@ struct ChannelSetup {
 ChannelSetup from_config(nb::handle config_object, const std::string& channel) {
   const Config config = to_config(config_object);
   const ChannelConfig c = channel_config(config, parse_channel(channel));
-  return {c.make_model(config.step_s), c.noise, c.aie, c.augkf, c.nominal_input, channel};
+  return {c.make_model(config.step_s), c.noise, c.aie, c.augkf, c.kf.nominal_input, channel};
 }
 
 ChannelSetup from_preset(const std::string& channel, double step_s) {

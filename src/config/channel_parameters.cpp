@@ -166,11 +166,9 @@ KfInput parse_kf_input(const JsonValue& value) {
   value.fail_expected("\"nominal\" or \"command\"");
 }
 
-const Custom<ChannelConfig> kKfInput = {
-    [](const JsonValue& v, ChannelConfig& c) { c.kf_input = parse_kf_input(v); },
-    [](const ChannelConfig& c) {
-      return json(c.kf_input == KfInput::kCommand ? "command" : "nominal");
-    },
+const Custom<KfConfig> kKfInput = {
+    [](const JsonValue& v, KfConfig& kf) { kf.input = parse_kf_input(v); },
+    [](const KfConfig& kf) { return json(kf.input == KfInput::kCommand ? "command" : "nominal"); },
     nullptr, "`\"nominal\"`, `\"command\"`"};
 
 const NumberRule kNotANumber{};  // a custom value: no number to check
@@ -199,20 +197,20 @@ const Parameters<ChannelConfig>& surge_parameters() {
   return parameters;
 }
 
-const Parameters<ChannelConfig>& kf_parameters() {
-  static const Parameters<ChannelConfig> parameters = {
-      {"nominal_input", &ChannelConfig::nominal_input, number_rule::finite(), "unit of u",
+const Parameters<KfConfig>& kf_parameters() {
+  static const Parameters<KfConfig> parameters = {
+      {"nominal_input", &KfConfig::nominal_input, number_rule::finite(), "unit of u",
        "the baseline filter's constant known input (the paper's `u = 1`)"},
       {"input", kKfInput, kNotANumber, "",
        "`\"command\"`: feed the baseline filter the logged command (`throttle_pct` for surge, "
        "`rudder_pct` for heading, held between samples, 0 before the first) as `command_scale · "
        "(c + command_offset)`, 0 inside the dead band; the log must have the column. Meant for a "
        "model from `identify log -o`, which fits b for scale 1 and writes `command_offset`"},
-      {"command_scale", &ChannelConfig::command_scale, number_rule::finite(), "unit of u per %",
+      {"command_scale", &KfConfig::command_scale, number_rule::finite(), "unit of u per %",
        "see `input`"},
-      {"command_offset", &ChannelConfig::command_offset, number_rule::finite(), "%",
+      {"command_offset", &KfConfig::command_offset, number_rule::finite(), "%",
        "see `input` (`identify log -o` writes its fitted offset)"},
-      {"command_dead_band", &ChannelConfig::command_dead_band, number_rule::non_negative(), "%",
+      {"command_dead_band", &KfConfig::command_dead_band, number_rule::non_negative(), "%",
        "commands with `|c|` ≤ this give u = 0"},
   };
   return parameters;

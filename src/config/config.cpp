@@ -33,7 +33,7 @@ ChannelConfig default_channel(Channel channel) {
   c.model = {preset.a, preset.b, preset.gain, std::nullopt, std::nullopt};
   c.noise = preset.noise;
   c.aie = preset.aie;
-  c.nominal_input = preset.nominal_input;
+  c.kf.nominal_input = preset.nominal_input;
   c.augkf = preset.augkf;
   return c;
 }
@@ -45,7 +45,7 @@ void parse_channel(const JsonObject& node, ChannelConfig& c, double step_s) {
       {"model", [&c](const JsonValue& v) { parse_model(v.object(), c); }},
       {"noise", [&c](const JsonValue& v) { parse_noise(v.object(), c); }},
       {"aie", [&c](const JsonValue& v) { parse_aie(v.object(), c); }},
-      {"kf", bind_object(config_parameters::bind_parameters(kf_parameters(), c))},
+      {"kf", bind_object(config_parameters::bind_parameters(kf_parameters(), c.kf))},
       {"augkf", bind_object(config_parameters::bind_parameters(augkf_parameters(), c.augkf))},
   };
   if (surge)

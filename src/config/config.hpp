@@ -39,29 +39,34 @@ struct ModelConfig {
   std::optional<double> drag;
 };
 
-struct ChannelConfig {
-  Channel channel = Channel::kSurge;
-  ModelConfig model;
-  NoiseSettings<double> noise;
-  AieSettings<double> aie;
-  double nominal_input = 1.0;  ///< kf.nominal_input: the known-input filter's constant input
-  KfInput kf_input = KfInput::kNominal;  ///< kf.input
-  /// kf.command_scale, kf.command_offset [%], kf.command_dead_band [%]: with kf.input = "command"
-  /// the input is scale (c + offset) for a command |c| above the dead band, else 0. `identify log
-  /// -o` fits the model for scale 1 (its k is inside b) and writes its offset.
+/// <channel>.kf: the known-input KF's input.
+struct KfConfig {
+  double nominal_input = 1.0;  ///< the constant input (the paper's u = 1)
+  KfInput input = KfInput::kNominal;
+  /// command_scale, command_offset [%], command_dead_band [%]: with input = "command" the input is
+  /// scale (c + offset) for a command |c| above the dead band, else 0. `identify log -o` fits the
+  /// model for scale 1 (its k is inside b) and writes its offset.
   double command_scale = 1.0, command_offset = 0.0, command_dead_band = 0.0;
-  AugmentedKfSettings<double> augkf;
-  SurgeMeasurement measurement = SurgeMeasurement::kGpsDifference;  ///< surge only
-  bool V2_given = false;  ///< noise.V2 set by the user (else it follows the measurement)
-  /// aie.max_abs_input set by the user (else it follows the model: steady_input_bound of
-  /// kMaxSteadySpeedMps or kMaxSteadyYawRateRadPerS, jaia_aie/presets.hpp)
-  bool max_abs_input_given = false;
 
   /// The known-input KF's input for a command of `command_pct` (NaN: none yet, taken as 0).
   double command_input(double command_pct) const {
     const double c = command_pct == command_pct ? command_pct : 0.0;
     return (c < 0.0 ? -c : c) <= command_dead_band ? 0.0 : command_scale * (c + command_offset);
   }
+};
+
+struct ChannelConfig {
+  Channel channel = Channel::kSurge;
+  ModelConfig model;
+  NoiseSettings<double> noise;
+  AieSettings<double> aie;
+  KfConfig kf;
+  AugmentedKfSettings<double> augkf;
+  SurgeMeasurement measurement = SurgeMeasurement::kGpsDifference;  ///< surge only
+  bool V2_given = false;  ///< noise.V2 set by the user (else it follows the measurement)
+  /// aie.max_abs_input set by the user (else it follows the model: steady_input_bound of
+  /// kMaxSteadySpeedMps or kMaxSteadyYawRateRadPerS, jaia_aie/presets.hpp)
+  bool max_abs_input_given = false;
 
   IncrementModel<double> make_model(double step_s) const {
     return IncrementModel<double>(model.a, model.b, model.gain, step_s);

@@ -89,7 +89,8 @@ std::string config_table(const std::string& section) {
            parameters_rows(variable_forgetting_parameters(),
                            {d.surge.aie.variable_forgetting, d.heading.aie.variable_forgetting},
                            "variable_forgetting.");
-  if (section == "kf") return kTableHeader + parameters_rows(kf_parameters(), {d.surge, d.heading});
+  if (section == "kf")
+    return kTableHeader + parameters_rows(kf_parameters(), {d.surge.kf, d.heading.kf});
   if (section == "augkf")
     return kTableHeader + parameters_rows(augkf_parameters(), {d.surge.augkf, d.heading.augkf});
   if (section == "navigation")

@@ -40,7 +40,7 @@ const config_parameters::Parameters<AieSettings<double>>& aie_parameters();
 const config_parameters::Parameters<AieHealthSettings<double>>& aie_health_parameters();
 const config_parameters::Parameters<VariableForgettingSettings<double>>&
 variable_forgetting_parameters();
-const config_parameters::Parameters<ChannelConfig>& kf_parameters();
+const config_parameters::Parameters<KfConfig>& kf_parameters();
 const config_parameters::Parameters<AugmentedKfSettings<double>>& augkf_parameters();
 void parse_noise(const JsonObject& node, ChannelConfig& c);
 nlohmann::json noise_json(const ChannelConfig& c);

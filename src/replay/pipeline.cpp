@@ -21,7 +21,7 @@ double degrees_0_360(double rad) { return wrap_360(rad * kDegreesPerRadian); }
 void check_command_columns(const Config& config, const LogSummary& log) {
   for (const ChannelConfig* c : {&config.surge, &config.heading}) {
     const char* column = c->channel == Channel::kSurge ? "throttle_pct" : "rudder_pct";
-    if (c->kf_input == KfInput::kCommand && log.columns_used.count(column) == 0)
+    if (c->kf.input == KfInput::kCommand && log.columns_used.count(column) == 0)
       throw InputError(log.file + ": " + channel_name(c->channel) +
                        ".kf.input is \"command\" but the log has no '" + column + "' column");
   }
@@ -46,7 +46,7 @@ void ReplayPipeline::make_filters(ChannelFilters& filters, const ChannelConfig& 
     filters.kf = std::make_unique<KalmanFilter<double>>(model, channel.noise);
     filters.augkf =
         std::make_unique<AugmentedKalmanFilter<double>>(model, channel.noise, channel.augkf);
-    filters.nominal_input = channel.nominal_input;
+    filters.nominal_input = channel.kf.nominal_input;
     filters.config = channel;
   } catch (const std::invalid_argument& error) {
     throw InputError(std::string("configuration, channel '") + channel_name(channel.channel) +
@@ -59,9 +59,9 @@ void ReplayPipeline::run_channel(ChannelFilters& f, double y, double command,
   out.increment[kMeasured] = y;
   out.status[kAie] = f.aie->step(y);
   double u = f.nominal_input;
-  if (f.config.kf_input == KfInput::kCommand) {
+  if (f.config.kf.input == KfInput::kCommand) {
     if (std::isfinite(command)) f.held_command = command;
-    u = f.config.command_input(f.held_command);
+    u = f.config.kf.command_input(f.held_command);
   }
   out.status[kKf] = f.kf->step(y, u);
   out.status[kAugkf] = f.augkf->step(y);

@@ -59,7 +59,7 @@ Score score_channel(const ChannelConfig& channel, double step_s, Estimator filte
     }
     case kKf: {
       KalmanFilter<double> kf(model, channel.noise);
-      const double nominal = channel.nominal_input;
+      const double nominal = channel.kf.nominal_input;
       return run(kf, series, [&series, nominal](KalmanFilter<double>& f, std::size_t k, double y) {
         return f.step(y, series.known_input.empty() ? nominal : series.known_input[k]);
       });

@@ -56,7 +56,7 @@ TEST(Config, KeysOverrideTheDefaults) {
   EXPECT_DOUBLE_EQ(config.surge.noise.V2, (0.1 * 0.5) * (0.1 * 0.5));
   EXPECT_EQ(config.heading.noise.V1(2, 2), 3.0);
   EXPECT_EQ(config.heading.noise.x0(1), 2.0);
-  EXPECT_EQ(config.heading.nominal_input, -2.0);
+  EXPECT_EQ(config.heading.kf.nominal_input, -2.0);
 }
 
 TEST(Config, EffectiveConfigurationReadsBackToTheSame) {
@@ -216,11 +216,11 @@ TEST(Config, KnownInputKfCanTakeTheLoggedCommand) {
   const Config c = parse_config(nlohmann::json::parse(R"({"heading": {"kf": {"input": "command",
       "command_scale": 2, "command_offset": -1, "command_dead_band": 3}}})"),
                                 "test");
-  EXPECT_EQ(c.heading.kf_input, KfInput::kCommand);
-  EXPECT_EQ(c.surge.kf_input, KfInput::kNominal);
-  EXPECT_EQ(c.heading.command_input(10.0), 2.0 * (10.0 - 1.0));
-  EXPECT_EQ(c.heading.command_input(-2.5), 0.0);          // inside the dead band
-  EXPECT_EQ(c.heading.command_input(std::nan("")), 0.0);  // no command yet: 0 (in the band)
+  EXPECT_EQ(c.heading.kf.input, KfInput::kCommand);
+  EXPECT_EQ(c.surge.kf.input, KfInput::kNominal);
+  EXPECT_EQ(c.heading.kf.command_input(10.0), 2.0 * (10.0 - 1.0));
+  EXPECT_EQ(c.heading.kf.command_input(-2.5), 0.0);          // inside the dead band
+  EXPECT_EQ(c.heading.kf.command_input(std::nan("")), 0.0);  // no command yet: 0 (in the band)
   EXPECT_EQ(to_json(parse_config(to_json(c), "again")), to_json(c));
   EXPECT_NE(
       error_of(R"({"surge": {"kf": {"input": "thrust"}}})").find("\"nominal\" or \"command\""),

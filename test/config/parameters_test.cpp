@@ -154,11 +154,11 @@ TEST(ChannelParameters, KfAndAugkfKeysRoundTrip) {
              "command_dead_band": 4},
       "augkf": {"q_u": 0.2, "input_variance0": 3, "input0": -1}}})");
   const ChannelConfig c = parse_config(document, "ch.json").heading;
-  EXPECT_EQ(c.nominal_input, 0.5);
-  EXPECT_EQ(c.kf_input, KfInput::kCommand);
-  EXPECT_EQ(c.command_scale, 2.0);
-  EXPECT_EQ(c.command_offset, -3.0);
-  EXPECT_EQ(c.command_dead_band, 4.0);
+  EXPECT_EQ(c.kf.nominal_input, 0.5);
+  EXPECT_EQ(c.kf.input, KfInput::kCommand);
+  EXPECT_EQ(c.kf.command_scale, 2.0);
+  EXPECT_EQ(c.kf.command_offset, -3.0);
+  EXPECT_EQ(c.kf.command_dead_band, 4.0);
   EXPECT_EQ(c.augkf.q_u, 0.2);
   EXPECT_EQ(c.augkf.input_variance0, 3.0);
   EXPECT_EQ(c.augkf.input0, -1.0);

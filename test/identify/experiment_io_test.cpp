@@ -81,7 +81,7 @@ TEST(ModelFragment, WrittenGainTimesBIsTheFittedGain) {
     const Config config = parse_config(model_fragment(report), "model.json");
     const double fitted_b = report.find("b")->value;
     EXPECT_NEAR(config.surge.model.gain * config.surge.model.b, fitted_b, 1e-15 * fitted_b) << gain;
-    EXPECT_DOUBLE_EQ(config.surge.nominal_input, kSurgeInput);
+    EXPECT_DOUBLE_EQ(config.surge.kf.nominal_input, kSurgeInput);
     // The steady increment per step at the test's input, γ b T u0 / a, is the fitted one.
     const double step_s = 0.546;
     EXPECT_NEAR(config.surge.make_model(step_s).dc_gain() * kSurgeInput,
@@ -99,7 +99,7 @@ TEST(ModelFragment, WrittenGainTimesBIsTheFittedGain) {
   const Config heading_config = parse_config(model_fragment(heading), "model.json");
   EXPECT_DOUBLE_EQ(heading_config.heading.model.gain, 1.0);
   EXPECT_DOUBLE_EQ(heading_config.heading.model.b, heading.find("b")->value);
-  EXPECT_DOUBLE_EQ(heading_config.heading.nominal_input, 0.0);
+  EXPECT_DOUBLE_EQ(heading_config.heading.kf.nominal_input, 0.0);
 }
 
 TEST(Report, JsonHasTheDocumentedShape) {

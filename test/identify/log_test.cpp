@@ -107,7 +107,7 @@ TEST(LogFit, RecoversSurgeDecayAndInputScale) {
     ++residual;
   }
   EXPECT_EQ(residual, report.predicted.size());
-  EXPECT_NEAR(fragment.surge.nominal_input, input_sum / static_cast<double>(data.t.size()),
+  EXPECT_NEAR(fragment.surge.kf.nominal_input, input_sum / static_cast<double>(data.t.size()),
               1e-12 * std::fabs(input_sum));
 }
 

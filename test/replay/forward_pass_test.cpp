@@ -183,7 +183,7 @@ TEST(ForwardPass, ACommandTheSettingsNeedAndTheLogLacksIsRefusedByEveryPass) {
       out << 0.1 * i << ",42.36," << -71.05 + 1e-6 * i << "," << 90 << "\n";
   }
   Config config = default_config();
-  config.surge.kf_input = KfInput::kCommand;
+  config.surge.kf.input = KfInput::kCommand;
   for (const bool navigation : {true, false}) {
     ForwardPassOptions options = quiet();
     options.navigation = navigation;

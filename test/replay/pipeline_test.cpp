@@ -77,11 +77,11 @@ GridStep grid_step(std::int64_t k, double north, double east, double heading_rad
 // the dead band) with kf.input "command".
 TEST(Pipeline, NominalNavigationInputIsTheKnownInputKfsInput) {
   Config config = default_config();
-  config.heading.kf_input = KfInput::kCommand;
-  config.heading.command_scale = 0.02;
-  config.heading.command_offset = -0.5;
-  config.heading.command_dead_band = 3.0;
-  config.surge.nominal_input = 0.7;
+  config.heading.kf.input = KfInput::kCommand;
+  config.heading.kf.command_scale = 0.02;
+  config.heading.kf.command_offset = -0.5;
+  config.heading.kf.command_dead_band = 3.0;
+  config.surge.kf.nominal_input = 0.7;
   ReplayPipeline pipeline(config, SurgeMeasurement::kGpsDifference, false);
   const double rudder[] = {kNaN, 40.0, kNaN, -2.0, -30.0};
   const double expected[] = {0.0, 0.02 * 39.5, 0.02 * 39.5, 0.0, 0.02 * -30.5};
