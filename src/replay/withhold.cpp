@@ -208,11 +208,13 @@ WithholdResult run_withheld_evaluation(const Config& config, const WithholdOptio
     nis[sensor] = values.at("mean_nis");
   nlohmann::json commands = nlohmann::json::object();
   if (blocks.has_throttle)
-    commands["surge_vs_throttle"] = {{"aie", number_or_null(correlation[0].value())},
-                                     {"augkf", number_or_null(correlation[1].value())}};
+    commands["surge_vs_throttle"] = {
+        {estimator_name(kAie), number_or_null(correlation[0].value())},
+        {estimator_name(kAugkf), number_or_null(correlation[1].value())}};
   if (blocks.has_rudder)
-    commands["heading_vs_rudder"] = {{"aie", number_or_null(correlation[2].value())},
-                                     {"augkf", number_or_null(correlation[3].value())}};
+    commands["heading_vs_rudder"] = {
+        {estimator_name(kAie), number_or_null(correlation[2].value())},
+        {estimator_name(kAugkf), number_or_null(correlation[3].value())}};
   WithholdResult result;
   result.json = {{"withheld",
                   {{"block_s", options.block_s},
