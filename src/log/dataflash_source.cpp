@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common/errors.hpp"
+#include "jaia_aie/angles.hpp"
 #include "jaia_aie/nan.hpp"
 #include "log/dataflash_decoder.hpp"
 #include "log/schema.hpp"
@@ -342,8 +343,8 @@ class DataFlashSource final : public RowSource {
     if (heading) {
       if (type == "MAG") {
         const double x = field(format, "MagX"), y = field(format, "MagY");
-        cells[kDfHeading] =
-            std::atan2(-y, x) * 180.0 / M_PI + config_.magnetic_declination_deg.value_or(kNaN);
+        cells[kDfHeading] = std::atan2(-y, x) * 180.0 / kPi<double> +
+                            config_.magnetic_declination_deg.value_or(kNaN);
       } else {
         cells[kDfHeading] = field(format, "Yaw");
       }

@@ -6,12 +6,12 @@
 
 #include "common/errors.hpp"
 #include "common/number_format.hpp"
+#include "jaia_aie/angles.hpp"
 
 namespace jaia_aie::log {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kEarthRadiusM = 6371000.0;  // the local plane's scale: ample for a check
 
 // The time check: decided on the first fixes' steps (the GPS rate is the figure a unit mistake
@@ -94,23 +94,23 @@ void PlausibilityChecks::add_row(double t, const std::array<double, kFieldCount>
     have_origin_ = true;
     lat0_ = value[kLat];
     lon0_ = value[kLon];
-    cos_lat0_ = std::cos(lat0_ * kPi / 180.0);
+    cos_lat0_ = std::cos(lat0_ * kPi<double> / 180.0);
   }
   check_meridian_turn(value[kLat], value[kLon], line);
-  const double north = (value[kLat] - lat0_) * kPi / 180.0 * kEarthRadiusM;
+  const double north = (value[kLat] - lat0_) * kPi<double> / 180.0 * kEarthRadiusM;
   const double east =
-      angle_difference_deg(value[kLon], lon0_) * kPi / 180.0 * kEarthRadiusM * cos_lat0_;
+      angle_difference_deg(value[kLon], lon0_) * kPi<double> / 180.0 * kEarthRadiusM * cos_lat0_;
   add_fix(t, north, east);
 }
 
 // The angle between this fix's north and the first fix's, seen in the plane tangent at the first
 // fix: local north (-sinφ cosλ, -sinφ sinλ, cosφ) on the origin's east and north axes.
 void PlausibilityChecks::check_meridian_turn(double lat_deg, double lon_deg, std::int64_t line) {
-  const double phi = lat_deg * kPi / 180.0, phi0 = lat0_ * kPi / 180.0;
-  const double dlon = wrap_180(lon_deg - lon0_) * kPi / 180.0;
+  const double phi = lat_deg * kPi<double> / 180.0, phi0 = lat0_ * kPi<double> / 180.0;
+  const double dlon = wrap_180(lon_deg - lon0_) * kPi<double> / 180.0;
   const double east = -std::sin(phi) * std::sin(dlon);
   const double north = std::sin(phi) * std::sin(phi0) * std::cos(dlon) + std::cos(phi) * cos_lat0_;
-  const double turn_deg = std::atan2(east, north) * 180.0 / kPi;
+  const double turn_deg = std::atan2(east, north) * 180.0 / kPi<double>;
   if (std::fabs(turn_deg) <= kMaxMeridianTurnDeg) return;
   // The first fix beyond the limit is the one named: its turn is the limit, just.
   throw_input_error(
@@ -133,11 +133,11 @@ void PlausibilityChecks::add_fix(double t, double north, double east) {
   if (!heading_anchor_.set || t - heading_anchor_.t > kStretchMaxS) {
     restart(heading_anchor_);
   } else if (distance(heading_anchor_) >= kHeadingStretchM && headings_ > 0) {
-    const double course =
-        std::atan2(east - heading_anchor_.east, north - heading_anchor_.north) * 180.0 / kPi;
+    const double course = std::atan2(east - heading_anchor_.east, north - heading_anchor_.north) *
+                          180.0 / kPi<double>;
     ++course_stretches_;
     if (std::fabs(angle_difference_deg(course, last_heading_)) < kAgreeDeg) ++agree_as_degrees_;
-    if (std::fabs(angle_difference_deg(course, last_heading_ * 180.0 / kPi)) < kAgreeDeg)
+    if (std::fabs(angle_difference_deg(course, last_heading_ * 180.0 / kPi<double>)) < kAgreeDeg)
       ++agree_as_radians_;
     restart(heading_anchor_);
   }
@@ -198,8 +198,8 @@ std::vector<std::string> PlausibilityChecks::finish(std::int64_t line) {
 
   // A heading in radians: every value within [-π, 2π] (as degrees, a boat pointing within 6°
   // of north all along), and the track's course agreeing with it as radians.
-  const bool radian_range = headings_ > 0 && heading_min_ >= -kPi - 1e-6 &&
-                            heading_max_ <= 2.0 * kPi + 1e-6 && !heading_unit_given_;
+  const bool radian_range = headings_ > 0 && heading_min_ >= -kPi<double> - 1e-6 &&
+                            heading_max_ <= 2.0 * kPi<double> + 1e-6 && !heading_unit_given_;
   const std::string range_text = "all " + std::to_string(headings_) +
                                  " values of heading_deg lie within " + figure(heading_min_) +
                                  ".." + figure(heading_max_);
