@@ -3,6 +3,7 @@
 // of the navigation filter over a 1 h track (18000 fixes, SOG and COG, 36000 headings).
 #include <benchmark/benchmark.h>
 
+#include "jaia_aie/grid_defaults.hpp"
 #include "jaia_aie/presets.hpp"
 #include "synthetic_channel.hpp"
 #include "synthetic_track.hpp"
@@ -13,11 +14,11 @@ namespace {
 
 using namespace jaia_aie;
 
-constexpr std::int64_t kHourSteps = 6593;
+constexpr std::int64_t kHourSteps = static_cast<std::int64_t>(3600.0 / kDefaultStepS);  // 6593
 
 tune::ChannelSeries hour_series(const ChannelConfig& channel) {
   const test::SyntheticChannel data = test::synthetic_channel(
-      channel.make_model(0.546), channel.noise, channel.augkf.q_u, 1.0, kHourSteps, 1);
+      channel.make_model(kDefaultStepS), channel.noise, channel.augkf.q_u, 1.0, kHourSteps, 1);
   tune::ChannelSeries series;
   series.measured = data.y;
   series.measurements = kHourSteps;
