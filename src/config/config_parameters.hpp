@@ -354,9 +354,19 @@ std::string key_at(const Parameters<Owner>& parameters, const Owner& probe, cons
   throw std::logic_error("config_parameters: a field without a declaration");
 }
 
+namespace detail {
+/// A value a parameter can hold directly (not a group: its address is its first field's).
+template <class T>
+inline constexpr bool kIsValue =
+    std::is_same_v<T, double> || std::is_same_v<T, std::optional<double>> ||
+    std::is_same_v<T, bool> || std::is_same_v<T, std::optional<bool>> || std::is_same_v<T, int> ||
+    std::is_same_v<T, std::optional<int>>;
+}  // namespace detail
+
 /// The declared key of `member` ("gps_sd_m").
 template <class T, class Owner>
 std::string key_of(const Parameters<Owner>& parameters, T Owner::*member) {
+  static_assert(detail::kIsValue<T>, "key_of: a number or flag field, not a group");
   static const Owner probe{};
   return key_at(parameters, probe, &(probe.*member));
 }
@@ -364,6 +374,7 @@ std::string key_of(const Parameters<Owner>& parameters, T Owner::*member) {
 /// The declared key of the nested field `group`.`member` ("process_noise.speed").
 template <class Group, class T, class Owner>
 std::string key_of(const Parameters<Owner>& parameters, Group Owner::*group, T Group::*member) {
+  static_assert(detail::kIsValue<T>, "key_of: a number or flag field, not a group");
   static const Owner probe{};
   return key_at(parameters, probe, &((probe.*group).*member));
 }

@@ -10,6 +10,7 @@
 
 #include "common/errors.hpp"
 #include "config/config.hpp"
+#include "config/config_sections.hpp"
 
 namespace jaia_aie {
 namespace {
@@ -169,6 +170,23 @@ TEST(ChannelParameters, KfAndAugkfKeysRoundTrip) {
             "nav.json: key 'surge.augkf.input_variance0': expected a number > 0, got 0");
   EXPECT_EQ(parameter_error_of(R"({"surge": {"kf": {"input": "none"}}})"),
             "nav.json: key 'surge.kf.input': expected \"nominal\" or \"command\", got \"none\"");
+}
+
+// key_of finds a declared field by where it is, one struct down as well (tune names its keys
+// so); a field no declaration binds (V2_given is bookkeeping, not a key) is refused.
+TEST(NavigationParameters, KeyOfPlainAndNestedFields) {
+  using config_parameters::key_of;
+  const auto& parameters = config_sections::navigation_config_parameters();
+  EXPECT_EQ(key_of(parameters, &NavigationConfig::sog_sd_mps), "sog_sd_mps");
+  EXPECT_EQ(key_of(parameters, &NavigationConfig::gps_bias, &GpsBiasConfig::time_constant_s),
+            "gps_bias.time_constant_s");
+  EXPECT_EQ(key_of(parameters, &NavigationConfig::process_noise, &ProcessNoiseConfig::sway),
+            "process_noise.sway");
+  EXPECT_EQ(key_of(parameters, &NavigationConfig::yaw_noise_schedule,
+                   &YawNoiseScheduleConfig::full_command_pct),
+            "yaw_noise_schedule.full_command_pct");
+  EXPECT_THROW(key_of(config_sections::surge_parameters(), &ChannelConfig::V2_given),
+               std::logic_error);
 }
 
 TEST(ConfigDifference, HoldsWhatChangedAndGivesItBack) {
