@@ -79,9 +79,6 @@ struct ChannelConfig {
 /// further than the raw compass (docs/navigation.md, "The compass bias's prior").
 inline constexpr double kCompassBiasSdDeg = 3.0;
 
-/// The navigation filter of replay (docs/configuration.md, "navigation"): where each channel's
-/// input comes from and the sensors' standard deviations. The filter's own defaults are
-/// default_navigation_settings (jaia_aie/navigation_settings.hpp).
 /// How the navigation filter takes a fix of one GGA quality (navigation.fix_quality): used or
 /// rejected, its σ per axis (unset: gps_sd_m's), and whether the GPS-bias state applies to it.
 struct FixQualityRule {
@@ -147,6 +144,10 @@ struct YawNoiseScheduleConfig {
   std::optional<double> quiet_noise, full_noise, full_command_pct;
 };
 
+/// The navigation filter of replay (docs/configuration.md, "navigation"): where each channel's
+/// input comes from and the sensors' standard deviations, each member named as its key
+/// (navigation.process_noise.speed is process_noise.speed). The filter's own defaults are
+/// default_navigation_settings (jaia_aie/navigation_settings.hpp).
 struct NavigationConfig {
   InputSourceConfig input_source;
   /// Per axis, the σ of a fix's error the filter assumes; unset (null): fix_sd_m() below.
