@@ -39,29 +39,34 @@ struct ModelConfig {
   std::optional<double> drag;
 };
 
-struct ChannelConfig {
-  Channel channel = Channel::kSurge;
-  ModelConfig model;
-  NoiseSettings<double> noise;
-  AieSettings<double> aie;
-  double nominal_input = 1.0;  ///< kf.nominal_input: the known-input filter's constant input
-  KfInput kf_input = KfInput::kNominal;  ///< kf.input
-  /// kf.command_scale, kf.command_offset [%], kf.command_dead_band [%]: with kf.input = "command"
-  /// the input is scale (c + offset) for a command |c| above the dead band, else 0. `identify log
-  /// -o` fits the model for scale 1 (its k is inside b) and writes its offset.
+/// <channel>.kf: the known-input KF's input.
+struct KfConfig {
+  double nominal_input = 1.0;  ///< the constant input (the paper's u = 1)
+  KfInput input = KfInput::kNominal;
+  /// command_scale, command_offset [%], command_dead_band [%]: with input = "command" the input is
+  /// scale (c + offset) for a command |c| above the dead band, else 0. `identify log -o` fits the
+  /// model for scale 1 (its k is inside b) and writes its offset.
   double command_scale = 1.0, command_offset = 0.0, command_dead_band = 0.0;
-  AugmentedKfSettings<double> augkf;
-  SurgeMeasurement measurement = SurgeMeasurement::kGpsDifference;  ///< surge only
-  bool V2_given = false;  ///< noise.V2 set by the user (else it follows the measurement)
-  /// aie.max_abs_input set by the user (else it follows the model: steady_input_bound of
-  /// kMaxSteadySpeedMps or kMaxSteadyYawRateRadPerS, jaia_aie/presets.hpp)
-  bool max_abs_input_given = false;
 
   /// The known-input KF's input for a command of `command_pct` (NaN: none yet, taken as 0).
   double command_input(double command_pct) const {
     const double c = command_pct == command_pct ? command_pct : 0.0;
     return (c < 0.0 ? -c : c) <= command_dead_band ? 0.0 : command_scale * (c + command_offset);
   }
+};
+
+struct ChannelConfig {
+  Channel channel = Channel::kSurge;
+  ModelConfig model;
+  NoiseSettings<double> noise;
+  AieSettings<double> aie;
+  KfConfig kf;
+  AugmentedKfSettings<double> augkf;
+  SurgeMeasurement measurement = SurgeMeasurement::kGpsDifference;  ///< surge only
+  bool V2_given = false;  ///< noise.V2 set by the user (else it follows the measurement)
+  /// aie.max_abs_input set by the user (else it follows the model: steady_input_bound of
+  /// kMaxSteadySpeedMps or kMaxSteadyYawRateRadPerS, jaia_aie/presets.hpp)
+  bool max_abs_input_given = false;
 
   IncrementModel<double> make_model(double step_s) const {
     return IncrementModel<double>(model.a, model.b, model.gain, step_s);
@@ -74,9 +79,6 @@ struct ChannelConfig {
 /// further than the raw compass (docs/navigation.md, "The compass bias's prior").
 inline constexpr double kCompassBiasSdDeg = 3.0;
 
-/// The navigation filter of replay (docs/configuration.md, "navigation"): where each channel's
-/// input comes from and the sensors' standard deviations. The filter's own defaults are
-/// default_navigation_settings (jaia_aie/navigation_settings.hpp).
 /// How the navigation filter takes a fix of one GGA quality (navigation.fix_quality): used or
 /// rejected, its σ per axis (unset: gps_sd_m's), and whether the GPS-bias state applies to it.
 struct FixQualityRule {
@@ -110,10 +112,44 @@ inline std::array<FixQualityRule, kFixQualities> default_fix_quality() {
   return rules;
 }
 
+/// navigation.input_source: where each channel's input u comes from. "none" by default, as the
+/// library: jaia_aie/navigation_settings.hpp says why.
+struct InputSourceConfig {
+  InputSource surge = kDefaultInputSource;
+  InputSource heading = kDefaultInputSource;
+};
+
+/// navigation.gps_bias: the GPS-bias states (first-order Gauss–Markov per axis): on, σ 1.5 m,
+/// τ 120 s.
+struct GpsBiasConfig {
+  bool enabled = true;
+  double sd_m = 1.5;
+  double time_constant_s = 120.0;
+};
+
+/// navigation.process_noise: the filter's process noise (NavigationSettings' speed.process_noise,
+/// yaw.process_noise, heading_noise, current_noise, sway_noise); unset (null) = the library's
+/// default for the input source. `jaia-aie tune --channels nav` sets them (docs/tuning.md).
+struct ProcessNoiseConfig {
+  std::optional<double> speed, yaw, heading, current, sway;
+};
+
+/// navigation.yaw_noise_schedule: the yaw-rate noise scheduled by the rudder command (the
+/// library's YawNoiseSchedule; its full_command is full_command_pct here). Unset (null) = the
+/// library's values, and enabled for the kinematic yaw rate (input_source.heading "none") only,
+/// the source they were measured with (docs/navigation.md). A log without rudder_pct runs
+/// unscheduled.
+struct YawNoiseScheduleConfig {
+  std::optional<bool> enabled;
+  std::optional<double> quiet_noise, full_noise, full_command_pct;
+};
+
+/// The navigation filter of replay (docs/configuration.md, "navigation"): where each channel's
+/// input comes from and the sensors' standard deviations, each member named as its key
+/// (navigation.process_noise.speed is process_noise.speed). The filter's own defaults are
+/// default_navigation_settings (jaia_aie/navigation_settings.hpp).
 struct NavigationConfig {
-  // "none" by default, as the library: jaia_aie/navigation_settings.hpp says why.
-  InputSource surge_source = kDefaultInputSource;
-  InputSource heading_source = kDefaultInputSource;
+  InputSourceConfig input_source;
   /// Per axis, the σ of a fix's error the filter assumes; unset (null): fix_sd_m() below.
   std::optional<double> gps_sd_m;
   /// Per GGA quality (gps_quality column): used or not, its σ, the GPS-bias state or not.
@@ -122,10 +158,7 @@ struct NavigationConfig {
   bool fix_sd_from_log = true;
   /// With a value h0: a fix's σ (not its own) is scaled by max(1, HDOP / h0); unset: HDOP unused.
   std::optional<double> hdop_reference;
-  /// The GPS-bias states (first-order Gauss–Markov per axis): on, σ 1.5 m, τ 120 s.
-  bool gps_bias = true;
-  double gps_bias_sd_m = 1.5;
-  double gps_bias_time_constant_s = 120.0;
+  GpsBiasConfig gps_bias;
   /// The compass-bias state (a random walk): off, as in the library. A real boat crabs, so the
   /// course cannot tell the compass's bias from the crab and the state takes up course minus
   /// heading (docs/navigation.md, "Real boats"); on suits a boat known not to crab.
@@ -147,16 +180,8 @@ struct NavigationConfig {
   /// ground-velocity vector's σ across the heading grows by σ_β U. 0: none (docs/navigation.md,
   /// "The heading goals").
   double crab_sd_deg = 0.0;
-  /// The filter's process noise ("process_noise": speed.process_noise, yaw.process_noise,
-  /// heading_noise, current_noise, sway_noise of NavigationSettings); unset (null) = the library's
-  /// default for the input source. `jaia-aie tune --channels nav` sets them (docs/tuning.md).
-  std::optional<double> speed_noise, yaw_noise, heading_noise, current_noise, sway_noise;
-  /// The yaw-rate noise scheduled by the rudder command (YawNoiseSchedule; "yaw_noise_schedule":
-  /// enabled, quiet_noise, full_noise, full_command_pct). Unset (null) = the library's values,
-  /// and enabled for the kinematic yaw rate (input_source.heading "none") only, the source they
-  /// were measured with (docs/navigation.md). A log without rudder_pct runs unscheduled.
-  std::optional<bool> yaw_schedule;
-  std::optional<double> yaw_quiet_noise, yaw_full_noise, yaw_full_command_pct;
+  ProcessNoiseConfig process_noise;
+  YawNoiseScheduleConfig yaw_noise_schedule;
 };
 
 /// A u-blox M8's CEP of 2.5 m is σ = 2.12 m per axis in all, split as the simulator documents it
@@ -174,7 +199,7 @@ inline constexpr double kCompassWhiteSdDeg = 1.0, kCompassWholeSdDeg = 2.1;
 /// The fix's σ per axis the filter uses: gps_sd_m if set, else the white or the whole error as
 /// gps_bias is on or off.
 inline double fix_sd_m(const NavigationConfig& n) {
-  return n.gps_sd_m ? *n.gps_sd_m : n.gps_bias ? kFixWhiteSdM : kFixWholeSdM;
+  return n.gps_sd_m ? *n.gps_sd_m : n.gps_bias.enabled ? kFixWhiteSdM : kFixWholeSdM;
 }
 /// How the filter takes one fix: rejected (use false), or its σ per axis [m] and whether the
 /// GPS-bias state applies. quality, own_sd_m, hdop: the log's gps_quality, fix_sd_m and hdop
@@ -189,7 +214,7 @@ inline FixUse fix_use(const NavigationConfig& n, double quality, double own_sd_m
   const FixQualityRule& rule = n.fix_quality[static_cast<std::size_t>(q)];
   FixUse out;
   out.use = rule.use;
-  out.gps_bias = n.gps_bias && rule.gps_bias;
+  out.gps_bias = n.gps_bias.enabled && rule.gps_bias;
   if (n.fix_sd_from_log && own_sd_m > 0.0) {  // NaN fails the test
     out.sd_m = own_sd_m;
     return out;
@@ -224,7 +249,7 @@ struct Hdf5Config {
 
 /// A command logged as a servo pulse width: percent = ±(pwm − neutral_us) / span_us × 100.
 struct PwmCommand {
-  std::string column;  ///< the log's column of pulse widths [µs]
+  std::string pwm;  ///< the log's column of pulse widths [µs]
   double neutral_us = 1500.0, span_us = 400.0;
   bool reversed = false;  ///< a pulse above neutral means a negative command
 };
@@ -260,15 +285,19 @@ struct ULogConfig {
 /// The DataFlash reader's heading source (docs/formats.md, "ArduPilot DataFlash").
 enum class DataFlashHeading { kAtt, kAhr2, kMag };
 
-/// How an ArduPilot DataFlash log (.bin) is read: the heading's source and, overriding the log's
-/// own SERVOn_FUNCTION parameters, which RCOU output channel (1-14; 0: from the log) has which
-/// role.
+/// dataflash.channels: overriding the log's own SERVOn_FUNCTION parameters, which RCOU output
+/// channel (1-14; 0: from the log) has which role.
+struct DataFlashChannels {
+  int throttle = 0, steering = 0;
+  int throttle_left = 0, throttle_right = 0;  ///< skid steer
+};
+
+/// How an ArduPilot DataFlash log (.bin) is read: the heading's source and the channels' roles.
 struct DataFlashConfig {
   DataFlashHeading heading = DataFlashHeading::kAtt;
   /// true = magnetic + declination (east positive); required with heading "mag".
   std::optional<double> magnetic_declination_deg;
-  int throttle_channel = 0, steering_channel = 0;
-  int throttle_left_channel = 0, throttle_right_channel = 0;  ///< skid steer
+  DataFlashChannels channels;
 };
 
 struct Config {

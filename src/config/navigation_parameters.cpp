@@ -10,6 +10,7 @@ namespace jaia_aie::config_sections {
 using json = nlohmann::json;
 namespace rule = number_rule;
 using config_parameters::Custom;
+using config_parameters::nested;
 using config_parameters::Parameters;
 
 namespace {
@@ -23,13 +24,13 @@ InputSource parse_input_source(const JsonValue& value) {
 
 constexpr const char* kSourceValues = "`\"aie\"`, `\"augkf\"`, `\"nominal\"`, `\"none\"`";
 const Custom<NavigationConfig> kSurgeSource = {
-    [](const JsonValue& v, NavigationConfig& n) { n.surge_source = parse_input_source(v); },
-    [](const NavigationConfig& n) { return json(input_source_name(n.surge_source)); }, nullptr,
-    kSourceValues};
+    [](const JsonValue& v, NavigationConfig& n) { n.input_source.surge = parse_input_source(v); },
+    [](const NavigationConfig& n) { return json(input_source_name(n.input_source.surge)); },
+    nullptr, kSourceValues};
 const Custom<NavigationConfig> kHeadingSource = {
-    [](const JsonValue& v, NavigationConfig& n) { n.heading_source = parse_input_source(v); },
-    [](const NavigationConfig& n) { return json(input_source_name(n.heading_source)); }, nullptr,
-    kSourceValues};
+    [](const JsonValue& v, NavigationConfig& n) { n.input_source.heading = parse_input_source(v); },
+    [](const NavigationConfig& n) { return json(input_source_name(n.input_source.heading)); },
+    nullptr, kSourceValues};
 
 bool boolean_of(const JsonValue& v) {
   if (!v.json().is_boolean()) v.fail_expected("true or false");
@@ -144,12 +145,15 @@ const Parameters<NavigationConfig>& navigation_config_parameters() {
        "with a value h₀, a fix's σ (its quality's or `gps_sd_m`, never its own GST σ) is scaled by "
        "max(1, HDOP / h₀); `null`: HDOP is not used (the M8 budget already holds for a typical "
        "HDOP ≈ 1; set h₀ = 1 to widen fixes of a poor geometry)"},
-      {"gps_bias.enabled", &NavigationConfig::gps_bias, kNoRule, "",
+      {"gps_bias.enabled", nested<&NavigationConfig::gps_bias, &GpsBiasConfig::enabled>(), kNoRule,
+       "",
        "the GPS-bias states: a fix is position + b_gps + white, b_gps per axis first-order "
        "Gauss–Markov (docs/navigation.md)"},
-      {"gps_bias.sd_m", &NavigationConfig::gps_bias_sd_m, rule::positive(), "m",
+      {"gps_bias.sd_m", nested<&NavigationConfig::gps_bias, &GpsBiasConfig::sd_m>(),
+       rule::positive(), "m",
        "stationary σ of b_gps per axis (the M8's CEP budget less the white part)"},
-      {"gps_bias.time_constant_s", &NavigationConfig::gps_bias_time_constant_s, rule::positive(),
+      {"gps_bias.time_constant_s",
+       nested<&NavigationConfig::gps_bias, &GpsBiasConfig::time_constant_s>(), rule::positive(),
        "s", "τ of b_gps (published GPS error models use 60–300 s)"},
       {"compass_bias", &NavigationConfig::compass_bias, kNoRule, "",
        "the compass-bias state (a random walk, docs/navigation.md). Off since 2026-12-23: a real "
@@ -195,35 +199,46 @@ const Parameters<NavigationConfig>& navigation_config_parameters() {
        "3 took the forward heading on the two RTK USV runs under way from 1.06–1.16× to "
        "0.94–1.03× the raw compass's error but cost the simulator's smoothed position 5–6 % "
        "(docs/navigation.md, \"The heading goals (issue 25), measured\")"},
-      {"process_noise.speed", &NavigationConfig::speed_noise, rule::non_negative(), "m²/s³",
+      {"process_noise.speed",
+       nested<&NavigationConfig::process_noise, &ProcessNoiseConfig::speed>(), rule::non_negative(),
+       "m²/s³",
        "q_U, the speed's process noise; `null` = the library's default for the input source "
        "(`default_navigation_settings`); `jaia-aie tune` sets it "
        "([tuning.md](tuning.md#the-navigation-filter---channels-nav))"},
-      {"process_noise.yaw", &NavigationConfig::yaw_noise, rule::non_negative(), "rad²/s³",
+      {"process_noise.yaw", nested<&NavigationConfig::process_noise, &ProcessNoiseConfig::yaw>(),
+       rule::non_negative(), "rad²/s³",
        "q_r, the yaw rate's; as above. With the yaw-noise schedule on, it is q_r only until the "
        "log's first rudder command"},
-      {"process_noise.heading", &NavigationConfig::heading_noise, rule::non_negative(), "rad²/s",
-       "q_ψ, the heading's; as above"},
-      {"process_noise.current", &NavigationConfig::current_noise, rule::non_negative(), "m²/s³",
-       "q_c, the current's; as above"},
-      {"process_noise.sway", &NavigationConfig::sway_noise, rule::non_negative(), "m²/s³",
+      {"process_noise.heading",
+       nested<&NavigationConfig::process_noise, &ProcessNoiseConfig::heading>(),
+       rule::non_negative(), "rad²/s", "q_ψ, the heading's; as above"},
+      {"process_noise.current",
+       nested<&NavigationConfig::process_noise, &ProcessNoiseConfig::current>(),
+       rule::non_negative(), "m²/s³", "q_c, the current's; as above"},
+      {"process_noise.sway", nested<&NavigationConfig::process_noise, &ProcessNoiseConfig::sway>(),
+       rule::non_negative(), "m²/s³",
        "q_v, the ground velocity's white acceleration across the heading (sway, leeway, waves), "
        "taken up by the current states (docs/navigation.md, \"Sway noise\"); as above"},
-      {"yaw_noise_schedule.enabled", &NavigationConfig::yaw_schedule, kNoRule, "",
+      {"yaw_noise_schedule.enabled",
+       nested<&NavigationConfig::yaw_noise_schedule, &YawNoiseScheduleConfig::enabled>(), kNoRule,
+       "",
        "the yaw rate's process noise follows the rudder command (`rudder_pct`): q_r(c) = q₀ + (q₁ "
        "− q₀) · min(1, (c / c₁)²) (docs/navigation.md, \"The yaw-rate noise schedule\"). `null`: "
        "on when `input_source.heading` is `\"none\"` (the kinematic yaw rate its values were "
        "measured with), off otherwise. A log without `rudder_pct`, or before its first command, "
        "runs with `process_noise.yaw`"},
-      {"yaw_noise_schedule.quiet_noise", &NavigationConfig::yaw_quiet_noise, rule::non_negative(),
-       "rad²/s³",
+      {"yaw_noise_schedule.quiet_noise",
+       nested<&NavigationConfig::yaw_noise_schedule, &YawNoiseScheduleConfig::quiet_noise>(),
+       rule::non_negative(), "rad²/s³",
        "q₀, the noise with the rudder centred; `null`: 0.002 (a yaw acceleration of 0.045 rad/s² "
        "over a second that no command explains: a wave, a gust)"},
-      {"yaw_noise_schedule.full_noise", &NavigationConfig::yaw_full_noise, rule::non_negative(),
-       "rad²/s³",
+      {"yaw_noise_schedule.full_noise",
+       nested<&NavigationConfig::yaw_noise_schedule, &YawNoiseScheduleConfig::full_noise>(),
+       rule::non_negative(), "rad²/s³",
        "q₁, the noise at \\|c\\| ≥ c₁; `null`: 0.24 (full rudder takes r to r_max ≈ 0.96 rad/s "
        "within the yaw time constant I / N_r ≈ 0.43 s: a 3σ change over it is (0.96 / 3)² / 0.43)"},
-      {"yaw_noise_schedule.full_command_pct", &NavigationConfig::yaw_full_command_pct,
+      {"yaw_noise_schedule.full_command_pct",
+       nested<&NavigationConfig::yaw_noise_schedule, &YawNoiseScheduleConfig::full_command_pct>(),
        rule::positive(), "%",
        "c₁, the command of full noise; `null`: 100 (full rudder, where q₁ was derived; the "
        "rudder's share of the yaw acceleration goes as c, its variance as c²)"},

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common/errors.hpp"
+#include "jaia_aie/angles.hpp"
 #include "jaia_aie/nan.hpp"
 #include "log/dataflash_decoder.hpp"
 #include "log/schema.hpp"
@@ -192,14 +193,14 @@ class DataFlashSource final : public RowSource {
     return 0;
   }
   int throttle_channel() const {
-    return channel_of(config_.throttle_channel, dataflash::kServoThrottle);
+    return channel_of(config_.channels.throttle, dataflash::kServoThrottle);
   }
   int steering_channel() const {
-    return channel_of(config_.steering_channel, dataflash::kServoGroundSteering);
+    return channel_of(config_.channels.steering, dataflash::kServoGroundSteering);
   }
   std::pair<int, int> skid_channels() const {
-    const int left = channel_of(config_.throttle_left_channel, dataflash::kServoThrottleLeft);
-    const int right = channel_of(config_.throttle_right_channel, dataflash::kServoThrottleRight);
+    const int left = channel_of(config_.channels.throttle_left, dataflash::kServoThrottleLeft);
+    const int right = channel_of(config_.channels.throttle_right, dataflash::kServoThrottleRight);
     return left > 0 && right > 0 ? std::make_pair(left, right) : std::make_pair(0, 0);
   }
 
@@ -342,8 +343,8 @@ class DataFlashSource final : public RowSource {
     if (heading) {
       if (type == "MAG") {
         const double x = field(format, "MagX"), y = field(format, "MagY");
-        cells[kDfHeading] =
-            std::atan2(-y, x) * 180.0 / M_PI + config_.magnetic_declination_deg.value_or(kNaN);
+        cells[kDfHeading] = std::atan2(-y, x) * 180.0 / kPi<double> +
+                            config_.magnetic_declination_deg.value_or(kNaN);
       } else {
         cells[kDfHeading] = field(format, "Yaw");
       }

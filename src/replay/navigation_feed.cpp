@@ -9,8 +9,8 @@ namespace jaia_aie {
 
 NavigationSettings<double> navigation_settings(const Config& config) {
   NavigationSettings<double> s =
-      default_navigation_settings<double>(config.navigation.surge_source);
-  s.yaw = default_navigation_settings<double>(config.navigation.heading_source).yaw;
+      default_navigation_settings<double>(config.navigation.input_source.surge);
+  s.yaw = default_navigation_settings<double>(config.navigation.input_source.heading).yaw;
   s.speed.a = config.surge.model.a;
   s.speed.b = config.surge.model.b;
   s.speed.gain = config.surge.model.gain;
@@ -18,24 +18,25 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   s.yaw.b = config.heading.model.b;
   s.yaw.gain = config.heading.model.gain;
   const NavigationConfig& n = config.navigation;
-  if (n.speed_noise) s.speed.process_noise = *n.speed_noise;
-  if (n.yaw_noise) s.yaw.process_noise = *n.yaw_noise;
-  if (n.heading_noise) s.heading_noise = *n.heading_noise;
-  if (n.current_noise) s.current_noise = *n.current_noise;
-  if (n.sway_noise) s.sway_noise = *n.sway_noise;
-  s.gps_bias = n.gps_bias;
-  s.gps_bias_sd = n.gps_bias_sd_m;
-  s.gps_bias_time_constant = n.gps_bias_time_constant_s;
+  if (n.process_noise.speed) s.speed.process_noise = *n.process_noise.speed;
+  if (n.process_noise.yaw) s.yaw.process_noise = *n.process_noise.yaw;
+  if (n.process_noise.heading) s.heading_noise = *n.process_noise.heading;
+  if (n.process_noise.current) s.current_noise = *n.process_noise.current;
+  if (n.process_noise.sway) s.sway_noise = *n.process_noise.sway;
+  s.gps_bias = n.gps_bias.enabled;
+  s.gps_bias_sd = n.gps_bias.sd_m;
+  s.gps_bias_time_constant = n.gps_bias.time_constant_s;
   s.P0_diagonal(kNavGpsBiasNorth) = s.P0_diagonal(kNavGpsBiasEast) = s.gps_bias_sd * s.gps_bias_sd;
   s.compass_bias = n.compass_bias;
   const double bias_sd = n.compass_bias_sd_deg * kRadiansPerDegree;
   s.P0_diagonal(kNavCompassBias) = bias_sd * bias_sd;
   YawNoiseSchedule<double>& schedule = s.yaw_noise_schedule;
-  schedule.enabled = n.yaw_schedule.value_or(
-      default_navigation_settings<double>(n.heading_source).yaw_noise_schedule.enabled);
-  if (n.yaw_quiet_noise) schedule.quiet_noise = *n.yaw_quiet_noise;
-  if (n.yaw_full_noise) schedule.full_noise = *n.yaw_full_noise;
-  if (n.yaw_full_command_pct) schedule.full_command = *n.yaw_full_command_pct;
+  const YawNoiseScheduleConfig& given = n.yaw_noise_schedule;
+  schedule.enabled = given.enabled.value_or(
+      default_navigation_settings<double>(n.input_source.heading).yaw_noise_schedule.enabled);
+  if (given.quiet_noise) schedule.quiet_noise = *given.quiet_noise;
+  if (given.full_noise) schedule.full_noise = *given.full_noise;
+  if (given.full_command_pct) schedule.full_command = *given.full_command_pct;
   return s;
 }
 

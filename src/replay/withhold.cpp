@@ -169,8 +169,9 @@ WithholdResult run_withheld_evaluation(const Config& config, const WithholdOptio
   // models it, the correlated GPS error's stationary variance (the estimate's covariance holds
   // only the position's).
   const NavigationConfig& n_config = config.navigation;
-  const double fix_variance = std::pow(fix_sd_m(n_config), 2) +
-                              (n_config.gps_bias ? std::pow(n_config.gps_bias_sd_m, 2) : 0.0);
+  const double fix_variance =
+      std::pow(fix_sd_m(n_config), 2) +
+      (n_config.gps_bias.enabled ? std::pow(n_config.gps_bias.sd_m, 2) : 0.0);
   for (const Fix& fix : withheld) {
     double north = 0.0, east = 0.0;
     plane.forward(fix.lat, fix.lon, north, east);
@@ -207,11 +208,13 @@ WithholdResult run_withheld_evaluation(const Config& config, const WithholdOptio
     nis[sensor] = values.at("mean_nis");
   nlohmann::json commands = nlohmann::json::object();
   if (blocks.has_throttle)
-    commands["surge_vs_throttle"] = {{"aie", number_or_null(correlation[0].value())},
-                                     {"augkf", number_or_null(correlation[1].value())}};
+    commands["surge_vs_throttle"] = {
+        {estimator_name(kAie), number_or_null(correlation[0].value())},
+        {estimator_name(kAugkf), number_or_null(correlation[1].value())}};
   if (blocks.has_rudder)
-    commands["heading_vs_rudder"] = {{"aie", number_or_null(correlation[2].value())},
-                                     {"augkf", number_or_null(correlation[3].value())}};
+    commands["heading_vs_rudder"] = {
+        {estimator_name(kAie), number_or_null(correlation[2].value())},
+        {estimator_name(kAugkf), number_or_null(correlation[3].value())}};
   WithholdResult result;
   result.json = {{"withheld",
                   {{"block_s", options.block_s},

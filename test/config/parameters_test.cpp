@@ -10,6 +10,7 @@
 
 #include "common/errors.hpp"
 #include "config/config.hpp"
+#include "config/config_sections.hpp"
 
 namespace jaia_aie {
 namespace {
@@ -73,8 +74,8 @@ TEST(NavigationParameters, EveryValueRoundTrips) {
       "yaw_noise_schedule": {"enabled": false, "quiet_noise": 0.003, "full_noise": 0.5,
                              "full_command_pct": 80}}})");
   const NavigationConfig n = parse_config(document, "nav.json").navigation;
-  EXPECT_EQ(n.surge_source, InputSource::kAugkf);
-  EXPECT_EQ(n.heading_source, InputSource::kNominal);
+  EXPECT_EQ(n.input_source.surge, InputSource::kAugkf);
+  EXPECT_EQ(n.input_source.heading, InputSource::kNominal);
   EXPECT_EQ(n.gps_sd_m, 0.7);
   EXPECT_FALSE(n.fix_quality[2].use);
   EXPECT_EQ(n.fix_quality[2].sd_m, 0.9);
@@ -84,22 +85,22 @@ TEST(NavigationParameters, EveryValueRoundTrips) {
   EXPECT_EQ(n.hdop_reference, 1.5);
   EXPECT_EQ(n.heading_sd_deg, 1.25);
   EXPECT_EQ(n.sog_sd_mps, 0.08);
-  EXPECT_EQ(n.speed_noise, 0.02);
-  EXPECT_EQ(n.yaw_noise, 0.3);
-  EXPECT_EQ(n.heading_noise, 1e-6);
-  EXPECT_EQ(n.current_noise, 2e-5);
-  EXPECT_EQ(n.sway_noise, 0.01);
-  EXPECT_FALSE(n.gps_bias);
-  EXPECT_EQ(n.gps_bias_sd_m, 2.5);
-  EXPECT_EQ(n.gps_bias_time_constant_s, 60.0);
+  EXPECT_EQ(n.process_noise.speed, 0.02);
+  EXPECT_EQ(n.process_noise.yaw, 0.3);
+  EXPECT_EQ(n.process_noise.heading, 1e-6);
+  EXPECT_EQ(n.process_noise.current, 2e-5);
+  EXPECT_EQ(n.process_noise.sway, 0.01);
+  EXPECT_FALSE(n.gps_bias.enabled);
+  EXPECT_EQ(n.gps_bias.sd_m, 2.5);
+  EXPECT_EQ(n.gps_bias.time_constant_s, 60.0);
   EXPECT_TRUE(n.compass_bias);
   EXPECT_EQ(n.compass_bias_sd_deg, 4.0);
   EXPECT_EQ(n.heading_offset_deg, -12.5);
   EXPECT_FALSE(n.velocity_vector);
-  EXPECT_EQ(n.yaw_schedule, false);
-  EXPECT_EQ(n.yaw_quiet_noise, 0.003);
-  EXPECT_EQ(n.yaw_full_noise, 0.5);
-  EXPECT_EQ(n.yaw_full_command_pct, 80.0);
+  EXPECT_EQ(n.yaw_noise_schedule.enabled, false);
+  EXPECT_EQ(n.yaw_noise_schedule.quiet_noise, 0.003);
+  EXPECT_EQ(n.yaw_noise_schedule.full_noise, 0.5);
+  EXPECT_EQ(n.yaw_noise_schedule.full_command_pct, 80.0);
   // Written and read again: the same document (every key, so a key written but not read, or
   // read into another field, shows).
   const nlohmann::json written = to_json(parse_config(document, "nav.json"));
@@ -154,11 +155,11 @@ TEST(ChannelParameters, KfAndAugkfKeysRoundTrip) {
              "command_dead_band": 4},
       "augkf": {"q_u": 0.2, "input_variance0": 3, "input0": -1}}})");
   const ChannelConfig c = parse_config(document, "ch.json").heading;
-  EXPECT_EQ(c.nominal_input, 0.5);
-  EXPECT_EQ(c.kf_input, KfInput::kCommand);
-  EXPECT_EQ(c.command_scale, 2.0);
-  EXPECT_EQ(c.command_offset, -3.0);
-  EXPECT_EQ(c.command_dead_band, 4.0);
+  EXPECT_EQ(c.kf.nominal_input, 0.5);
+  EXPECT_EQ(c.kf.input, KfInput::kCommand);
+  EXPECT_EQ(c.kf.command_scale, 2.0);
+  EXPECT_EQ(c.kf.command_offset, -3.0);
+  EXPECT_EQ(c.kf.command_dead_band, 4.0);
   EXPECT_EQ(c.augkf.q_u, 0.2);
   EXPECT_EQ(c.augkf.input_variance0, 3.0);
   EXPECT_EQ(c.augkf.input0, -1.0);
@@ -171,13 +172,30 @@ TEST(ChannelParameters, KfAndAugkfKeysRoundTrip) {
             "nav.json: key 'surge.kf.input': expected \"nominal\" or \"command\", got \"none\"");
 }
 
+// key_of finds a declared field by where it is, one struct down as well (tune names its keys
+// so); a field no declaration binds (V2_given is bookkeeping, not a key) is refused.
+TEST(NavigationParameters, KeyOfPlainAndNestedFields) {
+  using config_parameters::key_of;
+  const auto& parameters = config_sections::navigation_config_parameters();
+  EXPECT_EQ(key_of(parameters, &NavigationConfig::sog_sd_mps), "sog_sd_mps");
+  EXPECT_EQ(key_of(parameters, &NavigationConfig::gps_bias, &GpsBiasConfig::time_constant_s),
+            "gps_bias.time_constant_s");
+  EXPECT_EQ(key_of(parameters, &NavigationConfig::process_noise, &ProcessNoiseConfig::sway),
+            "process_noise.sway");
+  EXPECT_EQ(key_of(parameters, &NavigationConfig::yaw_noise_schedule,
+                   &YawNoiseScheduleConfig::full_command_pct),
+            "yaw_noise_schedule.full_command_pct");
+  EXPECT_THROW(key_of(config_sections::surge_parameters(), &ChannelConfig::V2_given),
+               std::logic_error);
+}
+
 TEST(ConfigDifference, HoldsWhatChangedAndGivesItBack) {
   const Config base =
       parse_config(nlohmann::json::parse(R"({"surge": {"model": {"a": 0.5}}})"), "base.json");
   Config changed = base;
   changed.surge.noise.V2 = 0.25;
   changed.surge.V2_given = true;
-  changed.navigation.speed_noise = 0.03;
+  changed.navigation.process_noise.speed = 0.03;
   const nlohmann::json difference = config_difference(base, changed);
   EXPECT_EQ(difference, nlohmann::json::parse(R"({"surge": {"noise": {"V2": 0.25}},
                                                   "navigation": {"process_noise": {"speed": 0.03}}})"));
