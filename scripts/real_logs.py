@@ -3,6 +3,7 @@
 of the repository; see its README), regenerated with the CLI.
 
     scripts/real_logs.py [--jaia-aie build/release/apps/jaia-aie] [--realdata DIR] [--out DIR]
+                         [--config FILE] [--heading-only]
 
 For each BlueBoat run (native CSV with throttle_pct and rudder_pct) and each RTK USV log (NMEA
 0183, read once the tool reads NMEA; listed as not read before), with the built-in
@@ -12,11 +13,14 @@ error against them, the share inside the 95 % ellipse) and the correlation of ea
 estimate with its command. Then, for each consumer-grade copy of an RTK USV run, the heading
 against its RTK truth (`<stamp>_truth.csv`: HDT + the dual-antenna offset) after the first 30 s:
 the raw compass's, the forward filter's and the smoother's RMS error, the largest excursion, the
-share of grid times with the truth inside the 95 % interval (±1.96 σ), and the compass's slow
-error alone (the RMS of its 10 s means: what no smoother of this compass removes). Prints
-Markdown. Exits 0 with a notice when the folder is absent (a fresh clone has no ../shared).
-Needs the Python package jaia_aie (the grid rule and the angle difference): run it with
-build/python-venv/bin/python."""
+share of grid times with the truth inside the 95 % interval (±1.96 σ), the compass's slow
+error alone (the RMS of its 10 s means: what no smoother of this compass removes) and the
+median smoothed speed through the water (what the sway noise spoiled on drifting runs); and for
+each RTK log as logged, its GPS and velocity rejections (summary.json). --config FILE is given
+to every command (an option measured against the defaults: "defaults" then means the
+built-in configuration plus FILE; tune starts from it). Prints Markdown. Exits 0 with a notice when the folder is absent (a fresh clone has no ../shared).
+Needs the Python package jaia_aie (the grid rule, the tangent plane and the angle difference):
+run it with build/python-venv/bin/python."""
 import argparse
 import csv
 import json
@@ -44,8 +48,11 @@ def run(exe, *args):
     return done.returncode, done.stdout, done.stderr.strip().splitlines()
 
 
+CONFIG = []  # ["-c", FILE] with --config: given to every command
+
+
 def withheld(exe, log, config=None):
-    args = ["evaluate", log, "--withhold", "--withhold-blocks", *BLOCKS, "--json", "-q"]
+    args = ["evaluate", log, "--withhold", "--withhold-blocks", *BLOCKS, "--json", "-q", *CONFIG]
     args += ["-c", config] if config else []
     code, out, err = run(exe, *args)
     return json.loads(out) if code == 0 else (err[-1] if err else f"exit {code}")
@@ -63,9 +70,10 @@ def rms(values):
 
 
 def read_truth(path):
-    """(time of day [s], heading [deg]) in time order."""
+    """(time of day [s], heading [deg], latitude [deg], longitude [deg]) in time order."""
     with open(path, newline="") as f:
-        rows = [(float(r["time_of_day_s"]), float(r["heading_deg"])) for r in csv.DictReader(f)]
+        rows = [(float(r["time_of_day_s"]), float(r["heading_deg"]), float(r["lat_deg"]),
+                 float(r["lon_deg"])) for r in csv.DictReader(f)]
     return sorted(rows)
 
 
@@ -74,7 +82,7 @@ def truth_at(truth, times_of_day):
     between its 5 Hz samples the short way round, NaN outside them or across a gap over 1 s).
     The times are sorted for it (a run across midnight is out of order) and put back."""
     order = sorted(range(len(times_of_day)), key=times_of_day.__getitem__)
-    headings = jaia_aie.resample([t for t, _ in truth], [h for _, h in truth],
+    headings = jaia_aie.resample([r[0] for r in truth], [r[1] for r in truth],
                                  [times_of_day[i] for i in order], "angle_deg", TRUTH_MAX_GAP_S)
     out = [math.nan] * len(order)
     for i, h in zip(order, headings.tolist()):
@@ -82,19 +90,46 @@ def truth_at(truth, times_of_day):
     return out
 
 
+def truth_positions_at(truth, times_of_day):
+    """The truth's (lat, lon) at each time of day by the grid's rule (linear, NaN outside its
+    samples or across a gap over 1 s); sorted for it and put back, as truth_at."""
+    order = sorted(range(len(times_of_day)), key=times_of_day.__getitem__)
+    grid = [times_of_day[i] for i in order]
+    lat = jaia_aie.resample([r[0] for r in truth], [r[2] for r in truth], grid, "linear",
+                            TRUTH_MAX_GAP_S)
+    lon = jaia_aie.resample([r[0] for r in truth], [r[3] for r in truth], grid, "linear",
+                            TRUTH_MAX_GAP_S)
+    out = [(math.nan, math.nan)] * len(order)
+    for i, a, b in zip(order, lat.tolist(), lon.tolist()):
+        out[i] = (a, b)
+    return out
+
+
+def position_error(lat, lon, true):
+    """Horizontal distance [m] between (lat, lon) and the truth's, in the plane tangent at the
+    truth (the library's, as replay's tracks)."""
+    north, east = jaia_aie.TangentPlane(true[0], true[1]).forward(lat, lon)
+    return math.hypot(north, east)
+
+
 def heading_vs_truth(exe, log, truth_path, out):
     """The heading figures of one consumer copy (module docstring), or an error text."""
     replay_dir = out / f"{log.stem}_replay"
-    code, _, err = run(exe, "replay", log, "-o", replay_dir, "-q")
+    code, _, err = run(exe, "replay", log, "-o", replay_dir, "-q", *CONFIG)
     if code != 0:
         return err[-1] if err else f"exit {code}"
     with open(replay_dir / "estimates.csv", newline="") as f:
         rows = list(csv.DictReader(f))
-    truth = truth_at(read_truth(truth_path), [float(r["log_time_s"]) % DAY_S for r in rows])
+    truth_rows = read_truth(truth_path)
+    times_of_day = [float(r["log_time_s"]) % DAY_S for r in rows]
+    truth = truth_at(truth_rows, times_of_day)
+    true_positions = truth_positions_at(truth_rows, times_of_day)
     errors = {"meas": [], "nav": [], "smooth": []}
     inside = {"nav": 0, "smooth": 0}
     slow, window, under_way, start, window_start = [], [], 0, None, None
-    for r, true_heading in zip(rows, truth):
+    speeds = []
+    position = {"meas": [], "nav": [], "smooth": []}
+    for r, true_heading, true_position in zip(rows, truth, true_positions):
         t = float(r["t_s"])
         start = t if start is None else start
         if t - start < SETTLE_S or math.isnan(true_heading):
@@ -106,6 +141,11 @@ def heading_vs_truth(exe, log, truth_path, out):
         for k in inside:
             inside[k] += abs(e[k]) <= 1.959964 * float(r[f"sd_heading_{k}_deg"])
         under_way += float(r["speed_smooth_mps"]) > UNDER_WAY_MPS
+        speeds.append(float(r["speed_smooth_mps"]))
+        if not math.isnan(true_position[0]) and r["lat_meas_deg"]:
+            for k in position:
+                position[k].append(position_error(float(r[f"lat_{k}_deg"]),
+                                                  float(r[f"lon_{k}_deg"]), true_position))
         window_start = t if window_start is None else window_start
         window.append(e["meas"])
         if t - window_start >= SLOW_WINDOW_S:
@@ -115,7 +155,10 @@ def heading_vs_truth(exe, log, truth_path, out):
     if n == 0:
         return "no grid time inside the truth"
     raw = rms(errors["meas"])
-    result = {"raw": raw, "slow": rms(slow) / raw, "under_way": under_way / n}
+    result = {"raw": raw, "slow": rms(slow) / raw, "under_way": under_way / n,
+              "speed_median": statistics.median(speeds), "fixes": rms(position["meas"])}
+    for k in ("nav", "smooth"):
+        result[f"{k}_position"] = rms(position[k]) / result["fixes"]
     for k in ("nav", "smooth"):
         result[k] = rms(errors[k]) / raw
         result[f"{k}_max"] = max(abs(v) for v in errors[k])
@@ -128,17 +171,45 @@ def print_heading_table(rows):
           f"{SETTLE_S:.0f} s (defaults; forward / smoothed as ratios to the raw compass's RMS; "
           "max: the largest error; inside: truth inside the 95 % interval; slow alone: the "
           "compass's 10 s means' RMS over its RMS; under way: smoothed speed over "
-          f"{UNDER_WAY_MPS} m/s):\n")
+          f"{UNDER_WAY_MPS} m/s; U: the median smoothed speed through the water; position: the RMS "
+          "distance from the RTK truth, the raw fixes' (held on the grid) and forward / smoothed "
+          "as ratios to it):\n")
     print("| log | under way | raw compass [°] | forward / smoothed | max forward / smoothed [°] "
-          "| inside 95 % forward / smoothed | slow alone |")
-    print("|---|---|---|---|---|---|---|")
+          "| inside 95 % forward / smoothed | slow alone | U [m/s] | raw fixes [m] "
+          "| position forward / smoothed |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for name, h in rows:
         if isinstance(h, str):
-            print(f"| {name} | not measured: {h} | | | | | |")
+            print(f"| {name} | not measured: {h} | | | | | | | | |")
             continue
         print(f"| {name} | {h['under_way']:.0%} | {h['raw']:.2f} | {h['nav']:.2f} / "
               f"{h['smooth']:.2f} | {h['nav_max']:.1f} / {h['smooth_max']:.1f} "
-              f"| {h['nav_inside']:.2f} / {h['smooth_inside']:.2f} | {h['slow']:.2f} |")
+              f"| {h['nav_inside']:.2f} / {h['smooth_inside']:.2f} | {h['slow']:.2f} "
+              f"| {h['speed_median']:.2f} | {h['fixes']:.2f} "
+              f"| {h['nav_position']:.2f} / {h['smooth_position']:.2f} |")
+
+
+def rejections(exe, log, out):
+    """GPS and velocity rejections and resets of one replay with the defaults (summary.json)."""
+    replay_dir = out / f"{log.stem}_rejections"
+    code, _, err = run(exe, "replay", log, "-o", replay_dir, "-q", *CONFIG)
+    if code != 0:
+        return err[-1] if err else f"exit {code}"
+    with open(replay_dir / "summary.json") as f:
+        return json.load(f)["navigation"]["sensors"]
+
+
+def print_rejection_table(rows):
+    print("\nThe RTK logs as logged (defaults): fixes and ground-velocity vectors rejected by the "
+          "gate, and GPS resets:\n")
+    print("| log | GPS fused | GPS rejected | GPS resets | velocity rejected |")
+    print("|---|---|---|---|---|")
+    for name, r in rows:
+        if isinstance(r, str):
+            print(f"| {name} | not measured: {r} | | | |")
+            continue
+        print(f"| {name} | {r['gps']['fused']} | {r['gps']['rejected']} | {r['gps']['reset']} "
+              f"| {r['velocity']['rejected']} |")
 
 
 def fmt(v, digits=2):
@@ -156,7 +227,10 @@ def main():
     p.add_argument("--out", type=Path, help="keep the tuned configurations here")
     p.add_argument("--heading-only", action="store_true",
                    help="only the consumer copies' heading against the RTK truth")
+    p.add_argument("--config", type=Path, help="a configuration given to every command")
     a = p.parse_args()
+    if a.config:
+        CONFIG.extend(["-c", str(a.config)])
     if not a.realdata.is_dir():
         print(f"real_logs.py: {a.realdata} is absent: nothing to measure (skipped)")
         return 0
@@ -167,8 +241,12 @@ def main():
     headings = [(c.name, heading_vs_truth(a.jaia_aie, c, c.with_name(
         c.name.replace("_consumer.nmea", "_truth.csv")), out))
         for c in sorted((a.realdata / "rtk-usv").glob("*_consumer.nmea"))]
+    rtk = [(log.name, rejections(a.jaia_aie, log, out))
+           for log in sorted((a.realdata / "rtk-usv").glob("*.nmea"))
+           if not log.name.endswith("_consumer.nmea")]
     if a.heading_only:
         print_heading_table(headings)
+        print_rejection_table(rtk)
         return 0
     logs = sorted((a.realdata / "blueboat").glob("blueboat_*.csv"))
     logs += sorted(p for p in (a.realdata / "rtk-usv").glob("*.nmea"))
@@ -184,7 +262,8 @@ def main():
             reason = base
             continue
         tuned_config = out / f"{log.stem}_tuned.json"
-        code, stdout, err = run(a.jaia_aie, "tune", log, "-o", tuned_config, "--json", "-q")
+        code, stdout, err = run(a.jaia_aie, "tune", log, "-o", tuned_config, "--json", "-q",
+                                *CONFIG)
         tuned = withheld(a.jaia_aie, log, tuned_config) if code == 0 else (err[-1] if err else "")
         offset = "–"
         if code == 0:
@@ -216,6 +295,7 @@ def main():
               f"heading input against the rudder median {statistics.median(heading):.2f} "
               f"(min {min(heading):.2f}).")
     print_heading_table(headings)  # measured first, printed after the position table
+    print_rejection_table(rtk)
     return 0
 
 
