@@ -33,6 +33,8 @@ from pathlib import Path
 
 try:
     import jaia_aie
+
+    import navigation_floor  # its oracle (this folder; it needs the package too)
 except ImportError as error:  # said in main(), after the skip without ../shared
     jaia_aie, MISSING_PACKAGE = None, (
         f"{sys.argv[0]} needs the Python package jaia_aie ({error}): run it with "
@@ -106,10 +108,20 @@ def truth_positions_at(truth, times_of_day):
 
 
 def position_error(lat, lon, true):
-    """Horizontal distance [m] between (lat, lon) and the truth's, in the plane tangent at the
-    truth (the library's, as replay's tracks)."""
-    north, east = jaia_aie.TangentPlane(true[0], true[1]).forward(lat, lon)
-    return math.hypot(north, east)
+    """(north, east) [m] of (lat, lon) from the truth's, in the plane tangent at the truth (the
+    library's, as replay's tracks)."""
+    return jaia_aie.TangentPlane(true[0], true[1]).forward(lat, lon)
+
+
+def oracle_floor(fix_errors):
+    """The smoothed position error of navigation_floor.py's oracle on these fix errors: it is
+    given the true path's shape and the consumer copies' fix error model (the data set's README:
+    white 1.49 m + Gauss–Markov 1.5 m, 120 s per axis, the simulator's), so no filter of these
+    fixes can expect to do better; what is left is the run mean of the correlated error."""
+    oracle = navigation_floor.OffsetOracle()
+    for t, errors in fix_errors:
+        oracle.add(t, list(errors))
+    return math.hypot(*(x[0] for x in oracle.state)) if oracle.started else math.nan
 
 
 def heading_vs_truth(exe, log, truth_path, out):
@@ -129,6 +141,7 @@ def heading_vs_truth(exe, log, truth_path, out):
     slow, window, under_way, start, window_start = [], [], 0, None, None
     speeds = []
     position = {"meas": [], "nav": [], "smooth": []}
+    fix_errors = []
     for r, true_heading, true_position in zip(rows, truth, true_positions):
         t = float(r["t_s"])
         start = t if start is None else start
@@ -144,8 +157,11 @@ def heading_vs_truth(exe, log, truth_path, out):
         speeds.append(float(r["speed_smooth_mps"]))
         if not math.isnan(true_position[0]) and r["lat_meas_deg"]:
             for k in position:
-                position[k].append(position_error(float(r[f"lat_{k}_deg"]),
-                                                  float(r[f"lon_{k}_deg"]), true_position))
+                north, east = position_error(float(r[f"lat_{k}_deg"]), float(r[f"lon_{k}_deg"]),
+                                             true_position)
+                position[k].append(math.hypot(north, east))
+                if k == "meas":
+                    fix_errors.append((float(r["log_time_s"]), (north, east)))
         window_start = t if window_start is None else window_start
         window.append(e["meas"])
         if t - window_start >= SLOW_WINDOW_S:
@@ -159,6 +175,7 @@ def heading_vs_truth(exe, log, truth_path, out):
               "speed_median": statistics.median(speeds), "fixes": rms(position["meas"])}
     for k in ("nav", "smooth"):
         result[f"{k}_position"] = rms(position[k]) / result["fixes"]
+    result["oracle_position"] = oracle_floor(fix_errors) / result["fixes"]
     for k in ("nav", "smooth"):
         result[k] = rms(errors[k]) / raw
         result[f"{k}_max"] = max(abs(v) for v in errors[k])
@@ -172,21 +189,22 @@ def print_heading_table(rows):
           "max: the largest error; inside: truth inside the 95 % interval; slow alone: the "
           "compass's 10 s means' RMS over its RMS; under way: smoothed speed over "
           f"{UNDER_WAY_MPS} m/s; U: the median smoothed speed through the water; position: the RMS "
-          "distance from the RTK truth, the raw fixes' (held on the grid) and forward / smoothed "
-          "as ratios to it):\n")
+          "distance from the RTK truth, the raw fixes' (on the grid) and forward / smoothed as "
+          "ratios to it; oracle: navigation_floor.py's smoothed floor, the same ratio):\n")
     print("| log | under way | raw compass [°] | forward / smoothed | max forward / smoothed [°] "
           "| inside 95 % forward / smoothed | slow alone | U [m/s] | raw fixes [m] "
-          "| position forward / smoothed |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "| position forward / smoothed | oracle |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name, h in rows:
         if isinstance(h, str):
-            print(f"| {name} | not measured: {h} | | | | | | | | |")
+            print(f"| {name} | not measured: {h} | | | | | | | | | |")
             continue
         print(f"| {name} | {h['under_way']:.0%} | {h['raw']:.2f} | {h['nav']:.2f} / "
               f"{h['smooth']:.2f} | {h['nav_max']:.1f} / {h['smooth_max']:.1f} "
               f"| {h['nav_inside']:.2f} / {h['smooth_inside']:.2f} | {h['slow']:.2f} "
               f"| {h['speed_median']:.2f} | {h['fixes']:.2f} "
-              f"| {h['nav_position']:.2f} / {h['smooth_position']:.2f} |")
+              f"| {h['nav_position']:.2f} / {h['smooth_position']:.2f} "
+              f"| {h['oracle_position']:.2f} |")
 
 
 def rejections(exe, log, out):
