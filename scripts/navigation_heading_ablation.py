@@ -118,7 +118,11 @@ def analyse(jaia_aie_command, tmp, mission, seed, name, config, edit, lag):
     out["inside"] = {k: [consistency[k]["heading_inside_95_interval"],
                          consistency[k]["position_inside_95_ellipse"]] for k in ("nav", "smooth")}
     out["heading_nis"] = summary["navigation"]["sensors"]["heading"]["mean_nis"]
-    out["cog_nis"] = summary["navigation"]["sensors"]["cog"]["mean_nis"]
+    # COG alone, or inside the ground-velocity vector (the default fuses SOG and COG as one)
+    sensors = summary["navigation"]["sensors"]
+    out["cog_nis"] = sensors["cog"]["mean_nis"]
+    if out["cog_nis"] is None:
+        out["cog_nis"] = (sensors.get("velocity") or {}).get("mean_nis")
     if lag:
         out["lag"] = {}
         for shift_ms in (-100, -50, -20, -10, 0, 10, 20, 50, 100):
@@ -166,7 +170,7 @@ def main():
     print("| variant | mission | raw fast | nav total | nav slow | nav fast | nav fast steady | "
           "smooth total | smooth slow | smooth fast | nav / raw | smooth / raw | "
           "pos nav / raw | pos smooth / raw | heading in 95 % nav / smooth | "
-          "position in 95 % nav / smooth | compass NIS | COG NIS |")
+          "position in 95 % nav / smooth | compass NIS | COG (or velocity) NIS |")
     print("|" + "---|" * 18)
     for (name, mission), logs in results.items():
         def m(key, part):
