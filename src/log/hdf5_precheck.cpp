@@ -166,8 +166,9 @@ class GroupWalk {
         const std::size_t o = static_cast<std::size_t>(sb_.offset_size);
         const std::size_t need =
             type == 0x10 ? o + static_cast<std::size_t>(sb_.length_size) : 2 * o;
-        if ((type == 0x10 || type == 0x11) && data >= need &&
-            read(position + 8, message + 8, need)) {
+        // libhdf5 decodes these messages' fields whatever size the message declares (a
+        // continuation of declared size 0 is read from the bytes after it), so the walk does too.
+        if ((type == 0x10 || type == 0x11) && read(position + 8, message + 8, need)) {
           if (type == 0x10) {  // continuation: more messages elsewhere
             const std::int64_t more =
                 require(offset(message + 8), position + 8, "an object header's continuation");
@@ -311,6 +312,23 @@ void check_local_heaps(const std::string& path, std::int64_t superblock) {
       // The last NUL byte of the segment: names end there at the latest.
       std::vector<unsigned char> data(static_cast<std::size_t>(size));
       if (!read_at(file.get(), segment, data.data(), data.size())) continue;
+      // libhdf5 builds the free list a node at a time and never looks for a cycle: a list that
+      // loops allocates nodes until memory runs out. A list without one has at most a node per
+      // two lengths of the segment.
+      const auto length = static_cast<std::uint64_t>(sb.length_size);
+      std::uint64_t free_block = first_free, nodes = 0;
+      while (free_block != kNoFreeBlock && free_block < size && 2 * length <= size - free_block) {
+        if (++nodes > size / (2 * length))
+          throw InputError(path + ": byte " + std::to_string(at) +
+                           ": a damaged HDF5 file: the free list of the local heap of a group's "
+                           "link names (data at byte " +
+                           std::to_string(segment) + ") loops");
+        const std::uint64_t next = little_endian(data.data() + free_block, sb.length_size);
+        const std::uint64_t block_size =
+            little_endian(data.data() + free_block + length, sb.length_size);
+        if (next == 0 || block_size > size - free_block) break;  // libhdf5 refuses it there
+        free_block = next;
+      }
       std::size_t tail = data.size();
       while (tail > 0 && data[tail - 1] != 0) --tail;
       if (tail == data.size() || in_free_block(file.get(), sb, segment, size, first_free,

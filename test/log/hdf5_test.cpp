@@ -494,5 +494,65 @@ TEST(Hdf5Errors, AGroupAddressOutsideTheFileIsRefusedBeforeLibhdf5FollowsIt) {
   read_grid(good, default_config());  // the undamaged file reads
 }
 
+// Two more ways libhdf5 1.10 allocates what a damaged file declares (fuzz_hdf5): it decodes a
+// continuation message's address and length whatever size the message declares (0: from the
+// bytes after it) and allocates the length before it checks the address; and it builds a
+// group-name heap's free list without looking for a cycle, allocating a node per turn.
+TEST(Hdf5Errors, AShortContinuationAndALoopingFreeListAreRefusedBeforeLibhdf5Allocates) {
+  ScratchDir dir;
+  const SmallLog log;
+  const std::string good = write_h5(dir, "good.h5", [&](Writer& out) { log.write_tables(out); });
+  const std::string bytes = file_bytes(good);
+  auto put_u64 = [](std::string& to, std::size_t at, std::uint64_t v) {
+    for (int i = 0; i < 8; ++i)
+      to[at + static_cast<std::size_t>(i)] = static_cast<char>(v >> (8 * i));
+  };
+  auto u64 = [&](std::size_t at) {
+    std::uint64_t v = 0;
+    for (int i = 7; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(bytes[at + i]);
+    return v;
+  };
+  // A dataset's version-1 object header: version 1, a reserved 0, its message count, a
+  // reference count of 1, its size and 4 bytes of padding; its first message a dataspace
+  // (type 1, 24 bytes).
+  const std::string dataspace("\x01\x00\x18\x00", 4);
+  std::size_t header = std::string::npos;
+  for (std::size_t at = bytes.find(dataspace); at != std::string::npos;
+       at = bytes.find(dataspace, at + 1))
+    if (at >= 16 && bytes[at - 16] == '\x01' && bytes[at - 15] == '\0' &&
+        bytes.compare(at - 12, 4, std::string("\x01\x00\x00\x00", 4)) == 0) {
+      header = at - 16;
+      break;
+    }
+  ASSERT_NE(header, std::string::npos);
+  // That message made a continuation of declared size 0, the bytes after its header holding a
+  // 4 GB chunk beyond the end of the file.
+  std::string continuation = bytes;
+  continuation[header + 16] = '\x10';
+  continuation[header + 18] = '\0';
+  const std::uint64_t beyond = bytes.size() + 4096;
+  put_u64(continuation, header + 24, beyond);
+  put_u64(continuation, header + 32, std::uint64_t{1} << 32);
+  expect_error(dir.write("continuation.h5", continuation),
+               "continuation.h5: byte " + std::to_string(header + 24) +
+                   ": a damaged HDF5 file: an object header's continuation at address " +
+                   std::to_string(beyond) + ", outside the file (" + std::to_string(bytes.size()) +
+                   " bytes)");
+  // The last group-name heap with one free block whose "next" is itself.
+  const std::size_t heap = bytes.rfind("HEAP");
+  ASSERT_NE(heap, std::string::npos);
+  const std::uint64_t size = u64(heap + 8), segment = u64(heap + 24);
+  ASSERT_GE(size, 24u);
+  std::string looping = bytes;
+  put_u64(looping, heap + 16, 8);      // the first free block at offset 8
+  put_u64(looping, segment + 8, 8);    // its next: itself
+  put_u64(looping, segment + 16, 16);  // its size
+  expect_error(dir.write("looping.h5", looping),
+               "looping.h5: byte " + std::to_string(heap) +
+                   ": a damaged HDF5 file: the free list of the local heap of a group's link "
+                   "names (data at byte " +
+                   std::to_string(segment) + ") loops");
+}
+
 }  // namespace
 }  // namespace jaia_aie::test
