@@ -6,6 +6,7 @@ fail; without it and without a build the comparisons are skipped with the reason
 import json
 import os
 import pathlib
+import signal
 import subprocess
 
 import pandas as pd
@@ -29,6 +30,16 @@ def _find_cli():
         if os.access(candidate, os.X_OK):
             return str(candidate)
     return None
+
+
+@pytest.fixture
+def sigint_handled():
+    """Python's own SIGINT handler for the test. A process started with SIGINT ignored (a
+    background job of a non-interactive shell) has none, so a SIGINT would do nothing and
+    _thread.interrupt_main() neither: the Ctrl-C tests would fail without testing anything."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
 
 
 @pytest.fixture(scope="session")

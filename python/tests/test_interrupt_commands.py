@@ -37,6 +37,7 @@ def seconds_to_stop(delay_s, call):
     return time.monotonic() - sent[0]
 
 
+@pytest.mark.usefixtures("sigint_handled")
 def test_ctrl_c_stops_tune_promptly():
     assert seconds_to_stop(0.3, lambda: jaia_aie.tune(LOG, warnings=False)) <= PROMPT_S
     # The next call runs as usual: the request was for the stopped work only.
@@ -44,6 +45,7 @@ def test_ctrl_c_stops_tune_promptly():
     assert result["channels"]["surge"]["evaluations"] > 0
 
 
+@pytest.mark.usefixtures("sigint_handled")
 def test_ctrl_c_stops_batch_tune_promptly():
     pytest.importorskip("distributed")
     from jaia_aie import batch

@@ -18,6 +18,7 @@ def increments(n, seed=5):
     return 0.8 + 0.2 * np.random.default_rng(seed).standard_normal(n)
 
 
+@pytest.mark.usefixtures("sigint_handled")
 def test_ctrl_c_interrupts_a_long_run():
     aie = jaia_aie.AdaptiveInputEstimator(channel="surge")
     y = increments(LONG)
