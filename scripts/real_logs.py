@@ -22,6 +22,7 @@ built-in configuration plus FILE; tune starts from it). Prints Markdown. Exits 0
 Needs the Python package jaia_aie (the grid rule, the tangent plane and the angle difference):
 run it with build/python-venv/bin/python."""
 import argparse
+import bisect
 import csv
 import json
 import math
@@ -63,8 +64,10 @@ def withheld(exe, log, config=None):
 SETTLE_S = 30.0  # the issue's goals start after the first 30 s (the filter's start-up)
 SLOW_WINDOW_S = 10.0
 UNDER_WAY_MPS = 0.8  # the data set's README: under way above 0.8 m/s
+MIN_UNDER_WAY_STEPS = 110  # a minute of grid steps: fewer say nothing of the heading under way
 DAY_S = 86400.0
 TRUTH_MAX_GAP_S = 1.0  # the truth's 5 Hz samples are interpolated across at most this
+FIX_TIME_TOLERANCE_S = 1e-3  # a fix's row in navigation_samples.csv (times printed to 1 µs)
 
 
 def rms(values):
@@ -137,6 +140,7 @@ def heading_vs_truth(exe, log, truth_path, out):
     truth = truth_at(truth_rows, times_of_day)
     true_positions = truth_positions_at(truth_rows, times_of_day)
     errors = {"meas": [], "nav": [], "smooth": []}
+    errors_under_way = {k: [] for k in errors}
     inside = {"nav": 0, "smooth": 0}
     slow, window, under_way, start, window_start = [], [], 0, None, None
     speeds = []
@@ -153,7 +157,10 @@ def heading_vs_truth(exe, log, truth_path, out):
             errors[k].append(e[k])
         for k in inside:
             inside[k] += abs(e[k]) <= 1.959964 * float(r[f"sd_heading_{k}_deg"])
-        under_way += float(r["speed_smooth_mps"]) > UNDER_WAY_MPS
+        if float(r["speed_smooth_mps"]) > UNDER_WAY_MPS:
+            under_way += 1
+            for k in errors:
+                errors_under_way[k].append(e[k])
         speeds.append(float(r["speed_smooth_mps"]))
         if not math.isnan(true_position[0]) and r["lat_meas_deg"]:
             for k in position:
@@ -176,6 +183,11 @@ def heading_vs_truth(exe, log, truth_path, out):
     for k in ("nav", "smooth"):
         result[f"{k}_position"] = rms(position[k]) / result["fixes"]
     result["oracle_position"] = oracle_floor(fix_errors) / result["fixes"]
+    # The goal's own measure: under way only, against the raw compass over the same times.
+    enough = len(errors_under_way["meas"]) >= MIN_UNDER_WAY_STEPS
+    for k in ("nav", "smooth"):
+        result[f"{k}_under_way"] = (rms(errors_under_way[k]) / rms(errors_under_way["meas"])
+                                    if enough else None)
     for k in ("nav", "smooth"):
         result[k] = rms(errors[k]) / raw
         result[f"{k}_max"] = max(abs(v) for v in errors[k])
@@ -188,19 +200,21 @@ def print_heading_table(rows):
           f"{SETTLE_S:.0f} s (defaults; forward / smoothed as ratios to the raw compass's RMS; "
           "max: the largest error; inside: truth inside the 95 % interval; slow alone: the "
           "compass's 10 s means' RMS over its RMS; under way: smoothed speed over "
-          f"{UNDER_WAY_MPS} m/s; U: the median smoothed speed through the water; position: the RMS "
+          f"{UNDER_WAY_MPS} m/s, and the ratios over those times alone (– under a minute of "
+          "them); U: the median smoothed speed through the water; position: the RMS "
           "distance from the RTK truth, the raw fixes' (on the grid) and forward / smoothed as "
           "ratios to it; oracle: navigation_floor.py's smoothed floor, the same ratio):\n")
-    print("| log | under way | raw compass [°] | forward / smoothed | max forward / smoothed [°] "
-          "| inside 95 % forward / smoothed | slow alone | U [m/s] | raw fixes [m] "
-          "| position forward / smoothed | oracle |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| log | under way | raw compass [°] | forward / smoothed | under way: forward / smoothed "
+          "| max forward / smoothed [°] | inside 95 % forward / smoothed | slow alone | U [m/s] "
+          "| raw fixes [m] | position forward / smoothed | oracle |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for name, h in rows:
         if isinstance(h, str):
-            print(f"| {name} | not measured: {h} | | | | | | | | | |")
+            print(f"| {name} | not measured: {h} | | | | | | | | | | |")
             continue
         print(f"| {name} | {h['under_way']:.0%} | {h['raw']:.2f} | {h['nav']:.2f} / "
-              f"{h['smooth']:.2f} | {h['nav_max']:.1f} / {h['smooth_max']:.1f} "
+              f"{h['smooth']:.2f} | {fmt(h['nav_under_way'])} / {fmt(h['smooth_under_way'])} "
+              f"| {h['nav_max']:.1f} / {h['smooth_max']:.1f} "
               f"| {h['nav_inside']:.2f} / {h['smooth_inside']:.2f} | {h['slow']:.2f} "
               f"| {h['speed_median']:.2f} | {h['fixes']:.2f} "
               f"| {h['nav_position']:.2f} / {h['smooth_position']:.2f} "
@@ -208,26 +222,60 @@ def print_heading_table(rows):
 
 
 def rejections(exe, log, out):
-    """GPS and velocity rejections and resets of one replay with the defaults (summary.json)."""
+    """One replay of an RTK log with the defaults: its GPS and velocity rejections and resets
+    (summary.json), and the forward and smoothed tracks' RMS distance from the fixes at the
+    fixes' own times after the first 30 s (navigation_samples.csv against `jaia-aie convert`'s
+    fixes): the goal that an undegraded RTK run keeps its centimetres."""
     replay_dir = out / f"{log.stem}_rejections"
-    code, _, err = run(exe, "replay", log, "-o", replay_dir, "-q", *CONFIG)
+    code, _, err = run(exe, "replay", log, "--every-sample", "-o", replay_dir, "-q", *CONFIG)
+    if code != 0:
+        return err[-1] if err else f"exit {code}"
+    converted = out / f"{log.stem}_converted.csv"
+    code, _, err = run(exe, "convert", log, "-o", converted, "-q", *CONFIG)
     if code != 0:
         return err[-1] if err else f"exit {code}"
     with open(replay_dir / "summary.json") as f:
-        return json.load(f)["navigation"]["sensors"]
+        result = dict(json.load(f)["navigation"]["sensors"])
+    result["from_fixes"] = distance_from_fixes(replay_dir / "navigation_samples.csv", converted)
+    return result
+
+
+def distance_from_fixes(samples_path, converted_path):
+    """{"nav": m, "smooth": m}: RMS distance of each track from the fixes at their times."""
+    with open(samples_path, newline="") as f:
+        samples = list(csv.DictReader(f))
+    times = [float(r["log_time_s"]) for r in samples]
+    with open(converted_path, newline="") as f:
+        fixes = [(int(r["time_us"]) * 1e-6, float(r["lat_deg"]), float(r["lon_deg"]))
+                 for r in csv.DictReader(f) if r["lat_deg"] not in ("", "nan")]
+    distances = {"nav": [], "smooth": []}
+    for t, lat, lon in fixes:
+        if t - fixes[0][0] < SETTLE_S:
+            continue
+        i = bisect.bisect_right(times, t + FIX_TIME_TOLERANCE_S) - 1  # the last row at t
+        if i < 0 or abs(times[i] - t) > FIX_TIME_TOLERANCE_S:
+            continue
+        for k in distances:
+            north, east = position_error(float(samples[i][f"lat_{k}_deg"]),
+                                         float(samples[i][f"lon_{k}_deg"]), (lat, lon))
+            distances[k].append(math.hypot(north, east))
+    return {k: rms(v) for k, v in distances.items()}
 
 
 def print_rejection_table(rows):
     print("\nThe RTK logs as logged (defaults): fixes and ground-velocity vectors rejected by the "
-          "gate, and GPS resets:\n")
-    print("| log | GPS fused | GPS rejected | GPS resets | velocity rejected |")
-    print("|---|---|---|---|---|")
+          "gate, GPS resets, and the forward and smoothed tracks' RMS distance from the fixes at "
+          f"the fixes' times after the first {SETTLE_S:.0f} s:\n")
+    print("| log | GPS fused | GPS rejected | GPS resets | velocity rejected "
+          "| from the fixes: forward / smoothed [m] |")
+    print("|---|---|---|---|---|---|")
     for name, r in rows:
         if isinstance(r, str):
-            print(f"| {name} | not measured: {r} | | | |")
+            print(f"| {name} | not measured: {r} | | | | |")
             continue
+        d = r["from_fixes"]
         print(f"| {name} | {r['gps']['fused']} | {r['gps']['rejected']} | {r['gps']['reset']} "
-              f"| {r['velocity']['rejected']} |")
+              f"| {r['velocity']['rejected']} | {fmt(d['nav'], 3)} / {fmt(d['smooth'], 3)} |")
 
 
 def fmt(v, digits=2):
