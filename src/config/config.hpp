@@ -177,9 +177,9 @@ struct NavigationConfig {
   /// Doppler speed over ground (u-blox M8: 0.05 m/s); the course's σ is this over the speed.
   double sog_sd_mps = 0.05;
   /// A crab the filter does not estimate (course = heading + β, β white, σ this): the
-  /// ground-velocity vector's σ across the heading grows by σ_β U. 0: none (docs/navigation.md,
-  /// "The heading goals").
-  double crab_sd_deg = 0.0;
+  /// ground-velocity vector's σ across the heading grows by σ_β U. A few degrees: real hulls
+  /// crab with the waves and the steering (docs/navigation.md, "The heading goals").
+  double crab_sd_deg = 3.0;
   ProcessNoiseConfig process_noise;
   YawNoiseScheduleConfig yaw_noise_schedule;
 };

@@ -133,11 +133,10 @@ const Parameters<NavigationConfig>& navigation_config_parameters() {
        "the M8's SBAS CEP (2.0 m) is only 20 % below its autonomous 2.5 m. `gps_bias` (true, "
        "false): whether the GPS-bias states (below) apply to it: off, the fix is position + white "
        "noise of its σ (an RTK fix has no metre-level error drifting over minutes). On the RTK "
-       "USV's logs (quality 4, [formats.md](formats.md#nmea-0183)) with the heading made the "
-       "boat's (HDT + 68.4°), the smoothed track was 0.07–0.32 m from the fixes (RMS after 30 s; "
-       "5.4 m on 202412051751, which diverges) with the M8 budget for every fix, and is "
-       "0.006–0.080 m with these defaults, within 0.05 m on 5 of the 7 "
-       "([formats.md](formats.md#nmea-0183))"},
+       "USV's logs (quality 4, [formats.md](formats.md#nmea-0183)) the smoothed track was "
+       "0.07–0.32 m from the fixes (RMS after 30 s; 5.4 m on 202412051751, which diverged) with "
+       "the M8 budget for every fix, and is 0.007–0.037 m on all 7 as logged with these defaults "
+       "([evaluation.md](evaluation.md#real-logs))"},
       {"fix_sd_from_log", &NavigationConfig::fix_sd_from_log, kNoRule, "",
        "a fix's own σ (the log's `fix_sd_m` column: NMEA GST's √((σ_lat² + σ_lon²) / 2)) replaces "
        "its quality's `sd_m`; its quality still decides `use` and `gps_bias`"},
@@ -195,9 +194,11 @@ const Parameters<NavigationConfig>& navigation_config_parameters() {
        "the filter's 0.5 m/s minimum course speed)"},
       {"crab_sd_deg", &NavigationConfig::crab_sd_deg, rule::range(0.0, 90.0), "deg",
        "1σ of a crab the filter does not estimate (course = heading + β, β white): the "
-       "ground-velocity vector's σ across the heading grows by σ_β U, nothing at a drift. 0: none. "
-       "3 took the forward heading on the two RTK USV runs under way from 1.06–1.16× to "
-       "0.94–1.03× the raw compass's error but cost the simulator's smoothed position 5–6 % "
+       "ground-velocity vector's σ across the heading grows by σ_β U, nothing at a drift. 0: none "
+       "(the filter before 2026-12-24). 3°, the few degrees by which a real hull's crab moves with "
+       "the waves and the steering: under way on the RTK USV's consumer copies the forward heading "
+       "went from 1.22–1.24× to 0.90–1.02× the raw compass's error; on the simulator, whose hull "
+       "hardly crabs, the heading and speed improved and the position lost 1–2 % "
        "(docs/navigation.md, \"The heading goals (issue 25), measured\")"},
       {"process_noise.speed",
        nested<&NavigationConfig::process_noise, &ProcessNoiseConfig::speed>(), rule::non_negative(),

@@ -130,8 +130,9 @@ std::vector<Filter::Record> forward_records(const Config& config, const CircleLo
         ++next;
         const double course = cog->cog_deg * kRadiansPerDegree;
         const double sd = config.navigation.sog_sd_mps;
+        const double crab = config.navigation.crab_sd_deg * kRadiansPerDegree;
         filter.fuse_ground_velocity(sog->sog_mps * std::cos(course),
-                                    sog->sog_mps * std::sin(course), sd * sd);
+                                    sog->sog_mps * std::sin(course), sd * sd, crab * crab);
         continue;
       }
       fuse_sample(filter, config.navigation, plane, sample);
@@ -294,8 +295,9 @@ std::vector<NavigationUpdates> reference_updates(const Config& config, const Cir
         const long long before = used(kSensorVelocity);
         const double course = cog->cog_deg * kRadiansPerDegree;
         const double sd = config.navigation.sog_sd_mps;
+        const double crab = config.navigation.crab_sd_deg * kRadiansPerDegree;
         filter.fuse_ground_velocity(sog->sog_mps * std::cos(course),
-                                    sog->sog_mps * std::sin(course), sd * sd);
+                                    sog->sog_mps * std::sin(course), sd * sd, crab * crab);
         capture(kSensorVelocity, before, 1.0, kChiSquare999TwoDof);
         continue;
       }

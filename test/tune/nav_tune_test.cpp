@@ -63,8 +63,10 @@ double reference_log_likelihood(const Config& config, const NavigationSeries& se
         const double course = cog->cog_deg * kRadiansPerDegree;
         const auto& c = f.counts(kSensorVelocity);
         const long long formed = c.fused + c.rejected;
+        const double crab = n.crab_sd_deg * kRadiansPerDegree;
         (void)f.fuse_ground_velocity(sog->sog_mps * std::cos(course),
-                                     sog->sog_mps * std::sin(course), n.sog_sd_mps * n.sog_sd_mps);
+                                     sog->sog_mps * std::sin(course), n.sog_sd_mps * n.sog_sd_mps,
+                                     crab * crab);
         if (c.fused + c.rejected == formed) continue;
         sum += density(f.innovation(kSensorVelocity), f.innovation_covariance(kSensorVelocity), 2,
                        f.settings().velocity.threshold);
