@@ -8,8 +8,11 @@ echo "==> Building jaia-aie in $build"
 jaia_configure "$build" "${JAIA_RELEASE_ARGS[@]}"
 jaia_build "$build" --target jaia-aie
 
-log="$JAIA_ROOT/data/lake_turns.csv"
-out="$JAIA_ROOT/out/lake_turns"
+# Paths relative to the repository's root: summary.json and the report show them as given, the
+# same on every checkout (docs/images/report.png is this report).
+cd "$JAIA_ROOT"
+log=data/lake_turns.csv
+out=out/lake_turns
 echo "==> Replaying $log"
 "$build/apps/jaia-aie" replay "$log" -o "$out" --trace
 echo
@@ -48,6 +51,6 @@ ls "$out"/*.png >/dev/null 2>&1 && echo "  *.png           figures"
 if [ -n "$report" ]; then
   echo "  report.html     the interactive report: open it in a browser (works offline)"
   echo
-  echo "Report: $report"
+  echo "Report: $JAIA_ROOT/$report"
 fi
 exit 0

@@ -227,7 +227,7 @@ def render(replay: Replay) -> str:
     return (f"<!DOCTYPE html><html lang=en><head><meta charset=utf-8>"
             f"<title>jaia-aie report: {esc(name)}</title>{resources}<style>{STYLE}</style>"
             f"</head><body><h1>jaia-aie report: {esc(name)}</h1>"
-            f"<p class=note>Replay outputs in {esc(replay.directory.resolve())}; "
+            f"<p class=note>Replay outputs in {esc(replay.directory)}; "
             f"docs/outputs.md explains every column. Plots are thinned for display (each "
             f"bucket keeps its extremes); the files hold every number. A section is drawn when "
             f"it comes into view.</p>"

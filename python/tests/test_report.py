@@ -117,6 +117,21 @@ def test_status_runs_merge_consecutive_steps():
     assert runs[15] == [(4.5, 5.0)] and runs[0] == [(2.5, 3.0)]
 
 
+def test_paths_as_given(cli, tmp_path, monkeypatch):
+    """scripts/demo.sh's commands, from a copy of the repository's layout: the page shows the
+    log and the output directory as given (relative), not where this checkout happens to be
+    (docs/images/report.png is that page)."""
+    (tmp_path / "data").mkdir()
+    shutil.copy(DATA / "lake_turns.csv", tmp_path / "data")
+    monkeypatch.chdir(tmp_path)
+    cli("replay", "data/lake_turns.csv", "-o", "out/lake_turns", "-q")
+    cli("report", "out/lake_turns", "-q")
+    page = (tmp_path / "out" / "lake_turns" / "report.html").read_text(encoding="utf-8")
+    assert "<p class=note>Replay outputs in out/lake_turns; " in page
+    assert "<th>file</th><td>data/lake_turns.csv</td>" in page
+    assert str(tmp_path) not in page
+
+
 def test_robust_to_absent_and_extra_columns(lake, tmp_path):
     """A replay without the navigation columns, with a column nobody knows and with per-update
     NIS columns without their innovations still gives a page, drawing what is there."""

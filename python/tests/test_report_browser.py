@@ -7,6 +7,7 @@ happened); screenshots are
 written for a person to look at ($JAIA_AIE_SCREENSHOT_DIR, default build/report-screenshots).
 
 Without chromium the test skips, except in CI ($CI set), where scripts/common.sh installs it."""
+import importlib.util
 import os
 import pathlib
 import sys
@@ -16,7 +17,12 @@ import pytest
 
 from conftest import DATA, ROOT
 
-CHROMIUM, CHROMEDRIVER = "/usr/bin/chromium", "/usr/bin/chromedriver"
+# The browser's set-up is scripts/report_screenshot.py's (the README's screenshot), its one home.
+_spec = importlib.util.spec_from_file_location("report_screenshot",
+                                               ROOT / "scripts" / "report_screenshot.py")
+_screenshot = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(_screenshot)
+CHROMIUM, CHROMEDRIVER = _screenshot.CHROMIUM, _screenshot.CHROMEDRIVER
 #: Slack for a loaded machine (2 cores shared by the whole CI): a page that takes longer is
 #: broken, not slow. docs/report.md gives the times measured on a quiet one.
 RENDER_TIMEOUT_S = 60
@@ -35,17 +41,8 @@ def _need_browser():
 def browser():
     _need_browser()
     pytest.importorskip("bokeh")
-    webdriver = pytest.importorskip("selenium.webdriver")
-    from selenium.webdriver.chrome.options import Options
-    from selenium.webdriver.chrome.service import Service
-
-    options = Options()
-    options.binary_location = CHROMIUM
-    for argument in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-                     "--window-size=1400,1000", "--hide-scrollbars"):
-        options.add_argument(argument)
-    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
+    pytest.importorskip("selenium.webdriver")
+    driver = _screenshot.chromium()
     yield driver
     driver.quit()
 
