@@ -1,4 +1,8 @@
-"""Type stubs of the extension module jaia_aie._core (python/src/*.cpp)."""
+"""Type stubs of the extension module jaia_aie._core (python/src/*.cpp).
+
+The defaults written here are copies for editors and type checkers: the bindings are their home
+(preset's step_s = 0.546 is include/jaia_aie/grid_defaults.hpp's kDefaultStepS), and
+python/tests/test_stubs.py checks each against the default the extension binds."""
 import os
 from typing import Any, Dict, List, Optional, Tuple, Union, overload
 
