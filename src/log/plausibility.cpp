@@ -7,12 +7,11 @@
 #include "common/errors.hpp"
 #include "common/number_format.hpp"
 #include "jaia_aie/angles.hpp"
+#include "jaia_aie/tangent_plane.hpp"
 
 namespace jaia_aie::log {
 
 namespace {
-
-constexpr double kEarthRadiusM = 6371000.0;  // the local plane's scale: ample for a check
 
 // The time check: decided on the first fixes' steps (the GPS rate is the figure a unit mistake
 // moves furthest from anything real: no receiver gives 200 fixes a second, or one a minute in
@@ -92,24 +91,25 @@ void PlausibilityChecks::add_row(double t, const std::array<double, kFieldCount>
   if (!time_checked_ && steps_.size() >= kTimeStepsChecked) check_time_steps(line);
   if (!have_origin_) {
     have_origin_ = true;
-    lat0_ = value[kLat];
-    lon0_ = value[kLon];
-    cos_lat0_ = std::cos(lat0_ * kPi<double> / 180.0);
+    plane_ = TangentPlane(value[kLat], value[kLon]);
   }
   check_meridian_turn(value[kLat], value[kLon], line);
-  const double north = (value[kLat] - lat0_) * kPi<double> / 180.0 * kEarthRadiusM;
-  const double east =
-      angle_difference_deg(value[kLon], lon0_) * kPi<double> / 180.0 * kEarthRadiusM * cos_lat0_;
+  double north = 0.0, east = 0.0;
+  plane_.forward(value[kLat], value[kLon], north, east);
   add_fix(t, north, east);
 }
 
 // The angle between this fix's north and the first fix's, seen in the plane tangent at the first
-// fix: local north (-sinφ cosλ, -sinφ sinλ, cosφ) on the origin's east and north axes.
+// fix: local north (-sinφ cosλ, -sinφ sinλ, cosφ) on the origin's east and north axes. Its own
+// formula, not the plane's: an angle between two directions, which geodetic latitude gives on
+// the ellipsoid as on a sphere (no radius enters), where the plane maps positions.
 void PlausibilityChecks::check_meridian_turn(double lat_deg, double lon_deg, std::int64_t line) {
-  const double phi = lat_deg * kPi<double> / 180.0, phi0 = lat0_ * kPi<double> / 180.0;
-  const double dlon = wrap_180(lon_deg - lon0_) * kPi<double> / 180.0;
+  const double lat0 = plane_.origin_lat_deg(), lon0 = plane_.origin_lon_deg();
+  const double phi = lat_deg * kPi<double> / 180.0, phi0 = lat0 * kPi<double> / 180.0;
+  const double dlon = wrap_180(lon_deg - lon0) * kPi<double> / 180.0;
   const double east = -std::sin(phi) * std::sin(dlon);
-  const double north = std::sin(phi) * std::sin(phi0) * std::cos(dlon) + std::cos(phi) * cos_lat0_;
+  const double north =
+      std::sin(phi) * std::sin(phi0) * std::cos(dlon) + std::cos(phi) * std::cos(phi0);
   const double turn_deg = std::atan2(east, north) * 180.0 / kPi<double>;
   if (std::fabs(turn_deg) <= kMaxMeridianTurnDeg) return;
   // The first fix beyond the limit is the one named: its turn is the limit, just.
@@ -117,8 +117,8 @@ void PlausibilityChecks::check_meridian_turn(double lat_deg, double lon_deg, std
       file_, line, 0,
       "a fix at latitude " + shortest(lat_deg) + ", longitude " + shortest(lon_deg) +
           ", whose north is turned by more than " + figure(kMaxMeridianTurnDeg) +
-          " deg from the first fix's (latitude " + shortest(lat0_) + ", longitude " +
-          shortest(lon0_) +
+          " deg from the first fix's (latitude " + shortest(lat0) + ", longitude " +
+          shortest(lon0) +
           "): near a pole the meridians converge, so headings and courses over ground, each "
           "measured from its own place's north, no longer fit the one north of the navigation "
           "plane; jaia-aie does not replay tracks this close to a pole (a shorter piece of the "

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "jaia_aie/tangent_plane.hpp"
 #include "log/schema.hpp"
 
 namespace jaia_aie::log {
@@ -48,9 +49,10 @@ class PlausibilityChecks {
   bool time_checked_ = false;
   double last_t_ = 0.0;
   bool have_t_ = false;
-  // The local plane (equirectangular about the first fix: ample for metres-scale stretches).
+  // The navigation filter's plane, tangent at the first fix: the stretches are measured as the
+  // filter will see them.
   bool have_origin_ = false;
-  double lat0_ = 0.0, lon0_ = 0.0, cos_lat0_ = 1.0;
+  TangentPlane plane_;
   // Heading: range, and agreement with the track's course as degrees or as radians.
   std::int64_t headings_ = 0;
   double heading_min_ = 0.0, heading_max_ = 0.0, last_heading_ = 0.0;

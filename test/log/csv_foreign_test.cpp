@@ -350,6 +350,27 @@ TEST(Plausibility, HeadingInRadiansIsRefused) {
   EXPECT_NE(message.find("\"units\": {\"heading_deg\": \"rad\"}"), std::string::npos) << message;
 }
 
+// The stretches of track are measured in the navigation filter's plane (WGS-84), not on a
+// sphere: due south along the equator's meridian, fixes 0.999 m apart there, a stretch of >= 5 m
+// takes 6 fixes' steps (5 are 4.995 m; the fixes, written to 1e-12°, and the plane, within a
+// millimetre of GeographicLib's 300 m out, are far finer than that 5 mm). On a 6371 km sphere
+// 5 steps were 5.023 m (the meridian's radius of curvature at the equator is 6335 km): 59 of 299
+// steps' stretches instead of 49. The heading, π rad, is the course as radians only.
+TEST(Plausibility, StretchesAreMeasuredInTheNavigationPlane) {
+  std::string log = "time_s,lat_deg,lon_deg,heading_deg\n";
+  for (int i = 0; i < 600; ++i) {
+    const auto [lat, lon] = geodetic(0.0015, 10.0, -0.999 * (i / 2), 0.0);
+    log += fixed(0.1 * i, 3) + "," +
+           (i % 2 == 0 ? fixed(lat) + "," + fixed(lon) : std::string(",")) + "," +
+           fixed(kPi<double>, 9) + "\n";
+  }
+  ScratchDir dir;
+  const std::string message = read_error(dir.write("south.csv", log));
+  EXPECT_NE(message.find("agrees with them as radians on 49 of 49 stretches of 5 m"),
+            std::string::npos)
+      << message;
+}
+
 TEST(Plausibility, SogInKnotsWarns) {
   ScratchDir dir;
   Layout knots;
