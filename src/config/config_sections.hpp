@@ -49,6 +49,16 @@ nlohmann::json aie_json(const ChannelConfig& c);
 
 /// The navigation block's parameters, one declaration each (navigation_parameters.cpp).
 const config_parameters::Parameters<NavigationConfig>& navigation_config_parameters();
+/// The declared key, under "navigation", of a field ("gps_sd_m") or of a group's field
+/// ("process_noise.speed"): for output that names the configuration's keys.
+template <class T>
+std::string navigation_key(T NavigationConfig::*member) {
+  return config_parameters::key_of(navigation_config_parameters(), member);
+}
+template <class Group, class T>
+std::string navigation_key(Group NavigationConfig::*group, T Group::*member) {
+  return config_parameters::key_of(navigation_config_parameters(), group, member);
+}
 void parse_navigation(const JsonObject& node, NavigationConfig& n);
 nlohmann::json navigation_json(const NavigationConfig& n);
 

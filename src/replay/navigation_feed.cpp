@@ -1,8 +1,10 @@
 #include "replay/navigation_feed.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "config/config_sections.hpp"
 #include "jaia_aie/angles.hpp"
 
 namespace jaia_aie {
@@ -40,22 +42,40 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   return s;
 }
 
+namespace {
+
+/// Sets `value` at the declared `key` of the navigation block, nested as the configuration nests
+/// it ("process_noise.speed": {"process_noise": {"speed": value}}).
+void put_at_key(nlohmann::json& out, const std::string& key, nlohmann::json value) {
+  std::string pointer = "/" + key;
+  std::replace(pointer.begin(), pointer.end(), '.', '/');
+  out[nlohmann::json::json_pointer(pointer)] = std::move(value);
+}
+
+}  // namespace
+
 nlohmann::json navigation_noise_json(const NavigationConfig& config,
                                      const NavigationSettings<double>& s) {
-  return {{"gps_sd_m", fix_sd_m(config)},
-          {"heading_sd_deg", compass_sd_deg(config)},
-          {"sog_sd_mps", config.sog_sd_mps},
-          {"process_noise",
-           {{"speed", s.speed.process_noise},
-            {"yaw", s.yaw.process_noise},
-            {"heading", s.heading_noise},
-            {"current", s.current_noise},
-            {"sway", s.sway_noise}}},
-          {"yaw_noise_schedule",
-           {{"enabled", s.yaw_noise_schedule.enabled},
-            {"quiet_noise", s.yaw_noise_schedule.quiet_noise},
-            {"full_noise", s.yaw_noise_schedule.full_noise},
-            {"full_command_pct", s.yaw_noise_schedule.full_command}}}};
+  using config_sections::navigation_key;
+  using N = NavigationConfig;
+  using Q = ProcessNoiseConfig;
+  using Y = YawNoiseScheduleConfig;
+  nlohmann::json out = nlohmann::json::object();
+  put_at_key(out, navigation_key(&N::gps_sd_m), fix_sd_m(config));
+  put_at_key(out, navigation_key(&N::heading_sd_deg), compass_sd_deg(config));
+  put_at_key(out, navigation_key(&N::sog_sd_mps), config.sog_sd_mps);
+  put_at_key(out, navigation_key(&N::process_noise, &Q::speed), s.speed.process_noise);
+  put_at_key(out, navigation_key(&N::process_noise, &Q::yaw), s.yaw.process_noise);
+  put_at_key(out, navigation_key(&N::process_noise, &Q::heading), s.heading_noise);
+  put_at_key(out, navigation_key(&N::process_noise, &Q::current), s.current_noise);
+  put_at_key(out, navigation_key(&N::process_noise, &Q::sway), s.sway_noise);
+  const YawNoiseSchedule<double>& schedule = s.yaw_noise_schedule;
+  put_at_key(out, navigation_key(&N::yaw_noise_schedule, &Y::enabled), schedule.enabled);
+  put_at_key(out, navigation_key(&N::yaw_noise_schedule, &Y::quiet_noise), schedule.quiet_noise);
+  put_at_key(out, navigation_key(&N::yaw_noise_schedule, &Y::full_noise), schedule.full_noise);
+  put_at_key(out, navigation_key(&N::yaw_noise_schedule, &Y::full_command_pct),
+             schedule.full_command);
+  return out;
 }
 
 double navigation_input(InputSource source, const StepEstimates::Channel& channel) {

@@ -24,8 +24,8 @@ namespace jaia_aie {
 NavigationSettings<double> navigation_settings(const Config& config);
 
 /// The sensor σs and process noise a navigation filter of `settings` runs with under `config`,
-/// the configuration's nulls resolved: summary.json's `navigation.noise` and `tune`'s chosen
-/// values.
+/// the configuration's nulls resolved, each under its declared key (navigation_parameters.cpp):
+/// summary.json's `navigation.noise` and `tune`'s chosen values.
 nlohmann::json navigation_noise_json(const NavigationConfig& config,
                                      const NavigationSettings<double>& settings);
 

@@ -17,14 +17,12 @@ NavigationSettings<double> settings_of(const Config& c) { return navigation_sett
 /// "navigation.KEY" of a field, its key declared once (config/navigation_parameters.cpp).
 template <class T>
 std::string key(T NavigationConfig::*member) {
-  return std::string("navigation.") +
-         config_parameters::key_of(config_sections::navigation_config_parameters(), member);
+  return "navigation." + config_sections::navigation_key(member);
 }
 /// "navigation.GROUP.KEY" of a field of a group (navigation.process_noise.speed).
 template <class Group, class T>
 std::string key(Group NavigationConfig::*group, T Group::*member) {
-  return std::string("navigation.") +
-         config_parameters::key_of(config_sections::navigation_config_parameters(), group, member);
+  return "navigation." + config_sections::navigation_key(group, member);
 }
 
 }  // namespace

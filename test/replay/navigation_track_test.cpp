@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -264,6 +265,35 @@ TEST(Replay, NavigationColumnsSummaryAndTracks) {
     for (const char* e : {"nav", "smooth"})
       EXPECT_TRUE(truth["rmse"][metric][e].is_number()) << metric << " " << e;
   EXPECT_TRUE(truth["consistency"]["smooth"]["position_inside_95_ellipse"].is_number());
+}
+
+// summary.json's navigation.noise (and tune's "chosen", the same JSON) names the configuration's
+// own keys: its values, each changed to one no other leaf has (flags flipped) and set under its
+// key in a configuration, are shown again each under its key. The parser refuses a key it does
+// not know, so a key spelled apart from its declaration fails here, and a value shown under
+// another member's key too.
+TEST(Config, NavigationNoiseJsonNamesTheDeclaredKeys) {
+  const Config defaults = parse_config(nlohmann::json::object(), "defaults.json");
+  const nlohmann::json shown =
+      navigation_noise_json(defaults.navigation, navigation_settings(defaults));
+  nlohmann::json changed = shown.flatten();  // {"/process_noise/speed": value, ...}
+  ASSERT_EQ(changed.size(), 12u) << shown;
+  std::vector<double> numbers;
+  double factor = 1.0;
+  for (auto& leaf : changed.items()) {
+    if (leaf.value().is_boolean()) {
+      leaf.value() = !leaf.value().get<bool>();
+    } else {
+      factor += 0.1;
+      leaf.value() = (leaf.value().get<double>() + 0.01) * factor;
+      numbers.push_back(leaf.value().get<double>());
+    }
+  }
+  std::sort(numbers.begin(), numbers.end());
+  ASSERT_EQ(std::adjacent_find(numbers.begin(), numbers.end()), numbers.end()) << changed;
+  const nlohmann::json expected = changed.unflatten();
+  const Config config = parse_config({{"navigation", expected}}, "changed.json");
+  EXPECT_EQ(navigation_noise_json(config.navigation, navigation_settings(config)), expected);
 }
 
 TEST(Config, NavigationInputSourceKeys) {
