@@ -64,6 +64,7 @@ nlohmann::json navigation_noise_json(const NavigationConfig& config,
   put_at_key(out, navigation_key(&N::gps_sd_m), fix_sd_m(config));
   put_at_key(out, navigation_key(&N::heading_sd_deg), compass_sd_deg(config));
   put_at_key(out, navigation_key(&N::sog_sd_mps), config.sog_sd_mps);
+  put_at_key(out, navigation_key(&N::crab_sd_deg), config.crab_sd_deg);
   put_at_key(out, navigation_key(&N::process_noise, &Q::speed), s.speed.process_noise);
   put_at_key(out, navigation_key(&N::process_noise, &Q::yaw), s.yaw.process_noise);
   put_at_key(out, navigation_key(&N::process_noise, &Q::heading), s.heading_noise);
