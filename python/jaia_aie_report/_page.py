@@ -90,7 +90,7 @@ def _provenance(summary: Dict) -> List:
     for channel, source in (navigation.get("input_source") or {}).items():
         rows.append((f"navigation input ({channel})", esc(source)))
     noise = navigation.get("noise") or {}
-    for key in ("gps_sd_m", "heading_sd_deg", "sog_sd_mps"):
+    for key in ("gps_sd_m", "heading_sd_deg", "sog_sd_mps", "crab_sd_deg"):
         if key in noise:
             rows.append((f"navigation {key}", number(noise[key])))
     return rows

@@ -87,6 +87,9 @@ def test_replay_report_is_one_offline_page(lake):
     summary = json.loads((lake / "summary.json").read_text())
     assert str(summary["input"]["fixes"]) in page and "RMS error against truth" in page
     assert f"{chi_square_quantile(0.999, 2):.4g}" in page  # the GPS gate, 13.82
+    # The configuration's sensor noises as the filter ran with them, the crab's σ among them.
+    for key in ("gps_sd_m", "heading_sd_deg", "sog_sd_mps", "crab_sd_deg"):
+        assert f"navigation {key}" in page, key
     assert "truth" in page and "logged throttle_pct" in page  # read from the log
 
 
