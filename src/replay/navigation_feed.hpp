@@ -23,6 +23,18 @@ namespace jaia_aie {
 /// `tune` build them.
 NavigationSettings<double> navigation_settings(const Config& config);
 
+/// The gates are 99.9 % quantiles: a consistent filter rejects 0.1 % of its innovations, a
+/// receiver's outliers add a few tenths of a percent (the simulator's 0.2 %). Ten times the
+/// gate's share, and at least 10 rejections (a short log's few), is a model that does not fit:
+/// replay warns (navigation_report.cpp) and `tune` does not choose settings that do it
+/// (nav_tuner.cpp).
+inline constexpr double kRejectedShareHigh = 0.01;
+inline constexpr long long kRejectedCountHigh = 10;
+inline bool too_many_rejections(long long rejected, long long tested) {
+  return rejected >= kRejectedCountHigh &&
+         static_cast<double>(rejected) > kRejectedShareHigh * static_cast<double>(tested);
+}
+
 /// The sensor σs and process noise a navigation filter of `settings` runs with under `config`,
 /// the configuration's nulls resolved, each under its declared key (navigation_parameters.cpp):
 /// summary.json's `navigation.noise` and `tune`'s chosen values.

@@ -71,11 +71,6 @@ namespace {
 /// independent values than samples: the bounds are the 0.1 % and 99.9 % quantiles of
 /// χ²(10)/10, the mean of 10 independent values per degree of freedom.
 constexpr double kMeanNisLow = 0.148, kMeanNisHigh = 2.96;
-/// The gates are 99.9 % quantiles: a consistent filter rejects 0.1 % of its innovations, a
-/// receiver's outliers add a few tenths of a percent (the simulator's 0.2 %). Ten times the
-/// gate's share, and at least 10 rejections (a short log's few), is a model that does not fit.
-constexpr double kRejectedShareHigh = 0.01;
-constexpr long long kRejectedCountHigh = 10;
 constexpr int kSensorDegreesOfFreedom[kNavigationSensors] = {2, 1, 1, 1, 2};
 
 }  // namespace
@@ -94,8 +89,7 @@ std::vector<std::string> NavigationTrack::warnings() const {
   for (int i = 0; i < kNavigationSensors; ++i) {
     const NavigationSensorCounts& counts = filter_.counts(static_cast<NavigationSensor>(i));
     const long long tested = counts.fused + counts.rejected;
-    if (counts.rejected >= kRejectedCountHigh &&
-        static_cast<double>(counts.rejected) > kRejectedShareHigh * static_cast<double>(tested)) {
+    if (too_many_rejections(counts.rejected, tested)) {
       std::snprintf(line, sizeof line,
                     "navigation %s: %lld of %lld updates rejected by the gate (%.1f %%, over "
                     "%.0f %%): the filter's model or noise does not fit this log",

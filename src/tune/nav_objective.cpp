@@ -129,6 +129,7 @@ class NavigationPass {
     const double log_det =
         m == 2 ? std::log(S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0)) : std::log(S(0, 0));
     add_inside(sensor, m, accepted ? filter_.nis(sensor) : kRejected);
+    if (!accepted) ++score_.rejected[static_cast<std::size_t>(sensor)];
     add(sensor,
         gated_log_density(m, log_det, filter_.nis(sensor), gate_of(filter_, sensor).threshold));
   }

@@ -49,6 +49,8 @@ struct NavigationScore {
   /// Per slot, the terms inside their predicted 95 % region (NIS <= the χ² quantile of its
   /// dimension: 3.841, or 5.991 for a fix); a rejected innovation is outside.
   std::array<std::int64_t, kSlots> inside{};
+  /// Per sensor, the scored innovations its gate rejected (never a withheld fix).
+  std::array<std::int64_t, kSlots> rejected{};
   bool diverged = false;
   /// inside over terms for `slot` (1 when it has none).
   double coverage(int slot) const;

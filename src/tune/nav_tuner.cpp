@@ -60,6 +60,25 @@ const std::vector<NavigationParameter>& navigation_parameters() {
   return parameters;
 }
 
+double navigation_shortfall(const NavigationScore& score, const NavigationScore& base) {
+  double missing = 0.0;
+  for (int slot = 0; slot <= NavigationScore::kWithheld; ++slot)
+    missing += std::max(
+        0.0, std::min(kRequiredWithheldCoverage, base.coverage(slot)) - score.coverage(slot));
+  // Gate rejections replay would warn about (too_many_rejections), beyond the base's own share:
+  // inside the 90 % coverage a choice could still have 1 in 15 compass readings rejected.
+  for (int slot = 0; slot < NavigationScore::kWithheld; ++slot) {
+    const auto i = static_cast<std::size_t>(slot);
+    if (!too_many_rejections(score.rejected[i], score.terms[i])) continue;
+    const auto share = [&](const NavigationScore& s) {
+      return s.terms[i] > 0 ? static_cast<double>(s.rejected[i]) / static_cast<double>(s.terms[i])
+                            : 0.0;
+    };
+    missing += std::max(0.0, share(score) - std::max(kRejectedShareHigh, share(base)));
+  }
+  return missing;
+}
+
 ParameterSpace navigation_space(const Config& config) {
   Config derived = config;  // the library's default for the configured input source
   derived.navigation.process_noise.yaw.reset();
@@ -109,20 +128,8 @@ void set_coordinates(const std::vector<double>& x, Config& c) {
 /// more than any gain in log-likelihood the search has found on a log).
 constexpr double kCoveragePenalty = 50.0;
 
-/// A choice must keep this share of the withheld fixes inside their 95 % regions (or the base's
-/// share, when the base itself is below it) and score them no worse than the base does.
-/// The same for every sensor's innovations: an overconfident state (speed, heading) shows as
-/// innovations outside their predicted intervals even where the withheld fixes do not see it.
-double shortfall(const NavigationScore& score, const NavigationScore& base) {
-  double missing = 0.0;
-  for (int slot = 0; slot <= NavigationScore::kWithheld; ++slot)
-    missing += std::max(
-        0.0, std::min(kRequiredWithheldCoverage, base.coverage(slot)) - score.coverage(slot));
-  return missing;
-}
-
 bool calibrated(const NavigationScore& tuned, const NavigationScore& base) {
-  return !tuned.diverged && shortfall(tuned, base) == 0.0 &&
+  return !tuned.diverged && navigation_shortfall(tuned, base) == 0.0 &&
          withheld_mean(tuned) >= withheld_mean(base);
 }
 
@@ -155,7 +162,7 @@ NavigationTuning tune_navigation(const TuneLog& log, Config& config, const FixHo
     try {
       const NavigationScore score = score_navigation(c, series, holdout);
       value = cost_of(score, divisor);
-      if (value < kDivergedCost) value += kCoveragePenalty * shortfall(score, base);
+      if (value < kDivergedCost) value += kCoveragePenalty * navigation_shortfall(score, base);
     } catch (const std::invalid_argument&) {
       // Settings the filter rejects.
     }

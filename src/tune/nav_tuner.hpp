@@ -40,6 +40,13 @@ struct NavigationParameter {
 /// The searched settings, one entry each (docs/tuning.md, "Search space").
 const std::vector<NavigationParameter>& navigation_parameters();
 
+/// How far a choice's score falls short of calibration against the base's (0: calibrated; each
+/// point short pays in the search, docs/tuning.md "Calibration"): the withheld fixes and each
+/// sensor's innovations inside their 95 % regions at kRequiredWithheldCoverage or the base's own
+/// share, whichever is lower; and, for each sensor whose gate rejections replay would warn about
+/// (too_many_rejections, replay/navigation_feed.hpp), their share beyond the base's or 1 %.
+double navigation_shortfall(const NavigationScore& score, const NavigationScore& base);
+
 /// The search box for `config` (log10 of each parameter's value): the table's bounds, with a
 /// floored setting's lower bound at the library's default for the configured input source
 /// (whatever `navigation.process_noise` says: the floor is the vehicle's, not the base's).

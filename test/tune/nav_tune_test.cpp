@@ -263,6 +263,27 @@ TEST(NavigationTuner, TheChoiceStaysCalibrated) {
   }
 }
 
+// A choice whose gate rejects what replay would warn about (too_many_rejections: ≥ 10 and over
+// 1 %) falls short by the share beyond the base's or 1 %, whichever is higher; everything inside
+// its 95 % intervals otherwise, so the rejections alone decide. 1,000 compass innovations each.
+TEST(NavigationTuner, RejectionsReplayWouldWarnAboutAreAShortfall) {
+  const auto score = [](long long rejected) {
+    NavigationScore s;
+    s.terms[kSensorHeading] = 1000;
+    s.rejected[kSensorHeading] = rejected;
+    s.inside[kSensorHeading] = 1000;  // rejected ones counted inside: only the new rule acts
+    return s;
+  };
+  EXPECT_EQ(navigation_shortfall(score(0), score(0)), 0.0);
+  EXPECT_EQ(navigation_shortfall(score(10), score(0)), 0.0);                     // 1 %: not over it
+  EXPECT_NEAR(navigation_shortfall(score(73), score(0)), 0.073 - 0.01, 1e-15);   // 7.3 %, 235's
+  EXPECT_NEAR(navigation_shortfall(score(73), score(50)), 0.073 - 0.05, 1e-15);  // the base's 5 %
+  EXPECT_EQ(navigation_shortfall(score(40), score(73)), 0.0);  // fewer than the base: no shortfall
+  NavigationScore few = score(9);
+  few.terms[kSensorHeading] = 100;  // 9 % but 9 rejections: a short log's few, not warned
+  EXPECT_EQ(navigation_shortfall(few, score(0)), 0.0);
+}
+
 TEST(NavigationTuner, TooFewFixesIsAClearError) {
   Config config = default_config();
   const TuneLog log = test::synthetic_track(config, test::TrackNoise{}, 50.0, 1);
