@@ -43,7 +43,7 @@ PY
 fi
 [ -n "$report" ] || echo "    (no report: see above; it needs ${needed[*]:-bokeh pandas} in $venv, from PyPI)"
 echo
-echo "Results are in $out:"
+echo "Results are in $JAIA_ROOT/$out:"
 echo "  estimates.csv   one row per grid step (measured, AIE, KF, augmented KF, navigation filter and smoother)"
 echo "  summary.json    configuration, models, counts, innovation RMS, errors against truth"
 echo "  track.geojson   measured and estimated tracks for any map viewer"
