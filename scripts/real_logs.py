@@ -51,6 +51,11 @@ def run(exe, *args):
     return done.returncode, done.stdout, done.stderr.strip().splitlines()
 
 
+def failure(code, err):
+    """What a failed command said last (its exit status if nothing)."""
+    return err[-1] if err else f"exit {code}"
+
+
 CONFIG = []  # ["-c", FILE] with --config: given to every command
 
 
@@ -58,7 +63,7 @@ def withheld(exe, log, config=None):
     args = ["evaluate", log, "--withhold", "--withhold-blocks", *BLOCKS, "--json", "-q", *CONFIG]
     args += ["-c", config] if config else []
     code, out, err = run(exe, *args)
-    return json.loads(out) if code == 0 else (err[-1] if err else f"exit {code}")
+    return json.loads(out) if code == 0 else failure(code, err)
 
 
 SETTLE_S = 30.0  # the issue's goals start after the first 30 s (the filter's start-up)
@@ -132,7 +137,7 @@ def heading_vs_truth(exe, log, truth_path, out):
     replay_dir = out / f"{log.stem}_replay"
     code, _, err = run(exe, "replay", log, "-o", replay_dir, "-q", *CONFIG)
     if code != 0:
-        return err[-1] if err else f"exit {code}"
+        return failure(code, err)
     with open(replay_dir / "estimates.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     truth_rows = read_truth(truth_path)
@@ -204,21 +209,27 @@ def print_heading_table(rows):
           "them); U: the median smoothed speed through the water; position: the RMS "
           "distance from the RTK truth, the raw fixes' (on the grid) and forward / smoothed as "
           "ratios to it; oracle: navigation_floor.py's smoothed floor, the same ratio):\n")
-    print("| log | under way | raw compass [°] | forward / smoothed | under way: forward / smoothed "
-          "| max forward / smoothed [°] | inside 95 % forward / smoothed | slow alone | U [m/s] "
-          "| raw fixes [m] | position forward / smoothed | oracle |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
-    for name, h in rows:
-        if isinstance(h, str):
-            print(f"| {name} | not measured: {h} | | | | | | | | | | |")
-            continue
-        print(f"| {name} | {h['under_way']:.0%} | {h['raw']:.2f} | {h['nav']:.2f} / "
-              f"{h['smooth']:.2f} | {fmt(h['nav_under_way'])} / {fmt(h['smooth_under_way'])} "
-              f"| {h['nav_max']:.1f} / {h['smooth_max']:.1f} "
-              f"| {h['nav_inside']:.2f} / {h['smooth_inside']:.2f} | {h['slow']:.2f} "
-              f"| {h['speed_median']:.2f} | {h['fixes']:.2f} "
-              f"| {h['nav_position']:.2f} / {h['smooth_position']:.2f} "
-              f"| {h['oracle_position']:.2f} |")
+    print_table(["under way", "raw compass [°]", "forward / smoothed",
+                 "under way: forward / smoothed", "max forward / smoothed [°]",
+                 "inside 95 % forward / smoothed", "slow alone", "U [m/s]", "raw fixes [m]",
+                 "position forward / smoothed", "oracle"], rows, lambda h: [
+        f"{h['under_way']:.0%}", f"{h['raw']:.2f}", f"{h['nav']:.2f} / {h['smooth']:.2f}",
+        f"{fmt(h['nav_under_way'])} / {fmt(h['smooth_under_way'])}",
+        f"{h['nav_max']:.1f} / {h['smooth_max']:.1f}",
+        f"{h['nav_inside']:.2f} / {h['smooth_inside']:.2f}", f"{h['slow']:.2f}",
+        f"{h['speed_median']:.2f}", f"{h['fixes']:.2f}",
+        f"{h['nav_position']:.2f} / {h['smooth_position']:.2f}", f"{h['oracle_position']:.2f}"])
+
+
+def print_table(columns, rows, cells):
+    """A Markdown table of (log name, result) rows: cells(result) after the name, or, for a
+    result that is an error text, "not measured" and the text."""
+    print("| " + " | ".join(["log", *columns]) + " |")
+    print("|" + "---|" * (len(columns) + 1))
+    for name, result in rows:
+        shown = ([f"not measured: {result}"] + [""] * (len(columns) - 1)
+                 if isinstance(result, str) else cells(result))
+        print("| " + " | ".join([name, *shown]) + " |")
 
 
 def rejections(exe, log, out):
@@ -229,11 +240,11 @@ def rejections(exe, log, out):
     replay_dir = out / f"{log.stem}_rejections"
     code, _, err = run(exe, "replay", log, "--every-sample", "-o", replay_dir, "-q", *CONFIG)
     if code != 0:
-        return err[-1] if err else f"exit {code}"
+        return failure(code, err)
     converted = out / f"{log.stem}_converted.csv"
     code, _, err = run(exe, "convert", log, "-o", converted, "-q", *CONFIG)
     if code != 0:
-        return err[-1] if err else f"exit {code}"
+        return failure(code, err)
     with open(replay_dir / "summary.json") as f:
         result = dict(json.load(f)["navigation"]["sensors"])
     result["from_fixes"] = distance_from_fixes(replay_dir / "navigation_samples.csv", converted)
@@ -266,16 +277,11 @@ def print_rejection_table(rows):
     print("\nThe RTK logs as logged (defaults): fixes and ground-velocity vectors rejected by the "
           "gate, GPS resets, and the forward and smoothed tracks' RMS distance from the fixes at "
           f"the fixes' times after the first {SETTLE_S:.0f} s:\n")
-    print("| log | GPS fused | GPS rejected | GPS resets | velocity rejected "
-          "| from the fixes: forward / smoothed [m] |")
-    print("|---|---|---|---|---|---|")
-    for name, r in rows:
-        if isinstance(r, str):
-            print(f"| {name} | not measured: {r} | | | | |")
-            continue
-        d = r["from_fixes"]
-        print(f"| {name} | {r['gps']['fused']} | {r['gps']['rejected']} | {r['gps']['reset']} "
-              f"| {r['velocity']['rejected']} | {fmt(d['nav'], 3)} / {fmt(d['smooth'], 3)} |")
+    print_table(["GPS fused", "GPS rejected", "GPS resets", "velocity rejected",
+                 "from the fixes: forward / smoothed [m]"], rows, lambda r: [
+        str(r["gps"]["fused"]), str(r["gps"]["rejected"]), str(r["gps"]["reset"]),
+        str(r["velocity"]["rejected"]),
+        f"{fmt(r['from_fixes']['nav'], 3)} / {fmt(r['from_fixes']['smooth'], 3)}"])
 
 
 def fmt(v, digits=2):
