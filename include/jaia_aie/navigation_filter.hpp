@@ -1,11 +1,10 @@
 #pragma once
-// The navigation filter: an event-driven extended Kalman filter on position, heading, speed
-// through the water, yaw rate, water current and the sensors' biases (docs/navigation.md,
-// whose "Dynamics" and "Measurements" give the model), the speed and yaw-rate dynamics the
-// identified channel models driven by the AIE's inputs. Each sensor sample is fused at its own
-// time: predict_to(t), then fuse_*(): K by an L D Lᵀ solve, the Joseph form, a χ² gate per
-// sensor and a reset after a persistent run of rejections. Real-time: fixed sizes; no
-// allocation, exception or I/O after construction.
+// The navigation filter: an event-driven EKF on position, heading, speed through the water, yaw
+// rate, water current and the sensors' biases (docs/navigation.md, "Dynamics", "Measurements"),
+// speed and yaw rate driven by the AIE's inputs through the identified channel models. Each
+// sample is fused at its own time (predict_to, then fuse_*: K by an L D Lᵀ solve, the Joseph
+// form, a χ² gate per sensor, a reset after a persistent run of rejections). Real-time: fixed
+// sizes; no allocation, exception or I/O after construction.
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
@@ -63,7 +62,9 @@ class NavigationFilter {
     time_ = 0.0;
     started_ = false;
     input_speed_ = input_yaw_ = Scalar(0);
-    yaw_noise_ = settings_.yaw.process_noise;  // no command yet: the unscheduled noise
+    compass_nis_ = {};
+    yaw_noise_ = compass_nis_.scheduled_noise(settings_);  // no command yet
+    commanded_ = false;
     sensors_ = {};
     compass_stuck_ = {};
     divergences_ = 0;
@@ -74,12 +75,12 @@ class NavigationFilter {
   Status set_inputs(const Scalar& speed_input, const Scalar& yaw_input) noexcept {
     using std::isfinite;
     Status status;
-    if (!isfinite(speed_input) || !isfinite(yaw_input)) {
+    if (isfinite(speed_input) && isfinite(yaw_input)) {
+      input_speed_ = speed_input;
+      input_yaw_ = yaw_input;
+    } else {
       status.set(kNonFiniteInput);
-      return status;
     }
-    input_speed_ = speed_input;
-    input_yaw_ = yaw_input;
     return status;
   }
 
@@ -88,10 +89,12 @@ class NavigationFilter {
   Status set_yaw_command(const Scalar& command) noexcept {
     using std::isfinite;
     Status status;
-    if (isfinite(command))
-      yaw_noise_ = detail::scheduled_yaw_noise(settings_, command);
-    else
+    if (!isfinite(command)) {
       status.set(kNonFiniteInput);
+      return status;
+    }
+    yaw_noise_ = detail::scheduled_yaw_noise(settings_, command);
+    commanded_ = true;
     return status;
   }
 
@@ -110,10 +113,7 @@ class NavigationFilter {
       return status;
     }
     const double dt = t - time_;
-    const double ratio = dt / static_cast<double>(settings_.max_substep_s);
-    const int substeps = ratio >= static_cast<double>(settings_.max_substeps)
-                             ? settings_.max_substeps
-                             : (ratio <= 1.0 ? 1 : static_cast<int>(std::ceil(ratio)));
+    const int substeps = detail::navigation_substeps(settings_, dt);
     const Scalar h = Scalar(dt / substeps);
     transition_.setIdentity();
     for (int i = 0; i < substeps; ++i) substep(h);
@@ -173,8 +173,11 @@ class NavigationFilter {
       H(0, kNavCompassBias) = Scalar(1);
       predicted += x_(kNavCompassBias);
     }
-    return update_scalar(kSensorHeading, wrap_pi(heading - predicted), H, variance,
-                         kHeadingRejected, kHeadingReset);
+    status = update_scalar(kSensorHeading, wrap_pi(heading - predicted), H, variance,
+                           kHeadingRejected, kHeadingReset);
+    if (!commanded_)  // a gated reading's NIS counts too
+      yaw_noise_ = compass_nis_.scheduled_noise(settings_, sensors_[kSensorHeading].nis, time_);
+    return status;
   }
 
   /// Doppler speed over ground [m/s]: |U (cos ψ, sin ψ) + c|; not fused below min_sog_speed.
@@ -269,6 +272,8 @@ class NavigationFilter {
     return sensors_[sensor].counts;
   }
   const Settings& settings() const noexcept { return settings_; }
+  /// q_r [rad²/s³] over the next prediction (YawNoiseSchedule: by the command or the compass).
+  Scalar yaw_noise() const noexcept { return yaw_noise_; }
   /// Without the compass-bias state, J = ∂x̂/∂bψ of a constant bias not estimated: the error's
   /// covariance is P + σ_b² J Jᵀ (docs/navigation.md, "The heading's interval"). 0 with it.
   const Vector& compass_bias_sensitivity() const noexcept { return bias_sensitivity_; }
@@ -282,7 +287,6 @@ class NavigationFilter {
     detail::gps_measurement_model(x_, settings_.gps_bias && bias, H, predicted);
   }
   struct Unchecked {};
-  using SensorState = detail::NavigationSensorState<Scalar>;
   static const Settings& checked(const Settings& s) {
     detail::throw_if_invalid(validate(s));
     return s;
@@ -290,15 +294,9 @@ class NavigationFilter {
   NavigationFilter(const Settings& s, Unchecked) : settings_(s) { reset(); }
 
   detail::GroundVelocity<Scalar> ground_velocity_model() const noexcept {
-    return detail::ground_velocity(x_, cos_heading(), sin_heading());
-  }
-  Scalar cos_heading() const noexcept {
     using std::cos;
-    return cos(x_(kNavHeading));
-  }
-  Scalar sin_heading() const noexcept {
     using std::sin;
-    return sin(x_(kNavHeading));
+    return detail::ground_velocity(x_, cos(x_(kNavHeading)), sin(x_(kNavHeading)));
   }
 
   /// SOG and COG are linearised about the predicted ground velocity: fused only when its speed
@@ -350,7 +348,7 @@ class NavigationFilter {
                 StatusBit rejected_bit, StatusBit reset_bit) noexcept {
     using MatrixM = Eigen::Matrix<Scalar, M, M>;
     Status status;
-    SensorState& state = sensors_[sensor];
+    detail::NavigationSensorState<Scalar>& state = sensors_[sensor];
     Eigen::Matrix<Scalar, kStates, M> PHt = P_.lazyProduct(H.transpose());
     MatrixM S = H * PHt + R;
     state.innovation.setZero();
@@ -441,8 +439,10 @@ class NavigationFilter {
   double time_ = 0.0;
   bool started_ = false;
   Scalar input_speed_{}, input_yaw_{};
-  Scalar yaw_noise_{};  ///< q_r under the held command (set_yaw_command)
-  std::array<SensorState, kNavigationSensors> sensors_{};
+  Scalar yaw_noise_{};  ///< q_r under the held command (set_yaw_command) or the compass's NIS
+  bool commanded_ = false;
+  detail::RunningNis<Scalar> compass_nis_{};
+  std::array<detail::NavigationSensorState<Scalar>, kNavigationSensors> sensors_{};
   detail::FrozenSensorCheck<Scalar> compass_stuck_{};
   long long divergences_ = 0;
 };

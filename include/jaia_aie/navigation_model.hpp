@@ -112,6 +112,14 @@ Eigen::Matrix<Scalar, N, N> covariance_times_transition_transposed(const Transit
   return X;
 }
 
+/// ceil(dt / max_substep_s) sub-steps, at least 1 and at most max_substeps.
+template <class Scalar>
+int navigation_substeps(const NavigationSettings<Scalar>& s, double dt) noexcept {
+  const double ratio = dt / static_cast<double>(s.max_substep_s);
+  if (ratio >= static_cast<double>(s.max_substeps)) return s.max_substeps;
+  return ratio <= 1.0 ? 1 : static_cast<int>(std::ceil(ratio));
+}
+
 /// One sub-step of length h with the inputs held: x by the discretised dynamics,
 /// P ← F P Fᵀ + Q h (first-order white-noise discretisation; Q diagonal but for the currents'
 /// sway block) and Φ ← F Φ. The GPS

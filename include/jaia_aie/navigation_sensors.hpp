@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 
 #include "jaia_aie/fixed_symmetric.hpp"
 #include "jaia_aie/rts_smoother.hpp"  // kNavMaxChangeRank
@@ -64,6 +65,37 @@ struct FrozenSensorCheck {
       return false;
     }
     return limit > Scalar(0) && time - since >= static_cast<double>(limit);
+  }
+};
+
+/// Without a command, the yaw rate's noise scheduled by the compass's innovations
+/// (YawNoiseSchedule): their running mean NIS, exponentially weighted in time, each NIS capped
+/// at the gate so that one wild reading moves it by a bounded step.
+template <class Scalar>
+struct RunningNis {
+  Scalar mean = Scalar(0);
+  double last = 0.0;
+  bool started = false;
+  /// q_r at the mean after this reading's NIS (none: at the mean as it is).
+  Scalar scheduled_noise(const NavigationSettings<Scalar>& s,
+                         const std::optional<Scalar>& nis = std::nullopt,
+                         double time = 0.0) noexcept {
+    using std::exp;
+    const YawNoiseSchedule<Scalar>& schedule = s.yaw_noise_schedule;
+    if (!schedule.enabled || !(schedule.compass_window > Scalar(0))) return s.yaw.process_noise;
+    if (nis) {
+      const Scalar capped = *nis < s.heading.threshold ? *nis : s.heading.threshold;  // NaN: cap
+      const Scalar keep =
+          started ? Scalar(exp(-(time - last) / static_cast<double>(schedule.compass_window)))
+                  : Scalar(0);
+      mean = keep * mean + (Scalar(1) - keep) * capped;
+      last = time;
+      started = true;
+    }
+    const Scalar ratio = (mean - Scalar(1)) / (schedule.compass_full_nis - Scalar(1));
+    const Scalar weight = ratio > Scalar(0) ? (ratio < Scalar(1) ? ratio : Scalar(1)) : Scalar(0);
+    const Scalar quiet = schedule.compass_quiet_fraction;
+    return s.yaw.process_noise * (quiet + (Scalar(1) - quiet) * weight);
   }
 };
 

@@ -58,15 +58,23 @@ struct NavigationChannel {
 /// its rudder is over, so its yaw rate may change fast then and slowly on a steady leg:
 /// q_r(c) = quiet_noise + (full_noise − quiet_noise) · min(1, (c / full_command)²), with c the
 /// command last given to set_yaw_command. Before the first command (and after reset()) the
-/// filter has no command to schedule by and uses yaw.process_noise, so a log or a vehicle
-/// without commands runs the unscheduled filter. Only the process noise follows the command,
-/// never the dynamics (docs/navigation.md, "The yaw-rate noise schedule").
+/// compass's innovations schedule it instead, when compass_window > 0: a turn the kinematic
+/// model does not predict shows as a run of large innovations (the "adjustable level" of
+/// process noise in target tracking), so q_r goes from compass_quiet_fraction of
+/// yaw.process_noise (the hardest turn) up to all of it as the compass's running mean NIS m
+/// (time constant compass_window, each NIS capped at the gate) goes from 1 to compass_full_nis:
+/// q_r (f + (1 − f) clamp((m − 1) / (full − 1), 0, 1)). With compass_window 0 a filter without
+/// commands uses yaw.process_noise. Only the process noise follows, never the dynamics
+/// (docs/navigation.md, "The yaw-rate noise schedule").
 template <class Scalar>
 struct YawNoiseSchedule {
   bool enabled = false;
-  Scalar quiet_noise{};   ///< q_r at c = 0 [rad²/s³]
-  Scalar full_noise{};    ///< q_r at |c| >= full_command [rad²/s³]
-  Scalar full_command{};  ///< the command of full noise, in the command's unit (% of rudder)
+  Scalar quiet_noise{};       ///< q_r at c = 0 [rad²/s³]
+  Scalar full_noise{};        ///< q_r at |c| >= full_command [rad²/s³]
+  Scalar full_command{};      ///< the command of full noise, in the command's unit (% of rudder)
+  Scalar compass_window{};    ///< without commands: the running mean NIS's time constant [s]
+  Scalar compass_full_nis{};  ///< without commands: the mean NIS of q_r = yaw.process_noise
+  Scalar compass_quiet_fraction{};  ///< without commands: q_r's fraction at a mean NIS <= 1
 };
 
 /// The χ² gate and the recovery rule of one sensor: an innovation whose NIS exceeds `threshold`
@@ -146,7 +154,14 @@ NavigationSettings<Scalar> default_navigation_settings(InputSource source = kDef
   // within the yaw time constant I / N_r ≈ 0.43 s: a 3σ change over it gives q₁ = (0.96 / 3)² /
   // 0.43 ≈ 0.24 at c₁ = 100 %. With the rudder centred q₀ covers what no command explains (a wave,
   // a gust): 0.045 rad/s² over 1 s, 0.002 (docs/navigation.md, "The yaw-rate noise schedule").
-  s.yaw_noise_schedule = {!driven, Scalar(0.002), Scalar(0.24), Scalar(100.0)};
+  // Without commands the compass schedules it: a window of 0.5 s, about the yaw time constant,
+  // over which a turn's onset builds up; full noise at a mean NIS of 4, innovations of 2σ RMS,
+  // which three readings of a fitting model exceed with probability 0.007 (χ²₃ / 3 > 4); quiet,
+  // a decade below the hardest turn, so that a turn's first half-second, before the mean has
+  // seen it, is followed in part (q₀'s 0.002 lagged the simulated hard turns: "The yaw-rate
+  // noise schedule").
+  s.yaw_noise_schedule = {!driven,     Scalar(0.002), Scalar(0.24), Scalar(100.0),
+                          Scalar(0.5), Scalar(4.0),   Scalar(0.1)};
   s.heading_noise = Scalar(1e-6);    // 0.06°/√s: keeps P positive definite when r ≈ 0
   s.current_noise = Scalar(2.5e-5);  // 0.05 m/s over 100 s
   // Sway noise off: through the currents it frees the velocity across the heading (RTK fixes
@@ -199,6 +214,7 @@ Scalar scheduled_yaw_noise(const NavigationSettings<Scalar>& s, const Scalar& co
   const Scalar weight = ratio * ratio < Scalar(1) ? ratio * ratio : Scalar(1);
   return schedule.quiet_noise + (schedule.full_noise - schedule.quiet_noise) * weight;
 }
+
 }  // namespace detail
 
 /// The check behind NavigationFilter::validate and create(): a static text naming the first
@@ -227,10 +243,16 @@ Validation validate_navigation_settings(const NavigationSettings<Scalar>& s) noe
   const YawNoiseSchedule<Scalar>& schedule = s.yaw_noise_schedule;
   if (schedule.enabled &&
       (!non_negative(schedule.quiet_noise) || !non_negative(schedule.full_noise) ||
-       !detail::finite_positive(schedule.full_command)))
+       !detail::finite_positive(schedule.full_command) || !non_negative(schedule.compass_window)))
     return {
-        "navigation: 'yaw_noise_schedule' needs 'quiet_noise' and 'full_noise' finite and >= 0 "
-        "and 'full_command' finite and > 0"};
+        "navigation: 'yaw_noise_schedule' needs 'quiet_noise', 'full_noise' and 'compass_window' "
+        "finite and >= 0 and 'full_command' finite and > 0"};
+  if (schedule.enabled && schedule.compass_window > Scalar(0) &&
+      (!(isfinite(schedule.compass_full_nis) && schedule.compass_full_nis > Scalar(1)) ||
+       !(schedule.compass_quiet_fraction > Scalar(0) && schedule.compass_quiet_fraction <= 1)))
+    return {
+        "navigation: 'yaw_noise_schedule' with 'compass_window' > 0 needs 'compass_full_nis' "
+        "finite and > 1 and 'compass_quiet_fraction' in (0, 1]"};
   if (s.gps_bias && (!detail::finite_positive(s.gps_bias_sd) ||
                      !detail::finite_positive(s.gps_bias_time_constant)))
     return {"navigation: 'gps_bias.sd_m' and 'gps_bias.time_constant_s' must be finite and > 0"};

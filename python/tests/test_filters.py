@@ -137,14 +137,15 @@ def test_navigation_run_equals_event_loop():
 
 
 def test_navigation_yaw_noise_schedule():
-    # q_r(c) = q0 + (q1 - q0) min(1, (c / c1)^2), and yaw.process_noise before the first command;
-    # over one sub-step of a random-walk yaw rate its variance grows by exactly q_r h.
+    # q_r(c) = q0 + (q1 - q0) min(1, (c / c1)^2), and before the first command yaw.process_noise
+    # (compass_window 0) or, before any compass reading, compass_quiet_fraction of it; over one
+    # sub-step of a random-walk yaw rate its variance grows by exactly q_r h.
     settings = {"yaw": {"process_noise": 0.1},
                 "yaw_noise_schedule": {"enabled": True, "quiet_noise": 0.02, "full_noise": 0.3,
-                                       "full_command": 50.0}}
+                                       "full_command": 50.0, "compass_window": 0.0}}
     h = 0.1
 
-    def growth(command):
+    def growth(command, settings=settings):
         nav = jaia_aie.NavigationFilter("none", settings)
         nav.predict_to(0.0)
         if command is not None:
@@ -154,6 +155,9 @@ def test_navigation_yaw_noise_schedule():
         return nav.covariance[4, 4] - before
 
     assert abs(growth(None) - 0.1 * h) < 1e-15
+    by_compass = {"yaw": {"process_noise": 0.1},
+                  "yaw_noise_schedule": {"compass_window": 0.5, "compass_quiet_fraction": 0.25}}
+    assert abs(growth(None, by_compass) - 0.025 * h) < 1e-15
     assert abs(growth(25.0) - (0.02 + 0.28 * 0.25) * h) < 1e-15
     assert abs(growth(-80.0) - 0.3 * h) < 1e-15
     assert jaia_aie.NavigationFilter("none", settings).set_yaw_command(math.inf) != 0

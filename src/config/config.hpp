@@ -137,11 +137,12 @@ struct ProcessNoiseConfig {
 /// navigation.yaw_noise_schedule: the yaw-rate noise scheduled by the rudder command (the
 /// library's YawNoiseSchedule; its full_command is full_command_pct here). Unset (null) = the
 /// library's values, and enabled for the kinematic yaw rate (input_source.heading "none") only,
-/// the source they were measured with (docs/navigation.md). A log without rudder_pct runs
-/// unscheduled.
+/// the source they were measured with (docs/navigation.md). A log without rudder_pct is
+/// scheduled by the compass's innovations (compass_window_s).
 struct YawNoiseScheduleConfig {
   std::optional<bool> enabled;
-  std::optional<double> quiet_noise, full_noise, full_command_pct;
+  std::optional<double> quiet_noise, full_noise, full_command_pct, compass_window_s,
+      compass_full_nis, compass_quiet_fraction;
 };
 
 /// The navigation filter of replay (docs/configuration.md, "navigation"): where each channel's

@@ -227,7 +227,7 @@ const Parameters<NavigationConfig>& navigation_config_parameters() {
        "− q₀) · min(1, (c / c₁)²) (docs/navigation.md, \"The yaw-rate noise schedule\"). `null`: "
        "on when `input_source.heading` is `\"none\"` (the kinematic yaw rate its values were "
        "measured with), off otherwise. A log without `rudder_pct`, or before its first command, "
-       "runs with `process_noise.yaw`"},
+       "is scheduled by the compass's innovations (`compass_window_s`)"},
       {"yaw_noise_schedule.quiet_noise",
        nested<&NavigationConfig::yaw_noise_schedule, &YawNoiseScheduleConfig::quiet_noise>(),
        rule::non_negative(), "rad²/s³",
@@ -243,6 +243,26 @@ const Parameters<NavigationConfig>& navigation_config_parameters() {
        rule::positive(), "%",
        "c₁, the command of full noise; `null`: 100 (full rudder, where q₁ was derived; the "
        "rudder's share of the yaw acceleration goes as c, its variance as c²)"},
+      {"yaw_noise_schedule.compass_window_s",
+       nested<&NavigationConfig::yaw_noise_schedule, &YawNoiseScheduleConfig::compass_window_s>(),
+       rule::non_negative(), "s",
+       "without commands (before the first `rudder_pct`, or none in the log) the compass's "
+       "innovations schedule q_r, from `compass_quiet_fraction` of `process_noise.yaw` to all of "
+       "it (a turn the kinematic model does not predict is a run of large innovations; "
+       "docs/navigation.md, \"The yaw-rate noise schedule\"): the time constant of their running "
+       "mean NIS; `null`: 0.5 (about the yaw "
+       "time constant, over which a turn's onset builds up); 0: `process_noise.yaw` throughout"},
+      {"yaw_noise_schedule.compass_full_nis",
+       nested<&NavigationConfig::yaw_noise_schedule, &YawNoiseScheduleConfig::compass_full_nis>(),
+       rule::range(1.5, 100.0), "",
+       "the running mean NIS at which q_r reaches `process_noise.yaw`; `null`: 4 (innovations of "
+       "2σ RMS, which three readings of a fitting model exceed with probability 0.007)"},
+      {"yaw_noise_schedule.compass_quiet_fraction",
+       nested<&NavigationConfig::yaw_noise_schedule,
+              &YawNoiseScheduleConfig::compass_quiet_fraction>(),
+       rule::unit_interval_open_closed(), "",
+       "q_r as a fraction of `process_noise.yaw` while the running mean NIS is at most 1; "
+       "`null`: 0.1 (a decade below the hardest turn: q₀ lagged the simulated hard turns)"},
   };
   return parameters;
 }

@@ -39,6 +39,9 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   if (given.quiet_noise) schedule.quiet_noise = *given.quiet_noise;
   if (given.full_noise) schedule.full_noise = *given.full_noise;
   if (given.full_command_pct) schedule.full_command = *given.full_command_pct;
+  if (given.compass_window_s) schedule.compass_window = *given.compass_window_s;
+  if (given.compass_full_nis) schedule.compass_full_nis = *given.compass_full_nis;
+  if (given.compass_quiet_fraction) schedule.compass_quiet_fraction = *given.compass_quiet_fraction;
   return s;
 }
 
@@ -76,6 +79,12 @@ nlohmann::json navigation_noise_json(const NavigationConfig& config,
   put_at_key(out, navigation_key(&N::yaw_noise_schedule, &Y::full_noise), schedule.full_noise);
   put_at_key(out, navigation_key(&N::yaw_noise_schedule, &Y::full_command_pct),
              schedule.full_command);
+  put_at_key(out, navigation_key(&N::yaw_noise_schedule, &Y::compass_window_s),
+             schedule.compass_window);
+  put_at_key(out, navigation_key(&N::yaw_noise_schedule, &Y::compass_full_nis),
+             schedule.compass_full_nis);
+  put_at_key(out, navigation_key(&N::yaw_noise_schedule, &Y::compass_quiet_fraction),
+             schedule.compass_quiet_fraction);
   return out;
 }
 

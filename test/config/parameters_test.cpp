@@ -52,7 +52,10 @@ TEST(NavigationParameters, WriteThePublicKeys) {
                                     "yaw_noise_schedule.enabled",
                                     "yaw_noise_schedule.quiet_noise",
                                     "yaw_noise_schedule.full_noise",
-                                    "yaw_noise_schedule.full_command_pct"};
+                                    "yaw_noise_schedule.full_command_pct",
+                                    "yaw_noise_schedule.compass_window_s",
+                                    "yaw_noise_schedule.compass_full_nis",
+                                    "yaw_noise_schedule.compass_quiet_fraction"};
   for (const char* quality : {"autonomous", "dgps", "pps", "rtk_fixed", "rtk_float",
                               "dead_reckoning", "manual", "simulation"})
     for (const char* key : {"use", "sd_m", "gps_bias"})

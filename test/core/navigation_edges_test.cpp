@@ -357,6 +357,86 @@ TEST(NavigationYawNoiseSchedule, VarianceGrowsByTheScheduledIntensity) {
   EXPECT_NEAR(f.covariance()(kNavYawRate, kNavYawRate) - at_rest, 0.1 * h, kTolerance);
 }
 
+// Without commands the compass's innovations schedule q_r (YawNoiseSchedule): q_r f while the
+// running mean NIS m is at most 1, q_r at compass_full_nis, linear between, m the exponentially
+// time-weighted mean of each reading's NIS capped at the gate. Written out here from the NIS the
+// filter reports, for q_r 0.1, f 0.1, window 0.5 s, full 4, readings at 10 Hz.
+TEST(NavigationYawNoiseSchedule, CompassInnovationsRaiseItWithoutCommands) {
+  NavigationSettings<double> s = default_navigation_settings<double>(InputSource::kNone);
+  s.yaw.process_noise = 0.1;
+  s.yaw_noise_schedule = {true, 0.002, 0.24, 100.0, 0.5, 4.0, 0.1};
+  NavigationFilter<double> f(s);
+  // The assignments are exact products of doubles: 1e-15 covers their last-bit rounding.
+  constexpr double kTolerance = 1e-15;
+  EXPECT_NEAR(f.yaw_noise(), 0.01, kTolerance);  // no reading yet: m = 0
+  const double variance = 1e-4;                  // σ 0.01 rad
+  double t = 0.0, mean = 0.0;
+  bool started = false;
+  auto read = [&](double heading) {
+    f.predict_to(t);
+    f.fuse_heading(heading, variance);
+    const double keep = started ? std::exp(-0.1 / 0.5) : 0.0;
+    mean = keep * mean + (1.0 - keep) * std::min(f.nis(kSensorHeading), s.heading.threshold);
+    started = true;
+    t += 0.1;
+    return 0.1 * (0.1 + 0.9 * std::clamp((mean - 1.0) / 3.0, 0.0, 1.0));
+  };
+  for (int i = 0; i < 20; ++i) EXPECT_NEAR(f.yaw_noise(), read(0.0), kTolerance) << i;
+  EXPECT_LT(mean, 1.0);
+  EXPECT_NEAR(f.yaw_noise(), 0.01, kTolerance);  // a steady heading: the quiet fraction
+  // A turn the kinematic model did not predict: the compass runs away at 1 rad/s.
+  double heading = 0.0, peak = 0.0;
+  for (int i = 0; i < 10; ++i) {
+    heading += 0.1;
+    const double expected = read(heading);
+    EXPECT_NEAR(f.yaw_noise(), expected, kTolerance) << i;
+    peak = std::max(peak, f.yaw_noise());
+  }
+  EXPECT_NEAR(peak, 0.1, kTolerance);  // the hardest turn's noise at the onset
+  EXPECT_GT(mean, 4.0);
+  // A command takes over (the rudder centred: q₀), and the compass no longer moves it.
+  EXPECT_TRUE(f.set_yaw_command(0.0).ok());
+  EXPECT_NEAR(f.yaw_noise(), 0.002, kTolerance);
+  f.predict_to(t);
+  f.fuse_heading(heading + 1.0, variance);
+  EXPECT_NEAR(f.yaw_noise(), 0.002, kTolerance);
+  // reset() forgets the command and the mean.
+  f.reset();
+  EXPECT_NEAR(f.yaw_noise(), 0.01, kTolerance);
+  // compass_window 0: yaw.process_noise throughout, as without the schedule.
+  s.yaw_noise_schedule.compass_window = 0.0;
+  NavigationFilter<double> unscheduled(s);
+  unscheduled.predict_to(0.0);
+  unscheduled.fuse_heading(0.0, variance);
+  unscheduled.predict_to(0.1);
+  unscheduled.fuse_heading(1.0, variance);
+  EXPECT_EQ(unscheduled.yaw_noise(), 0.1);
+}
+
+TEST(NavigationYawNoiseSchedule, CompassSettingsAreValidated) {
+  const NavigationSettings<double> good = default_navigation_settings<double>(InputSource::kNone);
+  ASSERT_TRUE(NavigationFilter<double>::create(good).has_value());
+  auto message = [](const NavigationSettings<double>& s) {
+    const Validation v = NavigationFilter<double>::validate(s);
+    return std::string(v.ok() ? "" : v.error);
+  };
+  NavigationSettings<double> s = good;
+  s.yaw_noise_schedule.compass_full_nis = 1.0;
+  EXPECT_NE(message(s).find("compass_full_nis"), std::string::npos);
+  s = good;
+  s.yaw_noise_schedule.compass_quiet_fraction = 0.0;
+  EXPECT_NE(message(s).find("compass_quiet_fraction"), std::string::npos);
+  s = good;
+  s.yaw_noise_schedule.compass_window = -1.0;
+  EXPECT_NE(message(s).find("compass_window"), std::string::npos);
+  // With the window 0 the other two are not read.
+  s = good;
+  s.yaw_noise_schedule.compass_window = 0.0;
+  s.yaw_noise_schedule.compass_full_nis = 0.0;
+  s.yaw_noise_schedule.compass_quiet_fraction = 0.0;
+  EXPECT_TRUE(NavigationFilter<double>::create(s).has_value());
+}
+
 TEST(NavigationStatus, BitNamesAreUniqueAndSnakeCase) {
   std::set<std::uint32_t> bits;
   std::set<std::string> names;

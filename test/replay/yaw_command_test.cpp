@@ -1,6 +1,7 @@
 // The rudder command in replay's navigation filter (docs/navigation.md, "The yaw-rate noise
 // schedule"): each command is held from its own time, as a firmware loop holds it; a log
-// without commands runs the unscheduled filter; the configuration keys and their defaults.
+// without commands is scheduled by the compass's innovations (with compass_window_s 0, the
+// unscheduled filter); the configuration keys and their defaults.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -69,10 +70,10 @@ std::vector<NavigationPoint> track_points(const Config& config,
   return out;
 }
 
-Config config_with_schedule(const char* enabled) {
+Config config_with_schedule(const char* schedule) {
   return parse_config(nlohmann::json::parse(std::string(R"({"navigation": {"yaw_noise_schedule":
-                                                           {"enabled": )") +
-                                            enabled + "}}}"),
+                                                           )") +
+                                            schedule + "}}"),
                       "test.json");
 }
 
@@ -117,24 +118,29 @@ TEST(YawCommand, IsHeldFromItsOwnTimeAsAFirmwareLoopHoldsIt) {
   EXPECT_EQ(commands, 60);
 }
 
-// Without commands (a log without rudder_pct) the schedule has nothing to follow and the filter
-// is the unscheduled one, bit for bit; with them the commands change the estimate.
-TEST(YawCommand, ALogWithoutCommandsRunsTheUnscheduledFilter) {
-  const Config on = default_config(), off = config_with_schedule("false");
+// Without commands (a log without rudder_pct) and compass_window_s 0 the schedule has nothing
+// to follow and the filter is the unscheduled one, bit for bit; with the default window the
+// compass's innovations schedule it, and with commands the commands do.
+TEST(YawCommand, ALogWithoutCommandsIsScheduledByTheCompassOrNotAtAll) {
+  const Config on = default_config(), off = config_with_schedule(R"({"enabled": false})");
+  const Config no_window = config_with_schedule(R"({"compass_window_s": 0})");
   ASSERT_FALSE(off.navigation.yaw_noise_schedule.enabled.value_or(true));
   const auto without = track_points(on, turning_samples(false));
   const auto unscheduled = track_points(off, turning_samples(false));
+  const auto without_window = track_points(no_window, turning_samples(false));
   const auto with = track_points(on, turning_samples(true));
   const auto off_with = track_points(off, turning_samples(true));
-  int differ = 0;
+  int compass_differs = 0, commands_differ = 0;
   for (std::size_t k = 0; k < without.size(); ++k) {
-    EXPECT_EQ(without[k].heading_rad, unscheduled[k].heading_rad) << k;
-    EXPECT_EQ(without[k].sd_heading_deg, unscheduled[k].sd_heading_deg) << k;
+    EXPECT_EQ(without_window[k].heading_rad, unscheduled[k].heading_rad) << k;
+    EXPECT_EQ(without_window[k].sd_heading_deg, unscheduled[k].sd_heading_deg) << k;
     // The schedule off, commands are ignored.
     EXPECT_EQ(off_with[k].sd_heading_deg, unscheduled[k].sd_heading_deg) << k;
-    if (with[k].sd_heading_deg != without[k].sd_heading_deg) ++differ;
+    if (without[k].sd_heading_deg != unscheduled[k].sd_heading_deg) ++compass_differs;
+    if (with[k].sd_heading_deg != without[k].sd_heading_deg) ++commands_differ;
   }
-  EXPECT_GT(differ, 100);  // all but the steps before the first command
+  EXPECT_GT(compass_differs, 100);  // all but the first steps
+  EXPECT_GT(commands_differ, 100);  // all but the steps before the first command
 }
 
 TEST(Config, YawNoiseScheduleKeys) {
@@ -147,26 +153,37 @@ TEST(Config, YawNoiseScheduleKeys) {
   EXPECT_EQ(resolved.yaw_noise_schedule.quiet_noise, library.yaw_noise_schedule.quiet_noise);
   EXPECT_EQ(resolved.yaw_noise_schedule.full_noise, library.yaw_noise_schedule.full_noise);
   EXPECT_EQ(resolved.yaw_noise_schedule.full_command, library.yaw_noise_schedule.full_command);
+  EXPECT_EQ(resolved.yaw_noise_schedule.compass_window, library.yaw_noise_schedule.compass_window);
+  EXPECT_EQ(resolved.yaw_noise_schedule.compass_full_nis,
+            library.yaw_noise_schedule.compass_full_nis);
+  EXPECT_EQ(resolved.yaw_noise_schedule.compass_quiet_fraction,
+            library.yaw_noise_schedule.compass_quiet_fraction);
   Config driven = defaults;
   driven.navigation.input_source.heading = InputSource::kAie;
   EXPECT_FALSE(navigation_settings(driven).yaw_noise_schedule.enabled);
 
   const Config set = parse_config(nlohmann::json::parse(R"({"navigation": {"input_source":
       {"heading": "aie"}, "yaw_noise_schedule": {"enabled": true, "quiet_noise": 0.01,
-      "full_noise": 0.5, "full_command_pct": 25}}})"),
+      "full_noise": 0.5, "full_command_pct": 25, "compass_window_s": 1.5, "compass_full_nis": 9,
+      "compass_quiet_fraction": 0.25}}})"),
                                   "test.json");
   const NavigationSettings<double> s = navigation_settings(set);
   EXPECT_TRUE(s.yaw_noise_schedule.enabled);
   EXPECT_EQ(s.yaw_noise_schedule.quiet_noise, 0.01);
   EXPECT_EQ(s.yaw_noise_schedule.full_noise, 0.5);
   EXPECT_EQ(s.yaw_noise_schedule.full_command, 25.0);
+  EXPECT_EQ(s.yaw_noise_schedule.compass_window, 1.5);
+  EXPECT_EQ(s.yaw_noise_schedule.compass_full_nis, 9.0);
+  EXPECT_EQ(s.yaw_noise_schedule.compass_quiet_fraction, 0.25);
   const Config again = parse_config(to_json(set), "round trip");
   EXPECT_EQ(again.navigation.yaw_noise_schedule.enabled, set.navigation.yaw_noise_schedule.enabled);
   EXPECT_EQ(again.navigation.yaw_noise_schedule.full_command_pct, 25.0);
+  EXPECT_EQ(again.navigation.yaw_noise_schedule.compass_quiet_fraction, 0.25);
   EXPECT_FALSE(parse_config(to_json(defaults), "round trip").navigation.yaw_noise_schedule.enabled);
 
   for (const char* bad : {R"({"enabled": "yes"})", R"({"full_command_pct": 0})",
-                          R"({"quiet_noise": -1})", R"({"full": 1})"})
+                          R"({"quiet_noise": -1})", R"({"full": 1})", R"({"compass_window_s": -1})",
+                          R"({"compass_full_nis": 1})", R"({"compass_quiet_fraction": 0})"})
     expect_navigation_value_refused("yaw_noise_schedule", bad, "navigation.yaw_noise_schedule.");
 }
 

@@ -9,6 +9,7 @@
 // are optional), in the header filter's order; states() lists their indices there.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -61,7 +62,8 @@ class DenseNavigationFilter {
 
   /// The rudder command of the yaw-rate noise schedule, written out from its definition
   /// (navigation_settings.hpp, YawNoiseSchedule): full noise at |c| >= full_command, the quiet
-  /// noise at 0, quadratic between; yaw.process_noise before the first command.
+  /// noise at 0, quadratic between; before the first command, by the compass's innovations
+  /// (fuse_heading) when compass_window > 0, else yaw.process_noise.
   void set_yaw_command(double c) {
     yaw_command_ = c;
     have_yaw_command_ = true;
@@ -148,8 +150,21 @@ class DenseNavigationFilter {
       H(0, compass_bias_) = 1.0;
       predicted += x(compass_bias_);
     }
-    return update(kHeading, scalar(wrap_pi(psi - predicted)), H, scalar_matrix(var), s_.heading,
-                  {kNavHeading, kNavYawRate});
+    const int outcome = update(kHeading, scalar(wrap_pi(psi - predicted)), H, scalar_matrix(var),
+                               s_.heading, {kNavHeading, kNavYawRate});
+    // The compass's running mean NIS, from its definition: weight exp(−Δt / window) on the
+    // mean so far, each NIS (a gated one too) capped at the gate.
+    const YawNoiseSchedule<double>& schedule = s_.yaw_noise_schedule;
+    if (!have_yaw_command_ && schedule.compass_window > 0.0) {
+      const double keep = compass_nis_started_
+                              ? std::exp(-(time - compass_nis_time_) / schedule.compass_window)
+                              : 0.0;
+      compass_mean_nis_ = keep * compass_mean_nis_ +
+                          (1.0 - keep) * std::min(last_nis[kHeading], s_.heading.threshold);
+      compass_nis_time_ = time;
+      compass_nis_started_ = true;
+    }
+    return outcome;
   }
 
   int fuse_speed_over_ground(double sog, double var) {
@@ -283,6 +298,13 @@ class DenseNavigationFilter {
     Q(kNavHeading, kNavHeading) = s_.heading_noise * h;
     Q(kNavSpeed, kNavSpeed) = s_.speed.process_noise * h;
     double q_yaw = s_.yaw.process_noise;
+    const YawNoiseSchedule<double>& schedule = s_.yaw_noise_schedule;
+    if (schedule.enabled && !have_yaw_command_ && schedule.compass_window > 0.0) {
+      // From a fraction f of q_r at a mean NIS of 1 or less to q_r at compass_full_nis.
+      const double w =
+          std::clamp((compass_mean_nis_ - 1.0) / (schedule.compass_full_nis - 1.0), 0.0, 1.0);
+      q_yaw *= schedule.compass_quiet_fraction + (1.0 - schedule.compass_quiet_fraction) * w;
+    }
     if (s_.yaw_noise_schedule.enabled && have_yaw_command_) {
       const double c = std::abs(yaw_command_), full = s_.yaw_noise_schedule.full_command;
       const double fraction = c >= full ? 1.0 : (c * c) / (full * full);
@@ -354,6 +376,8 @@ class DenseNavigationFilter {
   double u_speed_ = 0.0, u_yaw_ = 0.0;
   double yaw_command_ = 0.0;
   bool have_yaw_command_ = false;
+  double compass_mean_nis_ = 0.0, compass_nis_time_ = 0.0;
+  bool compass_nis_started_ = false;
   bool initialised_[5] = {false, false, false, false, false};
   int run_[5] = {0, 0, 0, 0, 0};
   double run_start_[5] = {0, 0, 0, 0, 0};
