@@ -135,7 +135,7 @@ const Parameters<NavigationConfig>& navigation_config_parameters() {
        "noise of its σ (an RTK fix has no metre-level error drifting over minutes). On the RTK "
        "USV's logs (quality 4, [formats.md](formats.md#nmea-0183)) the smoothed track was "
        "0.07–0.32 m from the fixes (RMS after 30 s; 5.4 m on 202412051751, which diverged) with "
-       "the M8 budget for every fix, and is 0.007–0.037 m on all 7 as logged with these defaults "
+       "the M8 budget for every fix, and is within 0.05 m on all 7 as logged with these defaults "
        "([evaluation.md](evaluation.md#real-logs))"},
       {"fix_sd_from_log", &NavigationConfig::fix_sd_from_log, kNoRule, "",
        "a fix's own σ (the log's `fix_sd_m` column: NMEA GST's √((σ_lat² + σ_lon²) / 2)) replaces "
