@@ -25,6 +25,61 @@ int integer_of(const JsonValue& v, const NumberRule& rule) {
   return static_cast<int>(x);
 }
 
+JsonBinder bind_value(double& target, const NumberRule& rule) { return bind_number(target, rule); }
+
+JsonBinder bind_value(std::optional<double>& target, const NumberRule& rule) {
+  return [&target, rule](const JsonValue& v) {
+    if (v.json().is_null())
+      target.reset();
+    else
+      target = v.number(rule);
+  };
+}
+
+JsonBinder bind_value(bool& target, const NumberRule&) {
+  return [&target](const JsonValue& v) {
+    if (!v.json().is_boolean()) v.fail_expected("true or false");
+    target = v.json().get<bool>();
+  };
+}
+
+JsonBinder bind_value(std::optional<bool>& target, const NumberRule&) {
+  return [&target](const JsonValue& v) {
+    if (v.json().is_null())
+      target.reset();
+    else if (v.json().is_boolean())
+      target = v.json().get<bool>();
+    else
+      v.fail_expected("true, false or null");
+  };
+}
+
+JsonBinder bind_value(int& target, const NumberRule& rule) {
+  return [&target, rule](const JsonValue& v) { target = integer_of(v, rule); };
+}
+
+JsonBinder bind_value(std::optional<int>& target, const NumberRule& rule) {
+  return [&target, rule](const JsonValue& v) {
+    if (v.json().is_null())
+      target.reset();
+    else
+      target = integer_of(v, rule);
+  };
+}
+
+nlohmann::json json_of(double value) { return value; }
+nlohmann::json json_of(const std::optional<double>& value) {
+  return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+nlohmann::json json_of(bool value) { return value; }
+nlohmann::json json_of(const std::optional<bool>& value) {
+  return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+nlohmann::json json_of(int value) { return value; }
+nlohmann::json json_of(const std::optional<int>& value) {
+  return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+
 std::pair<std::string, std::string> split_key(const std::string& key) {
   const std::size_t dot = key.find('.');
   if (dot == std::string::npos) return {"", key};

@@ -128,51 +128,30 @@ const void* address_in(const typename Parameter<Owner>::Field& field, const Owne
       field);
 }
 
+/// The binder and the JSON of one value, by its type: defined once in config_parameters.cpp
+/// rather than in every section's instantiation of binder and value_json (their closures and
+/// std::function handlers were a third of the config library's compile time).
+JsonBinder bind_value(double& target, const NumberRule& rule);
+JsonBinder bind_value(std::optional<double>& target, const NumberRule& rule);
+JsonBinder bind_value(bool& target, const NumberRule& rule);
+JsonBinder bind_value(std::optional<bool>& target, const NumberRule& rule);
+JsonBinder bind_value(int& target, const NumberRule& rule);
+JsonBinder bind_value(std::optional<int>& target, const NumberRule& rule);
+nlohmann::json json_of(double value);
+nlohmann::json json_of(const std::optional<double>& value);
+nlohmann::json json_of(bool value);
+nlohmann::json json_of(const std::optional<bool>& value);
+nlohmann::json json_of(int value);
+nlohmann::json json_of(const std::optional<int>& value);
+
 template <class Owner>
 JsonBinder binder(const Parameter<Owner>& p, Owner& owner) {
-  const NumberRule rule = p.rule;
   return std::visit(
-      [&owner, rule](const auto& field) -> JsonBinder {
-        using F = std::decay_t<decltype(field)>;
-        using T = value_t<F>;
-        if constexpr (std::is_same_v<F, Custom<Owner>>) {
+      [&owner, &p](const auto& field) -> JsonBinder {
+        if constexpr (std::is_same_v<std::decay_t<decltype(field)>, Custom<Owner>>)
           return [&owner, parse = field.parse](const JsonValue& v) { parse(v, owner); };
-        } else if constexpr (std::is_same_v<T, double>) {
-          return bind_number(field_ref(field, owner), rule);
-        } else if constexpr (std::is_same_v<T, std::optional<double>>) {
-          return [&target = field_ref(field, owner), rule](const JsonValue& v) {
-            if (v.json().is_null())
-              target.reset();
-            else
-              target = v.number(rule);
-          };
-        } else if constexpr (std::is_same_v<T, bool>) {
-          return [&target = field_ref(field, owner)](const JsonValue& v) {
-            if (!v.json().is_boolean()) v.fail_expected("true or false");
-            target = v.json().template get<bool>();
-          };
-        } else if constexpr (std::is_same_v<T, std::optional<bool>>) {
-          return [&target = field_ref(field, owner)](const JsonValue& v) {
-            if (v.json().is_null())
-              target.reset();
-            else if (v.json().is_boolean())
-              target = v.json().template get<bool>();
-            else
-              v.fail_expected("true, false or null");
-          };
-        } else if constexpr (std::is_same_v<T, int>) {
-          return [&target = field_ref(field, owner), rule](const JsonValue& v) {
-            target = integer_of(v, rule);
-          };
-        } else {
-          static_assert(std::is_same_v<T, std::optional<int>>);
-          return [&target = field_ref(field, owner), rule](const JsonValue& v) {
-            if (v.json().is_null())
-              target.reset();
-            else
-              target = integer_of(v, rule);
-          };
-        }
+        else
+          return bind_value(field_ref(field, owner), p.rule);
       },
       p.field);
 }
@@ -181,19 +160,10 @@ template <class Owner>
 nlohmann::json value_json(const Parameter<Owner>& p, const Owner& owner) {
   return std::visit(
       [&owner](const auto& field) -> nlohmann::json {
-        using F = std::decay_t<decltype(field)>;
-        using T = value_t<F>;
-        if constexpr (std::is_same_v<F, Custom<Owner>>) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(field)>, Custom<Owner>>)
           return field.write(owner);
-        } else {
-          const auto& value = field_ref(field, owner);
-          if constexpr (std::is_same_v<T, std::optional<double>> ||
-                        std::is_same_v<T, std::optional<bool>> ||
-                        std::is_same_v<T, std::optional<int>>)
-            return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
-          else
-            return nlohmann::json(value);
-        }
+        else
+          return json_of(field_ref(field, owner));
       },
       p.field);
 }
