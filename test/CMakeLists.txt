@@ -1,13 +1,13 @@
 include(GoogleTest)
 
-# jaia_aie_add_gtest(NAME [LONG] [SANITIZE_AT_O0] [SOURCES src...]
+# jaia_aie_add_gtest(NAME [LONG] [AT_O0] [RELEASE_FLAGS] [SOURCES src...]
 #                    [UNITY_GROUPS group src,src,... ...] [LIBS lib...] [LABELS label...])
 # Test executables are unity builds: the sources of one executable share the same template
 # instantiations (filters, references, Eigen kernels), which one translation unit compiles once.
 # SOURCES are combined in batches; UNITY_GROUPS names the groups explicitly (one translation unit
 # per group) where a single batch would be too large to compile in parallel.
 function(jaia_aie_add_gtest name)
-  cmake_parse_arguments(ARG "LONG;SANITIZE_AT_O0" "" "SOURCES;UNITY_GROUPS;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "LONG;AT_O0;RELEASE_FLAGS" "" "SOURCES;UNITY_GROUPS;LIBS;LABELS" ${ARGN})
   set(sources ${ARG_SOURCES})
   set(groups ${ARG_UNITY_GROUPS})
   while(groups)
@@ -29,19 +29,28 @@ function(jaia_aie_add_gtest name)
     # ISO C++17 before C++20; clang's -Wpedantic says so, GCC's does not).
     target_compile_options(${name} PRIVATE -Wno-gnu-zero-variadic-macro-arguments)
   endif()
+  # Optimisation. The libraries, the command, the Python module and the benchmarks keep the
+  # build's flags: they are what users run and what the benchmarks time. A test needs the same
+  # IEEE semantics (no fast-math, no FMA contraction on the x86-64 baseline), not the same speed:
+  # the optimised build's ctest runs in about a minute, its compile takes five. So in an
+  # optimised build the tests compile at -O1: less compiler time, the same numbers bit for bit
+  # (docs/testing.md, "CI duration"). RELEASE_FLAGS keeps the build's flags for a test of the
+  # optimised code itself (the real-time tests: zero allocations, the soak). AT_O0: -O0 in both
+  # builds, for a third to a half of the compiler time, where the tests run seconds longer at
+  # most. Not for an executable whose tests run header code for long, nor for one that
+  # instantiates what a compiled library runs (the filters, the identify fits' Jets): the linker
+  # keeps one copy of each inline function, the test's, and the library would run it at -O0
+  # too (the tuner's tests ran 3-22x longer under the sanitizers). At -O1 that costs little.
+  if(ARG_AT_O0)
+    target_compile_options(${name} PRIVATE -O0)
+  elseif(NOT JAIA_AIE_SANITIZE AND NOT ARG_RELEASE_FLAGS
+         AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo|MinSizeRel)$")
+    target_compile_options(${name} PRIVATE -O1)
+  endif()
   if(JAIA_AIE_SANITIZE)
     # Tests whose long searches repeat the same code paths run a shorter version under the
     # sanitizers (each says what it shortens).
     target_compile_definitions(${name} PRIVATE JAIA_AIE_UNDER_SANITIZERS=1)
-    # SANITIZE_AT_O0: compiled at -O0 under the sanitizers, for a third to a half of the
-    # compiler time, where the tests run seconds longer at most. Not for an executable whose
-    # tests run header code for long, nor for one that instantiates what a compiled library runs
-    # (the filters, the identify fits' Jets): the linker keeps one copy of each inline function,
-    # the test's, and the library would run it at -O0 too (the tuner's tests ran 3-22x longer;
-    # docs/testing.md, "CI duration").
-    if(ARG_SANITIZE_AT_O0)
-      target_compile_options(${name} PRIVATE -O0)
-    endif()
   endif()
   # LONG: the executable holds tests of tens of seconds. ctest starts tests of a higher COST
   # first; on a fresh clone, with no timing history, the long ones would otherwise run last,

@@ -4,7 +4,7 @@ jaia_aie_add_gtest(config_tests
   SOURCES config_test.cpp json_binding_test.cpp robust_input_test.cpp parameters_test.cpp
     sections_test.cpp
   LIBS jaia_aie_config
-  LABELS config SANITIZE_AT_O0)
+  LABELS config AT_O0)
 
 # docs/configuration.md's generated tables equal the parameters' declarations (a difference
 # fails with a diff and the command that regenerates them).

@@ -22,7 +22,12 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/library_md_firmware_loop.hpp
 add_executable(firmware_no_exceptions_test no_exceptions_test.cpp firmware_path_test.cpp)
 target_include_directories(firmware_no_exceptions_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(firmware_no_exceptions_test PRIVATE jaia_aie::jaia_aie)
-target_compile_options(firmware_no_exceptions_test PRIVATE -fno-exceptions -fno-rtti)
+# -O0: what this executable checks is how the headers compile without exceptions and RTTI, which
+# the front end decides (a throw, a typeid or a dynamic_cast is an error at any level), and that
+# every inline function they call links, which -O0 checks at least as well as -O2 (nothing is
+# inlined away). The filters' numbers at the optimised build's levels are the other tests'.
+# Half the compiler time of -O2, for a run of milliseconds (docs/testing.md, "CI duration").
+target_compile_options(firmware_no_exceptions_test PRIVATE -fno-exceptions -fno-rtti -O0)
 # One translation unit: both files instantiate the same filters.
 set_target_properties(firmware_no_exceptions_test PROPERTIES UNITY_BUILD ${JAIA_AIE_UNITY_BUILD})
 jaia_aie_set_warnings(firmware_no_exceptions_test)

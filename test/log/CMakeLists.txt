@@ -8,7 +8,7 @@ jaia_aie_add_gtest(jaia_aie_log_tests
           csv_foreign_test.cpp plausibility_shipped_test.cpp ulog_test.cpp nmea_test.cpp
           nmea_realdata_test.cpp travel_direction_test.cpp pole_antimeridian_test.cpp
   LIBS jaia_aie_log jaia_aie_sim GeographicLib::GeographicLib
-  LABELS log SANITIZE_AT_O0)
+  LABELS log AT_O0)
 target_compile_definitions(jaia_aie_log_tests PRIVATE
   JAIA_AIE_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
 
@@ -17,14 +17,14 @@ target_compile_definitions(jaia_aie_log_tests PRIVATE
 jaia_aie_add_gtest(jaia_aie_hdf5_tests
   SOURCES hdf5_test.cpp held_copies_test.cpp
   LIBS jaia_aie_log jaia_aie_sim
-  LABELS log SANITIZE_AT_O0)
+  LABELS log AT_O0)
 
 # The DataFlash reader on logs written by test/support/dataflash_writer.hpp: decoding, the GPS
 # clock, channel roles, damaged files (docs/formats.md).
 jaia_aie_add_gtest(jaia_aie_dataflash_tests
   SOURCES dataflash_test.cpp
   LIBS jaia_aie_log GeographicLib::GeographicLib
-  LABELS log SANITIZE_AT_O0)
+  LABELS log AT_O0)
 
 include(${PROJECT_SOURCE_DIR}/test/support/cli_test.cmake)
 set(log_data ${CMAKE_CURRENT_SOURCE_DIR}/data)

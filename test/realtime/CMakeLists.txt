@@ -8,4 +8,7 @@ if(NOT JAIA_AIE_SANITIZE)
   set_source_files_properties(malloc_counter.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
 # Under the sanitizers the soak is shorter (JAIA_AIE_UNDER_SANITIZERS, test/CMakeLists.txt).
-jaia_aie_add_gtest(jaia_aie_realtime_tests SOURCES ${realtime_sources} LABELS realtime LONG)
+# RELEASE_FLAGS: the zero-allocation proof and the soak are about the filters as an optimised
+# build compiles them, so this executable keeps the build's -O2 where the other tests take -O1.
+jaia_aie_add_gtest(jaia_aie_realtime_tests SOURCES ${realtime_sources} LABELS realtime LONG
+                   RELEASE_FLAGS)

@@ -75,4 +75,4 @@ jaia_aie_cli_test(replay_cli_fault_warning replay
 jaia_aie_add_gtest(jaia_aie_replay_property_tests
   SOURCES replay_property_test.cpp
   LIBS jaia_aie_replay jaia_aie_synthetic_log
-  LABELS replay SANITIZE_AT_O0)
+  LABELS replay AT_O0)
