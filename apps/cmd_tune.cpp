@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <string>
 
 #include "commands.hpp"
 #include "common/atomic_file.hpp"
@@ -38,8 +39,9 @@ void print_tune_summary(const tune::TuneResult& result, const std::string& outpu
     // The measurement tune switched to (docs/tuning.md, "The surge measurement").
     if (t.channel == Channel::kSurge)
       std::cout << " (" << surge_measurement_name(result.config.surge.measurement) << ')';
-    std::cout << ": AIE log-likelihood per measurement " << t.aie_before << " -> " << t.aie_after
-              << ", augmented KF " << t.augkf_before << " -> " << t.augkf_after << '\n';
+    std::cout << ": AIE log-likelihood per scored prediction " << t.aie_before << " -> "
+              << t.aie_after << ", augmented KF " << t.augkf_before << " -> " << t.augkf_after
+              << '\n';
   }
   if (!result.navigation_skipped.empty())
     std::cout << "nav: not tuned: " << result.navigation_skipped << '\n';
@@ -138,7 +140,9 @@ Command add_tune_command(CLI::App& parent) {
                 "Keep the configured surge measurement (default: switch to 'sog' when the log has "
                 "sog_mps, else from 'gps_difference' to 'gps_along_heading'; docs/tuning.md)");
   app->add_option("--lead", flags->lead,
-                  "Steps ahead of the AIE's scored predictions (docs/tuning.md; default 1)")
+                  "The AIE is scored on its predictions 1 to L steps ahead (docs/tuning.md; "
+                  "default " +
+                      std::to_string(tune::TuneOptions{}.aie_lead) + "; 1: the next step only)")
       ->check(CLI::Range(1, 20));
   app->add_option("--holdout", flags->holdout,
                   "GPS fixes withheld from the navigation filter's fit: BLOCK,PERIOD = blocks of "

@@ -40,6 +40,19 @@ void BM_TuneObjective(benchmark::State& state) {
 // {channel: 0 surge (ne 4, nf 8), 1 heading (ne 3, nf 4)} × {filter: 0 AIE, 1 KF, 2 augmented KF}
 BENCHMARK(BM_TuneObjective)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
 
+// The AIE scored 1 to L steps ahead (docs/tuning.md, "The AIE's lead"), the heading channel.
+void BM_TuneAieLead(benchmark::State& state) {
+  const Config config = default_config();
+  const tune::ChannelSeries series = hour_series(config.heading);
+  const int lead = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    const tune::Score score = tune::score_aie_lead(config.heading, config.step_s, series, lead);
+    benchmark::DoNotOptimize(score.log_likelihood);
+  }
+  state.SetItemsProcessed(state.iterations() * kHourSteps);
+}
+BENCHMARK(BM_TuneAieLead)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+
 void BM_NavigationObjective(benchmark::State& state) {
   const Config config = default_config();
   const tune::TuneLog log = test::synthetic_track(config, test::TrackNoise{}, 3600.0, 1);

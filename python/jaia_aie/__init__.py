@@ -351,7 +351,8 @@ def simulate(scenario: Any = None, *, seed: Optional[int] = None, mission: Optio
 
 
 def tune(log: Any, config: ConfigLike = None, channels: Union[None, str, Iterable[str]] = None, *,
-         keep_measurement: bool = False, lead: int = 1, warnings: bool = True) -> Dict[str, Any]:
+         keep_measurement: bool = False, lead: Optional[int] = None,
+         warnings: bool = True) -> Dict[str, Any]:
     """``jaia-aie tune``: each channel's noise, AIE and augmented-KF settings from the log's own
     measurements (maximum predictive likelihood; no ground truth; docs/tuning.md).
 
@@ -359,8 +360,9 @@ def tune(log: Any, config: ConfigLike = None, channels: Union[None, str, Iterabl
     ``channels``: "surge", "heading", "nav", a comma-separated list or an iterable of names
     (default: as the command, both channels and the navigation filter when the log has 300
     fixes or more); ``keep_measurement`` and ``lead`` are the command's ``--keep-measurement`` and
-    ``--lead``. Returns what ``tune --json`` prints (``channels``: per channel the ``chosen``
-    values, the ``objective`` before and after and the ``evaluations``; ``evaluations``;
+    ``--lead`` (``None``: the command's default). Returns what ``tune --json`` prints
+    (``channels``: per channel the ``chosen`` values, the ``objective`` before and after and the
+    ``evaluations``; ``evaluations``;
     ``wall_time_s``) plus ``"config"``: the tuned configuration, equal to the file ``-o`` writes
     (``jaia_aie.Config(result["config"])`` or ``replay(log, result["config"])`` use it). A log
     with too few measurements of a channel (200) raises ``InputError``."""

@@ -98,7 +98,7 @@ def _evaluate_task(key: str, log: Any, config: Any, compare: bool, errors: str) 
 
 
 def _tune_task(key: str, log: Any, config: Any, channels: Any, keep_measurement: bool,
-               lead: int, errors: str) -> Any:
+               lead: Optional[int], errors: str) -> Any:
     try:
         result = jaia_aie.tune(log, config, channels, keep_measurement=keep_measurement,
                                lead=lead, warnings=False)
@@ -189,8 +189,9 @@ def evaluate(logs: Logs, config: Any = None, *, compare_measurements: bool = Fal
 
 
 def tune(logs: Logs, config: Any = None, channels: Any = None, *, keep_measurement: bool = False,
-         lead: int = 1, configs: bool = False, client: Any = None, address: Optional[str] = None,
-         errors: str = "raise", cluster_options: Optional[Dict[str, Any]] = None) -> Any:
+         lead: Optional[int] = None, configs: bool = False, client: Any = None,
+         address: Optional[str] = None, errors: str = "raise",
+         cluster_options: Optional[Dict[str, Any]] = None) -> Any:
     """Tunes every log on Dask (``jaia_aie.tune``, one task per log); one row per log, what
     ``jaia-aie tune --json`` prints as dotted columns (``channels.surge.chosen.aie.Rd``,
     ``channels.heading.objective.aie.after``, ``evaluations``, ``wall_time_s``; a list such as

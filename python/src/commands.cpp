@@ -187,13 +187,13 @@ std::string simulate(nb::handle scenario, std::optional<std::uint64_t> seed,
 
 /// `jaia-aie tune --json` on a file: the tuned configuration (TUNED.json's text) and the report.
 nb::dict tune(const std::string& log_path, nb::handle config_object, const std::string& channels,
-              bool keep_measurement, int lead, bool warnings) {
+              bool keep_measurement, std::optional<int> lead, bool warnings) {
   const Config base = to_config(config_object);
   tune::TuneOptions options;
   tune::parse_channels(channels, "channels", options);
-  if (lead < 1 || lead > 20)
-    throw InputError("lead: expected 1 ... 20, got " + std::to_string(lead));
-  options.aie_lead = lead;
+  if (lead && (*lead < 1 || *lead > 20))
+    throw InputError("lead: expected 1 ... 20, got " + std::to_string(*lead));
+  if (lead) options.aie_lead = *lead;  // None: the command's default
   options.prefer_sog = !keep_measurement;
   std::string config_text, report_text;
   interruptible([&] {  // Ctrl-C stops it (bindings.hpp)

@@ -37,7 +37,7 @@ def test_tune_equals_the_command(default_tune):
     assert isinstance(result.pop("wall_time_s"), float)
     assert result == printed
     # The configuration's text byte for byte, as the command writes it (dump(2) and a newline).
-    text = _core.tune(str(LAKE), jaia_aie.Config(None), "", False, 1, False)
+    text = _core.tune(str(LAKE), jaia_aie.Config(None), "", False, None, False)
     assert text["config"] + "\n" == written
 
 
@@ -47,9 +47,9 @@ def test_tune_with_options_equals_the_command(cli, tmp_path):
     path.write_text(json.dumps(base))
     # Each option changes the result: --lead the scored predictions, --keep-measurement the surge
     # measurement (else sog, which the log has).
-    written, printed = cli_tune(cli, tmp_path, "--channels", "surge", "--lead", "2",
+    written, printed = cli_tune(cli, tmp_path, "--channels", "surge", "--lead", "3",
                                 "--keep-measurement", base=path)
-    result = jaia_aie.tune(LAKE, base, ["surge"], keep_measurement=True, lead=2, warnings=False)
+    result = jaia_aie.tune(LAKE, base, ["surge"], keep_measurement=True, lead=3, warnings=False)
     assert result.pop("config") == json.loads(written)
     result.pop("wall_time_s")
     assert result == printed

@@ -49,10 +49,12 @@ struct Score {
 Score score_channel(const ChannelConfig& channel, double step_s, Estimator filter,
                     const ChannelSeries& series);
 
-/// The AIE's `lead`-step predictive log-likelihood: y_{k+L} scored against the prediction made
-/// at step k, C x_{k+L|k} with û_k held, and its variance C P_{k+L|k} Cᵀ + V2. lead = 1 is
-/// score_channel's. A lead of 2 or more cannot profit from the negative lag-1 correlation of
-/// increments of independently noisy samples (docs/tuning.md).
+/// The AIE's predictive log-likelihood 1 to `lead` steps ahead: the sum over h = 1 … lead of
+/// every y_{k+h} scored against the prediction made at step k, C x_{k+h|k} with û_k held, and its
+/// variance C P_{k+h|k} Cᵀ + V2 (a composite likelihood; docs/tuning.md, "The AIE's lead").
+/// lead = 1 is score_channel's. The terms of h ≥ 2 cannot profit from an input that only
+/// corrects the next prediction (such as the negative lag-1 correlation of increments of
+/// independently noisy samples); the h = 1 terms keep the increments' one-step accuracy.
 Score score_aie_lead(const ChannelConfig& channel, double step_s, const ChannelSeries& series,
                      int lead);
 

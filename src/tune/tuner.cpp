@@ -295,7 +295,7 @@ nlohmann::json TuneResult::to_json() const {
             {"lambda", c.aie.lambda}}},
           {"augkf", {{"q_u", c.augkf.q_u}}}}},
         {"objective",
-         {{"unit", "mean log-likelihood per measurement"},
+         {{"unit", "mean log-likelihood per scored prediction"},
           {estimator_name(kAie), {{"before", t.aie_before}, {"after", t.aie_after}}},
           {estimator_name(kAugkf), {{"before", t.augkf_before}, {"after", t.augkf_after}}}}},
         {"measurements", t.measurements},

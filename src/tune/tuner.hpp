@@ -49,15 +49,17 @@ struct TuneOptions {
   bool heading_off_keel = false;
   /// false: only the noise and q_u, by the augmented KF's likelihood (no AIE search).
   bool tune_aie = true;
-  /// Lead L of the AIE's predictive likelihood (tune/objective.hpp: score_aie_lead).
-  int aie_lead = 1;
+  /// The AIE is scored on its predictions 1 to `aie_lead` steps ahead (tune/objective.hpp:
+  /// score_aie_lead; docs/tuning.md, "The AIE's lead").
+  int aie_lead = 2;
 };
 
 struct ChannelTuning {
   Channel channel = Channel::kSurge;
   std::int64_t measurements = 0;
-  /// Mean log-likelihood per measurement of the AIE and of the augmented KF, with the base
-  /// configuration and with the tuned one.
+  /// Mean log-likelihood per scored prediction (the AIE: each measurement predicted 1 to
+  /// `aie_lead` steps ahead; the augmented KF: one step) of the AIE and of the augmented KF,
+  /// with the base configuration and with the tuned one.
   double aie_before = 0.0, aie_after = 0.0, augkf_before = 0.0, augkf_after = 0.0;
   std::int64_t evaluations = 0;
 };

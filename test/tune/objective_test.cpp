@@ -10,6 +10,7 @@
 #include "jaia_aie/angles.hpp"
 #include "jaia_aie/augmented_kalman_filter.hpp"
 #include "jaia_aie/presets.hpp"
+#include "replay/channel_aie.hpp"
 #include "synthetic_channel.hpp"
 #include "tune/objective.hpp"
 
@@ -47,11 +48,18 @@ double dense_log_likelihood(const IncrementModel<double>& model, const NoiseSett
   return -0.5 * (static_cast<double>(n) * std::log(2.0 * kPi<double>) + log_det + quadratic);
 }
 
-TEST(Objective, KnownInputKfMatchesTheDenseGaussianLikelihood) {
+/// A channel with a preset's model, noise and filter settings (step 0.546 s in every test).
+ChannelConfig preset_channel(const ChannelPreset<double>& preset) {
   ChannelConfig channel;
-  const ChannelPreset<double> preset = surge_preset<double>();
   channel.model = {preset.a, preset.b, preset.gain, std::nullopt, std::nullopt};
   channel.noise = preset.noise;
+  channel.aie = preset.aie;
+  channel.augkf = preset.augkf;
+  return channel;
+}
+
+TEST(Objective, KnownInputKfMatchesTheDenseGaussianLikelihood) {
+  ChannelConfig channel = preset_channel(surge_preset<double>());
   channel.noise.V2 = 0.3;
   const IncrementModel<double> model = channel.make_model(0.546);
   const test::SyntheticChannel data =
@@ -70,12 +78,8 @@ TEST(Objective, KnownInputKfMatchesTheDenseGaussianLikelihood) {
 
 TEST(Objective, AugmentedKfTermsAreTheGaussianDensityOfItsInnovations) {
   // Independent of LogLikelihood: the density evaluated as exp(...) / sqrt(2πS), then logged.
-  const ChannelPreset<double> preset = heading_preset<double>();
-  ChannelConfig channel;
+  ChannelConfig channel = preset_channel(heading_preset<double>());
   channel.channel = Channel::kHeading;
-  channel.model = {preset.a, preset.b, preset.gain, std::nullopt, std::nullopt};
-  channel.noise = preset.noise;
-  channel.augkf = preset.augkf;
   const IncrementModel<double> model = channel.make_model(0.546);
   const test::SyntheticChannel data =
       test::synthetic_channel(model, channel.noise, channel.augkf.q_u, 0.0, 500, 3);
@@ -97,12 +101,57 @@ TEST(Objective, AugmentedKfTermsAreTheGaussianDensityOfItsInnovations) {
               1e-10 * std::fabs(static_cast<double>(reference)));
 }
 
+/// The lead score from its definition: the AIE run step by step, and every prediction
+/// C x_{t|k} (t = k + h, û_k held) and its variance built from powers of A in long double,
+/// x_{k+h|k} = A^{h−1} x_{k+1|k} + Σ_{j<h−1} A^j B û_k and
+/// P_{k+h|k} = A^{h−1} P_{k+1|k} A^{h−1}ᵀ + Σ_{j<h−1} A^j V1 A^jᵀ, P_{k+1|k} = A P_{k|k} Aᵀ + V1.
+long double lead_reference(const ChannelConfig& channel, double step_s,
+                           const std::vector<double>& y, int lead) {
+  using Matrix = Eigen::Matrix<long double, 3, 3>;
+  using Vector = Eigen::Matrix<long double, 3, 1>;
+  const IncrementModel<double> model = channel.make_model(step_s);
+  const Matrix A = model.A().cast<long double>(), V1 = channel.noise.V1.cast<long double>();
+  const Vector B = model.B().cast<long double>();
+  const Eigen::Matrix<long double, 1, 3> C = model.C().cast<long double>();
+  const auto V2 = static_cast<long double>(channel.noise.V2);
+  const auto log_density = [](long double z, long double S) {
+    return -0.5L * (std::log(2.0L * kPi<long double> * S) + z * z / S);
+  };
+  ChannelAie aie(model, channel.noise, channel.aie);
+  std::vector<Vector> forecast(y.size());
+  std::vector<Matrix> forecast_covariance(y.size());
+  std::vector<long double> input(y.size());
+  long double sum = 0.0L;
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    aie.step(y[k]);
+    if (std::isfinite(y[k]))
+      sum += log_density(static_cast<long double>(aie.innovation()),
+                         static_cast<long double>(aie.innovation_variance()));
+    forecast[k] = aie.forecast().cast<long double>();
+    forecast_covariance[k] = A * aie.covariance().cast<long double>() * A.transpose() + V1;
+    input[k] = static_cast<long double>(aie.input());
+    for (int h = 2; h <= lead && static_cast<std::size_t>(h) <= k; ++h) {
+      const std::size_t made = k - static_cast<std::size_t>(h);
+      Matrix power = Matrix::Identity(), noise = Matrix::Zero();
+      Vector drive = Vector::Zero();
+      for (int j = 0; j < h - 1; ++j) {
+        drive += power * B * input[made];
+        noise += power * V1 * power.transpose();
+        power = A * power;
+      }
+      const Vector x = power * forecast[made] + drive;
+      const long double S = (C * (power * forecast_covariance[made] * power.transpose() + noise) *
+                             C.transpose())(0, 0) +
+                            V2;
+      if (std::isfinite(y[k]))
+        sum += log_density(static_cast<long double>(y[k]) - (C * x)(0, 0), S);
+    }
+  }
+  return sum;
+}
+
 TEST(Objective, LeadOneIsTheInnovationScore) {
-  const ChannelPreset<double> preset = surge_preset<double>();
-  ChannelConfig channel;
-  channel.model = {preset.a, preset.b, preset.gain, std::nullopt, std::nullopt};
-  channel.noise = preset.noise;
-  channel.aie = preset.aie;
+  const ChannelConfig channel = preset_channel(surge_preset<double>());
   const test::SyntheticChannel data =
       test::synthetic_channel(channel.make_model(0.546), channel.noise, 1e-3, 1.0, 400, 5);
   ChannelSeries series;
@@ -110,9 +159,28 @@ TEST(Objective, LeadOneIsTheInnovationScore) {
   const Score one = score_channel(channel, 0.546, kAie, series);
   const Score lead = score_aie_lead(channel, 0.546, series, 1);
   EXPECT_EQ(one.log_likelihood, lead.log_likelihood);
-  const Score two = score_aie_lead(channel, 0.546, series, 2);
-  EXPECT_EQ(two.terms, 398);
-  EXPECT_TRUE(std::isfinite(two.log_likelihood));
+  EXPECT_EQ(lead.terms, 400);
+}
+
+TEST(Objective, LeadScoresThePredictionsOneToLeadStepsAhead) {
+  const ChannelConfig channel = preset_channel(heading_preset<double>());
+  const test::SyntheticChannel data =
+      test::synthetic_channel(channel.make_model(0.546), channel.noise, 1e-3, 0.5, 400, 7);
+  ChannelSeries series;
+  series.measured = data.y;
+  series.measured[50] = std::nan("");  // no measurement: its terms are missing, not zero
+  for (int lead : {2, 3, 5}) {
+    SCOPED_TRACE(lead);
+    const Score score = score_aie_lead(channel, 0.546, series, lead);
+    // 399 measurements scored one step ahead, and for each h ≥ 2 those of steps h … 399.
+    std::int64_t terms = 399;
+    for (int h = 2; h <= lead; ++h) terms += 400 - h - 1;
+    EXPECT_EQ(score.terms, terms);
+    const long double reference = lead_reference(channel, 0.546, series.measured, lead);
+    // Two summations of the same ~10³ terms, each a few units: round-off of ~1e-13 relative.
+    EXPECT_NEAR(score.log_likelihood, static_cast<double>(reference),
+                1e-10 * std::fabs(static_cast<double>(reference)));
+  }
 }
 
 }  // namespace
