@@ -148,6 +148,7 @@ def heading_vs_truth(exe, log, truth_path, out):
     errors_under_way = {k: [] for k in errors}
     inside = {"nav": 0, "smooth": 0}
     slow, window, under_way, start, window_start = [], [], 0, None, None
+    slow_under_way, window_under_way, window_under_way_start = [], [], None
     speeds = []
     position = {"meas": [], "nav": [], "smooth": []}
     fix_errors = []
@@ -166,6 +167,14 @@ def heading_vs_truth(exe, log, truth_path, out):
             under_way += 1
             for k in errors:
                 errors_under_way[k].append(e[k])
+            # The same 10 s means over runs of grid times under way (a window ends with its run).
+            window_under_way_start = t if window_under_way_start is None else window_under_way_start
+            window_under_way.append(e["meas"])
+            if t - window_under_way_start >= SLOW_WINDOW_S:
+                slow_under_way.append(sum(window_under_way) / len(window_under_way))
+                window_under_way, window_under_way_start = [], None
+        else:
+            window_under_way, window_under_way_start = [], None
         speeds.append(float(r["speed_smooth_mps"]))
         if not math.isnan(true_position[0]) and r["lat_meas_deg"]:
             for k in position:
@@ -193,6 +202,8 @@ def heading_vs_truth(exe, log, truth_path, out):
     for k in ("nav", "smooth"):
         result[f"{k}_under_way"] = (rms(errors_under_way[k]) / rms(errors_under_way["meas"])
                                     if enough else None)
+    result["slow_under_way"] = (rms(slow_under_way) / rms(errors_under_way["meas"])
+                                if enough and slow_under_way else None)
     for k in ("nav", "smooth"):
         result[k] = rms(errors[k]) / raw
         result[f"{k}_max"] = max(abs(v) for v in errors[k])
@@ -204,7 +215,8 @@ def print_heading_table(rows):
     print("\nHeading of the consumer-grade copies against the RTK truth, after the first "
           f"{SETTLE_S:.0f} s (defaults; forward / smoothed as ratios to the raw compass's RMS; "
           "max: the largest error; inside: truth inside the 95 % interval; slow alone: the "
-          "compass's 10 s means' RMS over its RMS; under way: smoothed speed over "
+          "compass's 10 s means' RMS over its RMS (in brackets: under way, its 10 s means "
+          "within runs under way over its RMS there); under way: smoothed speed over "
           f"{UNDER_WAY_MPS} m/s, and the ratios over those times alone (– under a minute of "
           "them); U: the median smoothed speed through the water; position: the RMS "
           "distance from the RTK truth, the raw fixes' (on the grid) and forward / smoothed as "
@@ -216,7 +228,8 @@ def print_heading_table(rows):
         f"{h['under_way']:.0%}", f"{h['raw']:.2f}", f"{h['nav']:.2f} / {h['smooth']:.2f}",
         f"{fmt(h['nav_under_way'])} / {fmt(h['smooth_under_way'])}",
         f"{h['nav_max']:.1f} / {h['smooth_max']:.1f}",
-        f"{h['nav_inside']:.2f} / {h['smooth_inside']:.2f}", f"{h['slow']:.2f}",
+        f"{h['nav_inside']:.2f} / {h['smooth_inside']:.2f}",
+        f"{h['slow']:.2f}" + (f" ({h['slow_under_way']:.2f})" if h["slow_under_way"] else ""),
         f"{h['speed_median']:.2f}", f"{h['fixes']:.2f}",
         f"{h['nav_position']:.2f} / {h['smooth_position']:.2f}", f"{h['oracle_position']:.2f}"])
 
