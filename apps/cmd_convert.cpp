@@ -75,7 +75,7 @@ Command add_convert_command(CLI::App& parent) {
     bool quiet = false;
   };
   auto flags = std::make_shared<Flags>();
-  app->add_option("LOG", flags->log, "the log; '-' = stdin")->required();
+  app->add_option("LOG", flags->log, kLogHelp)->required();
   app->add_option("-o,--output", flags->output, "the native CSV to write; '-' = stdout")
       ->required();
   app->add_option("-c,--config", flags->configs,

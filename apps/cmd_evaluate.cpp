@@ -26,7 +26,11 @@ Command add_evaluate_command(CLI::App& parent) {
     std::vector<double> blocks;
   };
   auto flags = std::make_shared<Flags>();
-  app->add_option("LOG", flags->log, "CSV log with true_* columns; '-' = stdin")->required();
+  app->add_option("LOG", flags->log,
+                  std::string(kLogHelp) +
+                      ". Scored against its true_* columns, or with --withhold against its own "
+                      "hidden fixes")
+      ->required();
   app->add_option("-c,--config", flags->configs,
                   "JSON configuration (default: built-in); repeat to combine (later files "
                   "override earlier ones key by key)")

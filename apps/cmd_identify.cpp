@@ -189,8 +189,7 @@ CLI::App* add_log_subcommand(CLI::App* app, LogFlags& flags) {
       "Output-error fit of the discrete increment model (at config step_s) to a log with "
       "commanded inputs: a, the input scale k (u = k (command + offset), b and gain held at the "
       "configuration's during the fit) and the command offset");
-  sub->add_option("LOG", flags.log, "Replay-style CSV log (as `jaia-aie replay` reads)")
-      ->required();
+  sub->add_option("LOG", flags.log, kLogHelp)->required();
   sub->add_option("--channel", flags.channel,
                   "surge (throttle_pct, dS) or heading (rudder_pct, dtheta)")
       ->required()

@@ -402,8 +402,7 @@ Command add_info_command(CLI::App& parent) {
     bool json = false;
   };
   auto flags = std::make_shared<Flags>();
-  app->add_option("LOG", flags->log, "the log (any format jaia-aie reads); '-' = stdin")
-      ->required();
+  app->add_option("LOG", flags->log, kLogHelp)->required();
   app->add_option("-c,--config", flags->configs,
                   "JSON configuration (column mapping, ulog instance, ...); repeat to combine")
       ->allow_extra_args(false);

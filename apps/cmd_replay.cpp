@@ -23,10 +23,7 @@ Command add_replay_command(CLI::App& parent) {
     bool trace = false, to_stdout = false, quiet = false, every_sample = false, report = false;
   };
   auto flags = std::make_shared<Flags>();
-  app->add_option("LOG", flags->log,
-                  "Log: CSV (native or Jaia Data Vision export), HDF5 or NMEA 0183, told by its "
-                  "content (docs/formats.md); '-' = stdin")
-      ->required();
+  app->add_option("LOG", flags->log, kLogHelp)->required();
   app->add_option("-c,--config", flags->configs,
                   "JSON configuration (default: built-in); repeat to combine (later files "
                   "override earlier ones key by key)")

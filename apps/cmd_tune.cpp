@@ -117,10 +117,7 @@ Command add_tune_command(CLI::App& parent) {
       "of withheld GPS fixes; no ground truth) and write the settings chosen, to apply after\n"
       "the base: -c BASE.json -c TUNED.json");
   auto flags = std::make_shared<TuneFlags>();
-  app->add_option("LOG", flags->log,
-                  "Log: CSV (native or Jaia Data Vision export), HDF5 or NMEA 0183, told by its "
-                  "content (docs/formats.md); '-' = stdin")
-      ->required();
+  app->add_option("LOG", flags->log, kLogHelp)->required();
   app->add_option("-c,--config", flags->configs,
                   "Base JSON configuration; repeat to combine (later files override earlier ones "
                   "key by key)")

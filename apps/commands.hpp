@@ -7,6 +7,12 @@
 
 namespace jaia_aie::cli {
 
+/// The help of the LOG argument, the same for every subcommand that reads a log: the formats of
+/// docs/formats.md, recognised by content.
+inline constexpr const char* kLogHelp =
+    "Log: CSV (native, Jaia Data Vision export or mapped columns), goby HDF5, NMEA 0183, PX4 ULog "
+    "or ArduPilot DataFlash, told by its content (docs/formats.md); '-' = stdin (not HDF5)";
+
 /// A registered subcommand: `run` is called when `app` was selected on the command line and
 /// returns the process exit status. Errors in the user's input are thrown as InputError.
 struct Command {

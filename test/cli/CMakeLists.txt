@@ -46,3 +46,8 @@ add_test(NAME not_utf8_text
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/not_utf8_test.sh $<TARGET_FILE:jaia-aie>
           ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/not_utf8)
 set_tests_properties(not_utf8_text PROPERTIES LABELS cli TIMEOUT 60)
+
+# Each log-reading subcommand's --help names every format the reader recognises (one text).
+add_test(NAME log_help
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/log_help_test.sh $<TARGET_FILE:jaia-aie>)
+set_tests_properties(log_help PROPERTIES LABELS cli TIMEOUT 60)
