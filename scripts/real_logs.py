@@ -14,11 +14,12 @@ estimate with its command. Then, for each consumer-grade copy of an RTK USV run,
 against its RTK truth (`<stamp>_truth.csv`: HDT + the dual-antenna offset) after the first 30 s:
 the raw compass's, the forward filter's and the smoother's RMS error, the largest excursion, the
 share of grid times with the truth inside the 95 % interval (±1.96 σ), the compass's slow
-error alone (the RMS of its 10 s means: what no smoother of this compass removes) and the
-median smoothed speed through the water (what the sway noise spoiled on drifting runs); and for
-each RTK log as logged, its GPS and velocity rejections (summary.json). --config FILE is given
-to every command (an option measured against the defaults: "defaults" then means the
-built-in configuration plus FILE; tune starts from it). Prints Markdown. Exits 0 with a notice when the folder is absent (a fresh clone has no ../shared).
+error alone (the RMS of its 10 s means: what no smoother of this compass removes), the
+smoothed error under way split into its 10 s means and the rest, and the median smoothed speed
+through the water (what the sway noise spoiled on drifting runs); and for each RTK log as
+logged, its GPS and velocity rejections (summary.json). --config FILE is given to every command
+(an option measured against the defaults: "defaults" then means the built-in configuration plus
+FILE; tune starts from it). Prints Markdown. Exits 0 with a notice when the folder is absent (a fresh clone has no ../shared).
 Needs the Python package jaia_aie (the grid rule, the tangent plane and the angle difference):
 run it with build/python-venv/bin/python."""
 import argparse
@@ -149,6 +150,8 @@ def heading_vs_truth(exe, log, truth_path, out):
     inside = {"nav": 0, "smooth": 0}
     slow, window, under_way, start, window_start = [], [], 0, None, None
     slow_under_way, window_under_way, window_under_way_start = [], [], None
+    # The smoothed error under way split the same way: its 10 s means and what is left.
+    smooth_slow_under_way, smooth_fast_under_way = [], []
     speeds = []
     position = {"meas": [], "nav": [], "smooth": []}
     fix_errors = []
@@ -169,9 +172,13 @@ def heading_vs_truth(exe, log, truth_path, out):
                 errors_under_way[k].append(e[k])
             # The same 10 s means over runs of grid times under way (a window ends with its run).
             window_under_way_start = t if window_under_way_start is None else window_under_way_start
-            window_under_way.append(e["meas"])
+            window_under_way.append((e["meas"], e["smooth"]))
             if t - window_under_way_start >= SLOW_WINDOW_S:
-                slow_under_way.append(sum(window_under_way) / len(window_under_way))
+                meas, smooth = zip(*window_under_way)
+                slow_under_way.append(sum(meas) / len(meas))
+                smooth_mean = sum(smooth) / len(smooth)
+                smooth_slow_under_way.append(smooth_mean)
+                smooth_fast_under_way.extend(v - smooth_mean for v in smooth)
                 window_under_way, window_under_way_start = [], None
         else:
             window_under_way, window_under_way_start = [], None
@@ -204,6 +211,10 @@ def heading_vs_truth(exe, log, truth_path, out):
                                     if enough else None)
     result["slow_under_way"] = (rms(slow_under_way) / rms(errors_under_way["meas"])
                                 if enough and slow_under_way else None)
+    result["smooth_split_under_way"] = (
+        (rms(smooth_slow_under_way) / rms(errors_under_way["meas"]),
+         rms(smooth_fast_under_way) / rms(errors_under_way["meas"]))
+        if enough and smooth_slow_under_way else None)
     for k in ("nav", "smooth"):
         result[k] = rms(errors[k]) / raw
         result[f"{k}_max"] = max(abs(v) for v in errors[k])
@@ -216,20 +227,25 @@ def print_heading_table(rows):
           f"{SETTLE_S:.0f} s (defaults; forward / smoothed as ratios to the raw compass's RMS; "
           "max: the largest error; inside: truth inside the 95 % interval; slow alone: the "
           "compass's 10 s means' RMS over its RMS (in brackets: under way, its 10 s means "
-          "within runs under way over its RMS there); under way: smoothed speed over "
+          "within runs under way over its RMS there); smoothed slow / fast: under way, the "
+          "smoothed error's 10 s means (the same windows) and what is left of it, as ratios to "
+          "the raw compass's RMS there; under way: smoothed speed over "
           f"{UNDER_WAY_MPS} m/s, and the ratios over those times alone (– under a minute of "
           "them); U: the median smoothed speed through the water; position: the RMS "
           "distance from the RTK truth, the raw fixes' (on the grid) and forward / smoothed as "
           "ratios to it; oracle: navigation_floor.py's smoothed floor, the same ratio):\n")
     print_table(["under way", "raw compass [°]", "forward / smoothed",
                  "under way: forward / smoothed", "max forward / smoothed [°]",
-                 "inside 95 % forward / smoothed", "slow alone", "U [m/s]", "raw fixes [m]",
-                 "position forward / smoothed", "oracle"], rows, lambda h: [
+                 "inside 95 % forward / smoothed", "slow alone", "smoothed slow / fast",
+                 "U [m/s]", "raw fixes [m]", "position forward / smoothed", "oracle"], rows,
+                lambda h: [
         f"{h['under_way']:.0%}", f"{h['raw']:.2f}", f"{h['nav']:.2f} / {h['smooth']:.2f}",
         f"{fmt(h['nav_under_way'])} / {fmt(h['smooth_under_way'])}",
         f"{h['nav_max']:.1f} / {h['smooth_max']:.1f}",
         f"{h['nav_inside']:.2f} / {h['smooth_inside']:.2f}",
         f"{h['slow']:.2f}" + (f" ({h['slow_under_way']:.2f})" if h["slow_under_way"] else ""),
+        " / ".join(f"{v:.2f}" for v in h["smooth_split_under_way"])
+        if h["smooth_split_under_way"] else "– / –",
         f"{h['speed_median']:.2f}", f"{h['fixes']:.2f}",
         f"{h['nav_position']:.2f} / {h['smooth_position']:.2f}", f"{h['oracle_position']:.2f}"])
 
