@@ -9,7 +9,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <optional>
 
 #include "jaia_aie/angles.hpp"
@@ -414,7 +413,8 @@ class NavigationFilter {
     status.set(kNavigationDiverged);
     ++divergences_;
     x_(kNavYawRate) = Scalar(0);
-    reinitialise((1u << kNavHeading) | (1u << kNavYawRate));
+    reinitialise(detail::kNavDivergedStates);
+    detail::restart_diverged_prediction(settings_.P0_diagonal, P_predicted_, transition_);
     sensors_[kSensorHeading].initialised = false;
   }
 

@@ -267,6 +267,26 @@ void reinitialise_states(std::uint32_t mask, const Eigen::Matrix<Scalar, N, 1>& 
   }
 }
 
+/// The states a divergence restarts (NavigationFilter::recover_if_diverged).
+inline constexpr std::uint32_t kNavDivergedStates = (1u << kNavHeading) | (1u << kNavYawRate);
+
+/// A divergence as the smoother must see it: the runaway yaw rate and the heading it turned are
+/// no estimate of anything, so in the record they start again in the prediction too (P⁻
+/// re-initialised like P) and no longer depend on the previous estimate (their rows of Φ zero).
+/// The RTS gain C = P Φᵀ (P⁻)⁻¹ then has zero columns for them, and the runaway is not carried
+/// back in time. A reset after a run of rejections is not restarted so: its jump is carried back,
+/// which on the real RTK logs is right (the rejected fixes were right and the prediction wrong;
+/// restarting there took 202412051751's smoothed track from 0.032 to 0.155 m off its fixes;
+/// docs/navigation.md, "Resets and the smoother").
+template <class Scalar, int N>
+void restart_diverged_prediction(const Eigen::Matrix<Scalar, N, 1>& P0_diagonal,
+                                 Eigen::Matrix<Scalar, N, N>& predicted_P,
+                                 Eigen::Matrix<Scalar, N, N>& transition) noexcept {
+  reinitialise_states(kNavDivergedStates, P0_diagonal, predicted_P);
+  for (int i = 0; i < N; ++i)
+    if ((kNavDivergedStates & (1u << i)) != 0) transition.row(i).setZero();
+}
+
 /// P ← (I − K H) P (I − K H)ᵀ + K R Kᵀ (Joseph form), expanded with G = P Hᵀ and
 /// S = H P Hᵀ + R into P − K Gᵀ − G Kᵀ + K S Kᵀ: the same matrix for any gain K, at rank-M cost
 /// (≈ 2 N² M products against ≈ 4 N² M for the factored form), and as insensitive to an error

@@ -4,13 +4,16 @@
 // navigation_filter_test.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "common/random.hpp"
 #include "dense_navigation_reference.hpp"
 #include "jaia_aie/navigation_filter.hpp"
 #include "jaia_aie/rts_smoother.hpp"
@@ -222,6 +225,44 @@ TEST(NavigationAngles, SmootherWrapsAcrossPi) {
     EXPECT_NEAR(wrap_pi(smoothed[k].state(kNavHeading) - expected), 0.0, 2e-3) << k;
     EXPECT_LE(std::fabs(smoothed[k].state(kNavHeading)), kPi<double>);
   }
+}
+
+// ---- A divergence and the smoother ----
+
+// A divergence (here at the first prediction: a confident x0 of 4 rad/s, beyond max_yaw_rate)
+// restarts the heading and the yaw rate in the record as well: the prediction's covariance
+// re-initialised for them, their rows of Φ zero, so the smoother's gain has zero columns there
+// and carries nothing of the runaway back (NavigationFilter.MatchesDenseReferenceThroughADivergence
+// checks the smoothed estimates against the dense reference's RTS, which restarts them too).
+// Every other state's prediction is untouched.
+TEST(NavigationDivergence, TheRecordRestartsTheHeadingForTheSmoother) {
+  NavigationSettings<double> s = default_navigation_settings<double>(InputSource::kNone);
+  s.x0(kNavYawRate) = 4.0;
+  s.P0_diagonal(kNavYawRate) = 1e-6;
+  NavigationFilter<double> f(s);
+  ASSERT_TRUE(f.predict_to(0.0).ok());
+  f.fuse_gps(0.0, 0.0, 2.25, 2.25);
+  f.fuse_heading(0.0, 3e-4);
+  const NavigationFilter<double>::Record before = f.record();
+  ASSERT_TRUE(f.predict_to(0.5).has(kNavigationDiverged));
+  const NavigationFilter<double>::Record r = f.record();
+  EXPECT_EQ(r.change_rank, -1);
+  for (int state = 0; state < kNavMaxStates; ++state) {
+    const bool restarted = state == kNavHeading || state == kNavYawRate;
+    for (int other = 0; other < kNavMaxStates; ++other) {
+      if (restarted || other == kNavHeading || other == kNavYawRate) {
+        EXPECT_EQ(r.predicted_cov()(state, other), state == other ? s.P0_diagonal(state) : 0.0)
+            << state << ", " << other;
+      }
+      if (restarted) EXPECT_EQ(r.transition_matrix()(state, other), 0.0) << state << ", " << other;
+    }
+  }
+  EXPECT_EQ(r.predicted_state()(kNavYawRate), 4.0);  // the runaway, no longer read by the gain
+  // So the smoothed heading before the divergence is the filtered one.
+  SmoothedEstimate<double, kNavMaxStates> next = rts_start(r), out;
+  ASSERT_TRUE(rts_step(before, r, next, out).ok());
+  EXPECT_EQ(out.state(kNavHeading), before.filtered_state()(kNavHeading));
+  EXPECT_EQ(out.state(kNavYawRate), before.filtered_state()(kNavYawRate));
 }
 
 // ---- Time ----

@@ -98,11 +98,11 @@ class DenseNavigationFilter {
     // the prediction; the next compass reading is fused ungated.
     if (s_.max_yaw_rate > 0.0 && std::abs(x(kNavYawRate)) > s_.max_yaw_rate) {
       x(kNavYawRate) = 0.0;
-      for (int i : {int{kNavHeading}, int{kNavYawRate}}) {
-        P.row(i).setZero();
-        P.col(i).setZero();
-        P(i, i) = s_.P0_diagonal(i);
-      }
+      restart(P, {kNavHeading, kNavYawRate});
+      // For the smoother they start again in the prediction too, independent of the previous
+      // estimate: the runaway is not carried back in time.
+      restart(predicted_P, {kNavHeading, kNavYawRate});
+      for (int i : {int{kNavHeading}, int{kNavYawRate}}) Phi.row(i).setZero();
       initialised_[kHeading] = false;
       ++divergences;
     }
@@ -329,6 +329,15 @@ class DenseNavigationFilter {
   }
   double gps_bias_decay(double h) const { return std::exp(-h / s_.gps_bias_time_constant); }
 
+  /// The states (this filter's indices) start again: P0's variance, no correlation.
+  void restart(Mat& M, const std::vector<int>& states) const {
+    for (int i : states) {
+      M.row(i).setZero();
+      M.col(i).setZero();
+      M(i, i) = s_.P0_diagonal(states_[static_cast<std::size_t>(i)]);
+    }
+  }
+
   int update(Sensor sensor, const Vec& nu, const Mat& H, const Mat& R,
              const MeasurementGate<double>& gate, std::vector<int> reset_states) {
     Mat S = H * P * H.transpose() + R;
@@ -349,11 +358,7 @@ class DenseNavigationFilter {
       outcome = 2;
     }
     if (reinitialise) {
-      for (int i : reset_states) {
-        P.row(i).setZero();
-        P.col(i).setZero();
-        P(i, i) = s_.P0_diagonal(states_[static_cast<std::size_t>(i)]);
-      }
+      restart(P, reset_states);
       S = H * P * H.transpose() + R;
     }
     initialised_[sensor] = true;
