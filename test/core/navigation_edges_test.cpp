@@ -4,16 +4,13 @@
 // navigation_filter_test.cpp.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <set>
 #include <string>
 #include <vector>
 
-#include "common/random.hpp"
 #include "dense_navigation_reference.hpp"
 #include "jaia_aie/navigation_filter.hpp"
 #include "jaia_aie/rts_smoother.hpp"
