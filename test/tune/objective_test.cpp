@@ -6,6 +6,8 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "jaia_aie/angles.hpp"
 #include "jaia_aie/augmented_kalman_filter.hpp"
@@ -150,12 +152,18 @@ long double lead_reference(const ChannelConfig& channel, double step_s,
   return sum;
 }
 
+/// The measurements of 400 steps of `channel`'s own model, input starting at `input0` and
+/// walking with q_u = 1e-3 (the leads' tests).
+ChannelSeries lead_series(const ChannelConfig& channel, double input0, std::uint64_t seed) {
+  ChannelSeries series;
+  series.measured =
+      test::synthetic_channel(channel.make_model(0.546), channel.noise, 1e-3, input0, 400, seed).y;
+  return series;
+}
+
 TEST(Objective, LeadOneIsTheInnovationScore) {
   const ChannelConfig channel = preset_channel(surge_preset<double>());
-  const test::SyntheticChannel data =
-      test::synthetic_channel(channel.make_model(0.546), channel.noise, 1e-3, 1.0, 400, 5);
-  ChannelSeries series;
-  series.measured = data.y;
+  const ChannelSeries series = lead_series(channel, 1.0, 5);
   const Score one = score_channel(channel, 0.546, kAie, series);
   const Score lead = score_aie_lead(channel, 0.546, series, 1);
   EXPECT_EQ(one.log_likelihood, lead.log_likelihood);
@@ -164,10 +172,7 @@ TEST(Objective, LeadOneIsTheInnovationScore) {
 
 TEST(Objective, LeadScoresThePredictionsOneToLeadStepsAhead) {
   const ChannelConfig channel = preset_channel(heading_preset<double>());
-  const test::SyntheticChannel data =
-      test::synthetic_channel(channel.make_model(0.546), channel.noise, 1e-3, 0.5, 400, 7);
-  ChannelSeries series;
-  series.measured = data.y;
+  ChannelSeries series = lead_series(channel, 0.5, 7);
   series.measured[50] = std::nan("");  // no measurement: its terms are missing, not zero
   for (int lead : {2, 3, 5}) {
     SCOPED_TRACE(lead);
