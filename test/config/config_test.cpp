@@ -10,6 +10,7 @@
 #include "common/errors.hpp"
 #include "config/config.hpp"
 #include "jaia_aie/presets.hpp"
+#include "scratch_dir.hpp"
 
 namespace jaia_aie {
 namespace {
@@ -125,7 +126,8 @@ TEST(Config, BadValueNamesThePathAndWhatWasExpected) {
 }
 
 TEST(Config, AConfigurationPathThatIsADirectoryIsNamedAsOne) {
-  const std::string directory = ::testing::TempDir();
+  const test::ScratchDir scratch;
+  const std::string directory = scratch.path().string();
   try {
     load_configs({directory});
     FAIL() << "a directory was read as a configuration";
@@ -171,7 +173,8 @@ TEST(Config, TopLevelMustBeAnObject) {
 
 // Several files: each applied on top of the ones before (key by key); errors name their file.
 TEST(Config, LaterFilesOverrideEarlierOnesKeyByKey) {
-  const std::string dir = ::testing::TempDir();
+  const test::ScratchDir scratch;
+  const std::string dir = scratch.path().string() + "/";
   std::ofstream(dir + "first.json") << R"({"heading": {"aie": {"Rd": 0.5, "nf": 2}}})";
   std::ofstream(dir + "second.json") << R"({"heading": {"aie": {"nf": 6}}, "step_s": 0.5})";
   std::ofstream(dir + "bad.json") << "{\n  \"surge\": {\"aie\": {\"Rd\": }}\n}";
@@ -196,7 +199,8 @@ TEST(Config, MaxAbsInputFollowsTheModelUnlessGiven) {
   EXPECT_DOUBLE_EQ(defaults.surge.aie.max_abs_input, 0.66397 * 10.0 / 1.4162);
   EXPECT_DOUBLE_EQ(defaults.heading.aie.max_abs_input, 1.82249 * 2.0 / 0.200474);
   EXPECT_EQ(defaults.surge.aie.max_abs_input, surge_preset<double>().aie.max_abs_input);
-  const std::string dir = ::testing::TempDir();
+  const test::ScratchDir scratch;
+  const std::string dir = scratch.path().string() + "/";
   std::ofstream(dir + "model.json") << R"({"surge": {"model": {"a": 0.5, "b": 2.0, "gain": 1}}})";
   std::ofstream(dir + "bound.json") << R"({"surge": {"aie": {"max_abs_input": 7}}})";
   const Config identified = load_configs({dir + "model.json"});

@@ -11,6 +11,7 @@
 #include "common/errors.hpp"
 #include "config/config.hpp"
 #include "config/config_sections.hpp"
+#include "scratch_dir.hpp"
 
 namespace jaia_aie {
 namespace {
@@ -214,7 +215,8 @@ TEST(Provenance, IsAcceptedIgnoredAndNoOverride) {
   EXPECT_EQ(to_json(recorded), to_json(plain));
   EXPECT_NE(parameter_error_of(R"({"provenance": 3})").find("key 'provenance': expected an object"),
             std::string::npos);
-  const std::string dir = ::testing::TempDir();
+  const test::ScratchDir scratch;
+  const std::string dir = scratch.path().string() + "/";
   for (const char* name : {"p1.json", "p2.json"}) {
     std::ofstream(dir + name) << R"({"provenance": {"log": ")" << name << R"("}})";
   }

@@ -12,6 +12,7 @@
 #include "common/errors.hpp"
 #include "common/json_binding.hpp"
 #include "common/json_text.hpp"
+#include "scratch_dir.hpp"
 
 namespace jaia_aie {
 namespace {
@@ -60,7 +61,8 @@ TEST(NumberRule, RangeStatesItsBoundsAsWritten) {
 TEST(AtomicOutputFile, ChecksumsTheBytesAsWrittenInAnyPieces) {
   // Single characters, small writes and writes larger than the stream's 64 kB buffer, mixed:
   // the file holds exactly the bytes, and its checksum is the one-shot hash of them.
-  const std::string path = ::testing::TempDir() + "jaia-aie-atomic-checksum.txt";
+  const test::ScratchDir scratch;
+  const std::string path = scratch.file("checksum.txt");
   std::string expected;
   {
     AtomicOutputFile file(path);

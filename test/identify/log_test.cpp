@@ -14,14 +14,10 @@
 #include "common/random.hpp"
 #include "config/config.hpp"
 #include "jaia_aie/angles.hpp"
+#include "scratch_dir.hpp"
 
 namespace jaia_aie::identify {
 namespace {
-
-struct SyntheticLog {
-  std::string path;
-  ~SyntheticLog() { std::remove(path.c_str()); }
-};
 
 /// Simulates x_{k+1} = A x_k + B k (command_k + offset) on the grid of `config`, writes rows at
 /// the grid times with the increments accumulated into a track (surge: north along a straight
@@ -68,12 +64,13 @@ void write_log(const std::string& path, const Config& config, Channel channel, d
 
 TEST(LogFit, RecoversSurgeDecayAndInputScale) {
   const Config config = default_config();
-  SyntheticLog log{::testing::TempDir() + "identify_surge_log.csv"};
+  const test::ScratchDir scratch;
+  const std::string log_path = scratch.file("surge_log.csv");
   const double a = 0.8;
   const double scale = 0.02;
   const double offset = -5.0;
-  write_log(log.path, config, Channel::kSurge, a, scale, offset, 0.02, 5, 1200);
-  const LogData data = load_log_data(log.path, config, Channel::kSurge);
+  write_log(log_path, config, Channel::kSurge, a, scale, offset, 0.02, 5, 1200);
+  const LogData data = load_log_data(log_path, config, Channel::kSurge);
   EXPECT_EQ(data.quantity, "dS_meas_m");
   const FitReport report = fit_log(data, config, {}, {});
   EXPECT_EQ(report.mode, "log");
@@ -113,12 +110,13 @@ TEST(LogFit, RecoversSurgeDecayAndInputScale) {
 
 TEST(LogFit, RecoversHeadingDecayAndInputScaleWithIntervals) {
   const Config config = default_config();
-  SyntheticLog log{::testing::TempDir() + "identify_heading_log.csv"};
+  const test::ScratchDir scratch;
+  const std::string log_path = scratch.file("heading_log.csv");
   const double a = 1.8;
   const double scale = 0.05;
   const double offset = 2.0;
-  write_log(log.path, config, Channel::kHeading, a, scale, offset, 0.002, 6, 1200);
-  const LogData data = load_log_data(log.path, config, Channel::kHeading);
+  write_log(log_path, config, Channel::kHeading, a, scale, offset, 0.002, 6, 1200);
+  const LogData data = load_log_data(log_path, config, Channel::kHeading);
   const FitReport report = fit_log(data, config, {}, {});
   ASSERT_FALSE(report.rank_deficient);
   EXPECT_NEAR(report.a.value, a, 0.05 * a);
@@ -128,18 +126,19 @@ TEST(LogFit, RecoversHeadingDecayAndInputScaleWithIntervals) {
   EXPECT_TRUE(report.whiteness.available);
 
   // Validation on another log from the same vehicle.
-  SyntheticLog other{::testing::TempDir() + "identify_heading_log_2.csv"};
-  write_log(other.path, config, Channel::kHeading, a, scale, offset, 0.002, 7, 600);
+  const std::string other_path = scratch.file("heading_log_2.csv");
+  write_log(other_path, config, Channel::kHeading, a, scale, offset, 0.002, 7, 600);
   const double fit =
-      validate_log(report, load_log_data(other.path, config, Channel::kHeading), config, {}, {});
+      validate_log(report, load_log_data(other_path, config, Channel::kHeading), config, {}, {});
   EXPECT_GT(fit, report.fit_percent - 10.0);
 }
 
 TEST(LogFit, RobustLossAndGivenSigma) {
   const Config config = default_config();
-  SyntheticLog log{::testing::TempDir() + "identify_robust_log.csv"};
-  write_log(log.path, config, Channel::kHeading, 1.5, 0.04, 0.0, 0.002, 8, 800);
-  const LogData data = load_log_data(log.path, config, Channel::kHeading);
+  const test::ScratchDir scratch;
+  const std::string log_path = scratch.file("robust_log.csv");
+  write_log(log_path, config, Channel::kHeading, 1.5, 0.04, 0.0, 0.002, 8, 800);
+  const LogData data = load_log_data(log_path, config, Channel::kHeading);
   FitOptions options;
   options.loss = LossKind::kHuber;
   options.sigma = 0.003;
@@ -150,14 +149,15 @@ TEST(LogFit, RobustLossAndGivenSigma) {
 
 TEST(LogFit, MissingCommandsAreAnError) {
   const Config config = default_config();
-  SyntheticLog log{::testing::TempDir() + "identify_no_commands.csv"};
+  const test::ScratchDir scratch;
+  const std::string log_path = scratch.file("no_commands.csv");
   {
-    std::ofstream out(log.path);
+    std::ofstream out(log_path);
     out << "time_s,lat_deg,lon_deg,heading_deg\n";
     for (int k = 0; k < 20; ++k) out << k * 0.546 << ",41,-71," << k << "\n";
   }
   try {
-    load_log_data(log.path, config, Channel::kHeading);
+    load_log_data(log_path, config, Channel::kHeading);
     FAIL() << "no error";
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("missing column 'rudder_pct'"), std::string::npos)
@@ -169,18 +169,19 @@ TEST(LogFit, MissingCommandsAreAnError) {
 // an error naming the cell.
 TEST(LogFit, CommandsOutsideTheirRangeAreAnError) {
   const Config config = default_config();
-  SyntheticLog log{::testing::TempDir() + "identify_command_range.csv"};
+  const test::ScratchDir scratch;
+  const std::string log_path = scratch.file("command_range.csv");
   {
-    std::ofstream out(log.path);
+    std::ofstream out(log_path);
     out << "time_s,lat_deg,lon_deg,heading_deg,rudder_pct\n";
     for (int k = 0; k < 20; ++k)
       out << k * 0.546 << ",41,-71," << 3 * k << "," << (k == 7 ? "-100.5" : "10") << "\n";
   }
   try {
-    load_log_data(log.path, config, Channel::kHeading);
+    load_log_data(log_path, config, Channel::kHeading);
     FAIL() << "no error";
   } catch (const InputError& error) {
-    const std::string expected = log.path + ":9:";
+    const std::string expected = log_path + ":9:";
     EXPECT_NE(std::string(error.what()).find(expected), std::string::npos) << error.what();
     EXPECT_NE(std::string(error.what()).find("column 'rudder_pct': -100.5 is outside"),
               std::string::npos)
@@ -188,11 +189,11 @@ TEST(LogFit, CommandsOutsideTheirRangeAreAnError) {
   }
   // ±100 % itself is in range.
   {
-    std::ofstream out(log.path);
+    std::ofstream out(log_path);
     out << "time_s,lat_deg,lon_deg,heading_deg,rudder_pct\n";
     for (int k = 0; k < 20; ++k) out << k * 0.546 << ",41,-71," << 3 * k + k % 2 << ",-100\n";
   }
-  EXPECT_EQ(load_log_data(log.path, config, Channel::kHeading).commands.back(), -100.0);
+  EXPECT_EQ(load_log_data(log_path, config, Channel::kHeading).commands.back(), -100.0);
 }
 
 }  // namespace

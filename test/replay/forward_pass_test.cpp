@@ -13,6 +13,7 @@
 #include "common/errors.hpp"
 #include "replay/forward_pass.hpp"
 #include "replay/navigation_track.hpp"
+#include "scratch_dir.hpp"
 #include "synthetic_log.hpp"
 
 namespace jaia_aie {
@@ -26,12 +27,12 @@ Config driven_config() {
   return config;
 }
 
-std::string forward_pass_log() {
+std::string forward_pass_log(const test::ScratchDir& scratch) {
   SyntheticLogOptions options;
   options.rows = 1500;  // 150 s at 10 Hz, a fix every 0.2 s
   options.seed = 4;
   options.truth = false;
-  return write_synthetic_log_file(::testing::TempDir() + "forward_pass.csv", options);
+  return write_synthetic_log_file(scratch.file("forward_pass.csv"), options);
 }
 
 std::uint64_t bits(double x) {
@@ -82,7 +83,8 @@ TEST(ForwardPass, ARecordedLogRunsToTheNumbersOfTheRead) {
   const Config config = driven_config();
   ForwardPass read_pass(config, quiet());
   Recording read;
-  read.log.summary = read_pass.run(forward_pass_log(), read);
+  const test::ScratchDir scratch;
+  read.log.summary = read_pass.run(forward_pass_log(scratch), read);
   ASSERT_GT(read.log.steps.size(), 250u);  // 150 s on the grid of step_s 0.546 s
   ASSERT_GT(read.log.samples.size(), 1000u);
   ASSERT_EQ(read.smoothed.size(), read.log.steps.size());
@@ -128,7 +130,8 @@ TEST(ForwardPass, AHiddenSampleIsOneTheNavigationFilterNeverHad) {
   const Config config = driven_config();
   ForwardPass pass(config, quiet());
   HideFixes hidden(60.0, 80.0);
-  pass.run(forward_pass_log(), hidden);
+  const test::ScratchDir scratch;
+  pass.run(forward_pass_log(scratch), hidden);
   ASSERT_EQ(hidden.smoothed.size(), hidden.log.steps.size());
 
   // The reference: the filters of the same settings, called by hand in replay's order (each
@@ -175,7 +178,8 @@ TEST(ForwardPass, AHiddenSampleIsOneTheNavigationFilterNeverHad) {
 TEST(ForwardPass, ACommandTheSettingsNeedAndTheLogLacksIsRefusedByEveryPass) {
   // With kf.input "command" the known-input KF would run on no command at all: replay, evaluate,
   // evaluate --withhold and tune (their passes read here) refuse the log by its missing column.
-  const std::string path = ::testing::TempDir() + "forward_pass_no_commands.csv";
+  const test::ScratchDir scratch;
+  const std::string path = scratch.file("no_commands.csv");
   {
     std::ofstream out(path);
     out << "time_s,lat_deg,lon_deg,heading_deg\n";

@@ -9,22 +9,24 @@
 
 #include "common/errors.hpp"
 #include "replay/withhold.hpp"
+#include "scratch_dir.hpp"
 #include "synthetic_log.hpp"
 
 namespace jaia_aie {
 namespace {
 
-std::string synthetic_path() {
+std::string synthetic_path(const test::ScratchDir& scratch) {
   SyntheticLogOptions options;
   options.rows = 3000;  // 300 s at 10 Hz, a fix every 0.2 s
   options.seed = 9;
   options.truth = false;
-  return write_synthetic_log_file(::testing::TempDir() + "withhold.csv", options);
+  return write_synthetic_log_file(scratch.file("withhold.csv"), options);
 }
 
 TEST(WithheldEvaluation, ScoresTheHiddenBlocks) {
   WithholdOptions options;
-  options.log_path = synthetic_path();
+  const test::ScratchDir scratch;
+  options.log_path = synthetic_path(scratch);
   options.warnings = false;
   const WithholdResult result = run_withheld_evaluation(default_config(), options);
   const nlohmann::json& w = result.json.at("withheld");
@@ -59,7 +61,8 @@ TEST(WithheldEvaluation, ScoresTheHiddenBlocks) {
 
 TEST(WithheldEvaluation, RefusesAPatternThatHidesNothingOrEverything) {
   WithholdOptions options;
-  options.log_path = synthetic_path();
+  const test::ScratchDir scratch;
+  options.log_path = synthetic_path(scratch);
   options.warnings = false;
   options.block_s = 60.0;  // block = period: every fix hidden
   EXPECT_THROW(run_withheld_evaluation(default_config(), options), InputError);

@@ -1,8 +1,6 @@
 #pragma once
 // Helpers of the log and replay tests: scratch directories, inline logs written to files, grids
 // collected, CSV outputs read back.
-#include <unistd.h>
-
 #include <GeographicLib/LocalCartesian.hpp>
 #include <cmath>
 #include <filesystem>
@@ -15,37 +13,11 @@
 #include "gtest/gtest.h"
 #include "jaia_aie/angles.hpp"
 #include "log/log_reader.hpp"
+#include "scratch_dir.hpp"
 
 namespace jaia_aie::test {
 
 constexpr double kDeg = kRadiansPerDegree;
-
-/// A fresh directory per test, removed at the end.
-class ScratchDir {
- public:
-  ScratchDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = std::filesystem::temp_directory_path() /
-            ("jaia-aie-test-" + std::to_string(::getpid()) + "-" + info->test_suite_name() + "-" +
-             info->name());
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::string write(const std::string& name, const std::string& contents) const {
-    std::ofstream out(file(name), std::ios::binary);
-    out << contents;
-    return file(name);
-  }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
 
 inline std::vector<GridStep> read_grid(const std::string& path, const Config& config,
                                        LogSummary* summary = nullptr) {

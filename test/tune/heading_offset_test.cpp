@@ -13,6 +13,7 @@
 #include "common/random.hpp"
 #include "jaia_aie/angles.hpp"
 #include "log/log_reader.hpp"
+#include "scratch_dir.hpp"
 #include "tune/heading_offset.hpp"
 
 namespace jaia_aie::tune {
@@ -71,7 +72,8 @@ TEST(HeadingOffset, RunsAsternDoNotMoveItAndDriftGivesNone) {
 }
 
 TEST(HeadingOffset, TheConfiguredOffsetReachesEveryHeading) {
-  const std::string path = ::testing::TempDir() + "offset.csv";
+  const test::ScratchDir scratch;
+  const std::string path = scratch.file("offset.csv");
   {
     std::ofstream out(path);
     out << "time_s,lat_deg,lon_deg,heading_deg\n";

@@ -9,6 +9,7 @@
 
 #include "common/errors.hpp"
 #include "jaia_aie/presets.hpp"
+#include "scratch_dir.hpp"
 #include "synthetic_channel.hpp"
 #include "synthetic_log.hpp"
 #include "tune/tuner.hpp"
@@ -116,8 +117,8 @@ TEST(Tuner, IncrementsWithoutMotionAreRefused) {
   }
 }
 
-std::string write_log(const std::string& name, bool truth) {
-  const std::string path = ::testing::TempDir() + name;
+std::string write_log(const test::ScratchDir& scratch, const std::string& name, bool truth) {
+  const std::string path = scratch.file(name);
   std::ofstream out(path);
   SyntheticLogOptions options;
   options.rows = 2600;  // 260 s: 476 grid steps
@@ -131,8 +132,9 @@ TEST(Tuner, TruthColumnsChangeNothing) {
   const Config base = default_config();
   LogReadOptions read;
   read.warnings = false;
-  const TuneLog with = load_tune_log(write_log("tune_with_truth.csv", true), base, read);
-  const TuneLog without = load_tune_log(write_log("tune_without_truth.csv", false), base, read);
+  const test::ScratchDir scratch;
+  const TuneLog with = load_tune_log(write_log(scratch, "with_truth.csv", true), base, read);
+  const TuneLog without = load_tune_log(write_log(scratch, "without_truth.csv", false), base, read);
   ASSERT_TRUE(with.summary.has_truth);
   ASSERT_FALSE(without.summary.has_truth);
   TuneOptions options;  // a small grid keeps the test quick; the code path is the same
