@@ -73,6 +73,8 @@ class GridReader {
   /// A fix the navigation uses: latitude and longitude, gps_mode >= 2 if given, and a
   /// gps_quality that navigation.fix_quality uses.
   bool usable_fix(const std::array<double, kFieldCount>& value) const;
+  /// The fix of a row with a usable one, at time t.
+  static FixSample fix_sample(const std::array<double, kFieldCount>& value, double t);
   void add_samples(const Row& row, double t);
   void forward_samples(const Row& row, double t);
   void finish();

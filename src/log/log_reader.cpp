@@ -140,6 +140,9 @@ void GridReader::accept_row(Row& row) {
   row.value[kHeading] += config_.navigation.heading_offset_deg;
   const double t = row_time(row);
   if (plausibility_) plausibility_->add_row(t, row.value, line_number_);
+  if (options_.hide_fix && resampler_.started() && usable_fix(row.value) &&
+      options_.hide_fix(fix_sample(row.value, t - resampler_.grid_t0())))
+    row.value[kLat] = row.value[kLon] = kNaN;
   resampler_.begin_row(t);
   add_samples(row, t);
   if (!resampler_.started()) {  // the grid may start at this row (and emit step 0 at once)
@@ -154,18 +157,21 @@ void GridReader::accept_row(Row& row) {
   }
 }
 
+FixSample GridReader::fix_sample(const std::array<double, kFieldCount>& value, double t) {
+  return FixSample{t,
+                   value[kLat],
+                   value[kLon],
+                   static_cast<float>(value[kGpsQuality]),
+                   static_cast<float>(value[kFixSd]),
+                   static_cast<float>(value[kHdop])};
+}
+
 // The row's raw samples on the grid's clock (on_sample); held until the grid starts.
 void GridReader::forward_samples(const Row& row, double t) {
   const auto& value = row.value;
   LogSample samples[kLogSampleKinds];
   int count = 0;
-  if (usable_fix(value))
-    samples[count++] = FixSample{t,
-                                 value[kLat],
-                                 value[kLon],
-                                 static_cast<float>(value[kGpsQuality]),
-                                 static_cast<float>(value[kFixSd]),
-                                 static_cast<float>(value[kHdop])};
+  if (usable_fix(value)) samples[count++] = fix_sample(value, t);
   if (std::isfinite(value[kHeading]))
     samples[count++] = HeadingSample{t, wrap_360(value[kHeading])};
   if (std::isfinite(value[kSog])) samples[count++] = SogSample{t, value[kSog]};

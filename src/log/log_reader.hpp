@@ -66,6 +66,11 @@ struct LogReadOptions {
   /// time. Before the grid starts only the newest sample of each kind is kept; they are handed
   /// on (oldest first) when it starts.
   std::function<void(const LogSample&)> on_sample;
+  /// Asked of each usable fix once the grid has started (its time on the grid's clock), before
+  /// anything else uses it; true drops the fix from the grid and from on_sample alike, as if the
+  /// log had never had it (evaluate --withhold when the fixes' increments drive the navigation
+  /// filter). Fixes before the grid starts are never asked.
+  std::function<bool(const FixSample&)> hide_fix;
   /// Called for each row as read, after its range checks: its canonical values by field
   /// (log/schema.hpp; NaN where missing; the time in value[kTimeS] or value[kTimeUs] as
   /// LogSummary::time_column says). `jaia-aie convert` writes them.

@@ -79,6 +79,9 @@ const LogSummary& ForwardPass::run(const std::string& log_path, ForwardPassObser
   read_options.progress = options_.progress;
   read_options.on_header = [&streams](const LogSummary& header) { streams.header(header); };
   read_options.on_sample = [&streams](const LogSample& sample) { streams.sample(sample); };
+  read_options.hide_fix = [&observer](const FixSample& fix) {
+    return observer.hides_fix_from_grid(fix);
+  };
   log_ = read_log_grid(
       log_path, read_config_, [&streams](const GridStep& g) { streams.step(g); }, read_options);
   streams.finish();

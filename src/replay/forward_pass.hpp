@@ -3,8 +3,8 @@
 // a log: the reader's two streams (grid steps, raw samples), each grid step through the increment
 // filters (ReplayPipeline) and the navigation filter (NavigationTrack, on a thread of its own:
 // replay/navigation_thread.hpp), then the smoother's backward pass. An observer sees each raw
-// sample (and may hide it from the navigation filter), each grid step as it is computed and,
-// after the log, each smoothed navigation record in grid order.
+// sample (and may hide it from the navigation filter, or a fix from the read itself), each grid
+// step as it is computed and, after the log, each smoothed navigation record in grid order.
 // Several lanes may share one read (evaluate --compare-measurements: one per surge measurement).
 // A log read once and held in memory (RecordedLog: tune's) runs through the same lanes again.
 #include <cstddef>
@@ -54,6 +54,10 @@ class ForwardPassObserver {
   /// Each raw sample as read, in time order, before any lane's navigation filter sees it;
   /// false hides it from them (evaluate --withhold hides the fixes it scores).
   virtual bool on_sample(const LogSample& /*sample*/) { return true; }
+  /// Each fix once the grid has started (LogReadOptions::hide_fix), before anything uses it;
+  /// true drops it from the read itself: from every lane's grid steps, so from the increment
+  /// filters too, and from on_sample. Not asked of a RecordedLog, whose grid is already built.
+  virtual bool hides_fix_from_grid(const FixSample& /*fix*/) { return false; }
   /// Each grid step of each lane, once its increment filters ran (their state in `pipeline`).
   virtual void on_step(std::size_t /*lane*/, const GridStep& /*g*/, const StepEstimates& /*e*/,
                        const ReplayPipeline& /*pipeline*/) {}

@@ -92,7 +92,8 @@ std::optional<Fix> fix_of(const LogSample& sample) {
 /// forward and smoothed positions on the grid.
 class WithheldBlocks : public ForwardPassObserver {
  public:
-  WithheldBlocks(double block_s, double period_s) : block_s_(block_s), period_s_(period_s) {}
+  WithheldBlocks(double block_s, double period_s, bool from_grid)
+      : block_s_(block_s), period_s_(period_s), from_grid_(from_grid) {}
 
   bool on_sample(const LogSample& sample) override {
     const std::optional<Fix> fix = fix_of(sample);
@@ -100,6 +101,11 @@ class WithheldBlocks : public ForwardPassObserver {
     const bool hide = hidden(fix->t);
     (hide ? withheld : fused).push_back(*fix);
     return !hide;
+  }
+  bool hides_fix_from_grid(const FixSample& fix) override {
+    if (!from_grid_ || !hidden(fix.t_s)) return false;
+    withheld.push_back(Fix{fix.t_s, fix.latitude_deg, fix.longitude_deg});
+    return true;
   }
   void on_step(std::size_t /*lane*/, const GridStep& g, const StepEstimates& e,
                const ReplayPipeline& /*pipeline*/) override {
@@ -129,7 +135,17 @@ class WithheldBlocks : public ForwardPassObserver {
   bool hidden(double t) const { return t > 0.0 && std::fmod(t, period_s_) >= period_s_ - block_s_; }
 
   double block_s_, period_s_;
+  bool from_grid_;
 };
+
+/// Whether the surge channel's increment filters take the fixes (every surge measurement but
+/// SOG) and their input drives the navigation filter: then a fix hidden from the navigation
+/// filter alone would still reach it, as the input estimated from that fix's increments.
+bool fixes_drive_the_navigation(const Config& config) {
+  const InputSource source = config.navigation.input_source.surge;
+  return (source == InputSource::kAie || source == InputSource::kAugkf) &&
+         config.surge.measurement != SurgeMeasurement::kSog;
+}
 
 }  // namespace
 
@@ -142,7 +158,7 @@ WithholdResult run_withheld_evaluation(const Config& config, const WithholdOptio
   pass_options.warnings = options.warnings;
   pass_options.progress = options.progress;
   ForwardPass pass(config, pass_options);
-  WithheldBlocks blocks(options.block_s, options.period_s);
+  WithheldBlocks blocks(options.block_s, options.period_s, fixes_drive_the_navigation(config));
   const LogSummary& summary = pass.run(options.log_path, blocks);
   const std::vector<Fix>& withheld = blocks.withheld;
   const std::vector<Fix>& fused = blocks.fused;

@@ -1,7 +1,8 @@
-// The forward pass's two offers beyond reading a log (replay/forward_pass.hpp): a log recorded
-// in memory runs through the lanes to the numbers the read gave, bit for bit; a sample its
-// observer hides is as if the navigation filter never had it (the reference: a NavigationTrack
-// fed by hand, on this thread, without it).
+// The forward pass's offers beyond reading a log (replay/forward_pass.hpp): a log recorded in
+// memory runs through the lanes to the numbers the read gave, bit for bit; a sample its observer
+// hides is as if the navigation filter never had it (the reference: a NavigationTrack fed by
+// hand, on this thread, without it); a fix it hides from the grid is as if the log never had it
+// (the reference: the same log written without it).
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -173,6 +174,60 @@ TEST(ForwardPass, AHiddenSampleIsOneTheNavigationFilterNeverHad) {
   full_pass.run(hidden.log, full);
   ASSERT_EQ(full.forward.size(), hidden.forward.size());
   EXPECT_NE(full.forward, hidden.forward);
+}
+
+/// Drops the fixes of [from_s, to_s) (grid clock) from the read itself.
+class HideFixesFromTheGrid : public Recording {
+ public:
+  HideFixesFromTheGrid(double from_s, double to_s) : from_s_(from_s), to_s_(to_s) {}
+  bool hides_fix_from_grid(const FixSample& fix) override {
+    const bool hide = fix.t_s >= from_s_ && fix.t_s < to_s_;
+    hidden += hide;
+    return hide;
+  }
+  std::int64_t hidden = 0;
+
+ private:
+  double from_s_, to_s_;
+};
+
+TEST(ForwardPass, AFixHiddenFromTheGridIsOneTheLogNeverHad) {
+  // The reference: the same log written without the fixes of that stretch (the same random
+  // streams, drawn on every row, so every other cell is the same; no SOG, whose cells the
+  // synthetic log writes only beside a fix). The driven surge input is estimated from the
+  // fixes' increments, so a fix hidden from the navigation filter alone still reaches it.
+  const test::ScratchDir scratch;
+  SyntheticLogOptions options;
+  options.rows = 1500;
+  options.seed = 4;
+  options.truth = false;
+  options.sog = false;
+  const std::string full_log = write_synthetic_log_file(scratch.file("full.csv"), options);
+  options.gps_gap_start_s = 60.05;  // between rows: no row time rounds across the edges
+  options.gps_gap_length_s = 20.0;
+  const std::string gap_log = write_synthetic_log_file(scratch.file("gap.csv"), options);
+
+  const Config config = driven_config();
+  ForwardPass hiding_pass(config, quiet());
+  HideFixesFromTheGrid hiding(60.05, 80.05);
+  hiding_pass.run(full_log, hiding);
+  ForwardPass gap_pass(config, quiet());
+  Recording gap;
+  gap_pass.run(gap_log, gap);
+
+  EXPECT_EQ(hiding.hidden, 100);  // 20 s of fixes at 5 Hz
+  ASSERT_EQ(hiding.log.steps.size(), gap.log.steps.size());
+  EXPECT_EQ(hiding.log.samples.size(), gap.log.samples.size());
+  EXPECT_EQ(hiding.inputs, gap.inputs);
+  EXPECT_EQ(hiding.forward, gap.forward);
+  EXPECT_EQ(hiding.smoothed, gap.smoothed);
+
+  // Hidden from the navigation filter alone, the fixes still move the input estimates.
+  ForwardPass nav_only_pass(config, quiet());
+  HideFixes nav_only(60.05, 80.05);
+  nav_only_pass.run(full_log, nav_only);
+  EXPECT_NE(nav_only.inputs, gap.inputs);
+  EXPECT_NE(nav_only.forward, gap.forward);
 }
 
 TEST(ForwardPass, ACommandTheSettingsNeedAndTheLogLacksIsRefusedByEveryPass) {

@@ -1,7 +1,8 @@
 // `evaluate --withhold` (replay/withhold.hpp) on a synthetic log without truth: the hidden fixes
 // are exactly those of the documented blocks, are hidden from the filter (hiding more changes
 // the forward filter's error against them), the straight line between fixes is scored, and the
-// commands' correlations are there; an impossible pattern is refused.
+// commands' correlations are there; with a driven surge input the increment filters lose them
+// too; an impossible pattern is refused.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -57,6 +58,42 @@ TEST(WithheldEvaluation, ScoresTheHiddenBlocks) {
   EXPECT_GT(l.at("fixes").get<int>(), 2 * w.at("fixes").get<int>());
   EXPECT_GT(l.at("position_rmse_m").at("nav").get<double>(),
             w.at("position_rmse_m").at("nav").get<double>());
+}
+
+// When the surge input drives the navigation filter, the increment filters lose the hidden
+// fixes too (the input would carry their motion into it): the same fixes are scored, the surge
+// input estimates change and the heading's, estimated from the compass alone, do not. With SOG
+// as the surge measurement the fixes drive nothing but the navigation filter and nothing changes.
+TEST(WithheldEvaluation, ADrivenSurgeInputLosesTheHiddenFixesToo) {
+  WithholdOptions options;
+  const test::ScratchDir scratch;
+  // 280 s: the last block, [230, 240) s, has fixes after it. The grid of a log ends at its last
+  // fix, so with the fixes hidden from the grid a block at the very end would not be scored.
+  SyntheticLogOptions log;
+  log.rows = 2800;
+  log.seed = 9;
+  log.truth = false;
+  options.log_path = write_synthetic_log_file(scratch.file("withhold.csv"), log);
+  options.warnings = false;
+  const nlohmann::json kinematic = run_withheld_evaluation(default_config(), options).json;
+  Config driven = default_config();
+  driven.navigation.input_source.surge = InputSource::kAie;
+  const nlohmann::json hidden = run_withheld_evaluation(driven, options).json;
+  EXPECT_EQ(hidden.at("withheld").at("fixes"), kinematic.at("withheld").at("fixes"));
+  EXPECT_EQ(hidden.at("withheld").at("scored"), kinematic.at("withheld").at("scored"));
+  const nlohmann::json& c = hidden.at("command_correlation");
+  const nlohmann::json& k = kinematic.at("command_correlation");
+  for (const char* filter : {"aie", "augkf"}) {
+    EXPECT_NE(c.at("surge_vs_throttle").at(filter), k.at("surge_vs_throttle").at(filter));
+    EXPECT_EQ(c.at("heading_vs_rudder").at(filter), k.at("heading_vs_rudder").at(filter));
+  }
+
+  Config sog = default_config();
+  sog.surge.measurement = SurgeMeasurement::kSog;
+  const nlohmann::json sog_kinematic = run_withheld_evaluation(sog, options).json;
+  sog.navigation.input_source.surge = InputSource::kAie;
+  EXPECT_EQ(run_withheld_evaluation(sog, options).json.at("command_correlation"),
+            sog_kinematic.at("command_correlation"));
 }
 
 TEST(WithheldEvaluation, RefusesAPatternThatHidesNothingOrEverything) {
