@@ -158,7 +158,8 @@ WithholdResult run_withheld_evaluation(const Config& config, const WithholdOptio
   pass_options.warnings = options.warnings;
   pass_options.progress = options.progress;
   ForwardPass pass(config, pass_options);
-  WithheldBlocks blocks(options.block_s, options.period_s, fixes_drive_the_navigation(config));
+  const bool from_grid = fixes_drive_the_navigation(config);
+  WithheldBlocks blocks(options.block_s, options.period_s, from_grid);
   const LogSummary& summary = pass.run(options.log_path, blocks);
   const std::vector<Fix>& withheld = blocks.withheld;
   const std::vector<Fix>& fused = blocks.fused;
@@ -237,6 +238,7 @@ WithholdResult run_withheld_evaluation(const Config& config, const WithholdOptio
                    {"period_s", options.period_s},
                    {"fixes", static_cast<std::int64_t>(withheld.size())},
                    {"scored", scored},
+                   {"hidden_from_increment_filters", from_grid},
                    {"position_rmse_m",
                     {{"nav", number_or_null(nav.rms())},
                      {"smooth", number_or_null(smooth.rms())},
@@ -250,7 +252,11 @@ WithholdResult run_withheld_evaluation(const Config& config, const WithholdOptio
   std::ostringstream table;
   table.precision(3);
   table << "withheld GPS fixes: " << withheld.size() << " (" << options.block_s << " s of every "
-        << options.period_s << " s), " << scored << " scored\n"
+        << options.period_s << " s"
+        << (from_grid ? "; from the increment filters too, whose surge input drives the "
+                        "navigation filter"
+                      : "")
+        << "), " << scored << " scored\n"
         << "position RMS error against them [m]: nav " << nav.rms() << ", smooth " << smooth.rms()
         << ", raw interpolation " << raw.rms() << "\n"
         << "inside the 95 % ellipse: nav " << static_cast<double>(nav_inside) / n << ", smooth "

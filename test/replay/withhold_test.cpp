@@ -81,6 +81,8 @@ TEST(WithheldEvaluation, ADrivenSurgeInputLosesTheHiddenFixesToo) {
   const nlohmann::json hidden = run_withheld_evaluation(driven, options).json;
   EXPECT_EQ(hidden.at("withheld").at("fixes"), kinematic.at("withheld").at("fixes"));
   EXPECT_EQ(hidden.at("withheld").at("scored"), kinematic.at("withheld").at("scored"));
+  EXPECT_TRUE(hidden.at("withheld").at("hidden_from_increment_filters").get<bool>());
+  EXPECT_FALSE(kinematic.at("withheld").at("hidden_from_increment_filters").get<bool>());
   const nlohmann::json& c = hidden.at("command_correlation");
   const nlohmann::json& k = kinematic.at("command_correlation");
   for (const char* filter : {"aie", "augkf"}) {
@@ -92,8 +94,9 @@ TEST(WithheldEvaluation, ADrivenSurgeInputLosesTheHiddenFixesToo) {
   sog.surge.measurement = SurgeMeasurement::kSog;
   const nlohmann::json sog_kinematic = run_withheld_evaluation(sog, options).json;
   sog.navigation.input_source.surge = InputSource::kAie;
-  EXPECT_EQ(run_withheld_evaluation(sog, options).json.at("command_correlation"),
-            sog_kinematic.at("command_correlation"));
+  const nlohmann::json sog_driven = run_withheld_evaluation(sog, options).json;
+  EXPECT_FALSE(sog_driven.at("withheld").at("hidden_from_increment_filters").get<bool>());
+  EXPECT_EQ(sog_driven.at("command_correlation"), sog_kinematic.at("command_correlation"));
 }
 
 TEST(WithheldEvaluation, RefusesAPatternThatHidesNothingOrEverything) {
