@@ -1,5 +1,6 @@
-// `jaia-aie evaluate LOG.csv [-c CONFIG] [--json] [--compare-measurements]`: RMS errors of the
-// measurements and of every estimator against a simulated log's ground truth.
+// `jaia-aie evaluate LOG [-c CONFIG] [--json] [--compare-measurements]`: RMS errors of the
+// measurements and of every estimator against a simulated log's ground truth; with `--withhold`
+// against the log's own hidden fixes (replay/withhold.hpp).
 #include <unistd.h>
 
 #include <iostream>
@@ -51,6 +52,10 @@ Command add_evaluate_command(CLI::App& parent) {
   return {app, [flags]() {
             const Config config = load_configs(flags->configs);
             if (flags->withhold) {
+              if (flags->compare)
+                throw InputError(
+                    "--compare-measurements: not with --withhold, which scores the "
+                    "configuration's surge measurement alone");
               WithholdOptions withhold;
               withhold.log_path = flags->log;
               if (flags->blocks.size() == 2) {

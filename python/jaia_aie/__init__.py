@@ -273,15 +273,40 @@ def replay(log: Any, config: ConfigLike = None, *, trace: bool = False,
     return pd.DataFrame(result["columns"], copy=False), summary
 
 
+def _withhold_blocks(withhold: Union[bool, Tuple[float, float]]) -> Tuple[Optional[float], ...]:
+    """(block_s, period_s) for evaluate_withheld; (None, None): the command's default blocks."""
+    if withhold is True:
+        return None, None
+    try:
+        if isinstance(withhold, (str, bytes)):
+            raise TypeError
+        block_s, period_s = withhold  # type: ignore[misc]
+        return float(block_s), float(period_s)
+    except (TypeError, ValueError):
+        raise InputError("withhold: expected True or (block_s, period_s), got "
+                         f"{withhold!r}") from None
+
+
 def evaluate(log: Any, config: ConfigLike = None, *, compare_measurements: bool = False,
+             withhold: Union[None, bool, Tuple[float, float]] = None,
              warnings: bool = True) -> Dict[str, Any]:
     """``jaia-aie evaluate --json``: RMS errors against the log's ground truth, as a dict.
 
-    With ``compare_measurements`` the dict is ``{"gps_difference": ..., "sog": ...}``. The
-    human-readable table is under the key ``"table"``."""
+    With ``compare_measurements`` the dict is ``{"gps_difference": ..., "sog": ...}``. With
+    ``withhold`` (``True``, or ``(block_s, period_s)`` for ``--withhold-blocks``) a log without
+    truth is scored against its own fixes hidden in blocks, as ``evaluate --withhold --json``.
+    The human-readable table is under the key ``"table"``."""
     cfg = _config(config)
-    with _LogFile(log) as path:
-        result = _core.evaluate(path, cfg, compare_measurements, warnings)
+    if withhold is not None and withhold is not False:
+        if compare_measurements:
+            raise InputError("compare_measurements: not with withhold, which scores the "
+                             "configuration's surge measurement alone")
+        block_s, period_s = _withhold_blocks(withhold)
+        with _LogFile(log) as path:
+            result = _core.evaluate_withheld(path, cfg, block_s, period_s, warnings)
+    else:
+        with _LogFile(log) as path:
+            result = _core.evaluate(path, cfg, compare_measurements, warnings)
     out = json.loads(result["json"])
     out["table"] = result["table"]
     return out

@@ -84,9 +84,11 @@ def _replay_task(key: str, log: Any, config: Any, estimates: bool, errors: str) 
     return row, (frame if estimates else None)
 
 
-def _evaluate_task(key: str, log: Any, config: Any, compare: bool, errors: str) -> Any:
+def _evaluate_task(key: str, log: Any, config: Any, compare: bool, withhold: Any,
+                   errors: str) -> Any:
     try:
-        result = jaia_aie.evaluate(log, config, compare_measurements=compare, warnings=False)
+        result = jaia_aie.evaluate(log, config, compare_measurements=compare, withhold=withhold,
+                                   warnings=False)
     except KeyboardInterrupt:
         raise StoppedByInterrupt(key) from None
     except Exception as error:  # recorded per log: one bad log never loses the batch
@@ -177,14 +179,16 @@ def replay(logs: Logs, config: Any = None, *, estimates: bool = False, client: A
 
 
 def evaluate(logs: Logs, config: Any = None, *, compare_measurements: bool = False,
-             client: Any = None, address: Optional[str] = None, errors: str = "raise",
+             withhold: Any = None, client: Any = None, address: Optional[str] = None,
+             errors: str = "raise",
              cluster_options: Optional[Dict[str, Any]] = None) -> pd.DataFrame:
     """Evaluates every log against its ground truth on Dask; one row per log, the JSON of
-    ``jaia-aie evaluate --json`` as dotted columns (``rmse.dS_m.aie``, ...). Arguments as
-    for ``replay``."""
+    ``jaia-aie evaluate --json`` as dotted columns (``rmse.dS_m.aie``, ...); with ``withhold``
+    (as for ``jaia_aie.evaluate``) against each log's own hidden fixes
+    (``withheld.position_rmse_m.nav``, ...). Other arguments as for ``replay``."""
     results = _run(_evaluate_task, logs,
-                   (_portable_config(config), compare_measurements, errors), client, address,
-                   cluster_options)
+                   (_portable_config(config), compare_measurements, withhold, errors), client,
+                   address, cluster_options)
     return _table(results)
 
 

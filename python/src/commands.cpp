@@ -1,7 +1,7 @@
 // The commands as functions: replay (the estimates.csv columns as arrays, from the one column
-// table, and summary.json), evaluate, identify step/ramp, simulate and tune. Each releases the GIL
-// while C++ runs; the Python layer (jaia_aie/__init__.py) turns the results into pandas and
-// dict objects.
+// table, and summary.json), evaluate (against the truth or the log's withheld fixes), identify
+// step/ramp, simulate and tune. Each releases the GIL while C++ runs; the Python layer
+// (jaia_aie/__init__.py) turns the results into pandas and dict objects.
 #include <nanobind/stl/optional.h>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
@@ -21,6 +21,7 @@
 #include "replay/estimate_columns.hpp"
 #include "replay/replay.hpp"
 #include "replay/results_order.hpp"
+#include "replay/withhold.hpp"
 #include "sim/log_writer.hpp"
 #include "sim/scenario.hpp"
 #include "tune/tuner.hpp"
@@ -111,6 +112,27 @@ nb::dict evaluate(const std::string& log_path, nb::handle config_object, bool co
   }
   nb::dict d;
   d["json"] = results_json_text(result.json);
+  d["table"] = result.table;
+  return d;
+}
+
+/// block_s and period_s: both given, or neither (WithholdOptions' defaults, the CLI's).
+nb::dict evaluate_withheld(const std::string& log_path, nb::handle config_object,
+                           std::optional<double> block_s, std::optional<double> period_s,
+                           bool warnings) {
+  const Config config = to_config(config_object);
+  WithholdResult result;
+  {
+    nb::gil_scoped_release release;
+    WithholdOptions options;
+    options.log_path = log_path;
+    if (block_s) options.block_s = *block_s;
+    if (period_s) options.period_s = *period_s;
+    options.warnings = warnings;
+    result = run_withheld_evaluation(config, options);
+  }
+  nb::dict d;
+  d["json"] = result.json.dump();
   d["table"] = result.table;
   return d;
 }
@@ -218,6 +240,8 @@ void bind_commands(nb::module_& m) {
         nb::arg("warnings"));
   m.def("evaluate", &evaluate, nb::arg("log_path"), nb::arg("config").none(),
         nb::arg("compare_measurements"), nb::arg("warnings"));
+  m.def("evaluate_withheld", &evaluate_withheld, nb::arg("log_path"), nb::arg("config").none(),
+        nb::arg("block_s").none(), nb::arg("period_s").none(), nb::arg("warnings"));
   m.def(
       "estimates_header",
       [](nb::handle config, bool trace) { return estimates_header(to_config(config), trace); },

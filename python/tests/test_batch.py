@@ -47,6 +47,11 @@ def test_batch_evaluate_keyed_mapping_and_recorded_errors(client, tmp_path):
     assert pd.isna(table.loc["lake", "error"])
     with pytest.raises(jaia_aie.InputError):
         batch.evaluate({"bad": bad}, client=client)
+    # Without truth: each log scored by its own withheld fixes, as jaia_aie.evaluate(withhold=).
+    withheld = batch.evaluate({"lake": DATA / "lake_turns.csv"}, withhold=(5, 30), client=client)
+    single = jaia_aie.evaluate(DATA / "lake_turns.csv", withhold=(5, 30), warnings=False)
+    assert (withheld.loc["lake", "withheld.position_rmse_m.nav"]
+            == single["withheld"]["position_rmse_m"]["nav"])
 
 
 def test_batch_tune_equals_single_tunes_and_records_errors(client):

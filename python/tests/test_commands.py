@@ -68,6 +68,16 @@ def test_evaluate_equals_the_command(cli, compare):
     assert result == expected
 
 
+@pytest.mark.parametrize("withhold, flags", [(True, []), ((5, 30), ["--withhold-blocks", "5,30"])])
+def test_evaluate_withheld_equals_the_command(cli, withhold, flags):
+    expected = json.loads(cli("evaluate", DATA / "lake_turns.csv", "--withhold", *flags, "--json",
+                              "-q").stdout)
+    result = jaia_aie.evaluate(DATA / "lake_turns.csv", withhold=withhold, warnings=False)
+    assert result.pop("table").startswith("withheld GPS fixes: ")
+    assert result == expected
+    assert result["withheld"]["block_s"] == (withhold[0] if withhold is not True else 10)
+
+
 def test_identify_step_and_ramp_equal_the_command(cli, tmp_path):
     step = jaia_aie.identify_step(DATA / "tank_step.csv")
     expected = json.loads(cli("identify", "step", DATA / "tank_step.csv", "--json").stdout)

@@ -63,6 +63,16 @@ def test_evaluate_without_truth_and_missing_file(tmp_path):
         jaia_aie.evaluate(no_truth, warnings=False)
     with pytest.raises(jaia_aie.InputError, match="missing.csv"):
         jaia_aie.replay(tmp_path / "missing.csv")
+    # Without truth the log is scored by its own hidden fixes; the options' misuses are named.
+    scored = jaia_aie.evaluate(no_truth, withhold=(2, 5), warnings=False)  # a 15 s log
+    assert scored["withheld"]["scored"] > 0
+    with pytest.raises(jaia_aie.InputError, match="compare_measurements: not with withhold"):
+        jaia_aie.evaluate(no_truth, withhold=True, compare_measurements=True, warnings=False)
+    for bad in (3, "5,30", (5,), (5, "x")):
+        with pytest.raises(jaia_aie.InputError, match="withhold: expected True or"):
+            jaia_aie.evaluate(no_truth, withhold=bad, warnings=False)
+    with pytest.raises(jaia_aie.InputError, match="expected 0 < BLOCK_S < PERIOD_S"):
+        jaia_aie.evaluate(no_truth, withhold=(60, 30), warnings=False)
 
 
 def test_bad_filter_settings_and_arguments():

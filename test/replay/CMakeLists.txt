@@ -29,6 +29,9 @@ jaia_aie_cli_test(replay_cli_evaluate_withhold_bad_blocks replay
 jaia_aie_cli_test(replay_cli_evaluate_blocks_without_withhold replay
   "-DCOMMAND=$<TARGET_FILE:jaia-aie>|evaluate|${PROJECT_SOURCE_DIR}/data/lake_turns.csv|--withhold-blocks|5,30|-q"
   -DEXPECT_CODE=1 "-DEXPECT_STDERR=--withhold-blocks: needs --withhold")
+jaia_aie_cli_test(replay_cli_evaluate_withhold_compare replay
+  "-DCOMMAND=$<TARGET_FILE:jaia-aie>|evaluate|${PROJECT_SOURCE_DIR}/data/lake_turns.csv|--withhold|--compare-measurements|-q"
+  -DEXPECT_CODE=1 "-DEXPECT_STDERR=--compare-measurements: not with --withhold")
 jaia_aie_cli_test(replay_cli_evaluate_bad_log replay
   "-DCOMMAND=$<TARGET_FILE:jaia-aie>|evaluate|${replay_data}/bad_truth.csv"
   -DEXPECT_CODE=1 "-DEXPECT_STDERR=bad_truth\\.csv:3:16: column .true_lon_deg.: expected a finite number")
