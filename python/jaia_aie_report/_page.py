@@ -10,7 +10,7 @@ import pathlib
 import tempfile
 from typing import Dict, Iterable, List, Optional
 
-from ._data import Replay, chi_square_quantile, read_replay
+from ._data import Replay, read_replay
 
 STYLE = """
 body { font-family: system-ui, sans-serif; margin: 1.2em 2em; color: #222; }
@@ -30,7 +30,6 @@ th.sortable:after { content: " \\2195"; color: #aaa; }
 """
 
 #: Mean NIS of a consistent filter: a fix's two axes, the other sensors' one.
-EXPECTED_NIS = {"gps": 2, "heading": 1, "sog": 1, "cog": 1}
 
 
 def esc(value) -> str:
@@ -119,17 +118,17 @@ def header(replay: Replay) -> str:
     parts = [key_values("Log", log_rows), key_values("Configuration", _provenance(s))]
     sensors = (s.get("navigation") or {}).get("sensors") or {}
     units = (s.get("navigation") or {}).get("innovation_units") or {}
-    gates = (s.get("navigation") or {}).get("gates") or {}
+    # The replay's own warning bounds (summary.json), so that a value is marked exactly when
+    # replay warned of it; a summary without them marks nothing.
+    bounds = (s.get("navigation") or {}).get("mean_nis_bounds_per_dof")
     if sensors:
         rows = []
         for name, v in sensors.items():
-            gate = gates.get(name)
-            gate = gate.get("threshold") if isinstance(gate, dict) else gate
-            if gate is None:
-                gate = chi_square_quantile(0.999, 2 if name == "gps" else 1)
-            nis, expected = v.get("mean_nis"), EXPECTED_NIS.get(name)
-            far = (isinstance(nis, (int, float)) and expected and
-                   not 0.5 * expected <= nis <= 2 * expected)
+            gate = v.get("gate")  # the sensor's χ² gate (configurable), as replay ran it
+            nis, expected = v.get("mean_nis"), v.get("degrees_of_freedom")
+            far = (isinstance(nis, (int, float)) and isinstance(expected, int) and expected > 0
+                   and isinstance(bounds, list) and len(bounds) == 2
+                   and not bounds[0] * expected <= nis <= bounds[1] * expected)
             rows.append([esc(name), number(v.get("fused")), number(v.get("rejected")),
                          number(v.get("reset")), number(v.get("skipped")),
                          f"{number(v.get('innovation_rms'))} {esc(units.get(name, ''))}",

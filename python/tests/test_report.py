@@ -26,6 +26,7 @@ from jaia_aie_report import ReportError, write_report  # noqa: E402
 from jaia_aie_report._data import (STATUS_BITS, chi_square_quantile,  # noqa: E402
                                    minmax_indices, read_replay, status_runs)
 from jaia_aie_report._figures import build  # noqa: E402
+from jaia_aie_report._page import number  # noqa: E402
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -158,6 +159,35 @@ def test_robust_to_absent_and_extra_columns(lake, tmp_path):
     assert "innovation_heading" not in names and "residual_gps" not in names
     assert "crab_nav_deg" in page
     assert "GPS drop-out (smoothed across)" not in page and "GPS reset" not in page
+
+
+def test_marks_the_mean_nis_replay_warned_of(lake, tmp_path):
+    """A sensor's mean NIS is marked exactly when it lies outside summary.json's bounds per
+    degree of freedom (replay's warning); without the bounds nothing is marked. The gate column
+    is summary.json's too (the velocity's is a 2-degree-of-freedom gate)."""
+    summary = json.loads((lake / "summary.json").read_text())
+    sensors = summary["navigation"]["sensors"]
+    low, high = summary["navigation"]["mean_nis_bounds_per_dof"]
+    assert sensors["gps"]["degrees_of_freedom"] == 2 and sensors["heading"]["degrees_of_freedom"] == 1
+    assert sensors["velocity"]["gate"] == sensors["gps"]["gate"] == 13.82
+    sensors["gps"]["mean_nis"] = 2 * high * 1.01     # outside: marked
+    sensors["heading"]["mean_nis"] = low * 1.01      # inside, though under half of 1: not
+    sensors["velocity"]["mean_nis"] = 2 * low * 0.99  # outside, 2 degrees of freedom: marked
+
+    def marked(summary_json):
+        target = tmp_path / "nis"
+        shutil.rmtree(target, ignore_errors=True)
+        target.mkdir()
+        shutil.copy(lake / "estimates.csv", target)
+        (target / "summary.json").write_text(json.dumps(summary_json))
+        page = write_report(target).read_text(encoding="utf-8")
+        [velocity_row] = re.findall(r"<tr><td>velocity</td>.*?</tr>", page)
+        assert velocity_row.endswith(f">{number(sensors['velocity']['gate'])}</td></tr>")
+        return re.findall(r'<span class="warn">([^<]*)</span> \(expect', page)
+
+    assert marked(summary) == [number(sensors[name]["mean_nis"]) for name in ("gps", "velocity")]
+    del summary["navigation"]["mean_nis_bounds_per_dof"]
+    assert marked(summary) == []
 
 
 def test_marks_dropouts_and_resets(lake, tmp_path):

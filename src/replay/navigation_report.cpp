@@ -17,6 +17,14 @@ namespace {
 
 using grid::kNaN;
 
+/// A consistent filter's NIS has mean = its degrees of freedom. Innovations of real logs are
+/// correlated (the fixes' error over τ = 120 s, a compass's drift), so a log holds far fewer
+/// independent values than samples: the bounds are the 0.1 % and 99.9 % quantiles of
+/// χ²(10)/10, the mean of 10 independent values per degree of freedom. summary.json carries
+/// them for the report.
+constexpr double kMeanNisLow = 0.148, kMeanNisHigh = 2.96;
+constexpr int kSensorDegreesOfFreedom[kNavigationSensors] = {2, 1, 1, 1, 2};
+
 double fraction_inside(std::int64_t inside, std::int64_t checked) {
   return checked == 0 ? kNaN : static_cast<double>(inside) / static_cast<double>(checked);
 }
@@ -39,7 +47,9 @@ nlohmann::json NavigationTrack::summary_json() const {
          statistics.nis_count == 0
              ? nlohmann::json(nullptr)
              : nlohmann::json(statistics.nis_sum / static_cast<double>(statistics.nis_count))},
-        {"nis_updates", statistics.nis_count}};
+        {"nis_updates", statistics.nis_count},
+        {"degrees_of_freedom", kSensorDegreesOfFreedom[i]},
+        {"gate", detail::navigation_gate(filter_.settings(), sensor).threshold}};
   }
   nlohmann::json smoother = nlohmann::json::object();
   for (const auto& [bit, name] : kStatusBitNames)
@@ -50,6 +60,7 @@ nlohmann::json NavigationTrack::summary_json() const {
           {"noise", navigation_noise_json(config_, filter_.settings())},
           {"yaw_commands", yaw_commands_},
           {"sensors", sensors},
+          {"mean_nis_bounds_per_dof", {kMeanNisLow, kMeanNisHigh}},  // warned about outside
           {"innovation_units",
            {{"gps", "m (per axis)"},
             {"heading", "deg"},
@@ -63,17 +74,6 @@ nlohmann::json NavigationTrack::summary_json() const {
           {"forward_records", smoother_.records()},
           {"smoother_status", smoother}};
 }
-
-namespace {
-
-/// A consistent filter's NIS has mean = its degrees of freedom. Innovations of real logs are
-/// correlated (the fixes' error over τ = 120 s, a compass's drift), so a log holds far fewer
-/// independent values than samples: the bounds are the 0.1 % and 99.9 % quantiles of
-/// χ²(10)/10, the mean of 10 independent values per degree of freedom.
-constexpr double kMeanNisLow = 0.148, kMeanNisHigh = 2.96;
-constexpr int kSensorDegreesOfFreedom[kNavigationSensors] = {2, 1, 1, 1, 2};
-
-}  // namespace
 
 std::vector<std::string> NavigationTrack::warnings() const {
   std::vector<std::string> out;

@@ -383,13 +383,27 @@ TEST(Config, VelocityVectorKey) {
 // (0.148) and a warning says so; nothing diverges on it.
 TEST(NavigationTrack, WarnsWhenASensorsMeanNisIsFarFromOne) {
   std::vector<std::string> warnings;
-  run_circle(1024, 200, false, &warnings);
+  nlohmann::json summary;
+  run_circle(1024, 200, false, &warnings, {}, &summary);
   bool gps = false;
   for (const std::string& w : warnings) {
     EXPECT_EQ(w.find("diverged"), std::string::npos) << w;
     gps = gps || w.find("navigation gps: mean NIS") != std::string::npos;
   }
   EXPECT_TRUE(gps) << warnings.size() << " warnings";
+  // summary.json says what the warning used, for the report to mark the same values: the
+  // bounds per degree of freedom, each sensor's degrees of freedom and its gate.
+  const nlohmann::json& sensors = summary.at("sensors");
+  const double low = summary.at("mean_nis_bounds_per_dof").at(0).get<double>();
+  const double high = summary.at("mean_nis_bounds_per_dof").at(1).get<double>();
+  const double gps_nis = sensors.at("gps").at("mean_nis").get<double>();
+  const int gps_dof = sensors.at("gps").at("degrees_of_freedom").get<int>();
+  EXPECT_EQ(gps_dof, 2);
+  EXPECT_TRUE(gps_nis < low * gps_dof || gps_nis > high * gps_dof) << gps_nis;
+  EXPECT_EQ(sensors.at("velocity").at("degrees_of_freedom").get<int>(), 2);
+  EXPECT_EQ(sensors.at("heading").at("degrees_of_freedom").get<int>(), 1);
+  EXPECT_EQ(sensors.at("velocity").at("gate").get<double>(), kChiSquare999TwoDof);
+  EXPECT_EQ(sensors.at("heading").at("gate").get<double>(), kChiSquare999OneDof);
 }
 
 /// The GPS's mean NIS per degree of freedom and the warnings of a noisy circle (σ 1.49 m, the
