@@ -297,15 +297,15 @@ def evaluate(log: Any, config: ConfigLike = None, *, compare_measurements: bool 
     truth is scored against its own fixes hidden in blocks, as ``evaluate --withhold --json``.
     The human-readable table is under the key ``"table"``."""
     cfg = _config(config)
-    if withhold is not None and withhold is not False:
-        if compare_measurements:
-            raise InputError("compare_measurements: not with withhold, which scores the "
-                             "configuration's surge measurement alone")
-        block_s, period_s = _withhold_blocks(withhold)
-        with _LogFile(log) as path:
-            result = _core.evaluate_withheld(path, cfg, block_s, period_s, warnings)
-    else:
-        with _LogFile(log) as path:
+    withheld = withhold is not None and withhold is not False
+    if withheld and compare_measurements:
+        raise InputError("compare_measurements: not with withhold, which scores the "
+                         "configuration's surge measurement alone")
+    blocks = _withhold_blocks(withhold) if withheld else None
+    with _LogFile(log) as path:
+        if blocks is not None:
+            result = _core.evaluate_withheld(path, cfg, *blocks, warnings)
+        else:
             result = _core.evaluate(path, cfg, compare_measurements, warnings)
     out = json.loads(result["json"])
     out["table"] = result["table"]
