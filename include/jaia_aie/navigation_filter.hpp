@@ -53,17 +53,16 @@ class NavigationFilter {
     if (!settings_.gps_bias) x_(kNavGpsBiasNorth) = x_(kNavGpsBiasEast) = Scalar(0);
     if (!settings_.compass_bias) x_(kNavCompassBias) = Scalar(0);
     P_ = settings_.P0_diagonal.asDiagonal();
-    x_predicted_ = x_;
-    P_predicted_ = P_;
+    x_predicted_ = x_, P_predicted_ = P_;
     bias_sensitivity_.setZero();
     transition_.setIdentity();
     change_ = {};
-    time_ = 0.0;
-    started_ = false;
+    time_ = 0.0, started_ = false;
     input_speed_ = input_yaw_ = Scalar(0);
     compass_nis_ = {};
     yaw_noise_ = compass_nis_.scheduled_noise(settings_);  // no command yet
     commanded_ = false;
+    throttle_ = {};
     sensors_ = {};
     compass_stuck_ = {};
     divergences_ = 0;
@@ -86,15 +85,18 @@ class NavigationFilter {
   /// The rudder command held over the following predictions, for settings().yaw_noise_schedule
   /// (without it the command changes nothing); a non-finite one is reported, not taken.
   Status set_yaw_command(const Scalar& command) noexcept {
-    using std::isfinite;
-    Status status;
-    if (!isfinite(command)) {
-      status.set(kNonFiniteInput);
-      return status;
-    }
+    if (!std::isfinite(command)) return {kNonFiniteInput};
     yaw_noise_ = detail::scheduled_yaw_noise(settings_, command);
     commanded_ = true;
-    return status;
+    return {};
+  }
+
+  /// The throttle command from now on, for settings().speed_noise_schedule (without it the
+  /// command changes nothing); a non-finite one is reported, not taken.
+  Status set_speed_command(const Scalar& command) noexcept {
+    if (!std::isfinite(command)) return {kNonFiniteInput};
+    throttle_.set(command, time_, settings_.speed_noise_schedule.window);
+    return {};
   }
 
   /// Predicts to time t [s]. The first call only sets the time; an equal time (a duplicated
@@ -115,7 +117,10 @@ class NavigationFilter {
     const int substeps = detail::navigation_substeps(settings_, dt);
     const Scalar h = Scalar(dt / substeps);
     transition_.setIdentity();
-    for (int i = 0; i < substeps; ++i) substep(h);
+    for (int i = 0; i < substeps; ++i)  // q_U at the sub-step's middle (ThrottleDeparture)
+      detail::navigation_substep(settings_, input_speed_, input_yaw_,
+                                 throttle_.noise(settings_, time_ + (i + 0.5) * (dt / substeps)),
+                                 yaw_noise_, h, x_, P_, transition_);
     if (!settings_.compass_bias) bias_sensitivity_ = transition_ * bias_sensitivity_;
     detail::symmetrise(P_);
     x_predicted_ = x_;
@@ -304,10 +309,9 @@ class NavigationFilter {
   /// −U would push U further from the truth).
   bool velocity_significant(const Scalar& minimum) const noexcept {
     const detail::GroundVelocity<Scalar> g = ground_velocity_model();
-    const Scalar variance = detail::ground_velocity_variance(P_, g);
-    const Scalar speed2 = g.v.squaredNorm();
-    const Scalar k = settings_.velocity_significance;
-    return !(speed2 < minimum * minimum) && !(speed2 < k * k * variance);
+    const Scalar speed2 = g.v.squaredNorm(), k = settings_.velocity_significance;
+    return !(speed2 < minimum * minimum) &&
+           !(speed2 < k * k * detail::ground_velocity_variance(P_, g));
   }
 
   /// A missing (or too slow) sample is skipped with kNoMeasurement; a bad variance reported.
@@ -322,12 +326,6 @@ class NavigationFilter {
       return false;
     }
     return true;
-  }
-
-  /// One sub-step of length h (navigation_model.hpp).
-  void substep(const Scalar& h) noexcept {
-    detail::navigation_substep(settings_, input_speed_, input_yaw_, yaw_noise_, h, x_, P_,
-                               transition_);
   }
 
   Status update_scalar(NavigationSensor sensor, const Scalar& innovation,
@@ -441,6 +439,7 @@ class NavigationFilter {
   Scalar input_speed_{}, input_yaw_{};
   Scalar yaw_noise_{};  ///< q_r under the held command (set_yaw_command) or the compass's NIS
   bool commanded_ = false;
+  detail::ThrottleDeparture<Scalar> throttle_{};  ///< set_speed_command's, for q_U
   detail::RunningNis<Scalar> compass_nis_{};
   std::array<detail::NavigationSensorState<Scalar>, kNavigationSensors> sensors_{};
   detail::FrozenSensorCheck<Scalar> compass_stuck_{};

@@ -123,12 +123,14 @@ int navigation_substeps(const NavigationSettings<Scalar>& s, double dt) noexcept
 /// One sub-step of length h with the inputs held: x by the discretised dynamics,
 /// P ← F P Fᵀ + Q h (first-order white-noise discretisation; Q diagonal but for the currents'
 /// sway block) and Φ ← F Φ. The GPS
-/// bias is discretised exactly: b ← e b, Q_b = σ² (1 − e²), e = e^(−h/τ). yaw_noise is the yaw
-/// rate's intensity q_r for this sub-step (scheduled_yaw_noise).
+/// bias is discretised exactly: b ← e b, Q_b = σ² (1 − e²), e = e^(−h/τ). speed_noise and
+/// yaw_noise are the intensities q_U and q_r for this sub-step (ThrottleDeparture::noise,
+/// scheduled_yaw_noise).
 template <class Scalar, int N>
 void navigation_substep(const NavigationSettings<Scalar>& settings, const Scalar& speed_input,
-                        const Scalar& yaw_input, const Scalar& yaw_noise, const Scalar& h,
-                        Eigen::Matrix<Scalar, N, 1>& x, Eigen::Matrix<Scalar, N, N>& P,
+                        const Scalar& yaw_input, const Scalar& speed_noise, const Scalar& yaw_noise,
+                        const Scalar& h, Eigen::Matrix<Scalar, N, 1>& x,
+                        Eigen::Matrix<Scalar, N, N>& P,
                         Eigen::Matrix<Scalar, N, N>& transition) noexcept {
   using std::cos;
   using std::exp;
@@ -154,7 +156,7 @@ void navigation_substep(const NavigationSettings<Scalar>& settings, const Scalar
   P.transposeInPlace();
   apply_navigation_jacobian(F, P);
   P(kNavHeading, kNavHeading) += settings.heading_noise * h;
-  P(kNavSpeed, kNavSpeed) += settings.speed.process_noise * h;
+  P(kNavSpeed, kNavSpeed) += speed_noise * h;
   P(kNavYawRate, kNavYawRate) += yaw_noise * h;
   // The sway acceleration across the mid-step heading, n = (−s, c), enters through the
   // currents: Q_c = q_c I + q_v n nᵀ.

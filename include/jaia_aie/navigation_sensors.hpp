@@ -99,6 +99,38 @@ struct RunningNis {
   }
 };
 
+/// The throttle command's departure from its recent past (SpeedNoiseSchedule): the command held
+/// since `time` and its departure d = c − c̄ then; c̄ then relaxes to c, so d decays as
+/// e^(−(t − time) / window).
+template <class Scalar>
+struct ThrottleDeparture {
+  Scalar command{}, departure{};
+  double time = 0.0;
+  bool started = false;
+  /// A new command at `t`: c̄ is the old command's mean carried to t (exact for a held command).
+  void set(const Scalar& c, double t, const Scalar& window) noexcept {
+    using std::exp;
+    if (started) {
+      const Scalar mean = command - departure * Scalar(exp(-(t - time) / double(window)));
+      departure = c - mean;
+    }
+    command = c;
+    time = t;
+    started = true;
+  }
+  /// q_U over a sub-step whose mid-point is at `t`.
+  Scalar noise(const NavigationSettings<Scalar>& s, double t) const noexcept {
+    using std::exp;
+    const SpeedNoiseSchedule<Scalar>& schedule = s.speed_noise_schedule;
+    const Scalar quiet = s.speed.process_noise;
+    if (!schedule.enabled || !started || !(schedule.full_noise > quiet)) return quiet;
+    const Scalar ratio =
+        departure * Scalar(exp(-(t - time) / double(schedule.window))) / schedule.full_change;
+    const Scalar weight = ratio * ratio < Scalar(1) ? ratio * ratio : Scalar(1);
+    return quiet + (schedule.full_noise - quiet) * weight;
+  }
+};
+
 /// The gate settings of a sensor.
 template <class Scalar>
 const MeasurementGate<Scalar>& navigation_gate(const NavigationSettings<Scalar>& settings,

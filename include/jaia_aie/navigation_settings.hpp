@@ -77,6 +77,22 @@ struct YawNoiseSchedule {
   Scalar compass_quiet_fraction{};  ///< without commands: q_r's fraction at a mean NIS <= 1
 };
 
+/// The speed's process noise scheduled by the throttle command (default_navigation_settings: on
+/// for InputSource::kNone, off for a driven speed). A boat accelerates after its throttle moves
+/// and holds its speed while the throttle holds, so the unexplained acceleration goes with the
+/// command's departure from its recent past, d = c − c̄ (c̄ the command's exponential mean over
+/// `window`, about the surge time constant: after a step d decays as the acceleration does):
+/// q_U = q₀ + max(0, full_noise − q₀) · min(1, (d / full_change)²), q₀ = speed.process_noise.
+/// Without commands (set_speed_command) q_U = q₀ (docs/navigation.md, "The speed-noise
+/// schedule").
+template <class Scalar>
+struct SpeedNoiseSchedule {
+  bool enabled = false;
+  Scalar full_noise{};   ///< q_U at |d| >= full_change [m²/s³]
+  Scalar full_change{};  ///< the departure of full noise, in the command's unit (% of throttle)
+  Scalar window{};       ///< c̄'s time constant [s]
+};
+
 /// The χ² gate and the recovery rule of one sensor: an innovation whose NIS exceeds `threshold`
 /// is rejected; after at least `reset_rejections` consecutive rejections spanning at least
 /// `reset_seconds` (a jump, not an outlier) the measured states are reset (reset_rejections = 0:
@@ -95,11 +111,12 @@ inline constexpr double kChiSquare999OneDof = 10.83;
 template <class Scalar>
 struct NavigationSettings {
   using StateVector = Eigen::Matrix<Scalar, kNavMaxStates, 1>;
-  NavigationChannel<Scalar> speed;              ///< U' = -a_s U + γ_s b_s u_s
-  NavigationChannel<Scalar> yaw;                ///< r' = -a_h r + γ_h b_h u_h
-  YawNoiseSchedule<Scalar> yaw_noise_schedule;  ///< yaw.process_noise scheduled by the command
-  Scalar heading_noise{};                       ///< q_ψ [rad²/s]
-  Scalar current_noise{};                       ///< q_c per axis [m²/s³] (random walk)
+  NavigationChannel<Scalar> speed;                  ///< U' = -a_s U + γ_s b_s u_s
+  NavigationChannel<Scalar> yaw;                    ///< r' = -a_h r + γ_h b_h u_h
+  YawNoiseSchedule<Scalar> yaw_noise_schedule;      ///< yaw.process_noise scheduled by the command
+  SpeedNoiseSchedule<Scalar> speed_noise_schedule;  ///< speed.process_noise by the throttle
+  Scalar heading_noise{};                           ///< q_ψ [rad²/s]
+  Scalar current_noise{};                           ///< q_c per axis [m²/s³] (random walk)
   /// q_v [m²/s³]: white acceleration of the ground velocity across the heading (sway, leeway,
   /// waves), added to the current states along (−sin ψ, cos ψ); the current is then "the ground
   /// velocity not along the heading" (docs/navigation.md, "Sway noise").
@@ -162,6 +179,11 @@ NavigationSettings<Scalar> default_navigation_settings(InputSource source = kDef
   // noise schedule").
   s.yaw_noise_schedule = {!driven,     Scalar(0.002), Scalar(0.24), Scalar(100.0),
                           Scalar(0.5), Scalar(4.0),   Scalar(0.1)};
+  // Speed: a full throttle step takes U from rest to the default vehicle's top speed (~2 m/s)
+  // within its surge time constant 1/a ≈ 1.5 s: a 3σ change over it gives q₁ = (2 / 3)² / 1.5
+  // ≈ 0.3 at a departure of 100 %; c̄ over that time constant (docs/navigation.md, "The
+  // speed-noise schedule"). A steady throttle keeps q₀, the random walk above.
+  s.speed_noise_schedule = {!driven, Scalar(0.3), Scalar(100.0), Scalar(1.0) / surge.a};
   s.heading_noise = Scalar(1e-6);    // 0.06°/√s: keeps P positive definite when r ≈ 0
   s.current_noise = Scalar(2.5e-5);  // 0.05 m/s over 100 s
   // Sway noise off: through the currents it frees the velocity across the heading (RTK fixes
@@ -253,6 +275,13 @@ Validation validate_navigation_settings(const NavigationSettings<Scalar>& s) noe
     return {
         "navigation: 'yaw_noise_schedule' with 'compass_window' > 0 needs 'compass_full_nis' "
         "finite and > 1 and 'compass_quiet_fraction' in (0, 1]"};
+  const SpeedNoiseSchedule<Scalar>& speed_schedule = s.speed_noise_schedule;
+  if (speed_schedule.enabled && (!non_negative(speed_schedule.full_noise) ||
+                                 !detail::finite_positive(speed_schedule.full_change) ||
+                                 !detail::finite_positive(speed_schedule.window)))
+    return {
+        "navigation: 'speed_noise_schedule' needs 'full_noise' finite and >= 0 and "
+        "'full_change' and 'window' finite and > 0"};
   if (s.gps_bias && (!detail::finite_positive(s.gps_bias_sd) ||
                      !detail::finite_positive(s.gps_bias_time_constant)))
     return {"navigation: 'gps_bias.sd_m' and 'gps_bias.time_constant_s' must be finite and > 0"};

@@ -9,7 +9,7 @@
 # of src/common/random.hpp).
 jaia_aie_add_gtest(jaia_aie_core_tests LABELS core LONG UNITY_GROUPS
   core_aie aie_test.cpp,aie_health_test.cpp,aie_orders_test.cpp,rls_markov_test.cpp,status_test.cpp
-  core_navigation navigation_filter_test.cpp,navigation_edges_test.cpp,navigation_fault_test.cpp,navigation_consistency_test.cpp,navigation_consider_test.cpp)
+  core_navigation navigation_filter_test.cpp,navigation_edges_test.cpp,navigation_speed_schedule_test.cpp,navigation_fault_test.cpp,navigation_consistency_test.cpp,navigation_consider_test.cpp)
 target_include_directories(jaia_aie_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 # The models, the KF and the augmented KF, validation and the scalar types. An executable of its

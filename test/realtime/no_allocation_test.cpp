@@ -110,6 +110,7 @@ void navigation_steps(InputSource source, bool biases, std::uint32_t& all_bits, 
     if (k % 10 == 0) {
       all_bits |= f.set_inputs(0.7, 0.18).bits;
       all_bits |= f.set_yaw_command(60.0 * std::sin(0.05 * t)).bits;
+      all_bits |= f.set_speed_command(40.0 + 40.0 * std::sin(0.03 * t)).bits;
       const double jump = (k > 3000 && k < 3300) ? 40.0 : 0.0;  // rejected, then reset
       const double north = 75.0 * std::sin(psi) + 0.5 * std::sin(1.7 * k) + jump;
       all_bits |= f.fuse_gps(k % 370 == 0 ? nan : north, -75.0 * std::cos(psi), 2.25, 2.25).bits;
