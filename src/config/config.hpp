@@ -145,6 +145,15 @@ struct YawNoiseScheduleConfig {
       compass_full_nis, compass_quiet_fraction;
 };
 
+/// navigation.speed_noise_schedule: the speed's process noise scheduled by the throttle command
+/// (the library's SpeedNoiseSchedule; full_change_pct and window_s are its full_change and
+/// window). Unset (null) = the library's values, enabled for the kinematic speed
+/// (input_source.surge "none") only. A log without throttle_pct keeps process_noise.speed.
+struct SpeedNoiseScheduleConfig {
+  std::optional<bool> enabled;
+  std::optional<double> full_noise, full_change_pct, window_s;
+};
+
 /// The navigation filter of replay (docs/configuration.md, "navigation"): where each channel's
 /// input comes from and the sensors' standard deviations, each member named as its key
 /// (navigation.process_noise.speed is process_noise.speed). The filter's own defaults are
@@ -183,6 +192,7 @@ struct NavigationConfig {
   double crab_sd_deg = 3.0;
   ProcessNoiseConfig process_noise;
   YawNoiseScheduleConfig yaw_noise_schedule;
+  SpeedNoiseScheduleConfig speed_noise_schedule;
 };
 
 /// A u-blox M8's CEP of 2.5 m is σ = 2.12 m per axis in all, split as the simulator documents it

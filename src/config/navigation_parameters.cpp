@@ -263,6 +263,29 @@ const Parameters<NavigationConfig>& navigation_config_parameters() {
        rule::unit_interval_open_closed(), "",
        "q_r as a fraction of `process_noise.yaw` while the running mean NIS is at most 1; "
        "`null`: 0.1 (a decade below the hardest turn: q₀ lagged the simulated hard turns)"},
+      {"speed_noise_schedule.enabled",
+       nested<&NavigationConfig::speed_noise_schedule, &SpeedNoiseScheduleConfig::enabled>(),
+       kNoRule, "",
+       "the speed's process noise follows the throttle command (`throttle_pct`): q_U = q₀ + "
+       "max(0, q₁ − q₀) · min(1, (d / d₁)²), q₀ = `process_noise.speed`, d the command less its "
+       "exponential mean over `window_s` (docs/navigation.md, \"The speed-noise schedule\"). "
+       "`null`: on when `input_source.surge` is `\"none\"`, off otherwise. A log without "
+       "`throttle_pct` keeps q₀"},
+      {"speed_noise_schedule.full_noise",
+       nested<&NavigationConfig::speed_noise_schedule, &SpeedNoiseScheduleConfig::full_noise>(),
+       rule::non_negative(), "m²/s³",
+       "q₁, the noise at \\|d\\| ≥ d₁; `null`: 0.3 (a full throttle step takes the default "
+       "vehicle from rest to its top speed, ~2 m/s, within its surge time constant 1/a ≈ 1.5 s: a "
+       "3σ change over it is (2 / 3)² / 1.5)"},
+      {"speed_noise_schedule.full_change_pct",
+       nested<&NavigationConfig::speed_noise_schedule,
+              &SpeedNoiseScheduleConfig::full_change_pct>(),
+       rule::positive(), "%", "d₁, the departure of full noise; `null`: 100 (a full step)"},
+      {"speed_noise_schedule.window_s",
+       nested<&NavigationConfig::speed_noise_schedule, &SpeedNoiseScheduleConfig::window_s>(),
+       rule::positive(), "s",
+       "the time constant of the command's mean; `null`: 1/a of `surge.model` at the library's "
+       "preset, 1.5 s (after a step the departure decays as the acceleration does)"},
   };
   return parameters;
 }

@@ -110,9 +110,9 @@ class GridReader {
   /// The newest of each kind before the grid starts.
   std::array<LogSample, kLogSampleKinds> pre_grid_samples_{};
   std::array<bool, kLogSampleKinds> have_pre_grid_sample_{};
-  /// The rudder command last forwarded: a command is held until it changes, so a repeated one is
-  /// not forwarded again (NaN: none yet).
-  double forwarded_yaw_command_ = std::numeric_limits<double>::quiet_NaN();
+  /// The commands last forwarded: a command is held until it changes, so a repeated one is not
+  /// forwarded again (NaN: none yet).
+  CommandSample forwarded_command_{0.0, std::numeric_limits<double>::quiet_NaN()};
   std::optional<HeldCopies> held_copies_;             // JDV exports only
   std::optional<PlausibilityChecks> plausibility_;    // CSV logs only
   double last_fix_lat_ = kNaN, last_fix_lon_ = kNaN;  // drop_repeated_fixes

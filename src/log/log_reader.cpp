@@ -30,6 +30,11 @@ constexpr const char* kReadableFormats =
     "(jaia-aie reads CSV logs, Jaia Data Vision exports, goby_log_tool HDF5 logs, NMEA 0183, "
     "PX4 ULog and ArduPilot DataFlash logs; docs/formats.md)";
 
+/// A command differs from the one last forwarded (NaN, not in the log, equals NaN).
+bool changed(double value, double forwarded) {
+  return !(value == forwarded || (std::isnan(value) && std::isnan(forwarded)));
+}
+
 }  // namespace
 
 LogSummary GridReader::run() {
@@ -176,9 +181,12 @@ void GridReader::forward_samples(const Row& row, double t) {
     samples[count++] = HeadingSample{t, wrap_360(value[kHeading])};
   if (std::isfinite(value[kSog])) samples[count++] = SogSample{t, value[kSog]};
   if (std::isfinite(value[kCog])) samples[count++] = CogSample{t, wrap_360(value[kCog])};
-  if (std::isfinite(value[kRudder]) && !(value[kRudder] == forwarded_yaw_command_)) {
-    samples[count++] = CommandSample{t, value[kRudder]};
-    forwarded_yaw_command_ = value[kRudder];
+  const double rudder = value[kRudder], throttle = value[kThrottle];
+  if ((std::isfinite(rudder) || std::isfinite(throttle)) &&
+      (changed(rudder, forwarded_command_.rudder_pct) ||
+       changed(throttle, forwarded_command_.throttle_pct))) {
+    forwarded_command_ = CommandSample{t, rudder, throttle};
+    samples[count++] = forwarded_command_;
   }
   if (!resampler_.started()) {
     for (int i = 0; i < count; ++i) {

@@ -45,11 +45,12 @@ struct CogSample {
   double cog_deg = 0.0;
 };
 
-/// A change of the rudder command [%]. No measurement: it schedules the yaw rate's process
-/// noise (docs/navigation.md).
+/// A change of the rudder or throttle command [%] (NaN: not in the log). No measurement: they
+/// schedule the yaw rate's and the speed's process noise (docs/navigation.md).
 struct CommandSample {
   double t_s = 0.0;
   double rudder_pct = 0.0;
+  double throttle_pct = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Any one of them. The sensors come first, in NavigationSensor's order (the index orders the

@@ -42,6 +42,13 @@ NavigationSettings<double> navigation_settings(const Config& config) {
   if (given.compass_window_s) schedule.compass_window = *given.compass_window_s;
   if (given.compass_full_nis) schedule.compass_full_nis = *given.compass_full_nis;
   if (given.compass_quiet_fraction) schedule.compass_quiet_fraction = *given.compass_quiet_fraction;
+  SpeedNoiseSchedule<double>& speed = s.speed_noise_schedule;
+  const SpeedNoiseScheduleConfig& speed_given = n.speed_noise_schedule;
+  speed.enabled = speed_given.enabled.value_or(
+      default_navigation_settings<double>(n.input_source.surge).speed_noise_schedule.enabled);
+  if (speed_given.full_noise) speed.full_noise = *speed_given.full_noise;
+  if (speed_given.full_change_pct) speed.full_change = *speed_given.full_change_pct;
+  if (speed_given.window_s) speed.window = *speed_given.window_s;
   return s;
 }
 
@@ -85,6 +92,12 @@ nlohmann::json navigation_noise_json(const NavigationConfig& config,
              schedule.compass_full_nis);
   put_at_key(out, navigation_key(&N::yaw_noise_schedule, &Y::compass_quiet_fraction),
              schedule.compass_quiet_fraction);
+  using V = SpeedNoiseScheduleConfig;
+  const SpeedNoiseSchedule<double>& speed = s.speed_noise_schedule;
+  put_at_key(out, navigation_key(&N::speed_noise_schedule, &V::enabled), speed.enabled);
+  put_at_key(out, navigation_key(&N::speed_noise_schedule, &V::full_noise), speed.full_noise);
+  put_at_key(out, navigation_key(&N::speed_noise_schedule, &V::full_change_pct), speed.full_change);
+  put_at_key(out, navigation_key(&N::speed_noise_schedule, &V::window_s), speed.window);
   return out;
 }
 
@@ -103,33 +116,41 @@ double navigation_input(InputSource source, const StepEstimates::Channel& channe
 
 Status fuse_sample(NavigationFilter<double>& filter, const NavigationConfig& config,
                    const LocalPlane& plane, const LogSample& sample) {
-  Status status = std::visit(
-      Overloaded{
-          [&](const FixSample& fix) {
-            double north = 0.0, east = 0.0;
-            plane.forward(fix.latitude_deg, fix.longitude_deg, north, east);
-            const FixUse use = fix_use_of(config, fix);
-            const double variance = use.sd_m * use.sd_m;
-            return filter.fuse_gps(north, east, variance, variance, use.gps_bias);
-          },
-          [&](const HeadingSample& heading) {
-            const double sd = compass_sd_deg(config) * kRadiansPerDegree;
-            return filter.fuse_heading(wrap_pi(heading.heading_deg * kRadiansPerDegree), sd * sd);
-          },
-          [&](const SogSample& sog) {
-            return filter.fuse_speed_over_ground(sog.sog_mps,
-                                                 config.sog_sd_mps * config.sog_sd_mps);
-          },
-          [&](const CogSample& cog) {
-            // σ_course = σ_v / V, with V not below the filter's minimum course speed.
-            const double speed =
-                std::fmax(filter.ground_velocity().norm(), filter.settings().min_course_speed);
-            const double sd = config.sog_sd_mps / speed;
-            return filter.fuse_course_over_ground(wrap_pi(cog.cog_deg * kRadiansPerDegree),
-                                                  sd * sd);
-          },
-          [&](const CommandSample& command) { return filter.set_yaw_command(command.rudder_pct); }},
-      sample);
+  Status status =
+      std::visit(Overloaded{[&](const FixSample& fix) {
+                              double north = 0.0, east = 0.0;
+                              plane.forward(fix.latitude_deg, fix.longitude_deg, north, east);
+                              const FixUse use = fix_use_of(config, fix);
+                              const double variance = use.sd_m * use.sd_m;
+                              return filter.fuse_gps(north, east, variance, variance, use.gps_bias);
+                            },
+                            [&](const HeadingSample& heading) {
+                              const double sd = compass_sd_deg(config) * kRadiansPerDegree;
+                              return filter.fuse_heading(
+                                  wrap_pi(heading.heading_deg * kRadiansPerDegree), sd * sd);
+                            },
+                            [&](const SogSample& sog) {
+                              return filter.fuse_speed_over_ground(
+                                  sog.sog_mps, config.sog_sd_mps * config.sog_sd_mps);
+                            },
+                            [&](const CogSample& cog) {
+                              // σ_course = σ_v / V, with V not below the filter's minimum course
+                              // speed.
+                              const double speed = std::fmax(filter.ground_velocity().norm(),
+                                                             filter.settings().min_course_speed);
+                              const double sd = config.sog_sd_mps / speed;
+                              return filter.fuse_course_over_ground(
+                                  wrap_pi(cog.cog_deg * kRadiansPerDegree), sd * sd);
+                            },
+                            [&](const CommandSample& command) {
+                              Status held;  // a command not in the log (NaN) is no fault
+                              if (std::isfinite(command.rudder_pct))
+                                held = filter.set_yaw_command(command.rudder_pct);
+                              if (std::isfinite(command.throttle_pct))
+                                held.bits |= filter.set_speed_command(command.throttle_pct).bits;
+                              return held;
+                            }},
+                 sample);
   status.bits &= ~static_cast<std::uint32_t>(
       kNoMeasurement);  // a course or speed too slow to fuse is not a fault
   return status;

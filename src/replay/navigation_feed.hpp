@@ -4,6 +4,7 @@
 // each raw sample (log/log_sample.hpp) becomes a filter update, and the sample schedule
 // (NavigationFeed: which samples go to which update, at which time). Nothing here keeps a
 // spill file or a smoother.
+#include <cmath>
 #include <cstdint>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
@@ -103,11 +104,15 @@ inline std::optional<NavigationSensor> sensor_of(const LogSample& sample) {
       sample);
 }
 
-/// Whether a filter of `settings` needs `sample`: every measurement; a rudder command only with
-/// the yaw-noise schedule (otherwise it changes nothing, and advancing the filter to its time
-/// would still split a prediction's sub-steps). Replay and `tune` drop the others alike.
+/// Whether a filter of `settings` needs `sample`: every measurement; a command only when it
+/// holds a rudder for the yaw-noise schedule or a throttle for the speed-noise schedule
+/// (otherwise it changes nothing, and advancing the filter to its time would still split a
+/// prediction's sub-steps). Replay and `tune` drop the others alike.
 inline bool navigation_needs(const NavigationSettings<double>& settings, const LogSample& sample) {
-  return !std::holds_alternative<CommandSample>(sample) || settings.yaw_noise_schedule.enabled;
+  const CommandSample* command = std::get_if<CommandSample>(&sample);
+  return command == nullptr ||
+         (settings.yaw_noise_schedule.enabled && std::isfinite(command->rudder_pct)) ||
+         (settings.speed_noise_schedule.enabled && std::isfinite(command->throttle_pct));
 }
 
 /// The sample schedule, the one home of the order in which replay and `tune` update the filter.

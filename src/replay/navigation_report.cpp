@@ -59,6 +59,7 @@ nlohmann::json NavigationTrack::summary_json() const {
             {"heading", input_source_name(config_.input_source.heading)}}},
           {"noise", navigation_noise_json(config_, filter_.settings())},
           {"yaw_commands", yaw_commands_},
+          {"speed_commands", speed_commands_},
           {"sensors", sensors},
           {"mean_nis_bounds_per_dof", {kMeanNisLow, kMeanNisHigh}},  // warned about outside
           {"innovation_units",

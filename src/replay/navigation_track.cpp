@@ -104,11 +104,14 @@ void NavigationTrack::note(NavigationSensor sensor, const NavigationSensorCounts
 
 void NavigationTrack::fuse(const LogSample& sample) {
   const std::optional<NavigationSensor> sensor = sensor_of(sample);
-  if (!sensor) {  // a rudder command, no measurement: nothing to count or note
+  if (!sensor) {  // a command, no measurement: count what each schedule holds
     const Status status = fuse_sample(filter_, config_, *plane_, sample);
     since_grid_.bits |= status.bits;
     since_time_.bits |= status.bits;
-    ++yaw_commands_;
+    const CommandSample& command = std::get<CommandSample>(sample);
+    const NavigationSettings<double>& s = filter_.settings();
+    if (s.yaw_noise_schedule.enabled && std::isfinite(command.rudder_pct)) ++yaw_commands_;
+    if (s.speed_noise_schedule.enabled && std::isfinite(command.throttle_pct)) ++speed_commands_;
     return;
   }
   const NavigationSensorCounts before = filter_.counts(*sensor);

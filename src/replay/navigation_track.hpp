@@ -174,7 +174,8 @@ class NavigationTrack {
   static constexpr std::size_t kDivergenceTimesKept = 100;
   std::vector<double> divergence_times_;
   std::int64_t next_k_ = 0;
-  std::int64_t yaw_commands_ = 0;  ///< rudder commands held (changes of rudder_pct)
+  std::int64_t yaw_commands_ = 0;    ///< rudder commands held (changes of rudder_pct)
+  std::int64_t speed_commands_ = 0;  ///< throttle commands held (with a change of either)
   NavigationPoint previous_smoothed_;
   GridEntry previous_grid_{}, previous_forward_{};
   bool started_ = false;

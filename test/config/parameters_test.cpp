@@ -56,7 +56,11 @@ TEST(NavigationParameters, WriteThePublicKeys) {
                                     "yaw_noise_schedule.full_command_pct",
                                     "yaw_noise_schedule.compass_window_s",
                                     "yaw_noise_schedule.compass_full_nis",
-                                    "yaw_noise_schedule.compass_quiet_fraction"};
+                                    "yaw_noise_schedule.compass_quiet_fraction",
+                                    "speed_noise_schedule.enabled",
+                                    "speed_noise_schedule.full_noise",
+                                    "speed_noise_schedule.full_change_pct",
+                                    "speed_noise_schedule.window_s"};
   for (const char* quality : {"autonomous", "dgps", "pps", "rtk_fixed", "rtk_float",
                               "dead_reckoning", "manual", "simulation"})
     for (const char* key : {"use", "sd_m", "gps_bias"})

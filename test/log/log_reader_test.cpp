@@ -361,6 +361,44 @@ TEST(Grid, ForwardsEachChangeOfTheRudderCommandAtItsTime) {
   EXPECT_NEAR(commands[2].t_s - sensor_times.back(), 0.7 - 1.6, 1e-12);
 }
 
+// The throttle rides in the same command sample: a change of either forwards both as they are
+// then (NaN for a column the log lacks), a row where neither changed forwards nothing.
+TEST(Grid, ForwardsEachChangeOfTheThrottleWithTheRudder) {
+  const std::string log =
+      "time_s,lat_deg,lon_deg,heading_deg,throttle_pct,rudder_pct\n"
+      "0,42,-71,10,40,5\n0.1,,,10,40,5\n0.2,42,-71,10,100,5\n0.3,,,11,100,-2\n"
+      "0.4,42,-71,11,0,0\n0.5,,,12,0,0\n0.6,42,-71,12,0,0\n";
+  const std::string throttle_only =
+      "time_s,lat_deg,lon_deg,heading_deg,throttle_pct\n"
+      "0,42,-71,10,40\n0.2,42,-71,10,40\n0.4,42,-71,10,60\n0.6,42,-71,10,60\n";
+  ScratchDir dir;
+  auto commands_of = [&](const std::string& name, const std::string& text) {
+    std::vector<CommandSample> commands;
+    LogReadOptions options;
+    options.warnings = false;
+    options.on_sample = [&](const LogSample& sample) {
+      if (const CommandSample* command = std::get_if<CommandSample>(&sample))
+        commands.push_back(*command);
+    };
+    read_log_grid(
+        dir.write(name, text), default_config(), [](const GridStep&) {}, options);
+    return commands;
+  };
+  const std::vector<CommandSample> both = commands_of("both.csv", log);
+  ASSERT_EQ(both.size(), 4u);  // 0 s, 0.2 s (throttle), 0.3 s (rudder), 0.4 s (both)
+  EXPECT_EQ(both[0].throttle_pct, 40.0);
+  EXPECT_EQ(both[1].throttle_pct, 100.0);
+  EXPECT_EQ(both[1].rudder_pct, 5.0);
+  EXPECT_EQ(both[2].throttle_pct, 100.0);
+  EXPECT_EQ(both[2].rudder_pct, -2.0);
+  EXPECT_EQ(both[3].throttle_pct, 0.0);
+  EXPECT_NEAR(both[1].t_s - both[0].t_s, 0.2, 1e-12);
+  const std::vector<CommandSample> alone = commands_of("throttle.csv", throttle_only);
+  ASSERT_EQ(alone.size(), 2u);
+  EXPECT_EQ(alone[1].throttle_pct, 60.0);
+  EXPECT_TRUE(std::isnan(alone[1].rudder_pct));
+}
+
 // Each canonical column reaches the field of its unit: a fix carries its row's quality, σ and
 // HDOP; the heading has the mounting offset and both angles are wrapped into [0, 360); a row's
 // SOG is followed by its COG (the feed fuses the two as one velocity vector only so).

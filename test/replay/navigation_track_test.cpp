@@ -277,7 +277,7 @@ TEST(Config, NavigationNoiseJsonNamesTheDeclaredKeys) {
   const nlohmann::json shown =
       navigation_noise_json(defaults.navigation, navigation_settings(defaults));
   nlohmann::json changed = shown.flatten();  // {"/process_noise/speed": value, ...}
-  ASSERT_EQ(changed.size(), 16u) << shown;
+  ASSERT_EQ(changed.size(), 20u) << shown;
   std::vector<double> numbers;
   double factor = 1.0;
   for (auto& leaf : changed.items()) {
