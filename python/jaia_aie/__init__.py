@@ -130,7 +130,7 @@ _accept_array_likes(KalmanFilter, ("measurements", "inputs"), ("inputs",))
 _accept_array_likes(AugmentedKalmanFilter, ("measurements",), ())
 _accept_array_likes(NavigationFilter, (
     "time", "north", "east", "gps_variance", "heading", "heading_variance", "sog", "sog_variance",
-    "cog", "cog_variance", "speed_input", "yaw_input", "yaw_command"), ())
+    "cog", "cog_variance", "speed_input", "yaw_input", "yaw_command", "speed_command"), ())
 
 ConfigLike = Union[None, dict, str, "os.PathLike[str]", Config]
 _DATAFRAME_SOURCE = "<DataFrame>"

@@ -114,6 +114,10 @@ Settings make_settings(const std::string& input_source, nb::handle overrides) {
               {"compass_window", number(s.yaw_noise_schedule.compass_window)},
               {"compass_full_nis", number(s.yaw_noise_schedule.compass_full_nis)},
               {"compass_quiet_fraction", number(s.yaw_noise_schedule.compass_quiet_fraction)}})},
+      {"speed_noise_schedule", group({{"enabled", boolean(s.speed_noise_schedule.enabled)},
+                                      {"full_noise", number(s.speed_noise_schedule.full_noise)},
+                                      {"full_change", number(s.speed_noise_schedule.full_change)},
+                                      {"window", number(s.speed_noise_schedule.window)}})},
       {"x0", state_vector(s.x0)},
       {"P0_diagonal", state_vector(s.P0_diagonal)},
       {"gps", gate(s.gps)},
@@ -143,15 +147,16 @@ NavigationSensor sensor(const std::string& name) {
 struct Events {
   InputArray time, north, east, gps_variance, heading, heading_variance, sog, sog_variance, cog,
       cog_variance, speed_input, yaw_input;
-  std::optional<InputArray> yaw_command;
+  std::optional<InputArray> yaw_command, speed_command;
 };
 
 template <class Filter>
 nb::dict run_events(Filter& f, const Events& e) {
   const std::size_t n = e.time.shape(0);
-  for (const InputArray* a : {&e.north, &e.east, &e.gps_variance, &e.heading, &e.heading_variance,
-                              &e.sog, &e.sog_variance, &e.cog, &e.cog_variance, &e.speed_input,
-                              &e.yaw_input, e.yaw_command ? &*e.yaw_command : &e.time})
+  for (const InputArray* a :
+       {&e.north, &e.east, &e.gps_variance, &e.heading, &e.heading_variance, &e.sog,
+        &e.sog_variance, &e.cog, &e.cog_variance, &e.speed_input, &e.yaw_input,
+        e.yaw_command ? &*e.yaw_command : &e.time, e.speed_command ? &*e.speed_command : &e.time})
     if (a->shape(0) != n && a->shape(0) != 1)
       throw std::invalid_argument("run: every column needs one value per time (or one value)");
   auto at = [](const InputArray& a, std::size_t k) { return a.data()[a.shape(0) == 1 ? 0 : k]; };
@@ -165,6 +170,8 @@ nb::dict run_events(Filter& f, const Events& e) {
         bits |= f.set_inputs(at(e.speed_input, k), at(e.yaw_input, k)).bits;
       if (e.yaw_command && std::isfinite(at(*e.yaw_command, k)))
         bits |= f.set_yaw_command(at(*e.yaw_command, k)).bits;
+      if (e.speed_command && std::isfinite(at(*e.speed_command, k)))
+        bits |= f.set_speed_command(at(*e.speed_command, k)).bits;
       bits |= f.predict_to(at(e.time, k)).bits;
       const double var = at(e.gps_variance, k);
       if (std::isfinite(at(e.north, k)))
@@ -273,6 +280,15 @@ void bind_navigation_filter(nb::module_& m) {
           "The rudder command held over the following predictions, for the yaw-rate noise "
           "schedule ('yaw_noise_schedule' in the settings).")
       .def(
+          "set_speed_command",
+          [](Filter& f, double command) {
+            refuse_while_running(&f);
+            return f.set_speed_command(command).bits;
+          },
+          nb::arg("command"),
+          "The throttle command from now on, for the speed-noise schedule "
+          "('speed_noise_schedule' in the settings).")
+      .def(
           "predict_to",
           [](Filter& f, double t) {
             refuse_while_running(&f);
@@ -312,16 +328,18 @@ void bind_navigation_filter(nb::module_& m) {
           [](Filter& f, InputArray time, InputArray north, InputArray east, InputArray gps_variance,
              InputArray heading, InputArray heading_variance, InputArray sog,
              InputArray sog_variance, InputArray cog, InputArray cog_variance,
-             InputArray speed_input, InputArray yaw_input, std::optional<InputArray> yaw_command) {
-            return run_events(
-                f, Events{time, north, east, gps_variance, heading, heading_variance, sog,
-                          sog_variance, cog, cog_variance, speed_input, yaw_input, yaw_command});
+             InputArray speed_input, InputArray yaw_input, std::optional<InputArray> yaw_command,
+             std::optional<InputArray> speed_command) {
+            return run_events(f, Events{time, north, east, gps_variance, heading, heading_variance,
+                                        sog, sog_variance, cog, cog_variance, speed_input,
+                                        yaw_input, yaw_command, speed_command});
           },
           nb::arg("time"), nb::arg("north"), nb::arg("east"), nb::arg("gps_variance"),
           nb::arg("heading"), nb::arg("heading_variance"), nb::arg("sog"), nb::arg("sog_variance"),
           nb::arg("cog"), nb::arg("cog_variance"), nb::arg("speed_input"), nb::arg("yaw_input"),
-          nb::arg("yaw_command").none() = nb::none(),
-          "Per row: set_inputs (if both finite), set_yaw_command (if given and finite), "
+          nb::arg("yaw_command").none() = nb::none(), nb::arg("speed_command").none() = nb::none(),
+          "Per row: set_inputs (if both finite), set_yaw_command and set_speed_command (each if "
+          "given and finite), "
           "predict_to(time), then fuse each sensor whose "
           "value is finite (GPS with gps_variance on both axes). Returns {'state', 'variance' "
           "(the covariance's diagonal), 'status'} after each row.");

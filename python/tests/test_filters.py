@@ -181,6 +181,52 @@ def test_navigation_yaw_noise_schedule():
         assert (bits(nav.covariance.diagonal()) == bits(batch["variance"][k])).all()
 
 
+def test_navigation_speed_noise_schedule():
+    # q_U = q0 + (q1 - q0) min(1, (d / d1)^2), d the throttle less its exponential mean (window),
+    # at the sub-step's middle; over one sub-step of a random-walk speed its variance grows by
+    # exactly q_U h.
+    settings = {"speed": {"process_noise": 0.04},
+                "speed_noise_schedule": {"enabled": True, "full_noise": 0.3, "full_change": 100.0,
+                                         "window": 1.5}}
+    h = 0.1
+
+    def growth(step, settings=settings):
+        nav = jaia_aie.NavigationFilter("none", settings)
+        nav.predict_to(0.0)
+        assert nav.set_speed_command(0.0) == 0
+        nav.predict_to(10.0)  # the mean settles on 0
+        if step is not None:
+            assert nav.set_speed_command(step) == 0
+        before = nav.covariance[3, 3]
+        nav.predict_to(10.0 + h)
+        return nav.covariance[3, 3] - before
+
+    assert abs(growth(None) - 0.04 * h) < 1e-14
+    d = 50.0 * math.exp(-0.05 / 1.5) / 100.0
+    assert abs(growth(50.0) - (0.04 + 0.26 * d * d) * h) < 1e-14
+    assert abs(growth(-100.0) - (0.04 + 0.26 * math.exp(-0.1 / 1.5)) * h) < 1e-14
+    assert abs(growth(100.0, {**settings, "speed_noise_schedule": {"enabled": False}})
+               - 0.04 * h) < 1e-14
+    assert jaia_aie.NavigationFilter("none", settings).set_speed_command(math.nan) != 0
+    # run() with a throttle column equals the event loop that gives the same commands.
+    n = 50
+    t = np.arange(n) * 0.2
+    throttle = np.where(t < 4.0, 0.0, 80.0)
+    one = np.array([1.0])
+    batch = jaia_aie.NavigationFilter("none", settings).run(
+        time=t, north=np.zeros(n), east=np.zeros(n), gps_variance=one, heading=np.zeros(n),
+        heading_variance=np.array([3e-4]), sog=np.full(n, np.nan), sog_variance=one,
+        cog=np.full(n, np.nan), cog_variance=one, speed_input=np.array([0.0]),
+        yaw_input=np.array([0.0]), speed_command=throttle)
+    nav = jaia_aie.NavigationFilter("none", settings)
+    for k in range(n):
+        nav.set_speed_command(throttle[k])
+        nav.predict_to(t[k])
+        nav.fuse_gps(0.0, 0.0, 1.0, 1.0)
+        nav.fuse_heading(0.0, 3e-4)
+        assert (bits(nav.covariance.diagonal()) == bits(batch["variance"][k])).all()
+
+
 def test_navigation_settings_overrides_and_errors():
     nav = jaia_aie.NavigationFilter("none", {"gps": {"threshold": 9.0}, "max_substep_s": 0.1})
     assert nav.state.shape == (10,)

@@ -105,6 +105,7 @@ void documented_loop(std::optional<jaia_aie::InputSource> source = std::nullopt,
     const double heading_deg = along_track ? 0.05 * std::sin(t) : heading_at(t);
     bits |= vehicle::on_heading(*e, t, jaia_aie::wrap_360(heading_deg));
     bits |= vehicle::on_rudder(*e, t, 20.0 * std::sin(0.1 * t));
+    bits |= vehicle::on_throttle(*e, t, 40.0);  // the steady throttle of a steady speed
   }
   // Exact measurements: nothing is rejected or faulty (no_measurement at k = 0 is informational).
   check((bits & ~static_cast<std::uint32_t>(jaia_aie::kNoMeasurement)) == 0, "no fault");
