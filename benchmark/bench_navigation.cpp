@@ -59,6 +59,33 @@ void BM_NavPredict(benchmark::State& state) {
 }
 BENCHMARK(BM_NavPredict);
 
+// The same prediction by the kinematic filter (replay's default) a second after a throttle step:
+// the speed-noise schedule's departure is evaluated at the sub-step (one exp more), the yaw
+// rate's noise by the rudder.
+void BM_NavPredictScheduled(benchmark::State& state) {
+  NavigationFilter<double> under_way(default_navigation_settings<double>(InputSource::kNone));
+  under_way.predict_to(0.0);
+  under_way.set_speed_command(0.0);
+  under_way.set_yaw_command(10.0);
+  for (int k = 0; k <= 600; ++k) {
+    const double t = 0.1 * k, psi = 0.02 * t;
+    if (k == 590) under_way.set_speed_command(80.0);
+    under_way.predict_to(t);
+    under_way.fuse_heading(psi, 3e-4);
+    if (k % 10 == 0)
+      under_way.fuse_gps(75.0 * std::sin(psi), 75.0 - 75.0 * std::cos(psi), 2.25, 2.25);
+  }
+  NavigationFilter<double> f = under_way;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f.predict_to(f.time() + 0.1));
+    benchmark::DoNotOptimize(f.state().data());
+    if (++k % kRestoreEvery == 0) restore(state, f, under_way);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_NavPredictScheduled);
+
 // One GPS fix (2-D update with gate, Joseph form, symmetry and positive-definiteness checks).
 void BM_NavFuseGps(benchmark::State& state) {
   const NavigationFilter<double> under_way = filter_under_way();
