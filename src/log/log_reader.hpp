@@ -62,8 +62,8 @@ struct LogReadOptions {
   /// step; may throw to stop early.
   std::function<void(const LogSummary&)> on_header;
   /// Called for each usable raw sample (fix with gps_mode >= 2, heading, sog, cog) and each
-  /// change of the rudder command, in time order, each before the grid step at or after its
-  /// time. Before the grid starts only the newest sample of each kind is kept; they are handed
+  /// change of the rudder or throttle command, in time order, each before the grid step at or after
+  /// its time. Before the grid starts only the newest sample of each kind is kept; they are handed
   /// on (oldest first) when it starts.
   std::function<void(const LogSample&)> on_sample;
   /// Asked of each usable fix once the grid has started (its time on the grid's clock), before

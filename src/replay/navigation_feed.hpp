@@ -61,7 +61,7 @@ inline NavigationInputs navigation_inputs(const NavigationConfig& config, const 
 }
 
 /// Fuses one raw sample into `filter` with `config`'s sensor variances (a fix projected onto
-/// `plane`), or holds its rudder command, as replay does; kNoMeasurement (a course or speed too
+/// `plane`), or holds its commands, as replay does; kNoMeasurement (a course or speed too
 /// slow to fuse) is cleared.
 Status fuse_sample(NavigationFilter<double>& filter, const NavigationConfig& config,
                    const LocalPlane& plane, const LogSample& sample);
@@ -92,7 +92,7 @@ static_assert(
         std::is_same_v<std::variant_alternative_t<kSensorCog, LogSample>, CogSample>,
     "LogSample's sensors come first, in NavigationSensor's order");
 
-/// The sensor a measurement is for; a rudder command is none.
+/// The sensor a measurement is for; a command is none.
 inline std::optional<NavigationSensor> sensor_of(const LogSample& sample) {
   return std::visit(
       Overloaded{

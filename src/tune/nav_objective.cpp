@@ -55,7 +55,7 @@ class NavigationPass {
   /// Fuses `sample` as replay does and scores the innovation it formed, if any.
   void fuse_measurement(const LogSample& sample) {
     const std::optional<NavigationSensor> sensor = sensor_of(sample);
-    if (!sensor) {  // a rudder command, held as replay holds it: nothing to score
+    if (!sensor) {  // a command, held as replay holds it: nothing to score
       check(fuse_sample(filter_, config_, plane_, sample));
       return;
     }

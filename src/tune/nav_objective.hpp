@@ -28,7 +28,7 @@ struct FixHoldout {
   }
 };
 
-/// What the filter sees of a log: its raw samples and rudder commands in time order, the grid times
+/// What the filter sees of a log: its raw samples and commands in time order, the grid times
 /// (the prediction is split there, as in replay) and the tangent plane's origin.
 struct NavigationSeries {
   std::vector<LogSample> samples;
