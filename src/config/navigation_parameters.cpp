@@ -284,8 +284,9 @@ const Parameters<NavigationConfig>& navigation_config_parameters() {
       {"speed_noise_schedule.window_s",
        nested<&NavigationConfig::speed_noise_schedule, &SpeedNoiseScheduleConfig::window_s>(),
        rule::positive(), "s",
-       "the time constant of the command's mean; `null`: 1/a of `surge.model` at the library's "
-       "preset, 1.5 s (after a step the departure decays as the acceleration does)"},
+       "the time constant of the command's mean; `null`: 1/a of the library's surge preset, "
+       "1.51 s, whatever `surge.model` says (after a step the departure decays as the "
+       "acceleration does)"},
   };
   return parameters;
 }
