@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -214,6 +215,48 @@ TEST(RealBoatReplay, FilterCopesWithCrabDriftAsternAndFixQuality) {
       load_scenario(std::string(source) + "/data/scenarios/real_boat.json", ScenarioOverrides{});
   for (const std::uint64_t seed : {scenario.seed, std::uint64_t{2}, std::uint64_t{3}})
     replay_seed(scenario, seed);
+}
+
+// The throttle's schedule of the speed noise (docs/navigation.md, "The speed-noise schedule"):
+// this scenario's legs change the throttle five times (40, 0, −35, 40, 30 %), the goal
+// missions never. Pooled over three seeds no choice saw, the forward position against the
+// truth with the schedule is well below the unscheduled filter's (development seeds 61–80:
+// 0.30 against 0.81 m, per seed 0.14–1.00×); the bound leaves room for a pool twice as unlucky.
+// The heading may not pay for it.
+TEST(RealBoatReplay, TheThrottleScheduleFollowsTheLegs) {
+  const char* source = std::getenv("JAIA_AIE_SOURCE_DIR");
+  if (!source) GTEST_SKIP() << "JAIA_AIE_SOURCE_DIR unset: data/scenarios/real_boat.json unknown";
+  const Scenario file_scenario =
+      load_scenario(std::string(source) + "/data/scenarios/real_boat.json", ScenarioOverrides{});
+  const Config on = default_config();
+  const Config off = parse_config(
+      nlohmann::json::parse(R"({"navigation": {"speed_noise_schedule": {"enabled": false}}})"),
+      "off.json");
+  double position2[2] = {0.0, 0.0}, heading2[2] = {0.0, 0.0};
+  for (const std::uint64_t seed : {file_scenario.seed, std::uint64_t{2}, std::uint64_t{3}}) {
+    Scenario scenario = file_scenario;
+    scenario.seed = seed;
+    const ::jaia_aie::test::ScratchDir dir;
+    const std::string path = dir.file("real_boat.csv");
+    {
+      std::ofstream out(path, std::ios::binary);
+      write_csv(simulate(scenario), TimeColumn::kSeconds, out);
+    }
+    for (int i = 0; i < 2; ++i) {
+      EvaluateOptions options;
+      options.log_path = path;
+      options.warnings = false;
+      const nlohmann::json rmse = run_evaluate(i == 0 ? on : off, options).json.at("rmse");
+      position2[i] += std::pow(rmse.at("position_m").at("nav").get<double>(), 2);
+      heading2[i] += std::pow(rmse.at("heading_deg").at("nav").get<double>(), 2);
+    }
+  }
+  std::printf(
+      "forward position RMS over seeds: schedule %.3f m, off %.3f m; heading %.3f / %.3f°\n",
+      std::sqrt(position2[0] / 3), std::sqrt(position2[1] / 3), std::sqrt(heading2[0] / 3),
+      std::sqrt(heading2[1] / 3));
+  EXPECT_LT(std::sqrt(position2[0] / position2[1]), 0.75);
+  EXPECT_LE(std::sqrt(heading2[0] / heading2[1]), 1.01);
 }
 
 }  // namespace
