@@ -123,7 +123,8 @@ struct ThrottleDeparture {
     using std::exp;
     const SpeedNoiseSchedule<Scalar>& schedule = s.speed_noise_schedule;
     const Scalar quiet = s.speed.process_noise;
-    if (!schedule.enabled || !started || !(schedule.full_noise > quiet)) return quiet;
+    if (!schedule.enabled || !(departure != Scalar(0)) || !(schedule.full_noise > quiet))
+      return quiet;  // a held command (departure 0) costs no exp
     const Scalar ratio =
         departure * Scalar(exp(-(t - time) / double(schedule.window))) / schedule.full_change;
     const Scalar weight = ratio * ratio < Scalar(1) ? ratio * ratio : Scalar(1);
