@@ -205,7 +205,8 @@ const Parameters<NavigationConfig>& navigation_config_parameters() {
        "m²/s³",
        "q_U, the speed's process noise; `null` = the library's default for the input source "
        "(`default_navigation_settings`); `jaia-aie tune` sets it "
-       "([tuning.md](tuning.md#the-navigation-filter---channels-nav))"},
+       "([tuning.md](tuning.md#the-navigation-filter---channels-nav)). With the speed-noise "
+       "schedule on, it is q₀, the noise under a steady throttle"},
       {"process_noise.yaw", nested<&NavigationConfig::process_noise, &ProcessNoiseConfig::yaw>(),
        rule::non_negative(), "rad²/s³",
        "q_r, the yaw rate's; as above. With the yaw-noise schedule on, it is q_r only until the "
