@@ -190,6 +190,29 @@ def test_marks_the_mean_nis_replay_warned_of(lake, tmp_path):
     assert marked(summary) == []
 
 
+def test_lists_what_replay_warned_of(cli, tmp_path):
+    """Replay's warnings after the run (here: exact fixes where the filter assumes an M8's
+    1.49 m, so the GPS mean NIS is far below its bound) are in summary.json's `warnings` and in
+    the report's Warnings section, not only on stderr."""
+    frame = pd.read_csv(DATA / "lake_turns.csv")
+    fixes = frame["lat_deg"].notna()
+    frame.loc[fixes, "lat_deg"] = frame.loc[fixes, "true_lat_deg"]
+    frame.loc[fixes, "lon_deg"] = frame.loc[fixes, "true_lon_deg"]
+    log = tmp_path / "exact_fixes.csv"
+    frame.to_csv(log, index=False)
+    directory = tmp_path / "exact"
+    done = cli("replay", log, "-o", directory, "--report")
+    warned = [line.removeprefix("jaia-aie: warning: ") for line in done.stderr.splitlines()
+              if "mean NIS" in line]
+    assert any(w.startswith("navigation gps: mean NIS") for w in warned), done.stderr
+    summary = json.loads((directory / "summary.json").read_text())
+    assert all(w in summary["warnings"] for w in warned)
+    section = re.search(r"<h2>Warnings</h2>(.*?)</ul>", (directory / "report.html").read_text(
+        encoding="utf-8"), re.S).group(1)
+    for w in warned:
+        assert w.replace("<", "&lt;") in section
+
+
 def test_marks_dropouts_and_resets(lake, tmp_path):
     """A 30 s stretch without fixes is shaded and drawn on the track; a reset bit is marked."""
     target = tmp_path / "dropout"

@@ -370,6 +370,9 @@ ReplayResult run_replay(const Config& config, const ReplayOptions& options) {
   for (std::string& warning : infinite_warnings(columns, writer.non_finite_counts()))
     result.fault_warnings.push_back(std::move(warning));
   print_fault_warnings(result, options.warnings);
+  // What stderr said after the run, kept with the results (the report lists it with the
+  // reader's input.warnings): a doubtful result is never passed on quietly, -q or not.
+  result.summary["warnings"] = result.fault_warnings;
 
   commit_file_set(dir, estimates_file.get(), track_file, samples_file.get(), result.summary);
   return result;

@@ -267,6 +267,30 @@ TEST(Replay, NavigationColumnsSummaryAndTracks) {
   EXPECT_TRUE(truth["consistency"]["smooth"]["position_inside_95_ellipse"].is_number());
 }
 
+// What replay warns of after the run is kept in summary.json's `warnings`, the same texts, so
+// that the report (and anyone reading the files) sees it with -q too: fixes of 5 cm where the
+// filter assumes an M8's 1.49 m give a GPS mean NIS per degree of freedom near 0.001, far below
+// the bound 0.148.
+TEST(Replay, SummaryKeepsWhatReplayWarnedOf) {
+  ScratchDir dir;
+  SyntheticLogOptions log;
+  log.rows = 300;
+  log.gps_noise_m = 0.05;
+  ReplayOptions options;
+  options.log_path = write_synthetic_log_file(dir.file("precise.csv"), log);
+  options.output_dir = dir.file("out");
+  options.warnings = false;
+  const ReplayResult result = run_replay(default_config(), options);
+  std::ifstream file(dir.file("out/summary.json"));
+  const nlohmann::json written = nlohmann::json::parse(file);
+  ASSERT_TRUE(written.at("warnings").is_array());
+  EXPECT_EQ(written.at("warnings").get<std::vector<std::string>>(), result.fault_warnings);
+  bool gps = false;
+  for (const std::string& w : result.fault_warnings)
+    gps = gps || w.find("navigation gps: mean NIS") != std::string::npos;
+  EXPECT_TRUE(gps) << written.at("warnings");
+}
+
 // summary.json's navigation.noise (and tune's "chosen", the same JSON) names the configuration's
 // own keys: its values, each changed to one no other leaf has (flags flipped) and set under its
 // key in a configuration, are shown again each under its key. The parser refuses a key it does
