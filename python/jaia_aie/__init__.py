@@ -257,7 +257,7 @@ def replay(log: Any, config: ConfigLike = None, *, trace: bool = False,
     numbers (float64, NaN for an empty cell; ``k`` and the status words int64); ``summary`` is
     what summary.json holds, without ``outputs`` (no file is written). ``trace`` adds the AIE's
     innovations and coefficients; ``warnings`` prints the reader's and filters' warnings to
-    stderr (they are in the summary either way).
+    stderr (they are in the summary either way: ``input.warnings`` and ``warnings``).
     """
     import pandas as pd
 
@@ -269,7 +269,6 @@ def replay(log: Any, config: ConfigLike = None, *, trace: bool = False,
     if log_file.renamed:  # a DataFrame's temporary file, or a link to a name that is not UTF-8
         summary["input"]["file"] = log_file.rename(summary["input"]["file"])
         summary["input"]["warnings"] = [log_file.rename(w) for w in summary["input"]["warnings"]]
-    summary["fault_warnings"] = list(result["fault_warnings"])
     return pd.DataFrame(result["columns"], copy=False), summary
 
 

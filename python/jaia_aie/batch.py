@@ -80,7 +80,7 @@ def _replay_task(key: str, log: Any, config: Any, estimates: bool, errors: str) 
     row = _flatten({part: summary[part] for part in SUMMARY_PARTS if part in summary})
     row["input.rows"] = summary["input"]["rows"]
     row["input.fixes"] = summary["input"]["fixes"]
-    row["warnings"] = len(summary["input"]["warnings"]) + len(summary["fault_warnings"])
+    row["warnings"] = len(summary["input"]["warnings"]) + len(summary["warnings"])
     return row, (frame if estimates else None)
 
 

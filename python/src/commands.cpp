@@ -94,7 +94,6 @@ nb::dict replay(const std::string& log_path, nb::handle config_object, bool trac
   nb::dict d;
   d["columns"] = arrays.to_dict();
   d["summary"] = results_json_text(result.summary);
-  d["fault_warnings"] = result.fault_warnings;
   return d;
 }
 

@@ -20,8 +20,21 @@ def test_replay_equals_the_command(name, cli_replays):
     # left empty (the DataFrame holds those values as they are).
     for key in ("outputs", "files", "non_finite_cells"):
         del expected_summary[key]
-    summary.pop("fault_warnings")  # printed by the command, not in summary.json
-    assert summary == expected_summary
+    assert summary == expected_summary  # its warnings too, as replay warned after the run
+
+
+def test_replay_keeps_the_navigation_warnings(capfd):
+    """In memory as in the command: the navigation filter's warnings are in the summary's
+    `warnings` and on stderr (exact fixes where an M8's 1.49 m is assumed: the GPS mean NIS is
+    far below its bound)."""
+    frame = pd.read_csv(DATA / "lake_turns.csv")
+    fixes = frame["lat_deg"].notna()
+    frame.loc[fixes, ["lat_deg", "lon_deg"]] = frame.loc[fixes, ["true_lat_deg", "true_lon_deg"]].values
+    _, summary = jaia_aie.replay(frame)
+    assert any(w.startswith("navigation gps: mean NIS") for w in summary["warnings"])
+    assert "navigation gps: mean NIS" in capfd.readouterr().err
+    _, quiet = jaia_aie.replay(frame, warnings=False)
+    assert quiet["warnings"] == summary["warnings"] and capfd.readouterr().err == ""
 
 
 def test_replay_columns_come_from_the_column_table(cli_replays):
@@ -43,7 +56,6 @@ def test_replay_with_trace_and_config_equals_the_command(cli, tmp_path):
     expected = json.loads((tmp_path / "out" / "summary.json").read_text())
     for key in ("outputs", "files", "non_finite_cells"):
         del expected[key]
-    summary.pop("fault_warnings")
     # Where the configuration came from: the command's -c file, Python's dict.
     assert expected.pop("config_files") == [str(path)]
     assert summary.pop("config_files") == ["<config>"]

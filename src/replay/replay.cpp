@@ -385,7 +385,10 @@ ReplayResult run_replay_records(const Config& config, const ReplayRecordsOptions
   ReplayResult result;
   result.summary = pass_summary(config, pass, options.trace);
   result.fault_warnings = fault_warnings(pass.pipeline());
+  for (std::string& warning : pass.navigation().warnings())
+    result.fault_warnings.push_back(std::move(warning));
   print_fault_warnings(result, options.warnings);
+  result.summary["warnings"] = result.fault_warnings;  // as run_replay's summary.json
   return result;
 }
 
