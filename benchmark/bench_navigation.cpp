@@ -45,9 +45,8 @@ std::vector<double> wobble(double amplitude) {
   return v;
 }
 
-// One prediction over 0.1 s (one sub-step: a 10 Hz compass interval).
-void BM_NavPredict(benchmark::State& state) {
-  const NavigationFilter<double> under_way = filter_under_way();
+/// Predictions over 0.1 s (one sub-step: a 10 Hz compass interval) from `under_way`.
+void time_predictions(benchmark::State& state, const NavigationFilter<double>& under_way) {
   NavigationFilter<double> f = under_way;
   std::size_t k = 0;
   for (auto _ : state) {
@@ -57,6 +56,9 @@ void BM_NavPredict(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
+
+// One prediction over 0.1 s by the driven filter.
+void BM_NavPredict(benchmark::State& state) { time_predictions(state, filter_under_way()); }
 BENCHMARK(BM_NavPredict);
 
 // The same prediction by the kinematic filter (replay's default) a second after a throttle step:
@@ -75,14 +77,7 @@ void BM_NavPredictScheduled(benchmark::State& state) {
     if (k % 10 == 0)
       under_way.fuse_gps(75.0 * std::sin(psi), 75.0 - 75.0 * std::cos(psi), 2.25, 2.25);
   }
-  NavigationFilter<double> f = under_way;
-  std::size_t k = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(f.predict_to(f.time() + 0.1));
-    benchmark::DoNotOptimize(f.state().data());
-    if (++k % kRestoreEvery == 0) restore(state, f, under_way);
-  }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+  time_predictions(state, under_way);
 }
 BENCHMARK(BM_NavPredictScheduled);
 

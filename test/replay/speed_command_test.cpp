@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "command_testing.hpp"
 #include "common/geodesy.hpp"
 #include "config/config.hpp"
 #include "jaia_aie/angles.hpp"
@@ -21,13 +22,12 @@
 namespace jaia_aie::test::speed_command {
 namespace {
 
-constexpr double kOriginLat = 42.0, kOriginLon = -71.0;
 constexpr double kNoRudder = std::numeric_limits<double>::quiet_NaN();
 
 /// A boat heading north that stops and starts (compass 10 Hz, fixes 5 Hz); with `commands`, the
 /// throttle that did it, 100 % and 0 % in turns every 10 s, at times between the sensors'.
 std::vector<LogSample> stop_and_go_samples(bool commands) {
-  const LocalPlane plane(kOriginLat, kOriginLon);
+  const LocalPlane plane(kCommandOriginLat, kCommandOriginLon);
   std::vector<LogSample> samples;
   double north = 0.0;
   for (int i = 0; i <= 600; ++i) {
@@ -49,65 +49,26 @@ std::vector<LogSample> stop_and_go_samples(bool commands) {
   return samples;
 }
 
-GridStep grid_step(int k) {
-  GridStep g;
-  g.k = k;
-  g.t_s = 0.5 * k;
-  g.origin_lat_deg = kOriginLat;
-  g.origin_lon_deg = kOriginLon;
-  return g;
-}
-
-std::vector<NavigationPoint> track_points(const Config& config,
-                                          const std::vector<LogSample>& samples) {
-  NavigationTrack track(config, false);
-  std::vector<NavigationPoint> out;
-  std::size_t next = 0;
-  for (int k = 0; k <= 120; ++k) {
-    const GridStep g = grid_step(k);
-    for (; next < samples.size() && sample_time(samples[next]) <= g.t_s; ++next)
-      track.add_sample(samples[next]);
-    out.push_back(track.step(g));
-  }
-  return out;
-}
-
-Config config_with_schedule(const char* schedule) {
-  return parse_config(nlohmann::json::parse(std::string(R"({"navigation": {"speed_noise_schedule":
-                                                           )") +
-                                            schedule + "}}"),
-                      "test.json");
-}
-
 // The reference is the library filter driven by hand: predict to each sample's time, then hold
 // the throttle or fuse the measurement; predict to each grid time. A command without a rudder
 // (NaN) leaves the yaw rate's schedule alone.
 TEST(SpeedCommand, IsHeldFromItsOwnTimeAsAFirmwareLoopHoldsIt) {
   const Config config = default_config();
   const std::vector<LogSample> samples = stop_and_go_samples(true);
-  const std::vector<NavigationPoint> points = track_points(config, samples);
+  const std::vector<NavigationPoint> points = command_track_points(config, samples);
   NavigationFilter<double> reference(navigation_settings(config));
   ASSERT_TRUE(reference.settings().speed_noise_schedule.enabled);  // on for source "none"
-  const LocalPlane plane(kOriginLat, kOriginLon);
-  std::size_t next = 0;
-  int commands = 0;
-  for (int k = 0; k <= 120; ++k) {
-    const double t = grid_step(k).t_s;
-    for (; next < samples.size() && sample_time(samples[next]) <= t; ++next) {
-      const LogSample& s = samples[next];
-      reference.predict_to(sample_time(s));
-      if (const CommandSample* command = std::get_if<CommandSample>(&s)) {
-        ASSERT_TRUE(reference.set_speed_command(command->throttle_pct).ok());
-        ++commands;
-      } else {
-        fuse_sample(reference, config.navigation, plane, s);
-      }
-    }
-    reference.predict_to(t);
-    EXPECT_EQ(points[k].north_m, reference.state()(kNavNorth)) << k;
-    EXPECT_EQ(points[k].speed_mps, reference.state()(kNavSpeed)) << k;
-    EXPECT_EQ(points[k].sd_speed_mps, std::sqrt(reference.covariance()(kNavSpeed, kNavSpeed))) << k;
-  }
+  const int commands = drive_by_hand(
+      reference, config, samples,
+      [](NavigationFilter<double>& f, const CommandSample& command) {
+        ASSERT_TRUE(f.set_speed_command(command.throttle_pct).ok());
+      },
+      [&](int k) {
+        EXPECT_EQ(points[k].north_m, reference.state()(kNavNorth)) << k;
+        EXPECT_EQ(points[k].speed_mps, reference.state()(kNavSpeed)) << k;
+        EXPECT_EQ(points[k].sd_speed_mps, std::sqrt(reference.covariance()(kNavSpeed, kNavSpeed)))
+            << k;
+      });
   EXPECT_EQ(commands, 6);
 }
 
@@ -115,18 +76,19 @@ TEST(SpeedCommand, IsHeldFromItsOwnTimeAsAFirmwareLoopHoldsIt) {
 // bit for bit, and after each step the speed's interval widens and its estimate follows the
 // boat sooner (fixes of RTK quality, whose 2 cm make the speed's lag plain).
 TEST(SpeedCommand, WithoutCommandsOrOffTheFilterIsUnscheduled) {
-  const Config on = default_config(), off = config_with_schedule(R"({"enabled": false})");
-  const auto unscheduled = track_points(off, stop_and_go_samples(false));
-  const auto off_with = track_points(off, stop_and_go_samples(true));
-  const auto without = track_points(on, stop_and_go_samples(false));
-  const auto with = track_points(on, stop_and_go_samples(true));
+  const Config on = default_config(),
+               off = config_with_navigation("speed_noise_schedule", R"({"enabled": false})");
+  const auto unscheduled = command_track_points(off, stop_and_go_samples(false));
+  const auto off_with = command_track_points(off, stop_and_go_samples(true));
+  const auto without = command_track_points(on, stop_and_go_samples(false));
+  const auto with = command_track_points(on, stop_and_go_samples(true));
   double max_ratio = 0.0, error_with = 0.0, error_without = 0.0;
   for (std::size_t k = 0; k < unscheduled.size(); ++k) {
     EXPECT_EQ(without[k].north_m, unscheduled[k].north_m) << k;
     EXPECT_EQ(without[k].sd_speed_mps, unscheduled[k].sd_speed_mps) << k;
     EXPECT_EQ(off_with[k].sd_speed_mps, unscheduled[k].sd_speed_mps) << k;
     max_ratio = std::max(max_ratio, with[k].sd_speed_mps / unscheduled[k].sd_speed_mps);
-    const double t = grid_step(static_cast<int>(k)).t_s;
+    const double t = command_grid_step(static_cast<int>(k)).t_s;
     const double truth = static_cast<int>(t / 10.0) % 2 == 0 ? 1.5 : 0.2;
     if (t > 10.0) {
       error_with += std::pow(with[k].speed_mps - truth, 2);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "command_testing.hpp"
 #include "common/geodesy.hpp"
 #include "config/config.hpp"
 #include "jaia_aie/angles.hpp"
@@ -20,12 +21,10 @@
 namespace jaia_aie::test {
 namespace {
 
-constexpr double kOriginLat = 42.0, kOriginLon = -71.0;
-
 /// A turning vehicle's samples (compass 10 Hz, fixes 5 Hz) and, with `commands`, a rudder
 /// command every second at times between the sensors' (t = 0.05 + j), in time order.
 std::vector<LogSample> turning_samples(bool commands) {
-  const LocalPlane plane(kOriginLat, kOriginLon);
+  const LocalPlane plane(kCommandOriginLat, kCommandOriginLon);
   std::vector<LogSample> samples;
   for (int i = 0; i <= 600; ++i) {
     const double t = 0.1 * i;
@@ -46,75 +45,34 @@ std::vector<LogSample> turning_samples(bool commands) {
   return samples;
 }
 
-GridStep grid_step(int k) {
-  GridStep g;
-  g.k = k;
-  g.t_s = 0.5 * k;
-  g.origin_lat_deg = kOriginLat;
-  g.origin_lon_deg = kOriginLon;
-  return g;
-}
-
-/// The track's forward estimate at each grid step (every 0.5 s over 60 s).
-std::vector<NavigationPoint> track_points(const Config& config,
-                                          const std::vector<LogSample>& samples) {
-  NavigationTrack track(config, false);
-  std::vector<NavigationPoint> out;
-  std::size_t next = 0;
-  for (int k = 0; k <= 120; ++k) {
-    const GridStep g = grid_step(k);
-    for (; next < samples.size() && sample_time(samples[next]) <= g.t_s; ++next)
-      track.add_sample(samples[next]);
-    out.push_back(track.step(g));
-  }
-  return out;
-}
-
-Config config_with_schedule(const char* schedule) {
-  return parse_config(nlohmann::json::parse(std::string(R"({"navigation": {"yaw_noise_schedule":
-                                                           )") +
-                                            schedule + "}}"),
-                      "test.json");
-}
-
 // The reference is the library filter driven by hand as a firmware loop would: predict to each
 // sample's time, then hold the command or fuse the measurement; predict to each grid time.
 TEST(YawCommand, IsHeldFromItsOwnTimeAsAFirmwareLoopHoldsIt) {
   const Config config = default_config();
   const std::vector<LogSample> samples = turning_samples(true);
-  const std::vector<NavigationPoint> points = track_points(config, samples);
+  const std::vector<NavigationPoint> points = command_track_points(config, samples);
   NavigationFilter<double> reference(navigation_settings(config));
   ASSERT_TRUE(reference.settings().yaw_noise_schedule.enabled);  // on for source "none"
-  const LocalPlane plane(kOriginLat, kOriginLon);
-  std::size_t next = 0;
-  int commands = 0;
-  for (int k = 0; k <= 120; ++k) {
-    const double t = grid_step(k).t_s;
-    for (; next < samples.size() && sample_time(samples[next]) <= t; ++next) {
-      const LogSample& s = samples[next];
-      reference.predict_to(sample_time(s));
-      if (const CommandSample* command = std::get_if<CommandSample>(&s)) {
-        ASSERT_TRUE(reference.set_yaw_command(command->rudder_pct).ok());
-        ++commands;
-      } else {
-        fuse_sample(reference, config.navigation, plane, s);
-      }
-    }
-    reference.predict_to(t);
-    // The same operations on the same numbers: equal to the last bit.
-    EXPECT_EQ(points[k].north_m, reference.state()(kNavNorth)) << k;
-    EXPECT_EQ(points[k].heading_rad, wrap_pi(reference.state()(kNavHeading))) << k;
-    // Its σ with the unestimated compass bias's σ_b² J² (docs/navigation.md, "The heading's
-    // interval"): the same numbers in another order, so to a few ulp.
-    const double bias_variance =
-        (kCompassWholeSdDeg * kCompassWholeSdDeg - kCompassWhiteSdDeg * kCompassWhiteSdDeg);
-    const double j = reference.compass_bias_sensitivity()(kNavHeading);
-    EXPECT_DOUBLE_EQ(points[k].sd_heading_deg,
-                     std::sqrt(reference.covariance()(kNavHeading, kNavHeading) *
-                                   kDegreesPerRadian * kDegreesPerRadian +
-                               bias_variance * j * j))
-        << k;
-  }
+  const int commands = drive_by_hand(
+      reference, config, samples,
+      [](NavigationFilter<double>& f, const CommandSample& command) {
+        ASSERT_TRUE(f.set_yaw_command(command.rudder_pct).ok());
+      },
+      [&](int k) {
+        // The same operations on the same numbers: equal to the last bit.
+        EXPECT_EQ(points[k].north_m, reference.state()(kNavNorth)) << k;
+        EXPECT_EQ(points[k].heading_rad, wrap_pi(reference.state()(kNavHeading))) << k;
+        // Its σ with the unestimated compass bias's σ_b² J² (docs/navigation.md, "The
+        // heading's interval"): the same numbers in another order, so to a few ulp.
+        const double bias_variance =
+            (kCompassWholeSdDeg * kCompassWholeSdDeg - kCompassWhiteSdDeg * kCompassWhiteSdDeg);
+        const double j = reference.compass_bias_sensitivity()(kNavHeading);
+        EXPECT_DOUBLE_EQ(points[k].sd_heading_deg,
+                         std::sqrt(reference.covariance()(kNavHeading, kNavHeading) *
+                                       kDegreesPerRadian * kDegreesPerRadian +
+                                   bias_variance * j * j))
+            << k;
+      });
   EXPECT_EQ(commands, 60);
 }
 
@@ -122,14 +80,16 @@ TEST(YawCommand, IsHeldFromItsOwnTimeAsAFirmwareLoopHoldsIt) {
 // to follow and the filter is the unscheduled one, bit for bit; with the default window the
 // compass's innovations schedule it, and with commands the commands do.
 TEST(YawCommand, ALogWithoutCommandsIsScheduledByTheCompassOrNotAtAll) {
-  const Config on = default_config(), off = config_with_schedule(R"({"enabled": false})");
-  const Config no_window = config_with_schedule(R"({"compass_window_s": 0})");
+  const Config on = default_config(),
+               off = config_with_navigation("yaw_noise_schedule", R"({"enabled": false})");
+  const Config no_window =
+      config_with_navigation("yaw_noise_schedule", R"({"compass_window_s": 0})");
   ASSERT_FALSE(off.navigation.yaw_noise_schedule.enabled.value_or(true));
-  const auto without = track_points(on, turning_samples(false));
-  const auto unscheduled = track_points(off, turning_samples(false));
-  const auto without_window = track_points(no_window, turning_samples(false));
-  const auto with = track_points(on, turning_samples(true));
-  const auto off_with = track_points(off, turning_samples(true));
+  const auto without = command_track_points(on, turning_samples(false));
+  const auto unscheduled = command_track_points(off, turning_samples(false));
+  const auto without_window = command_track_points(no_window, turning_samples(false));
+  const auto with = command_track_points(on, turning_samples(true));
+  const auto off_with = command_track_points(off, turning_samples(true));
   int compass_differs = 0, commands_differ = 0;
   for (std::size_t k = 0; k < without.size(); ++k) {
     EXPECT_EQ(without_window[k].heading_rad, unscheduled[k].heading_rad) << k;
