@@ -65,11 +65,13 @@ endfunction()
 
 add_subdirectory(support)
 add_subdirectory(core)
-add_subdirectory(realtime)
 # The firmware build (-fno-exceptions) and the installed-header consumer check how the headers
 # compile, which the optimised build does; the code they run is the core tests', which the
-# sanitizer build runs.
+# sanitizer build runs. So are the real-time tests: the zero-allocation proof needs its own
+# malloc, which the sanitizers own, and the soak shows that round-off does not pile up in the
+# optimised code; the step functions it runs are the core tests', under the sanitizers too.
 if(NOT JAIA_AIE_SANITIZE)
+  add_subdirectory(realtime)
   add_subdirectory(firmware)
   add_subdirectory(install)
 endif()

@@ -20,14 +20,7 @@ namespace {
 
 using namespace jaia_aie;
 
-#ifdef JAIA_AIE_UNDER_SANITIZERS
-// Under the sanitizers 2·10⁵ steps (2·10⁴ navigation events) check the same code paths for
-// memory errors and undefined behaviour in a fiftieth of the time; the 10⁷-step soak, which
-// shows that round-off does not pile up, is the optimised build's.
-constexpr long long kSoakSteps = 200'000;
-#else
 constexpr long long kSoakSteps = 10'000'000;
-#endif
 constexpr long long kCompared = 10'000;
 
 /// splitmix64: a counter-based generator, so both runs see the same noise without storing it.
