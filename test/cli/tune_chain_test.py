@@ -31,12 +31,16 @@ def check(condition, message):
         failures.append(message)
 
 
+# The shipped log's first 3,000 rows (200 s): the chain is the point, not the search, and a
+# third of the log is a third of tune's work (under the sanitizers 24 s -> 6 s for each tune).
+log = work / "lake_turns_200s.csv"
+log.write_text("".join((data / "lake_turns.csv").read_text().splitlines(keepends=True)[:3001]))
 model_file, tuned_file = work / "surge_model.json", work / "tuned.json"
 run("identify", "step", data / "tank_step.csv", "-o", model_file)
 identified = json.loads(model_file.read_text())["surge"]["model"]
 # Both channels, without the navigation filter: the chain is the point, and nav adds ~5 s.
 report = json.loads(
-    run("tune", data / "lake_turns.csv", "-c", model_file, "-o", tuned_file, "--channels",
+    run("tune", log, "-c", model_file, "-o", tuned_file, "--channels",
         "surge,heading", "--json", "-q").stdout)
 tuned = json.loads(tuned_file.read_text())
 
@@ -44,12 +48,12 @@ check("model" not in tuned.get("surge", {}), f"tuned.json sets the model: {tuned
 check(set(tuned) <= {"surge", "heading", "navigation", "provenance"},
       f"tuned.json sets more than the tuned sections: {sorted(tuned)}")
 provenance = tuned.get("provenance", {})
-check(provenance.get("log") == str(data / "lake_turns.csv"), f"provenance log: {provenance}")
+check(provenance.get("log") == str(log), f"provenance log: {provenance}")
 check(provenance.get("config_files") == [str(model_file)], f"provenance files: {provenance}")
 check(provenance.get("tuned") == ["surge", "heading"], f"provenance tuned: {provenance}")
 
 out = work / "out"
-chain = run("replay", data / "lake_turns.csv", "-c", model_file, "-c", tuned_file, "-o", out)
+chain = run("replay", log, "-c", model_file, "-c", tuned_file, "-o", out)
 check("overrides" not in chain.stderr, f"the chain warned of an override: {chain.stderr}")
 effective = json.loads((out / "summary.json").read_text())["config"]
 for key in ("a", "b"):  # exact: the same decimal text parsed twice
@@ -68,7 +72,7 @@ run("model", "-c", tuned_file)
 
 # Tuned without the model file, the model is still not the tuned file's to set.
 alone = work / "tuned_alone.json"
-run("tune", data / "lake_turns.csv", "-o", alone, "--channels", "surge,heading", "-q")
+run("tune", log, "-o", alone, "--channels", "surge,heading", "-q")
 check("model" not in json.loads(alone.read_text()).get("surge", {}), "tuned alone sets the model")
 check(json.loads(alone.read_text())["provenance"]["config_files"] == [], "no base: no files")
 

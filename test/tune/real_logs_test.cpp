@@ -4,6 +4,7 @@
 // Skipped where the folder is absent (a fresh clone; the logs carry no licence).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -20,6 +21,11 @@ TEST(RealLogs, TuneWorksOnEveryBlueBoatRun) {
   for (const auto& entry : std::filesystem::directory_iterator(dir))
     if (entry.path().filename().string().rfind("blueboat_", 0) == 0) runs.push_back(entry.path());
   ASSERT_FALSE(runs.empty());
+  // Shortest first: under the sanitizers the runs stop after the first whose navigation filter
+  // is tuned too (the same code paths in a fraction of the 27 s that all six take there).
+  std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) {
+    return std::filesystem::file_size(a) < std::filesystem::file_size(b);
+  });
   for (const auto& run : runs) {
     TuneOptions options;
     options.max_evaluations = 100;  // the CI budget: each run in well under a second
@@ -36,6 +42,9 @@ TEST(RealLogs, TuneWorksOnEveryBlueBoatRun) {
     }
     // The autopilot's yaw is along the keel: a few degrees of crab, not written.
     EXPECT_EQ(result.config.navigation.heading_offset_deg, 0.0) << run;
+#ifdef JAIA_AIE_UNDER_SANITIZERS
+    if (result.navigation) break;
+#endif
   }
 }
 
