@@ -63,6 +63,14 @@ jaia_build() {
   cmake --build "$build_dir" --parallel "$JAIA_JOBS" "$@"
 }
 
+# jaia_cpu_seconds: the CPU time (user + system) of this shell's finished children so far, in
+# whole seconds: beside a wall time it tells a slower machine from more work.
+jaia_cpu_seconds() {
+  # Fields 16 and 17 of /proc/PID/stat: the waited-for children's user and system time in clock
+  # ticks ($$ is this shell even inside the command substitution, whose own children are none).
+  awk -v tick="$(getconf CLK_TCK)" '{ printf "%d", ($16 + $17) / tick }' "/proc/$$/stat"
+}
+
 # jaia_stage NAME: prints a stage header and the time the previous stage took.
 JAIA_STAGE_NAME=""
 JAIA_STAGE_START=$SECONDS

@@ -69,4 +69,4 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
 jaia_stage "Fuzzing (scripts/fuzz.sh 30: the regression inputs, then 30 s per target)"
 JAIA_FUZZ_BUILD="$JAIA_SANITIZE_DIR" "$JAIA_ROOT/scripts/fuzz.sh" 30
 jaia_stage ""
-echo "All checks passed in $SECONDS s."
+echo "All checks passed in $SECONDS s ($(jaia_cpu_seconds) s of CPU, user + system)."
