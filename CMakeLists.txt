@@ -30,7 +30,7 @@ add_compile_options(-fno-math-errno)
 # The fuzz targets (JAIA_AIE_FUZZ) need the sanitizers too: one clang build with both options
 # serves the sanitizer tests and the fuzzers (scripts/test.sh). UBSan's object-size check is off:
 # AddressSanitizer already checks every load and store against the bounds of its allocation,
-# and the check cost 8-19 % of the sanitizer build's compiler time (docs/testing.md, "CI
+# and the check cost 8-19 % of the compiler time of the units measured (docs/testing.md, "CI
 # duration").
 if(JAIA_AIE_SANITIZE OR JAIA_AIE_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize=object-size
