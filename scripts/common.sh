@@ -71,14 +71,19 @@ jaia_cpu_seconds() {
   awk -v tick="$(getconf CLK_TCK)" '{ printf "%d", ($16 + $17) / tick }' "/proc/$$/stat"
 }
 
-# jaia_stage NAME: prints a stage header and the time the previous stage took.
+# jaia_stage NAME: prints a stage header and the wall and CPU time the previous stage took (a
+# background job's CPU counts in the stage that waits for it).
 JAIA_STAGE_NAME=""
 JAIA_STAGE_START=$SECONDS
+JAIA_STAGE_CPU=0
 jaia_stage() {
+  local cpu
+  cpu=$(jaia_cpu_seconds)
   [ -n "$JAIA_STAGE_NAME" ] &&
-    echo "    ($JAIA_STAGE_NAME: $((SECONDS - JAIA_STAGE_START)) s)"
+    echo "    ($JAIA_STAGE_NAME: $((SECONDS - JAIA_STAGE_START)) s, $((cpu - JAIA_STAGE_CPU)) s of CPU)"
   JAIA_STAGE_NAME="$1"
   JAIA_STAGE_START=$SECONDS
+  JAIA_STAGE_CPU=$cpu
   [ -n "$1" ] && echo "==> $1"
   return 0
 }
