@@ -146,10 +146,20 @@ void fill_record(EstimateRecord& record, const GridStep& g, const StepEstimates&
   for (int i = 0; i < theta_heading; ++i) record.theta[theta_surge + i] = heading_theta(i);
 }
 
-void print_fault_warnings(const ReplayResult& result, bool warnings) {
-  if (!warnings) return;
-  for (const std::string& warning : result.fault_warnings)
-    std::cerr << "jaia-aie: warning: " << warning << '\n';
+/// What replay warns of after the run: the filters' fault bits, the navigation filter's
+/// warnings, then `more`. Printed unless `print` is false, and kept in the summary's `warnings`
+/// (the report lists them with the reader's input.warnings): a doubtful result is never passed
+/// on quietly, -q or not.
+void conclude_warnings(ReplayResult& result, const ForwardPass& pass, std::vector<std::string> more,
+                       bool print) {
+  result.fault_warnings = fault_warnings(pass.pipeline());
+  for (std::string& warning : pass.navigation().warnings())
+    result.fault_warnings.push_back(std::move(warning));
+  for (std::string& warning : more) result.fault_warnings.push_back(std::move(warning));
+  if (print)
+    for (const std::string& warning : result.fault_warnings)
+      std::cerr << "jaia-aie: warning: " << warning << '\n';
+  result.summary["warnings"] = result.fault_warnings;
 }
 
 /// Replay's view of the forward pass: each grid step's record waits in a spill until the
@@ -364,15 +374,8 @@ ReplayResult run_replay(const Config& config, const ReplayOptions& options) {
   if (options.every_sample)
     result.summary["outputs"]["navigation_samples"] = (dir / "navigation_samples.csv").string();
   result.summary["non_finite_cells"] = non_finite_json(columns, writer.non_finite_counts());
-  result.fault_warnings = fault_warnings(pass.pipeline());
-  for (std::string& warning : pass.navigation().warnings())
-    result.fault_warnings.push_back(std::move(warning));
-  for (std::string& warning : infinite_warnings(columns, writer.non_finite_counts()))
-    result.fault_warnings.push_back(std::move(warning));
-  print_fault_warnings(result, options.warnings);
-  // What stderr said after the run, kept with the results (the report lists it with the
-  // reader's input.warnings): a doubtful result is never passed on quietly, -q or not.
-  result.summary["warnings"] = result.fault_warnings;
+  conclude_warnings(result, pass, infinite_warnings(columns, writer.non_finite_counts()),
+                    options.warnings);
 
   commit_file_set(dir, estimates_file.get(), track_file, samples_file.get(), result.summary);
   return result;
@@ -384,11 +387,7 @@ ReplayResult run_replay_records(const Config& config, const ReplayRecordsOptions
   run_records(pass, options.log_path, options.trace, on_record);
   ReplayResult result;
   result.summary = pass_summary(config, pass, options.trace);
-  result.fault_warnings = fault_warnings(pass.pipeline());
-  for (std::string& warning : pass.navigation().warnings())
-    result.fault_warnings.push_back(std::move(warning));
-  print_fault_warnings(result, options.warnings);
-  result.summary["warnings"] = result.fault_warnings;  // as run_replay's summary.json
+  conclude_warnings(result, pass, {}, options.warnings);
   return result;
 }
 
