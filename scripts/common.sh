@@ -5,21 +5,28 @@ set -euo pipefail
 JAIA_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 JAIA_JOBS="${JAIA_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 
-# Debian packages the build, the tests and the figures need (dpkg-dev and file: the Debian
-# package's shared-library dependencies, scripts/package.sh; python3-dev and python3-venv: the
-# Python package, scripts/python_test.sh; clang, libFuzzer and compiler-rt's sanitizer runtimes:
-# the fuzz targets, scripts/fuzz.sh; xxhash: `xxhsum`, the reliability test's independent check
-# of summary.json's checksums; chromium and chromium-driver: the report's browser test,
-# python/tests/test_report_browser.py, docs/report.md).
+# Debian packages the build and the tests need (dpkg-dev and file: the Debian package's
+# shared-library dependencies, scripts/package.sh; python3-dev and python3-venv: the Python
+# package, scripts/python_test.sh; clang, libFuzzer and compiler-rt's sanitizer runtimes: the fuzz
+# targets, scripts/fuzz.sh; xxhash: `xxhsum`, the reliability test's independent check of
+# summary.json's checksums).
 JAIA_PACKAGES=(build-essential cmake ninja-build pkg-config libeigen3-dev libceres-dev
   nlohmann-json3-dev libgtest-dev libcli11-dev libgeographiclib-dev libhdf5-dev
-  libbenchmark-dev libnlopt-cxx-dev libxxhash-dev clang-format python3 python3-matplotlib
-  dpkg-dev file python3-dev python3-venv clang libfuzzer-14-dev libclang-rt-14-dev xxhash
-  chromium chromium-driver)
+  libbenchmark-dev libnlopt-cxx-dev libxxhash-dev clang-format python3 dpkg-dev file
+  python3-dev python3-venv clang libfuzzer-14-dev libclang-rt-14-dev xxhash)
+# Those that nothing compiled needs, only what runs afterwards: matplotlib, for the figures
+# (scripts/plot.py, the plot_script test); chromium and chromium-driver, for the report's browser
+# test (python/tests/test_report_browser.py, docs/report.md). They bring 65 of the 137 packages a
+# fresh machine here lacks and took 40 s alone (docs/testing.md, "CI duration"), so
+# scripts/test.sh installs them while it compiles.
+JAIA_LATE_PACKAGES=(python3-matplotlib chromium chromium-driver)
 
+# jaia_install_packages [PACKAGE...]: installs those of the packages (by default all of both
+# lists) that are missing.
 jaia_install_packages() {
-  local missing=()
-  for package in "${JAIA_PACKAGES[@]}"; do
+  local wanted=("$@") missing=()
+  [ ${#wanted[@]} -gt 0 ] || wanted=("${JAIA_PACKAGES[@]}" "${JAIA_LATE_PACKAGES[@]}")
+  for package in "${wanted[@]}"; do
     dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" ||
       missing+=("$package")
   done

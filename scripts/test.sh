@@ -7,10 +7,14 @@
 # docs/testing.md, "What scripts/test.sh runs".
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
-jaia_install_packages
+jaia_install_packages "${JAIA_PACKAGES[@]}"
+# What only the tests need installs while the C++ compiles (apt's own lock: one install at a time).
+mkdir -p "$JAIA_ROOT/build"
+late_packages_log="$JAIA_ROOT/build/late-packages.log"
+jaia_install_packages "${JAIA_LATE_PACKAGES[@]}" >"$late_packages_log" 2>&1 &
+late_packages=$!
 
 # The Python environment (PyPI downloads: network, not CPU) is made while the C++ compiles.
-mkdir -p "$JAIA_ROOT/build"
 python_prepare_log="$JAIA_ROOT/build/python-prepare.log"
 bash "$JAIA_ROOT/scripts/python_test.sh" --prepare >"$python_prepare_log" 2>&1 &
 python_prepare=$!
@@ -40,6 +44,11 @@ sanitize_build=$!
 trap 'kill "$sanitize_build" 2>/dev/null || true' EXIT
 
 jaia_stage "Tests (optimised)"
+if ! wait "$late_packages"; then
+  cat "$late_packages_log" >&2
+  echo "jaia-aie test: installing ${JAIA_LATE_PACKAGES[*]} failed (log above)" >&2
+  exit 1
+fi
 ctest --test-dir "$JAIA_RELEASE_DIR" --output-on-failure --parallel "$JAIA_JOBS" --timeout 900
 
 jaia_stage "Python package (build/python-venv: pip install into the optimised build, pytest)"
