@@ -17,7 +17,7 @@ JAIA_PACKAGES=(build-essential cmake ninja-build pkg-config libeigen3-dev libcer
 # Those that nothing compiled needs, only what runs afterwards: matplotlib, for the figures
 # (scripts/plot.py, the plot_script test); chromium and chromium-driver, for the report's browser
 # test (python/tests/test_report_browser.py, docs/report.md). They bring 65 of the 137 packages a
-# fresh machine here lacks and took 40 s alone (docs/testing.md, "CI duration"), so
+# fresh machine here lacks, 34–40 s of installation alone (docs/testing.md, "CI duration"), so
 # scripts/test.sh installs them while it compiles.
 JAIA_LATE_PACKAGES=(python3-matplotlib chromium chromium-driver)
 
@@ -73,13 +73,14 @@ jaia_build() {
 # jaia_cpu_seconds: the CPU time (user + system) of this shell's finished children so far, in
 # whole seconds: beside a wall time it tells a slower machine from more work.
 jaia_cpu_seconds() {
-  # Fields 16 and 17 of /proc/PID/stat: the waited-for children's user and system time in clock
-  # ticks ($$ is this shell even inside the command substitution, whose own children are none).
+  # Fields 16 and 17 of /proc/PID/stat: the reaped children's user and system time in clock ticks
+  # ($$ is this shell even inside the command substitution, whose own children are none). Bash
+  # reaps a background job as soon as it ends, whether or not `wait` has been called yet.
   awk -v tick="$(getconf CLK_TCK)" '{ printf "%d", ($16 + $17) / tick }' "/proc/$$/stat"
 }
 
 # jaia_stage NAME: prints a stage header and the wall and CPU time the previous stage took (a
-# background job's CPU counts in the stage that waits for it).
+# background job's CPU counts in the stage during which it ends).
 JAIA_STAGE_NAME=""
 JAIA_STAGE_START=$SECONDS
 JAIA_STAGE_CPU=0
