@@ -12,10 +12,19 @@
 #                                        -DJAIA_AIE_FUZZ=ON (scripts/test.sh passes its sanitizer
 #                                        build); default build/fuzz, configured here
 #   JAIA_FUZZ_WORK=DIR                   the growing corpora and logs (default build/fuzz/work)
+#   JAIA_FUZZ_WITHIN=S                   end within about S s of wall time: each target fuzzes
+#                                        for less than SECONDS if need be, never under 10 s
+#                                        (scripts/test.sh: what its time budget leaves)
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 jaia_install_packages
 seconds="${1:-60}"
+if [ -n "${JAIA_FUZZ_WITHIN:-}" ]; then
+  if ! [[ "$JAIA_FUZZ_WITHIN" =~ ^-?[0-9]+$ ]]; then
+    echo "jaia-aie fuzz: JAIA_FUZZ_WITHIN=$JAIA_FUZZ_WITHIN: expected a whole number of seconds" >&2
+    exit 2
+  fi
+fi
 fuzz_dir="${JAIA_FUZZ_BUILD:-$JAIA_ROOT/build/fuzz}"
 work="${JAIA_FUZZ_WORK:-$JAIA_ROOT/build/fuzz/work}"
 read -r -a targets <<<"${JAIA_FUZZ_TARGETS:-log_reader nmea config scenario csv_table ulog dataflash hdf5}"
@@ -141,6 +150,17 @@ fuzz_target() {
   runs=$(grep -Eo "^#[0-9]+" "$log" | tail -n 1 || true)
   echo "fuzz_$target: ${seconds} s, ${runs:-#?} runs, corpus $(find "$work/$target/corpus" -type f | wc -l) inputs, ${coverage:-no coverage line}" >"$work/$target/report"
 }
+
+# Within JAIA_FUZZ_WITHIN: the targets run in rounds of JAIA_JOBS, each round its fuzzing time
+# plus ~1.5 s for the regression inputs, the seeds and the start. 10 s is the floor: in the
+# fuzz logs the edges covered at 10 s were 90-99.7 % of those at 30 s (docs/testing.md, "CI
+# duration").
+if [ -n "${JAIA_FUZZ_WITHIN:-}" ]; then
+  rounds=$(((${#targets[@]} + JAIA_JOBS - 1) / JAIA_JOBS))
+  fit=$((JAIA_FUZZ_WITHIN / rounds - 2))
+  [ "$fit" -lt "$seconds" ] && seconds=$fit
+  [ "$seconds" -lt 10 ] && seconds=10
+fi
 
 # Several targets at a time (each libFuzzer process is single-threaded); their output goes to
 # their logs, so nothing interleaves.
