@@ -17,14 +17,16 @@
 #                                        (scripts/test.sh: what its time budget leaves)
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
-jaia_install_packages
 seconds="${1:-60}"
-if [ -n "${JAIA_FUZZ_WITHIN:-}" ]; then
-  if ! [[ "$JAIA_FUZZ_WITHIN" =~ ^-?[0-9]+$ ]]; then
-    echo "jaia-aie fuzz: JAIA_FUZZ_WITHIN=$JAIA_FUZZ_WITHIN: expected a whole number of seconds" >&2
-    exit 2
-  fi
+if ! [[ "$seconds" =~ ^[0-9]+$ ]]; then
+  echo "jaia-aie fuzz: SECONDS is '$seconds': expected a whole number of seconds" >&2
+  exit 2
 fi
+if [ -n "${JAIA_FUZZ_WITHIN:-}" ] && ! [[ "$JAIA_FUZZ_WITHIN" =~ ^-?[0-9]+$ ]]; then
+  echo "jaia-aie fuzz: JAIA_FUZZ_WITHIN=$JAIA_FUZZ_WITHIN: expected a whole number of seconds" >&2
+  exit 2
+fi
+jaia_install_packages
 fuzz_dir="${JAIA_FUZZ_BUILD:-$JAIA_ROOT/build/fuzz}"
 work="${JAIA_FUZZ_WORK:-$JAIA_ROOT/build/fuzz/work}"
 read -r -a targets <<<"${JAIA_FUZZ_TARGETS:-log_reader nmea config scenario csv_table ulog dataflash hdf5}"
@@ -158,8 +160,8 @@ fuzz_target() {
 if [ -n "${JAIA_FUZZ_WITHIN:-}" ]; then
   rounds=$(((${#targets[@]} + JAIA_JOBS - 1) / JAIA_JOBS))
   fit=$((JAIA_FUZZ_WITHIN / rounds - 2))
-  [ "$fit" -lt "$seconds" ] && seconds=$fit
-  [ "$seconds" -lt 10 ] && seconds=10
+  floor=$((seconds < 10 ? seconds : 10))
+  [ "$fit" -lt "$seconds" ] && seconds=$((fit > floor ? fit : floor))
 fi
 
 # Several targets at a time (each libFuzzer process is single-threaded); their output goes to
