@@ -14,6 +14,14 @@ if ! [[ "$test_budget_s" =~ ^[0-9]+$ ]]; then
   exit 2
 fi
 
+# wait_for PID LOG WHAT: waits for a background job; if it failed, prints its log and stops.
+wait_for() {
+  wait "$1" && return 0
+  cat "$2" >&2
+  echo "jaia-aie test: $3 failed (its log above)" >&2
+  exit 1
+}
+
 jaia_install_packages "${JAIA_PACKAGES[@]}"
 # What only the tests need installs while the C++ compiles (apt's own lock: one install at a time).
 mkdir -p "$JAIA_ROOT/build"
@@ -51,19 +59,11 @@ sanitize_build=$!
 trap 'kill "$sanitize_build" 2>/dev/null || true' EXIT
 
 jaia_stage "Tests (optimised)"
-if ! wait "$late_packages"; then
-  cat "$late_packages_log" >&2
-  echo "jaia-aie test: installing ${JAIA_LATE_PACKAGES[*]} failed (log above)" >&2
-  exit 1
-fi
+wait_for "$late_packages" "$late_packages_log" "installing ${JAIA_LATE_PACKAGES[*]}"
 ctest --test-dir "$JAIA_RELEASE_DIR" --output-on-failure --parallel "$JAIA_JOBS" --timeout 900
 
 jaia_stage "Python package (build/python-venv: pip install into the optimised build, pytest)"
-if ! wait "$python_prepare"; then
-  cat "$python_prepare_log" >&2
-  echo "jaia-aie test: preparing the Python environment failed (log above)" >&2
-  exit 1
-fi
+wait_for "$python_prepare" "$python_prepare_log" "preparing the Python environment"
 JAIA_PYTHON_BUILD_DIR="$JAIA_RELEASE_DIR" \
   bash "$JAIA_ROOT/scripts/python_test.sh" "$JAIA_RELEASE_DIR/apps/jaia-aie"
 jaia_stage "Docs examples (scripts/docs_examples.py: README.md, docs/*.md, data/README.md)"
@@ -71,11 +71,7 @@ jaia_stage "Docs examples (scripts/docs_examples.py: README.md, docs/*.md, data/
   --jaia-aie "$JAIA_RELEASE_DIR/apps/jaia-aie" --python "$JAIA_ROOT/build/python-venv/bin/python"
 
 jaia_stage "Sanitizer and fuzzing build ($JAIA_SANITIZE_DIR: the rest of it)"
-if ! wait "$sanitize_build"; then
-  cat "$sanitize_build_log" >&2
-  echo "jaia-aie test: the sanitizer build failed (its log above)" >&2
-  exit 1
-fi
+wait_for "$sanitize_build" "$sanitize_build_log" "the sanitizer build"
 trap - EXIT
 tail -n 1 "$sanitize_build_log"
 jaia_build "$JAIA_SANITIZE_DIR" # nothing left to do: says so
