@@ -16,7 +16,8 @@ the raw compass's, the forward filter's and the smoother's RMS error, the larges
 share of grid times with the truth inside the 95 % interval (±1.96 σ), the compass's slow
 error alone (the RMS of its 10 s means: what no smoother of this compass removes), the
 smoothed error under way split into its 10 s means and the rest, and the median smoothed speed
-through the water (what the sway noise spoiled on drifting runs); and for each RTK log as
+through the water (what the sway noise spoiled on drifting runs), and a line of how many copies
+meet each of the issue's goals; and for each RTK log as
 logged, its GPS and velocity rejections (summary.json). --config FILE is given to every command
 (an option measured against the defaults: "defaults" then means the built-in configuration plus
 FILE; tune starts from it). Prints Markdown. Exits 0 with a notice when the folder is absent (a fresh clone has no ../shared).
@@ -250,6 +251,33 @@ def print_heading_table(rows):
         f"{h['nav_position']:.2f} / {h['smooth_position']:.2f}", f"{h['oracle_position']:.2f}"])
 
 
+def print_goal_summary(rows):
+    """How many copies meet each of the issue's goals on them (docs/evaluation.md)."""
+    results = [r for _, r in rows if not isinstance(r, str)]
+    if not results:
+        return
+    under_way = [r for r in results if r["nav_under_way"] is not None]
+
+    def met(rows_, test):
+        return f"{sum(1 for r in rows_ if test(r))} of {len(rows_)}"
+
+    def smoothed_heading_met(r):  # the goal's exception: the compass's slow error alone
+        return r["smooth_under_way"] <= max(0.8, r["slow_under_way"] or 0.0)
+
+    copies = f"{len(results)} cop{'y' if len(results) == 1 else 'ies'}"
+    print(f"\nGoals over {copies}: position forward ≤ 0.8× on "
+          f"{met(results, lambda r: r['nav_position'] <= 0.8)}, smoothed ≤ 0.5× on "
+          f"{met(results, lambda r: r['smooth_position'] <= 0.5)} (the oracle ≤ 0.5× on "
+          f"{met(results, lambda r: r['oracle_position'] <= 0.5)}); under way, heading forward "
+          f"≤ 1.0× on {met(under_way, lambda r: r['nav_under_way'] <= 1.0)} and smoothed ≤ 0.8× "
+          "(or ≤ the compass's slow error alone where that exceeds 0.8×) on "
+          f"{met(under_way, smoothed_heading_met)}; "
+          "largest heading error after the first "
+          f"{SETTLE_S:.0f} s {max(max(r['nav_max'], r['smooth_max']) for r in results):.1f}° "
+          "(goal ≤ 10°); the truth inside the smoother's 95 % interval ≥ 0.95 of the time on "
+          f"{met(results, lambda r: r['smooth_inside'] >= 0.95)}.")
+
+
 def print_table(columns, rows, cells):
     """A Markdown table of (log name, result) rows: cells(result) after the name, or, for a
     result that is an error text, "not measured" and the text."""
@@ -347,6 +375,7 @@ def main():
            if not log.name.endswith("_consumer.nmea")]
     if a.heading_only:
         print_heading_table(headings)
+        print_goal_summary(headings)
         print_rejection_table(rtk)
         return 0
     logs = sorted((a.realdata / "blueboat").glob("blueboat_*.csv"))
@@ -396,6 +425,7 @@ def main():
               f"heading input against the rudder median {statistics.median(heading):.2f} "
               f"(min {min(heading):.2f}).")
     print_heading_table(headings)  # measured first, printed after the position table
+    print_goal_summary(headings)
     print_rejection_table(rtk)
     return 0
 
