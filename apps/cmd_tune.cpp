@@ -73,7 +73,7 @@ int run_tune(const TuneFlags& flags) {
   tune::TuneOptions options;
   // Default: both channels, and the navigation filter if the log has enough fixes.
   tune::parse_channels(flags.channels, "--channels", options);
-  options.progress = !flags.quiet;
+  options.progress = !flags.quiet && ::isatty(STDERR_FILENO) == 1;  // no \r lines in a log
   options.aie_lead = flags.lead;
   options.prefer_sog = !flags.keep_measurement;
   if (flags.holdout[0] < 0 || flags.holdout[1] < 1 || flags.holdout[0] >= flags.holdout[1])

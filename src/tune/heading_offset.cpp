@@ -111,10 +111,11 @@ TuneResult tune_file(const std::string& path, const Config& base, const TuneOpti
            " deg: a crab of this size is not told from a mounting offset; set "
            "navigation.heading_offset_deg by hand if the compass is known to be off";
   } else if (offset->spread_deg > kMaximumOffsetSpreadDeg) {
-    note = "course and heading disagree by a median of " + shortest(offset->spread_deg) +
-           " deg around the estimate (more than " + shortest(kMaximumOffsetSpreadDeg) +
-           "): no constant offset, so none is written (a drifting boat's course is not its "
-           "heading)";
+    note = "course and heading disagree by a median of ";
+    append_fixed(note, offset->spread_deg, 1);  // a message: the exact value is spread_deg
+    note += " deg around the estimate (more than " + shortest(kMaximumOffsetSpreadDeg) +
+            "): no constant offset, so none is written (a drifting boat's course is not its "
+            "heading)";
   } else if (path == "-") {
     note = "the log came from standard input and cannot be read again with the offset";
     off_keel = true;

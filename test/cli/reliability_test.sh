@@ -270,14 +270,16 @@ case "$case_name" in
     ;;
   tune_output)
     # tune -o was checked only after the minutes of tuning (issue 28): a path that cannot be
-    # written is refused first, named with the reason; nothing is tuned (no progress, at once).
+    # written is refused first, named with the reason; nothing is tuned (nothing of a tuning
+    # printed, at once).
     mkdir -p a_directory && : >a_file
     for output in missing/tuned.json a_directory a_file/tuned.json; do
       start=$(date +%s)
       run 1 "$jaia" tune "$data/lake_turns.csv" -o "$output"
       [ $(($(date +%s) - start)) -le 5 ] || fail "tune -o $output was refused only after tuning"
       expect_stderr "jaia-aie: error: $output: "
-      ! grep -q "evaluations" stderr || fail "tune -o $output tuned before refusing"
+      # What tune prints once it has tuned (its progress goes to a terminal only).
+      ! grep -q "heading offset" stderr || fail "tune -o $output tuned before refusing"
     done
     run 1 "$jaia" tune "$data/lake_turns.csv" -o missing/tuned.json
     expect_stderr "missing/tuned.json: cannot open for writing: the directory missing does not exist"
@@ -286,6 +288,11 @@ case "$case_name" in
     run 1 "$jaia" tune "$data/lake_turns.csv" -o a_file/tuned.json
     expect_stderr "a_file/tuned.json: cannot open for writing: Not a directory (in a_file)"
     [ -z "$(ls a_directory)" ] || fail "a temporary file was left in a_directory"
+    # A path that can be written: tuned, said on stderr, and no carriage-return progress lines
+    # in a log that is not a terminal (they overwrite each other only on a terminal).
+    run 0 "$jaia" tune "$data/lake_turns.csv" -o tuned.json
+    expect_stderr "heading offset"
+    ! grep -q "$(printf '\r')" stderr || fail "tune wrote progress lines to a non-terminal"
     ;;
   *)
     fail "unknown case"
