@@ -62,7 +62,9 @@ def degrees_minutes(value, positive, negative, degree_digits):
     hemisphere = positive if value >= 0 else negative
     value = abs(value)
     degrees = int(value)
-    minutes = (value - degrees) * 60.0
+    minutes = round((value - degrees) * 60.0, 8)
+    if minutes >= 60.0:  # rounded up to the next degree: ddmm never shows 60 minutes
+        degrees, minutes = degrees + 1, 0.0
     return f"{degrees:0{degree_digits}d}{minutes:011.8f}", hemisphere
 
 
