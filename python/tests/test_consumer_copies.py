@@ -148,13 +148,16 @@ def test_copies_follow_the_documented_model(rtk_folder, tmp_path):
         (rtk_folder / "rtk-usv" / f"{STAMP}_truth.csv").read_bytes()
 
 
-def test_copies_stay_out_of_the_repository_and_skip_without_logs(rtk_folder, tmp_path):
+def test_scripts_stay_out_of_the_repository_and_skip_without_logs(rtk_folder, tmp_path):
     done = subprocess.run([sys.executable, str(COPIES), "--realdata", str(rtk_folder), "--out",
                            str(ROOT / "build" / "copies")], capture_output=True, text=True)
     assert done.returncode != 0 and "inside the repository" in done.stderr, done.stderr
     assert not (ROOT / "build" / "copies").exists()
     done = subprocess.run([sys.executable, str(COPIES), "--realdata", str(tmp_path / "none"),
                            "--out", str(tmp_path / "out")], capture_output=True, text=True)
+    assert done.returncode == 0 and "skipped" in done.stdout, done.stderr
+    done = subprocess.run([sys.executable, str(BASELINE), "--realdata", str(tmp_path / "none")],
+                          capture_output=True, text=True)
     assert done.returncode == 0 and "skipped" in done.stdout, done.stderr
 
 
