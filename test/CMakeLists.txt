@@ -76,12 +76,16 @@ if(NOT JAIA_AIE_SANITIZE)
   add_subdirectory(install)
 endif()
 if(JAIA_AIE_BUILD_TOOLS)
+  # Longest units first: ninja starts the compilations that are ready in the order of its
+  # manifest, which follows these lines, and the test units become ready together once the
+  # libraries are built. With tune (58 s under the sanitizers) last, it compiled alone for the
+  # last 50 s of the sanitizer build while the other core idled (docs/testing.md, "CI duration").
+  add_subdirectory(tune)
+  add_subdirectory(replay)
+  add_subdirectory(identify)
+  add_subdirectory(sim)
   add_subdirectory(config)
   add_subdirectory(log)
-  add_subdirectory(replay)
-  add_subdirectory(sim)
-  add_subdirectory(identify)
-  add_subdirectory(tune)
   add_subdirectory(cli)
   add_subdirectory(package)
 endif()
