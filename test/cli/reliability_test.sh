@@ -20,7 +20,8 @@ fail() {
 # A sanitizer build reserves terabytes of address space: no memory limit for it (its
 # instrumentation calls __asan_* / __tsan_*, whether the runtime is linked statically or not).
 memory_limit_kb=2000000
-if grep -qa '__asan_\|__tsan_' "$jaia"; then memory_limit_kb=unlimited; fi
+sanitized=false
+if grep -qa '__asan_\|__tsan_' "$jaia"; then memory_limit_kb=unlimited sanitized=true; fi
 
 # run EXPECTED_CODE command...: runs with a time and memory limit, stderr in ./stderr.
 run() {
@@ -289,10 +290,14 @@ case "$case_name" in
     expect_stderr "a_file/tuned.json: cannot open for writing: Not a directory (in a_file)"
     [ -z "$(ls a_directory)" ] || fail "a temporary file was left in a_directory"
     # A path that can be written: tuned, said on stderr, and no carriage-return progress lines
-    # in a log that is not a terminal (they overwrite each other only on a terminal).
-    run 0 "$jaia" tune "$data/lake_turns.csv" -o tuned.json
-    expect_stderr "heading offset"
-    ! grep -q "$(printf '\r')" stderr || fail "tune wrote progress lines to a non-terminal"
+    # in a log that is not a terminal (they overwrite each other only on a terminal). The
+    # progress starts after a second; this tune takes ~2 s optimised. Not under the sanitizers,
+    # where it takes 25 s and checks no memory the refusals above do not.
+    if ! $sanitized; then
+      run 0 "$jaia" tune "$data/lake_turns.csv" -o tuned.json
+      expect_stderr "heading offset"
+      ! grep -q "$(printf '\r')" stderr || fail "tune wrote progress lines to a non-terminal"
+    fi
     ;;
   *)
     fail "unknown case"
