@@ -162,9 +162,11 @@ void refuse_without_motion(const std::string& file, Channel channel, const Chann
   const bool surge = channel == Channel::kSurge;
   const double floor = surge ? 0.005 : 0.01 * kRadiansPerDegree;
   if (sd >= floor) return;
+  std::string measured;  // a digit or two past the floor's: enough to compare, not 17
+  append_fixed(measured, surge ? sd : sd / kRadiansPerDegree, surge ? 4 : 3);
   throw InputError(file + ": the " + channel_name(channel) + " increments hardly vary (sd " +
-                   shortest(surge ? sd : sd / kRadiansPerDegree) + (surge ? " m" : "°") +
-                   " per step, below " + (surge ? "0.005 m" : "0.01°") + "): the vehicle " +
+                   measured + (surge ? " m" : "°") + " per step, below " +
+                   (surge ? "0.005 m" : "0.01°") + "): the vehicle " +
                    (surge ? "never moves" : "never turns") +
                    " in this log, and noise cannot be tuned without motion; choose other channels "
                    "with --channels");

@@ -110,7 +110,7 @@ TEST(Tuner, IncrementsWithoutMotionAreRefused) {
     FAIL() << "expected InputError";
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what())
-                  .find("synthetic: the surge increments hardly vary (sd 0 m "
+                  .find("synthetic: the surge increments hardly vary (sd 0.0000 m "
                         "per step, below 0.005 m): the vehicle never moves"),
               std::string::npos)
         << error.what();
