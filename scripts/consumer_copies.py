@@ -80,16 +80,16 @@ def seconds_of_day(field):
 
 
 def read_rtk_epochs(path):
-    """(time field, time of day [s], lat, lon, RMC's fields) per epoch with both GGA and RMC."""
+    """(time field, time of day [s], lat, lon, RMC's date) per epoch with both GGA and RMC."""
     gga, epochs = {}, []
-    for number, line in enumerate(path.read_text().splitlines(), 1):
+    for line in path.read_text().splitlines():
         fields = line.split("*")[0].split(",")
         if fields[0].endswith("GGA") and fields[1] and fields[2]:
             gga[fields[1]] = (from_degrees_minutes(fields[2], fields[3]),
                               from_degrees_minutes(fields[4], fields[5]))
         elif fields[0].endswith("RMC") and fields[1] in gga and fields[2] == "A":
             lat, lon = gga.pop(fields[1])
-            epochs.append((fields[1], seconds_of_day(fields[1]), lat, lon, fields))
+            epochs.append((fields[1], seconds_of_day(fields[1]), lat, lon, fields[9]))
     if not epochs:
         sys.exit(f"{path}: no epoch with both GGA and a valid RMC")
     return epochs
@@ -161,7 +161,7 @@ def write_copy(epochs, truth, seed, out_path):
     bias = rng.gauss(0.0, COMPASS_BIAS_DEG)
     walk, previous_t, truth_index, span_index = 0.0, epochs[0][1], 0, 0
     lines = []
-    for time_field, t, lat, lon, rmc in epochs:
+    for time_field, t, lat, lon, date in epochs:
         dt = t - previous_t
         phi = math.exp(-dt / FIX_MARKOV_TAU_S)
         markov = [phi * b + math.sqrt(1.0 - phi * phi) * FIX_MARKOV_M * rng.gauss(0.0, 1.0)
@@ -185,7 +185,7 @@ def write_copy(epochs, truth, seed, out_path):
             sog = math.hypot(v_north, v_east) / KNOT_MPS
             cog = math.degrees(math.atan2(v_east, v_north)) % 360.0
             lines.append(checksum(f"GPRMC,{time_field},A,{lat_text},{ns},{lon_text},{ew},"
-                                  f"{sog:.3f},{cog:.1f},{rmc[9]},3.4,W,A"))
+                                  f"{sog:.3f},{cog:.1f},{date},3.4,W,A"))
         for k in range(2):  # 10 Hz: the epoch and 0.1 s after it (HDT carries no time)
             heading, truth_index = interpolate(times, headings, t + k * COMPASS_PERIOD_S,
                                                truth_index)

@@ -32,14 +32,13 @@ try:
     import numpy as np  # the package's dependency
 
     import navigation_floor  # the copies' fix error model (this folder)
+    from real_logs import DAY_S, SETTLE_S  # the goals' start, as real_logs.py measures them
 except ImportError as error:
     jaia_aie, MISSING_PACKAGE = None, (
         f"{sys.argv[0]} needs the Python package jaia_aie ({error}): run it with "
         "build/python-venv/bin/python after scripts/python_test.sh (docs/python.md)")
 
 ROOT = Path(__file__).resolve().parent.parent
-SETTLE_S = 30.0  # the goals start after the first 30 s, as in real_logs.py
-DAY_S = 86400.0
 DIFFUSE_M2 = 1e8  # the start's position prior: diffuse, as the oracle's offset
 
 
