@@ -187,8 +187,41 @@ def stride_indices(n: int, points: int) -> np.ndarray:
     return np.unique(np.append(np.arange(0, n, step), n - 1))
 
 
-def break_seam(t: np.ndarray, degrees: np.ndarray):
-    """A heading in [0, 360) with NaN inserted where it wraps, so no line crosses the plot."""
+def angle_window(*series, min_gap_deg: float = 20.0) -> float:
+    """The lower edge, in (−180, 180], of the 360° window in which to draw these angles [deg]:
+    the seam goes in the middle of the widest arc none of them visits, so a boat heading about
+    north is drawn as one band about 0 instead of two at 0 and 360. 0 (the window [0, 360))
+    where no arc of `min_gap_deg` is left free (a boat that turned every way)."""
+    values = np.concatenate([np.asarray(s, float).ravel() for s in series]) if series else []
+    values = np.asarray(values, float)
+    values = values[np.isfinite(values)] % 360.0
+    if not len(values):
+        return 0.0
+    visited = np.zeros(360, bool)
+    visited[np.floor(values).astype(int) % 360] = True
+    if visited.all():
+        return 0.0
+    # The longest circular run of unvisited one-degree bins: rotate so that bin 0 is visited.
+    start = int(np.flatnonzero(visited)[0])
+    free = ~np.roll(visited, -start)
+    best_length, best_middle, run = 0, 0.0, 0
+    for i, is_free in enumerate(np.append(free, False)):
+        if is_free:
+            run += 1
+            continue
+        if run > best_length:
+            best_length, best_middle = run, start + i - run / 2.0
+        run = 0
+    if best_length < min_gap_deg:
+        return 0.0
+    low = best_middle % 360.0
+    return low - 360.0 if low > 180.0 else low
+
+
+def break_seam(t: np.ndarray, degrees: np.ndarray, low: float = 0.0):
+    """Angles drawn in the window [low, low + 360) (angle_window), with NaN inserted where they
+    wrap, so that no line crosses the plot."""
+    degrees = (np.asarray(degrees, float) - low) % 360.0 + low
     wraps = np.flatnonzero(np.abs(np.diff(degrees)) > 180.0) + 1
     return np.insert(t, wraps, np.nan), np.insert(degrees, wraps, np.nan)
 

@@ -11,12 +11,12 @@ from typing import Dict, List, Optional
 
 import numpy as np
 from bokeh.layouts import column
-from bokeh.models import (ColumnDataSource, FactorRange, HoverTool, LinearAxis,
-                          Range1d, Span)
+from bokeh.models import (ColumnDataSource, CustomJSTickFormatter, FactorRange, HoverTool,
+                          LinearAxis, Range1d, Span)
 from bokeh.plotting import figure
 
-from ._data import (Replay, bit_name, break_seam, chi_square_quantile, minmax_indices,
-                    status_runs, stride_indices)
+from ._data import (Replay, angle_window, bit_name, break_seam, chi_square_quantile,
+                    minmax_indices, status_runs, stride_indices)
 
 #: Points per drawn series: a bucket keeps up to 3, so a line has at most ~3 × this many.
 BUCKETS = 1000
@@ -107,12 +107,13 @@ class Builder:
                 fig.y_range = Range1d(low - margin, high + margin)
         return fig
 
-    def line(self, fig, t, y, key: str, label: Optional[str] = None, seam=False, dash="solid",
-             width=1.5, **extra):
+    def line(self, fig, t, y, key: str, label: Optional[str] = None,
+             seam: Optional[float] = None, dash="solid", width=1.5, **extra):
+        """`seam`: y is an angle [deg], drawn in the window [seam, seam + 360) (angle_window)."""
         keep = minmax_indices(y, BUCKETS)
         x, v = t[keep], y[keep]
-        if seam:
-            x, v = break_seam(x, v % 360.0)
+        if seam is not None:
+            x, v = break_seam(x, v, seam)
         fig.line(x, v, color=extra.pop("color", COLOURS.get(key, "#444")), line_width=width,
                  line_dash=dash, legend_label=label or LABELS.get(key, key), **extra)
 
@@ -123,25 +124,26 @@ class Builder:
         fig.scatter(x[keep], v[keep], size=size, color=extra.pop("color", COLOURS.get(key, "#444")),
                     alpha=0.6, legend_label=label or LABELS.get(key, key), **extra)
 
-    def band(self, fig, t, centre, sd, key: str, seam=False):
+    def band(self, fig, t, centre, sd, key: str, seam: Optional[float] = None):
         """±2σ around `centre`, as a bucket-wise envelope (the band never looks narrower than
-        the data say)."""
-        lo, hi = centre - Z95 * sd, centre + Z95 * sd
+        the data say). `seam`: an angle, drawn as line() draws it; a bucket in which the centre
+        wraps (a turn through the window's edge) is left out, so no band spans the plot."""
         n = len(t)
-        buckets = min(n, BUCKETS)
         if n == 0:
             return
-        edges = np.linspace(0, n, buckets + 1).astype(np.int64)
-        edges = np.unique(edges)
+        if seam is not None:
+            centre = (centre - seam) % 360.0 + seam
+        lo, hi = centre - Z95 * sd, centre + Z95 * sd
+        edges = np.unique(np.linspace(0, n, min(n, BUCKETS) + 1).astype(np.int64))
         with np.errstate(all="ignore"):
             low = np.fmin.reduceat(lo, edges[:-1])
             high = np.fmax.reduceat(hi, edges[:-1])
+            if seam is not None:
+                span = np.fmax.reduceat(centre, edges[:-1]) - np.fmin.reduceat(centre, edges[:-1])
+                low[span > 180.0] = high[span > 180.0] = np.nan
         x = t[edges[:-1]]
-        if seam:  # a band about a wrapping heading: break it where the centre wraps
-            c = centre[edges[:-1]] % 360.0
-            shift = c - centre[edges[:-1]]
-            low, high = low + shift, high + shift
-            wraps = np.flatnonzero(np.abs(np.diff(c)) > 180.0) + 1
+        if seam is not None:  # and a break where it wraps from one bucket to the next
+            wraps = np.flatnonzero(np.abs(np.diff(0.5 * (low + high))) > 180.0) + 1
             x, low, high = (np.insert(a, wraps, np.nan) for a in (x, low, high))
         fig.varea(x=x, y1=low, y2=high, fill_color=COLOURS[key], fill_alpha=0.18,
                   legend_label=f"{LABELS[key]} ±2σ")
@@ -276,21 +278,31 @@ class Builder:
                            color="#d62728", line_width=5, alpha=0.5,
                            legend_label="GPS drop-out (smoothed across)")
 
+    def angle_figure(self, name: str, title: str, y_label: str, series):
+        """A time plot of angles [deg] and the window they are drawn in (angle_window: one band
+        about north, not two at 0 and 360), its axis labelled in [0, 360)."""
+        fig = self.time_figure(name, title, y_label)
+        fig.yaxis.formatter = CustomJSTickFormatter(code="return ((tick % 360) + 360) % 360;")
+        return fig, angle_window(*series)
+
     def heading(self):
         r = self.r
-        fig = self.time_figure("heading", "Heading", "heading (deg)")
-        for key in ("smooth", "nav"):
-            if r.has(f"heading_{key}_deg", f"sd_heading_{key}_deg") and key == "smooth":
-                self.band(fig, self.t, r.column(f"heading_{key}_deg"),
-                          r.column(f"sd_heading_{key}_deg"), key, seam=True)
-        if r.has("heading_meas_deg"):
-            self.dots(fig, self.t, r.column("heading_meas_deg"), "meas", "compass (interpolated)")
+        keys = [k for k in ("meas", "nav", "smooth") if r.has(f"heading_{k}_deg")]
         truth = self.extras("true_heading_deg")
+        fig, seam = self.angle_figure(
+            "heading", "Heading", "heading (deg)",
+            [r.column(f"heading_{k}_deg") for k in keys] + ([truth[1]] if truth else []))
+        if r.has("heading_smooth_deg", "sd_heading_smooth_deg"):
+            self.band(fig, self.t, r.column("heading_smooth_deg"),
+                      r.column("sd_heading_smooth_deg"), "smooth", seam=seam)
+        if "meas" in keys:
+            self.dots(fig, self.t, (r.column("heading_meas_deg") - seam) % 360.0 + seam, "meas",
+                      "compass (interpolated)")
         if truth is not None:
-            self.line(fig, *truth, "truth", seam=True, dash="dashed", width=1)
+            self.line(fig, *truth, "truth", seam=seam, dash="dashed", width=1)
         for key in ("nav", "smooth"):
-            if r.has(f"heading_{key}_deg"):
-                self.line(fig, self.t, r.column(f"heading_{key}_deg"), key, seam=True)
+            if key in keys:
+                self.line(fig, self.t, r.column(f"heading_{key}_deg"), key, seam=seam)
         return self.finish(fig)
 
     def speed(self):
@@ -316,10 +328,11 @@ class Builder:
         r = self.r
         if not any(r.has(f"course_{key}_deg") for key in ("nav", "smooth")):
             return None
-        fig = self.time_figure("course", "Course over ground", "course (deg)")
-        for key in ("nav", "smooth"):
-            if r.has(f"course_{key}_deg"):
-                self.line(fig, self.t, r.column(f"course_{key}_deg"), key, seam=True)
+        keys = [k for k in ("nav", "smooth") if r.has(f"course_{k}_deg")]
+        fig, seam = self.angle_figure("course", "Course over ground", "course (deg)",
+                                      [r.column(f"course_{k}_deg") for k in keys])
+        for key in keys:
+            self.line(fig, self.t, r.column(f"course_{key}_deg"), key, seam=seam)
         # Other course-like estimates a later version writes (a crab angle, say) are drawn too.
         for name in r.estimates.columns:
             if name.startswith("crab_") and name.endswith("_deg"):
@@ -568,15 +581,17 @@ class Builder:
                 fig.line(east[keep], north[keep], color=COLOURS[key], line_width=1.5,
                          legend_label=LABELS[key])
             out.append(self.finish(fig, outside=False))
-        if any(r.has(f"heading_{k}_deg") for k in ("aie", "kf", "augkf")):
-            fig = self.time_figure("paper_heading", "Heading from the increment filters",
-                                   "heading (deg)")
+        keys = [k for k in ("aie", "kf", "augkf") if r.has(f"heading_{k}_deg")]
+        if keys:
+            drawn = keys + (["meas"] if r.has("heading_meas_deg") else [])
+            fig, seam = self.angle_figure("paper_heading", "Heading from the increment filters",
+                                          "heading (deg)",
+                                          [r.column(f"heading_{k}_deg") for k in drawn])
             if r.has("heading_meas_deg"):
-                self.dots(fig, self.t, r.column("heading_meas_deg"), "meas", "compass")
-            for key in ("aie", "kf", "augkf"):
-                if r.has(f"heading_{key}_deg"):
-                    self.line(fig, self.t, r.column(f"heading_{key}_deg"), key, seam=True,
-                              width=1)
+                self.dots(fig, self.t, (r.column("heading_meas_deg") - seam) % 360.0 + seam,
+                          "meas", "compass")
+            for key in keys:
+                self.line(fig, self.t, r.column(f"heading_{key}_deg"), key, seam=seam, width=1)
             out.append(self.finish(fig))
         return out
 

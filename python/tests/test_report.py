@@ -23,8 +23,9 @@ pytest.importorskip("bokeh")
 from bokeh.models import Plot  # noqa: E402
 from conftest import DATA  # noqa: E402
 from jaia_aie_report import ReportError, write_report  # noqa: E402
-from jaia_aie_report._data import (STATUS_BITS, chi_square_quantile,  # noqa: E402
-                                   minmax_indices, read_replay, status_runs)
+from jaia_aie_report._data import (STATUS_BITS, angle_window,  # noqa: E402
+                                   chi_square_quantile, minmax_indices, read_replay,
+                                   status_runs)
 from jaia_aie_report._figures import build  # noqa: E402
 from jaia_aie_report._page import number  # noqa: E402
 
@@ -111,6 +112,58 @@ def test_decimation_keeps_extremes_and_gaps():
     assert 12_345 in keep and np.nanmax(values[keep]) == 50.0
     assert np.nanmin(values[keep]) == np.nanmin(values)
     assert np.isnan(values[keep]).any()  # the line breaks across the gap
+
+
+def test_angle_window_puts_the_seam_where_no_angle_is():
+    about_north = np.r_[340.0:360.0:0.5, 0.0:25.0:0.5]
+    low = angle_window(about_north, [np.nan])
+    drawn = (about_north - low) % 360.0 + low
+    assert drawn.max() - drawn.min() == pytest.approx(44.5)  # one band, not two at 0 and 360
+    assert low == pytest.approx(182.5 - 360.0)  # the middle of the free arc 25°–340°
+    assert angle_window(np.r_[100.0:200.0]) == pytest.approx(330.0 - 360.0)
+    assert angle_window(np.r_[0.0:360.0:5.0]) == 0.0  # every way: [0, 360) as before
+    assert angle_window(np.r_[0.0:360.0:30.0]) == pytest.approx(15.0, abs=1.0)  # 29° arcs: free
+    assert angle_window(np.r_[0.0:360.0:30.0], min_gap_deg=30.0) == 0.0
+    assert angle_window() == 0.0 and angle_window([np.nan]) == 0.0
+
+
+def test_a_heading_about_north_is_one_band(lake, tmp_path):
+    """Headings that cross north are drawn about 0°, the axis labelled 340, 350, 0, 10: no line
+    breaks at the seam and no band spans the plot (before: two bands, at 0 and at 360)."""
+    target = tmp_path / "north"
+    target.mkdir()
+    shutil.copy(lake / "summary.json", target)
+    frame = pd.read_csv(lake / "estimates.csv")
+    swing = 15.0 * np.sin(frame["t_s"].to_numpy() / 20.0)
+    for name in ("heading_meas_deg", "heading_nav_deg", "heading_smooth_deg", "true_heading_deg",
+                 "course_nav_deg", "course_smooth_deg"):
+        frame[name] = (swing + (3.0 if "meas" in name else 0.0)) % 360.0
+    frame.to_csv(target / "estimates.csv", index=False)
+    [heading] = build(read_replay(target))["navigation"].select({"name": "heading"})
+    assert "% 360" in heading.yaxis[0].formatter.code
+    drawn = [(r.glyph.__class__.__name__, r.data_source.data) for r in heading.renderers
+             if r.name != "gps_dropouts"]
+    assert sorted(kind for kind, _ in drawn) == ["Line", "Line", "Line", "Scatter", "VArea"]
+    for kind, data in drawn:
+        for y in ([data["y1"], data["y2"]] if kind == "VArea" else [data["y"]]):
+            y = np.asarray(y, float)  # NaN only where the log has no heading
+            assert np.isfinite(y).mean() > 0.9 and -25.0 < np.nanmin(y) < np.nanmax(y) < 25.0
+    # A boat circling: the window stays [0, 360) and every wrap breaks the lines and the band.
+    frame["heading_smooth_deg"] = frame["heading_nav_deg"] = (frame["t_s"] * 7.0) % 360.0
+    frame.to_csv(target / "estimates.csv", index=False)
+    [circling] = build(read_replay(target))["navigation"].select({"name": "heading"})
+    for kind, data in [(r.glyph.__class__.__name__, r.data_source.data)
+                       for r in circling.renderers if r.name != "gps_dropouts"]:
+        if kind == "VArea":
+            low, high = np.asarray(data["y1"], float), np.asarray(data["y2"], float)
+            assert np.nanmax(high - low) < 90.0
+            assert np.nanmax(np.abs(np.diff(0.5 * (low + high)))) < 180.0
+        elif kind == "Line":
+            assert np.nanmax(np.abs(np.diff(np.asarray(data["y"], float)))) < 180.0
+    [course] = build(read_replay(target))["navigation"].select({"name": "course"})
+    lines = [r.data_source.data["y"] for r in course.renderers
+             if r.glyph.__class__.__name__ == "Line"]
+    assert lines and all(np.ptp(np.asarray(y, float)) < 31.0 for y in lines)
 
 
 def test_status_runs_merge_consecutive_steps():
