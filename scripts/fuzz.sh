@@ -13,7 +13,7 @@
 #                                        build); default build/fuzz, configured here
 #   JAIA_FUZZ_WORK=DIR                   the growing corpora and logs (default build/fuzz/work)
 #   JAIA_FUZZ_WITHIN=S                   end within about S s of wall time: each target fuzzes
-#                                        for less than SECONDS if need be, never under 10 s
+#                                        for less than SECONDS if need be, never under 5 s
 #                                        (scripts/test.sh: what its time budget leaves)
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
@@ -154,13 +154,13 @@ fuzz_target() {
 }
 
 # Within JAIA_FUZZ_WITHIN: the targets run in rounds of JAIA_JOBS, each round its fuzzing time
-# plus ~1.5 s for the regression inputs, the seeds and the start. 10 s is the floor: in the
-# fuzz logs the edges covered at 10 s were 90-99.7 % of those at 30 s (docs/testing.md, "CI
-# duration").
+# plus ~1.5 s for the regression inputs, the seeds and the start. 5 s is the floor: on one
+# machine the edges covered at 5 s were 86-100 % of those at 30 s, within 6 % of those at 10 s
+# (docs/testing.md, "CI duration").
 if [ -n "${JAIA_FUZZ_WITHIN:-}" ]; then
   rounds=$(((${#targets[@]} + JAIA_JOBS - 1) / JAIA_JOBS))
   fit=$((JAIA_FUZZ_WITHIN / rounds - 2))
-  floor=$((seconds < 10 ? seconds : 10))
+  floor=$((seconds < 5 ? seconds : 5))
   [ "$fit" -lt "$seconds" ] && seconds=$((fit > floor ? fit : floor))
 fi
 

@@ -79,7 +79,7 @@ jaia_stage "Tests (AddressSanitizer + UndefinedBehaviorSanitizer)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir "$JAIA_SANITIZE_DIR" --output-on-failure --parallel "$JAIA_JOBS" --timeout 1800
 # Fuzzing takes what is left of a budget of 14 minutes for the whole run (JAIA_TEST_BUDGET_S):
-# 30 s per target where the machine leaves the time, down to 10 s on a slow one: CI's 15 minutes
+# 30 s per target where the machine leaves the time, down to 5 s on a slow one: CI's 15 minutes
 # where the machine allows (docs/testing.md, "CI duration").
 jaia_stage "Fuzzing (scripts/fuzz.sh: the regression inputs, then up to 30 s per target)"
 JAIA_FUZZ_BUILD="$JAIA_SANITIZE_DIR" JAIA_FUZZ_WITHIN=$((test_budget_s - SECONDS)) \
