@@ -243,7 +243,14 @@ TEST(NavigationTuner, ALogWithoutTurnsDoesNotTakeTheYawNoiseBelowTheFloor) {
 // than by the base; from a base that is right and from one far off.
 TEST(NavigationTuner, TheChoiceStaysCalibrated) {
   const TuneLog log = test::synthetic_track(default_config(), test::TrackNoise{}, 300.0, 17);
-  for (const double base_speed_noise : {0.01, 1e-5}) {
+#ifdef JAIA_AIE_UNDER_SANITIZERS
+  // The base far off alone under the sanitizers (half of the test's 15 s there): the right base
+  // runs the same code.
+  const std::vector<double> bases = {1e-5};
+#else
+  const std::vector<double> bases = {0.01, 1e-5};
+#endif
+  for (const double base_speed_noise : bases) {
     Config config = default_config();
     config.navigation.process_noise.speed = base_speed_noise;
     SearchProgress progress(false);
