@@ -34,7 +34,7 @@ bool read_at(std::FILE* file, std::int64_t offset, void* out, std::size_t size) 
          std::fread(out, 1, size, file) == size;
 }
 
-/// A little-endian unsigned number of `size` bytes (2, 4 or 8).
+/// A little-endian unsigned number of `size` bytes (1 to 8).
 std::uint64_t little_endian(const unsigned char* bytes, int size) {
   std::uint64_t value = 0;
   for (int i = size - 1; i >= 0; --i) value = (value << 8) | bytes[i];
@@ -64,11 +64,10 @@ bool read_superblock(std::FILE* file, std::int64_t at, Superblock& out) {
   }
   for (const int size : {out.offset_size, out.length_size})
     if (size != 2 && size != 4 && size != 8) return false;  // libhdf5 refuses the file itself
-  if (!read_at(file, at + base_at, bytes, static_cast<std::size_t>(out.offset_size))) return false;
-  const std::uint64_t base = little_endian(bytes, out.offset_size);
-  // A base of 0 in a file with a user block is what libhdf5 writes: addresses then count from
-  // the superblock (libhdf5 does the same).
-  out.base = base == 0 ? at : static_cast<std::int64_t>(base);
+  // Addresses count from the superblock whatever its base field holds: libhdf5 replaces a base
+  // that differs from the superblock's own address by that address (H5F__super_read), so a
+  // fuzzed base must not move the walk off the structures libhdf5 reads.
+  out.base = at;
   // After the base: the free-space, end-of-file and driver addresses, then the root's entry.
   out.root_entry = at + base_at + 4 * out.offset_size;
   return true;
@@ -150,11 +149,35 @@ class GroupWalk {
     }
   }
 
+  /// libhdf5 allocates an object header's first chunk at the size the header declares before
+  /// it reads it, as it does a continuation's: refused unless the chunk lies in the file.
+  /// `at`: the byte that holds the size; `trailer`: what follows the chunk (v2's checksum).
+  void require_first_chunk(std::int64_t at, std::int64_t chunk, std::uint64_t size,
+                           std::int64_t trailer) const {
+    if (size > static_cast<std::uint64_t>(std::max<std::int64_t>(size_ - chunk - trailer, 0)))
+      throw InputError(path_ + ": byte " + std::to_string(at) +
+                       ": a damaged HDF5 file: an object header declares " + std::to_string(size) +
+                       " bytes of messages at byte " + std::to_string(chunk) +
+                       ", past the end of the file (" + std::to_string(size_) + " bytes)");
+  }
+
   void object_header(std::uint64_t address) {
     if (!first_visit(address)) return;
     const std::int64_t at = require(address, 0, "an object header");
-    unsigned char prefix[16] = {};
-    if (!read(at, prefix, 16) || prefix[0] != 1) return;  // version 2 ("OHDR") or libhdf5 says
+    unsigned char prefix[34] = {};
+    if (!read(at, prefix, 16)) return;
+    if (std::memcmp(prefix, "OHDR", 4) == 0 && prefix[4] == 2) {
+      // Version 2 (IV.A.1.b): flags bits 0-1 the width of chunk 0's size, bit 5 four times,
+      // bit 4 two attribute limits, a checksum after the chunk; its messages are libhdf5's.
+      const int width = 1 << (prefix[5] & 3);
+      const int fields = 6 + ((prefix[5] & 0x20) != 0 ? 16 : 0) + ((prefix[5] & 0x10) != 0 ? 4 : 0);
+      if (read(at, prefix, static_cast<std::size_t>(fields + width)))
+        require_first_chunk(at + fields, at + fields + width, little_endian(prefix + fields, width),
+                            4);
+      return;
+    }
+    if (prefix[0] != 1) return;  // libhdf5 refuses it
+    require_first_chunk(at + 8, at + 16, little_endian(prefix + 8, 4), 0);
     std::vector<std::pair<std::int64_t, std::uint64_t>> blocks{
         {at + 16, little_endian(prefix + 8, 4)}};
     for (std::size_t b = 0; b < blocks.size() && b < 64; ++b) {

@@ -494,6 +494,19 @@ TEST(Hdf5Errors, AGroupAddressOutsideTheFileIsRefusedBeforeLibhdf5FollowsIt) {
   read_grid(good, default_config());  // the undamaged file reads
 }
 
+// The first dataset's version-1 object header in a file the writer made: version 1, a reserved
+// 0, its message count, a reference count of 1, its size and 4 bytes of padding; its first
+// message a dataspace (type 1, 24 bytes). npos if there is none.
+std::size_t first_dataset_header(const std::string& bytes) {
+  const std::string dataspace("\x01\x00\x18\x00", 4);
+  for (std::size_t at = bytes.find(dataspace); at != std::string::npos;
+       at = bytes.find(dataspace, at + 1))
+    if (at >= 16 && bytes[at - 16] == '\x01' && bytes[at - 15] == '\0' &&
+        bytes.compare(at - 12, 4, std::string("\x01\x00\x00\x00", 4)) == 0)
+      return at - 16;
+  return std::string::npos;
+}
+
 // Two more ways libhdf5 1.10 allocates what a damaged file declares (fuzz_hdf5): it decodes a
 // continuation message's address and length whatever size the message declares (0: from the
 // bytes after it) and allocates the length before it checks the address; and it builds a
@@ -512,18 +525,7 @@ TEST(Hdf5Errors, AShortContinuationAndALoopingFreeListAreRefusedBeforeLibhdf5All
     for (int i = 7; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(bytes[at + i]);
     return v;
   };
-  // A dataset's version-1 object header: version 1, a reserved 0, its message count, a
-  // reference count of 1, its size and 4 bytes of padding; its first message a dataspace
-  // (type 1, 24 bytes).
-  const std::string dataspace("\x01\x00\x18\x00", 4);
-  std::size_t header = std::string::npos;
-  for (std::size_t at = bytes.find(dataspace); at != std::string::npos;
-       at = bytes.find(dataspace, at + 1))
-    if (at >= 16 && bytes[at - 16] == '\x01' && bytes[at - 15] == '\0' &&
-        bytes.compare(at - 12, 4, std::string("\x01\x00\x00\x00", 4)) == 0) {
-      header = at - 16;
-      break;
-    }
+  const std::size_t header = first_dataset_header(bytes);
   ASSERT_NE(header, std::string::npos);
   // That message made a continuation of declared size 0, the bytes after its header holding a
   // 4 GB chunk beyond the end of the file.
@@ -552,6 +554,55 @@ TEST(Hdf5Errors, AShortContinuationAndALoopingFreeListAreRefusedBeforeLibhdf5All
                    ": a damaged HDF5 file: the free list of the local heap of a group's link "
                    "names (data at byte " +
                    std::to_string(segment) + ") loops");
+}
+
+// libhdf5 counts addresses from the superblock whatever the superblock's base field holds
+// (H5F__super_read replaces a base that differs, and shortens the end of the file by the
+// difference), so the walk does too: a fuzzed base of 251 had moved it off the structures
+// libhdf5 read, which allocated a 4 GB continuation (test/fuzz/corpus/hdf5/oom-9da259a3…). And
+// libhdf5 allocates an object header's first chunk at its declared size before it reads it.
+TEST(Hdf5Errors, AFuzzedBaseAddressOrAFirstChunkPastTheEndIsRefusedBeforeLibhdf5Allocates) {
+  ScratchDir dir;
+  const SmallLog log;
+  const std::string good = write_h5(dir, "good.h5", [&](Writer& out) { log.write_tables(out); });
+  const std::string bytes = file_bytes(good);
+  auto put = [](std::string& to, std::size_t at, std::uint64_t v, int size) {
+    for (int i = 0; i < size; ++i)
+      to[at + static_cast<std::size_t>(i)] = static_cast<char>(v >> (8 * i));
+  };
+  ASSERT_EQ(bytes[8], '\0');  // superblock version 0: the base address at byte 24
+  std::string based = bytes;
+  put(based, 24, 251, 8);
+  const std::size_t header = first_dataset_header(bytes);
+  ASSERT_NE(header, std::string::npos);
+  std::string continuation = based;  // a continuation of 4 GB outside the file, the base 251
+  continuation[header + 16] = '\x10';
+  continuation[header + 18] = '\0';
+  const std::uint64_t beyond = bytes.size() + 4096;
+  put(continuation, header + 24, beyond, 8);
+  put(continuation, header + 32, std::uint64_t{1} << 32, 8);
+  expect_error(dir.write("continuation.h5", continuation),
+               "continuation.h5: byte " + std::to_string(header + 24) +
+                   ": a damaged HDF5 file: an object header's continuation at address " +
+                   std::to_string(beyond) + ", outside the file (" + std::to_string(bytes.size()) +
+                   " bytes)");
+  // The header's own size: 4 GB of messages, version 1, and a version-2 header ("OHDR", an
+  // 8-byte size) in its place; either way the chunk starts 8 bytes after the size.
+  const auto expect_refused = [&](const std::string& name, const std::string& damaged,
+                                  std::size_t size_at, std::uint64_t size) {
+    expect_error(dir.write(name, damaged),
+                 name + ": byte " + std::to_string(size_at) +
+                     ": a damaged HDF5 file: an object header declares " + std::to_string(size) +
+                     " bytes of messages at byte " + std::to_string(size_at + 8) +
+                     ", past the end of the file (" + std::to_string(bytes.size()) + " bytes)");
+  };
+  std::string first_chunk = bytes;
+  put(first_chunk, header + 8, 0xFFFFFF00u, 4);
+  expect_refused("first_chunk.h5", first_chunk, header + 8, 0xFFFFFF00u);
+  std::string version2 = bytes;
+  version2.replace(header, 6, std::string("OHDR\x02\x03", 6));
+  put(version2, header + 6, std::uint64_t{1} << 32, 8);
+  expect_refused("version2.h5", version2, header + 6, std::uint64_t{1} << 32);
 }
 
 }  // namespace
