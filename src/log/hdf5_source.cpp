@@ -260,6 +260,14 @@ std::size_t Hdf5Source::dataset_rows(const std::string& dataset) const {
   const double declared_bytes =
       static_cast<double>(n) * static_cast<double>(H5Tget_size(type.get()));
   const double stored_bytes = static_cast<double>(H5Dget_storage_size(set.get()));
+  // A compact dataset's rows live in its object header, unfiltered: libhdf5 1.10 copies the
+  // declared rows from the stored ones without comparing their sizes, and with none stored
+  // from a null pointer (a fuzzed file crashed it so).
+  Handle create(H5Dget_create_plist(set.get()), H5Pclose);
+  if (create.ok() && H5Pget_layout(create.get()) == H5D_COMPACT && declared_bytes > stored_bytes)
+    fail(dataset, "declares " + std::to_string(n) + " rows (" + shortest(declared_bytes) +
+                      " bytes) in compact storage that holds " + shortest(stored_bytes) +
+                      " bytes: a damaged dataset");
   if (declared_bytes > kMaxCompression * stored_bytes + kSlackBytes)
     fail(dataset, "declares " + std::to_string(n) + " rows (" + shortest(declared_bytes) +
                       " bytes) but the file stores only " + shortest(stored_bytes) +
