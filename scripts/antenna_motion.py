@@ -22,17 +22,17 @@ import tempfile
 from pathlib import Path
 
 try:
+    import jaia_aie
     import numpy as np  # the package's dependency
 
     from real_logs import DAY_S, SETTLE_S, read_truth, truth_at  # the goals' own measures
 except ImportError as error:
-    np, MISSING = None, (f"{sys.argv[0]} needs the Python package jaia_aie ({error}): run it "
+    jaia_aie, np, MISSING = None, None, (f"{sys.argv[0]} needs the Python package jaia_aie ({error}): run it "
                          "with build/python-venv/bin/python after scripts/python_test.sh")
 
 ROOT = Path(__file__).resolve().parent.parent
 WINDOW_S = 5.0  # the running mean removed: slower motion is the hull's, not the antenna's
 MAX_LAG_S = 5.0  # the periods looked for: a small hull's roll, 0.5–5 s
-EARTH_RADIUS_M = 6378137.0  # the centred differences' local metres (spherical: centimetres)
 
 
 def converted_log(exe, log, folder):
@@ -79,8 +79,8 @@ def motion(rows, truth):
     t, lat, lon, v_north, v_east = rows.T
     dt = float(np.median(np.diff(t)))
     keel = np.radians(np.array(truth_at(truth, t.tolist())))
-    north = np.radians(lat - lat[0]) * EARTH_RADIUS_M
-    east = np.radians(lon - lon[0]) * EARTH_RADIUS_M * math.cos(math.radians(lat[0]))
+    north, east = (np.asarray(v, float) for v in
+                   jaia_aie.TangentPlane(lat[0], lon[0]).forward(lat, lon))
     fixes = np.full((len(t), 2), np.nan)
     fixes[1:-1, 0] = (north[2:] - north[:-2]) / (t[2:] - t[:-2])
     fixes[1:-1, 1] = (east[2:] - east[:-2]) / (t[2:] - t[:-2])

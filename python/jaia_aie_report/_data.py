@@ -218,10 +218,15 @@ def angle_window(*series, min_gap_deg: float = 20.0) -> float:
     return low - 360.0 if low > 180.0 else low
 
 
+def in_window(degrees, low: float = 0.0) -> np.ndarray:
+    """Angles [deg] as drawn in the window [low, low + 360) (angle_window)."""
+    return (np.asarray(degrees, float) - low) % 360.0 + low
+
+
 def break_seam(t: np.ndarray, degrees: np.ndarray, low: float = 0.0):
     """Angles drawn in the window [low, low + 360) (angle_window), with NaN inserted where they
     wrap, so that no line crosses the plot."""
-    degrees = (np.asarray(degrees, float) - low) % 360.0 + low
+    degrees = in_window(degrees, low)
     wraps = np.flatnonzero(np.abs(np.diff(degrees)) > 180.0) + 1
     return np.insert(t, wraps, np.nan), np.insert(degrees, wraps, np.nan)
 

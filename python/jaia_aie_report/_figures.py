@@ -16,7 +16,7 @@ from bokeh.models import (ColumnDataSource, CustomJSTickFormatter, FactorRange, 
 from bokeh.plotting import figure
 
 from ._data import (Replay, angle_window, bit_name, break_seam, chi_square_quantile,
-                    minmax_indices, status_runs, stride_indices)
+                    in_window, minmax_indices, status_runs, stride_indices)
 
 #: Points per drawn series: a bucket keeps up to 3, so a line has at most ~3 × this many.
 BUCKETS = 1000
@@ -132,7 +132,7 @@ class Builder:
         if n == 0:
             return
         if seam is not None:
-            centre = (centre - seam) % 360.0 + seam
+            centre = in_window(centre, seam)
         lo, hi = centre - Z95 * sd, centre + Z95 * sd
         edges = np.unique(np.linspace(0, n, min(n, BUCKETS) + 1).astype(np.int64))
         with np.errstate(all="ignore"):
@@ -296,7 +296,7 @@ class Builder:
             self.band(fig, self.t, r.column("heading_smooth_deg"),
                       r.column("sd_heading_smooth_deg"), "smooth", seam=seam)
         if "meas" in keys:
-            self.dots(fig, self.t, (r.column("heading_meas_deg") - seam) % 360.0 + seam, "meas",
+            self.dots(fig, self.t, in_window(r.column("heading_meas_deg"), seam), "meas",
                       "compass (interpolated)")
         if truth is not None:
             self.line(fig, *truth, "truth", seam=seam, dash="dashed", width=1)
@@ -588,8 +588,8 @@ class Builder:
                                           "heading (deg)",
                                           [r.column(f"heading_{k}_deg") for k in drawn])
             if r.has("heading_meas_deg"):
-                self.dots(fig, self.t, (r.column("heading_meas_deg") - seam) % 360.0 + seam,
-                          "meas", "compass")
+                self.dots(fig, self.t, in_window(r.column("heading_meas_deg"), seam), "meas",
+                          "compass")
             for key in keys:
                 self.line(fig, self.t, r.column(f"heading_{key}_deg"), key, seam=seam, width=1)
             out.append(self.finish(fig))
