@@ -51,11 +51,13 @@ void Writer::ensure_groups(const std::string& dataset) {
 }
 
 void Writer::write_raw(const std::string& dataset, std::int64_t memory_type, std::int64_t file_type,
-                       const void* data, std::size_t count, std::uint64_t declared_rows) {
+                       const void* data, std::size_t count, std::uint64_t declared_rows,
+                       bool compact) {
   ensure_groups(dataset);
   const hsize_t dims[1] = {declared_rows > 0 ? declared_rows : count};
   const hid_t space = H5Screate_simple(1, dims, nullptr);
   const hid_t dcpl = untimed(H5P_DATASET_CREATE);
+  if (compact) H5Pset_layout(dcpl, H5D_COMPACT);
   const hid_t set =
       H5Dcreate2(file_, dataset.c_str(), file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
   H5Pclose(dcpl);
@@ -68,6 +70,10 @@ void Writer::write_raw(const std::string& dataset, std::int64_t memory_type, std
 
 void Writer::declare_unwritten(const std::string& dataset, std::uint64_t rows) {
   write_raw(dataset, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, nullptr, 0, rows);
+}
+
+void Writer::write_compact(const std::string& dataset, const std::vector<double>& values) {
+  write_raw(dataset, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, values.data(), values.size(), 0, true);
 }
 
 void Writer::write(const std::string& dataset, const std::vector<double>& values) {

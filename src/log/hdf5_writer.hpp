@@ -25,13 +25,17 @@ class Writer {
   /// A float64 dataset that declares `rows` rows but has none written (its storage never
   /// allocated): the tests' file that declares far more than it holds.
   void declare_unwritten(const std::string& dataset, std::uint64_t rows);
+  /// A float64 dataset stored in its object header (HDF5's compact layout, which writers may
+  /// choose for small datasets) instead of a contiguous block.
+  void write_compact(const std::string& dataset, const std::vector<double>& values);
   /// Flushes and closes (also done by the destructor, which cannot report errors).
   void close();
 
  private:
   void ensure_groups(const std::string& dataset);
   void write_raw(const std::string& dataset, std::int64_t memory_type, std::int64_t file_type,
-                 const void* data, std::size_t count, std::uint64_t declared_rows = 0);
+                 const void* data, std::size_t count, std::uint64_t declared_rows = 0,
+                 bool compact = false);
   std::string path_;
   std::int64_t file_ = -1;  // hid_t
 };

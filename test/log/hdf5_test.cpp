@@ -41,11 +41,15 @@ struct SmallLog {
     }
     for (int i = 0; i < 100; ++i) heading.push_back(10.0 + 0.1 * i);
   }
-  void write_tables(Writer& out, const std::string& tpv_group = kTpv) const {
+  void write_tables(Writer& out, const std::string& tpv_group = kTpv,
+                    bool compact_lon = false) const {
     out.write(tpv_group + "/_utime_", times(50, 200000));
     out.write(tpv_group + "/_scheme_", tpv_scheme);
     out.write(tpv_group + "/location/lat", lat);
-    out.write(tpv_group + "/location/lon", lon);
+    if (compact_lon)
+      out.write_compact(tpv_group + "/location/lon", lon);
+    else
+      out.write(tpv_group + "/location/lon", lon);
     out.write(tpv_group + "/mode", mode);
     out.write(kNode + "/_utime_", times(100, 100000, 50000));
     out.write(kNode + "/_scheme_", std::vector<std::int32_t>(100, 1));
@@ -603,6 +607,42 @@ TEST(Hdf5Errors, AFuzzedBaseAddressOrAFirstChunkPastTheEndIsRefusedBeforeLibhdf5
   version2.replace(header, 6, std::string("OHDR\x02\x03", 6));
   put(version2, header + 6, std::uint64_t{1} << 32, 8);
   expect_refused("version2.h5", version2, header + 6, std::uint64_t{1} << 32);
+}
+
+// A compact dataset keeps its rows in its object header, and libhdf5 1.10 copies the declared
+// rows from however many the layout message stores: from a null pointer when it stores none (a
+// fuzzed file crashed `replay` so, test/fuzz/corpus/hdf5/crash-422a55a5…), past the end of the
+// buffer when it stores fewer. An intact compact dataset reads as a contiguous one does.
+TEST(Hdf5Errors, ACompactDatasetStoringFewerBytesThanItsRowsIsRefusedBeforeLibhdf5CopiesThem) {
+  ScratchDir dir;
+  const SmallLog log;
+  Config config = default_config();
+  const std::string contiguous =
+      write_h5(dir, "contiguous.h5", [&](Writer& out) { log.write_tables(out); });
+  const std::string compact =
+      write_h5(dir, "compact.h5", [&](Writer& out) { log.write_tables(out, kTpv, true); });
+  expect_same_grid(read_grid(compact, config), read_grid(contiguous, config));
+
+  // The layout message, version 3: version, class 0 (compact), the stored size (2 bytes), then
+  // the rows themselves, the first of which is lon[0].
+  const std::string bytes = file_bytes(compact);
+  const std::size_t declared = 8 * log.lon.size();
+  std::string message = {'\x03', '\0', static_cast<char>(declared & 0xFF),
+                         static_cast<char>(declared >> 8)};
+  message.append(reinterpret_cast<const char*>(&log.lon[0]), 8);
+  const std::size_t layout = bytes.find(message);
+  ASSERT_NE(layout, std::string::npos);
+  ASSERT_EQ(bytes.find(message, layout + 1), std::string::npos);
+  for (const std::size_t stored : {std::size_t{0}, std::size_t{8}, declared - 8}) {
+    std::string damaged = bytes;
+    damaged[layout + 2] = static_cast<char>(stored & 0xFF);
+    damaged[layout + 3] = static_cast<char>(stored >> 8);
+    expect_error(dir.write("stores_" + std::to_string(stored) + ".h5", damaged),
+                 kTpv +
+                     "/location/lon: declares 50 rows (400 bytes) in compact storage that "
+                     "holds " +
+                     std::to_string(stored) + " bytes: a damaged dataset");
+  }
 }
 
 }  // namespace
