@@ -44,8 +44,9 @@ std::uint64_t little_endian(const unsigned char* bytes, int size) {
 struct Superblock {
   int version = 0;
   int offset_size = 8, length_size = 8;
-  std::int64_t base = 0;        // the file position addresses count from
-  std::int64_t root_entry = 0;  // versions 0 and 1: the root group's symbol table entry
+  std::int64_t base = 0;           // the file position addresses count from
+  std::int64_t root_entry = 0;     // versions 0 and 1: the root group's symbol table entry
+  std::int64_t driver_field = -1;  // versions 0 and 1: the driver information block's address
 };
 
 bool read_superblock(std::FILE* file, std::int64_t at, Superblock& out) {
@@ -70,6 +71,7 @@ bool read_superblock(std::FILE* file, std::int64_t at, Superblock& out) {
   out.base = at;
   // After the base: the free-space, end-of-file and driver addresses, then the root's entry.
   out.root_entry = at + base_at + 4 * out.offset_size;
+  if (version <= 1) out.driver_field = at + base_at + 3 * out.offset_size;
   return true;
 }
 
@@ -258,6 +260,33 @@ class GroupWalk {
   std::int64_t reads_ = 0;
 };
 
+/// The driver information block (II.B: version, three reserved bytes, the size of its
+/// information, an 8-byte driver name, the information). libhdf5 reads its 16-byte header and
+/// then allocates the declared size before reading the rest (H5F__drvrinfo's final load size),
+/// so a declared size past the end of the file is refused first.
+void check_driver_information(std::FILE* file, const std::string& path, const Superblock& sb,
+                              std::int64_t size) {
+  unsigned char field[8] = {};
+  if (sb.driver_field < 0 ||
+      !read_at(file, sb.driver_field, field, static_cast<std::size_t>(sb.offset_size)))
+    return;
+  const std::uint64_t address = little_endian(field, sb.offset_size);
+  const std::uint64_t undefined = ~std::uint64_t{0} >> (64 - 8 * sb.offset_size);
+  if (address == undefined) return;  // no driver information: the usual case
+  const std::string where = path + ": byte " + std::to_string(sb.driver_field) +
+                            ": a damaged HDF5 file: the driver information block at ";
+  const std::string file_size = " the file (" + std::to_string(size) + " bytes)";
+  if (address >= static_cast<std::uint64_t>(size - sb.base))
+    throw InputError(where + "address " + std::to_string(address) + ", outside" + file_size);
+  const std::int64_t at = sb.base + static_cast<std::int64_t>(address);
+  unsigned char header[16] = {};
+  if (!read_at(file, at, header, sizeof header)) return;  // libhdf5 refuses a short block
+  const std::uint64_t declared = little_endian(header + 4, 4);
+  if (declared > static_cast<std::uint64_t>(std::max<std::int64_t>(size - at - 16, 0)))
+    throw InputError(where + "byte " + std::to_string(at) + " declares " +
+                     std::to_string(declared) + " bytes, past the end of" + file_size);
+}
+
 /// The file opened for a check, its superblock read and its size; false when libhdf5 will refuse
 /// the file itself (no readable superblock, or addresses that count from outside the file).
 bool open_for_check(const std::string& path, std::int64_t superblock, File& file, Superblock& sb,
@@ -290,6 +319,7 @@ void check_group_addresses(const std::string& path, std::int64_t superblock) {
   Superblock sb;
   std::int64_t file_size = 0;
   if (!open_for_check(path, superblock, file, sb, file_size)) return;  // libhdf5 will say why
+  check_driver_information(file.get(), path, sb, file_size);           // libhdf5 reads it first
   GroupWalk(file.get(), path, sb, file_size).run();
 }
 

@@ -14,8 +14,9 @@ std::int64_t find_superblock(const std::string& path);
 /// Throws InputError "PATH: byte N: what" when an address libhdf5 follows from the root through
 /// old-style groups (object headers and their continuations, symbol table messages, B-tree nodes,
 /// symbol table nodes and entries) lies outside the file or is undefined: libhdf5 1.10 reads it
-/// without that check. Other structures (version 2 superblocks and object headers) are left to
-/// libhdf5.
+/// without that check; and when the superblock's driver information block lies outside the file
+/// or declares more than it holds (libhdf5 allocates that first). Other structures (version 2
+/// superblocks and object headers) are left to libhdf5.
 void check_group_addresses(const std::string& path, std::int64_t superblock);
 
 /// Throws InputError "PATH: byte N: what" when a local heap (the names of an old-style group's

@@ -609,6 +609,41 @@ TEST(Hdf5Errors, AFuzzedBaseAddressOrAFirstChunkPastTheEndIsRefusedBeforeLibhdf5
   expect_refused("version2.h5", version2, header + 6, std::uint64_t{1} << 32);
 }
 
+// The superblock's driver information block (its address at byte 48 of a version-0 superblock
+// with 8-byte offsets, normally undefined): libhdf5 reads its 16-byte header, then allocates the
+// size it declares before reading on (a fuzzed file declared 512 MB: oom-83943122…).
+TEST(Hdf5Errors, ADriverInformationBlockOutsideTheFileOrLargerThanItIsRefused) {
+  ScratchDir dir;
+  const SmallLog log;
+  const std::string bytes =
+      file_bytes(write_h5(dir, "good.h5", [&](Writer& out) { log.write_tables(out); }));
+  ASSERT_EQ(bytes[8], '\0');
+  ASSERT_EQ(bytes.substr(48, 8), std::string(8, '\xff'));  // undefined in every file we write
+  auto put = [](std::string& to, std::size_t at, std::uint64_t v, int size) {
+    for (int i = 0; i < size; ++i)
+      to[at + static_cast<std::size_t>(i)] = static_cast<char>(v >> (8 * i));
+  };
+  std::string outside = bytes;
+  put(outside, 48, bytes.size() + 100, 8);
+  expect_error(dir.write("outside.h5", outside),
+               "outside.h5: byte 48: a damaged HDF5 file: the driver information block at "
+               "address " +
+                   std::to_string(bytes.size() + 100) + ", outside the file (" +
+                   std::to_string(bytes.size()) + " bytes)");
+  // A block appended to the file: version 0, its size, the driver's name, 8 bytes of it.
+  std::string appended = bytes;
+  put(appended, 48, bytes.size(), 8);
+  appended += std::string(16, '\0') + std::string(8, 'x');
+  put(appended, bytes.size() + 4, 536870912, 4);
+  appended.replace(bytes.size() + 8, 8, "NCSAmult");
+  const std::string total = std::to_string(appended.size());
+  expect_error(dir.write("declares_more.h5", appended),
+               "declares_more.h5: byte 48: a damaged HDF5 file: the driver information block at "
+               "byte " +
+                   std::to_string(bytes.size()) +
+                   " declares 536870912 bytes, past the end of the file (" + total + " bytes)");
+}
+
 // A compact dataset keeps its rows in its object header, and libhdf5 1.10 copies the declared
 // rows from however many the layout message stores: from a null pointer when it stores none (a
 // fuzzed file crashed `replay` so, test/fuzz/corpus/hdf5/crash-422a55a5…), past the end of the
