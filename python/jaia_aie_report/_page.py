@@ -129,9 +129,15 @@ def header(replay: Replay) -> str:
             far = (isinstance(nis, (int, float)) and isinstance(expected, int) and expected > 0
                    and isinstance(bounds, list) and len(bounds) == 2
                    and not bounds[0] * expected <= nis <= bounds[1] * expected)
+            rms = f"{number(v.get('innovation_rms'))} {esc(units.get(name, ''))}"
+            frame = v.get("heading_frame")  # the velocity's, along and across the heading
+            if isinstance(frame, dict):
+                rms += (f"; along / across the heading {number(frame.get('innovation_rms_along'), 2)}"
+                        f" / {number(frame.get('innovation_rms_across'), 2)} (predicted σ "
+                        f"{number(frame.get('predicted_sd_along'), 2)} / "
+                        f"{number(frame.get('predicted_sd_across'), 2)})")
             rows.append([esc(name), number(v.get("fused")), number(v.get("rejected")),
-                         number(v.get("reset")), number(v.get("skipped")),
-                         f"{number(v.get('innovation_rms'))} {esc(units.get(name, ''))}",
+                         number(v.get("reset")), number(v.get("skipped")), rms,
                          (f'<span class="warn">{number(nis)}</span>' if far else number(nis)) +
                          (f" (expect {expected})" if expected else ""), number(gate)])
         parts.append(grid_table("Navigation sensors", ["sensor", "fused", "rejected", "reset",

@@ -243,6 +243,24 @@ def test_marks_the_mean_nis_replay_warned_of(lake, tmp_path):
     assert marked(summary) == []
 
 
+def test_the_velocity_row_shows_its_innovations_along_and_across_the_heading(lake, tmp_path):
+    """summary.json's `heading_frame` of the velocity vector (replay's warning says the same) is
+    in the velocity's row of the sensors table, and only there."""
+    summary = json.loads((lake / "summary.json").read_text())
+    frame = summary["navigation"]["sensors"]["velocity"]["heading_frame"]
+    target = tmp_path / "frame"
+    target.mkdir()
+    shutil.copy(lake / "estimates.csv", target)
+    (target / "summary.json").write_text(json.dumps(summary))
+    page = write_report(target).read_text(encoding="utf-8")
+    [velocity_row] = re.findall(r"<tr><td>velocity</td>.*?</tr>", page)
+    shown = [number(frame[key], 2) for key in ("innovation_rms_along", "innovation_rms_across",
+                                               "predicted_sd_along", "predicted_sd_across")]
+    assert (f"along / across the heading {shown[0]} / {shown[1]} "
+            f"(predicted σ {shown[2]} / {shown[3]})") in velocity_row
+    assert page.count("along / across the heading") == 1
+
+
 def test_lists_what_replay_warned_of(cli, tmp_path):
     """Replay's warnings after the run (here: exact fixes where the filter assumes an M8's
     1.49 m, so the GPS mean NIS is far below its bound) are in summary.json's `warnings` and in

@@ -50,6 +50,12 @@ nlohmann::json NavigationTrack::summary_json() const {
         {"nis_updates", statistics.nis_count},
         {"degrees_of_freedom", kSensorDegreesOfFreedom[i]},
         {"gate", detail::navigation_gate(filter_.settings(), sensor).threshold}};
+    if (sensor == kSensorVelocity)
+      sensors[kNavigationSensorNames[i]]["heading_frame"] = {
+          {"innovation_rms_along", number_or_null(statistics.along.rms())},
+          {"innovation_rms_across", number_or_null(statistics.across.rms())},
+          {"predicted_sd_along", number_or_null(statistics.predicted_along.rms())},
+          {"predicted_sd_across", number_or_null(statistics.predicted_across.rms())}};
   }
   nlohmann::json smoother = nlohmann::json::object();
   for (const auto& [bit, name] : kStatusBitNames)
@@ -79,6 +85,18 @@ nlohmann::json NavigationTrack::summary_json() const {
 std::vector<std::string> NavigationTrack::warnings() const {
   std::vector<std::string> out;
   char line[256];
+  // Which way the velocity vector is off, in the filter's heading frame: innovations across the
+  // heading far above their σ are motion across the keel the model does not carry (a hull
+  // rolling or drifting beam-on, docs/navigation.md, "The antenna's roll").
+  const auto velocity_frame = [this]() {
+    const SensorStatistics& s = statistics_[kSensorVelocity];
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "; along the heading %.2g m/s RMS (%.2g predicted), across it %.2g (%.2g "
+                  "predicted)",
+                  s.along.rms(), s.predicted_along.rms(), s.across.rms(), s.predicted_across.rms());
+    return std::string(text);
+  };
   if (filter_.divergences() > 0) {
     std::snprintf(line, sizeof line,
                   "navigation filter diverged %lld times (yaw rate beyond %.0f deg/s; first at "
@@ -97,7 +115,7 @@ std::vector<std::string> NavigationTrack::warnings() const {
                     kNavigationSensorNames[i], counts.rejected, tested,
                     100.0 * static_cast<double>(counts.rejected) / static_cast<double>(tested),
                     100.0 * kRejectedShareHigh);
-      out.emplace_back(line);
+      out.emplace_back(std::string(line) + (i == kSensorVelocity ? velocity_frame() : ""));
     }
     const SensorStatistics& s = statistics_[static_cast<std::size_t>(i)];
     if (s.nis_count == 0) continue;
@@ -107,7 +125,7 @@ std::vector<std::string> NavigationTrack::warnings() const {
                   "navigation %s: mean NIS per degree of freedom %.3g (of the accepted updates), "
                   "outside [%.3g, %.3g]: its noise (or the model) does not fit this log",
                   kNavigationSensorNames[i], mean, kMeanNisLow, kMeanNisHigh);
-    out.emplace_back(line);
+    out.emplace_back(std::string(line) + (i == kSensorVelocity ? velocity_frame() : ""));
   }
   return out;
 }

@@ -93,6 +93,16 @@ void NavigationTrack::note(NavigationSensor sensor, const NavigationSensorCounts
   statistics.innovation.add(innovation(0) * scale);
   if (sensor == kSensorGps || sensor == kSensorVelocity)
     statistics.innovation.add(innovation(1) * scale);
+  if (sensor == kSensorVelocity) {
+    const double psi = filter_.state()(kNavHeading);
+    const Eigen::Vector2d along(std::cos(psi), std::sin(psi)),
+        across(-std::sin(psi), std::cos(psi));
+    const auto& S = filter_.innovation_covariance(sensor);
+    statistics.along.add(along.dot(innovation));
+    statistics.across.add(across.dot(innovation));
+    statistics.predicted_along.add(std::sqrt(along.dot(S * along)));
+    statistics.predicted_across.add(std::sqrt(across.dot(S * across)));
+  }
   // The consistency check (mean NIS) is over the innovations the gate let through; a rejected
   // one (an outlier's NIS under a centimetre σ is ~10⁶) and a reset's are counted apart.
   if (counts.rejected == before.rejected && counts.resets == before.resets) {

@@ -135,6 +135,9 @@ class NavigationTrack {
   };
   struct SensorStatistics {
     RmsAccumulator innovation;
+    /// The velocity vector's innovations and their predicted σ, along and across the filter's
+    /// heading: which way a model that does not fit is off (summary.json, the warnings).
+    RmsAccumulator along, across, predicted_along, predicted_across;
     double nis_sum = 0.0;
     std::int64_t nis_count = 0;
   };

@@ -105,6 +105,8 @@ struct CircleFixNoise {
   double sd_m = 0.0;
   int outlier_every = 0;
   double outlier_m = 0.0;
+  /// White noise [m/s] on the ground velocity (SOG and COG), along and across the heading.
+  double velocity_along_sd = 0.0, velocity_across_sd = 0.0;
 };
 
 /// A vehicle on a circle of radius 50 m at 1.5 m/s: GPS at 5 Hz (noise-free unless `noise`),
@@ -148,8 +150,10 @@ std::vector<NavigationEstimates> run_circle(std::size_t chunk, int grid_steps,
       double lat = 0.0, lon = 0.0;
       plane.reverse(north, east, lat, lon);
       add_sample(FixSample{ts, lat, lon});
-      add_sample(SogSample{ts, speed});
-      add_sample(CogSample{ts, wrap_360(psi * kDegreesPerRadian)});
+      const double along = speed + noise.velocity_along_sd * random.normal();
+      const double across = noise.velocity_across_sd * random.normal();
+      add_sample(SogSample{ts, std::hypot(along, across)});
+      add_sample(CogSample{ts, wrap_360((psi + std::atan2(across, along)) * kDegreesPerRadian)});
     }
     GridStep g;
     g.k = k;
@@ -475,6 +479,38 @@ TEST(NavigationTrack, MeanNisAveragesTheAcceptedUpdatesAndRejectionsAreCountedAp
   EXPECT_TRUE(has_warning(warnings, "updates rejected by the gate"));
   std::printf("GPS mean NIS per dof: clean %.3f, 0.5 %% outliers %.3f (accepted updates)\n", clean,
               with_outliers);
+}
+
+// The velocity vector's innovations in the filter's heading frame (summary.json's
+// `heading_frame`, the warnings): a rotation of the same innovations, so along² + across² is
+// twice the per-axis innovation RMS² (to rounding), and white velocity noise of 0.3 m/s (six
+// times the filter's σ of 0.05 m/s, which no model can follow) shows on the axis it is on: its
+// innovations there at least twice those of the other axis and twice their predicted σ.
+TEST(NavigationTrack, TheVelocityWarningSaysWhichWayAcrossOrAlongTheHeadingItIsOff) {
+  for (const bool across : {true, false}) {
+    std::vector<std::string> warnings;
+    nlohmann::json summary;
+    CircleFixNoise noise{1.49};
+    (across ? noise.velocity_across_sd : noise.velocity_along_sd) = 0.3;
+    run_circle(1024, 1200, false, &warnings, noise, &summary);
+    const nlohmann::json& velocity = summary.at("sensors").at("velocity");
+    const nlohmann::json& frame = velocity.at("heading_frame");
+    const double rms = velocity.at("innovation_rms").get<double>();
+    const double along_rms = frame.at("innovation_rms_along").get<double>();
+    const double across_rms = frame.at("innovation_rms_across").get<double>();
+    EXPECT_NEAR(along_rms * along_rms + across_rms * across_rms, 2.0 * rms * rms, 1e-9 * rms * rms);
+    const double noisy = across ? across_rms : along_rms, quiet = across ? along_rms : across_rms;
+    const double predicted =
+        frame.at(across ? "predicted_sd_across" : "predicted_sd_along").get<double>();
+    EXPECT_GT(noisy, 2.0 * quiet) << (across ? "across" : "along");
+    EXPECT_GT(noisy, 2.0 * predicted) << (across ? "across" : "along");
+    EXPECT_TRUE(has_warning(warnings, "navigation velocity: "));
+    EXPECT_TRUE(has_warning(warnings, "; along the heading ")) << warnings.size() << " warnings";
+    std::printf("velocity noise %s: along %.3f m/s (%.3f predicted), across %.3f (%.3f)\n",
+                across ? "across" : "along", along_rms,
+                frame.at("predicted_sd_along").get<double>(), across_rms,
+                frame.at("predicted_sd_across").get<double>());
+  }
 }
 
 }  // namespace
