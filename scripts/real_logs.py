@@ -12,7 +12,8 @@ hidden 5 s in every 30 s; the forward filter's, the smoother's and the straight 
 error against them, the share inside the 95 % ellipse) and the correlation of each input
 estimate with its command. Then, for each consumer-grade copy of an RTK USV run, the heading
 against its RTK truth (`<stamp>_truth.csv`: HDT + the dual-antenna offset) after the first 30 s:
-the raw compass's, the forward filter's and the smoother's RMS error, the largest excursion, the
+the raw compass's, the forward filter's and the smoother's RMS error (over the whole run, and
+under way: where the truth's own speed over ground exceeds 0.8 m/s), the largest excursion, the
 share of grid times with the truth inside the 95 % interval (±1.96 σ), the compass's slow
 error alone (the RMS of its 10 s means: what no smoother of this compass removes), the
 smoothed error under way split into its 10 s means and the rest, and the median smoothed speed
@@ -117,6 +118,20 @@ def truth_positions_at(truth, times_of_day):
     return out
 
 
+def truth_speeds(true_positions, times, half_window=2):
+    """The truth's speed over ground [m/s] at each grid time: its centred difference over
+    ±`half_window` grid steps (±1.1 s), NaN at the ends and where the truth is missing. "Under
+    way" is this above 0.8 m/s, a property of the run, whatever filter is measured."""
+    out = [math.nan] * len(times)
+    for i in range(half_window, len(times) - half_window):
+        a, b = true_positions[i - half_window], true_positions[i + half_window]
+        if math.isnan(a[0]) or math.isnan(b[0]):
+            continue
+        north, east = jaia_aie.TangentPlane(a[0], a[1]).forward(b[0], b[1])
+        out[i] = math.hypot(north, east) / (times[i + half_window] - times[i - half_window])
+    return out
+
+
 def position_error(lat, lon, true):
     """(north, east) [m] of (lat, lon) from the truth's, in the plane tangent at the truth (the
     library's, as replay's tracks)."""
@@ -146,6 +161,7 @@ def heading_vs_truth(exe, log, truth_path, out):
     times_of_day = [float(r["log_time_s"]) % DAY_S for r in rows]
     truth = truth_at(truth_rows, times_of_day)
     true_positions = truth_positions_at(truth_rows, times_of_day)
+    true_speeds = truth_speeds(true_positions, [float(r["t_s"]) for r in rows])
     errors = {"meas": [], "nav": [], "smooth": []}
     errors_under_way = {k: [] for k in errors}
     inside = {"nav": 0, "smooth": 0}
@@ -156,7 +172,8 @@ def heading_vs_truth(exe, log, truth_path, out):
     speeds = []
     position = {"meas": [], "nav": [], "smooth": []}
     fix_errors = []
-    for r, true_heading, true_position in zip(rows, truth, true_positions):
+    for r, true_heading, true_position, true_speed in zip(rows, truth, true_positions,
+                                                          true_speeds):
         t = float(r["t_s"])
         start = t if start is None else start
         if t - start < SETTLE_S or math.isnan(true_heading):
@@ -167,7 +184,7 @@ def heading_vs_truth(exe, log, truth_path, out):
             errors[k].append(e[k])
         for k in inside:
             inside[k] += abs(e[k]) <= 1.959964 * float(r[f"sd_heading_{k}_deg"])
-        if float(r["speed_smooth_mps"]) > UNDER_WAY_MPS:
+        if true_speed > UNDER_WAY_MPS:
             under_way += 1
             for k in errors:
                 errors_under_way[k].append(e[k])

@@ -68,6 +68,33 @@ def test_real_logs_heading_part(cli_path, tmp_path):
     assert len(rows) == 1 and "not measured" not in rows[0], done.stdout
 
 
+def test_real_logs_takes_under_way_from_the_truths_own_speed():
+    """"Under way" (the heading goal's subset) is the truth's speed over ground, its positions'
+    centred difference, whatever filter is measured: a track at 1.2 m/s north-east, then 0.3,
+    gives those speeds to round-off (the plane is the package's, 1e-6 m/s at these distances),
+    NaN at the ends and where the truth is missing."""
+    sys.path.insert(0, str(ROOT / "scripts"))
+    try:
+        import real_logs
+    finally:
+        sys.path.pop(0)
+    import jaia_aie
+    plane = jaia_aie.TangentPlane(22.57, 114.53)
+    times = [0.546 * k for k in range(40)]
+    speeds = [1.2 if k < 20 else 0.3 for k in range(40)]
+    positions, along = [], 0.0
+    for k, t in enumerate(times):
+        along += speeds[k - 1] * 0.546 if k > 0 else 0.0
+        positions.append(tuple(map(float, plane.reverse(along / 2 ** 0.5, along / 2 ** 0.5))))
+    positions[30] = (float("nan"), float("nan"))
+    got = real_logs.truth_speeds(positions, times)
+    # NaN where a window's end is missing (the ends; 28 and 32 reach the missing 30).
+    assert all(v != v for v in got[:2] + got[-2:] + [got[28], got[32]])
+    assert all(abs(v - 1.2) < 1e-6 for v in got[2:18])
+    assert all(abs(v - 0.3) < 1e-6 for v in got[23:28] + [got[29], got[31]])
+    assert 0.3 < got[19] < 1.2  # the change inside the window
+
+
 def test_without_the_package_a_clear_error():
     # -S -E: no site-packages and no PYTHONPATH, as a system Python without jaia_aie.
     for script in (SCRIPT, ABLATION):
