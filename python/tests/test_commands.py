@@ -124,3 +124,20 @@ def test_simulate_equals_the_command(cli, tmp_path):
     assert text == out.read_text()
     frame = jaia_aie.simulate(mission="zigzag", seed=7, duration_s=60)
     assert_bitwise_equal(frame, read_estimates(out))
+
+
+def test_the_log_likelihood_is_the_innovations_density(cli, tmp_path):
+    """summary.json's per-sensor log-likelihood is Σ log N(ν; 0, S) over the innovations: for the
+    compass (one degree of freedom) recomputed here from navigation_samples.csv's NIS and
+    innovation σ, every reading but the first (which re-initialises the heading from a guess)."""
+    out = tmp_path / "lake"
+    cli("replay", DATA / "lake_turns.csv", "-o", out, "--every-sample", "-q")
+    heading = json.loads((out / "summary.json").read_text())["navigation"]["sensors"]["heading"]
+    samples = pd.read_csv(out / "navigation_samples.csv")
+    formed = samples["nis_heading"].notna()
+    nis = samples.loc[formed, "nis_heading"].to_numpy()[1:]
+    sd = np.radians(samples.loc[formed, "sd_innovation_heading_deg"].to_numpy()[1:])
+    density = -0.5 * (nis + np.log(sd ** 2) + np.log(2 * np.pi))
+    assert heading["log_likelihood_terms"] == len(density) > 1000
+    # The CSV prints every value to the last bit, so only the summation order differs.
+    assert heading["log_likelihood"] == pytest.approx(density.sum(), rel=1e-12)

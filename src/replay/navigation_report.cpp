@@ -48,6 +48,8 @@ nlohmann::json NavigationTrack::summary_json() const {
              ? nlohmann::json(nullptr)
              : nlohmann::json(statistics.nis_sum / static_cast<double>(statistics.nis_count))},
         {"nis_updates", statistics.nis_count},
+        {"log_likelihood", statistics.log_likelihood},
+        {"log_likelihood_terms", statistics.log_likelihood_terms},
         {"degrees_of_freedom", kSensorDegreesOfFreedom[i]},
         {"gate", detail::navigation_gate(filter_.settings(), sensor).threshold}};
     if (sensor == kSensorVelocity)
@@ -56,6 +58,12 @@ nlohmann::json NavigationTrack::summary_json() const {
           {"innovation_rms_across", number_or_null(statistics.across.rms())},
           {"predicted_sd_along", number_or_null(statistics.predicted_along.rms())},
           {"predicted_sd_across", number_or_null(statistics.predicted_across.rms())}};
+  }
+  double log_likelihood = 0.0;
+  std::int64_t terms = 0;
+  for (const SensorStatistics& s : statistics_) {
+    log_likelihood += s.log_likelihood;
+    terms += s.log_likelihood_terms;
   }
   nlohmann::json smoother = nlohmann::json::object();
   for (const auto& [bit, name] : kStatusBitNames)
@@ -68,6 +76,7 @@ nlohmann::json NavigationTrack::summary_json() const {
           {"speed_commands", speed_commands_},
           {"sensors", sensors},
           {"mean_nis_bounds_per_dof", {kMeanNisLow, kMeanNisHigh}},  // warned about outside
+          {"log_likelihood", {{"total", log_likelihood}, {"terms", terms}}},
           {"innovation_units",
            {{"gps", "m (per axis)"},
             {"heading", "deg"},

@@ -140,6 +140,10 @@ class NavigationTrack {
     RmsAccumulator along, across, predicted_along, predicted_across;
     double nis_sum = 0.0;
     std::int64_t nis_count = 0;
+    /// Σ log N(ν; 0, S) over every innovation formed (gated ones too) but a sensor's first,
+    /// which re-initialises from a guess: the log-likelihood the model gives the log.
+    double log_likelihood = 0.0;
+    std::int64_t log_likelihood_terms = 0;
   };
 
   void advance(double t);

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -116,8 +117,8 @@ std::vector<NavigationEstimates> run_circle(std::size_t chunk, int grid_steps,
                                             bool threaded = false,
                                             std::vector<std::string>* warnings = nullptr,
                                             const CircleFixNoise& noise = {},
-                                            nlohmann::json* summary = nullptr) {
-  const Config config = default_config();
+                                            nlohmann::json* summary = nullptr,
+                                            const Config& config = default_config()) {
   NavigationTrack track(config, true, chunk);
   RandomStream random(25, 1);
   int fixes = 0;
@@ -511,6 +512,38 @@ TEST(NavigationTrack, TheVelocityWarningSaysWhichWayAcrossOrAlongTheHeadingItIsO
                 frame.at("predicted_sd_along").get<double>(), across_rms,
                 frame.at("predicted_sd_across").get<double>());
   }
+}
+
+// summary.json's log-likelihood of the innovations, log N(ν; 0, S) summed: the standard
+// likelihood, so for fixes made with white noise of σ 1.49 m it is highest for the filter told
+// 1.49 m, not half or twice that (maximum likelihood; 3,000 fixes make the margins many nats);
+// and the total is the sensors' sum, over the same terms.
+TEST(NavigationTrack, TheLogLikelihoodOfTheInnovationsPrefersTheTrueFixNoise) {
+  std::map<double, double> gps_log_likelihood;
+  for (const double told : {0.75, 1.49, 3.0}) {
+    Config config = default_config();
+    config.navigation.gps_sd_m = told;
+    nlohmann::json summary;
+    run_circle(1024, 1200, false, nullptr, {1.49}, &summary, config);
+    gps_log_likelihood[told] = summary.at("sensors").at("gps").at("log_likelihood").get<double>();
+    double total = 0.0;
+    std::int64_t terms = 0;
+    for (const auto& [name, sensor] : summary.at("sensors").items()) {
+      total += sensor.at("log_likelihood").get<double>();
+      terms += sensor.at("log_likelihood_terms").get<std::int64_t>();
+    }
+    EXPECT_NEAR(summary.at("log_likelihood").at("total").get<double>(), total,
+                1e-9 * std::fabs(total));
+    EXPECT_EQ(summary.at("log_likelihood").at("terms").get<std::int64_t>(), terms);
+    // Every fix but the first (which re-initialises from a guess) is a term.
+    const nlohmann::json& gps = summary.at("sensors").at("gps");
+    EXPECT_EQ(gps.at("log_likelihood_terms").get<std::int64_t>(),
+              gps.at("fused").get<std::int64_t>() + gps.at("rejected").get<std::int64_t>() - 1);
+  }
+  EXPECT_GT(gps_log_likelihood[1.49], gps_log_likelihood[0.75] + 100.0);
+  EXPECT_GT(gps_log_likelihood[1.49], gps_log_likelihood[3.0] + 100.0);
+  std::printf("GPS log-likelihood, told 0.75 / 1.49 / 3.0 m: %.0f / %.0f / %.0f\n",
+              gps_log_likelihood[0.75], gps_log_likelihood[1.49], gps_log_likelihood[3.0]);
 }
 
 }  // namespace
