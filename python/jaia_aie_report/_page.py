@@ -139,9 +139,18 @@ def header(replay: Replay) -> str:
             rows.append([esc(name), number(v.get("fused")), number(v.get("rejected")),
                          number(v.get("reset")), number(v.get("skipped")), rms,
                          (f'<span class="warn">{number(nis)}</span>' if far else number(nis)) +
-                         (f" (expect {expected})" if expected else ""), number(gate)])
-        parts.append(grid_table("Navigation sensors", ["sensor", "fused", "rejected", "reset",
-                                "skipped", "innovation RMS", "mean NIS", "gate"], rows))
+                         (f" (expect {expected})" if expected else ""), number(gate),
+                         number(v.get("log_likelihood") if v.get("log_likelihood_terms")
+                                else None, 6)])  # none formed: no value, not 0
+        # The log's likelihood under the filter (summary.json): to compare configurations.
+        total = ((s.get("navigation") or {}).get("log_likelihood") or {})
+        caption = "Navigation sensors"
+        if isinstance(total.get("total"), (int, float)) and total.get("terms"):
+            caption += (f" (log-likelihood of the innovations {number(total['total'], 6)} over "
+                        f"{number(total['terms'])} of them: higher fits this log better)")
+        parts.append(grid_table(caption, ["sensor", "fused", "rejected", "reset", "skipped",
+                                          "innovation RMS", "mean NIS", "gate", "log-likelihood"],
+                                rows))
     counts = []
     for filt, channels in (s.get("status_counts") or {}).items():
         for channel, bits in channels.items():

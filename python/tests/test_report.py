@@ -235,7 +235,8 @@ def test_marks_the_mean_nis_replay_warned_of(lake, tmp_path):
         (target / "summary.json").write_text(json.dumps(summary_json))
         page = write_report(target).read_text(encoding="utf-8")
         [velocity_row] = re.findall(r"<tr><td>velocity</td>.*?</tr>", page)
-        assert velocity_row.endswith(f">{number(sensors['velocity']['gate'])}</td></tr>")
+        assert velocity_row.endswith(f">{number(sensors['velocity']['gate'])}</td><td class=n>"
+                                     f"{number(sensors['velocity']['log_likelihood'], 6)}</td></tr>")
         return re.findall(r'<span class="warn">([^<]*)</span> \(expect', page)
 
     assert marked(summary) == [number(sensors[name]["mean_nis"]) for name in ("gps", "velocity")]
@@ -245,7 +246,8 @@ def test_marks_the_mean_nis_replay_warned_of(lake, tmp_path):
 
 def test_the_velocity_row_shows_its_innovations_along_and_across_the_heading(lake, tmp_path):
     """summary.json's `heading_frame` of the velocity vector (replay's warning says the same) is
-    in the velocity's row of the sensors table, and only there."""
+    in the velocity's row of the sensors table, and only there; the table's caption gives the
+    log-likelihood of the innovations (summary.json's total)."""
     summary = json.loads((lake / "summary.json").read_text())
     frame = summary["navigation"]["sensors"]["velocity"]["heading_frame"]
     target = tmp_path / "frame"
@@ -259,6 +261,12 @@ def test_the_velocity_row_shows_its_innovations_along_and_across_the_heading(lak
     assert (f"along / across the heading {shown[0]} / {shown[1]} "
             f"(predicted σ {shown[2]} / {shown[3]})") in velocity_row
     assert page.count("along / across the heading") == 1
+    [cog_row] = re.findall(r"<tr><td>cog</td>.*?</tr>", page)  # none formed on this log
+    assert summary["navigation"]["sensors"]["cog"]["log_likelihood_terms"] == 0
+    assert cog_row.endswith("<td class=n>—</td></tr>")
+    total = summary["navigation"]["log_likelihood"]
+    assert (f"log-likelihood of the innovations {number(total['total'], 6)} over "
+            f"{total['terms']} of them") in page
 
 
 def test_lists_what_replay_warned_of(cli, tmp_path):
