@@ -51,6 +51,17 @@ def _flatten(document: Dict[str, Any]) -> Dict[str, Any]:
 
 #: The parts of summary.json that describe a replay's result (the rest repeats the inputs).
 SUMMARY_PARTS = ("grid", "steps_without_measurement", "innovation_rms", "status_counts", "truth")
+#: Of its navigation section, the results per log: the log-likelihood (to compare configurations
+#: log by log), the divergences, and per sensor these (its noise and times repeat the inputs).
+NAVIGATION_SENSOR_RESULTS = ("fused", "rejected", "mean_nis", "log_likelihood")
+
+
+def _navigation_results(navigation: Dict[str, Any]) -> Dict[str, Any]:
+    out = {"log_likelihood": navigation.get("log_likelihood"),
+           "divergence": {"count": (navigation.get("divergence") or {}).get("count")},
+           "sensors": {name: {k: sensor.get(k) for k in NAVIGATION_SENSOR_RESULTS}
+                       for name, sensor in (navigation.get("sensors") or {}).items()}}
+    return {k: v for k, v in out.items() if v is not None}
 
 
 def _error_text(error: Exception) -> str:
@@ -77,7 +88,10 @@ def _replay_task(key: str, log: Any, config: Any, estimates: bool, errors: str) 
         if errors == "raise":
             raise
         return {"error": _error_text(error)}, None
-    row = _flatten({part: summary[part] for part in SUMMARY_PARTS if part in summary})
+    parts = {part: summary[part] for part in SUMMARY_PARTS if part in summary}
+    if "navigation" in summary:
+        parts["navigation"] = _navigation_results(summary["navigation"])
+    row = _flatten(parts)
     row["input.rows"] = summary["input"]["rows"]
     row["input.fixes"] = summary["input"]["fixes"]
     row["warnings"] = len(summary["input"]["warnings"]) + len(summary["warnings"])

@@ -30,6 +30,12 @@ def test_batch_replay_equals_single_replays(client):
         assert row["grid.steps"] == summary["grid"]["steps"]
         assert row["innovation_rms.aie.surge"] == summary["innovation_rms"]["aie"]["surge"]
         assert row["truth.rmse.position_m.aie"] == summary["truth"]["rmse"]["position_m"]["aie"]
+        navigation = summary["navigation"]
+        assert row["navigation.log_likelihood.total"] == navigation["log_likelihood"]["total"]
+        assert row["navigation.divergence.count"] == navigation["divergence"]["count"]
+        assert (row["navigation.sensors.gps.mean_nis"] ==
+                navigation["sensors"]["gps"]["mean_nis"])
+        assert not any(c.startswith("navigation.noise") for c in table.columns)  # inputs
         pd.testing.assert_frame_equal(estimates.loc[str(path)], frame.rename_axis("row"),
                                       check_exact=True)
 
