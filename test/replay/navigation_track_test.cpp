@@ -151,8 +151,11 @@ std::vector<NavigationEstimates> run_circle(std::size_t chunk, int grid_steps,
       double lat = 0.0, lon = 0.0;
       plane.reverse(north, east, lat, lon);
       add_sample(FixSample{ts, lat, lon});
-      const double along = speed + noise.velocity_along_sd * random.normal();
-      const double across = noise.velocity_across_sd * random.normal();
+      // Drawn only when asked for, so the fixes' noise of the other tests stays as it was.
+      const bool noisy_velocity = noise.velocity_along_sd > 0.0 || noise.velocity_across_sd > 0.0;
+      const double along =
+          speed + (noisy_velocity ? noise.velocity_along_sd * random.normal() : 0.0);
+      const double across = noisy_velocity ? noise.velocity_across_sd * random.normal() : 0.0;
       add_sample(SogSample{ts, std::hypot(along, across)});
       add_sample(CogSample{ts, wrap_360((psi + std::atan2(across, along)) * kDegreesPerRadian)});
     }
