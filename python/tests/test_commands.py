@@ -141,3 +141,17 @@ def test_the_log_likelihood_is_the_innovations_density(cli, tmp_path):
     assert heading["log_likelihood_terms"] == len(density) > 1000
     # The CSV prints every value to the last bit, so only the summation order differs.
     assert heading["log_likelihood"] == pytest.approx(density.sum(), rel=1e-12)
+
+
+def test_withheld_evaluation_gives_the_log_likelihood_without_the_hidden_fixes(cli, tmp_path):
+    """`evaluate --withhold`'s log-likelihood is summary.json's with the hidden fixes out: the
+    same innovations but for one per hidden fix that the filter's run covers (every other sample
+    is fused the same): at least the scored ones, at most all of them."""
+    cli("replay", DATA / "lake_turns.csv", "-o", tmp_path / "all", "-q")
+    whole = json.loads((tmp_path / "all" / "summary.json").read_text())["navigation"]
+    done = cli("evaluate", DATA / "lake_turns.csv", "--withhold", "--json", "-q")
+    withheld = json.loads(done.stdout)
+    hidden, scored = withheld["withheld"]["fixes"], withheld["withheld"]["scored"]
+    assert scored > 0
+    fewer = whole["log_likelihood"]["terms"] - withheld["log_likelihood"]["terms"]
+    assert scored <= fewer <= hidden

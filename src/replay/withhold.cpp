@@ -233,22 +233,25 @@ WithholdResult run_withheld_evaluation(const Config& config, const WithholdOptio
         {estimator_name(kAie), number_or_null(correlation[2].value())},
         {estimator_name(kAugkf), number_or_null(correlation[3].value())}};
   WithholdResult result;
-  result.json = {{"withheld",
-                  {{"block_s", options.block_s},
-                   {"period_s", options.period_s},
-                   {"fixes", static_cast<std::int64_t>(withheld.size())},
-                   {"scored", scored},
-                   {"hidden_from_increment_filters", from_grid},
-                   {"position_rmse_m",
-                    {{"nav", number_or_null(nav.rms())},
-                     {"smooth", number_or_null(smooth.rms())},
-                     {"raw_interpolation", number_or_null(raw.rms())}}},
-                   {"inside_95_ellipse",
-                    {{"nav", static_cast<double>(nav_inside) / n},
-                     {"smooth", static_cast<double>(smooth_inside) / n}}}}},
-                 {"mean_nis", nis},
-                 {"command_correlation", commands},
-                 {"steps", static_cast<std::int64_t>(blocks.grid_t.size())}};
+  result.json = {
+      {"withheld",
+       {{"block_s", options.block_s},
+        {"period_s", options.period_s},
+        {"fixes", static_cast<std::int64_t>(withheld.size())},
+        {"scored", scored},
+        {"hidden_from_increment_filters", from_grid},
+        {"position_rmse_m",
+         {{"nav", number_or_null(nav.rms())},
+          {"smooth", number_or_null(smooth.rms())},
+          {"raw_interpolation", number_or_null(raw.rms())}}},
+        {"inside_95_ellipse",
+         {{"nav", static_cast<double>(nav_inside) / n},
+          {"smooth", static_cast<double>(smooth_inside) / n}}}}},
+      {"mean_nis", nis},
+      // The log-likelihood of the innovations with the hidden fixes out (summary.json's).
+      {"log_likelihood", navigation.at("log_likelihood")},
+      {"command_correlation", commands},
+      {"steps", static_cast<std::int64_t>(blocks.grid_t.size())}};
   std::ostringstream table;
   table.precision(3);
   table << "withheld GPS fixes: " << withheld.size() << " (" << options.block_s << " s of every "
