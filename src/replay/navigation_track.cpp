@@ -90,24 +90,21 @@ void NavigationTrack::note(NavigationSensor sensor, const NavigationSensorCounts
     return;  // skipped: no innovation formed
   SensorStatistics& statistics = statistics_[sensor];
   const auto& innovation = filter_.innovation(sensor);
+  const auto& S = filter_.innovation_covariance(sensor);
+  const bool two_axes = sensor == kSensorGps || sensor == kSensorVelocity;
   statistics.innovation.add(innovation(0) * scale);
-  if (sensor == kSensorGps || sensor == kSensorVelocity)
-    statistics.innovation.add(innovation(1) * scale);
+  if (two_axes) statistics.innovation.add(innovation(1) * scale);
   const bool first = before.fused == 0 && before.rejected == 0;
   if (!first || (sensor != kSensorGps && sensor != kSensorHeading)) {
-    const auto& S = filter_.innovation_covariance(sensor);
-    const bool two = sensor == kSensorGps || sensor == kSensorVelocity;
-    const double det = two ? S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0) : S(0, 0);
+    const double det = two_axes ? S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0) : S(0, 0);
     constexpr double kLogTwoPi = 1.8378770664093453;
     statistics.log_likelihood -=
-        0.5 * (filter_.nis(sensor) + std::log(det) + (two ? 2.0 : 1.0) * kLogTwoPi);
+        0.5 * (filter_.nis(sensor) + std::log(det) + (two_axes ? 2.0 : 1.0) * kLogTwoPi);
     ++statistics.log_likelihood_terms;
   }
   if (sensor == kSensorVelocity) {
-    const double psi = filter_.state()(kNavHeading);
-    const Eigen::Vector2d along(std::cos(psi), std::sin(psi)),
-        across(-std::sin(psi), std::cos(psi));
-    const auto& S = filter_.innovation_covariance(sensor);
+    const double psi = filter_.state()(kNavHeading), c = std::cos(psi), s = std::sin(psi);
+    const Eigen::Vector2d along(c, s), across(-s, c);
     statistics.along.add(along.dot(innovation));
     statistics.across.add(across.dot(innovation));
     statistics.predicted_along.add(std::sqrt(along.dot(S * along)));
