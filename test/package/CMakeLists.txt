@@ -1,5 +1,6 @@
 # The Debian package: cpack -G DEB into a scratch folder, dpkg-deb -x into a scratch root (never
-# installed), the command run from there, and the find_package consumer built against it.
+# installed), the command run from there, and a find_package consumer built against it
+# (consumer/: one header; install_consumer compiles every header, test/install/).
 if(JAIA_AIE_SANITIZE)
   return() # the package is made from the optimised build, never from the sanitizers' one
 endif()
@@ -16,7 +17,7 @@ add_test(NAME package_deb
     -DBUILT_CLI=$<TARGET_FILE:jaia-aie>
     -DVERSION=${PROJECT_VERSION}
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-    -DCONSUMER_SOURCE=${PROJECT_SOURCE_DIR}/test/install/consumer
+    -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_deb
     -DGENERATOR=${CMAKE_GENERATOR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_package_test.cmake)
