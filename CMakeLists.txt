@@ -31,7 +31,7 @@ add_compile_options(-fno-math-errno)
 # serves the sanitizer tests and the fuzzers (scripts/test.sh). UBSan's object-size check is off:
 # AddressSanitizer already checks every load and store against the bounds of its allocation,
 # and the check cost 8-19 % of the compiler time of the units measured (docs/testing.md, "CI
-# duration").
+# duration"). Four more are off in the tests' own units (test/CMakeLists.txt).
 if(JAIA_AIE_SANITIZE OR JAIA_AIE_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize=object-size
                       -fno-omit-frame-pointer -fno-sanitize-recover=all)
