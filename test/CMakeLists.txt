@@ -52,11 +52,11 @@ function(jaia_aie_add_gtest name)
     # sanitizers (each says what it shortens).
     target_compile_definitions(${name} PRIVATE JAIA_AIE_UNDER_SANITIZERS=1)
     # Four UBSan checks stay with the libraries, the command and the fuzz targets, where bytes
-    # from files are cast and parsed, and are off in the tests' own units: in test code and the
+    # from files are cast and parsed and the project's virtual calls are made (row sources, fit
+    # engines, the forward pass), and are off in the tests' own units: in test code and the
     # header filters it instantiates, a null or far-off pointer that is used is AddressSanitizer's
-    # report anyway, the Eigen objects are aligned by their types, and only GoogleTest's classes
-    # are polymorphic. 11 % less sanitizer-build CPU, 25 % less test CPU (docs/testing.md, "CI
-    # duration").
+    # report anyway and the Eigen objects are aligned by their types. 11 % less sanitizer-build
+    # CPU, 25 % less test CPU (docs/testing.md, "CI duration").
     target_compile_options(${name} PRIVATE -fno-sanitize=alignment,null,pointer-overflow,vptr)
   endif()
   # LONG: the executable holds tests of tens of seconds. ctest starts tests of a higher COST
