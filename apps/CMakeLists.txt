@@ -16,8 +16,10 @@ target_compile_definitions(
 target_link_libraries(jaia-aie PRIVATE jaia_aie_common jaia_aie_config jaia_aie_replay jaia_aie_sim
                                        jaia_aie_identify jaia_aie_tune CLI11::CLI11)
 jaia_aie_set_warnings(jaia-aie)
-# The commands include the same CLI11, JSON and library headers: one translation unit.
-set_target_properties(jaia-aie PROPERTIES UNITY_BUILD ${JAIA_AIE_UNITY_BUILD})
+# The commands include the same CLI11, JSON and library headers: one translation unit (batch size
+# 0: all files; CMake's default of 8 had made it two, 28 s of compiler CPU against 24 s as one).
+set_target_properties(jaia-aie PROPERTIES UNITY_BUILD ${JAIA_AIE_UNITY_BUILD}
+                                          UNITY_BUILD_BATCH_SIZE 0)
 install(TARGETS jaia-aie RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/python/jaia_aie_report DESTINATION ${JAIA_AIE_REPORT_INSTALL_DIR}
         FILES_MATCHING PATTERN "*.py")
