@@ -4,8 +4,9 @@ include(GoogleTest)
 #                    [UNITY_GROUPS group src,src,... ...] [LIBS lib...] [LABELS label...])
 # Test executables are unity builds: the sources of one executable share the same template
 # instantiations (filters, references, Eigen kernels), which one translation unit compiles once.
-# SOURCES are combined in batches; UNITY_GROUPS names the groups explicitly (one translation unit
-# per group) where a single batch would be too large to compile in parallel.
+# SOURCES make one translation unit (the replay tests' two batches of 8 took 52 s of compiler
+# CPU, one unit 35 s); UNITY_GROUPS names the groups explicitly (one translation unit per group)
+# where a single unit would be too large to compile in parallel.
 function(jaia_aie_add_gtest name)
   cmake_parse_arguments(ARG "LONG;AT_O0;RELEASE_FLAGS" "" "SOURCES;UNITY_GROUPS;LIBS;LABELS" ${ARGN})
   set(sources ${ARG_SOURCES})
@@ -18,7 +19,7 @@ function(jaia_aie_add_gtest name)
   endwhile()
   add_executable(${name} ${sources})
   set_target_properties(${name} PROPERTIES UNITY_BUILD ${JAIA_AIE_UNITY_BUILD}
-                                           UNITY_BUILD_BATCH_SIZE 8)
+                                           UNITY_BUILD_BATCH_SIZE 0)
   if(ARG_UNITY_GROUPS)
     set_target_properties(${name} PROPERTIES UNITY_BUILD_MODE GROUP)
   endif()
