@@ -4,7 +4,7 @@
 # Unity builds (JAIA_AIE_UNITY_BUILD): the files of a library share the JSON, Eigen and filter
 # headers and their instantiations, so batches compile in about 55 % of the compiler time of
 # separate files, and one unit per library in less again (batch size 0: the log library's three
-# batches of 8 took 23 s of compiler CPU, one unit 14 s; docs/testing.md, "CI duration").
+# batches of 8 took 23 s of compiler CPU, one unit 19 s; docs/testing.md, "CI duration").
 set(CMAKE_UNITY_BUILD ${JAIA_AIE_UNITY_BUILD})
 set(CMAKE_UNITY_BUILD_BATCH_SIZE 0)
 add_subdirectory(common)    # errors, atomic files, number formatting, the CSV dialect, geodesy

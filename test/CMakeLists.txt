@@ -4,8 +4,8 @@ include(GoogleTest)
 #                    [UNITY_GROUPS group src,src,... ...] [LIBS lib...] [LABELS label...])
 # Test executables are unity builds: the sources of one executable share the same template
 # instantiations (filters, references, Eigen kernels), which one translation unit compiles once.
-# SOURCES make one translation unit (the replay tests' two batches of 8 took 52 s of compiler
-# CPU, one unit 35 s); UNITY_GROUPS names the groups explicitly (one translation unit per group)
+# SOURCES make one translation unit (the replay tests' two batches of 8 took 56 s of compiler
+# CPU, one unit 38 s); UNITY_GROUPS names the groups explicitly (one translation unit per group)
 # where a single unit would be too large to compile in parallel.
 function(jaia_aie_add_gtest name)
   cmake_parse_arguments(ARG "LONG;AT_O0;RELEASE_FLAGS" "" "SOURCES;UNITY_GROUPS;LIBS;LABELS" ${ARGN})
