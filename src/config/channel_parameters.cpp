@@ -176,17 +176,18 @@ const NumberRule kNotANumber{};  // a custom value: no number to check
 const Custom<ChannelConfig> kMeasurement = {
     [](const JsonValue& value, ChannelConfig& c) {
       const json& v = value.json();
-      if (v == "gps_difference")
+      c.measurement_from_log = v == "auto";
+      if (v == "auto" || v == "gps_difference")
         c.measurement = SurgeMeasurement::kGpsDifference;
       else if (v == "gps_along_heading")
         c.measurement = SurgeMeasurement::kGpsAlongHeading;
       else if (v == "sog")
         c.measurement = SurgeMeasurement::kSog;
       else
-        value.fail_expected("\"gps_difference\", \"gps_along_heading\" or \"sog\"");
+        value.fail_expected("\"auto\", \"gps_difference\", \"gps_along_heading\" or \"sog\"");
     },
-    [](const ChannelConfig& c) { return json(surge_measurement_name(c.measurement)); }, nullptr,
-    "`\"gps_difference\"`, `\"gps_along_heading\"`, `\"sog\"`"};
+    [](const ChannelConfig& c) { return json(configured_surge_measurement_name(c)); }, nullptr,
+    "`\"auto\"`, `\"gps_difference\"`, `\"gps_along_heading\"`, `\"sog\"`"};
 
 }  // namespace
 
@@ -194,8 +195,10 @@ const Parameters<ChannelConfig>& surge_parameters() {
   static const Parameters<ChannelConfig> parameters = {
       {"measurement", kMeasurement, kNotANumber, "",
        "the surge increment: the distance between consecutive interpolated fixes, their "
-       "difference's part along the heading (signed, unbiased; `tune`'s choice without SOG), or "
-       "`step_s` × the mean of two interpolated speeds over ground (needs `sog_mps`)"},
+       "difference's part along the heading (signed, unbiased; `tune`'s choice without SOG), "
+       "`step_s` × the mean of two interpolated speeds over ground (needs `sog_mps`), or "
+       "`\"auto\"` (the default): `\"sog\"` if the log's first grid step with a surge "
+       "increment has one from the speed over ground, else `\"gps_difference\"`"},
   };
   return parameters;
 }

@@ -83,6 +83,10 @@ const char* surge_measurement_name(SurgeMeasurement measurement) {
   return "gps_difference";
 }
 
+const char* configured_surge_measurement_name(const ChannelConfig& surge) {
+  return surge.measurement_from_log ? "auto" : surge_measurement_name(surge.measurement);
+}
+
 Config default_config() {
   Config config;
   config.surge = default_channel(Channel::kSurge);
@@ -92,6 +96,7 @@ Config default_config() {
 
 Config with_surge_measurement(Config config, SurgeMeasurement measurement) {
   config.surge.measurement = measurement;
+  config.surge.measurement_from_log = false;
   if (!config.surge.V2_given) {
     config.surge.noise.V2 = measurement == SurgeMeasurement::kSog
                                 ? sog_increment_variance(config.step_s)

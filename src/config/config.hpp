@@ -63,6 +63,10 @@ struct ChannelConfig {
   KfConfig kf;
   AugmentedKfSettings<double> augkf;
   SurgeMeasurement measurement = SurgeMeasurement::kGpsDifference;  ///< surge only
+  /// surge.measurement "auto" (the default): the log chooses "sog" or "gps_difference" at its
+  /// first surge increment (SurgeMeasurementChoice, log/grid_step.hpp); until then `measurement`
+  /// is "gps_difference". Every explicit value, and with_surge_measurement, clears it.
+  bool measurement_from_log = true;
   bool V2_given = false;  ///< noise.V2 set by the user (else it follows the measurement)
   /// aie.max_abs_input set by the user (else it follows the model: steady_input_bound of
   /// kMaxSteadySpeedMps or kMaxSteadyYawRateRadPerS, jaia_aie/presets.hpp)
@@ -386,5 +390,7 @@ const std::vector<std::string>& canonical_columns();
 
 const char* channel_name(Channel channel);
 const char* surge_measurement_name(SurgeMeasurement measurement);
+/// The surge measurement as configured: "auto" while the log is to choose it, else its name.
+const char* configured_surge_measurement_name(const ChannelConfig& surge);
 
 }  // namespace jaia_aie

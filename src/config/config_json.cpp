@@ -21,7 +21,7 @@ json channel_json(const ChannelConfig& c) {
   out["aie"] = aie_json(c);
   out["kf"] = config_parameters::parameters_json(kf_parameters(), c.kf);
   out["augkf"] = config_parameters::parameters_json(augkf_parameters(), c.augkf);
-  if (surge) out["measurement"] = surge_measurement_name(c.measurement);
+  if (surge) out["measurement"] = configured_surge_measurement_name(c);
   return out;
 }
 

@@ -1,7 +1,10 @@
 #pragma once
 // One step of the uniform grid t_k = t_0 + k T onto which a log is resampled
 // (docs/algorithm.md §2): the measurements the filters take, and the truth when the log has it.
+#include <cmath>
 #include <cstdint>
+
+#include "jaia_aie/surge_source.hpp"
 
 namespace jaia_aie {
 
@@ -27,6 +30,30 @@ struct GridStep {
   /// The newest position / heading sample at or before t_k (sample-and-hold, no gap limit);
   /// where a track must start even when step 0 has no interpolated measurement.
   double held_north_m = 0.0, held_east_m = 0.0, held_heading_rad = 0.0;
+};
+
+/// surge.measurement "auto": the log decides at its first grid step with a surge increment,
+/// "sog" if that step has one from the speed over ground, else "gps_difference" (so a sog_mps
+/// column left empty, as in a converted log, is no SOG). No step before it has an increment of
+/// any measurement, so a filter that waited for the choice has taken the same steps as one
+/// given it from the start. The reader, replay's filters and tune decide by this alone.
+class SurgeMeasurementChoice {
+ public:
+  /// Sees the next grid step (in order); true once the choice is made (at this step or before).
+  bool see(const GridStep& g) {
+    if (!decided_ && (std::isfinite(g.dS_sog_m) || std::isfinite(g.dS_gps_difference_m))) {
+      decided_ = true;
+      measurement_ = std::isfinite(g.dS_sog_m) ? SurgeSource::kSog : SurgeSource::kGpsDifference;
+    }
+    return decided_;
+  }
+  bool decided() const { return decided_; }
+  /// The choice; "gps_difference" until it is made (a log without any surge increment).
+  SurgeSource measurement() const { return measurement_; }
+
+ private:
+  bool decided_ = false;
+  SurgeSource measurement_ = SurgeSource::kGpsDifference;
 };
 
 }  // namespace jaia_aie

@@ -306,9 +306,9 @@ void GridReader::finish() {
 
 void GridReader::emit(const ResampledStep& step, std::int64_t k) {
   if (!measurements_)
-    measurements_.emplace(config_.surge.measurement, summary_.origin_lat_deg,
-                          summary_.origin_lon_deg);
+    measurements_.emplace(config_.surge, summary_.origin_lat_deg, summary_.origin_lon_deg);
   GridStep out = measurements_->build(step, k, step.t - resampler_.grid_t0());
+  summary_.surge_measurement = measurements_->surge_measurement();
   out.log_time_s = summary_.first_grid_time_s + out.t_s;
   if (!std::isfinite(out.dS_meas_m)) ++summary_.steps_without_surge_measurement;
   if (!std::isfinite(out.dtheta_meas_rad)) ++summary_.steps_without_heading_measurement;

@@ -49,6 +49,8 @@ struct LogSummary {
   /// (time_us / 1e6); NaN if the grid never started.
   double first_grid_time_s = 0.0;
   double step_s = 0.0;
+  /// The grid steps' dS_meas_m: the configured one, or the log's choice under "auto" (final once
+  /// the log is read).
   SurgeMeasurement surge_measurement = SurgeMeasurement::kGpsDifference;
   bool has_sog = false, has_commands = false;
   bool has_truth = false;  ///< any true_* column

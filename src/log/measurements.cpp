@@ -33,6 +33,7 @@ GridStep MeasurementBuilder::build(const ResampledStep& step, std::int64_t k, do
   out.dS_sog_m = increments.dS_sog_m;
   out.dS_gps_along_heading_m = increments.dS_gps_along_heading_m;
   out.dtheta_meas_rad = increments.dtheta_rad;
+  if (from_log_ && choice_.see(out)) surge_measurement_ = choice_.measurement();
   out.dS_meas_m = select_surge_increment(surge_measurement_, out.dS_gps_difference_m,
                                          out.dS_gps_along_heading_m, out.dS_sog_m);
   return out;

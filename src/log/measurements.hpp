@@ -14,17 +14,22 @@ namespace jaia_aie::log {
 
 class MeasurementBuilder {
  public:
-  MeasurementBuilder(SurgeMeasurement surge_measurement, double origin_lat_deg,
-                     double origin_lon_deg)
-      : surge_measurement_(surge_measurement),
+  /// `surge`: its measurement, or the log's choice where it is "auto" (measurement_from_log).
+  MeasurementBuilder(const ChannelConfig& surge, double origin_lat_deg, double origin_lon_deg)
+      : surge_measurement_(surge.measurement),
+        from_log_(surge.measurement_from_log),
         origin_lat_deg_(origin_lat_deg),
         origin_lon_deg_(origin_lon_deg) {}
 
   /// Grid step k (in order from 0) at t_s seconds after the first grid time.
   GridStep build(const ResampledStep& step, std::int64_t k, double t_s);
+  /// What dS_meas_m is (with "auto": "gps_difference" until the log has chosen).
+  SurgeMeasurement surge_measurement() const { return surge_measurement_; }
 
  private:
   SurgeMeasurement surge_measurement_;
+  bool from_log_;
+  SurgeMeasurementChoice choice_;
   double origin_lat_deg_, origin_lon_deg_;
   grid::IncrementRule rule_;
 };

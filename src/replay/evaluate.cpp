@@ -32,7 +32,6 @@ class TruthRequired : public ForwardPassObserver {
 
 EvaluateResult run_evaluate(const Config& config, const EvaluateOptions& options) {
   ForwardPassOptions pass_options;
-  pass_options.lanes = {config.surge.measurement};
   if (options.compare_measurements)
     pass_options.lanes = {SurgeMeasurement::kGpsDifference, SurgeMeasurement::kSog};
   pass_options.tracks = false;

@@ -57,12 +57,15 @@ class ForwardPass::Streams {
 
 ForwardPass::ForwardPass(const Config& config, ForwardPassOptions options)
     : config_(config), read_config_(config), options_(std::move(options)) {
-  if (options_.lanes.empty()) options_.lanes.push_back(config.surge.measurement);
+  std::vector<ResolvedSettings> lanes;
+  if (options_.lanes.empty()) lanes.push_back(resolve_settings(config));  // "auto" included
   for (const SurgeMeasurement measurement : options_.lanes) {
     // Reading as "sog" makes a log without the speed over ground a clear error.
     if (measurement == SurgeMeasurement::kSog)
-      read_config_.surge.measurement = SurgeMeasurement::kSog;
-    const ResolvedSettings settings = resolve_settings(config, measurement);
+      read_config_ = with_surge_measurement(config, measurement);
+    lanes.push_back(resolve_settings(config, measurement));
+  }
+  for (const ResolvedSettings& settings : lanes) {
     pipelines_.push_back(std::make_unique<ReplayPipeline>(settings, options_.tracks));
     if (!options_.navigation) continue;
     navigation_.push_back(std::make_unique<NavigationTrack>(settings, options_.geodetic));

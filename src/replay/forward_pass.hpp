@@ -33,7 +33,8 @@ struct RecordedLog {
 
 struct ForwardPassOptions {
   /// One lane per entry, each with its own increment filters and navigation filter: the surge
-  /// measurement its increment filters take. Empty: one lane, the configuration's.
+  /// measurement its increment filters take. Empty: one lane, the configuration's (with "auto",
+  /// the log's choice).
   std::vector<SurgeMeasurement> lanes;
   bool tracks = true;    ///< the increment filters' reconstructed tracks (track.geojson)
   bool geodetic = true;  ///< latitude and longitude of the navigation estimates
@@ -68,7 +69,8 @@ class ForwardPassObserver {
 
 class ForwardPass {
  public:
-  /// Builds every lane's filters from resolve_settings(config, its surge measurement)
+  /// Builds every lane's filters from resolve_settings(config, its surge measurement), or
+  /// resolve_settings(config) for the one lane of an empty ForwardPassOptions::lanes
   /// (InputError for settings they refuse).
   ForwardPass(const Config& config, ForwardPassOptions options);
   ~ForwardPass();

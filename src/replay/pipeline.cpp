@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <utility>
 
 #include "common/errors.hpp"
 #include "jaia_aie/angles.hpp"
@@ -31,6 +32,10 @@ ReplayPipeline::ReplayPipeline(const ResolvedSettings& settings, bool geodetic, 
     : surge_measurement_(settings.surge_measurement), geodetic_(geodetic) {
   make_filters(surge_, settings.surge, settings.step_s, fixed_size_aie);
   make_filters(heading_, settings.heading, settings.step_s, fixed_size_aie);
+  if (settings.surge_measurement_from_log) {
+    surge_if_sog_ = std::make_unique<ChannelFilters>();
+    make_filters(*surge_if_sog_, settings.surge_if_sog, settings.step_s, fixed_size_aie);
+  }
   truth_.surge_measurement = settings.surge_measurement;
 }
 
@@ -79,7 +84,16 @@ void ReplayPipeline::run_channel(ChannelFilters& f, double y, double command,
 
 const StepEstimates& ReplayPipeline::step(const GridStep& g) {
   StepEstimates& e = estimates_;
+  if (surge_if_sog_ && surge_choice_.see(g)) {  // "auto": the log has chosen at this step
+    surge_measurement_ = truth_.surge_measurement = surge_choice_.measurement();
+    if (surge_measurement_ == SurgeMeasurement::kSog) std::swap(surge_, *surge_if_sog_);
+    surge_if_sog_.reset();
+  }
   run_channel(surge_, surge_increment_m(g, surge_measurement_), g.throttle_pct, e.surge);
+  if (surge_if_sog_) {  // not chosen yet: no increment at this step for either
+    StepEstimates::Channel unused;
+    run_channel(*surge_if_sog_, kNaN, g.throttle_pct, unused);
+  }
   run_channel(heading_, g.dtheta_meas_rad, g.rudder_pct, e.heading);
 
   // Tracks (docs/algorithm.md §5): start at the measured position and heading of step 0 (the

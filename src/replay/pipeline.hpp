@@ -88,6 +88,8 @@ class ReplayPipeline {
   }
   int theta_size(Channel channel) const { return aie(channel).theta_size(); }
   std::int64_t steps() const { return steps_; }
+  /// The surge measurement the filters take (with "auto": "gps_difference" until the log chose).
+  SurgeMeasurement surge_measurement() const { return surge_measurement_; }
   const TruthEvaluation& truth() const { return truth_; }
 
   /// RMS innovation of filter `estimator` of `channel`, over steps with a measurement.
@@ -119,6 +121,10 @@ class ReplayPipeline {
   SurgeMeasurement surge_measurement_;
   bool geodetic_;
   ChannelFilters surge_, heading_;
+  /// surge.measurement "auto", until the log has chosen: `surge_` takes "gps_difference" and
+  /// these the "sog" V2; both see only steps without an increment until then.
+  std::unique_ptr<ChannelFilters> surge_if_sog_;
+  SurgeMeasurementChoice surge_choice_;
   std::optional<LocalPlane> plane_;
   std::array<TrackPoint, kEstimatorCount> track_{};
   StepEstimates estimates_;

@@ -112,7 +112,8 @@ nlohmann::json summary_json(const Config& config, const LogSummary& log,
   summary["config_files"] = config.files;
   summary["models"] = models_json(config);
   summary["input"] = input_json(log);
-  summary["surge_measurement"] = surge_measurement_name(config.surge.measurement);
+  // The one the filters took: with "auto", the log's choice (config.surge.measurement says "auto").
+  summary["surge_measurement"] = surge_measurement_name(pipeline.surge_measurement());
   summary["grid"] = {
       {"steps", log.grid_steps},
       {"step_s", config.step_s},

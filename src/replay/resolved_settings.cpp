@@ -17,4 +17,13 @@ ResolvedSettings resolve_settings(const Config& config, SurgeMeasurement surge_m
   return s;
 }
 
+ResolvedSettings resolve_settings(const Config& config) {
+  ResolvedSettings s = resolve_settings(config, config.surge.measurement);
+  if (config.surge.measurement_from_log) {
+    s.surge_measurement_from_log = true;
+    s.surge_if_sog = with_surge_measurement(config, SurgeMeasurement::kSog).surge;
+  }
+  return s;
+}
+
 }  // namespace jaia_aie

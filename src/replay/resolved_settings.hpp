@@ -13,6 +13,10 @@ struct ResolvedSettings {
   /// The increment filters' channels; surge.noise.V2 is that of `surge_measurement` unless the
   /// configuration gave it.
   ChannelConfig surge, heading;
+  /// surge.measurement "auto": `surge` is the "gps_difference" channel, `surge_if_sog` the
+  /// "sog" one, and the log chooses (SurgeMeasurementChoice, log/grid_step.hpp).
+  bool surge_measurement_from_log = false;
+  ChannelConfig surge_if_sog;
   NavigationConfig navigation_config;     ///< the sensors' σs, gates' use, sample handling
   NavigationSettings<double> navigation;  ///< navigation_settings(config)
 
@@ -21,9 +25,7 @@ struct ResolvedSettings {
 
 /// The settings of filters that take `surge_measurement` for the surge increments.
 ResolvedSettings resolve_settings(const Config& config, SurgeMeasurement surge_measurement);
-/// The settings of filters that take the configuration's surge measurement.
-inline ResolvedSettings resolve_settings(const Config& config) {
-  return resolve_settings(config, config.surge.measurement);
-}
+/// The settings of filters that take the configuration's surge measurement ("auto" included).
+ResolvedSettings resolve_settings(const Config& config);
 
 }  // namespace jaia_aie

@@ -108,7 +108,10 @@ class WithheldBlocks : public ForwardPassObserver {
     return true;
   }
   void on_step(std::size_t /*lane*/, const GridStep& g, const StepEstimates& e,
-               const ReplayPipeline& /*pipeline*/) override {
+               const ReplayPipeline& pipeline) override {
+    // Under "auto" the filters take SOG once the log has chosen it: then the fixes drive nothing
+    // but the navigation filter (until then they are hidden from the grid too, to be safe).
+    from_grid_ = from_grid_ && pipeline.surge_measurement() != SurgeMeasurement::kSog;
     grid_t.push_back(g.t_s);
     has_throttle = has_throttle || std::isfinite(g.throttle_pct);
     has_rudder = has_rudder || std::isfinite(g.rudder_pct);
@@ -128,6 +131,8 @@ class WithheldBlocks : public ForwardPassObserver {
   std::vector<double> grid_t;
   /// Per input estimate (surge AIE, surge augmented KF, heading AIE, heading augmented KF).
   std::array<Correlation, 4> correlation;
+  /// Whether the fixes in the blocks are hidden from the increment filters too.
+  bool from_grid() const { return from_grid_; }
   bool has_throttle = false, has_rudder = false;
 
  private:
@@ -158,9 +163,9 @@ WithholdResult run_withheld_evaluation(const Config& config, const WithholdOptio
   pass_options.warnings = options.warnings;
   pass_options.progress = options.progress;
   ForwardPass pass(config, pass_options);
-  const bool from_grid = fixes_drive_the_navigation(config);
-  WithheldBlocks blocks(options.block_s, options.period_s, from_grid);
+  WithheldBlocks blocks(options.block_s, options.period_s, fixes_drive_the_navigation(config));
   const LogSummary& summary = pass.run(options.log_path, blocks);
+  const bool from_grid = blocks.from_grid();
   const std::vector<Fix>& withheld = blocks.withheld;
   const std::vector<Fix>& fused = blocks.fused;
   const std::vector<Position>& forward = blocks.forward;

@@ -195,8 +195,13 @@ void parse_channels(const std::string& list, const std::string& option, TuneOpti
     throw InputError(option + ": expected one or more of surge, heading, nav");
 }
 
-TuneResult tune(const TuneLog& log, const Config& base, const TuneOptions& options) {
+TuneResult tune(const TuneLog& log, const Config& configured, const TuneOptions& options) {
   SearchProgress progress(options.progress);
+  // Under "auto", the measurement the log chose as it was read (SurgeMeasurementChoice): the
+  // tuned noise is that of one measurement, so the written settings name it.
+  const Config base = configured.surge.measurement_from_log
+                          ? with_surge_measurement(configured, log.summary.surge_measurement)
+                          : configured;
   TuneResult result;
   result.config = base;
   // SOG when the log has it as data: a sog_mps column left empty (a converted log) is none, and

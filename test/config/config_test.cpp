@@ -106,7 +106,7 @@ TEST(Config, BadValueNamesThePathAndWhatWasExpected) {
   EXPECT_EQ(error_of(R"({"surge": {"augkf": {"q_u": "x"}}})"),
             "config.json: key 'surge.augkf.q_u': expected a number >= 0, got \"x\"");
   EXPECT_EQ(error_of(R"({"surge": {"measurement": "gps"}})"),
-            "config.json: key 'surge.measurement': expected \"gps_difference\", "
+            "config.json: key 'surge.measurement': expected \"auto\", \"gps_difference\", "
             "\"gps_along_heading\" or \"sog\", got "
             "\"gps\"");
   EXPECT_EQ(error_of(R"({"surge": 3})"), "config.json: key 'surge': expected an object, got 3");

@@ -62,7 +62,8 @@ TEST(DeclaredSections, ARangeErrorNamesItsKey) {
   EXPECT_EQ(section_error(R"({"surge": {"model": {"m": null, "d": 1}}})"),
             "s.json: key 'surge.model.m': expected a number > 0, got null");
   EXPECT_EQ(section_error(R"({"surge": {"measurement": "gps"}})"),
-            "s.json: key 'surge.measurement': expected \"gps_difference\", \"gps_along_heading\" "
+            "s.json: key 'surge.measurement': expected \"auto\", \"gps_difference\", "
+            "\"gps_along_heading\" "
             "or \"sog\", got \"gps\"");
   // The heading channel has no measurement key.
   EXPECT_NE(section_error(R"({"heading": {"measurement": "sog"}})").find("unknown key"),

@@ -94,8 +94,7 @@ std::vector<GridIncrements> build(const std::string& path, const IncrementBuilde
 }
 
 void expect_replay_grid(const std::string& path, SurgeMeasurement surge) {
-  Config config = default_config();
-  config.surge.measurement = surge;
+  const Config config = with_surge_measurement(default_config(), surge);
   const std::vector<GridStep> replay = read_grid(path, config);
   IncrementBuilderSettings settings;
   settings.step_s = config.step_s;

@@ -239,7 +239,9 @@ TEST(Replay, WritesEstimatesSummaryAndTrack) {
   EXPECT_EQ(summary, result.summary);
   EXPECT_EQ(summary["config"], to_json(default_config()));
   EXPECT_EQ(summary["models"], models_json(default_config()));
-  EXPECT_EQ(summary["surge_measurement"], "gps_difference");
+  // "auto" (the default) takes the synthetic log's speed over ground, and says so.
+  EXPECT_EQ(summary["config"]["surge"]["measurement"], "auto");
+  EXPECT_EQ(summary["surge_measurement"], "sog");
   ASSERT_EQ(summary["estimates_columns"].size(), header.size());
   for (std::size_t i = 0; i < header.size(); ++i) {
     EXPECT_EQ(summary["estimates_columns"][i]["name"], header[i]);

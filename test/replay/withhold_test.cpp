@@ -63,7 +63,8 @@ TEST(WithheldEvaluation, ScoresTheHiddenBlocks) {
 // When the surge input drives the navigation filter, the increment filters lose the hidden
 // fixes too (the input would carry their motion into it): the same fixes are scored, the surge
 // input estimates change and the heading's, estimated from the compass alone, do not. With SOG
-// as the surge measurement the fixes drive nothing but the navigation filter and nothing changes.
+// as the surge measurement the fixes drive nothing but the navigation filter and nothing changes;
+// so too under "auto" (the default), which takes SOG on this log.
 TEST(WithheldEvaluation, ADrivenSurgeInputLosesTheHiddenFixesToo) {
   WithholdOptions options;
   const test::ScratchDir scratch;
@@ -75,8 +76,9 @@ TEST(WithheldEvaluation, ADrivenSurgeInputLosesTheHiddenFixesToo) {
   log.truth = false;
   options.log_path = write_synthetic_log_file(scratch.file("withhold.csv"), log);
   options.warnings = false;
-  const nlohmann::json kinematic = run_withheld_evaluation(default_config(), options).json;
-  Config driven = default_config();
+  const Config gps = with_surge_measurement(default_config(), SurgeMeasurement::kGpsDifference);
+  const nlohmann::json kinematic = run_withheld_evaluation(gps, options).json;
+  Config driven = gps;
   driven.navigation.input_source.surge = InputSource::kAie;
   const nlohmann::json hidden = run_withheld_evaluation(driven, options).json;
   EXPECT_EQ(hidden.at("withheld").at("fixes"), kinematic.at("withheld").at("fixes"));
@@ -90,13 +92,18 @@ TEST(WithheldEvaluation, ADrivenSurgeInputLosesTheHiddenFixesToo) {
     EXPECT_EQ(c.at("heading_vs_rudder").at(filter), k.at("heading_vs_rudder").at(filter));
   }
 
-  Config sog = default_config();
-  sog.surge.measurement = SurgeMeasurement::kSog;
+  Config sog = with_surge_measurement(default_config(), SurgeMeasurement::kSog);
   const nlohmann::json sog_kinematic = run_withheld_evaluation(sog, options).json;
   sog.navigation.input_source.surge = InputSource::kAie;
   const nlohmann::json sog_driven = run_withheld_evaluation(sog, options).json;
   EXPECT_FALSE(sog_driven.at("withheld").at("hidden_from_increment_filters").get<bool>());
   EXPECT_EQ(sog_driven.at("command_correlation"), sog_kinematic.at("command_correlation"));
+  Config automatic = default_config();
+  automatic.navigation.input_source.surge = InputSource::kAie;
+  const nlohmann::json auto_driven = run_withheld_evaluation(automatic, options).json;
+  EXPECT_FALSE(auto_driven.at("withheld").at("hidden_from_increment_filters").get<bool>());
+  EXPECT_EQ(auto_driven.at("command_correlation"), sog_kinematic.at("command_correlation"));
+  EXPECT_EQ(auto_driven.at("withheld"), sog_driven.at("withheld"));
 }
 
 TEST(WithheldEvaluation, RefusesAPatternThatHidesNothingOrEverything) {

@@ -99,6 +99,31 @@ TEST(Tuner, AnEmptySogColumnIsNoSog) {
   EXPECT_EQ(tune(log, base, options).config.surge.measurement, SurgeMeasurement::kGpsDifference);
 }
 
+// Under "auto" (the default) tune starts from the measurement the log chose as it was read
+// (LogSummary::surge_measurement, the reader's), with --keep-measurement too: the tuned noise is
+// that of one measurement, so the settings it writes name it.
+TEST(Tuner, AutoStartsFromTheLogsChoice) {
+  const Config base = default_config();
+  ASSERT_TRUE(base.surge.measurement_from_log);
+  const test::SyntheticChannel data = test::synthetic_channel(base.surge.make_model(base.step_s),
+                                                              base.surge.noise, 2e-3, 1.0, 400, 3);
+  TuneLog log = surge_only_log(data.y);
+  for (GridStep& g : log.steps) g.dS_sog_m = g.dS_meas_m;
+  log.summary.surge_measurement = SurgeMeasurement::kSog;
+  TuneOptions options;
+  options.channels = {Channel::kSurge};
+  options.tune_aie = false;
+  options.navigation = false;
+  options.max_evaluations = 20;
+  options.prefer_sog = false;  // --keep-measurement
+  const TuneResult kept = tune(log, base, options);
+  EXPECT_EQ(kept.config.surge.measurement, SurgeMeasurement::kSog);
+  EXPECT_FALSE(kept.config.surge.measurement_from_log);
+  EXPECT_EQ(tuned_document(kept, base, "synthetic").at("surge").at("measurement"), "sog");
+  log.summary.surge_measurement = SurgeMeasurement::kGpsDifference;
+  EXPECT_EQ(tune(log, base, options).config.surge.measurement, SurgeMeasurement::kGpsDifference);
+}
+
 // Increments that never vary (a boat that never moves) are refused with the reason, not tuned
 // into a noise of 1e-298 (issue 28).
 TEST(Tuner, IncrementsWithoutMotionAreRefused) {

@@ -1,0 +1,155 @@
+// surge.measurement "auto" (the default): the log chooses at its first grid step with a surge
+// increment, "sog" where that step has one from the speed over ground, else "gps_difference"
+// (log/grid_step.hpp, SurgeMeasurementChoice). The replay it gives must be, byte for byte, the
+// replay of the measurement it chose, named in summary.json: the filters that wait for the
+// choice have seen only steps without an increment by then.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "config/config.hpp"
+#include "log/grid_step.hpp"
+#include "log/log_reader.hpp"
+#include "log_testing.hpp"
+#include "replay/replay.hpp"
+#include "synthetic_log.hpp"
+
+namespace jaia_aie::test {
+namespace {
+
+constexpr double kNoIncrement = std::numeric_limits<double>::quiet_NaN();
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+struct Replayed {
+  std::string estimates;
+  nlohmann::json summary;
+};
+
+Replayed replay(const Config& config, const std::string& log, const ScratchDir& dir,
+                const std::string& name) {
+  ReplayOptions options;
+  options.log_path = log;
+  options.output_dir = dir.file(name);
+  options.warnings = false;
+  options.trace = true;
+  const ReplayResult result = run_replay(config, options);
+  return {file_text(dir.file(name + "/estimates.csv")), result.summary};
+}
+
+/// The synthetic log with every sog_mps cell left empty (the column kept, as in a converted log).
+std::string without_sog_values(const std::string& path, const std::string& out_path) {
+  std::ifstream in(path);
+  std::ofstream out(out_path);
+  std::string line;
+  int sog_column = -1;
+  for (bool header = true; std::getline(in, line); header = false) {
+    std::stringstream cells(line);
+    std::string cell, joined;
+    for (int c = 0; std::getline(cells, cell, ','); ++c) {
+      if (header && cell == "sog_mps") sog_column = c;
+      joined += (c == 0 ? "" : ",") + (!header && c == sog_column ? std::string() : cell);
+    }
+    out << joined << '\n';
+  }
+  EXPECT_GE(sog_column, 0);
+  return out_path;
+}
+
+void expect_same_replay(const Replayed& automatic, const Replayed& chosen, const char* name) {
+  EXPECT_EQ(automatic.summary.at("surge_measurement"), name);
+  EXPECT_EQ(chosen.summary.at("surge_measurement"), name);
+  EXPECT_EQ(automatic.summary.at("config").at("surge").at("measurement"), "auto");
+  EXPECT_EQ(automatic.summary.at("steps_without_measurement"),
+            chosen.summary.at("steps_without_measurement"));
+  EXPECT_EQ(automatic.summary.at("status_counts"), chosen.summary.at("status_counts"));
+  EXPECT_EQ(automatic.summary.at("innovation_rms"), chosen.summary.at("innovation_rms"));
+  EXPECT_TRUE(automatic.estimates == chosen.estimates) << "estimates.csv differ";
+}
+
+TEST(SurgeChoice, ALogWithSpeedOverGroundIsReplayedAsSog) {
+  const ScratchDir dir;
+  SyntheticLogOptions log;
+  log.rows = 600;
+  log.seed = 11;
+  const std::string path = write_synthetic_log_file(dir.file("sog.csv"), log);
+  const Replayed automatic = replay(default_config(), path, dir, "auto");
+  const Replayed sog =
+      replay(with_surge_measurement(default_config(), SurgeMeasurement::kSog), path, dir, "sog");
+  expect_same_replay(automatic, sog, "sog");
+  // The choice matters: the GPS differences give other surge estimates.
+  const Replayed gps = replay(
+      with_surge_measurement(default_config(), SurgeMeasurement::kGpsDifference), path, dir, "gps");
+  EXPECT_FALSE(gps.estimates == sog.estimates);
+}
+
+// The reader chooses as the filters do: its dS_meas_m (what `identify log` fits) and the summary.
+TEST(SurgeChoice, TheReadersMeasurementIsTheChoice) {
+  const ScratchDir dir;
+  SyntheticLogOptions log;
+  log.rows = 300;
+  const std::string path = write_synthetic_log_file(dir.file("sog.csv"), log);
+  int increments = 0;
+  const LogSummary summary = read_log_grid(path, default_config(), [&](const GridStep& g) {
+    EXPECT_TRUE(std::isnan(g.dS_meas_m) ? std::isnan(g.dS_sog_m) : g.dS_meas_m == g.dS_sog_m);
+    increments += std::isfinite(g.dS_meas_m) && g.dS_meas_m != g.dS_gps_difference_m ? 1 : 0;
+  });
+  EXPECT_EQ(summary.surge_measurement, SurgeMeasurement::kSog);
+  EXPECT_GT(increments, 40);  // the speed's, not the fixes' distance
+}
+
+TEST(SurgeChoice, AnEmptyOrMissingSogColumnIsReplayedAsGpsDifference) {
+  const ScratchDir dir;
+  SyntheticLogOptions log;
+  log.rows = 600;
+  log.seed = 12;
+  const std::string path =
+      without_sog_values(write_synthetic_log_file(dir.file("sog.csv"), log), dir.file("empty.csv"));
+  const Config gps = with_surge_measurement(default_config(), SurgeMeasurement::kGpsDifference);
+  expect_same_replay(replay(default_config(), path, dir, "auto"), replay(gps, path, dir, "gps"),
+                     "gps_difference");
+  log.sog = false;
+  const std::string no_column = write_synthetic_log_file(dir.file("no_sog.csv"), log);
+  expect_same_replay(replay(default_config(), no_column, dir, "auto2"),
+                     replay(gps, no_column, dir, "gps2"), "gps_difference");
+}
+
+GridStep step_with(double gps_difference_m, double sog_m) {
+  GridStep g;
+  g.dS_gps_difference_m = g.dS_gps_along_heading_m = gps_difference_m;
+  g.dS_sog_m = sog_m;
+  return g;
+}
+
+TEST(SurgeChoice, TheFirstStepWithAnIncrementDecides) {
+  SurgeMeasurementChoice gps_first;
+  EXPECT_FALSE(
+      gps_first.see(step_with(kNoIncrement, kNoIncrement)));  // step 0: no increment of any kind
+  EXPECT_EQ(gps_first.measurement(), SurgeSource::kGpsDifference);
+  EXPECT_TRUE(gps_first.see(step_with(1.0, kNoIncrement)));
+  EXPECT_TRUE(gps_first.see(step_with(1.0, 1.0)));  // SOG appearing later changes nothing
+  EXPECT_EQ(gps_first.measurement(), SurgeSource::kGpsDifference);
+
+  SurgeMeasurementChoice sog_first;
+  EXPECT_FALSE(sog_first.see(step_with(kNoIncrement, kNoIncrement)));
+  EXPECT_TRUE(sog_first.see(step_with(kNoIncrement, 0.5)));  // a fix missing, the speed there
+  EXPECT_TRUE(sog_first.see(step_with(1.0, kNoIncrement)));
+  EXPECT_EQ(sog_first.measurement(), SurgeSource::kSog);
+
+  SurgeMeasurementChoice both;
+  EXPECT_TRUE(both.see(step_with(1.0, 0.5)));
+  EXPECT_EQ(both.measurement(), SurgeSource::kSog);
+}
+
+}  // namespace
+}  // namespace jaia_aie::test
