@@ -20,7 +20,11 @@ import tempfile
 MISSIONS = [("turns", 600), ("zigzag", 600), ("survey", 600), ("straight", 120)]
 METRICS = [("position_m", "position [m]"), ("heading_deg", "heading [deg]"),
            ("speed_mps", "speed [m/s]"), ("dS_m", "ΔS [m]"), ("dtheta_rad", "Δθ [rad]")]
-KINEMATIC = {"navigation": {"input_source": {"surge": "none", "heading": "none"}}}
+# The tables' surge measurement is the paper's, named (the default "auto" would take the simulated
+# logs' SOG).
+PAPER_SURGE = {"measurement": "gps_difference"}
+KINEMATIC = {"surge": PAPER_SURGE,
+             "navigation": {"input_source": {"surge": "none", "heading": "none"}}}
 
 
 def run(command):
@@ -66,7 +70,8 @@ def main():
         driven_config = args.config or os.path.join(tmp, "aie_driven.json")
         if not args.config:
             with open(driven_config, "w") as f:
-                json.dump({"navigation": {"input_source": {"surge": "aie", "heading": "aie"}}}, f)
+                json.dump({"surge": PAPER_SURGE,
+                           "navigation": {"input_source": {"surge": "aie", "heading": "aie"}}}, f)
         for mission, duration in MISSIONS:
             driven, generic = [], []
             for seed in args.seeds:

@@ -11,8 +11,7 @@ from conftest import DATA
 
 @pytest.fixture(scope="module")
 def replayed():
-    estimates, _ = jaia_aie.replay(DATA / "lake_turns.csv", warnings=False)
-    return estimates
+    return jaia_aie.replay(DATA / "lake_turns.csv", warnings=False)
 
 
 def bits(a):
@@ -22,14 +21,18 @@ def bits(a):
 @pytest.mark.parametrize("channel,measured,increment", [
     ("surge", "dS_meas_m", "dS_{}_m"), ("heading", "dtheta_meas_rad", "dtheta_{}_rad")])
 def test_filters_reproduce_the_replay_to_the_last_bit(replayed, channel, measured, increment):
+    replayed, summary = replayed
+    # The default "auto" took the log's speed over ground; a filter, which sees no log, is told.
+    assert summary["config"]["surge"]["measurement"] == "auto"
+    config = {"surge": {"measurement": summary["surge_measurement"]}}
     y = replayed[measured].to_numpy()
-    aie = jaia_aie.AdaptiveInputEstimator(None, channel).run(y)
+    aie = jaia_aie.AdaptiveInputEstimator(config, channel).run(y)
     assert (bits(aie["output"]) == bits(replayed[increment.format("aie")])).all()
     assert (bits(aie["input"]) == bits(replayed[f"u_{channel}_aie"])).all()
     assert (aie["status"] == replayed[f"status_{channel}_aie"].to_numpy()).all()
-    kf = jaia_aie.KalmanFilter(channel=channel).run(y)
+    kf = jaia_aie.KalmanFilter(config, channel).run(y)
     assert (bits(kf["output"]) == bits(replayed[increment.format("kf")])).all()
-    aug = jaia_aie.AugmentedKalmanFilter(channel=channel).run(y)
+    aug = jaia_aie.AugmentedKalmanFilter(config, channel).run(y)
     assert (bits(aug["output"]) == bits(replayed[increment.format("augkf")])).all()
     assert (bits(aug["input"]) == bits(replayed[f"u_{channel}_augkf"])).all()
 

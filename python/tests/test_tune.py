@@ -42,11 +42,11 @@ def test_tune_equals_the_command(default_tune):
 
 
 def test_tune_with_options_equals_the_command(cli, tmp_path):
-    base = {"step_s": 0.5, "surge": {"aie": {"ne": 2}}}
+    base = {"step_s": 0.5, "surge": {"aie": {"ne": 2}, "measurement": "gps_difference"}}
     path = tmp_path / "base.json"
     path.write_text(json.dumps(base))
     # Each option changes the result: --lead the scored predictions, --keep-measurement the surge
-    # measurement (else sog, which the log has).
+    # measurement the base names (else sog, which the log has).
     written, printed = cli_tune(cli, tmp_path, "--channels", "surge", "--lead", "3",
                                 "--keep-measurement", base=path)
     result = jaia_aie.tune(LAKE, base, ["surge"], keep_measurement=True, lead=3, warnings=False)
