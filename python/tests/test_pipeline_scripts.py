@@ -2,7 +2,8 @@
 and grid rule) rather than copies of them: scripts/navigation_floor.py (docs/evaluation.md, "The
 position floor, measured"), its oracle against the batch GLS solution (--self-test) and one short
 log end to end through the command; scripts/navigation_heading_ablation.py on one log;
-scripts/real_logs.py's heading part on ../shared/realdata when it is there; and the clear error
+scripts/real_logs.py's heading part and scripts/surge_measurements.py on ../shared/realdata when
+it is there (each skips without it); and the clear error
 of each without the package. The first two were ctests while the script used the standard
 library only; they run here, where the package is."""
 import re
@@ -16,6 +17,7 @@ from conftest import ROOT
 SCRIPT = ROOT / "scripts" / "navigation_floor.py"
 ABLATION = ROOT / "scripts" / "navigation_heading_ablation.py"
 REAL_LOGS = ROOT / "scripts" / "real_logs.py"
+SURGE_MEASUREMENTS = ROOT / "scripts" / "surge_measurements.py"
 REALDATA = ROOT.parent / "shared" / "realdata"
 
 
@@ -66,6 +68,24 @@ def test_real_logs_heading_part(cli_path, tmp_path):
     assert done.returncode == 0, done.stderr
     rows = [line for line in done.stdout.splitlines() if "_consumer.nmea |" in line]
     assert len(rows) == 1 and "not measured" not in rows[0], done.stdout
+
+
+def test_surge_measurements_on_one_run(cli_path, tmp_path):
+    done = run_script("--realdata", tmp_path / "absent", script=SURGE_MEASUREMENTS)
+    assert done.returncode == 0 and "skipped" in done.stdout, done.stderr
+    truths = sorted((REALDATA / "rtk-usv").glob("*_truth.csv"))
+    if not truths:
+        pytest.skip(f"{REALDATA}/rtk-usv is absent (the real logs are kept outside the repository)")
+    (tmp_path / "rtk-usv").mkdir()
+    stamp = truths[0].name.removesuffix("_truth.csv")
+    for name in (f"{stamp}_truth.csv", f"{stamp}_consumer.nmea", f"{stamp}.nmea"):
+        (tmp_path / "rtk-usv" / name).symlink_to(REALDATA / "rtk-usv" / name)
+    done = run_script("--jaia-aie", cli_path, "--realdata", tmp_path, script=SURGE_MEASUREMENTS)
+    assert done.returncode == 0, done.stderr
+    rows = [line.split(" | ") for line in done.stdout.splitlines() if ".nmea |" in line]
+    assert len(rows) == 2, done.stdout  # the consumer copy and the log as logged
+    for row in rows:  # the truth's RMS and six filter RMS, each a number
+        assert all(float(cell.strip(" |")) >= 0.0 for cell in row[1:]), row
 
 
 def test_real_logs_takes_under_way_from_the_truths_own_speed():
