@@ -214,19 +214,21 @@ json describe(const std::string& path, const Config& config) {
       const LogSummary s = read_log_grid(
           path, config, [&steps](const GridStep&) { ++steps; }, options);
       if (!out.contains("format")) out["format"] = s.format;
-      out["replay"] = {{"format", s.format},
-                       {"rows", s.rows},
-                       {"fixes", s.fixes},
-                       {"fixes_rejected_gps_mode", s.fixes_rejected_gps_mode},
-                       {"headings", s.headings},
-                       {"grid_steps", s.grid_steps},
-                       {"step_s", s.step_s},
-                       {"gaps", s.gaps},
-                       {"grid_steps_skipped", s.grid_steps_skipped},
-                       {"surge_measurement", surge_measurement_name(s.surge_measurement)},
-                       {"columns_used", s.columns_used},
-                       {"columns_ignored", s.columns_ignored},
-                       {"warnings", s.warnings}};
+      out["replay"] = {
+          {"format", s.format},
+          {"rows", s.rows},
+          {"fixes", s.fixes},
+          {"fixes_rejected_gps_mode", s.fixes_rejected_gps_mode},
+          {"headings", s.headings},
+          {"grid_steps", s.grid_steps},
+          {"step_s", s.step_s},
+          {"gaps", s.gaps},
+          {"grid_steps_skipped", s.grid_steps_skipped},
+          {"surge_measurement", surge_measurement_name(s.surge_measurement)},
+          {"surge_measurement_configured", configured_surge_measurement_name(config.surge)},
+          {"columns_used", s.columns_used},
+          {"columns_ignored", s.columns_ignored},
+          {"warnings", s.warnings}};
       if (!out.contains("streams")) {  // a CSV: a column used is a column present
         for (const auto& [canonical, origin] : s.columns_used) present.insert(canonical);
         out["csv"] = csv_columns(s, config, csv_stats);
@@ -377,6 +379,8 @@ void print_text(const json& d, std::ostream& out) {
         << " headings; " << r["grid_steps"] << " grid steps of " << r["step_s"] << " s, "
         << r["gaps"] << " gap(s) (" << r["grid_steps_skipped"]
         << " steps skipped); surge measurement " << r["surge_measurement"].get<std::string>()
+        << (r.value("surge_measurement_configured", "") == "auto" ? " (the log's, under \"auto\")"
+                                                                  : "")
         << '\n';
     for (const json& w : r["warnings"]) out << "  warning: " << w.get<std::string>() << '\n';
   } else if (d.contains("replay_error")) {

@@ -157,6 +157,9 @@ def test_nmea_sentences_by_talker(cli, tmp_path):
     assert got[("GN", "GGA")]["rate_hz"] == pytest.approx(2.0, rel=1e-12)
     assert got[("HE", "HDT")]["rate_hz"] == pytest.approx(299 / 29.5, rel=1e-12)
     assert d["replay"]["fixes"] == 60 and d["missing"] == ["throttle_pct", "rudder_pct"]
+    # RMC's speed over ground: the default "auto" takes it (the CSV below has none).
+    assert d["replay"]["surge_measurement_configured"] == "auto"
+    assert d["replay"]["surge_measurement"] == "sog"
 
 
 def test_csv_columns_found_and_mapped(cli, tmp_path):
@@ -181,6 +184,7 @@ def test_csv_columns_found_and_mapped(cli, tmp_path):
     assert columns["latitude"]["count"] == 40
     assert columns["latitude"]["rate_hz"] == pytest.approx(2.0, rel=1e-12)
     assert columns["hdg_rad"]["first"] == pytest.approx(0.5 * 180 / 3.141592653589793, rel=1e-12)
+    assert d["replay"]["surge_measurement"] == "gps_difference"
 
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
