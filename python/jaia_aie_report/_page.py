@@ -85,7 +85,10 @@ def _provenance(summary: Dict) -> List:
         rows.append(("configuration files", esc(", ".join(files)) + " (later files override "
                      "earlier ones; the full configuration used is below)"))
     navigation = summary.get("navigation", {})
-    rows.append(("surge measurement", esc(summary.get("surge_measurement", "—"))))
+    measurement = esc(summary.get("surge_measurement", "—"))
+    if (summary.get("config") or {}).get("surge", {}).get("measurement") == "auto":
+        measurement += esc(" (the log's, under the default \"auto\")")
+    rows.append(("surge measurement", measurement))
     for channel, source in (navigation.get("input_source") or {}).items():
         rows.append((f"navigation input ({channel})", esc(source)))
     noise = navigation.get("noise") or {}

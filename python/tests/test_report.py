@@ -93,6 +93,8 @@ def test_replay_report_is_one_offline_page(lake):
     for key in ("gps_sd_m", "heading_sd_deg", "sog_sd_mps", "crab_sd_deg"):
         assert f"navigation {key}" in page, key
     assert "truth" in page and "logged throttle_pct" in page  # read from the log
+    # The surge measurement the default "auto" took from this log, said to be its choice.
+    assert "sog (the log&#x27;s, under the default &quot;auto&quot;)" in page
 
 
 def test_chi_square_quantiles():
