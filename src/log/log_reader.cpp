@@ -287,6 +287,10 @@ void GridReader::finish() {
               "heading");
   }
   resampler_.finish();
+  if (measurements_) {
+    const std::string doubt = measurements_->choice_doubt();
+    if (!doubt.empty()) warn(summary_.file + ": " + doubt);
+  }
   summary_.gaps = resampler_.gaps();
   summary_.grid_steps_skipped = resampler_.skipped_steps();
   if (summary_.gaps > 0) {

@@ -1,5 +1,7 @@
 #include "log/measurements.hpp"
 
+#include <cmath>
+
 #include "jaia_aie/angles.hpp"
 
 namespace jaia_aie::log {
@@ -33,10 +35,33 @@ GridStep MeasurementBuilder::build(const ResampledStep& step, std::int64_t k, do
   out.dS_sog_m = increments.dS_sog_m;
   out.dS_gps_along_heading_m = increments.dS_gps_along_heading_m;
   out.dtheta_meas_rad = increments.dtheta_rad;
-  if (from_log_ && choice_.see(out)) surge_measurement_ = choice_.measurement();
+  if (from_log_) {
+    if (choice_.see(out)) surge_measurement_ = choice_.measurement();
+    sog_steps_ += std::isfinite(out.dS_sog_m) ? 1 : 0;
+    gps_steps_ += std::isfinite(out.dS_gps_difference_m) ? 1 : 0;
+  }
   out.dS_meas_m = select_surge_increment(surge_measurement_, out.dS_gps_difference_m,
                                          out.dS_gps_along_heading_m, out.dS_sog_m);
   return out;
+}
+
+std::string MeasurementBuilder::choice_doubt() const {
+  if (!from_log_ || !choice_.decided()) return {};
+  const bool sog = surge_measurement_ == SurgeMeasurement::kSog;
+  // tune's rule for SOG as data: on at least half as many steps as the GPS differences.
+  const bool sog_as_data = sog_steps_ > 0 && 2 * sog_steps_ >= gps_steps_;
+  if (sog == sog_as_data) return {};
+  const std::int64_t taken = sog ? sog_steps_ : gps_steps_, other = sog ? gps_steps_ : sog_steps_;
+  return std::string("surge.measurement \"auto\" took ") +
+         (sog ? "the speed over ground, which the log's first surge increment has, but only " +
+                    std::to_string(taken) + " grid steps have one against " +
+                    std::to_string(other) +
+                    " with a GPS difference: set surge.measurement \"gps_difference\""
+              : "the GPS difference, the log's first surge increment having no speed over "
+                "ground, but " +
+                    std::to_string(other) + " grid steps have one (" + std::to_string(taken) +
+                    " a GPS difference): set surge.measurement \"sog\"") +
+         " (docs/algorithm.md §2)";
 }
 
 }  // namespace jaia_aie::log

@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "config/config.hpp"
 #include "log/grid_step.hpp"
@@ -47,23 +49,29 @@ Replayed replay(const Config& config, const std::string& log, const ScratchDir& 
   return {file_text(dir.file(name + "/estimates.csv")), result.summary};
 }
 
-/// The synthetic log with every sog_mps cell left empty (the column kept, as in a converted log).
-std::string without_sog_values(const std::string& path, const std::string& out_path) {
+/// The synthetic log with the sog_mps cells of the rows `blank(row)` says (from 0) left empty,
+/// the column kept (as in a converted log: all of them).
+template <class Blank>
+std::string without_sog_values(const std::string& path, const std::string& out_path, Blank blank) {
   std::ifstream in(path);
   std::ofstream out(out_path);
   std::string line;
   int sog_column = -1;
-  for (bool header = true; std::getline(in, line); header = false) {
+  for (int row = -1; std::getline(in, line); ++row) {
     std::stringstream cells(line);
     std::string cell, joined;
     for (int c = 0; std::getline(cells, cell, ','); ++c) {
-      if (header && cell == "sog_mps") sog_column = c;
-      joined += (c == 0 ? "" : ",") + (!header && c == sog_column ? std::string() : cell);
+      if (row < 0 && cell == "sog_mps") sog_column = c;
+      joined += (c == 0 ? "" : ",") + (row >= 0 && c == sog_column && blank(row) ? "" : cell);
     }
     out << joined << '\n';
   }
   EXPECT_GE(sog_column, 0);
   return out_path;
+}
+
+std::string without_sog_values(const std::string& path, const std::string& out_path) {
+  return without_sog_values(path, out_path, [](int) { return true; });
 }
 
 void expect_same_replay(const Replayed& automatic, const Replayed& chosen, const char* name) {
@@ -122,6 +130,37 @@ TEST(SurgeChoice, AnEmptyOrMissingSogColumnIsReplayedAsGpsDifference) {
   const std::string no_column = write_synthetic_log_file(dir.file("no_sog.csv"), log);
   expect_same_replay(replay(default_config(), no_column, dir, "auto2"),
                      replay(gps, no_column, dir, "gps2"), "gps_difference");
+}
+
+// A choice made at the first increment that does not fit the rest of the log is warned about:
+// SOG only in the first 10 s, or only after them (by tune's rule: SOG is data where it has an
+// increment on at least half as many steps as the GPS difference).
+TEST(SurgeChoice, AChoiceTheRestOfTheLogContradictsIsWarnedAbout) {
+  const ScratchDir dir;
+  SyntheticLogOptions log;
+  log.rows = 600;
+  const std::string full = write_synthetic_log_file(dir.file("sog.csv"), log);
+  auto warnings_of = [&](const std::string& path) {
+    ReplayOptions options;
+    options.log_path = path;
+    options.output_dir = dir.file("out_" + std::filesystem::path(path).stem().string());
+    options.warnings = false;
+    const ReplayResult result = run_replay(default_config(), options);
+    std::string all;
+    for (const auto& w : result.summary.at("input").at("warnings")) all += w.get<std::string>();
+    return std::make_pair(result.summary.at("surge_measurement").get<std::string>(), all);
+  };
+  const auto early = warnings_of(
+      without_sog_values(full, dir.file("early.csv"), [](int row) { return row >= 100; }));
+  EXPECT_EQ(early.first, "sog");
+  EXPECT_NE(early.second.find("surge.measurement \"auto\" took the speed over ground"),
+            std::string::npos)
+      << early.second;
+  const auto late = warnings_of(
+      without_sog_values(full, dir.file("late.csv"), [](int row) { return row < 100; }));
+  EXPECT_EQ(late.first, "gps_difference");
+  EXPECT_NE(late.second.find("set surge.measurement \"sog\""), std::string::npos) << late.second;
+  EXPECT_EQ(warnings_of(full).second.find("surge.measurement"), std::string::npos);
 }
 
 GridStep step_with(double gps_difference_m, double sog_m) {
