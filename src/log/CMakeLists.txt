@@ -4,7 +4,7 @@
 add_library(jaia_aie_log STATIC columns.cpp log_reader.cpp grid_reader_rows.cpp measurements.cpp
                                 progress.cpp resampler.cpp held_copies.cpp plausibility.cpp hdf5_source.cpp log_format.cpp
                                 ulog_messages.cpp ulog_source.cpp dataflash_decoder.cpp dataflash_source.cpp
-                                nmea_sentence.cpp nmea_source.cpp hdf5_writer.cpp hdf5_precheck.cpp log_info.cpp
+                                nmea_sentence.cpp nmea_source.cpp hdf5_writer.cpp hdf5_precheck.cpp log_info.cpp heading_offset.cpp
                                 ulog_roles.cpp)
 target_link_libraries(jaia_aie_log PUBLIC jaia_aie_config jaia_aie_common)
 target_include_directories(jaia_aie_log SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})

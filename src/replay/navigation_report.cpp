@@ -29,6 +29,17 @@ double fraction_inside(std::int64_t inside, std::int64_t checked) {
   return checked == 0 ? kNaN : static_cast<double>(inside) / static_cast<double>(checked);
 }
 
+/// summary.json's navigation.heading_offset: course minus heading under way (null: too few
+/// comparisons); `written` whether tune would write it (log/heading_offset.hpp).
+nlohmann::json heading_offset_json(const std::optional<HeadingOffsetEstimate>& offset) {
+  if (!offset) return nullptr;
+  return {{"course_minus_heading_deg", offset->offset_deg},
+          {"comparisons", offset->samples},
+          {"spread_deg", offset->spread_deg},
+          {"from", offset->from_cog ? "cog" : "fixes"},
+          {"written_by_tune", writable_heading_offset(*offset)}};
+}
+
 }  // namespace
 
 nlohmann::json NavigationTrack::summary_json() const {
@@ -88,7 +99,8 @@ nlohmann::json NavigationTrack::summary_json() const {
             {"times_s", divergence_times_},
             {"max_yaw_rate_deg_s", filter_.settings().max_yaw_rate * kDegreesPerRadian}}},
           {"forward_records", smoother_.records()},
-          {"smoother_status", smoother}};
+          {"smoother_status", smoother},
+          {"heading_offset", heading_offset_json(heading_offset_.estimate())}};
 }
 
 std::vector<std::string> NavigationTrack::warnings() const {
@@ -135,6 +147,19 @@ std::vector<std::string> NavigationTrack::warnings() const {
                   "outside [%.3g, %.3g]: its noise (or the model) does not fit this log",
                   kNavigationSensorNames[i], mean, kMeanNisLow, kMeanNisHigh);
     out.emplace_back(std::string(line) + (i == kSensorVelocity ? velocity_frame() : ""));
+  }
+  // A constant offset of the course from the heading under way, as tune would write it: a
+  // compass or antenna baseline off the keel, which the crab's few degrees do not cover.
+  if (const std::optional<HeadingOffsetEstimate> offset = heading_offset_.estimate();
+      offset && writable_heading_offset(*offset)) {
+    std::snprintf(line, sizeof line,
+                  "heading: under way the course over ground is %.1f deg from the heading (median "
+                  "of %lld comparisons, spread %.1f deg): a compass or antenna baseline off the "
+                  "keel? Add %.1f to navigation.heading_offset_deg (jaia-aie tune estimates and "
+                  "writes it)",
+                  offset->offset_deg, static_cast<long long>(offset->samples), offset->spread_deg,
+                  offset->offset_deg);
+    out.emplace_back(line);
   }
   return out;
 }

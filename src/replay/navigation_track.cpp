@@ -57,6 +57,7 @@ NavigationTrack::NavigationTrack(const ResolvedSettings& settings, bool geodetic
       chunk_(chunk) {}
 
 void NavigationTrack::add_sample(const LogSample& sample) {
+  heading_offset_.add(sample);
   if (navigation_needs(filter_.settings(), sample)) samples_.push_back(sample);
 }
 

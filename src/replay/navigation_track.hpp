@@ -18,6 +18,7 @@
 #include "config/config.hpp"
 #include "jaia_aie/navigation_filter.hpp"
 #include "log/grid_step.hpp"
+#include "log/heading_offset.hpp"
 #include "log/log_sample.hpp"
 #include "replay/evaluation.hpp"
 #include "replay/grid_smoother.hpp"
@@ -120,8 +121,10 @@ class NavigationTrack {
   const NavigationEvaluation& evaluation() const { return evaluation_; }
   /// summary.json's "navigation": input sources, per-sensor counts, innovation RMS, mean NIS.
   nlohmann::json summary_json() const;
-  /// For stderr: each divergence's recovery, and each sensor whose mean NIS per degree of
-  /// freedom is outside the 0.1–99.9 % quantiles of χ²(10)/10 (docs/navigation.md, "Divergence").
+  /// For stderr: each divergence's recovery, each sensor whose mean NIS per degree of freedom is
+  /// outside the 0.1–99.9 % quantiles of χ²(10)/10 (docs/navigation.md, "Divergence"), and a
+  /// heading off the course under way by a constant offset as tune would write it (a compass off
+  /// the keel: log/heading_offset.hpp).
   std::vector<std::string> warnings() const;
 
  private:
@@ -188,6 +191,8 @@ class NavigationTrack {
   bool started_ = false;
   NavigationEvaluation evaluation_;
   std::size_t chunk_;
+  /// Course against heading under way, from every sample: the offset the headings still carry.
+  HeadingOffsetComparisons heading_offset_;
 };
 
 }  // namespace jaia_aie

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "config/config.hpp"
-#include "tune/heading_offset.hpp"
+#include "log/heading_offset.hpp"
 #include "tune/nav_tuner.hpp"
 #include "tune/tune_log.hpp"
 

@@ -5,6 +5,7 @@ jaia_aie_add_gtest(jaia_aie_replay_tests
           navigation_samples_test.cpp writer_test.cpp yaw_command_test.cpp speed_command_test.cpp
           channel_aie_test.cpp navigation_simulator_test.cpp fix_variance_test.cpp withhold_test.cpp
           forward_pass_test.cpp surge_sign_test.cpp surge_choice_test.cpp
+          heading_offset_warning_test.cpp
   LIBS jaia_aie_replay jaia_aie_synthetic_log jaia_aie_sim
   LABELS replay)
 target_compile_definitions(jaia_aie_replay_tests PRIVATE

@@ -4,7 +4,9 @@
 
 #include <cstdint>
 #include <exception>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "config/config.hpp"
@@ -13,6 +15,29 @@
 #include "synthetic_log.hpp"
 
 namespace jaia_aie::test {
+
+/// Copies the CSV log at `path` to `out_path` with each cell of the column named `column`
+/// replaced by `rewrite(row, cell)` (data rows counted from 0; the header kept); returns
+/// `out_path`. A test's way to blank or turn one sensor of a synthetic log.
+template <class Rewrite>
+std::string rewrite_csv_column(const std::string& path, const std::string& out_path,
+                               const std::string& column, Rewrite rewrite) {
+  std::ifstream in(path);
+  std::ofstream out(out_path);
+  std::string line;
+  int index = -1;
+  for (int row = -1; std::getline(in, line); ++row) {
+    std::stringstream cells(line);
+    std::string cell, joined;
+    for (int c = 0; std::getline(cells, cell, ','); ++c) {
+      if (row < 0 && cell == column) index = c;
+      joined += (c == 0 ? "" : ",") + (row >= 0 && c == index ? rewrite(row, cell) : cell);
+    }
+    out << joined << '\n';
+  }
+  EXPECT_GE(index, 0) << path << " has no column " << column;
+  return out_path;
+}
 
 /// Replay options for a synthetic log of `rows` rows written to dir/sim.csv, outputs in dir/out,
 /// no warnings on stderr.

@@ -19,6 +19,7 @@
 #include "log/log_reader.hpp"
 #include "log_testing.hpp"
 #include "replay/replay.hpp"
+#include "replay_testing.hpp"
 #include "synthetic_log.hpp"
 
 namespace jaia_aie::test {
@@ -53,21 +54,9 @@ Replayed replay(const Config& config, const std::string& log, const ScratchDir& 
 /// the column kept (as in a converted log: all of them).
 template <class Blank>
 std::string without_sog_values(const std::string& path, const std::string& out_path, Blank blank) {
-  std::ifstream in(path);
-  std::ofstream out(out_path);
-  std::string line;
-  int sog_column = -1;
-  for (int row = -1; std::getline(in, line); ++row) {
-    std::stringstream cells(line);
-    std::string cell, joined;
-    for (int c = 0; std::getline(cells, cell, ','); ++c) {
-      if (row < 0 && cell == "sog_mps") sog_column = c;
-      joined += (c == 0 ? "" : ",") + (row >= 0 && c == sog_column && blank(row) ? "" : cell);
-    }
-    out << joined << '\n';
-  }
-  EXPECT_GE(sog_column, 0);
-  return out_path;
+  return rewrite_csv_column(path, out_path, "sog_mps", [&](int row, const std::string& cell) {
+    return blank(row) ? std::string() : cell;
+  });
 }
 
 std::string without_sog_values(const std::string& path, const std::string& out_path) {

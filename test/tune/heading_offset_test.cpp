@@ -1,9 +1,11 @@
-// The heading offset (tune/heading_offset.hpp, navigation.heading_offset_deg): recovered from
+// The heading offset (log/heading_offset.hpp, navigation.heading_offset_deg): recovered from
 // COG and from the fixes' course where the truth is known, robust to runs astern, absent for a
 // drifting boat; and the configured offset reaches every heading the reader gives.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <random>
 #include <string>
@@ -12,9 +14,9 @@
 #include "common/geodesy.hpp"
 #include "common/random.hpp"
 #include "jaia_aie/angles.hpp"
+#include "log/heading_offset.hpp"
 #include "log/log_reader.hpp"
 #include "scratch_dir.hpp"
-#include "tune/heading_offset.hpp"
 
 namespace jaia_aie::tune {
 namespace {
@@ -44,6 +46,34 @@ std::vector<LogSample> samples(double offset_deg, double speed, double astern, b
     }
   }
   return out;
+}
+
+// Replay feeds every sample of a log of any length: past kMaximumKeptComparisons the comparisons
+// are thinned evenly, so memory stays bounded and the median stays the run's. 250,000 COG
+// comparisons (14 h under way at 5 Hz) of 30° plus noise uniform in ±10°: 62,500 are kept
+// (every fourth). The median of n such values has a standard error of 1 / (2 f √n) with the
+// density f = 1/20 per degree: 0.04° for the kept, 0.02° for all, so 0.15° is about 4σ of
+// their difference; the spread (the MAD, 5° for a uniform ±10°) alike.
+TEST(HeadingOffset, ADaysComparisonsAreThinnedEvenly) {
+  RandomStream noise(11, 2);
+  HeadingOffsetComparisons comparisons;
+  std::vector<double> all;
+  for (int i = 0; i < 250000; ++i) {
+    const double t = 0.2 * i, difference = 30.0 + 20.0 * (noise.uniform() - 0.5);
+    all.push_back(difference);
+    comparisons.add(HeadingSample{t, 0.0});
+    comparisons.add(SogSample{t, 1.5});
+    comparisons.add(CogSample{t, difference});
+  }
+  const auto estimate = comparisons.estimate();
+  ASSERT_TRUE(estimate.has_value());
+  EXPECT_LT(estimate->samples,
+            static_cast<std::int64_t>(HeadingOffsetComparisons::kMaximumKeptComparisons));
+  EXPECT_EQ(estimate->samples, 62500);
+  auto middle = all.begin() + static_cast<std::ptrdiff_t>(all.size() / 2);
+  std::nth_element(all.begin(), middle, all.end());
+  EXPECT_NEAR(estimate->offset_deg, *middle, 0.15);
+  EXPECT_NEAR(estimate->spread_deg, 5.0, 0.15);  // the MAD of a uniform ±10°
 }
 
 TEST(HeadingOffset, RecoveredFromCogAndFromFixes) {
