@@ -62,7 +62,7 @@ void HeadingOffsetComparisons::add(const LogSample& sample) {
                         },
                         [&](const FixSample& s) {
                           if (s.t_s - heading_t_ <= kStale)
-                            add_fix({s.t_s, s.latitude_deg, s.longitude_deg, heading_});
+                            add_fix(s.t_s, s.latitude_deg, s.longitude_deg);
                         },
                         [](const CommandSample&) {}},
              sample);
@@ -70,20 +70,22 @@ void HeadingOffsetComparisons::add(const LogSample& sample) {
 
 // The course of the fixes over 2 s (a fix's noise is small against 1.6 m or more), against the
 // circular mean of the headings at its ends: the newest fix against the oldest of the window
-// that is at least 2 s older, if that one is at most 4 s older.
-void HeadingOffsetComparisons::add_fix(const Fix& fix) {
+// that is at least 2 s older, if that one is at most 4 s older. Only while COG has not given
+// enough comparisons: estimate() takes COG's then, and these would cost a projection per fix.
+void HeadingOffsetComparisons::add_fix(double t, double lat, double lon) {
   constexpr double kBaseline = 2.0;
-  if (!plane_) plane_.emplace(fix.lat, fix.lon);
+  if (static_cast<std::int64_t>(from_cog_.values.size()) >= kMinimumOffsetSamples) return;
+  if (!plane_) plane_.emplace(lat, lon);
+  Fix fix{t, 0.0, 0.0, heading_};
+  plane_->forward(lat, lon, fix.north, fix.east);
   window_.push_back(fix);
-  while (window_.size() >= 2 && fix.t - window_[1].t >= kBaseline) window_.pop_front();
+  while (window_.size() >= 2 && t - window_[1].t >= kBaseline) window_.pop_front();
   const Fix& first = window_.front();
-  const double dt = fix.t - first.t;
+  const double dt = t - first.t;
   if (dt < kBaseline || dt > 2.0 * kBaseline) return;
-  double n0 = 0.0, e0 = 0.0, n1 = 0.0, e1 = 0.0;
-  plane_->forward(first.lat, first.lon, n0, e0);
-  plane_->forward(fix.lat, fix.lon, n1, e1);
-  if (std::hypot(n1 - n0, e1 - e0) < kUnderWaySpeedMps * dt) return;
-  const double course = std::atan2(e1 - e0, n1 - n0) / kRadiansPerDegree;
+  const double dn = fix.north - first.north, de = fix.east - first.east;
+  if (std::hypot(dn, de) < kUnderWaySpeedMps * dt) return;
+  const double course = std::atan2(de, dn) / kRadiansPerDegree;
   const double mean_heading =
       first.heading + 0.5 * angle_difference_deg(fix.heading, first.heading);
   from_fixes_.add(angle_difference_deg(course, mean_heading));

@@ -58,9 +58,9 @@ class HeadingOffsetComparisons {
     void add(double value);
   };
   struct Fix {
-    double t, lat, lon, heading;
+    double t, north, east, heading;  ///< in the plane at the first fix with a heading
   };
-  void add_fix(const Fix& fix);
+  void add_fix(double t, double lat, double lon);
 
   // The newest heading and SOG; a comparison needs both within 0.5 s.
   double heading_ = 0.0, heading_t_ = -1e300, sog_ = 0.0, sog_t_ = -1e300;
