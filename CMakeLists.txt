@@ -15,6 +15,16 @@ option(JAIA_AIE_BUILD_PYTHON "Build the Python extension module (pyproject.toml 
 option(JAIA_AIE_UNITY_BUILD "Compile the libraries, the test executables and the command as unity builds (faster builds)" ON)
 option(JAIA_AIE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(JAIA_AIE_FUZZ "Build the libFuzzer targets (clang; test/fuzz, scripts/fuzz.sh)" OFF)
+# "optimised": only the tests whose subject is the optimised build itself (real-time, firmware,
+# installed headers, package, explicit instantiations), the golden replay, the tuner's tests
+# (shortened under the sanitizers) and the command's tests; for an optimised build beside a
+# sanitizer build that runs the other test executables, compiled at the same -O1 (scripts/test.sh;
+# docs/testing.md, "CI duration").
+set(JAIA_AIE_TEST_SET "all" CACHE STRING "Which tests to build: all, or optimised")
+set_property(CACHE JAIA_AIE_TEST_SET PROPERTY STRINGS all optimised)
+if(NOT JAIA_AIE_TEST_SET MATCHES "^(all|optimised)$")
+  message(FATAL_ERROR "JAIA_AIE_TEST_SET=${JAIA_AIE_TEST_SET}: expected all or optimised")
+endif()
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake" /usr/share/cmake/geographiclib)
 include(GNUInstallDirs)

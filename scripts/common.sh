@@ -45,10 +45,13 @@ JAIA_CLANG=(-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++)
 
 # The optimised build that the demo, the tests, the benchmarks and the Python package share:
 # -O2 without debug information (it makes the template-heavy tests compile markedly slower),
-# position-independent so that the Python extension module links its libraries.
+# position-independent so that the Python extension module links its libraries. Its tests are
+# those of the optimised code itself, the golden replay, the tuner's and the command's
+# (JAIA_AIE_TEST_SET=optimised): the sanitizer build compiles the others' test code at the same
+# -O1 and runs it with more checks (docs/testing.md, "CI duration").
 JAIA_RELEASE_DIR="$JAIA_ROOT/build/release"
 JAIA_RELEASE_ARGS=("${JAIA_CLANG[@]}" -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG"
-  -DJAIA_AIE_WERROR=ON -DCMAKE_POSITION_INDEPENDENT_CODE=ON)
+  -DJAIA_AIE_WERROR=ON -DCMAKE_POSITION_INDEPENDENT_CODE=ON -DJAIA_AIE_TEST_SET=optimised)
 
 # The sanitizer build, which also builds the fuzz targets: -O1 and line tables for the
 # sanitizers' stack traces, no benchmarks.

@@ -1,14 +1,22 @@
 include(GoogleTest)
 
-# jaia_aie_add_gtest(NAME [LONG] [AT_O0] [RELEASE_FLAGS] [SOURCES src...]
-#                    [UNITY_GROUPS group src,src,... ...] [LIBS lib...] [LABELS label...])
+# jaia_aie_add_gtest(NAME [LONG] [AT_O0] [RELEASE_FLAGS] [OPTIMISED_SET] [SOURCES src...]
+#                    [UNITY_GROUPS group src,src,... ...] [LIBS lib...] [LABELS label...]
+#                    [INCLUDE_DIRS dir...] [DEFINITIONS def...] [OPTIONS option...])
 # Test executables are unity builds: the sources of one executable share the same template
 # instantiations (filters, references, Eigen kernels), which one translation unit compiles once.
 # SOURCES make one translation unit (the replay tests' two batches of 8 took 56 s of compiler
 # CPU, one unit 38 s); UNITY_GROUPS names the groups explicitly (one translation unit per group)
 # where a single unit would be too large to compile in parallel.
+# OPTIMISED_SET: built under JAIA_AIE_TEST_SET=optimised too (CMakeLists.txt); the others are left
+# to the sanitizer build beside it, which compiles the same test code at the same -O1 and runs
+# it with AddressSanitizer, UBSan and assertions (docs/testing.md, "CI duration").
 function(jaia_aie_add_gtest name)
-  cmake_parse_arguments(ARG "LONG;AT_O0;RELEASE_FLAGS" "" "SOURCES;UNITY_GROUPS;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "LONG;AT_O0;RELEASE_FLAGS;OPTIMISED_SET" ""
+                        "SOURCES;UNITY_GROUPS;LIBS;LABELS;INCLUDE_DIRS;DEFINITIONS;OPTIONS" ${ARGN})
+  if(JAIA_AIE_TEST_SET STREQUAL "optimised" AND NOT ARG_OPTIMISED_SET)
+    return()
+  endif()
   set(sources ${ARG_SOURCES})
   set(groups ${ARG_UNITY_GROUPS})
   while(groups)
@@ -24,6 +32,9 @@ function(jaia_aie_add_gtest name)
     set_target_properties(${name} PROPERTIES UNITY_BUILD_MODE GROUP)
   endif()
   target_link_libraries(${name} PRIVATE jaia_aie::jaia_aie jaia_aie_test_support ${ARG_LIBS} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${ARG_INCLUDE_DIRS})
+  target_compile_definitions(${name} PRIVATE ${ARG_DEFINITIONS})
+  target_compile_options(${name} PRIVATE ${ARG_OPTIONS})
   jaia_aie_set_warnings(${name})
   if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     # GoogleTest's TYPED_TEST_SUITE(Suite, Types) leaves its variadic argument empty (not

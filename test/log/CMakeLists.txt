@@ -8,9 +8,8 @@ jaia_aie_add_gtest(jaia_aie_log_tests
           csv_foreign_test.cpp plausibility_shipped_test.cpp ulog_test.cpp nmea_test.cpp
           nmea_realdata_test.cpp travel_direction_test.cpp pole_antimeridian_test.cpp
   LIBS jaia_aie_log jaia_aie_sim GeographicLib::GeographicLib
-  LABELS log AT_O0)
-target_compile_definitions(jaia_aie_log_tests PRIVATE
-  JAIA_AIE_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+  LABELS log AT_O0
+  DEFINITIONS JAIA_AIE_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
 
 # The HDF5 reader on small written files and bad files; JDV sample-and-hold copies on a simulated
 # log with GPS drop-outs (docs/hdf5.md).

@@ -8,4 +8,4 @@ set_source_files_properties(malloc_counter.cpp PROPERTIES SKIP_UNITY_BUILD_INCLU
 # RELEASE_FLAGS: the zero-allocation proof and the soak are about the filters as an optimised
 # build compiles them, so this executable keeps the build's -O2 where the other tests take -O1.
 jaia_aie_add_gtest(jaia_aie_realtime_tests SOURCES ${realtime_sources} LABELS realtime LONG
-                   RELEASE_FLAGS)
+                   RELEASE_FLAGS OPTIMISED_SET)

@@ -1,15 +1,21 @@
 # Tests of the replay component: the pipeline, the estimates column table, the golden replay, and
 # `replay` / `evaluate` through the built CLI.
 jaia_aie_add_gtest(jaia_aie_replay_tests
-  SOURCES pipeline_test.cpp golden_test.cpp estimate_cells_test.cpp navigation_track_test.cpp
+  SOURCES pipeline_test.cpp estimate_cells_test.cpp navigation_track_test.cpp
           navigation_samples_test.cpp writer_test.cpp yaw_command_test.cpp speed_command_test.cpp
           channel_aie_test.cpp navigation_simulator_test.cpp fix_variance_test.cpp withhold_test.cpp
           forward_pass_test.cpp surge_sign_test.cpp surge_choice_test.cpp
           heading_offset_warning_test.cpp
   LIBS jaia_aie_replay jaia_aie_synthetic_log jaia_aie_sim
-  LABELS replay)
-target_compile_definitions(jaia_aie_replay_tests PRIVATE
-  JAIA_AIE_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+  LABELS replay
+  DEFINITIONS JAIA_AIE_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+# The golden replay, an executable of its own so that the optimised build checks the numbers of
+# the optimised libraries (OPTIMISED_SET) without compiling the other replay tests again.
+jaia_aie_add_gtest(jaia_aie_golden_tests OPTIMISED_SET
+  SOURCES golden_test.cpp
+  LIBS jaia_aie_replay jaia_aie_synthetic_log
+  LABELS replay
+  DEFINITIONS JAIA_AIE_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
 
 include(${PROJECT_SOURCE_DIR}/test/support/cli_test.cmake)
 set(replay_data ${CMAKE_CURRENT_SOURCE_DIR}/data)

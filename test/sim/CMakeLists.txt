@@ -3,9 +3,8 @@
 jaia_aie_add_gtest(sim_tests
   SOURCES scenario_test.cpp dynamics_test.cpp sensors_test.cpp error_models_test.cpp
           real_motion_test.cpp real_boat_replay_test.cpp
-  LIBS jaia_aie_sim jaia_aie_replay
+  LIBS jaia_aie_sim jaia_aie_replay GeographicLib::GeographicLib
   LABELS sim AT_O0)
-target_link_libraries(sim_tests PRIVATE GeographicLib::GeographicLib)
 
 # The built command: exit codes, no file left behind on failure, determinism, and that the
 # shipped samples in data/ are exactly what data/README.md says regenerates them.
