@@ -4,11 +4,11 @@
 # AddressSanitizer and UndefinedBehaviorSanitizer; the Python package against the optimised
 # build's libraries; the docs' examples (scripts/docs_examples.py) with that build and package;
 # then the libFuzzer targets (scripts/fuzz.sh), from the sanitizer build, for what is left of a
-# 14-minute budget (JAIA_TEST_BUDGET_S=840).
+# 13-minute budget (JAIA_TEST_BUDGET_S=780).
 # docs/testing.md, "What scripts/test.sh runs".
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
-test_budget_s="${JAIA_TEST_BUDGET_S:-840}"
+test_budget_s="${JAIA_TEST_BUDGET_S:-780}"
 if ! [[ "$test_budget_s" =~ ^[0-9]+$ ]]; then
   echo "jaia-aie test: JAIA_TEST_BUDGET_S=$test_budget_s: expected a whole number of seconds" >&2
   exit 2
@@ -78,9 +78,9 @@ jaia_build "$JAIA_SANITIZE_DIR" # nothing left to do: says so
 jaia_stage "Tests (AddressSanitizer + UndefinedBehaviorSanitizer)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir "$JAIA_SANITIZE_DIR" --output-on-failure --parallel "$JAIA_JOBS" --timeout 1800
-# Fuzzing takes what is left of a budget of 14 minutes for the whole run (JAIA_TEST_BUDGET_S):
-# 30 s per target where the machine leaves the time, down to 5 s on a slow one: CI's 15 minutes
-# where the machine allows (docs/testing.md, "CI duration").
+# Fuzzing takes what is left of a budget of 13 minutes for the whole run (JAIA_TEST_BUDGET_S):
+# 30 s per target where the machine leaves the time, down to 5 s on a slow one: two minutes
+# inside CI's 15 for a CI machine slower than this one (docs/testing.md, "CI duration").
 jaia_stage "Fuzzing (scripts/fuzz.sh: the regression inputs, then up to 30 s per target)"
 JAIA_FUZZ_BUILD="$JAIA_SANITIZE_DIR" JAIA_FUZZ_WITHIN=$((test_budget_s - SECONDS)) \
   "$JAIA_ROOT/scripts/fuzz.sh" 30
