@@ -335,6 +335,7 @@ FitReport fit_experiment(const ExperimentData& data, const ExperimentOptions& ex
                                                    : "model units/s^2 per input unit";
   // The response was fitted in the measured units (γ = 1): b = b_fitted / γ.
   set_model_estimates(report, "b", 1.0 / options.gain, options, b_unit);
+  warn_if_gain_negative(report);
   // A step test runs at the cruise input the known-input filter should assume; a ramp's rudder
   // is a manoeuvre, and holding a course needs none.
   report.nominal_input = surge ? data.input : 0.0;

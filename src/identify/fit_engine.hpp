@@ -146,4 +146,10 @@ double validation_fit_percent(const FitDefinition& definition, const FitOptions&
 void set_model_estimates(FitReport& report, const std::string& b_name, double b_factor,
                          const FitOptions& options, const std::string& b_unit);
 
+/// Warns (report.warnings) when the fitted b is negative: the response runs against the input,
+/// which the documented sign of a command (a positive throttle drives forward, a positive
+/// rudder turns clockwise) or the given input level contradicts. Call after
+/// set_model_estimates, with report.mode and report.input_level set.
+void warn_if_gain_negative(FitReport& report);
+
 }  // namespace jaia_aie::identify

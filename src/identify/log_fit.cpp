@@ -330,6 +330,7 @@ FitReport fit_log(const LogData& data, const Config& config, const LogFitOptions
                       options.gain != 1.0               ? "model units/s^2 per % of command"
                       : data.channel == Channel::kSurge ? "m/s^2 per % of command"
                                                         : "rad/s^2 per % of command");
+  warn_if_gain_negative(report);
   report.nominal_input =
       data.channel == Channel::kSurge ? mean_command(data) + report.find("offset")->value : 0.0;
   const auto [lowest, highest] = std::minmax_element(data.commands.begin(), data.commands.end());

@@ -1,10 +1,52 @@
 // The model's a, b and gain (and m, d or I, c) from a solved fit, with their uncertainty.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "identify/fit_engine.hpp"
 
 namespace jaia_aie::identify {
+
+namespace {
+
+/// Three significant digits: a warning's figures are for reading, the report has them in full.
+std::string three_digits(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", value);
+  return text;
+}
+
+}  // namespace
+
+void warn_if_gain_negative(FitReport& report) {
+  if (!(report.b.value < 0.0)) return;
+  const bool surge = report.channel == Channel::kSurge;
+  std::string message = "b = " + three_digits(report.b.value) + " < 0";
+  if (report.b.ci95) {
+    message +=
+        " (95 % interval [" + three_digits(report.b.ci95->first) + ", " +
+        three_digits(report.b.ci95->second) + "]" +
+        (report.b.ci95->second >= 0.0 ? ", which contains 0: the sign is hardly determined" : "") +
+        ")";
+  }
+  if (report.mode == "log") {
+    message += surge ? ": in this log more throttle_pct goes with less surge. A forward command "
+                       "must be positive (docs/formats.md); if it is, the throttle does not "
+                       "drive the surge here (a spin on two thrusters, whose mean command is "
+                       "not the thrust, say)"
+                     : ": in this log a positive rudder_pct turns the heading down. A positive "
+                       "rudder must turn clockwise, the heading rising (docs/formats.md; "
+                       "commands.skid_steer.rudder_reversed flips a thruster pair's)";
+    message += ". With this model the input estimates take the command's opposite sign";
+  } else {
+    message += ": the response runs against the input level " +
+               three_digits(report.input_level.value_or(1.0)) +
+               ". Give the input's sign with --input (a turn to port, the heading falling, is a "
+               "negative rudder)";
+  }
+  report.warnings.push_back(message);
+}
 
 void set_model_estimates(FitReport& report, const std::string& b_name, double b_factor,
                          const FitOptions& options, const std::string& b_unit) {

@@ -112,6 +112,7 @@ json to_json(const FitReport& r) {
                          {"fit_percent", number_or_null(*r.validation_fit_percent)}};
   }
   out["notes"] = r.notes;
+  out["warnings"] = r.warnings;
   return out;
 }
 

@@ -80,6 +80,9 @@ struct FitReport {
   std::optional<double> validation_fit_percent;
   std::string validation_source;
   std::vector<std::string> notes;
+  /// What makes the model doubtful (a gain against the documented sign of the input); printed
+  /// on standard error by the command, the model is still written.
+  std::vector<std::string> warnings;
 
   std::vector<double> times;      ///< of the residuals (step/ramp: sample times; log: t_k)
   std::vector<double> measured;   ///< y

@@ -74,3 +74,12 @@ add_test(NAME identify_cli_replay_loop
   COMMAND sh -c "\"$0\" identify step \"$1/tank_step.csv\" -o \"$2\" >/dev/null && \"$0\" evaluate -q --json -c \"$2\" \"$1/lake_turns.csv\" | awk '/\"dS_m\"/ {inside = 1} inside && /\"kf\"/ {gsub(/[\",]/, \"\"); print $2; exit}' | awk '{ exit !($1 < 0.1) }'"
           $<TARGET_FILE:jaia-aie> ${PROJECT_SOURCE_DIR}/data ${IDENTIFY_OUT}/identify_loop_model.json)
 set_tests_properties(identify_cli_replay_loop PROPERTIES LABELS identify)
+
+# A gain against the input's sign (a clockwise turn fitted with a negative input level): the model is
+# written and a warning on standard error says why it is doubtful (exit 0).
+include(${PROJECT_SOURCE_DIR}/test/support/cli_test.cmake)
+jaia_aie_cli_test(identify_cli_warns_of_a_negative_gain identify
+  "-DCOMMAND=$<TARGET_FILE:jaia-aie>|identify|ramp|${IDENTIFY_DATA}/ramp_heading.csv|--input|-1|-o|${IDENTIFY_OUT}/negative_gain_model.json"
+  -DEXPECT_CODE=0 -DCLEAN=${IDENTIFY_OUT}/negative_gain_model.json
+  "-DEXPECT_STDERR=^jaia-aie: warning: b = -0\\.6[0-9]+ < 0 \\(95 % interval \\[[-0-9.]+, [-0-9.]+\\]\\): the response runs against the input level -1\\. Give the input's sign with --input"
+  -DEXPECT_FILES=${IDENTIFY_OUT}/negative_gain_model.json)

@@ -80,6 +80,7 @@ TEST(LogFit, RecoversSurgeDecayAndInputScale) {
   EXPECT_NEAR(report.find("k")->value, scale, 0.05 * scale);
   EXPECT_NEAR(report.find("offset")->value, offset, 1.0);
   EXPECT_GT(report.fit_percent, 80.0);
+  EXPECT_TRUE(report.warnings.empty());  // b > 0: the throttle drives the boat forward
   // The data determine γ b k: written with γ = 1, b = γ_config b_config k.
   EXPECT_DOUBLE_EQ(report.b.value,
                    config.surge.model.gain * config.surge.model.b * report.find("k")->value);
@@ -131,6 +132,37 @@ TEST(LogFit, RecoversHeadingDecayAndInputScaleWithIntervals) {
   const double fit =
       validate_log(report, load_log_data(other_path, config, Channel::kHeading), config, {}, {});
   EXPECT_GT(fit, report.fit_percent - 10.0);
+}
+
+// A gain against the documented sign of the command (a positive rudder turns clockwise, a
+// positive throttle drives forward) is fitted as it is, written, and warned of: on a real spin
+// the mean of two thrusters' commands ran against the motion (docs/identification.md).
+TEST(LogFit, ANegativeGainIsWarnedOf) {
+  const Config config = default_config();
+  const test::ScratchDir scratch;
+  for (const Channel channel : {Channel::kHeading, Channel::kSurge}) {
+    const bool surge = channel == Channel::kSurge;
+    const std::string log_path = scratch.file(surge ? "backwards_surge.csv" : "backwards.csv");
+    // The tests above, with the scale's sign turned: the boat turns (or backs) against its
+    // command.
+    write_log(log_path, config, channel, surge ? 0.8 : 1.8, surge ? -0.02 : -0.05,
+              surge ? -5.0 : 2.0, surge ? 0.02 : 0.002, surge ? 5 : 6, 1200);
+    const FitReport report = fit_log(load_log_data(log_path, config, channel), config, {}, {});
+    ASSERT_FALSE(report.rank_deficient);
+    EXPECT_LT(report.b.value, 0.0);
+    ASSERT_EQ(report.warnings.size(), 1u) << channel_name(channel);
+    const std::string& warning = report.warnings[0];
+    EXPECT_EQ(warning.rfind("b = -", 0), 0u) << warning;
+    EXPECT_NE(warning.find(surge ? "more throttle_pct goes with less surge"
+                                 : "a positive rudder_pct turns the heading down"),
+              std::string::npos)
+        << warning;
+    // A clear sign: its interval excludes 0, and the warning does not call it undetermined.
+    ASSERT_TRUE(report.b.ci95.has_value());
+    EXPECT_LT(report.b.ci95->second, 0.0);
+    EXPECT_EQ(warning.find("contains 0"), std::string::npos) << warning;
+    EXPECT_EQ(to_json(report)["warnings"][0].get<std::string>(), warning);
+  }
 }
 
 TEST(LogFit, RobustLossAndGivenSigma) {
