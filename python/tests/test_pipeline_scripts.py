@@ -2,8 +2,8 @@
 and grid rule) rather than copies of them: scripts/navigation_floor.py (docs/evaluation.md, "The
 position floor, measured"), its oracle against the batch GLS solution (--self-test) and one short
 log end to end through the command; scripts/navigation_heading_ablation.py on one log;
-scripts/real_logs.py's heading part and scripts/surge_measurements.py on ../shared/realdata when
-it is there (each skips without it); and the clear error
+scripts/real_logs.py's heading part, scripts/surge_measurements.py and scripts/blueboat_recipe.py
+on ../shared/realdata when it is there (each skips without it); and the clear error
 of each without the package. The first two were ctests while the script used the standard
 library only; they run here, where the package is."""
 import re
@@ -18,6 +18,7 @@ SCRIPT = ROOT / "scripts" / "navigation_floor.py"
 ABLATION = ROOT / "scripts" / "navigation_heading_ablation.py"
 REAL_LOGS = ROOT / "scripts" / "real_logs.py"
 SURGE_MEASUREMENTS = ROOT / "scripts" / "surge_measurements.py"
+BLUEBOAT_RECIPE = ROOT / "scripts" / "blueboat_recipe.py"
 REALDATA = ROOT.parent / "shared" / "realdata"
 
 
@@ -86,6 +87,27 @@ def test_surge_measurements_on_one_run(cli_path, tmp_path):
     assert len(rows) == 2, done.stdout  # the consumer copy and the log as logged
     for row in rows:  # the truth's RMS and six filter RMS, each a number
         assert all(float(cell.strip(" |")) >= 0.0 for cell in row[1:]), row
+
+
+def test_blueboat_recipe_on_two_runs(cli_path, tmp_path):
+    done = run_script("--realdata", tmp_path / "absent", script=BLUEBOAT_RECIPE)
+    assert done.returncode == 0 and "skipped" in done.stdout, done.stderr
+    runs = sorted((REALDATA / "blueboat").glob("blueboat_*.csv"))
+    if len(runs) < 2:
+        pytest.skip(f"{REALDATA}/blueboat is absent (the real logs are kept outside the repository)")
+    (tmp_path / "blueboat").mkdir()
+    for run in runs[:2]:  # the two shortest names: each run is tuned twice
+        (tmp_path / "blueboat" / run.name).symlink_to(run)
+    done = run_script("--jaia-aie", cli_path, "--realdata", tmp_path, script=BLUEBOAT_RECIPE)
+    assert done.returncode == 0, done.stderr
+    rows = [line.split(" | ") for line in done.stdout.splitlines() if ".csv |" in line]
+    assert len(rows) == 2, done.stdout
+    for row in rows:  # own models, then the other run's model: median / lowest / below 0
+        own_surge, other_surge, own_heading = (cell.strip(" |") for cell in row[1:4])
+        assert -1.0 <= float(own_surge) <= 1.0 and -1.0 <= float(own_heading) <= 1.0, row
+        median, lowest, below = other_surge.split(" / ")
+        assert median == lowest and below in ("0", "1"), row  # one other run
+    assert "Own models, over 2 runs" in done.stdout, done.stdout
 
 
 def test_real_logs_takes_under_way_from_the_truths_own_speed():
