@@ -314,7 +314,8 @@ def evaluate(log: Any, config: ConfigLike = None, *, compare_measurements: bool 
 def _identify(step: bool, data: Any, input: Optional[float], column: Optional[str],
               t0: Optional[float], fit_initial_rate: bool, initial_rate: float,
               sigma: Optional[float], loss: str, loss_scale: Optional[float], gain: float,
-              physical: bool, nominal_input: Optional[float]) -> Dict[str, Any]:
+              physical: bool, nominal_input: Optional[float],
+              warnings: bool) -> Dict[str, Any]:
     arguments = _core.FitArguments()
     arguments.input, arguments.t0, arguments.sigma = input, t0, sigma
     arguments.loss, arguments.loss_scale, arguments.gain = loss, loss_scale, gain
@@ -326,35 +327,44 @@ def _identify(step: bool, data: Any, input: Optional[float], column: Optional[st
     else:
         text = _core.identify(step, _DATAFRAME_SOURCE,
                               data.to_csv(index=False, lineterminator="\n"), arguments)
-    return json.loads(text)
+    report = json.loads(text)
+    if warnings:  # as the command: on standard error, and in the report either way
+        import sys
+
+        for warning in report["warnings"]:
+            print(f"jaia-aie: warning: {warning}", file=sys.stderr)
+    return report
 
 
 def identify_step(data: Any, *, input: Optional[float] = None, column: Optional[str] = None,
                   t0: Optional[float] = None, fit_initial_rate: bool = False,
                   initial_rate: float = 0.0, sigma: Optional[float] = None, loss: str = "none",
                   loss_scale: Optional[float] = None, gain: float = 1.0, physical: bool = False,
-                  nominal_input: Optional[float] = None) -> Dict[str, Any]:
+                  nominal_input: Optional[float] = None,
+                  warnings: bool = True) -> Dict[str, Any]:
     """``jaia-aie identify step --json``: the surge model from a step test.
 
     ``data``: a CSV path or a DataFrame with ``time_s`` and ``speed_mps`` (or ``distance_m``).
     The arguments are the command's flags, in its units. Returns the report as a dict, plus
-    ``"model_fragment"``: the configuration fragment ``-o`` writes."""
+    ``"model_fragment"``: the configuration fragment ``-o`` writes. ``warnings`` prints the
+    report's ``warnings`` (a negative b: docs/identification.md) to stderr, as the command does."""
     return _identify(True, data, input, column, t0, fit_initial_rate, initial_rate, sigma, loss,
-                     loss_scale, gain, physical, nominal_input)
+                     loss_scale, gain, physical, nominal_input, warnings)
 
 
 def identify_ramp(data: Any, *, input: Optional[float] = None, column: Optional[str] = None,
                   t0: Optional[float] = None, fit_initial_rate: bool = False,
                   initial_rate: float = 0.0, sigma: Optional[float] = None, loss: str = "none",
                   loss_scale: Optional[float] = None, gain: float = 1.0, physical: bool = False,
-                  nominal_input: Optional[float] = None) -> Dict[str, Any]:
+                  nominal_input: Optional[float] = None,
+                  warnings: bool = True) -> Dict[str, Any]:
     """``jaia-aie identify ramp --json``: the heading model from a fixed-rudder ramp test.
 
     ``data``: a CSV path or a DataFrame with ``time_s`` and ``heading_deg`` (or
     ``yaw_rate_dps``); ``sigma``, ``loss_scale`` and ``initial_rate`` in degrees, as the
     command's flags."""
     return _identify(False, data, input, column, t0, fit_initial_rate, initial_rate, sigma, loss,
-                     loss_scale, gain, physical, nominal_input)
+                     loss_scale, gain, physical, nominal_input, warnings)
 
 
 def simulate(scenario: Any = None, *, seed: Optional[int] = None, mission: Optional[str] = None,

@@ -102,6 +102,20 @@ def test_identify_step_and_ramp_equal_the_command(cli, tmp_path):
     assert ramp == expected
 
 
+def test_identify_warns_as_the_command(cli, capsys):
+    """A ramp fitted with the input's sign turned: b < 0, warned of on stderr as the command
+    warns, and in the report either way."""
+    ramp = jaia_aie.identify_ramp(DATA / "yaw_ramp.csv", input=-1)
+    done = cli("identify", "ramp", DATA / "yaw_ramp.csv", "--input", "-1", "--json")
+    assert len(ramp["warnings"]) == 1 and ramp["warnings"][0].startswith("b = -")
+    assert ramp["warnings"] == json.loads(done.stdout)["warnings"]
+    assert done.stderr.startswith("jaia-aie: warning: b = -")
+    assert capsys.readouterr().err == done.stderr
+    quiet = jaia_aie.identify_ramp(DATA / "yaw_ramp.csv", input=-1, warnings=False)
+    assert quiet["warnings"] == ramp["warnings"] and capsys.readouterr().err == ""
+    assert jaia_aie.identify_ramp(DATA / "yaw_ramp.csv")["warnings"] == []
+
+
 def step_model(cli, tmp_path, mode):
     out = tmp_path / f"{mode}.json"
     cli("identify", mode, DATA / "tank_step.csv", "-o", out)
