@@ -42,8 +42,9 @@ void warn_if_gain_negative(FitReport& report) {
   } else {
     message += ": the response runs against the input level " +
                three_digits(report.input_level.value_or(1.0)) +
-               ". Give the input's sign with --input (a turn to port, the heading falling, is a "
-               "negative rudder)";
+               ". Give the input's sign with --input" +
+               (surge ? " (astern is a negative throttle)"
+                      : " (a turn to port, the heading falling, is a negative rudder)");
   }
   report.warnings.push_back(message);
 }
