@@ -15,20 +15,15 @@ them says little of a run it has not seen. Prints Markdown, with the warnings id
 import argparse
 import json
 import statistics
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
+from real_logs import BLOCKS, failure, run  # this folder: the withheld blocks, the CLI runner
+
 ROOT = Path(__file__).resolve().parent.parent
-BLOCKS = ("5", "30")  # as scripts/real_logs.py: 5 s hidden in every 30 s
 CHANNELS = ("surge", "heading")
-CORRELATIONS = (("surge", "surge_vs_throttle"), ("heading", "heading_vs_rudder"))
-
-
-def run(exe, *args):
-    done = subprocess.run([str(exe), *map(str, args)], capture_output=True, text=True)
-    return done.returncode, done.stdout, done.stderr.strip().splitlines()
+CORRELATIONS = ("surge_vs_throttle", "heading_vs_rudder")
 
 
 def identify(exe, log, out):
@@ -42,7 +37,7 @@ def identify(exe, log, out):
             said += [f"{channel}: {line.removeprefix('jaia-aie: ')}" for line in err
                      if line.startswith("jaia-aie: warning:")]
         else:
-            why = err[-1].replace(str(model), model.name) if err else f"exit {code}"
+            why = failure(code, err).replace(str(model), model.name)
             said.append(f"{channel}: not identified ({why.removeprefix('jaia-aie: error: ')}); "
                         "the built-in model")
     return config, said
@@ -53,13 +48,13 @@ def correlations(exe, log, models, out, name):
     tuned = out / f"{log.stem}_{name}_tuned.json"
     code, _, err = run(exe, "tune", log, *models, "-o", tuned, "-q")
     if code != 0:
-        sys.exit(f"{log}: tune: {err[-1] if err else f'exit {code}'}")
+        sys.exit(f"{log}: tune: {failure(code, err)}")
     code, stdout, err = run(exe, "evaluate", log, "--withhold", "--withhold-blocks", *BLOCKS,
                             "--json", "-q", *models, "-c", tuned)
     if code != 0:
-        sys.exit(f"{log}: evaluate: {err[-1] if err else f'exit {code}'}")
+        sys.exit(f"{log}: evaluate: {failure(code, err)}")
     found = json.loads(stdout)["command_correlation"]
-    return tuple(found[key]["aie"] for _, key in CORRELATIONS)
+    return tuple(found[key]["aie"] for key in CORRELATIONS)
 
 
 def spread(values):
