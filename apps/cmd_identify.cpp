@@ -150,8 +150,7 @@ void emit(identify::FitReport report, const CommonFlags& flags) {
     if (write_model) std::cout << "  wrote " << flags.output << "\n";
   }
   require_stdout_written();
-  for (const std::string& warning : report.warnings)
-    std::cerr << "jaia-aie: warning: " << warning << '\n';
+  print_warnings(report.warnings);
   if (!refusal.empty()) throw InputError("not writing " + flags.output + ": " + refusal);
 }
 

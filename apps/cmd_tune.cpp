@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "common/atomic_file.hpp"
+#include "common/errors.hpp"
 #include "common/json_text.hpp"
 #include "common/number_format.hpp"
 #include "config/config.hpp"
@@ -95,9 +96,7 @@ int run_tune(const TuneFlags& flags) {
   // keeps the base files' settings (an identified model).
   const nlohmann::json tuned = tune::tuned_document(result, base, flags.log);
   write_file_atomically(flags.output, dump_json(tuned, 2) + "\n");
-  if (!flags.quiet)
-    for (const std::string& warning : result.warnings)
-      std::cerr << "jaia-aie: warning: " << warning << '\n';
+  if (!flags.quiet) print_warnings(result.warnings);
   report_coverage(result, flags.quiet);
   if (flags.json) {
     std::cout << dump_json(result.to_json(), 2) << '\n';

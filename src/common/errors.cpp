@@ -1,5 +1,7 @@
 #include "common/errors.hpp"
 
+#include <iostream>
+
 namespace jaia_aie {
 
 std::string located_message(const std::string& file, std::int64_t line, std::int64_t column,
@@ -14,6 +16,14 @@ std::string located_message(const std::string& file, std::int64_t line, std::int
 void throw_input_error(const std::string& file, std::int64_t line, std::int64_t column,
                        const std::string& what) {
   throw InputError(located_message(file, line, column, what));
+}
+
+void print_warning(const std::string& message) {
+  std::cerr << "jaia-aie: warning: " << message << '\n';
+}
+
+void print_warnings(const std::vector<std::string>& messages) {
+  for (const std::string& message : messages) print_warning(message);
 }
 
 }  // namespace jaia_aie

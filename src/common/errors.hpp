@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace jaia_aie {
 
@@ -21,5 +22,9 @@ std::string located_message(const std::string& file, std::int64_t line, std::int
 /// Throws InputError with located_message(...).
 [[noreturn]] void throw_input_error(const std::string& file, std::int64_t line, std::int64_t column,
                                     const std::string& what);
+
+/// "jaia-aie: warning: MESSAGE" on standard error: every command's warnings look alike.
+void print_warning(const std::string& message);
+void print_warnings(const std::vector<std::string>& messages);
 
 }  // namespace jaia_aie

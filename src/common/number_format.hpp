@@ -13,4 +13,8 @@ std::string shortest(double value);
 /// Appends `value` with exactly `decimals` digits after the point (correctly rounded).
 void append_fixed(std::string& out, double value, int decimals);
 
+/// Three significant digits ("%.3g"): a warning's figures are for reading, the reports have them
+/// in full.
+std::string three_digits(double value);
+
 }  // namespace jaia_aie

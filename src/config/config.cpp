@@ -4,7 +4,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <map>
 #include <sstream>
 
@@ -151,8 +150,7 @@ void collect_leaves(const json& node, const std::string& key, std::map<std::stri
 Config load_configs(const std::vector<std::string>& paths) {
   std::vector<std::string> overrides;
   Config config = load_configs(paths, overrides);
-  for (const std::string& message : overrides)
-    std::cerr << "jaia-aie: warning: " << message << '\n';
+  print_warnings(overrides);
   return config;
 }
 

@@ -1,23 +1,12 @@
 // The model's a, b and gain (and m, d or I, c) from a solved fit, with their uncertainty.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <string>
 
+#include "common/number_format.hpp"
 #include "identify/fit_engine.hpp"
 
 namespace jaia_aie::identify {
-
-namespace {
-
-/// Three significant digits: a warning's figures are for reading, the report has them in full.
-std::string three_digits(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.3g", value);
-  return text;
-}
-
-}  // namespace
 
 void warn_if_gain_negative(FitReport& report) {
   if (!(report.b.value < 0.0)) return;

@@ -4,7 +4,6 @@
 #include <array>
 #include <cstdint>
 #include <functional>
-#include <iostream>
 #include <limits>
 #include <map>
 #include <optional>
@@ -83,7 +82,7 @@ class GridReader {
   bool has(int field) const { return columns_.has(field); }
   void warn(const std::string& message) {
     summary_.warnings.push_back(message);
-    if (options_.warnings) std::cerr << "jaia-aie: warning: " << message << '\n';
+    if (options_.warnings) print_warning(message);
   }
   [[noreturn]] void fail(std::int64_t column, const std::string& what) const {
     throw_input_error(summary_.file, line_number_, column, what);
