@@ -110,7 +110,10 @@ def _evaluate_task(key: str, log: Any, config: Any, compare: bool, withhold: Any
             raise
         return {"error": _error_text(error)}, None
     result.pop("table")
-    return _flatten(result), None
+    row = _flatten(result)
+    for key in [key for key in row if key.split(".")[-1] == "warnings"]:
+        row[key] = len(row[key])  # a count per log, as the replay rows' "warnings"
+    return row, None
 
 
 def _tune_task(key: str, log: Any, config: Any, channels: Any, keep_measurement: bool,

@@ -58,6 +58,9 @@ def test_batch_evaluate_keyed_mapping_and_recorded_errors(client, tmp_path):
     single = jaia_aie.evaluate(DATA / "lake_turns.csv", withhold=(5, 30), warnings=False)
     assert (withheld.loc["lake", "withheld.position_rmse_m.nav"]
             == single["withheld"]["position_rmse_m"]["nav"])
+    # Each log's warnings as their count, as the replay rows' (lake_turns: none).
+    assert withheld.loc["lake", "warnings"] == len(single["warnings"]) == 0
+    assert table.loc["lake", "warnings"] == 0
 
 
 def test_batch_tune_equals_single_tunes_and_records_errors(client):

@@ -116,6 +116,25 @@ def test_identify_warns_as_the_command(cli, capsys):
     assert jaia_aie.identify_ramp(DATA / "yaw_ramp.csv")["warnings"] == []
 
 
+def test_evaluate_warns_as_the_command(cli, tmp_path, capfd):
+    """A GPS σ 13× the simulator's: the GPS's mean NIS far below χ²'s band, warned of by
+    evaluate (both modes) on stderr as the command warns, and in the JSON either way."""
+    wide = tmp_path / "wide.json"
+    wide.write_text('{"navigation": {"gps_sd_m": 20}}')
+    for withhold in (None, True):
+        result = jaia_aie.evaluate(DATA / "lake_turns.csv", wide, withhold=withhold)
+        args = ["--withhold"] if withhold else []
+        done = cli("evaluate", DATA / "lake_turns.csv", "-c", wide, "--json", *args)
+        assert any(w.startswith("navigation gps: mean NIS") for w in result["warnings"])
+        assert result["warnings"] == json.loads(done.stdout)["warnings"]
+        assert done.stderr.startswith("jaia-aie: warning: navigation gps: mean NIS")
+        assert capfd.readouterr().err == done.stderr
+        quiet = jaia_aie.evaluate(DATA / "lake_turns.csv", wide, withhold=withhold,
+                                  warnings=False)
+        assert quiet["warnings"] == result["warnings"] and capfd.readouterr().err == ""
+    assert jaia_aie.evaluate(DATA / "lake_turns.csv", warnings=False)["warnings"] == []
+
+
 def step_model(cli, tmp_path, mode):
     out = tmp_path / f"{mode}.json"
     cli("identify", mode, DATA / "tank_step.csv", "-o", out)

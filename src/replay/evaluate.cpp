@@ -47,6 +47,15 @@ EvaluateResult run_evaluate(const Config& config, const EvaluateOptions& options
     pass.navigation(i).evaluation().add_to(truth.back());
   }
   EvaluateResult result;
+  for (std::size_t i = 0; i < pass.lanes(); ++i) {
+    const std::vector<std::string> lane = pass.warnings(i);
+    truth[i]["warnings"] = lane;
+    const SurgeMeasurement measurement = pass.pipeline(i).truth().surge_measurement;
+    const std::string prefix =
+        options.compare_measurements ? std::string(surge_measurement_name(measurement)) + ": " : "";
+    for (const std::string& warning : lane) result.warnings.push_back(prefix + warning);
+  }
+  if (options.warnings) print_warnings(result.warnings);
   if (options.compare_measurements) {
     result.json = nlohmann::json::object();
     for (std::size_t i = 0; i < pass.lanes(); ++i) {

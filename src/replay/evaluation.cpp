@@ -1,5 +1,6 @@
 #include "replay/evaluation.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <utility>
@@ -49,6 +50,29 @@ void CorrelationAccumulator::add(double x, double y) {
 double CorrelationAccumulator::pearson() const {
   if (count_ < 2 || !(m2_x_ > 0.0) || !(m2_y_ > 0.0)) return kNaN;
   return co_moment_ / std::sqrt(m2_x_ * m2_y_);
+}
+
+void CommandCorrelation::add(double estimate, double command) {
+  if (!std::isfinite(estimate) || !std::isfinite(command)) {
+    previous_estimate_ = previous_command_ = kNaN;  // the lags pair adjacent steps only
+    return;
+  }
+  pairs_.add(estimate, command);
+  if (std::isfinite(previous_estimate_)) {
+    estimate_lag_.add(estimate, previous_estimate_);
+    command_lag_.add(command, previous_command_);
+  }
+  previous_estimate_ = estimate;
+  previous_command_ = command;
+}
+
+double CommandCorrelation::lower_quantile() const {
+  const double product = estimate_lag1() * command_lag1();
+  if (!std::isfinite(product)) return kNaN;
+  const double effective =
+      static_cast<double>(count()) * std::min(1.0, (1.0 - product) / (1.0 + product));
+  constexpr double kNormal999 = 3.090;  // the standard normal's 99.9 % quantile
+  return effective > 4.0 ? -std::tanh(kNormal999 / std::sqrt(effective - 3.0)) : kNaN;
 }
 
 nlohmann::json TruthEvaluation::to_json() const {

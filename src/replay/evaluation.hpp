@@ -8,6 +8,7 @@
 #include <string>
 
 #include "config/config.hpp"
+#include "jaia_aie/nan.hpp"
 
 namespace jaia_aie {
 
@@ -57,6 +58,29 @@ class CorrelationAccumulator {
  private:
   double mean_x_ = 0.0, mean_y_ = 0.0, m2_x_ = 0.0, m2_y_ = 0.0, co_moment_ = 0.0;
   std::int64_t count_ = 0, skipped_ = 0;
+};
+
+/// An input estimate against its command over the grid steps where both are finite (evaluate
+/// --withhold): their correlation, and how low two unrelated series as autocorrelated as these
+/// would go by chance (docs/evaluation.md, "Without truth").
+class CommandCorrelation {
+ public:
+  void add(double estimate, double command);
+  /// NaN with fewer than three pairs or a constant series.
+  double pearson() const { return pairs_.count() < 3 ? kNaN : pairs_.pearson(); }
+  std::int64_t count() const { return pairs_.count(); }
+  /// Each series' lag-1 autocorrelation φ, over its consecutive pairs.
+  double estimate_lag1() const { return estimate_lag_.pearson(); }
+  double command_lag1() const { return command_lag_.pearson(); }
+  /// The 0.1 % quantile of the correlation of two unrelated series with these φ:
+  /// −tanh(z₀.₉₉₉ / √(N_eff − 3)) (Fisher's z), with Bartlett's effective number of pairs for two
+  /// AR(1) series, N_eff = N (1 − φ_e φ_c) / (1 + φ_e φ_c), at most N. NaN where N_eff ≤ 4: too
+  /// few independent pairs to judge.
+  double lower_quantile() const;
+
+ private:
+  CorrelationAccumulator pairs_, estimate_lag_, command_lag_;
+  double previous_estimate_ = kNaN, previous_command_ = kNaN;  ///< NaN after a skipped step
 };
 
 /// Errors of the measurements and the three estimators against the log's ground truth.

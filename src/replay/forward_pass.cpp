@@ -106,4 +106,24 @@ const LogSummary& ForwardPass::run(const RecordedLog& log, ForwardPassObserver& 
   return log_;
 }
 
+std::vector<std::string> ForwardPass::warnings(std::size_t lane) const {
+  std::vector<std::string> out;
+  const ReplayPipeline& lane_pipeline = pipeline(lane);
+  for (int filter = kFirstFilter; filter < kEstimatorCount; ++filter) {
+    for (const Channel channel : {Channel::kSurge, Channel::kHeading}) {
+      for (std::size_t b = 0; b < kStatusBitNames.size(); ++b) {
+        if (kStatusBitNames[b].first == kNoMeasurement) continue;
+        const std::int64_t count = lane_pipeline.status_count(channel, filter, b);
+        if (count == 0) continue;
+        out.push_back(std::string(estimator_name(filter)) + " " + channel_name(channel) + ": " +
+                      kStatusBitNames[b].second + " on " + std::to_string(count) + " of " +
+                      std::to_string(lane_pipeline.steps()) + " steps");
+      }
+    }
+  }
+  if (options_.navigation)
+    for (std::string& warning : navigation(lane).warnings()) out.push_back(std::move(warning));
+  return out;
+}
+
 }  // namespace jaia_aie

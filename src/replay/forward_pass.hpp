@@ -91,6 +91,10 @@ class ForwardPass {
   NavigationTrack& navigation(std::size_t lane = 0) { return *navigation_.at(lane); }
   const NavigationTrack& navigation(std::size_t lane = 0) const { return *navigation_.at(lane); }
   const LogSummary& log() const { return log_; }
+  /// After run(): what the lane's result must not be passed on without, as warnings: each fault
+  /// bit its increment filters raised ("aie surge: input_runaway on 12 of 600 steps"; not the
+  /// informational no_measurement), then its navigation filter's (NavigationTrack::warnings).
+  std::vector<std::string> warnings(std::size_t lane = 0) const;
 
  private:
   class Streams;  // one run's wiring of the two streams through the lanes

@@ -52,25 +52,6 @@ nlohmann::json input_json(const LogSummary& log) {
           {"grid_steps_skipped", log.grid_steps_skipped}};
 }
 
-/// "aie surge: input_runaway on 12 of 600 steps" for each fault bit (not the informational
-/// no_measurement) that fired.
-std::vector<std::string> fault_warnings(const ReplayPipeline& pipeline) {
-  std::vector<std::string> out;
-  for (int filter = kFirstFilter; filter < kEstimatorCount; ++filter) {
-    for (const Channel channel : {Channel::kSurge, Channel::kHeading}) {
-      for (std::size_t b = 0; b < kStatusBitNames.size(); ++b) {
-        if (kStatusBitNames[b].first == kNoMeasurement) continue;
-        const std::int64_t count = pipeline.status_count(channel, filter, b);
-        if (count == 0) continue;
-        out.push_back(std::string(estimator_name(filter)) + " " + channel_name(channel) + ": " +
-                      kStatusBitNames[b].second + " on " + std::to_string(count) + " of " +
-                      std::to_string(pipeline.steps()) + " steps");
-      }
-    }
-  }
-  return out;
-}
-
 /// {"aie": {"surge": {"no_measurement": n, ...}, "heading": {...}}, "kf": ..., "augkf": ...}
 nlohmann::json status_counts_json(const ReplayPipeline& pipeline) {
   nlohmann::json out;
@@ -147,19 +128,14 @@ void fill_record(EstimateRecord& record, const GridStep& g, const StepEstimates&
   for (int i = 0; i < theta_heading; ++i) record.theta[theta_surge + i] = heading_theta(i);
 }
 
-/// What replay warns of after the run: the filters' fault bits, the navigation filter's
-/// warnings, then `more`. Printed unless `print` is false, and kept in the summary's `warnings`
-/// (the report lists them with the reader's input.warnings): a doubtful result is never passed
-/// on quietly, -q or not.
+/// What replay warns of after the run: the pass's (ForwardPass::warnings), then `more`.
+/// Printed unless `print` is false, and kept in the summary's `warnings` (the report lists them
+/// with the reader's input.warnings): a doubtful result is never passed on quietly, -q or not.
 void conclude_warnings(ReplayResult& result, const ForwardPass& pass, std::vector<std::string> more,
                        bool print) {
-  result.fault_warnings = fault_warnings(pass.pipeline());
-  for (std::string& warning : pass.navigation().warnings())
-    result.fault_warnings.push_back(std::move(warning));
+  result.fault_warnings = pass.warnings();
   for (std::string& warning : more) result.fault_warnings.push_back(std::move(warning));
-  if (print)
-    for (const std::string& warning : result.fault_warnings)
-      std::cerr << "jaia-aie: warning: " << warning << '\n';
+  if (print) print_warnings(result.fault_warnings);
   result.summary["warnings"] = result.fault_warnings;
 }
 

@@ -75,6 +75,9 @@ struct EvaluateResult {
   /// TruthEvaluation::to_json(), or {"gps_difference": {...}, "sog": {...}} when comparing.
   nlohmann::json json;
   std::string table;  ///< the same, human-readable
+  /// Each lane's ForwardPass::warnings (named by its surge measurement when comparing), printed
+  /// on stderr with EvaluateOptions::warnings; each lane's json has its own under "warnings".
+  std::vector<std::string> warnings;
 };
 
 EvaluateResult run_evaluate(const Config& config, const EvaluateOptions& options);

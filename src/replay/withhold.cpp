@@ -55,30 +55,24 @@ bool interpolate(const std::vector<Position>& track, double t, Position& out) {
   return true;
 }
 
-/// Pearson correlation of the pairs with both finite; NaN with fewer than 3 or no spread.
-class Correlation {
- public:
-  void add(double x, double y) {
-    if (!std::isfinite(x) || !std::isfinite(y)) return;
-    ++n_;
-    sx_ += x;
-    sy_ += y;
-    sxx_ += x * x;
-    syy_ += y * y;
-    sxy_ += x * y;
-  }
-  double value() const {
-    if (n_ < 3) return grid::kNaN;
-    const double n = static_cast<double>(n_);
-    const double vx = sxx_ - sx_ * sx_ / n, vy = syy_ - sy_ * sy_ / n;
-    if (!(vx > 0.0 && vy > 0.0)) return grid::kNaN;
-    return (sxy_ - sx_ * sy_ / n) / std::sqrt(vx * vy);
-  }
-
- private:
-  std::int64_t n_ = 0;
-  double sx_ = 0.0, sy_ = 0.0, sxx_ = 0.0, syy_ = 0.0, sxy_ = 0.0;
-};
+/// A warning where an input estimate runs against its command beyond what chance gives two
+/// unrelated series (CommandCorrelation::lower_quantile); nullopt otherwise.
+std::optional<std::string> against_the_command(const CommandCorrelation& c, int filter,
+                                               bool surge) {
+  const double r = c.pearson(), quantile = c.lower_quantile();
+  if (!(r < quantile)) return std::nullopt;
+  return std::string(estimator_name(filter)) + (surge ? " surge" : " heading") +
+         " input against the " + (surge ? "throttle" : "rudder") + ": correlation " +
+         three_digits(r) + " over " + std::to_string(c.count()) + " grid steps, below " +
+         three_digits(quantile) +
+         ", the 0.1 % quantile for unrelated series as autocorrelated as these (lag 1: " +
+         three_digits(c.estimate_lag1()) + ", " + three_digits(c.command_lag1()) +
+         "): the estimate runs against its command. Check the command's sign (" +
+         (surge ? "a forward throttle is positive"
+                : "a positive rudder turns clockwise, the heading rising") +
+         "; docs/formats.md), the model's gain (jaia-aie identify log warns of a negative b), "
+         "and whether the command drives this motion at all (docs/cli.md, \"evaluate\")";
+}
 
 /// The fix `sample` is, if it is one (the one reading of LogSample's fields here).
 std::optional<Fix> fix_of(const LogSample& sample) {
@@ -130,7 +124,7 @@ class WithheldBlocks : public ForwardPassObserver {
   std::vector<Position> forward, smoothed;
   std::vector<double> grid_t;
   /// Per input estimate (surge AIE, surge augmented KF, heading AIE, heading augmented KF).
-  std::array<Correlation, 4> correlation;
+  std::array<CommandCorrelation, 4> correlation;
   /// Whether the fixes in the blocks are hidden from the increment filters too.
   bool from_grid() const { return from_grid_; }
   bool has_throttle = false, has_rudder = false;
@@ -231,13 +225,21 @@ WithholdResult run_withheld_evaluation(const Config& config, const WithholdOptio
   nlohmann::json commands = nlohmann::json::object();
   if (blocks.has_throttle)
     commands["surge_vs_throttle"] = {
-        {estimator_name(kAie), number_or_null(correlation[0].value())},
-        {estimator_name(kAugkf), number_or_null(correlation[1].value())}};
+        {estimator_name(kAie), number_or_null(correlation[0].pearson())},
+        {estimator_name(kAugkf), number_or_null(correlation[1].pearson())}};
   if (blocks.has_rudder)
     commands["heading_vs_rudder"] = {
-        {estimator_name(kAie), number_or_null(correlation[2].value())},
-        {estimator_name(kAugkf), number_or_null(correlation[3].value())}};
+        {estimator_name(kAie), number_or_null(correlation[2].pearson())},
+        {estimator_name(kAugkf), number_or_null(correlation[3].pearson())}};
   WithholdResult result;
+  result.warnings = pass.warnings();
+  for (int i = 0; i < 4; ++i) {
+    const bool surge = i < 2;
+    if (!(surge ? blocks.has_throttle : blocks.has_rudder)) continue;
+    if (auto warning = against_the_command(correlation[i], i % 2 == 0 ? kAie : kAugkf, surge))
+      result.warnings.push_back(std::move(*warning));
+  }
+  if (options.warnings) print_warnings(result.warnings);
   result.json = {
       {"withheld",
        {{"block_s", options.block_s},
@@ -256,6 +258,7 @@ WithholdResult run_withheld_evaluation(const Config& config, const WithholdOptio
       // The log-likelihood of the innovations with the hidden fixes out (summary.json's).
       {"log_likelihood", navigation.at("log_likelihood")},
       {"command_correlation", commands},
+      {"warnings", result.warnings},
       {"steps", static_cast<std::int64_t>(blocks.grid_t.size())}};
   std::ostringstream table;
   table.precision(3);

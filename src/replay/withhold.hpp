@@ -3,9 +3,10 @@
 // scored by itself. GPS fixes in blocks are hidden from the navigation filter; the forward
 // filter, the smoother and the straight-line interpolation across each block are scored against
 // the hidden fixes; each sensor's mean NIS, and, where the log has commands, the correlation of
-// each input estimate with its command.
+// each input estimate with its command, and a warning where one runs against its command.
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "config/config.hpp"
 
@@ -22,6 +23,9 @@ struct WithholdOptions {
 struct WithholdResult {
   nlohmann::json json;
   std::string table;
+  /// Printed on stderr with WithholdOptions::warnings, and in json's "warnings" either way: the
+  /// pass's (ForwardPass::warnings), then each input estimate that runs against its command.
+  std::vector<std::string> warnings;
 };
 
 /// Throws InputError for a bad log, or one without a hidden fix to score.

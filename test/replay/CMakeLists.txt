@@ -5,7 +5,7 @@ jaia_aie_add_gtest(jaia_aie_replay_tests
           navigation_samples_test.cpp writer_test.cpp yaw_command_test.cpp speed_command_test.cpp
           channel_aie_test.cpp navigation_simulator_test.cpp fix_variance_test.cpp withhold_test.cpp
           forward_pass_test.cpp surge_sign_test.cpp surge_choice_test.cpp
-          heading_offset_warning_test.cpp
+          heading_offset_warning_test.cpp evaluate_warnings_test.cpp
   LIBS jaia_aie_replay jaia_aie_synthetic_log jaia_aie_sim
   LABELS replay
   DEFINITIONS JAIA_AIE_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
@@ -80,6 +80,13 @@ jaia_aie_cli_test(replay_cli_fault_warning replay
   -DEXPECT_CODE=0 -DCLEAN=${cli_out}/runaway
   "-DEXPECT_STDERR=jaia-aie: warning: aie surge: input_runaway on [0-9]+ of 110 steps"
   "-DEXPECT_STDOUT=^jaia-aie: replay outputs in [^\n]*runaway \\(estimates.csv, summary.json, track.geojson\\)")
+# evaluate warns as replay does (the pass's warnings), in both modes, -q aside.
+jaia_aie_cli_test(replay_cli_evaluate_fault_warning replay
+  "-DCOMMAND=$<TARGET_FILE:jaia-aie>|evaluate|${replay_data}/golden_log.csv|-c|${replay_data}/runaway_config.json"
+  -DEXPECT_CODE=0 "-DEXPECT_STDERR=jaia-aie: warning: aie surge: input_runaway on [0-9]+ of 110 steps")
+jaia_aie_cli_test(replay_cli_evaluate_withhold_fault_warning replay
+  "-DCOMMAND=$<TARGET_FILE:jaia-aie>|evaluate|${replay_data}/golden_log.csv|--withhold|--withhold-blocks|2,10|-c|${replay_data}/runaway_config.json"
+  -DEXPECT_CODE=0 "-DEXPECT_STDERR=jaia-aie: warning: aie surge: input_runaway on [0-9]+ of 110 steps")
 
 # Property test (issue 11): every output of random valid logs parses and is finite.
 jaia_aie_add_gtest(jaia_aie_replay_property_tests

@@ -447,12 +447,6 @@ double circle_gps_nis(int outlier_every, std::vector<std::string>& warnings, nlo
   return gps["mean_nis"].get<double>() / 2.0;
 }
 
-bool has_warning(const std::vector<std::string>& warnings, const std::string& text) {
-  for (const std::string& w : warnings)
-    if (w.find(text) != std::string::npos) return true;
-  return false;
-}
-
 // Mean NIS over the accepted updates (Bar-Shalom's consistency check), rejections counted
 // apart. 600 s of 5 Hz fixes at the σ the filter assumes, and 15 m outliers in 0.5 % of them:
 // each outlier's NIS is ~(15 / 1.6)² ≈ 90 before the gate, so averaged in, 15 of them would lift

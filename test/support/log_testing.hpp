@@ -68,4 +68,11 @@ inline int column_index(const std::vector<std::string>& header, const std::strin
   return 0;
 }
 
+/// Whether any of `warnings` contains `text`.
+inline bool has_warning(const std::vector<std::string>& warnings, const std::string& text) {
+  for (const std::string& w : warnings)
+    if (w.find(text) != std::string::npos) return true;
+  return false;
+}
+
 }  // namespace jaia_aie::test
