@@ -184,7 +184,7 @@ def test_csv_columns_found_and_mapped(cli, tmp_path):
     assert columns["latitude"]["count"] == 40
     assert columns["latitude"]["rate_hz"] == pytest.approx(2.0, rel=1e-12)
     assert columns["hdg_rad"]["first"] == pytest.approx(0.5 * 180 / 3.141592653589793, rel=1e-12)
-    assert d["replay"]["surge_measurement"] == "gps_difference"
+    assert d["replay"]["surge_measurement"] == "gps_along_heading"  # "auto" without SOG
 
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]

@@ -177,9 +177,9 @@ const Custom<ChannelConfig> kMeasurement = {
     [](const JsonValue& value, ChannelConfig& c) {
       const json& v = value.json();
       c.measurement_from_log = v == "auto";
-      if (v == "auto" || v == "gps_difference")
+      if (v == "gps_difference")
         c.measurement = SurgeMeasurement::kGpsDifference;
-      else if (v == "gps_along_heading")
+      else if (v == "auto" || v == "gps_along_heading")
         c.measurement = SurgeMeasurement::kGpsAlongHeading;
       else if (v == "sog")
         c.measurement = SurgeMeasurement::kSog;
@@ -195,10 +195,11 @@ const Parameters<ChannelConfig>& surge_parameters() {
   static const Parameters<ChannelConfig> parameters = {
       {"measurement", kMeasurement, kNotANumber, "",
        "the surge increment: the distance between consecutive interpolated fixes, their "
-       "difference's part along the heading (signed, unbiased; `tune`'s choice without SOG), "
-       "`step_s` × the mean of two interpolated speeds over ground (needs `sog_mps`), or "
-       "`\"auto\"` (the default): `\"sog\"` if the log's first grid step with a surge "
-       "increment has one from the speed over ground, else `\"gps_difference\"`"},
+       "difference's part along the heading (signed, unbiased; needs a heading along the keel, "
+       "or `navigation.heading_offset_deg`), `step_s` × the mean of two interpolated speeds "
+       "over ground (needs `sog_mps`), or `\"auto\"` (the default): `\"sog\"` if the log's "
+       "first grid step with a surge increment has one from the speed over ground, else "
+       "`\"gps_along_heading\"`, as `tune` chooses"},
   };
   return parameters;
 }

@@ -62,10 +62,10 @@ struct ChannelConfig {
   AieSettings<double> aie;
   KfConfig kf;
   AugmentedKfSettings<double> augkf;
-  SurgeMeasurement measurement = SurgeMeasurement::kGpsDifference;  ///< surge only
-  /// surge.measurement "auto" (the default): the log chooses "sog" or "gps_difference" at its
+  SurgeMeasurement measurement = SurgeMeasurement::kGpsAlongHeading;  ///< surge only
+  /// surge.measurement "auto" (the default): the log chooses "sog" or "gps_along_heading" at its
   /// first surge increment (SurgeMeasurementChoice, log/grid_step.hpp); until then `measurement`
-  /// is "gps_difference". Every explicit value, and with_surge_measurement, clears it.
+  /// is "gps_along_heading". Every explicit value, and with_surge_measurement, clears it.
   bool measurement_from_log = true;
   bool V2_given = false;  ///< noise.V2 set by the user (else it follows the measurement)
   /// aie.max_abs_input set by the user (else it follows the model: steady_input_bound of

@@ -33,8 +33,9 @@ struct GridStep {
 };
 
 /// surge.measurement "auto": the log decides at its first grid step with a surge increment,
-/// "sog" if that step has one from the speed over ground, else "gps_difference" (so a sog_mps
-/// column left empty, as in a converted log, is no SOG). No step before it has an increment of
+/// "sog" if that step has one from the speed over ground, else "gps_along_heading" (so a sog_mps
+/// column left empty, as in a converted log, is no SOG): tune's choice for a log without SOG
+/// (docs/tuning.md, "The surge measurement"). No step before it has an increment of
 /// any measurement, so a filter that waited for the choice has taken the same steps as one
 /// given it from the start. The reader, replay's filters and tune decide by this alone.
 class SurgeMeasurementChoice {
@@ -43,17 +44,17 @@ class SurgeMeasurementChoice {
   bool see(const GridStep& g) {
     if (!decided_ && (std::isfinite(g.dS_sog_m) || std::isfinite(g.dS_gps_difference_m))) {
       decided_ = true;
-      measurement_ = std::isfinite(g.dS_sog_m) ? SurgeSource::kSog : SurgeSource::kGpsDifference;
+      measurement_ = std::isfinite(g.dS_sog_m) ? SurgeSource::kSog : SurgeSource::kGpsAlongHeading;
     }
     return decided_;
   }
   bool decided() const { return decided_; }
-  /// The choice; "gps_difference" until it is made (a log without any surge increment).
+  /// The choice; "gps_along_heading" until it is made (a log without any surge increment).
   SurgeSource measurement() const { return measurement_; }
 
  private:
   bool decided_ = false;
-  SurgeSource measurement_ = SurgeSource::kGpsDifference;
+  SurgeSource measurement_ = SurgeSource::kGpsAlongHeading;
 };
 
 }  // namespace jaia_aie

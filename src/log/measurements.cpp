@@ -57,8 +57,8 @@ std::string MeasurementBuilder::choice_doubt() const {
                     std::to_string(taken) + " grid steps have one against " +
                     std::to_string(other) +
                     " with a GPS difference: set surge.measurement \"gps_difference\""
-              : "the GPS difference, the log's first surge increment having no speed over "
-                "ground, but " +
+              : "the fixes' difference along the heading, the log's first surge increment "
+                "having no speed over ground, but " +
                     std::to_string(other) + " grid steps have one (" + std::to_string(taken) +
                     " a GPS difference): set surge.measurement \"sog\"") +
          " (docs/algorithm.md §2)";

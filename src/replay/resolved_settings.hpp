@@ -13,7 +13,7 @@ struct ResolvedSettings {
   /// The increment filters' channels; surge.noise.V2 is that of `surge_measurement` unless the
   /// configuration gave it.
   ChannelConfig surge, heading;
-  /// surge.measurement "auto": `surge` is the "gps_difference" channel, `surge_if_sog` the
+  /// surge.measurement "auto": `surge` is the "gps_along_heading" channel, `surge_if_sog` the
   /// "sog" one, and the log chooses (SurgeMeasurementChoice, log/grid_step.hpp).
   bool surge_measurement_from_log = false;
   ChannelConfig surge_if_sog;

@@ -213,6 +213,8 @@ TuneResult tune(const TuneLog& log, const Config& configured, const TuneOptions&
   // Without SOG, the fixes' difference along the heading rather than their distance: the
   // distance is biased upwards by fix noise and signed only once TravelDirection has seen 0.6 m
   // of path, so a slow boat going astern reads ahead (docs/tuning.md, "The surge measurement").
+  // Not with a heading off the keel that could not be applied (its cosine would scale the part
+  // along it): then the distance, even where "auto" took the part along the heading.
   const bool tunes_surge = std::find(options.channels.begin(), options.channels.end(),
                                      Channel::kSurge) != options.channels.end();
   if (options.prefer_sog && tunes_surge) {
@@ -221,6 +223,9 @@ TuneResult tune(const TuneLog& log, const Config& configured, const TuneOptions&
     else if (base.surge.measurement == SurgeMeasurement::kGpsDifference &&
              !options.heading_off_keel)
       result.config = with_surge_measurement(base, SurgeMeasurement::kGpsAlongHeading);
+    else if (base.surge.measurement == SurgeMeasurement::kGpsAlongHeading &&
+             configured.surge.measurement_from_log && options.heading_off_keel)
+      result.config = with_surge_measurement(base, SurgeMeasurement::kGpsDifference);
   }
   for (Channel channel : options.channels) {
     const ChannelSeries series = channel_series(log, channel, result.config.surge.measurement);

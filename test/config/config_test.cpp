@@ -33,7 +33,9 @@ TEST(Config, EmptyObjectGivesThePresets) {
   EXPECT_EQ(config.heading.model.a, heading_preset<double>().a);
   EXPECT_EQ(config.heading.noise.V2, heading_preset<double>().noise.V2);
   EXPECT_EQ(config.heading.aie.ne, heading_preset<double>().aie.ne);
-  EXPECT_EQ(config.surge.measurement, SurgeMeasurement::kGpsDifference);
+  // "auto": the log chooses; without SOG it is the fixes' difference along the heading.
+  EXPECT_TRUE(config.surge.measurement_from_log);
+  EXPECT_EQ(config.surge.measurement, SurgeMeasurement::kGpsAlongHeading);
 }
 
 TEST(Config, KeysOverrideTheDefaults) {

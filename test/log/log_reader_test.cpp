@@ -39,10 +39,15 @@ TEST(Grid, InterleavedRatesAreResampledOntoTheGrid) {
       EXPECT_TRUE(std::isnan(g.dS_meas_m));
       EXPECT_TRUE(std::isnan(g.dtheta_meas_rad));
     } else {
-      EXPECT_NEAR(g.dS_meas_m, 0.546, kPositionTolerance) << g.k;
+      // The log has no SOG, so "auto" takes the part along the heading halfway through the step
+      // (the boat goes north, its heading turns from 10°); the distance is the whole step.
+      const double mid_heading = (10.0 + 2.0 * (t - 0.5 * 0.546)) * kDeg;
+      EXPECT_NEAR(g.dS_meas_m, 0.546 * std::cos(mid_heading), kPositionTolerance) << g.k;
+      EXPECT_NEAR(g.dS_gps_difference_m, 0.546, kPositionTolerance) << g.k;
       EXPECT_NEAR(g.dtheta_meas_rad, 2.0 * 0.546 * kDeg, kAngleTolerance) << g.k;
     }
   }
+  EXPECT_EQ(summary.surge_measurement, SurgeMeasurement::kGpsAlongHeading);
 }
 
 TEST(Grid, GapsLongerThanMaxGapHaveNoMeasurement) {

@@ -1,5 +1,5 @@
 // surge.measurement "auto" (the default): the log chooses at its first grid step with a surge
-// increment, "sog" where that step has one from the speed over ground, else "gps_difference"
+// increment, "sog" where that step has one from the speed over ground, else "gps_along_heading"
 // (log/grid_step.hpp, SurgeMeasurementChoice). The replay it gives must be, byte for byte, the
 // replay of the measurement it chose, named in summary.json: the filters that wait for the
 // choice have seen only steps without an increment by then.
@@ -105,20 +105,24 @@ TEST(SurgeChoice, TheReadersMeasurementIsTheChoice) {
   EXPECT_GT(increments, 40);  // the speed's, not the fixes' distance
 }
 
-TEST(SurgeChoice, AnEmptyOrMissingSogColumnIsReplayedAsGpsDifference) {
+TEST(SurgeChoice, AnEmptyOrMissingSogColumnIsReplayedAsGpsAlongHeading) {
   const ScratchDir dir;
   SyntheticLogOptions log;
   log.rows = 600;
   log.seed = 12;
   const std::string path =
       without_sog_values(write_synthetic_log_file(dir.file("sog.csv"), log), dir.file("empty.csv"));
-  const Config gps = with_surge_measurement(default_config(), SurgeMeasurement::kGpsDifference);
-  expect_same_replay(replay(default_config(), path, dir, "auto"), replay(gps, path, dir, "gps"),
-                     "gps_difference");
+  const Config along = with_surge_measurement(default_config(), SurgeMeasurement::kGpsAlongHeading);
+  expect_same_replay(replay(default_config(), path, dir, "auto"), replay(along, path, dir, "along"),
+                     "gps_along_heading");
   log.sog = false;
   const std::string no_column = write_synthetic_log_file(dir.file("no_sog.csv"), log);
   expect_same_replay(replay(default_config(), no_column, dir, "auto2"),
-                     replay(gps, no_column, dir, "gps2"), "gps_difference");
+                     replay(along, no_column, dir, "along2"), "gps_along_heading");
+  // The choice matters: the fixes' distance gives other surge estimates.
+  const Config gps = with_surge_measurement(default_config(), SurgeMeasurement::kGpsDifference);
+  EXPECT_FALSE(replay(gps, no_column, dir, "gps2").estimates ==
+               replay(along, no_column, dir, "along3").estimates);
 }
 
 // A choice made at the first increment that does not fit the rest of the log is warned about:
@@ -147,7 +151,7 @@ TEST(SurgeChoice, AChoiceTheRestOfTheLogContradictsIsWarnedAbout) {
       << early.second;
   const auto late = warnings_of(
       without_sog_values(full, dir.file("late.csv"), [](int row) { return row < 100; }));
-  EXPECT_EQ(late.first, "gps_difference");
+  EXPECT_EQ(late.first, "gps_along_heading");
   EXPECT_NE(late.second.find("set surge.measurement \"sog\""), std::string::npos) << late.second;
   EXPECT_EQ(warnings_of(full).second.find("surge.measurement"), std::string::npos);
 }
@@ -163,10 +167,10 @@ TEST(SurgeChoice, TheFirstStepWithAnIncrementDecides) {
   SurgeMeasurementChoice gps_first;
   EXPECT_FALSE(
       gps_first.see(step_with(kNoIncrement, kNoIncrement)));  // step 0: no increment of any kind
-  EXPECT_EQ(gps_first.measurement(), SurgeSource::kGpsDifference);
+  EXPECT_EQ(gps_first.measurement(), SurgeSource::kGpsAlongHeading);
   EXPECT_TRUE(gps_first.see(step_with(1.0, kNoIncrement)));
   EXPECT_TRUE(gps_first.see(step_with(1.0, 1.0)));  // SOG appearing later changes nothing
-  EXPECT_EQ(gps_first.measurement(), SurgeSource::kGpsDifference);
+  EXPECT_EQ(gps_first.measurement(), SurgeSource::kGpsAlongHeading);
 
   SurgeMeasurementChoice sog_first;
   EXPECT_FALSE(sog_first.see(step_with(kNoIncrement, kNoIncrement)));

@@ -97,6 +97,12 @@ TEST(Tuner, AnEmptySogColumnIsNoSog) {
   // along it: the distance is kept.
   options.heading_off_keel = true;
   EXPECT_EQ(tune(log, base, options).config.surge.measurement, SurgeMeasurement::kGpsDifference);
+  // So too where "auto" took the part along the heading as the log was read (the reader's choice
+  // for a log without SOG); without the offset it stays.
+  log.summary.surge_measurement = SurgeMeasurement::kGpsAlongHeading;
+  EXPECT_EQ(tune(log, base, options).config.surge.measurement, SurgeMeasurement::kGpsDifference);
+  options.heading_off_keel = false;
+  EXPECT_EQ(tune(log, base, options).config.surge.measurement, SurgeMeasurement::kGpsAlongHeading);
 }
 
 // Under "auto" (the default) tune starts from the measurement the log chose as it was read
