@@ -62,7 +62,7 @@ class CorrelationAccumulator {
 
 /// An input estimate against its command over the grid steps where both are finite (evaluate
 /// --withhold): their correlation, and how low two unrelated series as autocorrelated as these
-/// would go by chance (docs/evaluation.md, "Without truth").
+/// would go by chance (docs/cli.md, "evaluate", "Warnings").
 class CommandCorrelation {
  public:
   void add(double estimate, double command);
