@@ -122,7 +122,9 @@ std::vector<std::string> ForwardPass::warnings(std::size_t lane) const {
     }
   }
   if (options_.navigation)
-    for (std::string& warning : navigation(lane).warnings()) out.push_back(std::move(warning));
+    for (std::string& warning : navigation(lane).warnings(lane_pipeline.surge_measurement() ==
+                                                          SurgeMeasurement::kGpsAlongHeading))
+      out.push_back(std::move(warning));
   return out;
 }
 

@@ -1,5 +1,6 @@
 // NavigationTrack's reports: summary.json's navigation section, the warnings for stderr and the
 // truth's error table (navigation_track.cpp runs the filter).
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -103,7 +104,7 @@ nlohmann::json NavigationTrack::summary_json() const {
           {"heading_offset", heading_offset_json(heading_offset_.estimate())}};
 }
 
-std::vector<std::string> NavigationTrack::warnings() const {
+std::vector<std::string> NavigationTrack::warnings(bool surge_along_heading) const {
   std::vector<std::string> out;
   char line[256];
   // Which way the velocity vector is off, in the filter's heading frame: innovations across the
@@ -160,6 +161,13 @@ std::vector<std::string> NavigationTrack::warnings() const {
                   offset->offset_deg, static_cast<long long>(offset->samples), offset->spread_deg,
                   offset->offset_deg);
     out.emplace_back(line);
+    if (surge_along_heading) {  // the increments read the motion along the keel times cos β
+      std::snprintf(line, sizeof line,
+                    "; until then the surge increments, the fixes' difference along this heading, "
+                    "carry cos(%.1f deg) = %.2f of the motion along the keel",
+                    offset->offset_deg, std::cos(offset->offset_deg * kRadiansPerDegree));
+      out.back() += line;
+    }
   }
   return out;
 }

@@ -124,8 +124,9 @@ class NavigationTrack {
   /// For stderr: each divergence's recovery, each sensor whose mean NIS per degree of freedom is
   /// outside the 0.1–99.9 % quantiles of χ²(10)/10 (docs/navigation.md, "Divergence"), and a
   /// heading off the course under way by a constant offset as tune would write it (a compass off
-  /// the keel: log/heading_offset.hpp).
-  std::vector<std::string> warnings() const;
+  /// the keel: log/heading_offset.hpp). `surge_along_heading`: the increment filters take the
+  /// fixes' difference along the heading, which that offset scales by its cosine (said with it).
+  std::vector<std::string> warnings(bool surge_along_heading = false) const;
 
  private:
   friend class NavigationFeed;  // advance, fuse and fuse_velocity are its updates

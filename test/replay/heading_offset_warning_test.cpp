@@ -1,9 +1,11 @@
 // Replay's warning of a heading off the course under way (navigation.heading_offset in
 // summary.json, log/heading_offset.hpp): the synthetic log's compass turned by 40° gives the
 // offset tune would write, warned about with the value to add; the log as written gives none.
+// Without SOG the warning also says what the offset does to the surge increments.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -40,11 +42,14 @@ nlohmann::json replay_summary(const std::string& log, const ScratchDir& dir,
   return run_replay(default_config(), options).summary;
 }
 
-bool warns_off_the_keel(const nlohmann::json& summary) {
+/// The warning of a heading off the keel, or "".
+std::string off_the_keel(const nlohmann::json& summary) {
   for (const auto& warning : summary.at("warnings"))
-    if (warning.get<std::string>().find("off the keel") != std::string::npos) return true;
-  return false;
+    if (warning.get<std::string>().find("off the keel") != std::string::npos) return warning;
+  return "";
 }
+
+bool warns_off_the_keel(const nlohmann::json& summary) { return !off_the_keel(summary).empty(); }
 
 TEST(HeadingOffsetWarning, ACompassTurnedBy40DegreesIsWarnedAbout) {
   const ScratchDir dir;
@@ -66,6 +71,24 @@ TEST(HeadingOffsetWarning, ACompassTurnedBy40DegreesIsWarnedAbout) {
   EXPECT_NEAR(offset.at("course_minus_heading_deg").get<double>(),
               own.at("course_minus_heading_deg").get<double>() - 40.0, 0.05);
   EXPECT_TRUE(warns_off_the_keel(turned));
+  EXPECT_EQ(off_the_keel(turned).find("surge increments"), std::string::npos);  // SOG: unmoved
+
+  // Without SOG "auto" takes the fixes' difference along the heading, which the offset scales by
+  // its cosine: the warning says by how much.
+  log.sog = false;
+  const std::string no_sog = write_synthetic_log_file(dir.file("no_sog.csv"), log);
+  const nlohmann::json along =
+      replay_summary(with_heading_turned(no_sog, dir.file("no_sog_turned.csv"), 40.0), dir, "al");
+  EXPECT_EQ(along.at("surge_measurement"), "gps_along_heading");
+  const std::string warning = off_the_keel(along);
+  const double offset_deg =
+      along.at("navigation").at("heading_offset").at("course_minus_heading_deg").get<double>();
+  char cosine[16];
+  std::snprintf(cosine, sizeof cosine, "= %.2f", std::cos(offset_deg * kRadiansPerDegree));
+  EXPECT_NE(warning.find("the surge increments, the fixes' difference along this heading, carry"),
+            std::string::npos)
+      << warning;
+  EXPECT_NE(warning.find(cosine), std::string::npos) << warning;  // cos 40° = 0.77
 }
 
 }  // namespace
